@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.20)
+# C is enabled because FindHDF5 probes with a .c file.
+project(wenn VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(WENN_BUILD_TESTS "Build the test suite" ON)
+option(WENN_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(TBB REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+# Warnings apply to our targets only; third-party headers come in as SYSTEM.
+add_library(wenn_warnings INTERFACE)
+target_compile_options(wenn_warnings INTERFACE -Wall -Wextra)
+
+add_subdirectory(engine)
+add_subdirectory(models)
+add_subdirectory(tools)
+
+if(WENN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(WENN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,97 @@
+#pragma once
+// The field: one neuron per grid cell, each holding its literal state (eq. 3.1-3.5):
+// activation x_i, weight vector w_i over its n neighbourhood slots, and its external
+// inhibitory and excitatory inputs. Stored as structure of arrays, C-order.
+#include "wenn/engine/neighbourhood.hpp"
+#include "wenn/engine/neuron_model.hpp"
+#include "wenn/engine/shape.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace wenn {
+
+template <neuron_model M>
+class field {
+public:
+  using model_type = M;
+  using activation_type = typename M::activation_type;
+  using weight_type = typename M::weight_type;
+  using input_type = typename M::input_type;
+
+  /// A resting field (all state zero, as at the start of section 3.3).
+  field(shape s, int neighbourhood_order)
+      : shape_(std::move(s)), hood_(shape_, neighbourhood_order),
+        x_(static_cast<std::size_t>(shape_.size())),
+        w_(static_cast<std::size_t>(shape_.size()) * static_cast<std::size_t>(hood_.size())),
+        alpha_(static_cast<std::size_t>(shape_.size())),
+        beta_(static_cast<std::size_t>(shape_.size())) {}
+
+  const shape& geometry() const { return shape_; }
+  const neighbourhood& hood() const { return hood_; }
+  index_t size() const { return shape_.size(); }
+  /// n, the number of weights per neuron.
+  int connectivity() const { return hood_.size(); }
+
+  std::span<activation_type> activation() { return x_; }
+  std::span<const activation_type> activation() const { return x_; }
+  /// Neuron i's weight vector is weights()[i*n, (i+1)*n), slot order of the neighbourhood.
+  std::span<weight_type> weights() { return w_; }
+  std::span<const weight_type> weights() const { return w_; }
+  std::span<input_type> inhibitory() { return alpha_; }
+  std::span<const input_type> inhibitory() const { return alpha_; }
+  std::span<input_type> excitatory() { return beta_; }
+  std::span<const input_type> excitatory() const { return beta_; }
+
+  /// Back to rest: activations and weights zero, external inputs kept.
+  void reset_state() {
+    std::fill(x_.begin(), x_.end(), activation_type{});
+    std::fill(w_.begin(), w_.end(), weight_type{});
+  }
+
+  /// The slot of neuron i's one adapted (non-zero) connection, -1 for none; the run
+  /// file's "weights" array. Throws logic_error if more than one is non-zero.
+  int adapted_slot(index_t i) const;
+
+private:
+  shape shape_;
+  neighbourhood hood_;
+  std::vector<activation_type> x_;
+  std::vector<weight_type> w_;
+  std::vector<input_type> alpha_;
+  std::vector<input_type> beta_;
+};
+
+} // namespace wenn
+
+#include "wenn/engine/errors.hpp"
+
+namespace wenn {
+
+template <neuron_model M>
+int field<M>::adapted_slot(index_t i) const {
+  const auto n = static_cast<std::size_t>(hood_.size());
+  int slot = -1;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (w_[static_cast<std::size_t>(i) * n + s] != weight_type{}) {
+      if (slot >= 0) throw logic_error("neuron has more than one adapted connection");
+      slot = static_cast<int>(s);
+    }
+  }
+  return slot;
+}
+
+} // namespace wenn
+
+namespace wenn {
+
+/// The run file's "weights" array: per neuron, its adapted slot or -1.
+template <neuron_model M>
+std::vector<std::int8_t> adapted_slots(const field<M>& f) {
+  std::vector<std::int8_t> out(static_cast<std::size_t>(f.size()));
+  for (index_t i = 0; i < f.size(); ++i) out[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(f.adapted_slot(i));
+  return out;
+}
+
+} // namespace wenn

@@ -1,0 +1,51 @@
+#pragma once
+// The neighbourhood v_i of section 3.1: every k-neighbour of a neuron with k <= K, where
+// a k-neighbour differs by one in exactly k coordinates. The slots i_1..i_n are kept in
+// one fixed priority order for the whole field (the investigatory functions, eq. 3.12,
+// prefer i_1): first by k, then lexicographically by offset, axis 0 most significant,
+// with -1 before +1. In 2-D with K = 1 that is (-1,0), (0,-1), (0,+1), (+1,0).
+#include "wenn/engine/shape.hpp"
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace wenn {
+
+/// Largest neighbourhood we support: the run file stores the adapted slot as int8.
+inline constexpr int max_neighbours = 127;
+
+class neighbourhood {
+public:
+  /// K in [1, rank]. K = 1: 2d neighbours; K = rank: 3^d - 1.
+  neighbourhood(const shape& s, int k);
+
+  int order() const { return k_; }
+  /// n, the connectivity of the field.
+  int size() const { return static_cast<int>(deltas_.size()); }
+  /// Offset of slot s, rank() entries in {-1, 0, +1}.
+  std::span<const int> offset(int slot) const {
+    return {offsets_.data() + static_cast<std::size_t>(slot) * static_cast<std::size_t>(rank_),
+            static_cast<std::size_t>(rank_)};
+  }
+  /// Linear-index difference of slot s for a neuron away from every border.
+  std::span<const index_t> deltas() const { return deltas_; }
+
+  /// Neighbour in slot s of the neuron at coords, wrapping periodic axes; -1 when the
+  /// neighbour falls off a non-periodic border.
+  index_t neighbour(const shape& sh, std::span<const index_t> coords, int slot) const;
+  /// True when every neighbour of coords is i + deltas()[s], with no border or wrap.
+  bool interior(const shape& sh, std::span<const index_t> coords) const;
+
+  /// Text for the run file, e.g. "k<=1".
+  std::string describe() const { return "k<=" + std::to_string(k_); }
+
+private:
+  int rank_ = 0;
+  int k_ = 0;
+  std::vector<int> offsets_;
+  std::vector<index_t> deltas_;
+};
+
+} // namespace wenn

@@ -1,0 +1,36 @@
+#pragma once
+// What the engine asks of a neuron model. The steppers are templates over a model M and
+// never name SAPF: a new model is a new folder under models/, not an edit here.
+#include <concepts>
+#include <span>
+
+namespace wenn {
+
+/// A neuron model supplies the types of the literal state of eq. 3.1-3.5 and one cycle
+/// of one neuron:
+///   activation_type  x_i, the neuron's output (eq. 3.1)
+///   weight_type      one element of w_i (eq. 3.2), one per neighbourhood slot
+///   input_type       the external inhibitory / excitatory input (eq. 3.4, 3.5)
+///   is_active(x)     whether x counts as active (a wavefront is the neurons that turn so)
+///   update(x, w, X, alpha, beta) -> x'
+///                    one cycle: updates the weights w (n of them, in place) and returns
+///                    the next activation, given the neighbours' activations X (absent
+///                    neighbours read as a resting activation, X[s] = activation_type{}).
+/// It must be a pure function of its arguments, so that any evaluation order and any
+/// thread count give the same field.
+template <class M>
+concept neuron_model =
+    requires(typename M::activation_type x, typename M::weight_type* w,
+             std::span<const typename M::activation_type> nx, typename M::input_type in) {
+      { M::is_active(x) } -> std::convertible_to<bool>;
+      { M::update(x, w, nx, in, in) } -> std::same_as<typename M::activation_type>;
+    };
+
+/// A model whose neurons change only where a wave reaches them: a neuron can change in
+/// a cycle only if it is inactive and either has a non-zero excitatory input or a
+/// neighbour that turned active in the cycle before; active neurons never change. This
+/// is what lets the event stepper skip everyone else and still equal the sweep.
+template <class M>
+concept wavefront_local_model = neuron_model<M> && M::wavefront_local;
+
+} // namespace wenn

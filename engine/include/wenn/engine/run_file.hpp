@@ -1,0 +1,122 @@
+#pragma once
+// The HDF5 run file (docs/RUN_FILE.md): a public format. The writer streams wavefronts
+// into extendible datasets while the field runs and writes under a temporary name in the
+// target's folder, renamed only by commit(): a run that fails or is killed leaves no
+// file under the name asked for. The reader is what tests and replay use.
+// No HDF5 type appears here.
+#include "wenn/engine/recorder.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace wenn {
+
+inline constexpr std::int64_t run_file_format_version = 1;
+
+/// A problem with a run file being read: missing, not ours, of another version, or
+/// truncated. The message names the file.
+class run_file_error : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The attributes of /fields/<name>.
+struct field_meta {
+  std::vector<std::int64_t> dims;
+  std::vector<std::uint8_t> periodic;
+  std::string neighbourhood; ///< text, e.g. "k<=1"
+  std::int64_t neighbourhood_order = 1;
+  std::string mode; ///< "sweep" or "event"
+  std::int64_t threads = 1;
+  std::vector<std::int64_t> goal;
+  std::optional<std::vector<std::int64_t>> start;
+  std::int64_t cycles = 0; ///< number of wavefronts
+  std::string axes;        ///< e.g. "x,y" or "x,y,theta"
+  std::vector<double> cell_size;
+  std::vector<double> first_centre;
+};
+
+class run_file_writer {
+public:
+  /// Opens <folder of path>/.<name>.<pid>.tmp for writing and records the root
+  /// attributes (format_version, wenn_version, command_line).
+  run_file_writer(const std::filesystem::path& path, const std::string& command_line);
+  /// Without commit(): closes and deletes the temporary file.
+  ~run_file_writer();
+  run_file_writer(const run_file_writer&) = delete;
+  run_file_writer& operator=(const run_file_writer&) = delete;
+
+  /// /scenario, the scenario text verbatim.
+  void write_scenario(const std::string& text);
+
+  /// A field being written: take it as the run's wavefront sink, then finish() it.
+  class field_writer : public wavefront_sink {
+  public:
+    ~field_writer() override;
+    void on_wavefront(std::span<const index_t> neurons) override;
+    /// Equilibrium arrays and the cycles attribute; meta.cycles is taken from the
+    /// number of wavefronts received.
+    void finish(std::span<const std::int32_t> activation, std::span<const std::int8_t> weights);
+
+  private:
+    friend class run_file_writer;
+    struct impl;
+    explicit field_writer(std::unique_ptr<impl> p);
+    std::unique_ptr<impl> impl_;
+  };
+
+  /// Creates /fields/<name> with its attributes and occupancy (C-order over meta.dims).
+  field_writer& begin_field(const std::string& name, const field_meta& meta,
+                            std::span<const std::uint8_t> occupancy);
+
+  /// /paths/<robot>/<kind>: K x 3 rows of x, y, theta.
+  void write_path(const std::string& robot, const std::string& kind, std::span<const double> xyz_rows);
+
+  /// Flushes, closes and renames the file to its final name.
+  void commit();
+
+  const std::filesystem::path& temporary_path() const;
+
+private:
+  struct impl;
+  std::unique_ptr<impl> impl_;
+};
+
+/// One field as read back.
+struct field_data {
+  field_meta meta;
+  std::vector<std::uint8_t> occupancy;
+  std::vector<std::int32_t> activation;
+  std::vector<std::int8_t> weights;
+  std::vector<index_t> wavefront_neurons;
+  std::vector<index_t> wavefront_offsets;
+};
+
+class run_file_reader {
+public:
+  /// Throws run_file_error for a missing, foreign, truncated or newer-version file.
+  explicit run_file_reader(const std::filesystem::path& path);
+  ~run_file_reader();
+  run_file_reader(const run_file_reader&) = delete;
+  run_file_reader& operator=(const run_file_reader&) = delete;
+
+  std::int64_t format_version() const;
+  std::string wenn_version() const;
+  std::string command_line() const;
+  std::optional<std::string> scenario() const;
+  std::vector<std::string> field_names() const;
+  field_data read_field(const std::string& name) const;
+  /// The K x 3 rows of /paths/<robot>/<kind>, if present.
+  std::optional<std::vector<double>> read_path(const std::string& robot, const std::string& kind) const;
+
+private:
+  struct impl;
+  std::unique_ptr<impl> impl_;
+};
+
+} // namespace wenn

@@ -1,0 +1,314 @@
+#pragma once
+// The two steppers of one field. Both call the model's update for one neuron with the
+// activations of the cycle before (double buffering), so the field after each cycle does
+// not depend on evaluation order or thread count:
+//   sweep  evaluates every neuron in every cycle, in parallel: O(N x C), the literal
+//          neural-network emulation of section 3.3;
+//   event  evaluates only the neurons next to the last wavefront (the thesis's list
+//          emulation, Figure 3.3): O(N).
+// A run starts from the field's current state and goes until equilibrium (the first
+// cycle in which no neuron turns active), a cycle budget, or cancellation.
+#include "wenn/engine/execution.hpp"
+#include "wenn/engine/field.hpp"
+#include "wenn/engine/recorder.hpp"
+
+#include <algorithm>
+#include <array>
+#include <functional>
+#include <string_view>
+#include <vector>
+
+namespace wenn {
+
+enum class stepper_mode { sweep, event };
+
+inline std::string_view to_string(stepper_mode m) { return m == stepper_mode::sweep ? "sweep" : "event"; }
+
+/// After every cycle that produced a wavefront.
+struct cycle_report {
+  index_t wavefronts = 0;     ///< wavefronts so far (the last one is wavefronts - 1)
+  index_t wavefront_size = 0; ///< neurons in the last wavefront
+  index_t active = 0;         ///< active neurons so far
+};
+
+struct run_options {
+  stepper_mode mode = stepper_mode::sweep;
+  /// Stop after this many cycles even if the field still changes; < 0: no budget.
+  index_t max_cycles = -1;
+  /// Receives every wavefront; may be null.
+  wavefront_sink* sink = nullptr;
+  /// Called after each cycle that produced a wavefront; returning false cancels the run.
+  std::function<bool(const cycle_report&)> on_cycle;
+};
+
+enum class run_status { equilibrium, cycle_budget, cancelled };
+
+inline std::string_view to_string(run_status s) {
+  switch (s) {
+  case run_status::equilibrium: return "equilibrium";
+  case run_status::cycle_budget: return "cycle budget";
+  case run_status::cancelled: return "cancelled";
+  }
+  return "?";
+}
+
+struct run_result {
+  run_status status = run_status::equilibrium;
+  index_t wavefronts = 0;     ///< C, the number of wavefronts
+  index_t cycles_run = 0;     ///< cycles evaluated, the equilibrium cycle included
+  index_t neuron_updates = 0; ///< model updates evaluated
+  index_t active = 0;         ///< active neurons at the end
+};
+
+namespace detail {
+
+/// Neighbour activations of neuron i at coords c, read from x (absent = resting).
+template <class A>
+inline void gather(const shape& sh, const neighbourhood& hood, std::span<const A> x, index_t i,
+                   std::span<const index_t> c, bool interior, A* out) {
+  const int n = hood.size();
+  const auto d = hood.deltas();
+  if (interior) {
+    for (int s = 0; s < n; ++s) out[s] = x[static_cast<std::size_t>(i + d[static_cast<std::size_t>(s)])];
+  } else {
+    for (int s = 0; s < n; ++s) {
+      const index_t j = hood.neighbour(sh, c, s);
+      out[s] = j < 0 ? A{} : x[static_cast<std::size_t>(j)];
+    }
+  }
+}
+
+/// Whether every axis but the last keeps coords c away from the border.
+inline bool outer_interior(const shape& sh, std::span<const index_t> c) {
+  for (int a = 0; a + 1 < sh.rank(); ++a)
+    if (c[static_cast<std::size_t>(a)] < 1 || c[static_cast<std::size_t>(a)] > sh.dim(a) - 2) return false;
+  return true;
+}
+
+inline constexpr int max_rank = 16;
+
+} // namespace detail
+
+/// Runs the field f until a termination condition; see the file comment.
+template <neuron_model M>
+run_result run(field<M>& f, const execution_context& ctx, const run_options& opt);
+
+// ---------------------------------------------------------------------------------------
+
+namespace detail {
+
+template <neuron_model M>
+class sweep_stepper {
+public:
+  using A = typename M::activation_type;
+
+  sweep_stepper(field<M>& f, const execution_context& ctx) : f_(f), ctx_(ctx) {
+    next_.resize(static_cast<std::size_t>(f.size()));
+    // A few blocks per thread balance the borders' slower path; the split does not
+    // change the result, only who computes it.
+    const index_t target = std::max<index_t>(4096, f.size() / (ctx.threads() * 8));
+    blocks_ = static_cast<std::size_t>(std::max<index_t>(1, (f.size() + target - 1) / target));
+    block_len_ = (f.size() + static_cast<index_t>(blocks_) - 1) / static_cast<index_t>(blocks_);
+    found_.resize(blocks_);
+  }
+
+  /// One cycle; returns the neurons that turned active, ascending.
+  const std::vector<index_t>& cycle() {
+    const shape& sh = f_.geometry();
+    const neighbourhood& hood = f_.hood();
+    const std::span<const A> x = f_.activation();
+    const auto w = f_.weights();
+    const auto alpha = f_.inhibitory();
+    const auto beta = f_.excitatory();
+    const int n = hood.size();
+    const int last = sh.rank() - 1;
+    const index_t len = sh.dim(last);
+
+    ctx_.for_each_block(blocks_, [&](std::size_t b) {
+      const index_t i0 = static_cast<index_t>(b) * block_len_;
+      const index_t i1 = std::min(f_.size(), i0 + block_len_);
+      auto& found = found_[b];
+      found.clear();
+      std::array<index_t, max_rank> cbuf{};
+      const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
+      std::array<A, max_neighbours> nx{};
+      if (i0 >= i1) return;
+      sh.coords(i0, c);
+      bool outer = outer_interior(sh, c);
+      for (index_t i = i0; i < i1; ++i) {
+        const index_t p = c[static_cast<std::size_t>(last)];
+        const bool interior = outer && p >= 1 && p <= len - 2;
+        gather<A>(sh, hood, x, i, c, interior, nx.data());
+        const A xo = x[static_cast<std::size_t>(i)];
+        const auto ui = static_cast<std::size_t>(i);
+        const A xn = M::update(xo, w.data() + ui * static_cast<std::size_t>(n),
+                               std::span<const A>(nx.data(), static_cast<std::size_t>(n)), alpha[ui], beta[ui]);
+        next_[ui] = xn;
+        if (!M::is_active(xo) && M::is_active(xn)) found.push_back(i);
+        // Step the coordinates to i + 1 (C order).
+        int a = last;
+        while (a >= 0 && ++c[static_cast<std::size_t>(a)] == sh.dim(a)) c[static_cast<std::size_t>(a--)] = 0;
+        if (a < last) outer = outer_interior(sh, c);
+      }
+    });
+    std::copy(next_.begin(), next_.end(), f_.activation().begin());
+    wave_.clear();
+    for (const auto& fb : found_) wave_.insert(wave_.end(), fb.begin(), fb.end());
+    return wave_;
+  }
+
+  index_t updates_per_cycle() const { return f_.size(); }
+
+private:
+  field<M>& f_;
+  const execution_context& ctx_;
+  std::vector<A> next_;
+  std::size_t blocks_ = 1;
+  index_t block_len_ = 0;
+  std::vector<std::vector<index_t>> found_;
+  std::vector<index_t> wave_;
+};
+
+template <wavefront_local_model M>
+class event_stepper {
+public:
+  using A = typename M::activation_type;
+
+  event_stepper(field<M>& f, const execution_context& ctx) : f_(f), ctx_(ctx) {
+    seen_.assign(static_cast<std::size_t>(f.size()), 0);
+    // First cycle: only excited inactive neurons can change (wavefront_local_model).
+    const auto beta = f.excitatory();
+    const auto x = f.activation();
+    for (index_t i = 0; i < f.size(); ++i)
+      if (beta[static_cast<std::size_t>(i)] != typename M::input_type{} && !M::is_active(x[static_cast<std::size_t>(i)]))
+        candidates_.push_back(i);
+  }
+
+  const std::vector<index_t>& cycle() {
+    const shape& sh = f_.geometry();
+    const neighbourhood& hood = f_.hood();
+    const int n = hood.size();
+    const auto xs = f_.activation();
+    const std::span<const A> x = xs;
+    const auto w = f_.weights();
+    const auto alpha = f_.inhibitory();
+    const auto beta = f_.excitatory();
+    evaluated_ = static_cast<index_t>(candidates_.size());
+
+    // Evaluate every candidate against the old activations; big lists in parallel
+    // blocks whose results are concatenated in order, so the outcome is the same.
+    const std::size_t m = candidates_.size();
+    const std::size_t blocks = m < 8192 ? 1 : std::min<std::size_t>(static_cast<std::size_t>(ctx_.threads()) * 4, m / 2048);
+    if (pending_.size() < blocks) pending_.resize(blocks);
+    const std::size_t per = (m + blocks - 1) / std::max<std::size_t>(blocks, 1);
+    ctx_.for_each_block(blocks, [&](std::size_t b) {
+      auto& out = pending_[b];
+      out.clear();
+      std::array<index_t, max_rank> cbuf{};
+      const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
+      std::array<A, max_neighbours> nx{};
+      const std::size_t e = std::min(m, (b + 1) * per);
+      for (std::size_t q = b * per; q < e; ++q) {
+        const index_t i = candidates_[q];
+        const auto ui = static_cast<std::size_t>(i);
+        sh.coords(i, c);
+        gather<A>(sh, hood, x, i, c, hood.interior(sh, c), nx.data());
+        const A xo = x[ui];
+        const A xn = M::update(xo, w.data() + ui * static_cast<std::size_t>(n),
+                               std::span<const A>(nx.data(), static_cast<std::size_t>(n)), alpha[ui], beta[ui]);
+        if (xn != xo) out.push_back({i, xn, !M::is_active(xo) && M::is_active(xn)});
+      }
+    });
+
+    wave_.clear();
+    for (std::size_t b = 0; b < blocks; ++b)
+      for (const auto& ch : pending_[b]) {
+        xs[static_cast<std::size_t>(ch.i)] = ch.x;
+        if (ch.turned_active) wave_.push_back(ch.i);
+      }
+
+    // Candidates of the next cycle: inactive neighbours of this wavefront, each once,
+    // ascending so that the wavefront comes out in the sweep's order.
+    candidates_.clear();
+    std::array<index_t, max_rank> cbuf{};
+    const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
+    const auto d = hood.deltas();
+    for (const index_t i : wave_) {
+      sh.coords(i, c);
+      const bool interior = hood.interior(sh, c);
+      for (int s = 0; s < n; ++s) {
+        const index_t j = interior ? i + d[static_cast<std::size_t>(s)] : hood.neighbour(sh, c, s);
+        if (j < 0) continue;
+        const auto uj = static_cast<std::size_t>(j);
+        if (seen_[uj] || M::is_active(x[uj])) continue;
+        seen_[uj] = 1;
+        candidates_.push_back(j);
+      }
+    }
+    for (const index_t j : candidates_) seen_[static_cast<std::size_t>(j)] = 0;
+    std::sort(candidates_.begin(), candidates_.end());
+    return wave_;
+  }
+
+  index_t updates_per_cycle() const { return evaluated_; }
+
+private:
+  struct change {
+    index_t i;
+    A x;
+    bool turned_active;
+  };
+  field<M>& f_;
+  const execution_context& ctx_;
+  std::vector<std::uint8_t> seen_;
+  std::vector<index_t> candidates_;
+  std::vector<std::vector<change>> pending_;
+  std::vector<index_t> wave_;
+  index_t evaluated_ = 0;
+};
+
+template <class S>
+run_result drive(S& stepper, index_t active_before, const run_options& opt) {
+  run_result r;
+  r.active = active_before;
+  r.status = run_status::equilibrium;
+  while (true) {
+    if (opt.max_cycles >= 0 && r.cycles_run >= opt.max_cycles) {
+      r.status = run_status::cycle_budget;
+      break;
+    }
+    const auto& wave = stepper.cycle();
+    ++r.cycles_run;
+    r.neuron_updates += stepper.updates_per_cycle();
+    if (wave.empty()) break; // equilibrium: the first cycle with no new activation
+    ++r.wavefronts;
+    r.active += static_cast<index_t>(wave.size());
+    if (opt.sink) opt.sink->on_wavefront(wave);
+    if (opt.on_cycle && !opt.on_cycle({r.wavefronts, static_cast<index_t>(wave.size()), r.active})) {
+      r.status = run_status::cancelled;
+      break;
+    }
+  }
+  return r;
+}
+
+} // namespace detail
+
+template <neuron_model M>
+run_result run(field<M>& f, const execution_context& ctx, const run_options& opt) {
+  if (f.geometry().rank() > detail::max_rank) throw input_error("fields of more than 16 dimensions are not supported");
+  index_t active = 0;
+  for (const auto& v : f.activation()) active += M::is_active(v) ? 1 : 0;
+  if (opt.mode == stepper_mode::sweep) {
+    detail::sweep_stepper<M> s(f, ctx);
+    return detail::drive(s, active, opt);
+  }
+  if constexpr (wavefront_local_model<M>) {
+    detail::event_stepper<M> s(f, ctx);
+    return detail::drive(s, active, opt);
+  } else {
+    throw input_error("the event stepper needs a wavefront-local neuron model");
+  }
+}
+
+} // namespace wenn

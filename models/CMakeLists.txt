@@ -1,0 +1,2 @@
+add_subdirectory(sapf)
+add_subdirectory(maps)

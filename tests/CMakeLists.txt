@@ -1,0 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test binary per component, mirroring the sources.
+function(wenn_test name src)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main wenn_warnings ${ARGN})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+wenn_test(test_shape engine/test_shape.cpp wenn_engine)
+wenn_test(test_neighbourhood engine/test_neighbourhood.cpp wenn_engine)
+wenn_test(test_steppers engine/test_steppers.cpp wenn_engine wenn_sapf)
+wenn_test(test_run_file engine/test_run_file.cpp wenn_engine wenn_sapf)
+wenn_test(test_sapf models/sapf/test_sapf.cpp wenn_sapf)
+wenn_test(test_map_io models/maps/test_map_io.cpp wenn_maps)
+wenn_test(test_simulate_cli tools/test_simulate_cli.cpp wenn_engine wenn_sapf wenn_maps)
+target_compile_definitions(test_simulate_cli PRIVATE
+  WENN_BINARY="$<TARGET_FILE:wenn>" WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_simulate_cli wenn)

@@ -1,0 +1,279 @@
+// Sweep and event steppers against each other and against an independent plain BFS
+// (the NF1 of section 4.3), on random fields with fixed seeds.
+#include "wenn/engine/stepper.hpp"
+#include "wenn/sapf/setup.hpp"
+
+#include <gtest/gtest.h>
+
+#include <deque>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace wenn;
+
+namespace {
+
+struct random_case {
+  std::vector<index_t> dims;
+  std::vector<bool> periodic;
+  int k = 1;
+  std::vector<std::uint8_t> occupancy;
+  index_t goal = 0;
+  std::string name;
+};
+
+random_case make_case(std::mt19937_64& rng, int rank, bool with_periodic, int k) {
+  random_case c;
+  std::uniform_int_distribution<int> ext(rank == 2 ? 3 : 3, rank == 2 ? 40 : (rank == 3 ? 12 : 6));
+  index_t n = 1;
+  for (int a = 0; a < rank; ++a) {
+    c.dims.push_back(ext(rng));
+    n *= c.dims.back();
+  }
+  c.periodic.assign(static_cast<std::size_t>(rank), false);
+  if (with_periodic) c.periodic[static_cast<std::size_t>(rank - 1)] = true;
+  c.k = k;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double density = 0.45 * u(rng);
+  c.occupancy.resize(static_cast<std::size_t>(n));
+  for (auto& o : c.occupancy) o = u(rng) < density ? 1 : 0;
+  c.goal = std::uniform_int_distribution<index_t>(0, n - 1)(rng);
+  c.occupancy[static_cast<std::size_t>(c.goal)] = 0;
+  std::ostringstream name; // (GCC 12 warns falsely on chains of string + literal)
+  name << rank << "-D";
+  for (auto d : c.dims) name << " " << d;
+  name << (with_periodic ? " periodic" : "") << " K=" << k << " density=" << density;
+  c.name = name.str();
+  return c;
+}
+
+// A plain BFS with its own neighbour enumeration: distances from the goal over free
+// cells, -1 where unreachable.
+std::vector<index_t> bfs(const random_case& c) {
+  const int d = static_cast<int>(c.dims.size());
+  index_t n = 1;
+  for (auto v : c.dims) n *= v;
+  std::vector<std::vector<int>> offsets;
+  std::vector<int> o(static_cast<std::size_t>(d), -1);
+  for (index_t code = 0; code < static_cast<index_t>(std::pow(3, d)); ++code) {
+    index_t t = code;
+    int nz = 0;
+    for (int a = 0; a < d; ++a) {
+      o[static_cast<std::size_t>(a)] = static_cast<int>(t % 3) - 1;
+      nz += o[static_cast<std::size_t>(a)] != 0;
+      t /= 3;
+    }
+    if (nz >= 1 && nz <= c.k) offsets.push_back(o);
+  }
+  auto to_coords = [&](index_t i) {
+    std::vector<index_t> x(static_cast<std::size_t>(d));
+    for (int a = d - 1; a >= 0; --a) {
+      x[static_cast<std::size_t>(a)] = i % c.dims[static_cast<std::size_t>(a)];
+      i /= c.dims[static_cast<std::size_t>(a)];
+    }
+    return x;
+  };
+  std::vector<index_t> dist(static_cast<std::size_t>(n), -1);
+  std::deque<index_t> q{c.goal};
+  dist[static_cast<std::size_t>(c.goal)] = 0;
+  while (!q.empty()) {
+    const index_t i = q.front();
+    q.pop_front();
+    const auto x = to_coords(i);
+    for (const auto& off : offsets) {
+      index_t j = 0;
+      bool ok = true;
+      for (int a = 0; a < d; ++a) {
+        const auto ua = static_cast<std::size_t>(a);
+        index_t v = x[ua] + off[ua];
+        if (v < 0 || v >= c.dims[ua]) {
+          if (!c.periodic[ua]) {
+            ok = false;
+            break;
+          }
+          v = (v + c.dims[ua]) % c.dims[ua];
+        }
+        j = j * c.dims[ua] + v;
+      }
+      if (!ok || c.occupancy[static_cast<std::size_t>(j)] || dist[static_cast<std::size_t>(j)] >= 0) continue;
+      dist[static_cast<std::size_t>(j)] = dist[static_cast<std::size_t>(i)] + 1;
+      q.push_back(j);
+    }
+  }
+  return dist;
+}
+
+struct outcome {
+  std::vector<sapf::activation> x;
+  std::vector<sapf::weight> w;
+  std::vector<index_t> neurons, offsets;
+  run_result result;
+};
+
+outcome simulate(const random_case& c, stepper_mode mode, int threads, index_t max_cycles = -1) {
+  sapf::sapf_field f(shape(c.dims, c.periodic), c.k);
+  sapf::map_cspace(f, c.occupancy, c.goal);
+  const execution_context ctx(threads);
+  wavefront_log log;
+  run_options opt;
+  opt.mode = mode;
+  opt.sink = &log;
+  opt.max_cycles = max_cycles;
+  outcome o;
+  o.result = run(f, ctx, opt);
+  o.x.assign(f.activation().begin(), f.activation().end());
+  o.w.assign(f.weights().begin(), f.weights().end());
+  o.neurons.assign(log.neurons().begin(), log.neurons().end());
+  o.offsets.assign(log.offsets().begin(), log.offsets().end());
+  return o;
+}
+
+void expect_equals_bfs(const random_case& c, const outcome& o) {
+  const auto dist = bfs(c);
+  index_t max_d = -1;
+  for (std::size_t i = 0; i < dist.size(); ++i) {
+    ASSERT_EQ(o.x[i], dist[i] < 0 ? 0 : dist[i] + 1) << "neuron " << i;
+    max_d = std::max(max_d, dist[i]);
+  }
+  ASSERT_EQ(o.result.status, run_status::equilibrium);
+  ASSERT_EQ(o.result.wavefronts, max_d + 1);
+  ASSERT_EQ(o.offsets.size(), static_cast<std::size_t>(max_d + 2));
+  for (index_t k = 0; k <= max_d; ++k) {
+    std::vector<index_t> want;
+    for (std::size_t i = 0; i < dist.size(); ++i)
+      if (dist[i] == k) want.push_back(static_cast<index_t>(i));
+    const std::vector<index_t> got(o.neurons.begin() + o.offsets[static_cast<std::size_t>(k)],
+                                   o.neurons.begin() + o.offsets[static_cast<std::size_t>(k) + 1]);
+    ASSERT_EQ(got, want) << "wavefront " << k;
+  }
+}
+
+// Every active neuron but the goal adapted exactly one connection: the highest-priority
+// neighbour that was active when it learned, i.e. the first slot whose neighbour holds
+// activation x_i - 1 (eq. 3.10, 3.12).
+void expect_weights_follow_priority(const random_case& c, const outcome& o) {
+  const shape s(c.dims, c.periodic);
+  const neighbourhood h(s, c.k);
+  const auto n = static_cast<std::size_t>(h.size());
+  std::vector<index_t> xc(c.dims.size());
+  for (index_t i = 0; i < s.size(); ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    s.coords(i, xc);
+    int want = -1;
+    if (o.x[ui] > 1) {
+      for (int slot = 0; slot < h.size(); ++slot) {
+        const index_t j = h.neighbour(s, xc, slot);
+        if (j >= 0 && o.x[static_cast<std::size_t>(j)] == o.x[ui] - 1) {
+          want = slot;
+          break;
+        }
+      }
+    }
+    for (std::size_t slot = 0; slot < n; ++slot)
+      ASSERT_EQ(o.w[ui * n + slot], static_cast<int>(slot) == want ? 1 : 0) << "neuron " << i << " slot " << slot;
+  }
+}
+
+void check_family(int rank, bool periodic, std::uint64_t seed, int cases) {
+  std::mt19937_64 rng(seed);
+  for (int t = 0; t < cases; ++t) {
+    for (int k = 1; k <= rank; ++k) {
+      const random_case c = make_case(rng, rank, periodic, k);
+      SCOPED_TRACE(c.name);
+      const outcome ref = simulate(c, stepper_mode::sweep, 1);
+      expect_equals_bfs(c, ref);
+      expect_weights_follow_priority(c, ref);
+      for (const auto mode : {stepper_mode::sweep, stepper_mode::event})
+        for (const int threads : {1, 2}) {
+          SCOPED_TRACE(std::string(to_string(mode)) + " threads=" + std::to_string(threads));
+          const outcome o = simulate(c, mode, threads);
+          ASSERT_EQ(o.x, ref.x);
+          ASSERT_EQ(o.w, ref.w);
+          ASSERT_EQ(o.neurons, ref.neurons);
+          ASSERT_EQ(o.offsets, ref.offsets);
+          ASSERT_EQ(o.result.wavefronts, ref.result.wavefronts);
+        }
+    }
+  }
+}
+
+} // namespace
+
+TEST(steppers, sweep_equals_event_equals_bfs_2d) { check_family(2, false, 20261213, 25); }
+TEST(steppers, sweep_equals_event_equals_bfs_2d_periodic) { check_family(2, true, 7, 25); }
+TEST(steppers, sweep_equals_event_equals_bfs_3d) { check_family(3, false, 11, 10); }
+TEST(steppers, sweep_equals_event_equals_bfs_3d_periodic_theta) { check_family(3, true, 13, 10); }
+TEST(steppers, sweep_equals_event_equals_bfs_4d) { check_family(4, true, 17, 3); }
+
+// A field big enough that the sweep splits into many blocks and the event stepper
+// evaluates large candidate lists in parallel.
+TEST(steppers, large_field_parallel_paths_agree) {
+  std::mt19937_64 rng(99);
+  random_case c;
+  c.dims = {300, 257};
+  c.periodic = {false, true};
+  c.k = 2;
+  c.occupancy.resize(300 * 257);
+  std::bernoulli_distribution wall(0.2);
+  for (auto& o : c.occupancy) o = wall(rng) ? 1 : 0;
+  c.goal = 150 * 257 + 3;
+  c.occupancy[static_cast<std::size_t>(c.goal)] = 0;
+  const outcome ref = simulate(c, stepper_mode::sweep, 1);
+  expect_equals_bfs(c, ref);
+  for (const auto mode : {stepper_mode::sweep, stepper_mode::event})
+    for (const int threads : {1, 2}) {
+      const outcome o = simulate(c, mode, threads);
+      ASSERT_EQ(o.x, ref.x);
+      ASSERT_EQ(o.w, ref.w);
+      ASSERT_EQ(o.neurons, ref.neurons);
+      ASSERT_EQ(o.offsets, ref.offsets);
+    }
+}
+
+TEST(steppers, cycle_budget_stops_early_with_the_same_prefix) {
+  std::mt19937_64 rng(5);
+  const random_case c = make_case(rng, 2, false, 1);
+  const outcome full = simulate(c, stepper_mode::sweep, 2);
+  ASSERT_GT(full.result.wavefronts, 3);
+  for (const auto mode : {stepper_mode::sweep, stepper_mode::event}) {
+    const outcome part = simulate(c, mode, 2, 3);
+    EXPECT_EQ(part.result.status, run_status::cycle_budget);
+    EXPECT_EQ(part.result.wavefronts, 3);
+    ASSERT_EQ(part.offsets.size(), 4u);
+    EXPECT_TRUE(std::equal(part.offsets.begin(), part.offsets.end(), full.offsets.begin()));
+    for (std::size_t i = 0; i < part.x.size(); ++i)
+      EXPECT_EQ(part.x[i], full.x[i] <= 3 ? full.x[i] : 0);
+  }
+}
+
+TEST(steppers, goal_walled_in_gives_one_wavefront) {
+  random_case c;
+  c.dims = {5, 5};
+  c.periodic = {false, false};
+  c.k = 2;
+  c.occupancy.assign(25, 1);
+  c.goal = 12;
+  c.occupancy[12] = 0;
+  for (const auto mode : {stepper_mode::sweep, stepper_mode::event}) {
+    const outcome o = simulate(c, mode, 1);
+    EXPECT_EQ(o.result.wavefronts, 1);
+    EXPECT_EQ(o.result.cycles_run, 2); // the goal's cycle, then equilibrium
+    EXPECT_EQ(o.x[12], 1);
+  }
+}
+
+TEST(steppers, cancelled_run_reports_cancelled) {
+  std::mt19937_64 rng(3);
+  const random_case c = make_case(rng, 2, false, 1);
+  sapf::sapf_field f(shape(c.dims, c.periodic), c.k);
+  sapf::map_cspace(f, c.occupancy, c.goal);
+  const execution_context ctx(1);
+  run_options opt;
+  opt.on_cycle = [](const cycle_report& r) { return r.wavefronts < 2; };
+  const auto r = run(f, ctx, opt);
+  EXPECT_EQ(r.status, run_status::cancelled);
+  EXPECT_EQ(r.wavefronts, 2);
+}

@@ -1,0 +1,151 @@
+// `wenn simulate` end to end: the run file it writes reads back (through the reader
+// replay uses) to the arrays of an in-process simulation; bad input gets one line,
+// exit code 2 and no file.
+#include "wenn/engine/run_file.hpp"
+#include "wenn/engine/stepper.hpp"
+#include "wenn/maps/map_io.hpp"
+#include "wenn/sapf/setup.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+
+using namespace wenn;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct result {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class simulate_cli : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() /
+          ("wenn_test_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  result wenn(const std::string& args) const {
+    const std::string cmd = std::string(WENN_BINARY) + " " + args + " > " + (dir / "stdout").string() + " 2> " +
+                            (dir / "stderr").string() + " < /dev/null";
+    const int st = std::system(cmd.c_str());
+    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(dir / "stdout"), slurp(dir / "stderr")};
+  }
+  // Everything in the folder but our own capture files and the inputs we wrote.
+  std::vector<std::string> leftovers() const {
+    std::vector<std::string> v;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const auto n = e.path().filename().string();
+      if (n != "stdout" && n != "stderr" && n.rfind("in_", 0) != 0) v.push_back(n);
+    }
+    return v;
+  }
+  void write(const std::string& name, const std::string& text) const { std::ofstream(dir / name) << text; }
+  fs::path dir;
+};
+
+// A random Moving AI map, 0.3 blocked, with (1, 1) free.
+std::string random_map(int w, int h, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::ostringstream s;
+  s << "type octile\nheight " << h << "\nwidth " << w << "\nmap\n";
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) s << ((x == 1 && y == 1) || std::bernoulli_distribution(0.7)(rng) ? '.' : '@');
+    s << "\n";
+  }
+  return s.str();
+}
+
+} // namespace
+
+TEST_F(simulate_cli, run_file_reads_back_to_the_simulated_field) {
+  write("in_map.map", random_map(61, 47, 3));
+  const maps::occupancy_grid g = maps::read_map(dir / "in_map.map");
+  // In-process reference: the same field through the engine directly.
+  sapf::sapf_field f(shape({g.width, g.height}), 2);
+  sapf::map_cspace(f, g.cells, 1 * g.height + 1);
+  const execution_context ctx(1);
+  wavefront_log log;
+  run_options opt;
+  opt.sink = &log;
+  run(f, ctx, opt);
+
+  for (const std::string mode : {"sweep", "event"}) {
+    SCOPED_TRACE(mode);
+    const fs::path out = dir / ("run_" + mode + ".h5");
+    const auto r = wenn("simulate --map " + (dir / "in_map.map").string() + " --goal 1 1 --start 1 1 --mode " + mode +
+                        " --threads 2 --neighbourhood 2 --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("reached, activation 1"), std::string::npos) << r.out;
+    const run_file_reader rd(out);
+    EXPECT_NE(rd.command_line().find("simulate"), std::string::npos);
+    const field_data d = rd.read_field("map");
+    EXPECT_EQ(d.meta.dims, (std::vector<std::int64_t>{61, 47}));
+    EXPECT_EQ(d.meta.mode, mode);
+    EXPECT_EQ(d.meta.threads, 2);
+    EXPECT_EQ(d.meta.neighbourhood_order, 2);
+    EXPECT_EQ(d.meta.goal, (std::vector<std::int64_t>{1, 1}));
+    EXPECT_EQ(d.occupancy, g.cells);
+    EXPECT_EQ(d.activation, std::vector<std::int32_t>(f.activation().begin(), f.activation().end()));
+    EXPECT_EQ(d.weights, adapted_slots(f));
+    EXPECT_EQ(d.meta.cycles, log.size());
+    EXPECT_EQ(d.wavefront_neurons, std::vector<index_t>(log.neurons().begin(), log.neurons().end()));
+    EXPECT_EQ(d.wavefront_offsets, std::vector<index_t>(log.offsets().begin(), log.offsets().end()));
+  }
+}
+
+TEST_F(simulate_cli, unreachable_start_is_reported_not_an_error) {
+  write("in_map.map", "type octile\nheight 3\nwidth 5\nmap\n..@..\n..@..\n..@..\n");
+  const auto r = wenn("simulate --map " + (dir / "in_map.map").string() +
+                      " --goal 0 0 --start 4 2 --out " + (dir / "run.h5").string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("not reached"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "run.h5"));
+}
+
+TEST_F(simulate_cli, bad_input_gets_one_line_exit_2_and_no_file) {
+  write("in_map.map", "type octile\nheight 3\nwidth 5\nmap\n..@..\n..@..\n..@..\n");
+  write("in_bad.map", "type octile\nheight 3\nwidth 5\nmap\n..@..\n..X..\n..@..\n");
+  const std::string map = (dir / "in_map.map").string();
+  const std::string out = " --out " + (dir / "run.h5").string();
+  struct bad {
+    std::string args, expect;
+  };
+  const std::vector<bad> cases = {
+      {"simulate --map " + (dir / "in_missing.map").string() + " --goal 0 0" + out, "in_missing.map"},
+      {"simulate --map " + (dir / "in_bad.map").string() + " --goal 0 0" + out, "in_bad.map:6"},
+      {"simulate --map " + map + " --goal 5 0" + out, "off the map"},
+      {"simulate --map " + map + " --goal 0 -1" + out, "off the map"},
+      {"simulate --map " + map + " --goal 2 1" + out, "on an obstacle"},
+      {"simulate --map " + map + " --goal 0 0 --start 2 2" + out, "on an obstacle"},
+      {"simulate --map " + map + " --goal 0 0 --mode fast" + out, "mode"},
+      {"simulate --map " + map + " --goal 0 0 --threads 0" + out, "threads"},
+      {"simulate --map " + map + " --goal 0 0 --neighbourhood 3" + out, "neighbourhood"},
+      {"simulate --map " + map + " --goal 0" + out, "goal"},
+      {"simulate --map " + map + " --goal 0 0", "out"},
+      {"simulate --map " + map + " --goal 0 0 --out " + (dir / "no_such_dir" / "run.h5").string(), "no_such_dir"},
+      {"frobnicate", "frobnicate"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const auto r = wenn(c.args);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_TRUE(leftovers().empty()) << "left behind: " << leftovers().front();
+  }
+}

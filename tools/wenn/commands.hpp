@@ -1,0 +1,23 @@
+#pragma once
+// The subcommands of `wenn`. Each registers its options on the CLI11 app and returns
+// the function that runs it; that function returns the process exit code.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace wenn::cli {
+
+/// Exit codes, documented in the README.
+inline constexpr int exit_ok = 0;
+inline constexpr int exit_internal = 1;
+inline constexpr int exit_bad_input = 2;
+inline constexpr int exit_no_path = 3;
+inline constexpr int exit_interrupted = 130;
+
+using command = std::function<int()>;
+
+/// `wenn simulate`: one field from an image map, written to a run file.
+command add_simulate(CLI::App& app, const std::string& command_line);
+
+} // namespace wenn::cli

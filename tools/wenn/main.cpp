@@ -1,0 +1,57 @@
+// `wenn`: the command line. Errors the user can fix print one line and exit 2; see the
+// README for every exit code.
+#include "commands.hpp"
+#include "progress.hpp"
+
+#include "wenn/engine/errors.hpp"
+#include "wenn/engine/run_file.hpp"
+
+#include <cstdio>
+#include <string>
+
+int main(int argc, char** argv) {
+  using namespace wenn::cli;
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+
+  CLI::App app{"wenn: the Wave Expansion Neural Network simulator and motion planner"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", WENN_VERSION);
+  command run_simulate = add_simulate(app, command_line);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::printf("%s", app.help().c_str());
+    return exit_ok;
+  } catch (const CLI::CallForAllHelp&) {
+    std::printf("%s", app.help("", CLI::AppFormatMode::All).c_str());
+    return exit_ok;
+  } catch (const CLI::CallForVersion&) {
+    std::printf("wenn %s\n", WENN_VERSION);
+    return exit_ok;
+  } catch (const CLI::ParseError& e) {
+    std::string msg = e.what();
+    for (auto& ch : msg)
+      if (ch == '\n') ch = ' ';
+    std::fprintf(stderr, "wenn: %s (see wenn --help)\n", msg.c_str());
+    return exit_bad_input;
+  }
+
+  install_interrupt_handler();
+  try {
+    for (CLI::App* sub : app.get_subcommands()) {
+      if (sub->get_name() == "simulate") return run_simulate();
+    }
+    return exit_internal;
+  } catch (const wenn::input_error& e) {
+    std::fprintf(stderr, "wenn: %s\n", e.what());
+    return exit_bad_input;
+  } catch (const wenn::run_file_error& e) {
+    std::fprintf(stderr, "wenn: %s\n", e.what());
+    return exit_bad_input;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wenn: internal error: %s\n", e.what());
+    return exit_internal;
+  }
+}
