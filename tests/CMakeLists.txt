@@ -18,3 +18,7 @@ wenn_test(test_simulate_cli tools/test_simulate_cli.cpp wenn_engine wenn_sapf we
 target_compile_definitions(test_simulate_cli PRIVATE
   WENN_BINARY="$<TARGET_FILE:wenn>" WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_simulate_cli wenn)
+
+# The h5py example of docs/RUN_FILE.md, run as written on a fresh run file.
+add_test(NAME run_file_doc_example
+  COMMAND sh -c "$<TARGET_FILE:wenn> simulate --map ${PROJECT_SOURCE_DIR}/scenarios/maps/default.map --goal 8 8 --out ${CMAKE_CURRENT_BINARY_DIR}/doc_example.h5 > /dev/null && ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_doc_example.py ${PROJECT_SOURCE_DIR}/docs/RUN_FILE.md ${CMAKE_CURRENT_BINARY_DIR}/doc_example.h5")

@@ -20,7 +20,8 @@ int execution_context::hardware_threads() {
 }
 
 execution_context::execution_context(int threads)
-    : threads_(threads > 0 ? threads : hardware_threads()), impl_(std::make_unique<impl>(threads_)) {}
+    : threads_(threads > 0 ? threads : hardware_threads()),
+      impl_(std::make_unique<impl>(threads_)) {}
 
 execution_context::~execution_context() = default;
 

@@ -15,7 +15,8 @@ neighbourhood::neighbourhood(const shape& s, int k) : rank_(s.rank()), k_(k) {
   std::vector<std::vector<int>> all;
   std::vector<int> o(static_cast<std::size_t>(rank_), -1);
   while (true) {
-    const int nz = static_cast<int>(std::count_if(o.begin(), o.end(), [](int v) { return v != 0; }));
+    const int nz =
+        static_cast<int>(std::count_if(o.begin(), o.end(), [](int v) { return v != 0; }));
     if (nz >= 1 && nz <= k) all.push_back(o);
     int a = rank_ - 1;
     while (a >= 0 && o[static_cast<std::size_t>(a)] == 1) o[static_cast<std::size_t>(a--)] = -1;
@@ -23,7 +24,9 @@ neighbourhood::neighbourhood(const shape& s, int k) : rank_(s.rank()), k_(k) {
     ++o[static_cast<std::size_t>(a)];
   }
   std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) {
-    auto nz = [](const auto& v) { return std::count_if(v.begin(), v.end(), [](int x) { return x != 0; }); };
+    auto nz = [](const auto& v) {
+      return std::count_if(v.begin(), v.end(), [](int x) { return x != 0; });
+    };
     return nz(a) < nz(b);
   });
   if (static_cast<int>(all.size()) > max_neighbours)

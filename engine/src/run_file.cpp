@@ -44,7 +44,9 @@ private:
 };
 
 // HDF5's own error stack goes to stderr by default; we report our own one-line errors.
-void quiet_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+void quiet_hdf5() {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 hid_t check(hid_t id, const std::string& what) {
   if (id < 0) throw std::runtime_error("HDF5: " + what);
@@ -57,7 +59,8 @@ void check(herr_t e, const std::string& what) {
 handle group(hid_t parent, const std::string& path) {
   handle lcpl(check(H5Pcreate(H5P_LINK_CREATE), "lcpl"), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.get(), 1);
-  return {check(H5Gcreate2(parent, path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), "create group " + path),
+  return {check(H5Gcreate2(parent, path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
+                "create group " + path),
           H5Gclose};
 }
 
@@ -71,7 +74,8 @@ handle string_type() {
 void attr_string(hid_t obj, const char* name, const std::string& value) {
   handle t = string_type();
   handle sp(H5Screate(H5S_SCALAR), H5Sclose);
-  handle a(check(H5Acreate2(obj, name, t.get(), sp.get(), H5P_DEFAULT, H5P_DEFAULT), name), H5Aclose);
+  handle a(check(H5Acreate2(obj, name, t.get(), sp.get(), H5P_DEFAULT, H5P_DEFAULT), name),
+           H5Aclose);
   const char* p = value.c_str();
   check(H5Awrite(a.get(), t.get(), &p), name);
 }
@@ -79,35 +83,48 @@ void attr_string(hid_t obj, const char* name, const std::string& value) {
 template <class T>
 hid_t native();
 template <>
-hid_t native<std::int64_t>() { return H5T_NATIVE_INT64; }
+hid_t native<std::int64_t>() {
+  return H5T_NATIVE_INT64;
+}
 template <>
-hid_t native<std::int32_t>() { return H5T_NATIVE_INT32; }
+hid_t native<std::int32_t>() {
+  return H5T_NATIVE_INT32;
+}
 template <>
-hid_t native<std::int8_t>() { return H5T_NATIVE_INT8; }
+hid_t native<std::int8_t>() {
+  return H5T_NATIVE_INT8;
+}
 template <>
-hid_t native<std::uint8_t>() { return H5T_NATIVE_UINT8; }
+hid_t native<std::uint8_t>() {
+  return H5T_NATIVE_UINT8;
+}
 template <>
-hid_t native<double>() { return H5T_NATIVE_DOUBLE; }
+hid_t native<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
 
 template <class T>
 void attr_array(hid_t obj, const char* name, std::span<const T> v) {
   const hsize_t n = v.size();
   handle sp(H5Screate_simple(1, &n, nullptr), H5Sclose);
-  handle a(check(H5Acreate2(obj, name, native<T>(), sp.get(), H5P_DEFAULT, H5P_DEFAULT), name), H5Aclose);
+  handle a(check(H5Acreate2(obj, name, native<T>(), sp.get(), H5P_DEFAULT, H5P_DEFAULT), name),
+           H5Aclose);
   check(H5Awrite(a.get(), native<T>(), v.data()), name);
 }
 
 template <class T>
 void attr_scalar(hid_t obj, const char* name, T v) {
   handle sp(H5Screate(H5S_SCALAR), H5Sclose);
-  handle a(check(H5Acreate2(obj, name, native<T>(), sp.get(), H5P_DEFAULT, H5P_DEFAULT), name), H5Aclose);
+  handle a(check(H5Acreate2(obj, name, native<T>(), sp.get(), H5P_DEFAULT, H5P_DEFAULT), name),
+           H5Aclose);
   check(H5Awrite(a.get(), native<T>(), &v), name);
 }
 
 template <class T>
 void dataset(hid_t parent, const char* name, std::span<const hsize_t> dims, std::span<const T> data,
              bool compress) {
-  handle sp(check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), "space"), H5Sclose);
+  handle sp(check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), "space"),
+            H5Sclose);
   handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   hsize_t total = 1;
   for (auto d : dims) total *= d;
@@ -125,9 +142,12 @@ void dataset(hid_t parent, const char* name, std::span<const hsize_t> dims, std:
     H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
     H5Pset_deflate(dcpl.get(), 1);
   }
-  handle ds(check(H5Dcreate2(parent, name, native<T>(), sp.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), name),
-            H5Dclose);
-  if (total > 0) check(H5Dwrite(ds.get(), native<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), name);
+  handle ds(
+      check(H5Dcreate2(parent, name, native<T>(), sp.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+            name),
+      H5Dclose);
+  if (total > 0)
+    check(H5Dwrite(ds.get(), native<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), name);
 }
 
 // An extendible 1-D int64 dataset that wavefronts are appended to as they come.
@@ -139,7 +159,9 @@ public:
     handle sp(H5Screate_simple(1, &zero, &unlimited), H5Sclose);
     handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
     H5Pset_chunk(dcpl.get(), 1, &chunk);
-    ds_ = handle(check(H5Dcreate2(parent, name, H5T_NATIVE_INT64, sp.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), name),
+    ds_ = handle(check(H5Dcreate2(parent, name, H5T_NATIVE_INT64, sp.get(), H5P_DEFAULT, dcpl.get(),
+                                  H5P_DEFAULT),
+                       name),
                  H5Dclose);
   }
   // Buffered: small wavefronts are gathered into one write of at least a chunk.
@@ -156,7 +178,8 @@ public:
     const hsize_t off = size_;
     H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, &off, nullptr, &add, nullptr);
     handle ms(H5Screate_simple(1, &add, nullptr), H5Sclose);
-    check(H5Dwrite(ds_.get(), H5T_NATIVE_INT64, ms.get(), fs.get(), H5P_DEFAULT, buf_.data()), "append");
+    check(H5Dwrite(ds_.get(), H5T_NATIVE_INT64, ms.get(), fs.get(), H5P_DEFAULT, buf_.data()),
+          "append");
     size_ = total;
     buf_.clear();
   }
@@ -219,9 +242,16 @@ run_file_writer::run_file_writer(const std::filesystem::path& path, const std::s
   quiet_hdf5();
   impl_->final_path = path;
   const auto folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  impl_->tmp_path = folder / ("." + path.filename().string() + "." + std::to_string(::getpid()) + ".tmp");
+  // Built with += : GCC 12 warns falsely (-Wrestrict) on "." + std::string.
+  std::string tmp_name = ".";
+  tmp_name += path.filename().string();
+  tmp_name += '.';
+  tmp_name += std::to_string(::getpid());
+  tmp_name += ".tmp";
+  impl_->tmp_path = folder / tmp_name;
   const hid_t f = H5Fcreate(impl_->tmp_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw input_error(path.string() + ": cannot create the run file in " + folder.string());
+  if (f < 0)
+    throw input_error(path.string() + ": cannot create the run file in " + folder.string());
   impl_->file = handle(f, H5Fclose);
   attr_scalar<std::int64_t>(f, "format_version", run_file_format_version);
   attr_string(f, "wenn_version", WENN_VERSION);
@@ -237,20 +267,24 @@ run_file_writer::~run_file_writer() {
   std::filesystem::remove(impl_->tmp_path, ec);
 }
 
-const std::filesystem::path& run_file_writer::temporary_path() const { return impl_->tmp_path; }
+const std::filesystem::path& run_file_writer::temporary_path() const {
+  return impl_->tmp_path;
+}
 
 void run_file_writer::write_scenario(const std::string& text) {
   handle t = string_type();
   handle sp(H5Screate(H5S_SCALAR), H5Sclose);
-  handle ds(check(H5Dcreate2(impl_->file.get(), "scenario", t.get(), sp.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  handle ds(check(H5Dcreate2(impl_->file.get(), "scenario", t.get(), sp.get(), H5P_DEFAULT,
+                             H5P_DEFAULT, H5P_DEFAULT),
                   "scenario"),
             H5Dclose);
   const char* p = text.c_str();
   check(H5Dwrite(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), "scenario");
 }
 
-run_file_writer::field_writer& run_file_writer::begin_field(const std::string& name, const field_meta& meta,
-                                                            std::span<const std::uint8_t> occupancy) {
+run_file_writer::field_writer&
+run_file_writer::begin_field(const std::string& name, const field_meta& meta,
+                             std::span<const std::uint8_t> occupancy) {
   auto p = std::make_unique<field_writer::impl>();
   p->meta = meta;
   p->grp = group(impl_->file.get(), "fields/" + name);
@@ -277,7 +311,8 @@ run_file_writer::field_writer& run_file_writer::begin_field(const std::string& n
   return *impl_->fields.back();
 }
 
-void run_file_writer::write_path(const std::string& robot, const std::string& kind, std::span<const double> rows) {
+void run_file_writer::write_path(const std::string& robot, const std::string& kind,
+                                 std::span<const double> rows) {
   handle g = group(impl_->file.get(), "paths/" + robot);
   const hsize_t dims[2] = {rows.size() / 3, 3};
   dataset<double>(g.get(), kind.c_str(), dims, rows, false);
@@ -291,7 +326,9 @@ void run_file_writer::commit() {
   impl_->file.reset();
   std::error_code ec;
   std::filesystem::rename(impl_->tmp_path, impl_->final_path, ec);
-  if (ec) throw input_error(impl_->final_path.string() + ": cannot write the run file (" + ec.message() + ")");
+  if (ec)
+    throw input_error(impl_->final_path.string() + ": cannot write the run file (" + ec.message() +
+                      ")");
   impl_->committed = true;
 }
 
@@ -301,7 +338,9 @@ struct run_file_reader::impl {
   std::string name;
   handle file;
 
-  [[noreturn]] void fail(const std::string& what) const { throw run_file_error(name + ": " + what); }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw run_file_error(name + ": " + what);
+  }
 
   bool exists(hid_t obj, const std::string& path) const {
     // Walk the path one link at a time; H5Lexists fails on a missing intermediate.
@@ -375,7 +414,8 @@ struct run_file_reader::impl {
   }
 };
 
-run_file_reader::run_file_reader(const std::filesystem::path& path) : impl_(std::make_unique<impl>()) {
+run_file_reader::run_file_reader(const std::filesystem::path& path)
+    : impl_(std::make_unique<impl>()) {
   quiet_hdf5();
   impl_->name = path.string();
   std::error_code ec;
@@ -409,7 +449,8 @@ std::optional<std::string> run_file_reader::scenario() const {
   handle ds(H5Dopen2(f, "scenario", H5P_DEFAULT), H5Dclose);
   handle t = string_type();
   char* p = nullptr;
-  if (H5Dread(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0) impl_->fail("/scenario cannot be read");
+  if (H5Dread(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0)
+    impl_->fail("/scenario cannot be read");
   std::string s = p ? p : "";
   H5free_memory(p);
   return s;
@@ -423,9 +464,11 @@ std::vector<std::string> run_file_reader::field_names() const {
   H5G_info_t info;
   H5Gget_info(g.get(), &info);
   for (hsize_t k = 0; k < info.nlinks; ++k) {
-    const ssize_t n = H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    const ssize_t n =
+        H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
     std::string s(static_cast<std::size_t>(n), '\0');
-    H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, s.data(), s.size() + 1, H5P_DEFAULT);
+    H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, s.data(), s.size() + 1,
+                       H5P_DEFAULT);
     names.push_back(s);
   }
   return names;
@@ -446,7 +489,8 @@ field_data run_file_reader::read_field(const std::string& name) const {
   m.mode = impl_->read_string_attr(gg, "mode", where);
   m.threads = impl_->read_scalar_attr<std::int64_t>(gg, "threads", where);
   m.goal = impl_->read_array_attr<std::int64_t>(gg, "goal", where);
-  if (H5Aexists(gg, "start") > 0) m.start = impl_->read_array_attr<std::int64_t>(gg, "start", where);
+  if (H5Aexists(gg, "start") > 0)
+    m.start = impl_->read_array_attr<std::int64_t>(gg, "start", where);
   m.cycles = impl_->read_scalar_attr<std::int64_t>(gg, "cycles", where);
   m.axes = impl_->read_string_attr(gg, "axes", where);
   m.cell_size = impl_->read_array_attr<double>(gg, "cell_size", where);
@@ -472,13 +516,16 @@ field_data run_file_reader::read_field(const std::string& name) const {
       off.back() != static_cast<std::int64_t>(d.wavefront_neurons.size()))
     impl_->fail(where + "/wavefronts: offsets do not match the cycles attribute and neuron count");
   for (std::size_t k = 1; k < off.size(); ++k)
-    if (off[k] < off[k - 1]) impl_->fail(where + "/wavefronts/offsets: not ascending at " + std::to_string(k));
+    if (off[k] < off[k - 1])
+      impl_->fail(where + "/wavefronts/offsets: not ascending at " + std::to_string(k));
   for (auto i : d.wavefront_neurons)
-    if (i < 0 || i >= n) impl_->fail(where + "/wavefronts/neurons: index " + std::to_string(i) + " outside the field");
+    if (i < 0 || i >= n)
+      impl_->fail(where + "/wavefronts/neurons: index " + std::to_string(i) + " outside the field");
   return d;
 }
 
-std::optional<std::vector<double>> run_file_reader::read_path(const std::string& robot, const std::string& kind) const {
+std::optional<std::vector<double>> run_file_reader::read_path(const std::string& robot,
+                                                              const std::string& kind) const {
   const std::string p = "paths/" + robot + "/" + kind;
   if (!impl_->exists(impl_->file.get(), p)) return std::nullopt;
   return impl_->read_dataset<double>(impl_->file.get(), p, "");

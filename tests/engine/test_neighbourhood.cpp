@@ -30,12 +30,13 @@ TEST(neighbourhood, sizes_match_section_3_1) {
 
 TEST(neighbourhood, priority_order_is_by_k_then_lexicographic) {
   const neighbourhood h(shape({5, 5}), 2);
-  const std::vector<std::vector<int>> want = {{-1, 0}, {0, -1}, {0, 1},  {1, 0},
+  const std::vector<std::vector<int>> want = {{-1, 0},  {0, -1}, {0, 1},  {1, 0},
                                               {-1, -1}, {-1, 1}, {1, -1}, {1, 1}};
   ASSERT_EQ(h.size(), 8);
   for (int s = 0; s < h.size(); ++s) {
     const auto o = h.offset(s);
-    EXPECT_EQ(std::vector<int>(o.begin(), o.end()), want[static_cast<std::size_t>(s)]) << "slot " << s;
+    EXPECT_EQ(std::vector<int>(o.begin(), o.end()), want[static_cast<std::size_t>(s)])
+        << "slot " << s;
   }
   for (int d = 1; d <= 4; ++d) {
     std::vector<index_t> dims(static_cast<std::size_t>(d), 3);
@@ -61,7 +62,7 @@ TEST(neighbourhood, borders_and_periodic_wrap) {
   const neighbourhood h(s, 1);
   std::vector<index_t> c = {0, 0};
   // slot order: (-1,0) (0,-1) (0,+1) (+1,0)
-  EXPECT_EQ(h.neighbour(s, c, 0), -1);             // off the non-periodic x border
+  EXPECT_EQ(h.neighbour(s, c, 0), -1); // off the non-periodic x border
   EXPECT_EQ(h.neighbour(s, c, 1), s.linear(std::vector<index_t>{0, 4})); // wraps in y
   EXPECT_EQ(h.neighbour(s, c, 2), s.linear(std::vector<index_t>{0, 1}));
   EXPECT_EQ(h.neighbour(s, c, 3), s.linear(std::vector<index_t>{1, 0}));

@@ -16,7 +16,8 @@ namespace {
 
 fs::path temp_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path p = fs::temp_directory_path() / ("wenn_test_run_file_" + std::string(info->name()));
+  const fs::path p =
+      fs::temp_directory_path() / ("wenn_test_run_file_" + std::string(info->name()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
@@ -103,7 +104,8 @@ TEST(run_file, field_reads_back_identically) {
   EXPECT_EQ(d.meta.cycles, log.size());
   EXPECT_EQ(d.wavefront_neurons, std::vector<index_t>(log.neurons().begin(), log.neurons().end()));
   EXPECT_EQ(d.wavefront_offsets, std::vector<index_t>(log.offsets().begin(), log.offsets().end()));
-  EXPECT_EQ(r.read_path("robot_1", "holonomic").value(), (std::vector<double>{1, 2, 0.5, 3, 4, 0.25}));
+  EXPECT_EQ(r.read_path("robot_1", "holonomic").value(),
+            (std::vector<double>{1, 2, 0.5, 3, 4, 0.25}));
   EXPECT_FALSE(r.read_path("robot_1", "carlike").has_value());
 }
 
@@ -125,9 +127,7 @@ TEST(run_file, abandoned_writer_leaves_no_file) {
 TEST(run_file, refuses_foreign_truncated_and_missing_files) {
   const fs::path dir = temp_dir();
   EXPECT_THROW(run_file_reader(dir / "missing.h5"), run_file_error);
-  {
-    std::ofstream(dir / "text.h5") << "not hdf5 at all\n";
-  }
+  { std::ofstream(dir / "text.h5") << "not hdf5 at all\n"; }
   EXPECT_THROW(run_file_reader(dir / "text.h5"), run_file_error);
   // A good file cut in half.
   {

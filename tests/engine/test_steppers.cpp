@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include <deque>
 #include <cmath>
+#include <deque>
 #include <random>
 #include <sstream>
 #include <string>
@@ -98,7 +98,8 @@ std::vector<index_t> bfs(const random_case& c) {
         }
         j = j * c.dims[ua] + v;
       }
-      if (!ok || c.occupancy[static_cast<std::size_t>(j)] || dist[static_cast<std::size_t>(j)] >= 0) continue;
+      if (!ok || c.occupancy[static_cast<std::size_t>(j)] || dist[static_cast<std::size_t>(j)] >= 0)
+        continue;
       dist[static_cast<std::size_t>(j)] = dist[static_cast<std::size_t>(i)] + 1;
       q.push_back(j);
     }
@@ -173,7 +174,8 @@ void expect_weights_follow_priority(const random_case& c, const outcome& o) {
       }
     }
     for (std::size_t slot = 0; slot < n; ++slot)
-      ASSERT_EQ(o.w[ui * n + slot], static_cast<int>(slot) == want ? 1 : 0) << "neuron " << i << " slot " << slot;
+      ASSERT_EQ(o.w[ui * n + slot], static_cast<int>(slot) == want ? 1 : 0)
+          << "neuron " << i << " slot " << slot;
   }
 }
 
@@ -202,11 +204,21 @@ void check_family(int rank, bool periodic, std::uint64_t seed, int cases) {
 
 } // namespace
 
-TEST(steppers, sweep_equals_event_equals_bfs_2d) { check_family(2, false, 20261213, 25); }
-TEST(steppers, sweep_equals_event_equals_bfs_2d_periodic) { check_family(2, true, 7, 25); }
-TEST(steppers, sweep_equals_event_equals_bfs_3d) { check_family(3, false, 11, 10); }
-TEST(steppers, sweep_equals_event_equals_bfs_3d_periodic_theta) { check_family(3, true, 13, 10); }
-TEST(steppers, sweep_equals_event_equals_bfs_4d) { check_family(4, true, 17, 3); }
+TEST(steppers, sweep_equals_event_equals_bfs_2d) {
+  check_family(2, false, 20261213, 25);
+}
+TEST(steppers, sweep_equals_event_equals_bfs_2d_periodic) {
+  check_family(2, true, 7, 25);
+}
+TEST(steppers, sweep_equals_event_equals_bfs_3d) {
+  check_family(3, false, 11, 10);
+}
+TEST(steppers, sweep_equals_event_equals_bfs_3d_periodic_theta) {
+  check_family(3, true, 13, 10);
+}
+TEST(steppers, sweep_equals_event_equals_bfs_4d) {
+  check_family(4, true, 17, 3);
+}
 
 // A field big enough that the sweep splits into many blocks and the event stepper
 // evaluates large candidate lists in parallel.

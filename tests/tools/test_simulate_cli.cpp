@@ -35,13 +35,15 @@ class simulate_cli : public ::testing::Test {
 protected:
   void SetUp() override {
     dir = fs::temp_directory_path() /
-          ("wenn_test_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+          ("wenn_test_cli_" +
+           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir);
     fs::create_directories(dir);
   }
   result wenn(const std::string& args) const {
-    const std::string cmd = std::string(WENN_BINARY) + " " + args + " > " + (dir / "stdout").string() + " 2> " +
-                            (dir / "stderr").string() + " < /dev/null";
+    const std::string cmd = std::string(WENN_BINARY) + " " + args + " > " +
+                            (dir / "stdout").string() + " 2> " + (dir / "stderr").string() +
+                            " < /dev/null";
     const int st = std::system(cmd.c_str());
     return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(dir / "stdout"), slurp(dir / "stderr")};
   }
@@ -54,7 +56,9 @@ protected:
     }
     return v;
   }
-  void write(const std::string& name, const std::string& text) const { std::ofstream(dir / name) << text; }
+  void write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir / name) << text;
+  }
   fs::path dir;
 };
 
@@ -64,7 +68,8 @@ std::string random_map(int w, int h, unsigned seed) {
   std::ostringstream s;
   s << "type octile\nheight " << h << "\nwidth " << w << "\nmap\n";
   for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) s << ((x == 1 && y == 1) || std::bernoulli_distribution(0.7)(rng) ? '.' : '@');
+    for (int x = 0; x < w; ++x)
+      s << ((x == 1 && y == 1) || std::bernoulli_distribution(0.7)(rng) ? '.' : '@');
     s << "\n";
   }
   return s.str();
@@ -87,8 +92,9 @@ TEST_F(simulate_cli, run_file_reads_back_to_the_simulated_field) {
   for (const std::string mode : {"sweep", "event"}) {
     SCOPED_TRACE(mode);
     const fs::path out = dir / ("run_" + mode + ".h5");
-    const auto r = wenn("simulate --map " + (dir / "in_map.map").string() + " --goal 1 1 --start 1 1 --mode " + mode +
-                        " --threads 2 --neighbourhood 2 --out " + out.string());
+    const auto r =
+        wenn("simulate --map " + (dir / "in_map.map").string() + " --goal 1 1 --start 1 1 --mode " +
+             mode + " --threads 2 --neighbourhood 2 --out " + out.string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("reached, activation 1"), std::string::npos) << r.out;
     const run_file_reader rd(out);
@@ -100,11 +106,14 @@ TEST_F(simulate_cli, run_file_reads_back_to_the_simulated_field) {
     EXPECT_EQ(d.meta.neighbourhood_order, 2);
     EXPECT_EQ(d.meta.goal, (std::vector<std::int64_t>{1, 1}));
     EXPECT_EQ(d.occupancy, g.cells);
-    EXPECT_EQ(d.activation, std::vector<std::int32_t>(f.activation().begin(), f.activation().end()));
+    EXPECT_EQ(d.activation,
+              std::vector<std::int32_t>(f.activation().begin(), f.activation().end()));
     EXPECT_EQ(d.weights, adapted_slots(f));
     EXPECT_EQ(d.meta.cycles, log.size());
-    EXPECT_EQ(d.wavefront_neurons, std::vector<index_t>(log.neurons().begin(), log.neurons().end()));
-    EXPECT_EQ(d.wavefront_offsets, std::vector<index_t>(log.offsets().begin(), log.offsets().end()));
+    EXPECT_EQ(d.wavefront_neurons,
+              std::vector<index_t>(log.neurons().begin(), log.neurons().end()));
+    EXPECT_EQ(d.wavefront_offsets,
+              std::vector<index_t>(log.offsets().begin(), log.offsets().end()));
   }
 }
 
@@ -126,7 +135,8 @@ TEST_F(simulate_cli, bad_input_gets_one_line_exit_2_and_no_file) {
     std::string args, expect;
   };
   const std::vector<bad> cases = {
-      {"simulate --map " + (dir / "in_missing.map").string() + " --goal 0 0" + out, "in_missing.map"},
+      {"simulate --map " + (dir / "in_missing.map").string() + " --goal 0 0" + out,
+       "in_missing.map"},
       {"simulate --map " + (dir / "in_bad.map").string() + " --goal 0 0" + out, "in_bad.map:6"},
       {"simulate --map " + map + " --goal 5 0" + out, "off the map"},
       {"simulate --map " + map + " --goal 0 -1" + out, "off the map"},
@@ -137,7 +147,8 @@ TEST_F(simulate_cli, bad_input_gets_one_line_exit_2_and_no_file) {
       {"simulate --map " + map + " --goal 0 0 --neighbourhood 3" + out, "neighbourhood"},
       {"simulate --map " + map + " --goal 0" + out, "goal"},
       {"simulate --map " + map + " --goal 0 0", "out"},
-      {"simulate --map " + map + " --goal 0 0 --out " + (dir / "no_such_dir" / "run.h5").string(), "no_such_dir"},
+      {"simulate --map " + map + " --goal 0 0 --out " + (dir / "no_such_dir" / "run.h5").string(),
+       "no_such_dir"},
       {"frobnicate", "frobnicate"},
   };
   for (const auto& c : cases) {

@@ -19,6 +19,21 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", WENN_VERSION);
   command run_simulate = add_simulate(app, command_line);
 
+  // CLI11 would only say "a subcommand is required" for a misspelt one.
+  if (argc > 1 && argv[1][0] != '-' && app.get_subcommands({}).size() > 0) {
+    bool known = false;
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      known = known || sub->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::fprintf(stderr, "wenn: unknown command '%s', expected one of: %s\n", argv[1],
+                   names.c_str());
+      return exit_bad_input;
+    }
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

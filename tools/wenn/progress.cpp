@@ -9,7 +9,9 @@ namespace wenn::cli {
 std::atomic<bool> interrupted{false};
 
 namespace {
-extern "C" void on_signal(int) { interrupted.store(true); }
+extern "C" void on_signal(int) {
+  interrupted.store(true);
+}
 } // namespace
 
 void install_interrupt_handler() {
@@ -18,7 +20,8 @@ void install_interrupt_handler() {
 }
 
 progress_line::progress_line(std::int64_t free_neurons)
-    : tty_(::isatty(STDERR_FILENO) != 0), free_(free_neurons), start_(clock::now()), last_(start_) {}
+    : tty_(::isatty(STDERR_FILENO) != 0), free_(free_neurons), start_(clock::now()), last_(start_) {
+}
 
 progress_line::~progress_line() {
   if (shown_) std::fprintf(stderr, "\r\033[K");
@@ -28,12 +31,15 @@ bool progress_line::update(std::int64_t wavefronts, std::int64_t active) {
   if (interrupted.load()) return false;
   if (!tty_) return true;
   const auto now = clock::now();
-  if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(200)) return true;
+  if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(200))
+    return true;
   last_ = now;
   shown_ = true;
-  const double pct = free_ > 0 ? 100.0 * static_cast<double>(active) / static_cast<double>(free_) : 0.0;
-  std::fprintf(stderr, "\r\033[Kcycle %lld: %lld of %lld free neurons active (%.1f%%)", static_cast<long long>(wavefronts),
-               static_cast<long long>(active), static_cast<long long>(free_), pct);
+  const double pct =
+      free_ > 0 ? 100.0 * static_cast<double>(active) / static_cast<double>(free_) : 0.0;
+  std::fprintf(stderr, "\r\033[Kcycle %lld: %lld of %lld free neurons active (%.1f%%)",
+               static_cast<long long>(wavefronts), static_cast<long long>(active),
+               static_cast<long long>(free_), pct);
   std::fflush(stderr);
   return true;
 }

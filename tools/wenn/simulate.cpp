@@ -29,13 +29,13 @@ struct simulate_args {
 };
 
 // A goal or start must be a free cell of the map.
-index_t cell_of(const maps::occupancy_grid& g, const std::vector<std::int64_t>& xy, const std::string& map,
-                const char* what) {
+index_t cell_of(const maps::occupancy_grid& g, const std::vector<std::int64_t>& xy,
+                const std::string& map, const char* what) {
   const auto x = xy[0], y = xy[1];
   if (x < 0 || y < 0 || x >= g.width || y >= g.height)
     throw input_error(map + ": " + what + " (" + std::to_string(x) + ", " + std::to_string(y) +
-                      ") is off the map, expected 0 <= X < " + std::to_string(g.width) + " and 0 <= Y < " +
-                      std::to_string(g.height));
+                      ") is off the map, expected 0 <= X < " + std::to_string(g.width) +
+                      " and 0 <= Y < " + std::to_string(g.height));
   if (g.blocked(x, y))
     throw input_error(map + ": " + what + " (" + std::to_string(x) + ", " + std::to_string(y) +
                       ") is on an obstacle, expected a free cell");
@@ -92,24 +92,27 @@ int simulate(const simulate_args& a, const std::string& command_line) {
 
   const double field_s = std::chrono::duration<double>(t1 - t0).count();
   const double total_s = std::chrono::duration<double>(t2 - t0).count();
-  std::printf("wenn simulate: %s, %lld x %lld, neighbourhood %s, %s stepper, %d thread%s\n", a.map.c_str(),
-              static_cast<long long>(grid.width), static_cast<long long>(grid.height), meta.neighbourhood.c_str(),
-              meta.mode.c_str(), ctx.threads(), ctx.threads() == 1 ? "" : "s");
-  std::printf("  neurons      %lld (%lld free)\n", static_cast<long long>(f.size()), static_cast<long long>(free_neurons));
+  std::printf("wenn simulate: %s, %lld x %lld, neighbourhood %s, %s stepper, %d thread%s\n",
+              a.map.c_str(), static_cast<long long>(grid.width),
+              static_cast<long long>(grid.height), meta.neighbourhood.c_str(), meta.mode.c_str(),
+              ctx.threads(), ctx.threads() == 1 ? "" : "s");
+  std::printf("  neurons      %lld (%lld free)\n", static_cast<long long>(f.size()),
+              static_cast<long long>(free_neurons));
   std::printf("  cycles       %lld wavefronts; equilibrium in cycle %lld; %lld neurons active\n",
               static_cast<long long>(r.wavefronts), static_cast<long long>(r.cycles_run),
               static_cast<long long>(r.active));
   if (start) {
     const auto xs = f.activation()[static_cast<std::size_t>(*start)];
     if (xs > 0)
-      std::printf("  start        (%lld, %lld) reached, activation %d\n", static_cast<long long>(a.start[0]),
-                  static_cast<long long>(a.start[1]), xs);
+      std::printf("  start        (%lld, %lld) reached, activation %d\n",
+                  static_cast<long long>(a.start[0]), static_cast<long long>(a.start[1]), xs);
     else
       std::printf("  start        (%lld, %lld) not reached: no path from the goal\n",
                   static_cast<long long>(a.start[0]), static_cast<long long>(a.start[1]));
   }
   std::printf("  wall time    %.3f s field, %.3f s with the run file\n", field_s, total_s);
-  std::printf("  updates      %lld neuron updates, %.3g per second\n", static_cast<long long>(r.neuron_updates),
+  std::printf("  updates      %lld neuron updates, %.3g per second\n",
+              static_cast<long long>(r.neuron_updates),
               field_s > 0 ? static_cast<double>(r.neuron_updates) / field_s : 0.0);
   std::printf("  run file     %s\n", a.out.c_str());
   return exit_ok;
@@ -119,15 +122,22 @@ int simulate(const simulate_args& a, const std::string& command_line) {
 
 command add_simulate(CLI::App& app, const std::string& command_line) {
   auto args = std::make_shared<simulate_args>();
-  CLI::App* sub = app.add_subcommand("simulate", "Run one WENN field over an image map and log every wavefront");
+  CLI::App* sub = app.add_subcommand(
+      "simulate", "Run one WENN field over an image map and log every wavefront");
   sub->add_option("--map", args->map, "PGM (P2/P5) or Moving AI .map file")->required();
-  sub->add_option("--goal", args->goal, "goal cell: X (column) Y (row from the top), from 0")->required()->expected(2);
-  sub->add_option("--start", args->start, "start cell X Y: the summary says whether the wave reached it")->expected(2);
+  sub->add_option("--goal", args->goal, "goal cell: X (column) Y (row from the top), from 0")
+      ->required()
+      ->expected(2);
+  sub->add_option("--start", args->start,
+                  "start cell X Y: the summary says whether the wave reached it")
+      ->expected(2);
   sub->add_option("--mode", args->mode, "stepper: sweep (every neuron, every cycle) or event")
       ->check(CLI::IsMember({"sweep", "event"}))
       ->capture_default_str();
-  sub->add_option("--threads", args->threads, "threads (default: all cores)")->check(CLI::PositiveNumber);
-  sub->add_option("--neighbourhood", args->neighbourhood, "K: every k-neighbour with k <= K (1 or 2)")
+  sub->add_option("--threads", args->threads, "threads (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--neighbourhood", args->neighbourhood,
+                  "K: every k-neighbour with k <= K (1 or 2)")
       ->check(CLI::Range(1, 2))
       ->capture_default_str();
   sub->add_option("--out", args->out, "run file to write (HDF5)")->required();

@@ -29,8 +29,8 @@ TEST(sapf, ramp_and_step) {
 TEST(sapf, investigatory_functions_eq_3_12_pick_the_first_active) {
   const std::array<activation, 4> X = {0, 5, 0, 5};
   EXPECT_EQ(investigate(X, 1), 0);
-  EXPECT_EQ(investigate(X, 2), 5);              // nothing active before slot 2
-  EXPECT_EQ(investigate(X, 3), 0 + inhibitory_gamma);      // slot 2 active: inhibited
+  EXPECT_EQ(investigate(X, 2), 5);                    // nothing active before slot 2
+  EXPECT_EQ(investigate(X, 3), 0 + inhibitory_gamma); // slot 2 active: inhibited
   EXPECT_EQ(investigate(X, 4), 5 + inhibitory_gamma);
   const std::array<activation, 2> Y = {3, 4};
   EXPECT_EQ(investigate(Y, 1), 3);
@@ -79,7 +79,9 @@ TEST(sapf, random_neighbourhoods_match_definitions) {
   for (int t = 0; t < 2000; ++t) {
     const int n = std::uniform_int_distribution<int>(1, 26)(rng);
     std::vector<activation> X(static_cast<std::size_t>(n));
-    for (auto& v : X) v = std::bernoulli_distribution(0.3)(rng) ? std::uniform_int_distribution<int>(1, 1000)(rng) : 0;
+    for (auto& v : X)
+      v = std::bernoulli_distribution(0.3)(rng) ? std::uniform_int_distribution<int>(1, 1000)(rng)
+                                                : 0;
     std::vector<weight> w(static_cast<std::size_t>(n), 0);
     learn(0, w.data(), X, 0);
     int first = -1;

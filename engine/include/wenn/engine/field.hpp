@@ -90,7 +90,8 @@ namespace wenn {
 template <neuron_model M>
 std::vector<std::int8_t> adapted_slots(const field<M>& f) {
   std::vector<std::int8_t> out(static_cast<std::size_t>(f.size()));
-  for (index_t i = 0; i < f.size(); ++i) out[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(f.adapted_slot(i));
+  for (index_t i = 0; i < f.size(); ++i)
+    out[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(f.adapted_slot(i));
   return out;
 }
 

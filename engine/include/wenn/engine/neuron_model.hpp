@@ -19,12 +19,12 @@ namespace wenn {
 /// It must be a pure function of its arguments, so that any evaluation order and any
 /// thread count give the same field.
 template <class M>
-concept neuron_model =
-    requires(typename M::activation_type x, typename M::weight_type* w,
-             std::span<const typename M::activation_type> nx, typename M::input_type in) {
-      { M::is_active(x) } -> std::convertible_to<bool>;
-      { M::update(x, w, nx, in, in) } -> std::same_as<typename M::activation_type>;
-    };
+concept neuron_model = requires(typename M::activation_type x, typename M::weight_type* w,
+                                std::span<const typename M::activation_type> nx,
+                                typename M::input_type in) {
+  { M::is_active(x) } -> std::convertible_to<bool>;
+  { M::update(x, w, nx, in, in) } -> std::same_as<typename M::activation_type>;
+};
 
 /// A model whose neurons change only where a wave reaches them: a neuron can change in
 /// a cycle only if it is inactive and either has a non-zero excitatory input or a

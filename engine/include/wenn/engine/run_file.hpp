@@ -75,7 +75,8 @@ public:
                             std::span<const std::uint8_t> occupancy);
 
   /// /paths/<robot>/<kind>: K x 3 rows of x, y, theta.
-  void write_path(const std::string& robot, const std::string& kind, std::span<const double> xyz_rows);
+  void write_path(const std::string& robot, const std::string& kind,
+                  std::span<const double> xyz_rows);
 
   /// Flushes, closes and renames the file to its final name.
   void commit();
@@ -112,7 +113,8 @@ public:
   std::vector<std::string> field_names() const;
   field_data read_field(const std::string& name) const;
   /// The K x 3 rows of /paths/<robot>/<kind>, if present.
-  std::optional<std::vector<double>> read_path(const std::string& robot, const std::string& kind) const;
+  std::optional<std::vector<double>> read_path(const std::string& robot,
+                                               const std::string& kind) const;
 
 private:
   struct impl;

@@ -22,7 +22,9 @@ namespace wenn {
 
 enum class stepper_mode { sweep, event };
 
-inline std::string_view to_string(stepper_mode m) { return m == stepper_mode::sweep ? "sweep" : "event"; }
+inline std::string_view to_string(stepper_mode m) {
+  return m == stepper_mode::sweep ? "sweep" : "event";
+}
 
 /// After every cycle that produced a wavefront.
 struct cycle_report {
@@ -45,9 +47,12 @@ enum class run_status { equilibrium, cycle_budget, cancelled };
 
 inline std::string_view to_string(run_status s) {
   switch (s) {
-  case run_status::equilibrium: return "equilibrium";
-  case run_status::cycle_budget: return "cycle budget";
-  case run_status::cancelled: return "cancelled";
+  case run_status::equilibrium:
+    return "equilibrium";
+  case run_status::cycle_budget:
+    return "cycle budget";
+  case run_status::cancelled:
+    return "cancelled";
   }
   return "?";
 }
@@ -69,7 +74,8 @@ inline void gather(const shape& sh, const neighbourhood& hood, std::span<const A
   const int n = hood.size();
   const auto d = hood.deltas();
   if (interior) {
-    for (int s = 0; s < n; ++s) out[s] = x[static_cast<std::size_t>(i + d[static_cast<std::size_t>(s)])];
+    for (int s = 0; s < n; ++s)
+      out[s] = x[static_cast<std::size_t>(i + d[static_cast<std::size_t>(s)])];
   } else {
     for (int s = 0; s < n; ++s) {
       const index_t j = hood.neighbour(sh, c, s);
@@ -81,7 +87,8 @@ inline void gather(const shape& sh, const neighbourhood& hood, std::span<const A
 /// Whether every axis but the last keeps coords c away from the border.
 inline bool outer_interior(const shape& sh, std::span<const index_t> c) {
   for (int a = 0; a + 1 < sh.rank(); ++a)
-    if (c[static_cast<std::size_t>(a)] < 1 || c[static_cast<std::size_t>(a)] > sh.dim(a) - 2) return false;
+    if (c[static_cast<std::size_t>(a)] < 1 || c[static_cast<std::size_t>(a)] > sh.dim(a) - 2)
+      return false;
   return true;
 }
 
@@ -142,12 +149,14 @@ public:
         const A xo = x[static_cast<std::size_t>(i)];
         const auto ui = static_cast<std::size_t>(i);
         const A xn = M::update(xo, w.data() + ui * static_cast<std::size_t>(n),
-                               std::span<const A>(nx.data(), static_cast<std::size_t>(n)), alpha[ui], beta[ui]);
+                               std::span<const A>(nx.data(), static_cast<std::size_t>(n)),
+                               alpha[ui], beta[ui]);
         next_[ui] = xn;
         if (!M::is_active(xo) && M::is_active(xn)) found.push_back(i);
         // Step the coordinates to i + 1 (C order).
         int a = last;
-        while (a >= 0 && ++c[static_cast<std::size_t>(a)] == sh.dim(a)) c[static_cast<std::size_t>(a--)] = 0;
+        while (a >= 0 && ++c[static_cast<std::size_t>(a)] == sh.dim(a))
+          c[static_cast<std::size_t>(a--)] = 0;
         if (a < last) outer = outer_interior(sh, c);
       }
     });
@@ -180,7 +189,8 @@ public:
     const auto beta = f.excitatory();
     const auto x = f.activation();
     for (index_t i = 0; i < f.size(); ++i)
-      if (beta[static_cast<std::size_t>(i)] != typename M::input_type{} && !M::is_active(x[static_cast<std::size_t>(i)]))
+      if (beta[static_cast<std::size_t>(i)] != typename M::input_type{} &&
+          !M::is_active(x[static_cast<std::size_t>(i)]))
         candidates_.push_back(i);
   }
 
@@ -198,7 +208,9 @@ public:
     // Evaluate every candidate against the old activations; big lists in parallel
     // blocks whose results are concatenated in order, so the outcome is the same.
     const std::size_t m = candidates_.size();
-    const std::size_t blocks = m < 8192 ? 1 : std::min<std::size_t>(static_cast<std::size_t>(ctx_.threads()) * 4, m / 2048);
+    const std::size_t blocks =
+        m < 8192 ? 1
+                 : std::min<std::size_t>(static_cast<std::size_t>(ctx_.threads()) * 4, m / 2048);
     if (pending_.size() < blocks) pending_.resize(blocks);
     const std::size_t per = (m + blocks - 1) / std::max<std::size_t>(blocks, 1);
     ctx_.for_each_block(blocks, [&](std::size_t b) {
@@ -215,7 +227,8 @@ public:
         gather<A>(sh, hood, x, i, c, hood.interior(sh, c), nx.data());
         const A xo = x[ui];
         const A xn = M::update(xo, w.data() + ui * static_cast<std::size_t>(n),
-                               std::span<const A>(nx.data(), static_cast<std::size_t>(n)), alpha[ui], beta[ui]);
+                               std::span<const A>(nx.data(), static_cast<std::size_t>(n)),
+                               alpha[ui], beta[ui]);
         if (xn != xo) out.push_back({i, xn, !M::is_active(xo) && M::is_active(xn)});
       }
     });
@@ -284,7 +297,8 @@ run_result drive(S& stepper, index_t active_before, const run_options& opt) {
     ++r.wavefronts;
     r.active += static_cast<index_t>(wave.size());
     if (opt.sink) opt.sink->on_wavefront(wave);
-    if (opt.on_cycle && !opt.on_cycle({r.wavefronts, static_cast<index_t>(wave.size()), r.active})) {
+    if (opt.on_cycle &&
+        !opt.on_cycle({r.wavefronts, static_cast<index_t>(wave.size()), r.active})) {
       r.status = run_status::cancelled;
       break;
     }
@@ -296,7 +310,8 @@ run_result drive(S& stepper, index_t active_before, const run_options& opt) {
 
 template <neuron_model M>
 run_result run(field<M>& f, const execution_context& ctx, const run_options& opt) {
-  if (f.geometry().rank() > detail::max_rank) throw input_error("fields of more than 16 dimensions are not supported");
+  if (f.geometry().rank() > detail::max_rank)
+    throw input_error("fields of more than 16 dimensions are not supported");
   index_t active = 0;
   for (const auto& v : f.activation()) active += M::is_active(v) ? 1 : 0;
   if (opt.mode == stepper_mode::sweep) {

@@ -25,13 +25,19 @@ using wide = std::int64_t;
 inline constexpr wide inhibitory_gamma = -(wide{1} << 40);
 
 /// Unit ramp r(.) of eq. 3.9.
-constexpr wide ramp(wide v) { return v > 0 ? v : 0; }
+constexpr wide ramp(wide v) {
+  return v > 0 ? v : 0;
+}
 
 /// Unit step U(.) of eq. 3.10: 1 for a positive argument, else 0.
-constexpr wide step(wide v) { return v > 0 ? 1 : 0; }
+constexpr wide step(wide v) {
+  return v > 0 ? 1 : 0;
+}
 
 /// Inhibitory function I(xi) of eq. 3.11: gamma for xi > 0, 0 otherwise.
-constexpr wide inhibit(wide xi) { return xi > 0 ? inhibitory_gamma : 0; }
+constexpr wide inhibit(wide xi) {
+  return xi > 0 ? inhibitory_gamma : 0;
+}
 
 /// Investigatory function V_k of eq. 3.12 over the neighbours' activations X (k from 1):
 /// V_1 = x_{i1}; V_k = x_{ik} + I(sum_{l<k} x_{il}). Positive only for the active
@@ -57,8 +63,8 @@ inline void learn(activation x, weight* w, std::span<const activation> X, input 
 }
 
 /// Activation equation 3.9: x_i <- x_i + r(I(x_i + alpha_i) + beta_i + sum_j w_{ji}(x_j + 1)).
-inline activation activate(activation x, const weight* w, std::span<const activation> X, input alpha,
-                           input beta) {
+inline activation activate(activation x, const weight* w, std::span<const activation> X,
+                           input alpha, input beta) {
   wide drive = inhibit(wide{x} + alpha) + beta;
   for (std::size_t s = 0; s < X.size(); ++s) drive += wide{w[s]} * (wide{X[s]} + 1);
   return static_cast<activation>(x + ramp(drive));
@@ -77,7 +83,8 @@ struct model {
 
   static constexpr bool is_active(activation x) { return x > 0; }
 
-  static activation update(activation x, weight* w, std::span<const activation> X, input alpha, input beta) {
+  static activation update(activation x, weight* w, std::span<const activation> X, input alpha,
+                           input beta) {
     learn(x, w, X, alpha);
     return activate(x, w, X, alpha, beta);
   }

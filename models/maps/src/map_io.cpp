@@ -1,0 +1,386 @@
+// Reading occupancy grids from PGM (P2, P5) and Moving AI .map files.
+//
+// The whole file is read into memory, then parsed from a string_view with an explicit
+// cursor, which keeps line counting for error messages in one place. Cells are appended
+// as they are read (file order: row-major, top row first) and transposed into our [x][y]
+// layout at the end. So memory follows what the file really contains: a header that
+// claims a huge size cannot make us allocate more than the data that is actually there.
+#include "wenn/maps/map_io.hpp"
+
+#include "wenn/engine/errors.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+namespace wenn::maps {
+namespace {
+
+// Largest grid we accept; keeps width * height far from overflow and allocation absurdity.
+constexpr std::uint64_t max_cells = std::uint64_t{1} << 32;
+
+// Error messages must stay on one line whatever the file holds, so bytes that are not
+// printable ASCII are shown as \xNN, and long excerpts are cut.
+std::string printable(std::string_view text, std::size_t limit = 40) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (i == limit) {
+      out += "...";
+      break;
+    }
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02X", static_cast<unsigned>(c));
+      out += hex;
+    }
+  }
+  return out;
+}
+
+// Built with += rather than "'" + ...: GCC 12 gives a false -Wrestrict warning on that
+// at -O2 (GCC bug 105329).
+std::string quoted(std::string_view text) {
+  std::string out = "'";
+  out += printable(text);
+  out += '\'';
+  return out;
+}
+
+// Builds the one-line "FILE:LINE: expected ..., got ..." errors for one file.
+class reporter {
+public:
+  explicit reporter(const std::filesystem::path& path)
+      : name_(printable(path.string(), std::string_view::npos)) {}
+
+  [[noreturn]] void fail(const std::string& what) const { throw input_error(name_ + ": " + what); }
+  [[noreturn]] void fail(std::int64_t line, const std::string& what) const {
+    throw input_error(name_ + ":" + std::to_string(line) + ": " + what);
+  }
+  [[noreturn]] void fail(std::int64_t line, std::int64_t column, const std::string& what) const {
+    throw input_error(name_ + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
+                      what);
+  }
+
+private:
+  std::string name_;
+};
+
+bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+}
+
+bool is_blank(std::string_view text) {
+  for (char c : text) {
+    if (!is_space(c)) return false;
+  }
+  return true;
+}
+
+// Parses a decimal number made of digits only (no sign). Values past max_cells saturate
+// rather than overflow; every caller rejects numbers that large anyway.
+std::optional<std::uint64_t> parse_number(std::string_view text) {
+  if (text.empty()) return std::nullopt;
+  std::uint64_t value = 0;
+  for (char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    value =
+        std::min<std::uint64_t>(value * 10 + static_cast<std::uint64_t>(c - '0'), max_cells + 1);
+  }
+  return value;
+}
+
+// Rejects grids over max_cells, testing with a division so the check itself cannot overflow.
+void check_size(const reporter& report, std::int64_t line, std::string_view width_text,
+                std::string_view height_text, std::uint64_t width, std::uint64_t height) {
+  if (width > max_cells / height) {
+    report.fail(line, "expected width * height <= " + std::to_string(max_cells) +
+                          " cells, got width " + printable(width_text) + " and height " +
+                          printable(height_text));
+  }
+}
+
+// Turns blocked flags in file order (row-major) into the grid's [x][y] order.
+occupancy_grid from_rows(std::uint64_t width, std::uint64_t height,
+                         const std::vector<std::uint8_t>& rows) {
+  occupancy_grid grid;
+  grid.width = static_cast<std::int64_t>(width);
+  grid.height = static_cast<std::int64_t>(height);
+  grid.cells.resize(rows.size());
+  for (std::uint64_t y = 0; y < height; ++y) {
+    for (std::uint64_t x = 0; x < width; ++x) {
+      grid.cells[x * height + y] = rows[y * width + x];
+    }
+  }
+  return grid;
+}
+
+std::string read_all(const std::filesystem::path& path, const reporter& report) {
+  // A directory opens as a stream on Linux and then reads as empty; reject it up front.
+  std::error_code ignored;
+  if (std::filesystem::is_directory(path, ignored)) report.fail("cannot open (it is a directory)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) report.fail("cannot open");
+  std::ostringstream content;
+  content << in.rdbuf();
+  if (in.bad()) report.fail("cannot read");
+  return std::move(content).str();
+}
+
+// ---- PGM ----------------------------------------------------------------------------
+
+// A position in the PGM text that counts lines as it goes.
+struct pgm_cursor {
+  std::string_view data;
+  std::size_t pos = 0;
+  std::int64_t line = 1;
+  // Line of the last token read; errors use it so that one at end of file names the
+  // last line with content rather than the empty one after the final newline.
+  std::int64_t token_line = 1;
+
+  bool at_end() const { return pos >= data.size(); }
+
+  // Comments ('#' to end of line) are only allowed in the header, hence the flag.
+  void skip_blanks(bool comments) {
+    while (!at_end()) {
+      const char c = data[pos];
+      if (c == '\n') {
+        ++line;
+        ++pos;
+      } else if (is_space(c)) {
+        ++pos;
+      } else if (comments && c == '#') {
+        while (!at_end() && data[pos] != '\n') ++pos;
+      } else {
+        break;
+      }
+    }
+  }
+
+  // The next whitespace-separated token, empty at end of file. In the header a '#' also
+  // ends a token ("255#note" is maxval 255), as in netpbm.
+  std::string_view token(bool comments) {
+    skip_blanks(comments);
+    const std::size_t start = pos;
+    while (!at_end() && !is_space(data[pos]) && !(comments && data[pos] == '#')) ++pos;
+    if (pos > start) token_line = line;
+    return data.substr(start, pos - start);
+  }
+};
+
+bool is_pgm(std::string_view data) {
+  if (!data.starts_with("P2") && !data.starts_with("P5")) return false;
+  return data.size() == 2 || is_space(data[2]) || data[2] == '#';
+}
+
+occupancy_grid read_pgm(std::string_view data, const reporter& report) {
+  pgm_cursor in{data};
+  const bool binary = in.token(true) == "P5"; // the magic, already checked by is_pgm
+
+  struct header_number {
+    std::uint64_t value;
+    std::string_view text;
+  };
+  auto number = [&](const std::string& expected, std::uint64_t low, std::uint64_t high) {
+    const std::string_view text = in.token(true);
+    const auto value = parse_number(text);
+    if (!value || *value < low || *value > high) {
+      report.fail(in.token_line, "expected " + expected + ", got " +
+                                     (text.empty() ? std::string("end of file") : quoted(text)));
+    }
+    return header_number{*value, text};
+  };
+  const header_number width = number("width W >= 1", 1, max_cells + 1);
+  const header_number height = number("height H >= 1", 1, max_cells + 1);
+  check_size(report, in.token_line, width.text, height.text, width.value, height.value);
+  const std::uint64_t maxval = number("maxval 1..65535", 1, 65535).value;
+
+  const std::uint64_t count = width.value * height.value;
+  const std::string range = "0.." + std::to_string(maxval);
+  // Darker than half is blocked; exactly half counts as free.
+  auto blocked = [maxval](std::uint64_t value) -> std::uint8_t { return value * 2 < maxval; };
+  std::vector<std::uint8_t> rows;
+
+  if (binary) {
+    // Exactly one whitespace byte ends the header. A comment right after maxval ends with
+    // its newline, which then serves as that byte (netpbm reads it the same way).
+    if (!in.at_end() && data[in.pos] == '#') {
+      while (!in.at_end() && data[in.pos] != '\n') ++in.pos;
+    }
+    if (!in.at_end()) ++in.pos;
+
+    const std::uint64_t bytes_per_pixel = maxval < 256 ? 1 : 2;
+    const std::string_view raster = data.substr(std::min(in.pos, data.size()));
+    if (raster.size() != count * bytes_per_pixel) {
+      report.fail("P5 pixel data: expected " + std::to_string(count * bytes_per_pixel) +
+                  " bytes, got " + std::to_string(raster.size()));
+    }
+    rows.resize(count);
+    for (std::uint64_t i = 0; i < count; ++i) {
+      auto byte = [&](std::uint64_t k) { return static_cast<unsigned char>(raster[k]); };
+      const std::uint64_t value =
+          bytes_per_pixel == 1 ? byte(i) : (std::uint64_t{byte(2 * i)} << 8) | byte(2 * i + 1);
+      if (value > maxval) {
+        report.fail("P5 pixel data: expected values " + range + ", got " + std::to_string(value) +
+                    " at x " + std::to_string(i % width.value) + ", y " +
+                    std::to_string(i / width.value));
+      }
+      rows[i] = blocked(value);
+    }
+  } else {
+    // Every pass either consumes a token or fails, so a bogus count cannot make this spin.
+    for (std::uint64_t i = 0; i < count; ++i) {
+      const std::string_view text = in.token(false);
+      if (text.empty()) {
+        report.fail(in.token_line, "expected " + std::to_string(count) + " pixel values, got " +
+                                       std::to_string(i));
+      }
+      const auto value = parse_number(text);
+      if (!value || *value > maxval) {
+        report.fail(in.token_line, "expected a pixel value " + range + ", got " + quoted(text));
+      }
+      rows.push_back(blocked(*value));
+    }
+    const std::string_view extra = in.token(false);
+    if (!extra.empty()) {
+      report.fail(in.token_line, "expected end of file after " + std::to_string(count) +
+                                     " pixel values, got " + quoted(extra));
+    }
+  }
+  return from_rows(width.value, height.value, rows);
+}
+
+// ---- Moving AI ----------------------------------------------------------------------
+
+// Hands out lines with their 1-based numbers. A trailing '\r' is dropped so that CRLF
+// files read like LF ones.
+struct line_reader {
+  std::string_view data;
+  std::size_t pos = 0;
+  std::int64_t number = 0;
+
+  std::optional<std::string_view> next() {
+    if (pos >= data.size()) return std::nullopt;
+    std::size_t end = data.find('\n', pos);
+    if (end == std::string_view::npos) end = data.size();
+    std::string_view line = data.substr(pos, end - pos);
+    pos = end + 1;
+    ++number;
+    if (line.ends_with('\r')) line.remove_suffix(1);
+    return line;
+  }
+};
+
+std::vector<std::string_view> split_words(std::string_view line) {
+  std::vector<std::string_view> words;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && is_space(line[i])) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && !is_space(line[i])) ++i;
+    if (i > start) words.push_back(line.substr(start, i - start));
+  }
+  return words;
+}
+
+occupancy_grid read_moving_ai(std::string_view data, const reporter& report) {
+  line_reader lines{data};
+
+  // The next header line split into words; end of file is an error naming `expected`.
+  std::string_view line;
+  auto header_words = [&](const std::string& expected) {
+    const auto next = lines.next();
+    if (!next) report.fail(lines.number + 1, "expected " + expected + ", got end of file");
+    line = *next;
+    return split_words(line);
+  };
+  // A "key N" line with N >= 1; returns N and its text (quoted in the size error).
+  auto count_line = [&](const std::string& key, const std::string& var) {
+    const std::string expected = "'" + key + " " + var + "' with " + var + " >= 1";
+    const auto words = header_words(expected);
+    std::optional<std::uint64_t> value;
+    if (words.size() == 2 && words[0] == key) value = parse_number(words[1]);
+    if (!value || *value < 1)
+      report.fail(lines.number, "expected " + expected + ", got " + quoted(line));
+    return std::pair{*value, words[1]};
+  };
+
+  // Any type word is accepted ("octile" in practice); we only read the grid.
+  const auto type = header_words("'type T'");
+  if (type.size() != 2 || type[0] != "type") {
+    report.fail(lines.number, "expected 'type T', got " + quoted(line));
+  }
+  const auto [height, height_text] = count_line("height", "H");
+  const auto [width, width_text] = count_line("width", "W");
+  check_size(report, lines.number, width_text, height_text, width, height);
+  const auto map = header_words("'map'");
+  if (map.size() != 1 || map[0] != "map")
+    report.fail(lines.number, "expected 'map', got " + quoted(line));
+
+  // Every pass consumes a line or fails, so a bogus height cannot make this spin.
+  std::vector<std::uint8_t> rows;
+  for (std::uint64_t y = 0; y < height; ++y) {
+    const auto row = lines.next();
+    if (!row) {
+      report.fail(lines.number + 1, "expected map row " + std::to_string(y + 1) + " of " +
+                                        std::to_string(height) + ", got end of file");
+    }
+    if (row->size() != width) {
+      report.fail(lines.number, "expected a map row of " + std::to_string(width) +
+                                    " characters, got " + std::to_string(row->size()));
+    }
+    for (std::size_t x = 0; x < row->size(); ++x) {
+      switch ((*row)[x]) {
+      case '.':
+      case 'G':
+        rows.push_back(0);
+        break;
+      case '@':
+      case 'O':
+      case 'T':
+      case 'W':
+      case 'S':
+        rows.push_back(1);
+        break;
+      default:
+        report.fail(lines.number, static_cast<std::int64_t>(x) + 1,
+                    "expected a map character ('.', 'G', '@', 'O', 'T', 'W' or 'S'), got " +
+                        quoted(row->substr(x, 1)));
+      }
+    }
+  }
+  // Blank lines at the end are harmless; anything else means the header's size is wrong.
+  while (const auto extra = lines.next()) {
+    if (!is_blank(*extra)) {
+      report.fail(lines.number, "expected end of file after " + std::to_string(height) +
+                                    " map rows, got " + quoted(*extra));
+    }
+  }
+  return from_rows(width, height, rows);
+}
+
+} // namespace
+
+occupancy_grid read_map(const std::filesystem::path& path) {
+  const reporter report(path);
+  const std::string content = read_all(path, report);
+  const std::string_view data = content;
+
+  if (is_pgm(data)) return read_pgm(data, report);
+  if (data.starts_with("type")) return read_moving_ai(data, report);
+
+  const std::string expected =
+      "expected a PGM ('P2' or 'P5') or a Moving AI map (first line 'type ...')";
+  if (data.empty()) report.fail(expected + ", got an empty file");
+  report.fail(1, expected + ", got " + quoted(data.substr(0, data.find('\n'))));
+}
+
+} // namespace wenn::maps
