@@ -1,3 +1,7 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_field bench_field.cpp)
 target_link_libraries(bench_field PRIVATE wenn_engine wenn_sapf wenn_warnings benchmark::benchmark)
+
+# Peak RSS per neuron of one stepper, one fresh process per measurement.
+add_executable(bench_memory bench_memory.cpp)
+target_link_libraries(bench_memory PRIVATE wenn_engine wenn_sapf wenn_warnings)

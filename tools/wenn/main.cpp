@@ -8,6 +8,8 @@
 
 #include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 int main(int argc, char** argv) {
   using namespace wenn::cli;
@@ -17,7 +19,10 @@ int main(int argc, char** argv) {
   CLI::App app{"wenn: the Wave Expansion Neural Network simulator and motion planner"};
   app.require_subcommand(1);
   app.set_version_flag("--version", WENN_VERSION);
-  command run_simulate = add_simulate(app, command_line);
+  // Every subcommand registers itself here; add new ones as one line each.
+  const std::vector<std::pair<std::string, command>> commands = {
+      {"simulate", add_simulate(app, command_line)},
+  };
 
   // CLI11 would only say "a subcommand is required" for a misspelt one.
   if (argc > 1 && argv[1][0] != '-' && app.get_subcommands({}).size() > 0) {
@@ -55,9 +60,9 @@ int main(int argc, char** argv) {
 
   install_interrupt_handler();
   try {
-    for (CLI::App* sub : app.get_subcommands()) {
-      if (sub->get_name() == "simulate") return run_simulate();
-    }
+    for (CLI::App* sub : app.get_subcommands())
+      for (const auto& [name, run] : commands)
+        if (sub->get_name() == name) return run();
     return exit_internal;
   } catch (const wenn::input_error& e) {
     std::fprintf(stderr, "wenn: %s\n", e.what());
