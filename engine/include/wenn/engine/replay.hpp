@@ -1,0 +1,99 @@
+#pragma once
+// Replay: the state of a field at any cycle K rebuilt from its run file alone, without
+// simulating. Cycle K is the state after wavefronts 0..K-1 (cycle 0 is the resting
+// field, cycle C the equilibrium), so the active set at K is exactly the neurons of
+// those wavefronts, and the wavefront a neuron appears in is the one at which it turned
+// active. That much holds for any neuron model.
+//
+// Activations and weights at K need one assumption more, the one the event stepper
+// already makes (wavefront_local_model): an active neuron never changes, and a neuron
+// changes from rest only in the cycle it turns active. Then a neuron active at K already
+// holds its equilibrium value (the file's activation and weights), and every other one
+// is still at rest (activation 0, no adapted connection, -1). For SAPF this is eq. 3.9
+// and 3.10 with I(x_i + alpha_i) = gamma, and it gives activation k + 1 for wavefront k;
+// we read the stored value instead of assuming that formula, so nothing here knows SAPF.
+//
+// Cost: replay at K reads offsets[0..K] and neurons[0..offsets[K]) with HDF5 hyperslabs
+// and the equilibrium arrays only at those neurons, so it is O(size of the first K
+// wavefronts), not of the file. No HDF5 type appears here.
+#include "wenn/engine/run_file.hpp"
+#include "wenn/engine/shape.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace wenn {
+
+/// Parts of one field of a run file, read on demand. Opening checks the file as
+/// run_file_reader does and reads the field's attributes, the arrays' shapes and the
+/// first and last offset, no array itself. (It repeats a little of run_file.cpp's
+/// attribute reading; folding it into run_file_reader would remove that.) Every read
+/// throws run_file_error for a damaged or inconsistent file; asking for a range outside
+/// the log is a logic_error (the caller's bug).
+class field_log_reader {
+public:
+  field_log_reader(const std::filesystem::path& path, const std::string& field);
+  ~field_log_reader();
+  field_log_reader(const field_log_reader&) = delete;
+  field_log_reader& operator=(const field_log_reader&) = delete;
+
+  const std::string& field_name() const;
+  /// The field's attributes (meta().cycles = C, the number of wavefronts).
+  const field_meta& meta() const;
+  /// Neurons in the field, the product of meta().dims.
+  index_t size() const;
+  index_t cycles() const { return meta().cycles; }
+  /// M, the length of wavefronts/neurons.
+  index_t logged_neurons() const;
+
+  /// offsets[first..last], last - first + 1 values; 0 <= first <= last <= C.
+  std::vector<index_t> read_offsets(index_t first, index_t last) const;
+  /// neurons[begin..end), each checked to lie in the field; 0 <= begin <= end <= M.
+  std::vector<index_t> read_neurons(index_t begin, index_t end) const;
+  /// The whole occupancy array, C order.
+  std::vector<std::uint8_t> read_occupancy() const;
+  /// The equilibrium activation / weights at the given linear indices, in their order.
+  std::vector<std::int32_t> read_activation_at(std::span<const index_t> neurons) const;
+  std::vector<std::int8_t> read_weights_at(std::span<const index_t> neurons) const;
+
+private:
+  struct impl;
+  std::unique_ptr<impl> impl_;
+};
+
+/// A field at cycle K as the log records it.
+struct replayed_state {
+  index_t cycle = 0;            ///< K
+  std::vector<index_t> offsets; ///< offsets[0..K] of the log, K + 1 values
+  std::vector<index_t> neurons; ///< the active neurons in the order they turned active
+
+  index_t active() const { return static_cast<index_t>(neurons.size()); }
+  /// Wavefront k < K.
+  std::span<const index_t> wavefront(index_t k) const;
+  /// Over all n neurons: the wavefront at which each turned active, -1 if not active at K.
+  std::vector<index_t> turned_active(index_t n) const;
+};
+
+/// The state at cycle K in [0, C]; a K outside that is an input_error naming the field.
+replayed_state replay(const field_log_reader& log, index_t cycle);
+
+/// Values at cycle K over the whole field for a wavefront-local model (see the file
+/// comment): the stored equilibrium value where active, rest elsewhere (activation 0,
+/// weight slot -1).
+std::vector<std::int32_t> replayed_activation(const field_log_reader& log,
+                                              const replayed_state& state);
+std::vector<std::int8_t> replayed_weights(const field_log_reader& log, const replayed_state& state);
+
+/// Per-axis bounds of a set of neurons: lo[a] <= coordinate a <= hi[a]. Empty when the
+/// set is.
+struct bounding_box {
+  std::vector<index_t> lo, hi;
+  bool empty() const { return lo.empty(); }
+};
+bounding_box bounds_of(const shape& s, std::span<const index_t> neurons);
+
+} // namespace wenn

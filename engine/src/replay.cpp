@@ -1,0 +1,385 @@
+#include "wenn/engine/replay.hpp"
+
+#include "wenn/engine/errors.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+
+namespace wenn {
+namespace {
+
+// One owned HDF5 identifier (as in run_file.cpp, whose helpers are file-local).
+class handle {
+public:
+  handle() = default;
+  handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  handle(handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  handle& operator=(handle&& o) noexcept {
+    if (this != &o) {
+      reset();
+      id_ = o.id_;
+      close_ = o.close_;
+      o.id_ = -1;
+    }
+    return *this;
+  }
+  ~handle() { reset(); }
+  void reset() {
+    if (id_ >= 0 && close_) close_(id_);
+    id_ = -1;
+  }
+  hid_t get() const { return id_; }
+  explicit operator bool() const { return id_ >= 0; }
+
+private:
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+template <class T>
+hid_t native();
+template <>
+hid_t native<std::int64_t>() {
+  return H5T_NATIVE_INT64;
+}
+template <>
+hid_t native<std::int32_t>() {
+  return H5T_NATIVE_INT32;
+}
+template <>
+hid_t native<std::int8_t>() {
+  return H5T_NATIVE_INT8;
+}
+template <>
+hid_t native<std::uint8_t>() {
+  return H5T_NATIVE_UINT8;
+}
+template <>
+hid_t native<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
+
+} // namespace
+
+struct field_log_reader::impl {
+  std::string file_name, name, where; // where: "/fields/<name>"
+  handle file, group, neurons, offsets;
+  field_meta meta;
+  index_t size = 0;
+  index_t logged = 0;
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw run_file_error(file_name + ": " + where + what);
+  }
+
+  handle attr(const char* a) const {
+    if (H5Aexists(group.get(), a) <= 0) fail(std::string(": attribute '") + a + "' is missing");
+    handle h(H5Aopen(group.get(), a, H5P_DEFAULT), H5Aclose);
+    if (!h) fail(std::string(": attribute '") + a + "' cannot be opened");
+    return h;
+  }
+
+  std::string text_attr(const char* a) const {
+    handle h = attr(a);
+    handle t(H5Aget_type(h.get()), H5Tclose);
+    if (H5Tget_class(t.get()) != H5T_STRING)
+      fail(std::string(": attribute '") + a + "' is not text");
+    if (H5Tis_variable_str(t.get()) > 0) {
+      handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
+      H5Tset_size(mt.get(), H5T_VARIABLE);
+      H5Tset_cset(mt.get(), H5Tget_cset(t.get()));
+      char* p = nullptr;
+      if (H5Aread(h.get(), mt.get(), &p) < 0) fail(std::string(": cannot read '") + a + "'");
+      std::string s = p ? p : "";
+      H5free_memory(p);
+      return s;
+    }
+    std::string s(H5Tget_size(t.get()), '\0');
+    if (H5Aread(h.get(), t.get(), s.data()) < 0) fail(std::string(": cannot read '") + a + "'");
+    return s.substr(0, s.find('\0'));
+  }
+
+  template <class T>
+  std::vector<T> array_attr(const char* a) const {
+    handle h = attr(a);
+    handle sp(H5Aget_space(h.get()), H5Sclose);
+    const hssize_t n = H5Sget_simple_extent_npoints(sp.get());
+    std::vector<T> v(static_cast<std::size_t>(std::max<hssize_t>(n, 0)));
+    if (H5Aread(h.get(), native<T>(), v.data()) < 0) fail(std::string(": cannot read '") + a + "'");
+    return v;
+  }
+
+  template <class T>
+  T scalar_attr(const char* a) const {
+    const auto v = array_attr<T>(a);
+    if (v.size() != 1) fail(std::string(": attribute '") + a + "' is not a scalar");
+    return v[0];
+  }
+
+  handle open_dataset(const std::string& path) const {
+    // Link by link: H5Lexists fails on a missing intermediate group.
+    std::size_t pos = 0;
+    while (true) {
+      const auto next = path.find('/', pos);
+      if (H5Lexists(group.get(), path.substr(0, next).c_str(), H5P_DEFAULT) <= 0)
+        fail("/" + path + " is missing");
+      if (next == std::string::npos) break;
+      pos = next + 1;
+    }
+    handle ds(H5Dopen2(group.get(), path.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!ds) fail("/" + path + " cannot be opened");
+    return ds;
+  }
+
+  static std::vector<hsize_t> extent(hid_t ds) {
+    handle sp(H5Dget_space(ds), H5Sclose);
+    const int rank = H5Sget_simple_extent_ndims(sp.get());
+    std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
+    H5Sget_simple_extent_dims(sp.get(), dims.data(), nullptr);
+    return dims;
+  }
+
+  // [begin, end) of a 1-D int64 dataset, one hyperslab.
+  std::vector<index_t> slice(const handle& ds, index_t begin, index_t end, const char* what) const {
+    std::vector<index_t> v(static_cast<std::size_t>(end - begin));
+    if (v.empty()) return v;
+    handle fs(H5Dget_space(ds.get()), H5Sclose);
+    const hsize_t off = static_cast<hsize_t>(begin), count = v.size();
+    H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, &off, nullptr, &count, nullptr);
+    handle ms(H5Screate_simple(1, &count, nullptr), H5Sclose);
+    if (H5Dread(ds.get(), H5T_NATIVE_INT64, ms.get(), fs.get(), H5P_DEFAULT, v.data()) < 0)
+      fail(std::string("/wavefronts/") + what + " cannot be read (truncated file?)");
+    return v;
+  }
+
+  template <class T>
+  std::vector<T> whole(const char* what) const {
+    handle ds = open_dataset(what);
+    std::vector<T> v(static_cast<std::size_t>(size));
+    if (H5Dread(ds.get(), native<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+      fail(std::string("/") + what + " cannot be read (truncated file?)");
+    return v;
+  }
+
+  template <class T>
+  std::vector<T> at(const char* what, std::span<const index_t> neurons) const {
+    std::vector<T> out(neurons.size());
+    if (neurons.empty()) return out;
+    for (const index_t i : neurons)
+      if (i < 0 || i >= size) throw logic_error("field_log_reader: neuron outside the field");
+    // Many points: one sequential read beats a point selection that revisits chunks.
+    if (neurons.size() * 8 >= static_cast<std::size_t>(size)) {
+      const std::vector<T> all = whole<T>(what);
+      for (std::size_t q = 0; q < neurons.size(); ++q)
+        out[q] = all[static_cast<std::size_t>(neurons[q])];
+      return out;
+    }
+    // Few points: select them in ascending order (chunk by chunk), each once.
+    std::vector<index_t> sorted(neurons.begin(), neurons.end());
+    std::sort(sorted.begin(), sorted.end());
+    sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+    const std::size_t rank = meta.dims.size();
+    std::vector<hsize_t> coords(sorted.size() * rank);
+    for (std::size_t q = 0; q < sorted.size(); ++q) {
+      index_t i = sorted[q];
+      for (std::size_t a = rank; a-- > 0;) {
+        coords[q * rank + a] = static_cast<hsize_t>(i % meta.dims[a]);
+        i /= meta.dims[a];
+      }
+    }
+    handle ds = open_dataset(what);
+    handle fs(H5Dget_space(ds.get()), H5Sclose);
+    if (H5Sselect_elements(fs.get(), H5S_SELECT_SET, sorted.size(), coords.data()) < 0)
+      fail(std::string("/") + what + ": cannot select neurons");
+    const hsize_t count = sorted.size();
+    handle ms(H5Screate_simple(1, &count, nullptr), H5Sclose);
+    std::vector<T> got(sorted.size());
+    if (H5Dread(ds.get(), native<T>(), ms.get(), fs.get(), H5P_DEFAULT, got.data()) < 0)
+      fail(std::string("/") + what + " cannot be read (truncated file?)");
+    for (std::size_t q = 0; q < neurons.size(); ++q) {
+      const auto p = std::lower_bound(sorted.begin(), sorted.end(), neurons[q]) - sorted.begin();
+      out[q] = got[static_cast<std::size_t>(p)];
+    }
+    return out;
+  }
+};
+
+field_log_reader::field_log_reader(const std::filesystem::path& path, const std::string& field)
+    : impl_(std::make_unique<impl>()) {
+  auto& m = *impl_;
+  m.file_name = path.string();
+  m.name = field;
+  m.where = "/fields/" + field;
+  {
+    // The same checks and messages as every other reader: missing, not HDF5, not
+    // ours, another format version. It also silences HDF5's own error printing.
+    const run_file_reader check(path);
+    const auto names = check.field_names();
+    if (std::find(names.begin(), names.end(), field) == names.end())
+      throw run_file_error(m.file_name + ": no field '" + field + "'");
+  }
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw run_file_error(m.file_name + ": cannot open as HDF5 (truncated?)");
+  m.file = handle(f, H5Fclose);
+  m.group = handle(H5Gopen2(f, m.where.c_str(), H5P_DEFAULT), H5Gclose);
+  if (!m.group) m.fail(" cannot be opened");
+
+  auto& meta = m.meta;
+  meta.dims = m.array_attr<std::int64_t>("dims");
+  meta.periodic = m.array_attr<std::uint8_t>("periodic");
+  meta.neighbourhood = m.text_attr("neighbourhood");
+  meta.neighbourhood_order = m.scalar_attr<std::int64_t>("neighbourhood_order");
+  meta.mode = m.text_attr("mode");
+  meta.threads = m.scalar_attr<std::int64_t>("threads");
+  meta.goal = m.array_attr<std::int64_t>("goal");
+  if (H5Aexists(m.group.get(), "start") > 0) meta.start = m.array_attr<std::int64_t>("start");
+  meta.cycles = m.scalar_attr<std::int64_t>("cycles");
+  meta.axes = m.text_attr("axes");
+  meta.cell_size = m.array_attr<double>("cell_size");
+  meta.first_centre = m.array_attr<double>("first_centre");
+
+  if (meta.dims.empty()) m.fail(": attribute 'dims' is empty");
+  m.size = 1;
+  for (const auto d : meta.dims) {
+    if (d < 1 || m.size > (index_t{1} << 40) / d) m.fail(": attribute 'dims' is out of range");
+    m.size *= d;
+  }
+  // Shapes only: the arrays themselves are read when asked for.
+  const std::vector<hsize_t> want(meta.dims.begin(), meta.dims.end());
+  for (const char* a : {"occupancy", "activation", "weights"})
+    if (impl::extent(m.open_dataset(a).get()) != want)
+      m.fail(std::string("/") + a + ": shape does not match the dims attribute");
+  m.neurons = m.open_dataset("wavefronts/neurons");
+  m.offsets = m.open_dataset("wavefronts/offsets");
+  const auto ne = impl::extent(m.neurons.get());
+  const auto oe = impl::extent(m.offsets.get());
+  if (ne.size() != 1 || oe.size() != 1 || meta.cycles < 0 ||
+      oe[0] != static_cast<hsize_t>(meta.cycles) + 1)
+    m.fail("/wavefronts: offsets do not match the cycles attribute");
+  m.logged = static_cast<index_t>(ne[0]);
+  const auto first = m.slice(m.offsets, 0, 1, "offsets");
+  const auto last = m.slice(m.offsets, meta.cycles, meta.cycles + 1, "offsets");
+  if (first[0] != 0 || last[0] != m.logged)
+    m.fail("/wavefronts: offsets do not match the neuron count");
+}
+
+field_log_reader::~field_log_reader() = default;
+
+const std::string& field_log_reader::field_name() const {
+  return impl_->name;
+}
+const field_meta& field_log_reader::meta() const {
+  return impl_->meta;
+}
+index_t field_log_reader::size() const {
+  return impl_->size;
+}
+index_t field_log_reader::logged_neurons() const {
+  return impl_->logged;
+}
+
+std::vector<index_t> field_log_reader::read_offsets(index_t first, index_t last) const {
+  if (first < 0 || first > last || last > cycles())
+    throw logic_error("field_log_reader: offsets outside the log");
+  auto v = impl_->slice(impl_->offsets, first, last + 1, "offsets");
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (v[k] < 0 || v[k] > impl_->logged || (k > 0 && v[k] < v[k - 1]))
+      impl_->fail("/wavefronts/offsets: not ascending within [0, M] at " +
+                  std::to_string(first + static_cast<index_t>(k)));
+  return v;
+}
+
+std::vector<index_t> field_log_reader::read_neurons(index_t begin, index_t end) const {
+  if (begin < 0 || begin > end || end > impl_->logged)
+    throw logic_error("field_log_reader: neurons outside the log");
+  auto v = impl_->slice(impl_->neurons, begin, end, "neurons");
+  for (const index_t i : v)
+    if (i < 0 || i >= impl_->size)
+      impl_->fail("/wavefronts/neurons: index " + std::to_string(i) + " outside the field");
+  return v;
+}
+
+std::vector<std::uint8_t> field_log_reader::read_occupancy() const {
+  return impl_->whole<std::uint8_t>("occupancy");
+}
+
+std::vector<std::int32_t>
+field_log_reader::read_activation_at(std::span<const index_t> neurons) const {
+  return impl_->at<std::int32_t>("activation", neurons);
+}
+
+std::vector<std::int8_t> field_log_reader::read_weights_at(std::span<const index_t> neurons) const {
+  return impl_->at<std::int8_t>("weights", neurons);
+}
+
+// --- replay ----------------------------------------------------------------------------
+
+std::span<const index_t> replayed_state::wavefront(index_t k) const {
+  if (k < 0 || k >= cycle) throw logic_error("replayed_state: wavefront outside the state");
+  const auto b = static_cast<std::size_t>(offsets[static_cast<std::size_t>(k)]);
+  const auto e = static_cast<std::size_t>(offsets[static_cast<std::size_t>(k) + 1]);
+  return std::span<const index_t>(neurons).subspan(b, e - b);
+}
+
+std::vector<index_t> replayed_state::turned_active(index_t n) const {
+  std::vector<index_t> out(static_cast<std::size_t>(n), -1);
+  for (index_t k = 0; k < cycle; ++k)
+    for (const index_t i : wavefront(k)) out[static_cast<std::size_t>(i)] = k;
+  return out;
+}
+
+replayed_state replay(const field_log_reader& log, index_t cycle) {
+  if (cycle < 0 || cycle > log.cycles()) {
+    // Built with += : GCC 12 warns falsely (-Wrestrict) on "x" + std::string.
+    std::string msg = "cycle ";
+    msg += std::to_string(cycle);
+    msg += " is outside the run of field '";
+    msg += log.field_name();
+    msg += "': expected 0 <= K <= ";
+    msg += std::to_string(log.cycles());
+    throw input_error(msg);
+  }
+  replayed_state s;
+  s.cycle = cycle;
+  s.offsets = log.read_offsets(0, cycle);
+  s.neurons = log.read_neurons(0, s.offsets.back());
+  return s;
+}
+
+std::vector<std::int32_t> replayed_activation(const field_log_reader& log,
+                                              const replayed_state& state) {
+  std::vector<std::int32_t> out(static_cast<std::size_t>(log.size()), 0);
+  const auto v = log.read_activation_at(state.neurons);
+  for (std::size_t q = 0; q < v.size(); ++q) out[static_cast<std::size_t>(state.neurons[q])] = v[q];
+  return out;
+}
+
+std::vector<std::int8_t> replayed_weights(const field_log_reader& log,
+                                          const replayed_state& state) {
+  std::vector<std::int8_t> out(static_cast<std::size_t>(log.size()), -1);
+  const auto v = log.read_weights_at(state.neurons);
+  for (std::size_t q = 0; q < v.size(); ++q) out[static_cast<std::size_t>(state.neurons[q])] = v[q];
+  return out;
+}
+
+bounding_box bounds_of(const shape& s, std::span<const index_t> neurons) {
+  bounding_box b;
+  if (neurons.empty()) return b;
+  const auto r = static_cast<std::size_t>(s.rank());
+  std::vector<index_t> c(r);
+  b.lo.assign(r, 0);
+  b.hi.assign(r, 0);
+  bool first = true;
+  for (const index_t i : neurons) {
+    s.coords(i, c);
+    for (std::size_t a = 0; a < r; ++a) {
+      b.lo[a] = first ? c[a] : std::min(b.lo[a], c[a]);
+      b.hi[a] = first ? c[a] : std::max(b.hi[a], c[a]);
+    }
+    first = false;
+  }
+  return b;
+}
+
+} // namespace wenn

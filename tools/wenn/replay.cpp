@@ -1,0 +1,284 @@
+// `wenn replay RUN.h5 [--field NAME] [--cycle K] [--csv FILE] [--export OUT.h5]`: a
+// field's run rebuilt from its run file alone, without simulating (engine/replay.hpp).
+//   no --cycle  one row per wavefront (size, active so far, bounding box); all rows when
+//               there are few, else the first and last ones: --csv FILE has them all;
+//   --cycle K   the state at cycle K (after wavefronts 0..K-1): active count, activation
+//               range, bounding box; it reads only the first K wavefronts;
+//   --export    a one-field run file of that state (K = C without --cycle).
+#include "commands.hpp"
+
+#include "wenn/engine/errors.hpp"
+#include "wenn/engine/replay.hpp"
+#include "wenn/engine/run_file.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+namespace wenn::cli {
+namespace {
+
+// Tables up to this many rows are printed whole; longer ones show the first and last
+// `table_edge` rows (and --csv has every row).
+constexpr index_t table_whole = 40;
+constexpr index_t table_edge = 10;
+
+struct replay_args {
+  std::string file;
+  std::string field;
+  std::optional<index_t> cycle;
+  std::string csv;
+  std::string export_path;
+};
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) {
+    if (!s.empty()) s += ", ";
+    s += x;
+  }
+  return s;
+}
+
+// --field, or the file's only field.
+std::string choose_field(const std::string& file, const std::string& asked) {
+  const auto names = run_file_reader(file).field_names();
+  std::string msg = file;
+  if (!asked.empty()) {
+    if (std::find(names.begin(), names.end(), asked) != names.end()) return asked;
+    msg += ": no field '";
+    msg += asked;
+    msg += "'; the file has: ";
+    msg += names.empty() ? "none" : join(names);
+    throw input_error(msg);
+  }
+  if (names.size() == 1) return names.front();
+  if (names.empty()) {
+    msg += ": the run file holds no field";
+    throw input_error(msg);
+  }
+  msg += ": ";
+  msg += std::to_string(names.size());
+  msg += " fields (";
+  msg += join(names);
+  msg += "), choose one with --field";
+  throw input_error(msg);
+}
+
+// The axis names of the axes attribute, or a0, a1, ... if it does not fit the rank.
+std::vector<std::string> axis_names(const field_meta& m) {
+  std::vector<std::string> v;
+  std::stringstream ss(m.axes);
+  for (std::string a; std::getline(ss, a, ',');) v.push_back(a);
+  if (v.size() != m.dims.size()) {
+    v.clear();
+    for (std::size_t a = 0; a < m.dims.size(); ++a) v.push_back("a" + std::to_string(a));
+  }
+  return v;
+}
+
+std::string dims_text(const field_meta& m) {
+  std::string s;
+  for (const auto d : m.dims) {
+    if (!s.empty()) s += " x ";
+    s += std::to_string(d);
+  }
+  return s;
+}
+
+// "x 0..57, y 3..46", or "empty".
+std::string box_text(const bounding_box& b, const std::vector<std::string>& axes) {
+  if (b.empty()) return "empty";
+  std::string s;
+  for (std::size_t a = 0; a < b.lo.size(); ++a) {
+    if (a) s += ", ";
+    s += axes[a];
+    s += ' ';
+    s += std::to_string(b.lo[a]);
+    s += "..";
+    s += std::to_string(b.hi[a]);
+  }
+  return s;
+}
+
+// One row per wavefront k < K: cycle k + 1 is the one that produced it.
+struct table {
+  std::vector<std::string> header;
+  std::vector<std::vector<index_t>> rows;
+};
+
+table wavefront_table(const field_log_reader& log, const replayed_state& s,
+                      const std::vector<std::string>& axes) {
+  table t;
+  t.header = {"cycle", "wavefront", "size", "active"};
+  for (const auto& a : axes) {
+    t.header.push_back(a + "_min");
+    t.header.push_back(a + "_max");
+  }
+  const shape geometry(log.meta().dims);
+  for (index_t k = 0; k < s.cycle; ++k) {
+    const auto wave = s.wavefront(k);
+    std::vector<index_t> row = {k + 1, k, static_cast<index_t>(wave.size()),
+                                s.offsets[static_cast<std::size_t>(k) + 1]};
+    const bounding_box b = bounds_of(geometry, wave);
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      row.push_back(b.empty() ? -1 : b.lo[a]);
+      row.push_back(b.empty() ? -1 : b.hi[a]);
+    }
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+void write_csv(const table& t, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw input_error(path + ": cannot write the CSV file");
+  for (std::size_t c = 0; c < t.header.size(); ++c) out << (c ? "," : "") << t.header[c];
+  out << '\n';
+  for (const auto& r : t.rows) {
+    for (std::size_t c = 0; c < r.size(); ++c) out << (c ? "," : "") << r[c];
+    out << '\n';
+  }
+  out.close();
+  if (!out) throw input_error(path + ": cannot write the CSV file");
+}
+
+void print_table(const table& t, const std::string& csv) {
+  std::vector<int> width;
+  for (const auto& h : t.header) width.push_back(static_cast<int>(h.size()));
+  for (const auto& r : t.rows)
+    for (std::size_t c = 0; c < r.size(); ++c)
+      width[c] = std::max(width[c], static_cast<int>(std::to_string(r[c]).size()));
+  auto print_row = [&](const std::vector<index_t>& r) {
+    std::printf(" ");
+    for (std::size_t c = 0; c < r.size(); ++c)
+      std::printf(" %*lld", width[c], static_cast<long long>(r[c]));
+    std::printf("\n");
+  };
+  std::printf(" ");
+  for (std::size_t c = 0; c < t.header.size(); ++c)
+    std::printf(" %*s", width[c], t.header[c].c_str());
+  std::printf("\n");
+  const auto n = static_cast<index_t>(t.rows.size());
+  if (n <= table_whole) {
+    for (const auto& r : t.rows) print_row(r);
+    return;
+  }
+  for (index_t k = 0; k < table_edge; ++k) print_row(t.rows[static_cast<std::size_t>(k)]);
+  std::string where = "(--csv FILE writes every row)";
+  if (!csv.empty()) {
+    where = "(every row is in ";
+    where += csv;
+    where += ')';
+  }
+  std::printf("  ... %lld more wavefronts %s ...\n", static_cast<long long>(n - 2 * table_edge),
+              where.c_str());
+  for (index_t k = n - table_edge; k < n; ++k) print_row(t.rows[static_cast<std::size_t>(k)]);
+}
+
+// A one-field run file of the state, in the format of any other (docs/RUN_FILE.md).
+void export_state(const field_log_reader& log, const replayed_state& s, const std::string& out,
+                  const std::string& command_line) {
+  const auto occupancy = log.read_occupancy();
+  const auto activation = replayed_activation(log, s);
+  const auto weights = replayed_weights(log, s);
+  run_file_writer w(out, command_line);
+  // The writer takes cycles from the wavefronts it receives: K.
+  auto& fw = w.begin_field(log.field_name(), log.meta(), occupancy);
+  for (index_t k = 0; k < s.cycle; ++k) fw.on_wavefront(s.wavefront(k));
+  fw.finish(activation, weights);
+  w.commit();
+}
+
+int replay_command(const replay_args& a, const std::string& command_line) {
+  const std::string name = choose_field(a.file, a.field);
+  const field_log_reader log(a.file, name);
+  const field_meta& m = log.meta();
+  const auto axes = axis_names(m);
+  const index_t C = log.cycles();
+  if (a.cycle && *a.cycle > C) {
+    std::string msg = "--cycle ";
+    msg += std::to_string(*a.cycle);
+    msg += ": field '";
+    msg += name;
+    msg += "' of ";
+    msg += a.file;
+    msg += " has ";
+    msg += std::to_string(C);
+    msg += " wavefronts, expected 0 <= K <= ";
+    msg += std::to_string(C);
+    throw input_error(msg);
+  }
+  const index_t K = a.cycle.value_or(C);
+  // Only the first K wavefronts are read: the whole log without --cycle.
+  const replayed_state s = replay(log, K);
+
+  std::printf("wenn replay: %s, field %s: %s (%s), %s stepper, %lld wavefronts\n", a.file.c_str(),
+              name.c_str(), dims_text(m).c_str(), join(axes).c_str(), m.mode.c_str(),
+              static_cast<long long>(C));
+  if (!a.cycle) {
+    const table t = wavefront_table(log, s, axes);
+    std::printf(
+        "  at cycle %lld, the end of the log: %lld of %lld neurons active, bounding box %s\n",
+        static_cast<long long>(C), static_cast<long long>(s.active()),
+        static_cast<long long>(log.size()),
+        box_text(bounds_of(shape(m.dims), s.neurons), axes).c_str());
+    print_table(t, a.csv);
+    if (!a.csv.empty()) write_csv(t, a.csv);
+  } else {
+    const shape geometry(m.dims);
+    std::printf("  cycle        %lld of %lld%s\n", static_cast<long long>(K),
+                static_cast<long long>(C),
+                K == C   ? " (the end of the log)"
+                : K == 0 ? " (the resting field)"
+                         : "");
+    if (K == 0)
+      std::printf("  active       0 neurons\n");
+    else
+      std::printf("  active       %lld of %lld neurons (wavefronts 0..%lld; the last has %lld)\n",
+                  static_cast<long long>(s.active()), static_cast<long long>(log.size()),
+                  static_cast<long long>(K - 1), static_cast<long long>(s.wavefront(K - 1).size()));
+    const auto x = log.read_activation_at(s.neurons);
+    if (x.empty()) {
+      std::printf("  activation   0 everywhere\n");
+    } else {
+      const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+      std::printf("  activation   %d..%d on the active neurons, 0 elsewhere\n", *lo, *hi);
+    }
+    std::printf("  bounding box %s\n", box_text(bounds_of(geometry, s.neurons), axes).c_str());
+    if (!a.csv.empty()) {
+      write_csv(wavefront_table(log, s, axes), a.csv);
+      std::printf("  table        %lld rows (wavefronts 0..%lld) in %s\n",
+                  static_cast<long long>(K), static_cast<long long>(K - 1), a.csv.c_str());
+    }
+  }
+  if (!a.export_path.empty()) {
+    export_state(log, s, a.export_path, command_line);
+    std::printf("  exported     %s (field %s at cycle %lld)\n", a.export_path.c_str(), name.c_str(),
+                static_cast<long long>(K));
+  }
+  return exit_ok;
+}
+
+} // namespace
+
+command add_replay(CLI::App& app, const std::string& command_line) {
+  auto args = std::make_shared<replay_args>();
+  CLI::App* sub = app.add_subcommand(
+      "replay", "Rebuild a field from its run file, per wavefront or at one cycle");
+  sub->add_option("RUN.h5", args->file, "run file to read")->required();
+  sub->add_option("--field", args->field, "field to replay (default: the file's only field)");
+  sub->add_option("--cycle", args->cycle,
+                  "print the state at cycle K, after wavefronts 0..K-1 (0 = rest, C = equilibrium)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--csv", args->csv, "write the per-wavefront table to FILE (every row)");
+  sub->add_option("--export", args->export_path,
+                  "write the state at cycle K (default: C) as a one-field run file");
+  return [args, command_line] { return replay_command(*args, command_line); };
+}
+
+} // namespace wenn::cli

@@ -1,0 +1,262 @@
+// `wenn verify RUN.h5`: every field of the run file simulated again from what the file
+// stores (occupancy -> unit inhibitory input, goal -> unit excitatory input, dims,
+// periodic axes, neighbourhood order, stepper, threads) with the SAPF model, and
+// compared bit for bit: every wavefront in order, then the activations, then the
+// adapted weight slots. The first difference is reported (exit 4).
+//
+// The re-simulation gets a budget of C cycles (the file's wavefront count), so a file
+// that is a faithful state at cycle C short of the equilibrium (`wenn replay --export`)
+// verifies too; one more sweep cycle then tells which of the two the file holds, and
+// the "verified" line says so.
+#include "commands.hpp"
+#include "progress.hpp"
+
+#include "wenn/engine/errors.hpp"
+#include "wenn/engine/run_file.hpp"
+#include "wenn/engine/stepper.hpp"
+#include "wenn/sapf/setup.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+namespace wenn::cli {
+namespace {
+
+struct verify_args {
+  std::string file;
+};
+
+// Where a neuron is: "neuron 1234 (x=26, y=12)".
+class locator {
+public:
+  explicit locator(const field_meta& m) : geometry_(m.dims) {
+    std::stringstream ss(m.axes);
+    for (std::string a; std::getline(ss, a, ',');) axes_.push_back(a);
+    if (axes_.size() != m.dims.size()) {
+      axes_.clear();
+      for (std::size_t a = 0; a < m.dims.size(); ++a) axes_.push_back("a" + std::to_string(a));
+    }
+  }
+  std::string operator()(index_t i) const {
+    std::vector<index_t> c(axes_.size());
+    geometry_.coords(i, c);
+    std::string s = "neuron ";
+    s += std::to_string(i);
+    s += " (";
+    for (std::size_t a = 0; a < c.size(); ++a) {
+      if (a) s += ", ";
+      s += axes_[a];
+      s += '=';
+      s += std::to_string(c[a]);
+    }
+    s += ')';
+    return s;
+  }
+
+private:
+  shape geometry_;
+  std::vector<std::string> axes_;
+};
+
+// The file's field is broken (not merely different): exit 2, naming file and field.
+[[noreturn]] void bad_field(const std::string& file, const std::string& name,
+                            const std::string& what) {
+  std::string msg = file;
+  msg += ": /fields/";
+  msg += name;
+  msg += ": ";
+  msg += what;
+  throw run_file_error(msg);
+}
+
+// The first difference between the re-simulation (expected) and the file (found).
+std::optional<std::string> first_difference(const field_data& d, const wavefront_log& sim,
+                                            std::span<const std::int32_t> x,
+                                            std::span<const std::int8_t> w, const locator& at) {
+  const index_t C = d.meta.cycles;
+  for (index_t k = 0; k < C; ++k) {
+    const auto b = static_cast<std::size_t>(d.wavefront_offsets[static_cast<std::size_t>(k)]);
+    const auto e = static_cast<std::size_t>(d.wavefront_offsets[static_cast<std::size_t>(k) + 1]);
+    const std::span<const index_t> found(d.wavefront_neurons.data() + b, e - b);
+    std::string msg = "wavefront ";
+    msg += std::to_string(k);
+    msg += " (cycle ";
+    msg += std::to_string(k + 1);
+    msg += ")";
+    if (k >= sim.size()) {
+      msg += ": expected none (the simulation reaches equilibrium after ";
+      msg += std::to_string(sim.size());
+      msg += " wavefronts), found ";
+      msg += std::to_string(found.size());
+      msg += " neurons";
+      if (!found.empty()) {
+        msg += ", the first ";
+        msg += at(found[0]);
+      }
+      return msg;
+    }
+    const auto expected = sim.wavefront(k);
+    const std::size_t n = std::max(expected.size(), found.size());
+    for (std::size_t p = 0; p < n; ++p) {
+      if (p < expected.size() && p < found.size() && expected[p] == found[p]) continue;
+      msg += ", entry ";
+      msg += std::to_string(p);
+      msg += " (neurons[";
+      msg += std::to_string(b + p);
+      msg += "]): expected ";
+      msg += p < expected.size() ? at(expected[p]) : "the end of the wavefront";
+      msg += ", found ";
+      msg += p < found.size() ? at(found[p]) : "the end of the wavefront";
+      if (expected.size() != found.size()) {
+        msg += "; the wavefront has ";
+        msg += std::to_string(found.size());
+        msg += " neurons, expected ";
+        msg += std::to_string(expected.size());
+      }
+      return msg;
+    }
+  }
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (x[i] != d.activation[i]) {
+      std::string msg = "activation of ";
+      msg += at(static_cast<index_t>(i));
+      msg += ": expected ";
+      msg += std::to_string(x[i]);
+      msg += ", found ";
+      msg += std::to_string(d.activation[i]);
+      return msg;
+    }
+  for (std::size_t i = 0; i < w.size(); ++i)
+    if (w[i] != d.weights[i]) {
+      std::string msg = "weights (adapted slot) of ";
+      msg += at(static_cast<index_t>(i));
+      msg += ": expected ";
+      msg += std::to_string(w[i]);
+      msg += ", found ";
+      msg += std::to_string(d.weights[i]);
+      return msg;
+    }
+  return std::nullopt;
+}
+
+// Simulates one field again and compares; returns the exit code.
+int verify_field(const std::string& file, const std::string& name, const field_data& d) {
+  const field_meta& m = d.meta;
+  const auto rank = m.dims.size();
+  if (m.periodic.size() != rank) bad_field(file, name, "attribute 'periodic' does not fit 'dims'");
+  if (m.goal.size() != rank) bad_field(file, name, "attribute 'goal' does not fit 'dims'");
+  if (m.mode != "sweep" && m.mode != "event")
+    bad_field(file, name, "attribute 'mode' is '" + m.mode + "', expected sweep or event");
+  if (m.threads < 1 || m.threads > 4096)
+    bad_field(file, name, "attribute 'threads' is out of range");
+  std::optional<sapf::sapf_field> f;
+  index_t goal = 0;
+  try {
+    std::vector<bool> periodic;
+    for (const auto p : m.periodic) periodic.push_back(p != 0);
+    const shape geometry(m.dims, periodic);
+    if (!geometry.contains(m.goal)) bad_field(file, name, "the goal is outside the field");
+    goal = geometry.linear(m.goal);
+    f.emplace(geometry, static_cast<int>(
+                            std::clamp<std::int64_t>(m.neighbourhood_order, -1, max_neighbours)));
+  } catch (const input_error& e) {
+    bad_field(file, name, e.what());
+  }
+  const locator at(m);
+  const stepper_mode mode = m.mode == "event" ? stepper_mode::event : stepper_mode::sweep;
+  const execution_context ctx(static_cast<int>(m.threads));
+
+  sapf::map_cspace(*f, d.occupancy, goal);
+  index_t free_neurons = 0;
+  for (const auto o : d.occupancy) free_neurons += o ? 0 : 1;
+  progress_line progress(free_neurons);
+  wavefront_log sim;
+  run_options opt;
+  opt.mode = mode;
+  opt.max_cycles = m.cycles; // see the file comment
+  opt.sink = &sim;
+  opt.on_cycle = [&](const cycle_report& r) { return progress.update(r.wavefronts, r.active); };
+  const run_result r = run(*f, ctx, opt);
+  if (r.status == run_status::cancelled) {
+    std::fprintf(stderr, "\nwenn: interrupted while verifying field %s\n", name.c_str());
+    return exit_interrupted;
+  }
+
+  std::optional<std::string> diff;
+  if (m.neighbourhood != f->hood().describe()) {
+    diff = "attribute 'neighbourhood': expected '";
+    *diff += f->hood().describe();
+    *diff += "' (order ";
+    *diff += std::to_string(m.neighbourhood_order);
+    *diff += "), found '";
+    *diff += m.neighbourhood;
+    *diff += "'";
+  } else {
+    diff = first_difference(d, sim, f->activation(), adapted_slots(*f), at);
+  }
+  if (diff) {
+    std::fprintf(stderr, "wenn verify: %s: field %s differs from its re-simulation: %s\n",
+                 file.c_str(), name.c_str(), diff->c_str());
+    return exit_mismatch;
+  }
+
+  // Equilibrium or a state before it: one more cycle (the sweep stepper is right from
+  // any state; the event stepper's candidates start at the excited neurons).
+  wavefront_log next;
+  run_options more;
+  more.mode = stepper_mode::sweep;
+  more.max_cycles = 1;
+  more.sink = &next;
+  run(*f, ctx, more);
+  std::string state = "equilibrium";
+  if (next.size() > 0) {
+    state = "state at cycle ";
+    state += std::to_string(m.cycles);
+    state += ", before equilibrium (the next wavefront has ";
+    state += std::to_string(next.wavefront(0).size());
+    state += " neurons)";
+  }
+  std::string dims;
+  for (const auto v : m.dims) {
+    if (!dims.empty()) dims += " x ";
+    dims += std::to_string(v);
+  }
+  std::printf("verified: %s (%s, neighbourhood %s, %s stepper, %lld thread%s, %lld wavefronts, "
+              "%lld neurons active; %s)\n",
+              name.c_str(), dims.c_str(), m.neighbourhood.c_str(), m.mode.c_str(),
+              static_cast<long long>(m.threads), m.threads == 1 ? "" : "s",
+              static_cast<long long>(m.cycles), static_cast<long long>(r.active), state.c_str());
+  std::fflush(stdout);
+  return exit_ok;
+}
+
+int verify(const verify_args& a) {
+  const run_file_reader rd(a.file);
+  const auto names = rd.field_names();
+  if (names.empty()) {
+    std::string msg = a.file;
+    msg += ": the run file holds no field to verify";
+    throw run_file_error(msg);
+  }
+  for (const auto& name : names) {
+    const int code = verify_field(a.file, name, rd.read_field(name));
+    if (code != exit_ok) return code;
+  }
+  return exit_ok;
+}
+
+} // namespace
+
+command add_verify(CLI::App& app, const std::string&) {
+  auto args = std::make_shared<verify_args>();
+  CLI::App* sub = app.add_subcommand(
+      "verify", "Simulate every field of a run file again and compare it bit for bit");
+  sub->add_option("RUN.h5", args->file, "run file to verify")->required();
+  return [args] { return verify(*args); };
+}
+
+} // namespace wenn::cli
