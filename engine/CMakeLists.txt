@@ -3,6 +3,7 @@ add_library(wenn_engine
   src/neighbourhood.cpp
   src/execution.cpp
   src/run_file.cpp
+  src/replay.cpp
 )
 target_include_directories(wenn_engine PUBLIC include)
 target_link_libraries(wenn_engine

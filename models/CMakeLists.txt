@@ -1,2 +1,5 @@
 add_subdirectory(sapf)
 add_subdirectory(maps)
+add_subdirectory(geometry)
+add_subdirectory(scenario)
+add_subdirectory(planning)

@@ -12,13 +12,23 @@ wenn_test(test_shape engine/test_shape.cpp wenn_engine)
 wenn_test(test_neighbourhood engine/test_neighbourhood.cpp wenn_engine)
 wenn_test(test_steppers engine/test_steppers.cpp wenn_engine wenn_sapf)
 wenn_test(test_run_file engine/test_run_file.cpp wenn_engine wenn_sapf)
+wenn_test(test_replay engine/test_replay.cpp wenn_engine wenn_sapf)
 wenn_test(test_sapf models/sapf/test_sapf.cpp wenn_sapf)
 wenn_test(test_map_io models/maps/test_map_io.cpp wenn_maps)
 wenn_test(test_simulate_cli tools/test_simulate_cli.cpp wenn_engine wenn_sapf wenn_maps)
 target_compile_definitions(test_simulate_cli PRIVATE
   WENN_BINARY="$<TARGET_FILE:wenn>" WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_simulate_cli wenn)
+# hdf5 directly: the test writes a foreign file and one of another format version.
+wenn_test(test_replay_cli tools/test_replay_cli.cpp wenn_engine hdf5::hdf5)
+target_compile_definitions(test_replay_cli PRIVATE WENN_BINARY="$<TARGET_FILE:wenn>")
+add_dependencies(test_replay_cli wenn)
 
 # The h5py example of docs/RUN_FILE.md, run as written on a fresh run file.
 add_test(NAME run_file_doc_example
   COMMAND sh -c "$<TARGET_FILE:wenn> simulate --map ${PROJECT_SOURCE_DIR}/scenarios/maps/default.map --goal 8 8 --out ${CMAKE_CURRENT_BINARY_DIR}/doc_example.h5 > /dev/null && ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_doc_example.py ${PROJECT_SOURCE_DIR}/docs/RUN_FILE.md ${CMAKE_CURRENT_BINARY_DIR}/doc_example.h5")
+wenn_test(test_holonomic models/planning/test_holonomic.cpp wenn_planning)
+wenn_test(test_scenario models/scenario/test_scenario.cpp wenn_scenario)
+wenn_test(test_geometry models/geometry/test_geometry.cpp wenn_geometry)
+
+add_test(NAME viewer COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_viewer.py $<TARGET_FILE:wenn> ${PROJECT_SOURCE_DIR})

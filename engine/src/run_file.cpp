@@ -300,6 +300,7 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
   attr_string(g, "axes", meta.axes);
   attr_array<double>(g, "cell_size", meta.cell_size);
   attr_array<double>(g, "first_centre", meta.first_centre);
+  if (meta.fixed_theta) attr_scalar<double>(g, "fixed_theta", *meta.fixed_theta);
   std::vector<hsize_t> dims(meta.dims.begin(), meta.dims.end());
   dataset<std::uint8_t>(g, "occupancy", dims, occupancy, true);
   handle wf = group(g, "wavefronts");
@@ -495,6 +496,8 @@ field_data run_file_reader::read_field(const std::string& name) const {
   m.axes = impl_->read_string_attr(gg, "axes", where);
   m.cell_size = impl_->read_array_attr<double>(gg, "cell_size", where);
   m.first_centre = impl_->read_array_attr<double>(gg, "first_centre", where);
+  if (H5Aexists(gg, "fixed_theta") > 0)
+    m.fixed_theta = impl_->read_scalar_attr<double>(gg, "fixed_theta", where);
 
   std::int64_t n = 1;
   for (auto v : m.dims) n *= v;

@@ -13,11 +13,21 @@ inline constexpr int exit_ok = 0;
 inline constexpr int exit_internal = 1;
 inline constexpr int exit_bad_input = 2;
 inline constexpr int exit_no_path = 3;
+inline constexpr int exit_mismatch = 4; ///< `wenn verify`: the file differs from a re-run
 inline constexpr int exit_interrupted = 130;
 
 using command = std::function<int()>;
 
 /// `wenn simulate`: one field from an image map, written to a run file.
 command add_simulate(CLI::App& app, const std::string& command_line);
+
+/// `wenn replay`: a field's run rebuilt from its run file, without simulating.
+command add_replay(CLI::App& app, const std::string& command_line);
+
+/// `wenn verify`: every field of a run file simulated again and compared bit for bit.
+command add_verify(CLI::App& app, const std::string& command_line);
+
+/// `wenn plan`: holonomic paths for the robots of a scenario file.
+command add_plan(CLI::App& app, const std::string& command_line);
 
 } // namespace wenn::cli

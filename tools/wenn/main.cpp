@@ -22,6 +22,9 @@ int main(int argc, char** argv) {
   // Every subcommand registers itself here; add new ones as one line each.
   const std::vector<std::pair<std::string, command>> commands = {
       {"simulate", add_simulate(app, command_line)},
+      {"replay", add_replay(app, command_line)},
+      {"verify", add_verify(app, command_line)},
+      {"plan", add_plan(app, command_line)},
   };
 
   // CLI11 would only say "a subcommand is required" for a misspelt one.

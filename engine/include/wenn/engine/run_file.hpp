@@ -39,6 +39,8 @@ struct field_meta {
   std::string axes;        ///< e.g. "x,y" or "x,y,theta"
   std::vector<double> cell_size;
   std::vector<double> first_centre;
+  /// The one orientation of a 2-D planning field (radians), when it has one.
+  std::optional<double> fixed_theta;
 };
 
 class run_file_writer {

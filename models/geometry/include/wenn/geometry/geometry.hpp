@@ -1,0 +1,106 @@
+#pragma once
+// Polygons and configuration-space obstacles (section 4.2) for a polygonal robot among
+// polygonal obstacles, and their rasterisation into an occupancy grid, one layer per
+// orientation. Angles are radians here; the robot's reference point is its local origin.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace wenn::geometry {
+
+struct point {
+  double x = 0, y = 0;
+};
+
+/// A simple polygon: vertices in order (either orientation), not repeated at the end.
+using polygon = std::vector<point>;
+
+/// The robot's polygon given in its own frame, rotated by theta and moved to (x, y).
+polygon place(const polygon& local, double x, double y, double theta);
+
+/// Empty when p is a valid simple polygon (Boost.Geometry's validity: at least 3 distinct
+/// finite vertices, no self-intersection or spike, non-zero area); otherwise a short
+/// reason. convex_pieces, exact_collision_checker and rasterise throw
+/// std::invalid_argument with it; callers can check first to report a user's input.
+std::string polygon_problem(const polygon& p);
+
+/// Signed area (positive when counter-clockwise).
+double signed_area(const polygon& p);
+/// Convex and non-degenerate: every turn the same way (vertices where the boundary goes
+/// straight on are allowed), winding around once.
+bool is_convex(const polygon& p);
+/// Convex hull, counter-clockwise, no collinear points.
+polygon convex_hull(std::vector<point> pts);
+/// Convex pieces whose union is p, counter-clockwise, interiors disjoint: p itself, made
+/// counter-clockwise, when convex; otherwise from ear clipping and the Hertel-Mehlhorn
+/// merge, with p's vertices. For non-convex robots and obstacles, whose C-obstacle is the
+/// union of the pieces' C-obstacles. Throws std::invalid_argument when p is not simple.
+std::vector<polygon> convex_pieces(const polygon& p);
+
+/// The C-obstacle of a convex robot (local frame) at orientation theta and a convex
+/// obstacle: every reference-point position at which the robot touches the obstacle.
+/// Built from the type A (robot edge on obstacle vertex) and type B (robot vertex on
+/// obstacle edge) contacts of section 4.2, counter-clockwise, without repeated or
+/// collinear vertices. Either input orientation; throws std::invalid_argument when an
+/// input is not convex.
+polygon c_obstacle(const polygon& robot_local, double theta, const polygon& obstacle);
+
+/// Exact predicates (Boost.Geometry) on closed simple polygons of either orientation:
+/// touching counts.
+bool intersects(const polygon& a, const polygon& b);
+bool contains(const polygon& p, point q);
+
+struct workspace {
+  double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
+  std::vector<polygon> obstacles;
+};
+
+/// The one collision test that planners, the car-like converter and the coordination
+/// space share. Must be thread safe (const, no hidden state).
+class collision_checker {
+public:
+  virtual ~collision_checker() = default;
+  /// True when the robot at (x, y, theta) touches an obstacle or leaves the workspace
+  /// (the border is an obstacle).
+  virtual bool in_collision(double x, double y, double theta) const = 0;
+};
+
+/// Tests the placed robot polygon against every obstacle polygon (closed: touching is a
+/// collision) and the border (the robot must lie strictly inside the rectangle). Throws
+/// std::invalid_argument when the robot or an obstacle is not a simple polygon.
+class exact_collision_checker : public collision_checker {
+public:
+  exact_collision_checker(workspace ws, polygon robot_local);
+  bool in_collision(double x, double y, double theta) const override;
+
+private:
+  workspace ws_;                                       ///< obstacles stored counter-clockwise
+  polygon robot_;                                      ///< counter-clockwise, every vertex kept
+  std::vector<std::array<double, 4>> obstacle_bounds_; ///< xmin, xmax, ymin, ymax
+};
+
+/// A regular grid over (x, y, theta). Cell (i, j, k) is centred at
+/// (x0 + i * cell, y0 + j * cell, theta0 + k * dtheta).
+struct cspace_grid {
+  std::int64_t nx = 0, ny = 0, ntheta = 1;
+  double x0 = 0, y0 = 0, cell = 1;
+  double theta0 = 0, dtheta = 0;
+};
+
+/// Occupancy, C-order over [nx][ny][ntheta] (index (i * ny + j) * ntheta + k): 1 where
+/// the robot placed at the cell's centre touches an obstacle or the border, from the
+/// C-obstacles of its convex pieces. Agrees cell by cell with exact_collision_checker at
+/// the centres computed as above, theta0 + k * dtheta included (bit for bit at the
+/// border; at obstacles up to rounding on points exactly on a C-obstacle's boundary).
+std::vector<std::uint8_t> rasterise(const workspace& ws, const polygon& robot_local,
+                                    const cspace_grid& g);
+
+/// The protective layer of section 5.1.2 / 4.6.1: a configuration is free only if its
+/// neighbours are too. Grows the blocked cells `layers` times over the full
+/// neighbourhood of x, y (8) and, when ntheta > 1, theta (18, theta periodic).
+/// Neighbours off the x, y grid are ignored. Throws std::invalid_argument when the
+/// occupancy's size does not match the grid.
+void add_protective_layer(std::vector<std::uint8_t>& occupancy, const cspace_grid& g, int layers);
+
+} // namespace wenn::geometry

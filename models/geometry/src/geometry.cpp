@@ -1,0 +1,575 @@
+// Polygons, C-obstacles and the rasterised C-space of sections 4.2 and 4.6.1.
+//
+// Exact predicates (intersects, covered_by, validity) come from Boost.Geometry, which
+// sees our `polygon` (std::vector<point>) directly as an open counter-clockwise ring, so
+// a polygon that is already counter-clockwise is never copied. Functions that take
+// polygons of either orientation reverse a copy when needed.
+//
+// Convex decomposition is an ear-clipping triangulation followed by the Hertel–Mehlhorn
+// merge of triangles across diagonals. We chose that over CGAL's partitions because our
+// polygons are small (tens of vertices), the C-obstacle of a union is exact whatever the
+// pieces are (so optimality buys nothing but a few c_obstacle calls), and it keeps the
+// library to Boost headers: no GMP/MPFR and no CGAL compile times on a shared machine.
+#include "wenn/geometry/geometry.hpp"
+
+// Boost 1.74's is_valid trips GCC 12's -Wmaybe-uninitialized inside its rescale policy
+// (a false positive in Boost's own code); silenced for Boost's lines only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <boost/geometry.hpp>
+#include <boost/geometry/geometries/register/point.hpp>
+#pragma GCC diagnostic pop
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+BOOST_GEOMETRY_REGISTER_POINT_2D(wenn::geometry::point, double, boost::geometry::cs::cartesian, x,
+                                 y)
+
+// Our polygon, as Boost sees it: an open ring, counter-clockwise. Only ever handed to
+// Boost after orienting it.
+namespace boost::geometry::traits {
+template <>
+struct tag<wenn::geometry::polygon> {
+  using type = ring_tag;
+};
+template <>
+struct point_order<wenn::geometry::polygon> {
+  static const order_selector value = counterclockwise;
+};
+template <>
+struct closure<wenn::geometry::polygon> {
+  static const closure_selector value = open;
+};
+} // namespace boost::geometry::traits
+
+namespace wenn::geometry {
+namespace {
+
+namespace bg = boost::geometry;
+
+point operator-(point a, point b) {
+  return {a.x - b.x, a.y - b.y};
+}
+point operator+(point a, point b) {
+  return {a.x + b.x, a.y + b.y};
+}
+bool operator==(point a, point b) {
+  return a.x == b.x && a.y == b.y;
+}
+
+double cross(point a, point b) {
+  return a.x * b.y - a.y * b.x;
+}
+double dot(point a, point b) {
+  return a.x * b.x + a.y * b.y;
+}
+// Positive when a, b, c turn left.
+double turn(point a, point b, point c) {
+  return cross(b - a, c - b);
+}
+
+// The one rotation used everywhere (place, c_obstacle, the border test of rasterise),
+// so the rasterised border agrees with the exact checker to the last bit.
+point rotate(point p, double c, double s) {
+  return {c * p.x - s * p.y, s * p.x + c * p.y};
+}
+
+std::size_t next_index(std::size_t i, std::size_t n) {
+  return i + 1 == n ? 0 : i + 1;
+}
+std::size_t prev_index(std::size_t i, std::size_t n) {
+  return i == 0 ? n - 1 : i - 1;
+}
+
+// Consecutive repeated vertices (and a closing repeat of the first) removed.
+polygon without_duplicates(const polygon& p) {
+  polygon out;
+  out.reserve(p.size());
+  for (const point& v : p)
+    if (out.empty() || !(out.back() == v)) out.push_back(v);
+  while (out.size() > 1 && out.front() == out.back()) out.pop_back();
+  return out;
+}
+
+polygon counter_clockwise(polygon p) {
+  if (signed_area(p) < 0) std::reverse(p.begin(), p.end());
+  return p;
+}
+
+// Vertices where the boundary goes straight on removed (the shape is unchanged);
+// repeated until none is left, since removing one can straighten its neighbour.
+polygon without_straight_vertices(polygon p) {
+  std::size_t i = 0, unchanged = 0;
+  while (p.size() >= 3 && unchanged < p.size()) {
+    const std::size_t n = p.size();
+    i %= n;
+    const point a = p[prev_index(i, n)], b = p[i], c = p[next_index(i, n)];
+    if (turn(a, b, c) == 0 && dot(b - a, c - b) >= 0) {
+      p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));
+      unchanged = 0; // slot i now holds the next vertex; the previous one is seen again
+    } else {
+      ++i;
+      ++unchanged;
+    }
+  }
+  return p;
+}
+
+// Counter-clockwise, no duplicates, no straight vertices: what the algorithms below
+// assume.
+polygon normalised(const polygon& p) {
+  return without_straight_vertices(counter_clockwise(without_duplicates(p)));
+}
+
+void require_valid(const polygon& p, const char* what) {
+  const std::string problem = polygon_problem(p);
+  if (problem.empty()) return;
+  std::string message = what;
+  message += ": ";
+  message += problem;
+  throw std::invalid_argument(message);
+}
+
+// ---- Convex decomposition -------------------------------------------------------------
+
+bool in_closed_triangle(point q, point a, point b, point c) {
+  return turn(a, b, q) >= 0 && turn(b, c, q) >= 0 && turn(c, a, q) >= 0;
+}
+
+struct triangulation {
+  std::vector<std::vector<std::size_t>> pieces; // vertex indices, counter-clockwise
+  std::vector<std::pair<std::size_t, std::size_t>> diagonals;
+};
+
+// Ear clipping of a normalised simple polygon. An ear is a convex vertex whose triangle
+// holds no other remaining vertex (closed, so a diagonal may not graze a vertex either).
+// Clipping can leave a vertex on the straight line between its new neighbours; such a
+// vertex adds nothing to the remaining polygon and is dropped without a triangle.
+triangulation ear_clip(const polygon& p) {
+  triangulation out;
+  std::vector<std::size_t> ring(p.size());
+  for (std::size_t i = 0; i < ring.size(); ++i) ring[i] = i;
+  std::size_t start = 0; // resume the search near the last ear: fewer rescans
+  while (ring.size() > 3) {
+    const std::size_t n = ring.size();
+    std::size_t chosen = n;
+    bool straight = false;
+    double best_turn = 0;
+    std::size_t best = n;
+    for (std::size_t step = 0; step < n && chosen == n; ++step) {
+      const std::size_t t = (start + step) % n;
+      const point a = p[ring[prev_index(t, n)]], b = p[ring[t]], c = p[ring[next_index(t, n)]];
+      const double tb = turn(a, b, c);
+      if (tb == 0 && dot(b - a, c - b) > 0) {
+        chosen = t;
+        straight = true;
+        break;
+      }
+      if (tb <= 0) continue;
+      if (tb > best_turn) best_turn = tb, best = t;
+      bool empty = true;
+      for (std::size_t u = 0; u < n && empty; ++u) {
+        if (u == t || u == prev_index(t, n) || u == next_index(t, n)) continue;
+        if (in_closed_triangle(p[ring[u]], a, b, c)) empty = false;
+      }
+      if (empty) chosen = t;
+    }
+    // A simple polygon always has an ear; only rounding on a near-degenerate polygon can
+    // hide all of them. Clipping the sharpest convex vertex then keeps us going.
+    if (chosen == n) chosen = best;
+    if (chosen == n) throw std::invalid_argument("convex_pieces: polygon has no convex vertex");
+    const std::size_t a = ring[prev_index(chosen, n)], b = ring[chosen],
+                      c = ring[next_index(chosen, n)];
+    if (!straight) {
+      out.pieces.push_back({a, b, c});
+      out.diagonals.emplace_back(a, c);
+    }
+    ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(chosen));
+    start = chosen == 0 ? 0 : chosen - 1;
+  }
+  if (turn(p[ring[0]], p[ring[1]], p[ring[2]]) > 0) out.pieces.push_back(ring);
+  return out;
+}
+
+// Position of the directed edge a -> b in piece `v`, or v.size() when absent.
+std::size_t find_edge(const std::vector<std::size_t>& v, std::size_t a, std::size_t b) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (v[i] == a && v[next_index(i, v.size())] == b) return i;
+  return v.size();
+}
+
+// Hertel–Mehlhorn: drop every diagonal whose removal leaves both of its ends convex.
+// The result has at most four times the minimum number of convex pieces.
+std::vector<std::vector<std::size_t>> merge_pieces(const polygon& p, triangulation t) {
+  auto& pieces = t.pieces;
+  std::vector<bool> alive(pieces.size(), true);
+  for (const auto& [a, b] : t.diagonals) {
+    std::size_t pi = pieces.size(), qi = pieces.size(), pe = 0, qe = 0;
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      if (!alive[k]) continue;
+      const std::size_t e1 = find_edge(pieces[k], a, b);
+      if (e1 < pieces[k].size()) pi = k, pe = e1;
+      const std::size_t e2 = find_edge(pieces[k], b, a);
+      if (e2 < pieces[k].size()) qi = k, qe = e2;
+    }
+    if (pi == pieces.size() || qi == pieces.size() || pi == qi) continue;
+    // The piece on the left of a -> b runs ... a b ..., the one on the right ... b a ...;
+    // merged: b (rest of left) a (rest of right).
+    const auto& left = pieces[pi];
+    const auto& right = pieces[qi];
+    std::vector<std::size_t> merged;
+    merged.reserve(left.size() + right.size() - 2);
+    for (std::size_t k = 0; k < left.size(); ++k)
+      merged.push_back(left[(pe + 1 + k) % left.size()]);
+    for (std::size_t k = 0; k + 2 < right.size(); ++k)
+      merged.push_back(right[(qe + 2 + k) % right.size()]);
+    const std::size_t m = merged.size(), at_a = left.size() - 1;
+    auto convex_at = [&](std::size_t i) {
+      return turn(p[merged[prev_index(i, m)]], p[merged[i]], p[merged[next_index(i, m)]]) >= 0;
+    };
+    if (!convex_at(0) || !convex_at(at_a)) continue;
+    pieces[pi] = std::move(merged);
+    alive[qi] = false;
+  }
+  std::vector<std::vector<std::size_t>> out;
+  for (std::size_t k = 0; k < pieces.size(); ++k)
+    if (alive[k]) out.push_back(std::move(pieces[k]));
+  return out;
+}
+
+// ---- Rasterisation helpers ------------------------------------------------------------
+
+struct bounds {
+  double xmin, xmax, ymin, ymax;
+};
+
+bounds bounds_of(const polygon& p) {
+  bounds b{p[0].x, p[0].x, p[0].y, p[0].y};
+  for (const point& v : p) {
+    b.xmin = std::min(b.xmin, v.x);
+    b.xmax = std::max(b.xmax, v.x);
+    b.ymin = std::min(b.ymin, v.y);
+    b.ymax = std::max(b.ymax, v.y);
+  }
+  return b;
+}
+
+// Cell indices whose centres v0 + i * step may lie in [lo, hi], widened by one cell each
+// side so rounding in the division never loses a centre on the boundary. Empty when
+// first > last.
+std::pair<std::int64_t, std::int64_t> index_range(double lo, double hi, double v0, double step,
+                                                  std::int64_t n) {
+  const double first = std::max(0.0, std::floor((lo - v0) / step) - 1);
+  const double last = std::min(static_cast<double>(n - 1), std::ceil((hi - v0) / step) + 1);
+  if (!(first <= last)) return {1, 0};
+  return {static_cast<std::int64_t>(first), static_cast<std::int64_t>(last)};
+}
+
+} // namespace
+
+// ---- Basics ---------------------------------------------------------------------------
+
+// Section 4.6.1: the configuration (x, y, theta) puts the reference point at (x, y) and
+// turns the robot by theta about it.
+polygon place(const polygon& local, double x, double y, double theta) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  polygon out;
+  out.reserve(local.size());
+  for (const point& p : local) {
+    const point r = rotate(p, c, s);
+    out.push_back({x + r.x, y + r.y});
+  }
+  return out;
+}
+
+double signed_area(const polygon& p) {
+  // Relative to the first vertex: less cancellation far from the origin.
+  double twice = 0;
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) twice += cross(p[i] - p[0], p[i + 1] - p[0]);
+  return 0.5 * twice;
+}
+
+// Convex: every turn goes the same way (straight vertices allowed, reversals not) and the
+// boundary winds around once, which rules out stars such as the pentagram.
+bool is_convex(const polygon& p) {
+  const polygon q = without_duplicates(p);
+  const std::size_t n = q.size();
+  if (n < 3) return false;
+  int sign = 0;
+  double winding = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const point e1 = q[i] - q[prev_index(i, n)], e2 = q[next_index(i, n)] - q[i];
+    const double t = cross(e1, e2);
+    if (t == 0 && dot(e1, e2) < 0) return false;
+    const int s = (t > 0) - (t < 0);
+    if (s != 0) {
+      if (sign != 0 && s != sign) return false;
+      sign = s;
+    }
+    winding += std::atan2(t, dot(e1, e2));
+  }
+  // The winding is a multiple of 2 pi; anything but +-1 turns is a star or degenerate.
+  return sign != 0 && std::abs(std::abs(winding) - 2 * std::numbers::pi) < 1.0;
+}
+
+// Andrew's monotone chain.
+polygon convex_hull(std::vector<point> pts) {
+  std::sort(pts.begin(), pts.end(),
+            [](point a, point b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  pts.erase(std::unique(pts.begin(), pts.end(), [](point a, point b) { return a == b; }),
+            pts.end());
+  if (pts.size() < 3) return pts;
+  polygon hull(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) { // lower chain
+    while (k >= 2 && turn(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) { // upper chain
+    while (k >= lower && turn(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  hull.resize(k - 1); // the last point repeats the first
+  return hull;
+}
+
+std::string polygon_problem(const polygon& p) {
+  for (const point& v : p)
+    if (!std::isfinite(v.x) || !std::isfinite(v.y)) return "a vertex is not a finite number";
+  const polygon q = counter_clockwise(without_duplicates(p));
+  if (q.size() < 3) return "fewer than 3 distinct vertices";
+  std::string message;
+  if (!bg::is_valid(q, message)) return message;
+  if (!(signed_area(q) > 0)) return "zero area";
+  return {};
+}
+
+std::vector<polygon> convex_pieces(const polygon& p) {
+  require_valid(p, "convex_pieces");
+  if (is_convex(p)) return {counter_clockwise(p)};
+  const polygon q = normalised(p);
+  std::vector<polygon> out;
+  for (const auto& piece : merge_pieces(q, ear_clip(q))) {
+    polygon v;
+    v.reserve(piece.size());
+    for (std::size_t i : piece) v.push_back(q[i]);
+    out.push_back(without_straight_vertices(std::move(v)));
+  }
+  return out;
+}
+
+// ---- C-obstacles (section 4.2) --------------------------------------------------------
+
+// obstacle ⊕ (−R(theta)·robot): the reference point q touches the obstacle iff
+// q + R·r = o for some robot point r and obstacle point o. Its boundary is traced by the
+// robot sliding around the obstacle in contact. Both boundaries are walked
+// counter-clockwise from their lowest (then leftmost) vertex, whose sum is the lowest
+// vertex of the C-obstacle, taking at each step the edge of smaller direction angle.
+polygon c_obstacle(const polygon& robot_local, double theta, const polygon& obstacle) {
+  if (!is_convex(robot_local)) throw std::invalid_argument("c_obstacle: robot is not convex");
+  if (!is_convex(obstacle)) throw std::invalid_argument("c_obstacle: obstacle is not convex");
+  const double c = std::cos(theta), s = std::sin(theta);
+  polygon reflected;
+  reflected.reserve(robot_local.size());
+  for (const point& r : robot_local) {
+    const point v = rotate(r, c, s);
+    reflected.push_back({-v.x, -v.y});
+  }
+  const polygon obs = normalised(obstacle), rob = normalised(reflected);
+  auto lowest = [](const polygon& v) {
+    return static_cast<std::size_t>(
+        std::min_element(v.begin(), v.end(),
+                         [](point a, point b) { return a.y < b.y || (a.y == b.y && a.x < b.x); }) -
+        v.begin());
+  };
+  const std::size_t n = obs.size(), m = rob.size(), obs_start = lowest(obs),
+                    rob_start = lowest(rob);
+  auto obs_at = [&](std::size_t i) { return obs[(obs_start + i) % n]; };
+  auto rob_at = [&](std::size_t j) { return rob[(rob_start + j) % m]; };
+  polygon out;
+  out.reserve(n + m);
+  std::size_t i = 0, j = 0;
+  // Edge angles rise from [0, pi) to below 2 pi on both walks, and the two current edges
+  // are always less than pi apart, so the sign of their cross product orders them.
+  while (i < n || j < m) {
+    out.push_back(obs_at(i) + rob_at(j));
+    if (i == n) {
+      ++j;
+      continue;
+    }
+    if (j == m) {
+      ++i;
+      continue;
+    }
+    const double order = cross(obs_at(i + 1) - obs_at(i), rob_at(j + 1) - rob_at(j));
+    // Type B contact: a robot vertex slides along this obstacle edge.
+    if (order >= 0) ++i;
+    // Type A contact: this robot edge slides over an obstacle vertex. (Parallel edges,
+    // order == 0, are both at once: the robot edge lies flush on the obstacle edge.)
+    if (order <= 0) ++j;
+  }
+  return without_straight_vertices(without_duplicates(out));
+}
+
+// ---- Predicates -----------------------------------------------------------------------
+
+bool intersects(const polygon& a, const polygon& b) {
+  return bg::intersects(counter_clockwise(a), counter_clockwise(b));
+}
+
+bool contains(const polygon& p, point q) {
+  return bg::covered_by(q, counter_clockwise(p));
+}
+
+// ---- The exact checker ----------------------------------------------------------------
+
+// Stored counter-clockwise so Boost sees them as rings without copies. The robot keeps
+// all its vertices (only reversed, never thinned): rasterise's border test takes the
+// extremes over the same vertices and must agree bit for bit.
+exact_collision_checker::exact_collision_checker(workspace ws, polygon robot_local)
+    : ws_(std::move(ws)), robot_(std::move(robot_local)) {
+  require_valid(robot_, "exact_collision_checker: robot");
+  for (const polygon& o : ws_.obstacles) require_valid(o, "exact_collision_checker: obstacle");
+  robot_ = counter_clockwise(robot_);
+  for (polygon& o : ws_.obstacles) {
+    o = counter_clockwise(o);
+    const bounds b = bounds_of(o);
+    obstacle_bounds_.push_back({b.xmin, b.xmax, b.ymin, b.ymax});
+  }
+}
+
+bool exact_collision_checker::in_collision(double x, double y, double theta) const {
+  const polygon placed = place(robot_, x, y, theta);
+  // The border is an obstacle (section 5.1.2, the workspace bounds): the robot must lie strictly
+  // inside the rectangle. The rectangle is convex, so checking the vertices is exact.
+  const bounds r = bounds_of(placed);
+  if (r.xmin <= ws_.xmin || r.xmax >= ws_.xmax || r.ymin <= ws_.ymin || r.ymax >= ws_.ymax)
+    return true;
+  for (std::size_t k = 0; k < ws_.obstacles.size(); ++k) {
+    const auto& o = obstacle_bounds_[k];
+    // Disjoint boxes (strictly) mean disjoint polygons: skip Boost.
+    if (r.xmax < o[0] || r.xmin > o[1] || r.ymax < o[2] || r.ymin > o[3]) continue;
+    if (bg::intersects(placed, ws_.obstacles[k])) return true;
+  }
+  return false;
+}
+
+// ---- Rasterisation (section 4.6.1) ----------------------------------------------------
+
+std::vector<std::uint8_t> rasterise(const workspace& ws, const polygon& robot_local,
+                                    const cspace_grid& g) {
+  if (g.nx < 0 || g.ny < 0 || g.ntheta < 1)
+    throw std::invalid_argument("rasterise: grid needs nx, ny >= 0 and ntheta >= 1");
+  if (!(g.cell > 0) || !std::isfinite(g.cell) || !std::isfinite(g.x0) || !std::isfinite(g.y0) ||
+      !std::isfinite(g.theta0) || !std::isfinite(g.dtheta))
+    throw std::invalid_argument("rasterise: grid needs a positive cell and finite origins");
+  require_valid(robot_local, "rasterise: robot");
+  const auto nx = g.nx, ny = g.ny, nt = g.ntheta;
+  std::vector<std::uint8_t> occ(static_cast<std::size_t>(nx * ny * nt), 0);
+  if (occ.empty()) return occ;
+
+  // The union of piece-by-piece C-obstacles is the C-obstacle of the unions.
+  const std::vector<polygon> robot_pieces = convex_pieces(robot_local);
+  std::vector<polygon> obstacle_pieces;
+  for (const polygon& o : ws.obstacles) {
+    require_valid(o, "rasterise: obstacle");
+    for (polygon& piece : convex_pieces(o)) obstacle_pieces.push_back(std::move(piece));
+  }
+
+  auto cell_x = [&](std::int64_t i) { return g.x0 + static_cast<double>(i) * g.cell; };
+  auto cell_y = [&](std::int64_t j) { return g.y0 + static_cast<double>(j) * g.cell; };
+  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return static_cast<std::size_t>((i * ny + j) * nt + k);
+  };
+
+  for (std::int64_t k = 0; k < nt; ++k) {
+    const double theta = g.theta0 + static_cast<double>(k) * g.dtheta;
+    const double c = std::cos(theta), s = std::sin(theta);
+
+    // The border: the robot touches or crosses it iff the reference point lies outside
+    // the workspace shrunk by the rotated robot's extent. Written as x + min_x(R r) <=
+    // xmin, the very sums the exact checker compares, so both agree to the bit.
+    bounds ext{0, 0, 0, 0};
+    for (std::size_t v = 0; v < robot_local.size(); ++v) {
+      const point r = rotate(robot_local[v], c, s);
+      if (v == 0) ext = {r.x, r.x, r.y, r.y};
+      ext = {std::min(ext.xmin, r.x), std::max(ext.xmax, r.x), std::min(ext.ymin, r.y),
+             std::max(ext.ymax, r.y)};
+    }
+    for (std::int64_t i = 0; i < nx; ++i) {
+      const double x = cell_x(i);
+      const bool out_x = x + ext.xmin <= ws.xmin || x + ext.xmax >= ws.xmax;
+      for (std::int64_t j = 0; j < ny; ++j) {
+        const double y = cell_y(j);
+        if (out_x || y + ext.ymin <= ws.ymin || y + ext.ymax >= ws.ymax) occ[at(i, j, k)] = 1;
+      }
+    }
+
+    // Section 4.6.1: the C-obstacles of this orientation, drawn and filled.
+    for (const polygon& rp : robot_pieces) {
+      for (const polygon& op : obstacle_pieces) {
+        const polygon cob = c_obstacle(rp, theta, op); // counter-clockwise: a Boost ring
+        const bounds b = bounds_of(cob);
+        const auto [i0, i1] = index_range(b.xmin, b.xmax, g.x0, g.cell, nx);
+        const auto [j0, j1] = index_range(b.ymin, b.ymax, g.y0, g.cell, ny);
+        for (std::int64_t i = i0; i <= i1; ++i) {
+          for (std::int64_t j = j0; j <= j1; ++j) {
+            std::uint8_t& cell = occ[at(i, j, k)];
+            if (cell == 0 && bg::covered_by(point{cell_x(i), cell_y(j)}, cob)) cell = 1;
+          }
+        }
+      }
+    }
+  }
+  return occ;
+}
+
+// ---- Protective layer (sections 4.6.1, 5.1.2) -----------------------------------------
+
+void add_protective_layer(std::vector<std::uint8_t>& occupancy, const cspace_grid& g, int layers) {
+  const auto nx = g.nx, ny = g.ny, nt = g.ntheta;
+  if (nx < 0 || ny < 0 || nt < 1 || occupancy.size() != static_cast<std::size_t>(nx * ny * nt))
+    throw std::invalid_argument("add_protective_layer: occupancy does not match the grid");
+  if (layers <= 0) return;
+  // The full neighbourhood of the planner (section 4.6.1): 8 in the plane; with theta,
+  // the 18 offsets that change one or two coordinates.
+  std::vector<std::array<std::int64_t, 3>> offsets;
+  const std::int64_t dk_max = nt > 1 ? 1 : 0;
+  for (std::int64_t di = -1; di <= 1; ++di)
+    for (std::int64_t dj = -1; dj <= 1; ++dj)
+      for (std::int64_t dk = -dk_max; dk <= dk_max; ++dk) {
+        const int nonzero = (di != 0) + (dj != 0) + (dk != 0);
+        if (nonzero == 1 || nonzero == 2) offsets.push_back({di, dj, dk});
+      }
+  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return static_cast<std::size_t>((i * ny + j) * nt + k);
+  };
+  std::vector<std::uint8_t> before;
+  for (int layer = 0; layer < layers; ++layer) {
+    before = occupancy; // each layer grows from the previous one only
+    for (std::int64_t i = 0; i < nx; ++i)
+      for (std::int64_t j = 0; j < ny; ++j)
+        for (std::int64_t k = 0; k < nt; ++k) {
+          if (before[at(i, j, k)] != 0) continue;
+          for (const auto& [di, dj, dk] : offsets) {
+            const std::int64_t ii = i + di, jj = j + dj, kk = (k + dk + nt) % nt;
+            // Off the x, y grid: ignored, rasterise has already made the border an
+            // obstacle. Theta is periodic.
+            if (ii < 0 || ii >= nx || jj < 0 || jj >= ny) continue;
+            if (before[at(ii, jj, kk)] != 0) {
+              occupancy[at(i, j, k)] = 1;
+              break;
+            }
+          }
+        }
+  }
+}
+
+} // namespace wenn::geometry

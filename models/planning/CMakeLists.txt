@@ -1,0 +1,4 @@
+# Planning on the simulated field: C-space to WENN, steepest descent, paths.
+add_library(wenn_planning src/holonomic.cpp)
+target_include_directories(wenn_planning PUBLIC include)
+target_link_libraries(wenn_planning PUBLIC wenn_engine wenn_sapf wenn_geometry wenn_scenario wenn_warnings)

@@ -1,0 +1,58 @@
+#pragma once
+// The holonomic planner of sections 4.6.1 and 5.1: a scenario's C-space, rasterised
+// at its resolution (one layer per orientation, theta periodic), mapped onto a SAPF
+// WENN (C-obstacles inhibited, the goal excited), and the path of steepest descent
+// over the equilibrium activations from the start's cell to the goal's.
+#include "wenn/engine/stepper.hpp"
+#include "wenn/geometry/geometry.hpp"
+#include "wenn/scenario/scenario.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace wenn::planning {
+
+/// A configuration snapped to its grid cell.
+struct snapped_pose {
+  std::vector<index_t> coords;    ///< grid coordinates (x, y[, theta])
+  index_t cell = 0;               ///< C-order linear index
+  double x = 0, y = 0, theta = 0; ///< the cell centre (theta in radians)
+  double moved = 0;               ///< distance in world units from the pose as given
+  double turned_degrees = 0;      ///< |theta change|, degrees, in (-180, 180]
+};
+
+/// The discretised C-space of one robot of a scenario.
+struct cspace {
+  geometry::cspace_grid grid;
+  shape field_shape;                   ///< [nx, ny] or [nx, ny, ntheta], theta periodic
+  std::vector<std::uint8_t> occupancy; ///< 1 = C-obstacle (protective layer included)
+  geometry::workspace workspace;
+  geometry::polygon robot; ///< in the robot's own frame
+  snapped_pose start, goal;
+  bool start_free = false, goal_free = false;
+  int neighbourhood = 2; ///< K of the field
+
+  bool three_d() const { return field_shape.rank() == 3; }
+};
+
+/// Builds robot `robot`'s C-space: the workspace's obstacles and border, the robot's
+/// polygon, the grid of the scenario's settings, the protective layer; snaps start and
+/// goal. Throws input_error (with the scenario's file and line) on impossible settings.
+cspace build_cspace(const scenario::scenario& sc, std::size_t robot);
+
+/// The path of steepest descent (section 3.3, Figure 3.4) from `start` over an
+/// equilibrium field: each step goes to the neighbour with the smallest non-zero
+/// activation (the first in slot order on a tie) until the activation-1 goal. Uses the
+/// neighbourhood of order max(k, 2) (capped at the rank): the full neighbourhood of
+/// section 4.6.1, 8 neighbours in 2-D and 18 in 3-D. Empty when start is inactive.
+std::vector<index_t> descend(const shape& s, std::span<const std::int32_t> activation,
+                             index_t start, int k);
+
+/// World configurations of path cells, K x 3 rows of x, y, theta (radians, [0, 2 pi)).
+std::vector<double> to_world(const cspace& cs, std::span<const index_t> cells);
+
+/// Path length in world units: the sum of the x-y distances between successive rows.
+double path_length(std::span<const double> rows);
+
+} // namespace wenn::planning

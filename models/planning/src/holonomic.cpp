@@ -1,0 +1,152 @@
+#include "wenn/planning/holonomic.hpp"
+
+#include "wenn/engine/errors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace wenn::planning {
+namespace {
+
+constexpr double two_pi = 2.0 * std::numbers::pi;
+
+double wrap_angle(double a) {
+  a = std::fmod(a, two_pi);
+  return a < 0 ? a + two_pi : a;
+}
+
+geometry::polygon to_polygon(const scenario::shape_spec& s) {
+  geometry::polygon p;
+  for (const auto& v : s.vertices) p.push_back({v.x, v.y});
+  return p;
+}
+
+snapped_pose snap(const cspace& cs, const scenario::pose& p) {
+  const auto& g = cs.grid;
+  snapped_pose s;
+  auto nearest = [](double v, double v0, double step, index_t n) {
+    const auto i = static_cast<index_t>(std::llround((v - v0) / step));
+    return std::clamp<index_t>(i, 0, n - 1);
+  };
+  const index_t i = nearest(p.x, g.x0, g.cell, g.nx);
+  const index_t j = nearest(p.y, g.y0, g.cell, g.ny);
+  s.x = g.x0 + static_cast<double>(i) * g.cell;
+  s.y = g.y0 + static_cast<double>(j) * g.cell;
+  s.coords = {i, j};
+  const double theta = p.theta_degrees * std::numbers::pi / 180.0;
+  if (cs.three_d()) {
+    index_t k =
+        static_cast<index_t>(std::llround(wrap_angle(theta - g.theta0) / g.dtheta)) % g.ntheta;
+    s.coords.push_back(k);
+    s.theta = wrap_angle(g.theta0 + static_cast<double>(k) * g.dtheta);
+  } else {
+    s.theta = wrap_angle(g.theta0);
+  }
+  s.cell = cs.field_shape.linear(s.coords);
+  s.moved = std::hypot(s.x - p.x, s.y - p.y);
+  double turn = std::remainder(s.theta - theta, two_pi) * 180.0 / std::numbers::pi;
+  s.turned_degrees = std::abs(turn) < 1e-9 ? 0.0 : turn;
+  return s;
+}
+
+} // namespace
+
+cspace build_cspace(const scenario::scenario& sc, std::size_t robot) {
+  if (robot >= sc.robots.size()) throw logic_error("robot index out of range");
+  const auto& st = sc.settings;
+  cspace cs{geometry::cspace_grid{}, shape({1}), {}, {}, {}, {}, {}, false, false,
+            st.neighbourhood};
+  cs.workspace = {sc.xmin, sc.xmax, sc.ymin, sc.ymax, {}};
+  for (const auto& o : sc.obstacles) cs.workspace.obstacles.push_back(to_polygon(o));
+  cs.robot = to_polygon(sc.robots[robot]);
+
+  // Cells exist only inside the workspace and tile it (the parser checked that).
+  auto& g = cs.grid;
+  g.cell = st.resolution;
+  g.nx = static_cast<index_t>(std::llround((sc.xmax - sc.xmin) / st.resolution));
+  g.ny = static_cast<index_t>(std::llround((sc.ymax - sc.ymin) / st.resolution));
+  g.x0 = sc.xmin + 0.5 * st.resolution;
+  g.y0 = sc.ymin + 0.5 * st.resolution;
+  g.ntheta = st.orientations;
+  if (st.orientations == 1) {
+    // A fixed orientation: the start's (section 5.1.2, case 2).
+    g.theta0 = wrap_angle(sc.starts[robot].theta_degrees * std::numbers::pi / 180.0);
+    g.dtheta = 0;
+    cs.field_shape = shape({g.nx, g.ny});
+  } else {
+    // A periodic axis of 2 cells would make a neuron its own -1 and +1 neighbour.
+    if (st.orientations < 3)
+      throw input_error(sc.source + ": orientations " + std::to_string(st.orientations) +
+                        ": expected 1 (a fixed orientation) or at least 3");
+    g.theta0 = 0;
+    g.dtheta = two_pi / static_cast<double>(st.orientations);
+    cs.field_shape = shape({g.nx, g.ny, g.ntheta}, {false, false, true});
+  }
+  if (cs.neighbourhood > cs.field_shape.rank())
+    throw input_error(sc.source + ": neighbourhood " + std::to_string(cs.neighbourhood) +
+                      " needs a field of rank " + std::to_string(cs.neighbourhood) +
+                      " or more, this one has " + std::to_string(cs.field_shape.rank()));
+
+  cs.occupancy = geometry::rasterise(cs.workspace, cs.robot, g);
+  geometry::add_protective_layer(cs.occupancy, g, st.protective_layer);
+
+  cs.start = snap(cs, sc.starts[robot]);
+  cs.goal = snap(cs, sc.goals[robot]);
+  cs.start_free = cs.occupancy[static_cast<std::size_t>(cs.start.cell)] == 0;
+  cs.goal_free = cs.occupancy[static_cast<std::size_t>(cs.goal.cell)] == 0;
+  return cs;
+}
+
+std::vector<index_t> descend(const shape& s, std::span<const std::int32_t> activation,
+                             index_t start, int k) {
+  std::vector<index_t> path;
+  if (activation[static_cast<std::size_t>(start)] <= 0) return path;
+  const neighbourhood hood(s, std::min(std::max(k, 2), s.rank()));
+  std::vector<index_t> c(static_cast<std::size_t>(s.rank()));
+  index_t at = start;
+  path.push_back(at);
+  // The SAPF has no local minima (section 3.3): each step lowers the activation by at
+  // least one, so this ends at the goal after at most activation[start] - 1 steps.
+  while (activation[static_cast<std::size_t>(at)] > 1) {
+    s.coords(at, c);
+    index_t best = -1;
+    std::int32_t best_x = activation[static_cast<std::size_t>(at)];
+    for (int slot = 0; slot < hood.size(); ++slot) {
+      const index_t j = hood.neighbour(s, c, slot);
+      if (j < 0) continue;
+      const std::int32_t xj = activation[static_cast<std::size_t>(j)];
+      if (xj > 0 && xj < best_x) {
+        best = j;
+        best_x = xj;
+      }
+    }
+    if (best < 0) throw logic_error("steepest descent found a local minimum");
+    at = best;
+    path.push_back(at);
+  }
+  return path;
+}
+
+std::vector<double> to_world(const cspace& cs, std::span<const index_t> cells) {
+  std::vector<double> rows;
+  std::vector<index_t> c(static_cast<std::size_t>(cs.field_shape.rank()));
+  const auto& g = cs.grid;
+  for (const index_t i : cells) {
+    cs.field_shape.coords(i, c);
+    rows.push_back(g.x0 + static_cast<double>(c[0]) * g.cell);
+    rows.push_back(g.y0 + static_cast<double>(c[1]) * g.cell);
+    rows.push_back(cs.three_d() ? wrap_angle(g.theta0 + static_cast<double>(c[2]) * g.dtheta)
+                                : wrap_angle(g.theta0));
+  }
+  return rows;
+}
+
+double path_length(std::span<const double> rows) {
+  double len = 0;
+  for (std::size_t r = 3; r + 2 < rows.size(); r += 3)
+    len += std::hypot(rows[r] - rows[r - 3], rows[r + 1] - rows[r - 2]);
+  return len;
+}
+
+} // namespace wenn::planning

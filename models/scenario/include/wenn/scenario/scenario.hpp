@@ -1,0 +1,62 @@
+#pragma once
+// Scenario files (docs/SCENARIO_FORMAT.md): the thesis's format of section 5.1
+// (Workspace:, Obstacles:, Robot:) plus Start:, Goal: and Settings:. Parsing checks
+// everything it can before the C-space is built (syntax, ranges, simple polygons, true
+// rectangles, a grid that tiles the workspace) and reports the first problem as one
+// line "FILE:LINE: what was expected, what was found" (wenn::input_error).
+#include <filesystem>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace wenn::scenario {
+
+struct vec2 {
+  double x = 0, y = 0;
+};
+
+/// An obstacle or a robot as written: its type line and its vertices, in order.
+struct shape_spec {
+  std::string type;           ///< "Triangle", "Rectangle" or "Polygon"
+  std::vector<vec2> vertices; ///< Triangle 3, Rectangle 4, Polygon N
+  int line = 0;               ///< line of the type line, for later error messages
+};
+
+/// A configuration as written: world units and degrees.
+struct pose {
+  double x = 0, y = 0, theta_degrees = 0;
+  int line = 0;
+};
+
+struct settings {
+  double resolution = 0.5;              ///< cell size in world units
+  int orientations = 1;                 ///< theta cells over 360 degrees; 1 = fixed, the start's
+  int neighbourhood = 2;                ///< K of the field (section 3.1); 2 = 8 in 2-D, 18 in 3-D
+  int protective_layer = 1;             ///< cells added around every C-obstacle (section 5.1.2)
+  double turning_radius = 1.0;          ///< car-like robots (world units)
+  std::string kinematics = "holonomic"; ///< "holonomic" or "carlike"
+  /// Keys we do not know yet, kept (with their line) so later features can read them.
+  std::map<std::string, std::pair<std::string, int>> extra;
+  /// Line of every key the file sets (known and extra alike), so later checks can name
+  /// it; a key left at its default is absent.
+  std::map<std::string, int> lines;
+};
+
+struct scenario {
+  std::string source; ///< file name, for messages
+  std::string text;   ///< the file, verbatim (stored in the run file as /scenario)
+  double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
+  std::vector<shape_spec> obstacles;
+  std::vector<shape_spec> robots;
+  std::vector<pose> starts; ///< one per robot, robot order
+  std::vector<pose> goals;  ///< one per robot, robot order
+  struct settings settings;
+};
+
+/// Parses scenario text; source names it in error messages.
+scenario parse(std::string_view text, const std::string& source);
+/// Reads and parses a file ("FILE: cannot open" if it cannot be read).
+scenario read(const std::filesystem::path& path);
+
+} // namespace wenn::scenario

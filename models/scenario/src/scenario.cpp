@@ -1,0 +1,654 @@
+// Scenario files (docs/SCENARIO_FORMAT.md).
+//
+// The text is cut into lines first: comments and the thesis's " - annotation" tails are
+// removed and blank lines dropped, each kept line remembering its number. The sections
+// are then read by a small recursive descent over those lines, so every error names the
+// line it is about (or the last line of the file, for "got end of file") in one place.
+#include "wenn/scenario/scenario.hpp"
+
+#include "wenn/engine/errors.hpp"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+namespace wenn::scenario {
+namespace {
+
+// The C-space grid may hold at most this many cells (x * y * orientations).
+constexpr double max_cells = 2147483648.0; // 2^31
+// Cap on "Polygon N": the simplicity test is O(N^2), and the thesis's shapes have a few
+// vertices, so this only guards against a typo taking minutes.
+constexpr long long max_polygon_vertices = 10000;
+// Tolerance of the grid tiling test, relative to the number of cells (at least 1).
+constexpr double tiling_tolerance = 1e-9;
+// Tolerance of the rectangle's right angles: |cos| of each corner's angle.
+constexpr double right_angle_tolerance = 1e-9;
+// Cross products this small relative to the edge lengths count as collinear, so that
+// near-degenerate shapes are rejected rather than judged by rounding noise.
+constexpr double collinear_tolerance = 1e-12;
+
+// Error messages must stay on one line whatever the file holds, so bytes that are not
+// printable ASCII are shown as \xNN, and long excerpts are cut.
+std::string printable(std::string_view text, std::size_t limit = 60) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (i == limit) {
+      out += "...";
+      break;
+    }
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02X", static_cast<unsigned>(c));
+      out += hex;
+    }
+  }
+  return out;
+}
+
+// Built with += rather than "'" + ...: GCC 12 gives a false -Wrestrict warning on that
+// at -O2 (GCC bug 105329).
+std::string in_quotes(std::string_view text) {
+  std::string out = "'";
+  out += printable(text);
+  out += '\'';
+  return out;
+}
+
+// Concatenates strings, characters and string_views by appending (see in_quotes()).
+template <typename... Parts>
+std::string cat(const Parts&... parts) {
+  std::string out;
+  (out += ... += parts);
+  return out;
+}
+
+// Shortest text that reads back as the same double ("28", not "28.000000").
+std::string number_text(double value) {
+  char buf[32];
+  const auto result = std::to_chars(buf, buf + sizeof buf, value);
+  return std::string(buf, result.ptr);
+}
+
+// A whole number held in a double, in digits ("2000000", not "2e+06").
+std::string whole_text(double value) {
+  char buf[400];
+  std::snprintf(buf, sizeof buf, "%.0f", value);
+  return buf;
+}
+
+bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f' || c == '\n';
+}
+
+// A C-locale decimal number: from_chars (which never looks at the locale) plus an
+// optional leading '+', as strtod allows. Hex, inf and nan are refused.
+std::optional<double> parse_number(std::string_view word) {
+  if (word.size() > 1 && word[0] == '+' && word[1] != '-' && word[1] != '+') word.remove_prefix(1);
+  if (word.empty()) return std::nullopt;
+  double value = 0;
+  const auto [ptr, ec] =
+      std::from_chars(word.data(), word.data() + word.size(), value, std::chars_format::general);
+  if (ec != std::errc() || ptr != word.data() + word.size() || !std::isfinite(value)) {
+    return std::nullopt;
+  }
+  return value;
+}
+
+// A whole number written with digits only. Saturates just past INT_MAX, which every
+// caller rejects, so that huge counts cannot overflow.
+std::optional<long long> parse_whole(std::string_view word) {
+  if (word.empty()) return std::nullopt;
+  long long value = 0;
+  for (char c : word) {
+    if (c < '0' || c > '9') return std::nullopt;
+    value = std::min<long long>(value * 10 + (c - '0'), static_cast<long long>(INT_MAX) + 1);
+  }
+  return value;
+}
+
+// One line with content. text is the line without its comment and outer blanks (shown
+// in errors); words are its whitespace-separated tokens without the annotation.
+struct line {
+  int number = 0;
+  std::string_view text;
+  std::vector<std::string_view> words;
+};
+
+// The thesis annotates data lines as "2 - Number of obstacles": a word that is exactly
+// "-", after at least one word and followed by at least one more, starts free text.
+// Because words are split at whitespace, "-.48" or "1 -2" never qualify.
+void drop_annotation(std::vector<std::string_view>& words) {
+  for (std::size_t i = 1; i + 1 < words.size(); ++i) {
+    if (words[i] == "-") {
+      words.resize(i);
+      return;
+    }
+  }
+}
+
+enum class section { workspace, obstacles, robot, start, goal, settings };
+
+const char* section_name(section s) {
+  switch (s) {
+  case section::workspace:
+    return "Workspace:";
+  case section::obstacles:
+    return "Obstacles:";
+  case section::robot:
+    return "Robot:";
+  case section::start:
+    return "Start:";
+  case section::goal:
+    return "Goal:";
+  case section::settings:
+    return "Settings:";
+  }
+  return "?";
+}
+
+// A section header is one word, the name with or without a colon (the thesis prints
+// both "Workspace:" and "Workspace").
+std::optional<section> header_of(const line& l) {
+  if (l.words.size() != 1) return std::nullopt;
+  std::string_view w = l.words[0];
+  if (w.ends_with(':')) w.remove_suffix(1);
+  if (w == "Workspace") return section::workspace;
+  if (w == "Obstacles") return section::obstacles;
+  if (w == "Robot" || w == "Robots") return section::robot;
+  if (w == "Start") return section::start;
+  if (w == "Goal") return section::goal;
+  if (w == "Settings") return section::settings;
+  return std::nullopt;
+}
+
+struct vertex_at {
+  vec2 v;
+  int line;
+};
+
+double cross(vec2 a, vec2 b) {
+  return a.x * b.y - a.y * b.x;
+}
+double dot(vec2 a, vec2 b) {
+  return a.x * b.x + a.y * b.y;
+}
+vec2 minus(vec2 a, vec2 b) {
+  return {a.x - b.x, a.y - b.y};
+}
+
+// Sign of the turn p -> q -> r, 0 when collinear within collinear_tolerance.
+int orientation(vec2 p, vec2 q, vec2 r) {
+  const vec2 a = minus(q, p), b = minus(r, p);
+  const double c = cross(a, b);
+  if (std::abs(c) <= collinear_tolerance * std::hypot(a.x, a.y) * std::hypot(b.x, b.y)) return 0;
+  return c > 0 ? 1 : -1;
+}
+
+// q on segment [p, r], given that the three are collinear.
+bool within(vec2 p, vec2 q, vec2 r) {
+  return std::min(p.x, r.x) <= q.x && q.x <= std::max(p.x, r.x) && std::min(p.y, r.y) <= q.y &&
+         q.y <= std::max(p.y, r.y);
+}
+
+// Closed segments [a, b] and [c, d] share a point (touching counts).
+bool segments_meet(vec2 a, vec2 b, vec2 c, vec2 d) {
+  const int o1 = orientation(a, b, c), o2 = orientation(a, b, d);
+  const int o3 = orientation(c, d, a), o4 = orientation(c, d, b);
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
+  return (o1 == 0 && within(a, c, b)) || (o2 == 0 && within(a, d, b)) ||
+         (o3 == 0 && within(c, a, d)) || (o4 == 0 && within(c, b, d));
+}
+
+std::string vertex_name(const std::vector<vertex_at>& vs, std::size_t i) {
+  return cat("vertex ", std::to_string(i + 1), " (line ", std::to_string(vs[i].line), ")");
+}
+
+std::string edge_name(const std::vector<vertex_at>& vs, std::size_t i) {
+  const std::size_t j = (i + 1) % vs.size();
+  return cat("edge ", std::to_string(i + 1), "-", std::to_string(j + 1), " (lines ",
+             std::to_string(vs[i].line), "-", std::to_string(vs[j].line), ")");
+}
+
+// What is wrong with the polygon, empty when it is simple with non-zero area: no
+// repeated neighbouring vertices, neighbouring edges meeting only at their shared
+// vertex, other edges not meeting at all. O(N^2), fine for the sizes we allow.
+std::string simplicity_problem(const std::vector<vertex_at>& vs) {
+  const std::size_t n = vs.size();
+  auto at = [&](std::size_t i) { return vs[i % n].v; };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (at(i).x == at(i + 1).x && at(i).y == at(i + 1).y) {
+      return cat(vertex_name(vs, i), " and ", vertex_name(vs, (i + 1) % n),
+                 " being the same point");
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    // Neighbouring edges at vertex i+1 overlap when they run back along each other.
+    const vec2 corner = at(i + 1), a = minus(at(i), corner), b = minus(at(i + 2), corner);
+    if (orientation(corner, at(i), at(i + 2)) == 0 && dot(a, b) > 0) {
+      return cat(edge_name(vs, i), " and ", edge_name(vs, (i + 1) % n), " overlapping");
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue; // neighbours across the closing edge
+      if (segments_meet(at(i), at(i + 1), at(j), at(j + 1))) {
+        return cat(edge_name(vs, i), " and ", edge_name(vs, j), " meeting");
+      }
+    }
+  }
+  double area2 = 0, extent = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    area2 += cross(at(i), at(i + 1));
+    extent = std::max({extent, std::abs(at(i).x - at(0).x), std::abs(at(i).y - at(0).y)});
+  }
+  if (std::abs(area2) <= collinear_tolerance * extent * extent) return "zero area";
+  return {};
+}
+
+// What keeps four vertices from being a rectangle, empty when each corner is a right
+// angle (with non-zero edges, four right angles in a row close only as a rectangle).
+std::string rectangle_problem(const std::vector<vertex_at>& vs) {
+  for (std::size_t i = 0; i < 4; ++i) {
+    const vec2 a = minus(vs[(i + 3) % 4].v, vs[i].v), b = minus(vs[(i + 1) % 4].v, vs[i].v);
+    const double la = std::hypot(a.x, a.y), lb = std::hypot(b.x, b.y);
+    if (la == 0 || lb == 0) return cat(vertex_name(vs, i), " repeating its neighbour");
+    const double cosine = dot(a, b) / (la * lb);
+    if (std::abs(cosine) > right_angle_tolerance) {
+      const double degrees = std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+      return cat("an angle of ", number_text(degrees), " degrees at ", vertex_name(vs, i));
+    }
+  }
+  return {};
+}
+
+class parser {
+public:
+  parser(std::string_view text, const std::string& source)
+      : source_(printable(source, std::string_view::npos)) {
+    split(text);
+  }
+
+  scenario run(std::string_view text, const std::string& source) {
+    scenario sc;
+    sc.source = source;
+    sc.text = std::string(text);
+    expect_header(section::workspace, "first");
+    read_workspace(sc);
+    expect_header(section::obstacles, "after the two Workspace lines");
+    read_shapes(sc.obstacles, "obstacle", 0);
+    expect_header(section::robot, after_shapes(sc.obstacles.size(), "obstacle"));
+    read_shapes(sc.robots, "robot", 1);
+
+    // Start, Goal and Settings follow in any order, each at most once.
+    std::array<int, 6> seen{}; // line of each section's header, 0 = not yet
+    while (const line* l = peek()) {
+      const auto s = header_of(*l);
+      if (!s) {
+        fail(l->number, cat("expected section header 'Start:', 'Goal:' or 'Settings:' or end "
+                            "of file, got ",
+                            in_quotes(l->text)));
+      }
+      if (*s == section::workspace || *s == section::obstacles || *s == section::robot) {
+        fail(l->number, cat("expected section header 'Start:', 'Goal:' or 'Settings:' "
+                            "(Workspace, Obstacles and Robot come once, first), got ",
+                            in_quotes(l->text)));
+      }
+      int& first = seen[static_cast<std::size_t>(*s)];
+      if (first != 0) {
+        fail(l->number, cat("expected each section once, got a second ", in_quotes(l->text),
+                            " (the first is on line ", std::to_string(first), ")"));
+      }
+      first = l->number;
+      advance();
+      if (*s == section::start) read_poses(sc, sc.starts, "start");
+      if (*s == section::goal) read_poses(sc, sc.goals, "goal");
+      if (*s == section::settings) read_settings(sc.settings);
+    }
+    for (section s : {section::start, section::goal}) {
+      if (seen[static_cast<std::size_t>(s)] == 0) {
+        fail(eof_line_,
+             cat("expected section '", section_name(s), "' (it is required), got end of file"));
+      }
+    }
+    check_settings(sc);
+    return sc;
+  }
+
+private:
+  std::string source_;
+  std::vector<line> lines_;
+  std::size_t next_ = 0;
+  int eof_line_ = 1; // last line of the file, where "end of file" is reported
+  int workspace_y_line_ = 0;
+
+  [[noreturn]] void fail(int line_number, const std::string& what) const {
+    throw input_error(cat(source_, ":", std::to_string(line_number), ": ", what));
+  }
+
+  void split(std::string_view text) {
+    if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3); // a UTF-8 byte order mark
+    int number = 0;
+    std::size_t pos = 0;
+    while (pos < text.size()) {
+      if (number == INT_MAX) fail(number, "expected at most 2147483647 lines, got more");
+      ++number;
+      const std::size_t end = std::min(text.find('\n', pos), text.size());
+      std::string_view content = text.substr(pos, end - pos);
+      pos = end + 1;
+      content = content.substr(0, content.find('#'));
+      while (!content.empty() && is_space(content.front())) content.remove_prefix(1);
+      while (!content.empty() && is_space(content.back())) content.remove_suffix(1);
+      if (content.empty()) continue;
+      line l{number, content, {}};
+      std::size_t i = 0;
+      while (i < content.size()) {
+        while (i < content.size() && is_space(content[i])) ++i;
+        const std::size_t start = i;
+        while (i < content.size() && !is_space(content[i])) ++i;
+        if (i > start) l.words.push_back(content.substr(start, i - start));
+      }
+      drop_annotation(l.words);
+      lines_.push_back(std::move(l));
+    }
+    eof_line_ = std::max(number, 1);
+  }
+
+  const line* peek() const { return next_ < lines_.size() ? &lines_[next_] : nullptr; }
+  void advance() { ++next_; }
+
+  static std::string got(const line* l) {
+    return l ? cat("got ", in_quotes(l->text)) : std::string("got end of file");
+  }
+  int where(const line* l) const { return l ? l->number : eof_line_; }
+
+  // The next line, which must be data: a section header or the end of the file here
+  // means the section is short, reported as "expected WHAT, got ...".
+  const line& data_line(const std::string& what) {
+    const line* l = peek();
+    if (!l || header_of(*l)) fail(where(l), cat("expected ", what, ", ", got(l)));
+    advance();
+    return *l;
+  }
+
+  void expect_header(section s, const std::string& when) {
+    const line* l = peek();
+    if (!l || header_of(*l) != s) {
+      fail(where(l), cat("expected section header '", section_name(s), "' ", when, ", ", got(l)));
+    }
+    advance();
+  }
+
+  static std::string after_shapes(std::size_t count, const std::string& kind) {
+    return cat("after ", std::to_string(count), " ", kind, count == 1 ? "" : "s");
+  }
+
+  // Exactly count numbers on line l, or "expected WHAT, got ...".
+  template <std::size_t count>
+  std::array<double, count> numbers(const line& l, const std::string& what) const {
+    std::array<double, count> out{};
+    if (l.words.size() != count) fail(l.number, cat("expected ", what, ", ", got(&l)));
+    for (std::size_t i = 0; i < count; ++i) {
+      const auto v = parse_number(l.words[i]);
+      if (!v) fail(l.number, cat("expected ", what, ", ", got(&l)));
+      out[i] = *v;
+    }
+    return out;
+  }
+
+  void read_workspace(scenario& sc) {
+    const std::string x_what = "the workspace's x range 'xmin xmax' (two numbers)";
+    const line& lx = data_line(x_what);
+    const auto x = numbers<2>(lx, x_what);
+    if (!(x[0] < x[1])) fail(lx.number, cat("expected xmin < xmax, ", got(&lx)));
+    const std::string y_what = "the workspace's y range 'ymin ymax' (two numbers)";
+    const line& ly = data_line(y_what);
+    const auto y = numbers<2>(ly, y_what);
+    if (!(y[0] < y[1])) fail(ly.number, cat("expected ymin < ymax, ", got(&ly)));
+    sc.xmin = x[0];
+    sc.xmax = x[1];
+    sc.ymin = y[0];
+    sc.ymax = y[1];
+    workspace_y_line_ = ly.number;
+  }
+
+  void read_shapes(std::vector<shape_spec>& shapes, const std::string& kind, int minimum) {
+    const std::string count_what =
+        cat("the number of ", kind, "s (a whole number >= ", std::to_string(minimum), ")");
+    const line& lc = data_line(count_what);
+    const auto count = lc.words.size() == 1 ? parse_whole(lc.words[0]) : std::nullopt;
+    if (!count || *count < minimum || *count > INT_MAX) {
+      fail(lc.number, cat("expected ", count_what, ", ", got(&lc)));
+    }
+    // No reserve(count): memory follows the shapes really there, not what the count claims.
+    for (long long i = 0; i < *count; ++i) {
+      shapes.push_back(
+          read_shape(cat(kind, " ", std::to_string(i + 1), " of ", std::to_string(*count))));
+    }
+  }
+
+  shape_spec read_shape(const std::string& name) {
+    const std::string type_what =
+        cat("the type of ", name, " ('Triangle', 'Rectangle' or 'Polygon N')");
+    const line& lt = data_line(type_what);
+    shape_spec shape;
+    shape.line = lt.number;
+    long long n = 0;
+    const auto& w = lt.words;
+    if (w.size() == 1 && w[0] == "Triangle") {
+      n = 3;
+    } else if (w.size() == 1 && w[0] == "Rectangle") {
+      n = 4;
+    } else if (!w.empty() && w[0] == "Polygon") {
+      const auto v = w.size() == 2 ? parse_whole(w[1]) : std::nullopt;
+      if (!v || *v < 3 || *v > max_polygon_vertices) {
+        fail(lt.number, cat("expected 'Polygon N' with N a whole number from 3 to ",
+                            std::to_string(max_polygon_vertices), ", ", got(&lt)));
+      }
+      n = *v;
+    } else {
+      fail(lt.number, cat("expected ", type_what, ", ", got(&lt)));
+    }
+    shape.type = std::string(w[0]);
+
+    std::vector<vertex_at> vs;
+    for (long long i = 0; i < n; ++i) {
+      const std::string what = cat("vertex ", std::to_string(i + 1), " of ", std::to_string(n),
+                                   " of ", name, " as 'x y'");
+      const line& lv = data_line(what);
+      const auto xy = numbers<2>(lv, what);
+      vs.push_back({{xy[0], xy[1]}, lv.number});
+      shape.vertices.push_back({xy[0], xy[1]});
+    }
+
+    // Shape errors name the type line: it is where the shape starts.
+    if (shape.type == "Rectangle") {
+      if (const std::string problem = rectangle_problem(vs); !problem.empty()) {
+        fail(lt.number,
+             cat("expected ", name, " to be a rectangle (four right angles), got ", problem));
+      }
+    }
+    if (const std::string problem = simplicity_problem(vs); !problem.empty()) {
+      fail(lt.number, cat("expected ", name,
+                          " to be a simple polygon (edges meeting only at their shared vertices, "
+                          "non-zero area), got ",
+                          problem));
+    }
+    return shape;
+  }
+
+  // One pose per robot, in robot order, inside the workspace (boundary included).
+  void read_poses(const scenario& sc, std::vector<pose>& poses, const std::string& kind) {
+    const std::size_t n = sc.robots.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string what = cat("the ", kind, " pose of robot ", std::to_string(i + 1), " of ",
+                                   std::to_string(n), " as 'x y theta_degrees'");
+      const line& l = data_line(what);
+      const auto p = numbers<3>(l, what);
+      if (p[0] < sc.xmin || p[0] > sc.xmax || p[1] < sc.ymin || p[1] > sc.ymax) {
+        fail(l.number, cat("expected a ", kind, " position inside the workspace [",
+                           number_text(sc.xmin), ", ", number_text(sc.xmax), "] x [",
+                           number_text(sc.ymin), ", ", number_text(sc.ymax), "], ", got(&l)));
+      }
+      poses.push_back({p[0], p[1], p[2], l.number});
+    }
+    if (const line* l = peek(); l && !header_of(*l)) {
+      fail(l->number, cat("expected a section header or end of file after ", std::to_string(n), " ",
+                          kind, n == 1 ? " pose" : " poses", " (one per robot), ", got(l)));
+    }
+  }
+
+  static bool is_key(std::string_view key) {
+    if (key.empty() || key[0] < 'a' || key[0] > 'z') return false;
+    return std::all_of(key.begin(), key.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+    });
+  }
+
+  void read_settings(settings& st) {
+    while (const line* l = peek()) {
+      if (header_of(*l)) return;
+      advance();
+      if (l->words.size() < 2 || !is_key(l->words[0])) {
+        fail(l->number, cat("expected a setting 'key value' (key of lowercase letters, digits "
+                            "and '_'), ",
+                            got(l)));
+      }
+      const std::string key(l->words[0]);
+      if (const auto it = st.lines.find(key); it != st.lines.end()) {
+        fail(l->number, cat("expected each setting once, got a second ", in_quotes(key),
+                            " (the first is on line ", std::to_string(it->second), ")"));
+      }
+      st.lines[key] = l->number;
+      read_setting(st, key, *l);
+    }
+  }
+
+  void read_setting(settings& st, const std::string& key, const line& l) const {
+    const bool one_value = l.words.size() == 2;
+    const std::string_view value = l.words[1];
+    auto positive = [&](double& out, const char* meaning) {
+      const auto v = one_value ? parse_number(value) : std::nullopt;
+      if (!v || !(*v > 0)) {
+        fail(l.number,
+             cat("expected '", key, "' followed by a number > 0 (", meaning, "), ", got(&l)));
+      }
+      out = *v;
+    };
+    auto whole = [&](int& out, int minimum) {
+      const auto v = one_value ? parse_whole(value) : std::nullopt;
+      if (!v || *v < minimum || *v > INT_MAX) {
+        fail(l.number, cat("expected '", key, "' followed by a whole number >= ",
+                           std::to_string(minimum), ", ", got(&l)));
+      }
+      out = static_cast<int>(*v);
+    };
+    if (key == "resolution") {
+      positive(st.resolution, "world units per cell");
+    } else if (key == "turning_radius") {
+      positive(st.turning_radius, "world units");
+    } else if (key == "orientations") {
+      whole(st.orientations, 1);
+      // The theta axis wraps, and a wrapping axis needs three cells for its -1 and +1
+      // neighbours to differ (engine shape.hpp): refusing 2 here names the line.
+      if (st.orientations == 2) {
+        fail(l.number,
+             cat("expected 'orientations' 1 (fixed) or at least 3 (theta wraps), ", got(&l)));
+      }
+    } else if (key == "neighbourhood") {
+      whole(st.neighbourhood, 1);
+    } else if (key == "protective_layer") {
+      whole(st.protective_layer, 0);
+    } else if (key == "kinematics") {
+      if (!one_value || (value != "holonomic" && value != "carlike")) {
+        fail(l.number,
+             cat("expected 'kinematics' followed by 'holonomic' or 'carlike', ", got(&l)));
+      }
+      st.kinematics = std::string(value);
+    } else {
+      // Kept for later features: the value is the rest of the line as one string.
+      const char* begin = l.words[1].data();
+      const char* end = l.words.back().data() + l.words.back().size();
+      st.extra[key] = {std::string(begin, end), l.number};
+    }
+  }
+
+  static int setting_line(const settings& st, const std::string& key) {
+    const auto it = st.lines.find(key);
+    return it != st.lines.end() ? it->second : 0;
+  }
+
+  // Checks that need several settings (or a setting and the workspace) together: the
+  // cells tile the workspace exactly, the C-space stays within max_cells, and K is at
+  // most the grid's dimension (engine neighbourhood.hpp).
+  void check_settings(const scenario& sc) const {
+    const settings& st = sc.settings;
+    const int res_line = setting_line(st, "resolution");
+    double cells[2] = {0, 0};
+    for (int axis = 0; axis < 2; ++axis) {
+      const double lo = axis == 0 ? sc.xmin : sc.ymin, hi = axis == 0 ? sc.xmax : sc.ymax;
+      const double q = (hi - lo) / st.resolution;
+      const double n = std::round(q);
+      // Relative to the cell count, since the quotient's rounding error grows with it.
+      if (!std::isfinite(q) || n < 1 || std::abs(q - n) > tiling_tolerance * std::max(1.0, n)) {
+        // Without a resolution line, the workspace line at fault is the one to fix.
+        const int at = res_line != 0 ? res_line : workspace_y_line_ - (axis == 0 ? 1 : 0);
+        fail(at, cat(axis == 0 ? "expected (xmax - xmin)" : "expected (ymax - ymin)",
+                     " / resolution to be a whole number of cells (>= 1), got (", number_text(hi),
+                     " - ", number_text(lo), ") / ", number_text(st.resolution), " = ",
+                     number_text(q), res_line != 0 ? "" : " (resolution is the default)"));
+      }
+      cells[axis] = n;
+    }
+    if (cells[0] * cells[1] * st.orientations > max_cells) {
+      // Reported where the last of the numbers that made the grid this large was read.
+      const int at = std::max({workspace_y_line_, res_line, setting_line(st, "orientations")});
+      fail(at, cat("expected at most 2147483648 cells (x * y * orientations), got ",
+                   whole_text(cells[0]), " x ", whole_text(cells[1]), " x ",
+                   std::to_string(st.orientations)));
+    }
+    const int rank = st.orientations == 1 ? 2 : 3;
+    if (st.neighbourhood > rank) {
+      fail(setting_line(st, "neighbourhood"),
+           cat("expected 'neighbourhood' at most ", std::to_string(rank), " (the grid is ",
+               std::to_string(rank), "-D", rank == 2 ? " with orientations 1" : "",
+               "), got 'neighbourhood ", std::to_string(st.neighbourhood), "'"));
+    }
+  }
+};
+
+} // namespace
+
+scenario parse(std::string_view text, const std::string& source) {
+  return parser(text, source).run(text, source);
+}
+
+scenario read(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  auto fail = [&](const char* what) {
+    throw input_error(cat(printable(name, std::string_view::npos), ": ", what));
+  };
+  // A directory opens as a stream on Linux and then reads as empty; reject it up front.
+  std::error_code ignored;
+  if (std::filesystem::is_directory(path, ignored)) fail("cannot open (it is a directory)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail("cannot open");
+  std::ostringstream content;
+  content << in.rdbuf();
+  if (in.bad()) fail("cannot read");
+  return parse(content.str(), name);
+}
+
+} // namespace wenn::scenario

@@ -1,0 +1,600 @@
+// Tests for wenn::geometry: placing the robot, C-obstacles from type A / B contacts
+// (section 4.2) against the Minkowski sum and against direct intersection, convex
+// decomposition, rasterisation against the exact checker (section 4.6.1) and the
+// protective layer. Random cases use fixed seeds.
+#include "wenn/geometry/geometry.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <iostream>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+namespace {
+
+namespace geo = wenn::geometry;
+using geo::point;
+using geo::polygon;
+constexpr double pi = std::numbers::pi;
+
+double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+int uniform_int(std::mt19937_64& rng, int lo, int hi) {
+  return std::uniform_int_distribution<int>(lo, hi)(rng);
+}
+
+double turn(point a, point b, point c) {
+  return (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x);
+}
+
+polygon reversed(polygon p) {
+  std::reverse(p.begin(), p.end());
+  return p;
+}
+
+// Randomly one orientation or the other: every function must accept both.
+polygon any_orientation(std::mt19937_64& rng, polygon p) {
+  return uniform_int(rng, 0, 1) ? reversed(std::move(p)) : p;
+}
+
+// Convex hull of random points in a disc: a random convex polygon.
+polygon random_convex(std::mt19937_64& rng, double cx, double cy, double r) {
+  std::vector<point> pts;
+  const int n = uniform_int(rng, 3, 12);
+  while (true) {
+    pts.clear();
+    for (int i = 0; i < n; ++i) {
+      const double a = uniform(rng, 0, 2 * pi), d = r * std::sqrt(uniform(rng, 0, 1));
+      pts.push_back({cx + d * std::cos(a), cy + d * std::sin(a)});
+    }
+    polygon h = geo::convex_hull(pts);
+    if (h.size() >= 3 && geo::signed_area(h) > 0.05 * r * r) return h;
+  }
+}
+
+// Star-shaped about (cx, cy): sorted random angles, random radii. Simple by
+// construction, and non-convex almost always.
+polygon random_star(std::mt19937_64& rng, double cx, double cy, double rmin, double rmax, int n) {
+  std::vector<double> angles;
+  for (int i = 0; i < n; ++i) angles.push_back(uniform(rng, 0, 2 * pi));
+  std::sort(angles.begin(), angles.end());
+  polygon p;
+  for (double a : angles) {
+    const double r = uniform(rng, rmin, rmax);
+    p.push_back({cx + r * std::cos(a), cy + r * std::sin(a)});
+  }
+  return p;
+}
+
+// A w x h rectangle whose reference point is (ox, oy) off its centre.
+polygon rectangle(double w, double h, double ox = 0, double oy = 0) {
+  return {{-w / 2 - ox, -h / 2 - oy},
+          {w / 2 - ox, -h / 2 - oy},
+          {w / 2 - ox, h / 2 - oy},
+          {-w / 2 - ox, h / 2 - oy}};
+}
+
+// Same vertex cycle within tol, after making both counter-clockwise and starting b at
+// the vertex nearest to a's first.
+bool same_polygon(polygon a, polygon b, double tol) {
+  if (a.size() != b.size() || a.empty()) return false;
+  if (geo::signed_area(a) < 0) a = reversed(a);
+  if (geo::signed_area(b) < 0) b = reversed(b);
+  std::size_t start = 0;
+  for (std::size_t i = 1; i < b.size(); ++i)
+    if (std::hypot(b[i].x - a[0].x, b[i].y - a[0].y) <
+        std::hypot(b[start].x - a[0].x, b[start].y - a[0].y))
+      start = i;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const point q = b[(start + i) % b.size()];
+    if (std::abs(q.x - a[i].x) > tol || std::abs(q.y - a[i].y) > tol) return false;
+  }
+  return true;
+}
+
+double segment_distance(point q, point a, point b) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double len2 = dx * dx + dy * dy;
+  double t = len2 > 0 ? ((q.x - a.x) * dx + (q.y - a.y) * dy) / len2 : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  return std::hypot(q.x - (a.x + t * dx), q.y - (a.y + t * dy));
+}
+
+double boundary_distance(const polygon& p, point q) {
+  double d = INFINITY;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    d = std::min(d, segment_distance(q, p[i], p[(i + 1) % p.size()]));
+  return d;
+}
+
+// Counter-clockwise, every turn strictly left: no repeated or collinear vertex.
+void expect_strictly_convex_ccw(const polygon& p) {
+  ASSERT_GE(p.size(), 3u);
+  EXPECT_GT(geo::signed_area(p), 0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    EXPECT_GT(turn(p[(i + p.size() - 1) % p.size()], p[i], p[(i + 1) % p.size()]), 0)
+        << "vertex " << i;
+}
+
+// ---- Basics -------------------------------------------------------------------------
+
+TEST(geometry, place_rotates_counter_clockwise_about_the_reference_point) {
+  const polygon p = geo::place({{1, 0}, {0, 2}}, 2, 3, pi / 2);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_NEAR(p[0].x, 2, 1e-15);
+  EXPECT_NEAR(p[0].y, 4, 1e-15);
+  EXPECT_NEAR(p[1].x, 0, 1e-15);
+  EXPECT_NEAR(p[1].y, 3, 1e-15);
+}
+
+TEST(geometry, area_convexity_and_hull) {
+  const polygon square{{0, 0}, {2, 0}, {2, 2}, {0, 2}};
+  EXPECT_DOUBLE_EQ(geo::signed_area(square), 4);
+  EXPECT_DOUBLE_EQ(geo::signed_area(reversed(square)), -4);
+  EXPECT_TRUE(geo::is_convex(square));
+  EXPECT_TRUE(geo::is_convex(reversed(square)));
+  EXPECT_TRUE(geo::is_convex({{0, 0}, {1, 0}, {2, 0}, {2, 2}, {0, 2}})); // straight vertex
+  EXPECT_FALSE(geo::is_convex({{0, 0}, {2, 0}, {1, 0.5}, {2, 2}, {0, 2}}));
+  EXPECT_FALSE(geo::is_convex({{0, 0}, {1, 0}, {2, 0}})); // no area
+  polygon pentagram;
+  for (int i = 0; i < 5; ++i)
+    pentagram.push_back({std::cos(4 * pi * i / 5), std::sin(4 * pi * i / 5)});
+  EXPECT_FALSE(geo::is_convex(pentagram)); // all turns left, but it winds twice
+
+  const polygon hull =
+      geo::convex_hull({{1, 1}, {0, 0}, {2, 0}, {1, 0}, {2, 2}, {0, 2}, {0, 1}, {2, 2}});
+  EXPECT_TRUE(same_polygon(hull, square, 0));
+  expect_strictly_convex_ccw(hull);
+}
+
+TEST(geometry, predicates_are_closed) {
+  const polygon a{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  EXPECT_TRUE(geo::intersects(a, {{1, 0}, {2, 0}, {2, 1}, {1, 1}}));     // shared edge
+  EXPECT_TRUE(geo::intersects(a, reversed({{1, 1}, {2, 1}, {2, 2}})));   // shared corner
+  EXPECT_FALSE(geo::intersects(a, {{1 + 1e-12, 0}, {2, 0}, {2, 1}}));    // a hair apart
+  EXPECT_TRUE(geo::intersects(a, {{0.2, 0.2}, {0.4, 0.2}, {0.3, 0.4}})); // inside
+  EXPECT_TRUE(geo::contains(a, {1, 0.5}));
+  EXPECT_TRUE(geo::contains(reversed(a), {1, 1}));
+  EXPECT_TRUE(geo::contains(a, {0.5, 0.5}));
+  EXPECT_FALSE(geo::contains(a, {1 + 1e-12, 0.5}));
+}
+
+TEST(geometry, invalid_polygons_are_reported) {
+  EXPECT_EQ(geo::polygon_problem({{0, 0}, {1, 0}, {0, 1}}), "");
+  EXPECT_NE(geo::polygon_problem({{0, 0}, {1, 1}, {1, 0}, {0, 1}}), ""); // bow tie
+  EXPECT_NE(geo::polygon_problem({{0, 0}, {1, 0}}), "");
+  EXPECT_NE(geo::polygon_problem({{0, 0}, {1, 0}, {NAN, 1}}), "");
+  EXPECT_THROW(geo::convex_pieces({{0, 0}, {1, 1}, {1, 0}, {0, 1}}), std::invalid_argument);
+  EXPECT_THROW(geo::c_obstacle({{0, 0}, {2, 0}, {1, 0.5}, {2, 2}, {0, 2}}, 0, rectangle(1, 1)),
+               std::invalid_argument);
+}
+
+// ---- C-obstacles ----------------------------------------------------------------------
+
+// The C-obstacle is obstacle ⊕ (−R·robot): the hull of all vertex sums o_i − R·r_j.
+void check_against_vertex_sums(std::mt19937_64& rng, const polygon& robot) {
+  const polygon obstacle =
+      random_convex(rng, uniform(rng, -5, 5), uniform(rng, -5, 5), uniform(rng, 0.2, 3));
+  const double theta = uniform(rng, -2 * pi, 2 * pi);
+  const polygon cob =
+      geo::c_obstacle(any_orientation(rng, robot), theta, any_orientation(rng, obstacle));
+  std::vector<point> sums;
+  const double c = std::cos(theta), s = std::sin(theta);
+  for (const point& o : obstacle)
+    for (const point& r : robot)
+      sums.push_back({o.x - (c * r.x - s * r.y), o.y - (s * r.x + c * r.y)});
+  const polygon expected = geo::convex_hull(sums);
+  expect_strictly_convex_ccw(cob);
+  EXPECT_TRUE(same_polygon(cob, expected, 1e-9))
+      << "robot " << robot.size() << " vertices, obstacle " << obstacle.size() << ", theta "
+      << theta;
+}
+
+TEST(geometry, c_obstacle_of_a_rectangle_is_the_hull_of_vertex_sums) {
+  std::mt19937_64 rng(4201);
+  for (int n = 0; n < 400; ++n) {
+    const polygon robot = rectangle(uniform(rng, 0.1, 4), uniform(rng, 0.1, 4), uniform(rng, -1, 1),
+                                    uniform(rng, -1, 1));
+    check_against_vertex_sums(rng, robot);
+  }
+}
+
+TEST(geometry, c_obstacle_of_a_triangle_and_a_convex_robot) {
+  std::mt19937_64 rng(4202);
+  for (int n = 0; n < 200; ++n) {
+    polygon tri;
+    do {
+      tri = {{uniform(rng, -2, 2), uniform(rng, -2, 2)},
+             {uniform(rng, -2, 2), uniform(rng, -2, 2)},
+             {uniform(rng, -2, 2), uniform(rng, -2, 2)}};
+    } while (std::abs(geo::signed_area(tri)) < 0.05);
+    check_against_vertex_sums(rng, tri);
+    check_against_vertex_sums(rng, random_convex(rng, uniform(rng, -1, 1), 0, 1.5));
+  }
+}
+
+TEST(geometry, c_obstacle_merges_parallel_contacts) {
+  // Square robot on a rectangle at theta 0: every edge is a type A and a type B contact at
+  // once, and the C-obstacle is the rectangle grown by the robot, 4 vertices.
+  // Every starting vertex and orientation of both: ties for the lowest vertex everywhere.
+  polygon robot = rectangle(2, 2), obstacle{{0, 0}, {2, 0}, {2, 1}, {0, 1}};
+  for (int r = 0; r < 8; ++r) {
+    for (int o = 0; o < 8; ++o) {
+      const polygon cob = geo::c_obstacle(robot, 0, obstacle);
+      EXPECT_TRUE(same_polygon(cob, {{-1, -1}, {3, -1}, {3, 2}, {-1, 2}}, 1e-15)) << r << o;
+      expect_strictly_convex_ccw(cob);
+      std::rotate(obstacle.begin(), obstacle.begin() + 1, obstacle.end());
+      if (o == 3) obstacle = reversed(obstacle);
+    }
+    std::rotate(robot.begin(), robot.begin() + 1, robot.end());
+    if (r == 3) robot = reversed(robot);
+  }
+  // Triangles with horizontal bottom edges (the robot's after reflection), from every
+  // starting vertex: the walk must start from the lowest-then-leftmost pair.
+  polygon tri_robot{{-1, 0.5}, {1, 0.5}, {0.3, -1}}, tri_obstacle{{0, 0}, {2, 0}, {1.4, 1}};
+  std::vector<point> sums;
+  for (const point& o : tri_obstacle)
+    for (const point& v : tri_robot) sums.push_back({o.x - v.x, o.y - v.y});
+  const polygon expected = geo::convex_hull(sums);
+  for (int r = 0; r < 6; ++r) {
+    for (int o = 0; o < 6; ++o) {
+      EXPECT_TRUE(same_polygon(geo::c_obstacle(tri_robot, 0, tri_obstacle), expected, 1e-15))
+          << r << o;
+      std::rotate(tri_obstacle.begin(), tri_obstacle.begin() + 1, tri_obstacle.end());
+      if (o == 2) tri_obstacle = reversed(tri_obstacle);
+    }
+    std::rotate(tri_robot.begin(), tri_robot.begin() + 1, tri_robot.end());
+    if (r == 2) tri_robot = reversed(tri_robot);
+  }
+  // The reflection: a robot lying to the right of its reference point is blocked when the
+  // reference point is left of the obstacle.
+  const polygon right{{1, -0.5}, {2, -0.5}, {2, 0.5}, {1, 0.5}};
+  const polygon cob2 = geo::c_obstacle(right, 0, {{0, 0}, {1, 0}, {1, 1}, {0, 1}});
+  EXPECT_TRUE(same_polygon(cob2, {{-2, -0.5}, {0, -0.5}, {0, 1.5}, {-2, 1.5}}, 1e-15));
+}
+
+TEST(geometry, c_obstacle_contains_exactly_the_touching_placements) {
+  std::mt19937_64 rng(4203);
+  int inside = 0, outside = 0;
+  for (int n = 0; n < 150; ++n) {
+    const polygon robot = uniform_int(rng, 0, 1)
+                              ? rectangle(uniform(rng, 0.2, 3), uniform(rng, 0.2, 3),
+                                          uniform(rng, -1, 1), uniform(rng, -1, 1))
+                              : random_convex(rng, uniform(rng, -1, 1), 0, 1.5);
+    const polygon obstacle = random_convex(rng, 0, 0, uniform(rng, 0.3, 3));
+    const double theta = uniform(rng, 0, 2 * pi);
+    const polygon cob = geo::c_obstacle(robot, theta, any_orientation(rng, obstacle));
+    double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+    for (const point& v : cob) {
+      xmin = std::min(xmin, v.x), xmax = std::max(xmax, v.x);
+      ymin = std::min(ymin, v.y), ymax = std::max(ymax, v.y);
+    }
+    for (int m = 0; m < 60; ++m) {
+      const point q{uniform(rng, xmin - 1, xmax + 1), uniform(rng, ymin - 1, ymax + 1)};
+      if (boundary_distance(cob, q) < 1e-7) continue;
+      const bool in = geo::contains(cob, q);
+      ASSERT_EQ(in, geo::intersects(geo::place(robot, q.x, q.y, theta), obstacle))
+          << "case " << n << " point (" << q.x << ", " << q.y << ")";
+      ++(in ? inside : outside);
+    }
+  }
+  EXPECT_GT(inside, 1000);
+  EXPECT_GT(outside, 1000);
+}
+
+// ---- Convex decomposition -------------------------------------------------------------
+
+// Separating axis: convex pieces have disjoint interiors iff an edge line of one has the
+// whole other piece on its outer side (up to rounding).
+bool interiors_disjoint(const polygon& a, const polygon& b, double tol) {
+  auto separates = [tol](const polygon& p, const polygon& q) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const point e0 = p[i], e1 = p[(i + 1) % p.size()];
+      bool all_out = true;
+      for (const point& v : q) all_out = all_out && turn(e0, e1, v) <= tol;
+      if (all_out) return true;
+    }
+    return false;
+  };
+  return separates(a, b) || separates(b, a);
+}
+
+// Returns the number of pieces.
+std::size_t check_partition(std::mt19937_64& rng, const polygon& p, double scale) {
+  const std::vector<polygon> pieces = geo::convex_pieces(p);
+  EXPECT_FALSE(pieces.empty());
+  // Hertel-Mehlhorn keeps a diagonal only when one of its ends would turn reflex without
+  // it, at most two per reflex vertex: so at most 2 r + 1 pieces.
+  const double orientation = geo::signed_area(p) > 0 ? 1 : -1;
+  std::size_t reflex = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    reflex += orientation * turn(p[(i + p.size() - 1) % p.size()], p[i], p[(i + 1) % p.size()]) < 0;
+  EXPECT_LE(pieces.size(), 2 * reflex + 1);
+  double area = 0;
+  for (const polygon& piece : pieces) {
+    EXPECT_TRUE(geo::is_convex(piece));
+    EXPECT_GT(geo::signed_area(piece), 0);
+    area += geo::signed_area(piece);
+    for (std::size_t i = 0; i < piece.size(); ++i) {
+      EXPECT_GE(turn(piece[(i + piece.size() - 1) % piece.size()], piece[i],
+                     piece[(i + 1) % piece.size()]),
+                0);
+      EXPECT_TRUE(std::any_of(p.begin(), p.end(), [&](point v) {
+        return v.x == piece[i].x && v.y == piece[i].y;
+      })) << "pieces use the polygon's vertices";
+    }
+  }
+  EXPECT_NEAR(area, std::abs(geo::signed_area(p)), 1e-9 * std::abs(geo::signed_area(p)));
+  for (std::size_t a = 0; a < pieces.size(); ++a)
+    for (std::size_t b = a + 1; b < pieces.size(); ++b)
+      EXPECT_TRUE(interiors_disjoint(pieces[a], pieces[b], 1e-12 * scale * scale))
+          << "pieces " << a << " and " << b;
+  // The union is the polygon: a point is in p iff it is in some piece.
+  for (int m = 0; m < 200; ++m) {
+    const point q{uniform(rng, -scale, scale), uniform(rng, -scale, scale)};
+    bool near = boundary_distance(p, q) < 1e-9 * scale;
+    for (const polygon& piece : pieces) near = near || boundary_distance(piece, q) < 1e-9 * scale;
+    if (near) continue;
+    const bool in_some = std::any_of(pieces.begin(), pieces.end(),
+                                     [&](const polygon& piece) { return geo::contains(piece, q); });
+    EXPECT_EQ(geo::contains(p, q), in_some);
+  }
+  return pieces.size();
+}
+
+TEST(geometry, convex_pieces_partition_star_polygons) {
+  std::mt19937_64 rng(4204);
+  int split = 0;
+  for (int n = 0; n < 500; ++n) {
+    const polygon star = random_star(rng, 0, 0, 0.2, 5, uniform_int(rng, 4, 30));
+    if (!geo::polygon_problem(star).empty()) continue; // two equal angles: not simple
+    split += check_partition(rng, any_orientation(rng, star), 5) > 1;
+  }
+  EXPECT_GT(split, 400);
+}
+
+TEST(geometry, convex_pieces_partition_rectilinear_polygons) {
+  // Axis-aligned combs: many collinear vertices, where ear clipping leaves straight
+  // vertices behind.
+  std::mt19937_64 rng(4205);
+  for (int teeth = 1; teeth <= 6; ++teeth) {
+    // Teeth of width 1 with gaps of width 1, down to y = 0 between them; x centred.
+    const double half = teeth - 0.5;
+    polygon comb{{-half, -2}, {half, -2}};
+    for (int t = teeth - 1; t >= 0; --t) {
+      const double x0 = 2 * t - half;
+      comb.push_back({x0 + 1, 2});
+      comb.push_back({x0, 2});
+      if (t > 0) comb.push_back({x0, 0}), comb.push_back({x0 - 1, 0});
+    }
+    ASSERT_EQ(geo::polygon_problem(comb), "");
+    check_partition(rng, any_orientation(rng, comb), half + 1);
+  }
+  const polygon l_shape{{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+  check_partition(rng, l_shape, 4);
+  EXPECT_EQ(geo::convex_pieces(l_shape).size(), 2u);
+  const polygon square = rectangle(2, 2);
+  const auto same = geo::convex_pieces(reversed(square));
+  ASSERT_EQ(same.size(), 1u);
+  EXPECT_TRUE(same_polygon(same[0], square, 0));
+}
+
+// ---- Rasterisation against the exact checker --------------------------------------------
+
+struct scene {
+  geo::workspace ws;
+  polygon robot;
+  geo::cspace_grid grid;
+};
+
+// A random workspace: convex and star-shaped obstacles, a grid reaching a little past the
+// border on every side, at coordinates that fall on nothing in particular.
+scene random_scene(std::mt19937_64& rng, std::int64_t ntheta) {
+  scene s;
+  s.ws.xmin = uniform(rng, -1, 1);
+  s.ws.xmax = s.ws.xmin + uniform(rng, 9, 12);
+  s.ws.ymin = uniform(rng, -1, 1);
+  s.ws.ymax = s.ws.ymin + uniform(rng, 9, 12);
+  auto somewhere = [&](double margin) {
+    return point{uniform(rng, s.ws.xmin + margin, s.ws.xmax - margin),
+                 uniform(rng, s.ws.ymin + margin, s.ws.ymax - margin)};
+  };
+  for (int n = 0; n < 2; ++n) {
+    const point c = somewhere(1);
+    s.ws.obstacles.push_back(
+        any_orientation(rng, random_convex(rng, c.x, c.y, uniform(rng, 0.5, 2))));
+  }
+  for (int n = 0; n < 2; ++n) {
+    const point c = somewhere(1);
+    polygon star;
+    do star = random_star(rng, c.x, c.y, 0.3, uniform(rng, 1, 2.5), uniform_int(rng, 5, 12));
+    while (!geo::polygon_problem(star).empty() || geo::is_convex(star));
+    s.ws.obstacles.push_back(any_orientation(rng, star));
+  }
+  s.robot = any_orientation(rng, rectangle(uniform(rng, 0.5, 2.5), uniform(rng, 0.3, 1.2),
+                                           uniform(rng, -0.3, 0.3), uniform(rng, -0.3, 0.3)));
+  auto& g = s.grid;
+  g.cell = uniform(rng, 0.2, 0.3);
+  g.x0 = s.ws.xmin - uniform(rng, 1, 2);
+  g.y0 = s.ws.ymin - uniform(rng, 1, 2);
+  g.nx = static_cast<std::int64_t>((s.ws.xmax + 2 - g.x0) / g.cell);
+  g.ny = static_cast<std::int64_t>((s.ws.ymax + 2 - g.y0) / g.cell);
+  g.ntheta = ntheta;
+  g.theta0 = uniform(rng, 0, 2 * pi);
+  g.dtheta = ntheta > 1 ? 2 * pi / static_cast<double>(ntheta) : 0;
+  return s;
+}
+
+// Every cell against the checker at its centre; returns the number blocked.
+std::int64_t expect_matches_checker(const scene& s) {
+  const auto occ = geo::rasterise(s.ws, s.robot, s.grid);
+  const geo::exact_collision_checker checker(s.ws, s.robot);
+  const auto& g = s.grid;
+  EXPECT_EQ(occ.size(), static_cast<std::size_t>(g.nx * g.ny * g.ntheta));
+  std::int64_t blocked = 0, wrong = 0;
+  for (std::int64_t i = 0; i < g.nx; ++i)
+    for (std::int64_t j = 0; j < g.ny; ++j)
+      for (std::int64_t k = 0; k < g.ntheta; ++k) {
+        const double x = g.x0 + static_cast<double>(i) * g.cell;
+        const double y = g.y0 + static_cast<double>(j) * g.cell;
+        const double theta = g.theta0 + static_cast<double>(k) * g.dtheta;
+        const bool expected = checker.in_collision(x, y, theta);
+        const bool got = occ[static_cast<std::size_t>((i * g.ny + j) * g.ntheta + k)] != 0;
+        blocked += got;
+        if (got != expected && ++wrong <= 5)
+          ADD_FAILURE() << "cell " << i << ' ' << j << ' ' << k << ": rasterise " << got
+                        << ", checker " << expected;
+      }
+  EXPECT_EQ(wrong, 0);
+  return blocked;
+}
+
+TEST(geometry, rasterise_matches_the_exact_checker) {
+  std::mt19937_64 rng(4206);
+  for (std::int64_t ntheta : {1, 6}) {
+    for (int n = 0; n < 6; ++n) {
+      const scene s = random_scene(rng, ntheta);
+      const std::int64_t blocked = expect_matches_checker(s);
+      const std::int64_t cells = s.grid.nx * s.grid.ny * s.grid.ntheta;
+      // Border and obstacles both present, but far from everything blocked.
+      EXPECT_GT(blocked, cells / 3);
+      EXPECT_LT(blocked, cells * 9 / 10);
+    }
+  }
+}
+
+TEST(geometry, rasterise_matches_the_exact_checker_for_a_non_convex_robot) {
+  std::mt19937_64 rng(4207);
+  scene s = random_scene(rng, 6);
+  // An L-shaped robot, reference point inside the corner square.
+  const double a = uniform(rng, 1, 2), b = uniform(rng, 0.3, 0.6);
+  s.robot = any_orientation(rng, {{-b, -b}, {a, -b}, {a, b}, {b, b}, {b, a}, {-b, a}});
+  expect_matches_checker(s);
+}
+
+TEST(geometry, rasterise_counts_touching_on_an_aligned_grid) {
+  // Everything on multiples of 0.5, so cell centres fall exactly on C-obstacle edges and
+  // on the shrunk border: touching must block in both, as in the checker.
+  scene s;
+  s.ws = {0, 10, 0, 8, {}};
+  s.ws.obstacles.push_back({{3, 3}, {4, 3}, {4, 4}, {3, 4}});
+  s.ws.obstacles.push_back({{6, 1}, {8, 1}, {8, 3}, {7, 3}, {7, 2}, {6, 2}}); // an L
+  s.robot = rectangle(1, 1);
+  s.grid = {21, 17, 1, 0, 0, 0.5, 0, 0};
+  const auto occ = geo::rasterise(s.ws, s.robot, s.grid);
+  auto blocked = [&](double x, double y) {
+    return occ[static_cast<std::size_t>(std::lround(x / 0.5) * 17 + std::lround(y / 0.5))] != 0;
+  };
+  EXPECT_TRUE(blocked(0.5, 4)); // touches the left border
+  EXPECT_FALSE(blocked(1, 4));
+  EXPECT_TRUE(blocked(9.5, 4));   // the right border
+  EXPECT_TRUE(blocked(5, 7.5));   // the top border
+  EXPECT_TRUE(blocked(2.5, 3.5)); // flush against the square's left edge
+  EXPECT_TRUE(blocked(4.5, 4.5)); // corner to corner
+  EXPECT_FALSE(blocked(2, 3.5));
+  EXPECT_TRUE(blocked(6.5, 2.5)); // fills the L's notch exactly, touching both arms
+  EXPECT_FALSE(blocked(6, 3));    // inside the L's notch, half a cell from both arms
+  expect_matches_checker(s);
+}
+
+TEST(geometry, rasterise_thesis_case_three) {
+  // Section 5.1.3: a 2 x 1 rectangle among 3 obstacles, 18 orientations of 20 degrees, a
+  // 56 x 56 grid tiling the workspace.
+  scene s;
+  s.ws = {0, 28, 0, 28, {}};
+  s.ws.obstacles.push_back({{5.1, 4.3}, {11.7, 4.9}, {10.2, 12.6}, {4.4, 10.1}});
+  s.ws.obstacles.push_back({{15.3, 14.2}, {22.9, 16.1}, {19.8, 22.3}});
+  s.ws.obstacles.push_back(
+      {{6.2, 17.1}, {12.3, 17.4}, {12.1, 24.2}, {9.7, 24.3}, {9.9, 19.6}, {6.3, 19.4}});
+  s.robot = rectangle(2, 1);
+  s.grid = {56, 56, 18, 0.25, 0.25, 0.5, 0, 2 * pi / 18};
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto occ = geo::rasterise(s.ws, s.robot, s.grid);
+  const auto t1 = std::chrono::steady_clock::now();
+  std::cout << "rasterise 56x56x18, 3 obstacles: "
+            << std::chrono::duration<double, std::milli>(t1 - t0).count() << " ms\n";
+  expect_matches_checker(s);
+}
+
+// ---- Protective layer -----------------------------------------------------------------
+
+struct grid_cells {
+  geo::cspace_grid g;
+  std::vector<std::uint8_t> occ;
+  grid_cells(std::int64_t nx, std::int64_t ny, std::int64_t nt)
+      : occ(static_cast<std::size_t>(nx * ny * nt), 0) {
+    g.nx = nx, g.ny = ny, g.ntheta = nt;
+  }
+  std::uint8_t& at(std::int64_t i, std::int64_t j, std::int64_t k = 0) {
+    return occ[static_cast<std::size_t>((i * g.ny + j) * g.ntheta + k)];
+  }
+};
+
+TEST(geometry, protective_layer_in_the_plane) {
+  for (int layers : {0, 1, 2}) {
+    grid_cells c(9, 8, 1);
+    c.at(4, 3) = 1;
+    geo::add_protective_layer(c.occ, c.g, layers);
+    for (std::int64_t i = 0; i < 9; ++i)
+      for (std::int64_t j = 0; j < 8; ++j)
+        EXPECT_EQ(c.at(i, j), std::max(std::abs(i - 4), std::abs(j - 3)) <= layers)
+            << layers << " layers, cell " << i << ' ' << j;
+  }
+}
+
+TEST(geometry, protective_layer_at_the_grid_edge_does_not_wrap) {
+  grid_cells c(6, 5, 1);
+  c.at(0, 4) = 1;
+  geo::add_protective_layer(c.occ, c.g, 1);
+  for (std::int64_t i = 0; i < 6; ++i)
+    for (std::int64_t j = 0; j < 5; ++j) EXPECT_EQ(c.at(i, j), i <= 1 && j >= 3) << i << ' ' << j;
+
+  grid_cells d(6, 5, 4);
+  d.at(5, 0, 3) = 1;
+  geo::add_protective_layer(d.occ, d.g, 1);
+  for (std::int64_t i = 0; i < 6; ++i)
+    for (std::int64_t j = 0; j < 5; ++j)
+      for (std::int64_t k = 0; k < 4; ++k) {
+        const std::int64_t di = i - 5, dj = j, dk = k == 0 ? 1 : k - 3; // theta wraps
+        const bool expected =
+            di >= -1 && dj <= 1 && std::abs(dk) <= 1 && (di != 0) + (dj != 0) + (dk != 0) <= 2;
+        EXPECT_EQ(d.at(i, j, k), expected) << i << ' ' << j << ' ' << k;
+      }
+}
+
+TEST(geometry, protective_layer_in_three_dimensions_wraps_theta) {
+  // 18-neighbourhood steps change at most two coordinates by one, so `layers` steps reach
+  // d exactly when max |d_i| <= layers and |d|_1 <= 2 layers. Theta is periodic (5 cells,
+  // so offsets up to 2 are distinct).
+  for (int layers : {1, 2}) {
+    grid_cells c(9, 9, 5);
+    c.at(4, 4, 0) = 1;
+    geo::add_protective_layer(c.occ, c.g, layers);
+    int count = 0;
+    for (std::int64_t i = 0; i < 9; ++i)
+      for (std::int64_t j = 0; j < 9; ++j)
+        for (std::int64_t k = 0; k < 5; ++k) {
+          const std::int64_t di = std::abs(i - 4), dj = std::abs(j - 4), dk = std::min(k, 5 - k);
+          const bool expected = std::max({di, dj, dk}) <= layers && di + dj + dk <= 2 * layers;
+          EXPECT_EQ(c.at(i, j, k), expected) << layers << " layers, " << i << ' ' << j << ' ' << k;
+          count += c.at(i, j, k);
+        }
+    // 5^3 offsets less the 24 of type (2, 2, 1) and the 8 of (2, 2, 2).
+    EXPECT_EQ(count, layers == 1 ? 19 : 125 - 24 - 8) << layers;
+  }
+}
+
+TEST(geometry, protective_layer_checks_the_size) {
+  grid_cells c(3, 3, 2);
+  c.occ.pop_back();
+  EXPECT_THROW(geo::add_protective_layer(c.occ, c.g, 1), std::invalid_argument);
+}
+
+} // namespace

@@ -1,0 +1,195 @@
+#!/usr/bin/python3
+"""wenn_view: draws the figures of a wenn run file (docs/RUN_FILE.md), from the file alone.
+
+  wenn_view.py figures RUN.h5 --out DIR [--field NAME] [--robot robot_1]
+      workspace.png   the workspace, numbered obstacles, start and goal   (Figure 5.1)
+      cspace.png      the C-obstacles at the start's orientation          (Figure 5.3)
+      cspace_stack.png  3-D fields: the C-obstacles stacked over theta    (Figure 5.5)
+      field.png       the potential field (equilibrium activation)
+      path.png        the path(s) with robot footprints and headings   (Figures 5.2/5.4/5.6)
+  wenn_view.py animate RUN.h5 --out FILE.gif [--field NAME] [--every N] [--max-frames 200]
+      the wavefront expanding, one frame per N cycles
+  wenn_view.py dynamics RUN.h5 [RUN2.h5 ...] --out FILE.png [--labels a,b]
+      wavefront size against cycle, one line per run
+
+A missing or unreadable file, or one that is not a run file, is reported on one line
+of stderr ("wenn_view: FILE: ...") with exit status 2.
+"""
+import argparse
+import os
+import sys
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from wennview import runfile, scenario as scenario_mod  # noqa: E402
+
+PROG = "wenn_view"
+
+
+class Failure(Exception):
+    def __init__(self, where, message):
+        super().__init__(f"{where}: {message}")
+
+
+def load(path):
+    try:
+        return runfile.read(path)
+    except runfile.RunFileError as e:
+        raise Failure(path, str(e))
+
+
+def parse_scenario(run):
+    if run.scenario_text is None:
+        return None
+    try:
+        return scenario_mod.parse(run.scenario_text)
+    except scenario_mod.ScenarioError as e:
+        raise Failure(run.path, f"/scenario: {e}")
+
+
+def select(run, name, robot=None):
+    try:
+        return run.select_field(name, robot)
+    except runfile.RunFileError as e:
+        raise Failure(run.path, str(e))
+
+
+def out_dir(path):
+    try:
+        os.makedirs(path, exist_ok=True)
+    except OSError as e:
+        raise Failure(path, f"cannot create the output folder ({e.strerror})")
+    if not os.access(path, os.W_OK):
+        raise Failure(path, "output folder is not writable")
+    return path
+
+
+def out_file(path):
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise Failure(path, f"no folder {folder} to write into")
+    return path
+
+
+def cmd_figures(a):
+    run = load(a.run)
+    sc = parse_scenario(run)
+    robot = a.robot or "robot_1"
+    if a.robot is not None:
+        ri = int(robot.rsplit("_", 1)[1]) - 1 if robot.rsplit("_", 1)[-1].isdigit() else -1
+        if robot not in run.fields and robot not in run.paths and \
+                not (sc is not None and 0 <= ri < max(len(sc.robots), len(sc.starts))):
+            raise Failure(run.path, f"no robot '{robot}' (no field, path or scenario entry)")
+    a.robot = robot
+    field = select(run, a.field, a.robot)
+    folder = out_dir(a.out)
+    from wennview import figures  # matplotlib is loaded only from here on
+    view = figures.View(run, field, sc, a.robot)
+    written = []
+
+    def emit(name, fn):
+        written.append(fn(view, os.path.join(folder, name)))
+        print(f"wrote {written[-1]}")
+
+    if sc is not None and sc.workspace is not None:
+        emit("workspace.png", figures.workspace)
+    else:
+        print("note: no /scenario workspace in the file: workspace.png skipped")
+    emit("cspace.png", figures.cspace)
+    if field.has_theta:
+        emit("cspace_stack.png", figures.cspace_stack)
+    elif field.ndim == 3:
+        print(f"note: field {field.name} has axes {field.axes_text()}, not x,y,theta: "
+              "cspace_stack.png skipped")
+    emit("field.png", figures.field_map)
+    if sc is None or sc.workspace is None:
+        print("note: no /scenario in the file: path.png skipped")
+    elif "holonomic" not in view.paths:
+        print(f"note: no /paths/{a.robot}/holonomic in the file: path.png skipped")
+    else:
+        emit("path.png", figures.path_figure)
+    return 0
+
+
+def cmd_animate(a):
+    run = load(a.run)
+    field = select(run, a.field, a.robot)
+    if a.every is not None and a.every < 1:
+        raise Failure(a.out, "--every must be 1 or more")
+    out_file(a.out)
+    from wennview import animation
+    try:
+        out, nframes, n = animation.animate(run, field, a.robot, a.out, every=a.every,
+                                            max_frames=a.max_frames)
+    except ValueError as e:
+        raise Failure(run.path, str(e))
+    print(f"wrote {out}: {nframes} frames, every {n} cycle{'s' if n > 1 else ''} "
+          f"of {len(field.offsets) - 1}")
+    return 0
+
+
+def cmd_dynamics(a):
+    labels = a.labels.split(",") if a.labels else []
+    if labels and len(labels) != len(a.runs):
+        raise Failure("--labels", f"{len(labels)} labels for {len(a.runs)} files")
+    runs = [load(p) for p in a.runs]
+    out_file(a.out)
+    from wennview import dynamics
+    entries = []
+    for i, run in enumerate(runs):
+        f = select(run, a.field, None)
+        entries.append((labels[i] if labels else dynamics.default_label(run, f), f))
+    print(f"wrote {dynamics.dynamics(entries, a.out)}")
+    return 0
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2 (as argparse does, minus the usage)
+        sys.stderr.write(f"{PROG}: {message} (see --help)\n")
+        sys.exit(2)
+
+
+def main(argv=None):
+    p = Parser(prog=PROG, description="Draws the figures of a wenn run file.",
+               formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
+
+    f = sub.add_parser("figures", help="every figure the file supports, as PNGs")
+    f.add_argument("run", metavar="RUN.h5")
+    f.add_argument("--out", required=True, metavar="DIR")
+    f.add_argument("--field", metavar="NAME", help="field to draw (default: the robot's, "
+                   "else the first)")
+    f.add_argument("--robot", help="robot of /paths and /scenario (default robot_1)")
+    f.set_defaults(fn=cmd_figures)
+
+    an = sub.add_parser("animate", help="the wavefront expanding, as a GIF")
+    an.add_argument("run", metavar="RUN.h5")
+    an.add_argument("--out", required=True, metavar="FILE.gif")
+    an.add_argument("--field", metavar="NAME")
+    an.add_argument("--robot", default="robot_1", help="robot whose path is drawn")
+    an.add_argument("--every", type=int, metavar="N",
+                    help="one frame per N cycles (default: at most --max-frames frames)")
+    an.add_argument("--max-frames", type=int, default=200, metavar="M")
+    an.set_defaults(fn=cmd_animate)
+
+    d = sub.add_parser("dynamics", help="wavefront size against cycle, one line per file")
+    d.add_argument("runs", nargs="+", metavar="RUN.h5")
+    d.add_argument("--out", required=True, metavar="FILE.png")
+    d.add_argument("--labels", metavar="a,b", help="legend labels, one per file")
+    d.add_argument("--field", metavar="NAME")
+    d.set_defaults(fn=cmd_dynamics)
+
+    a = p.parse_args(argv)
+    try:
+        return a.fn(a)
+    except Failure as e:
+        message = str(e)
+    except OSError as e:  # e.g. an output that cannot be written
+        message = f"{e.filename or 'output'}: {e.strerror or e}"
+    sys.stderr.write(f"{PROG}: {' '.join(message.split())}\n")  # always one line
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

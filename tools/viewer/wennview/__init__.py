@@ -1,0 +1,7 @@
+"""wennview: draws the figures of a wenn run file (docs/RUN_FILE.md).
+
+Modules: runfile (reading and validating a run file), scenario (the /scenario text),
+geometry (robot footprints, polygons), figures, animation, dynamics (the drawings).
+Only runfile and scenario are imported before a run file has been validated, so a bad
+input fails fast and without matplotlib's start-up cost.
+"""

@@ -1,0 +1,156 @@
+"""The wavefront expanding, as a GIF: one frame per cycle or per N cycles."""
+import math
+
+import numpy as np
+from matplotlib.colors import Normalize
+from matplotlib.cm import ScalarMappable
+from PIL import Image
+
+from . import draw
+from .draw import plt
+
+NOT_YET = np.array([0.62, 0.62, 0.62])
+OBSTACLE = np.array([0.0, 0.0, 0.0])
+FRONT = np.array([1.0, 1.0, 1.0])
+FPS = 12
+MAX_SLICES = 6
+
+
+def frame_cycles(cycles, every, max_frames):
+    """The cycles shown: 0, N, 2N, ... and always the last, at most max_frames of them."""
+    if cycles <= 0:
+        return [], 1
+    max_frames = max(1, max_frames)
+    n = every if every else max(1, math.ceil(cycles / max_frames))
+    frames = list(range(0, cycles, n))
+    if len(frames) > max_frames:  # an explicit --every asked for too many
+        keep = np.round(np.linspace(0, len(frames) - 1, max_frames)).astype(int)
+        frames = [frames[i] for i in keep]
+    if frames[-1] != cycles - 1:
+        if len(frames) < max_frames:
+            frames.append(cycles - 1)
+        else:
+            frames[-1] = cycles - 1
+    return frames, n
+
+
+def animate(run, field, robot, out, every=None, max_frames=200, scenario=None):
+    f = field
+    wave = f.wave_index()
+    occ = f.occupancy > 0
+    act = f.activation
+    cmap = plt.get_cmap("turbo")
+    vmax = max(int(act.max()), 2)
+    norm = Normalize(vmin=1, vmax=vmax)
+    act_rgb = np.asarray(cmap(norm(np.maximum(act, 1))))[..., :3]
+
+    if f.ndim == 3:
+        nt = f.dims[2]
+        slices = (list(range(nt)) if nt <= MAX_SLICES else
+                  sorted(set(np.round(np.linspace(0, nt - 1, MAX_SLICES)).astype(int).tolist())))
+    else:
+        slices = [None]
+    left, right, bottom, top = f.extent_xy()
+    ratio = (top - bottom) / max(right - left, 1e-9)
+    ns = len(slices)
+    # Layout in inches: panels in a row, a colour bar on the right.
+    panel_w = 6.4 if ns == 1 else 2.3
+    panel_h = panel_w * ratio
+    gap = 0.25 if ns > 1 else 0.0
+    ml, mr, mb, mt = 0.75, 1.25, 0.75, 0.75 if ns == 1 else 0.85
+    fig_w = ml + ns * panel_w + (ns - 1) * gap + mr
+    fig_h = mb + panel_h + mt
+    dpi = 80 if ns == 1 else 75
+    fig = plt.figure(figsize=(fig_w, fig_h), dpi=dpi)
+    axes = [fig.add_axes(((ml + n * (panel_w + gap)) / fig_w, mb / fig_h,
+                          panel_w / fig_w, panel_h / fig_h)) for n in range(ns)]
+    cax = fig.add_axes(((fig_w - mr + 0.2) / fig_w, mb / fig_h, 0.16 / fig_w, panel_h / fig_h))
+    images = []
+    dynamic = []  # what changes from frame to frame, redrawn over a saved background
+    hol = run.paths.get(robot, {}).get("holonomic")
+    no_scenario = run.scenario_text is None
+
+    def take(a, s):
+        return a if s is None else a[:, :, s]
+
+    for ax, s in zip(axes, slices):
+        im = ax.imshow(np.zeros((take(occ, s).shape[1], take(occ, s).shape[0], 3)),
+                       origin="lower", extent=(left, right, bottom, top),
+                       interpolation="nearest", animated=True)
+        images.append(im)
+        over = []
+        if hol is not None and len(hol):
+            over += ax.plot(hol[:, 0], hol[:, 1], "-", color="#ff2fd0",
+                            linewidth=1.6 if s is None else 1.0,
+                            path_effects=[draw.pe.withStroke(linewidth=2.6 if s is None else 1.8,
+                                                             foreground="black")])
+        if f.goal is not None and (s is None or f.goal[2] == s):
+            over += ax.plot(*f.grid_to_world(f.goal), "*", color=draw.GOAL_COLOUR,
+                            markeredgecolor="white", markersize=12 if s is None else 8)
+        if f.start is not None and (s is None or len(f.start) < 3 or f.start[2] == s):
+            over += ax.plot(*f.grid_to_world(f.start), "o", color=draw.START_COLOUR,
+                            markeredgecolor="white", markersize=8 if s is None else 5)
+        for a in over:
+            a.set_animated(True)
+        dynamic.append((im, over))
+        ax.set_aspect("equal")
+        ax.set_xlim(left, right)
+        ax.set_ylim(bottom, top)
+        if no_scenario:
+            ax.invert_yaxis()
+        if s is not None:
+            ax.set_title(f"θ = {math.degrees(f.theta_of(s)):.0f}°" if f.has_theta
+                         else f"{f.axes[2]} = {s}", fontsize=10)
+            ax.tick_params(labelsize=7)
+        ax.set_xlabel("x (column)" if no_scenario else "x (world units)",
+                      fontsize=10 if s is None else 8)
+        if ax is axes[0]:
+            ax.set_ylabel("y (row from the top)" if no_scenario else "y (world units)",
+                          fontsize=10 if s is None else 8)
+        else:
+            ax.set_yticklabels([])
+    sm = ScalarMappable(norm=norm, cmap=cmap)
+    cb = fig.colorbar(sm, cax=cax)
+    cb.set_label("equilibrium activation" if ns > 1 else
+                 "equilibrium activation (distance to goal + 1)", fontsize=8)
+    cb.ax.tick_params(labelsize=7)
+    title = fig.text(0.5, 1 - 0.2 / fig_h, "", ha="center", va="top", fontsize=11,
+                     animated=True)
+    fig.text(0.01, 0.08 / fig_h, "white: the current wavefront   grey: not yet active   "
+             "black: obstacle" + ("   magenta: path" if hol is not None else ""),
+             fontsize=7, color="#333333", va="bottom")
+    fig.canvas.draw()
+    background = fig.canvas.copy_from_bbox(fig.bbox)
+
+    cycles = len(f.offsets) - 1
+    frames, n = frame_cycles(cycles, every, max_frames)
+    if not frames:
+        plt.close(fig)
+        raise ValueError(f"field '{f.name}' has no wavefronts to animate")
+    sizes = f.wavefront_sizes()
+    cum = np.cumsum(sizes)
+    pictures = []
+    base = np.empty(act_rgb.shape)
+    base[...] = NOT_YET
+    base[occ] = OBSTACLE
+    for c in frames:
+        active = (wave >= 0) & (wave <= c)
+        rgb = np.where(active[..., None], act_rgb, base)
+        rgb[wave == c] = FRONT
+        fig.canvas.restore_region(background)
+        for (im, over), ax, s in zip(dynamic, axes, slices):
+            im.set_data(np.transpose(take(rgb, s), (1, 0, 2)))
+            ax.draw_artist(im)
+            for a in over:
+                ax.draw_artist(a)
+        title.set_text(f"{f.name}: cycle {c + 1} of {cycles}  —  wavefront {c}: "
+                       f"{int(sizes[c])} neurons, {int(cum[c])} active")
+        fig.draw_artist(title)
+        buf = np.asarray(fig.canvas.buffer_rgba())[..., :3]
+        pictures.append(Image.fromarray(buf.copy()))
+    plt.close(fig)
+    durations = [int(1000 / FPS)] * len(pictures)
+    durations[-1] = 1500  # rest on the equilibrium
+    pictures[0].save(out, save_all=True, append_images=pictures[1:], duration=durations,
+                     loop=0, optimize=False)
+    return out, len(frames), n

@@ -1,0 +1,193 @@
+// `wenn plan SCENARIO --out RUN.h5 [--mode sweep|event] [--threads N] [--figures DIR]`:
+// the holonomic planner of section 4.6.1 for every robot of a scenario, each robot's
+// field and path written to the run file.
+#include "commands.hpp"
+#include "progress.hpp"
+
+#include "wenn/engine/run_file.hpp"
+#include "wenn/planning/holonomic.hpp"
+#include "wenn/sapf/setup.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+namespace wenn::cli {
+namespace {
+
+struct plan_args {
+  std::string scenario;
+  std::string out;
+  std::string mode = "sweep";
+  int threads = 0;
+  std::string figures;
+};
+
+double degrees(double rad) {
+  return rad * 180.0 / std::numbers::pi;
+}
+
+std::string coords_text(const std::vector<index_t>& c) {
+  std::string s = "(";
+  for (std::size_t a = 0; a < c.size(); ++a) {
+    if (a) s += ", ";
+    s += std::to_string(c[a]);
+  }
+  s += ')';
+  return s;
+}
+
+field_meta meta_of(const planning::cspace& cs, const sapf::sapf_field& f, stepper_mode mode,
+                   int threads) {
+  field_meta m;
+  m.dims = cs.field_shape.dims();
+  for (int a = 0; a < cs.field_shape.rank(); ++a)
+    m.periodic.push_back(cs.field_shape.periodic(a) ? 1 : 0);
+  m.neighbourhood = f.hood().describe();
+  m.neighbourhood_order = f.hood().order();
+  m.mode = std::string(to_string(mode));
+  m.threads = threads;
+  m.goal = cs.goal.coords;
+  m.start = cs.start.coords;
+  const auto& g = cs.grid;
+  if (cs.three_d()) {
+    m.axes = "x,y,theta";
+    m.cell_size = {g.cell, g.cell, g.dtheta};
+    m.first_centre = {g.x0, g.y0, g.theta0};
+  } else {
+    m.axes = "x,y";
+    m.cell_size = {g.cell, g.cell};
+    m.first_centre = {g.x0, g.y0};
+    m.fixed_theta = g.theta0;
+  }
+  return m;
+}
+
+void print_pose(const char* what, const planning::snapped_pose& p, const scenario::pose& asked,
+                bool three_d) {
+  std::printf("  %-6s (%.4g, %.4g, %.4g deg) -> cell %s at (%.4g, %.4g, %.4g deg)", what, asked.x,
+              asked.y, asked.theta_degrees, coords_text(p.coords).c_str(), p.x, p.y,
+              degrees(p.theta));
+  if (p.moved > 1e-12 || (three_d && p.turned_degrees != 0))
+    std::printf(", moved %.3g%s", p.moved,
+                three_d ? (", turned " + std::to_string(p.turned_degrees) + " deg").c_str() : "");
+  std::printf("\n");
+}
+
+int plan(const plan_args& a, const std::string& command_line) {
+  const scenario::scenario sc = scenario::read(a.scenario);
+  const execution_context ctx(a.threads);
+  const stepper_mode mode = a.mode == "event" ? stepper_mode::event : stepper_mode::sweep;
+  run_file_writer writer(a.out, command_line);
+  writer.write_scenario(sc.text);
+
+  int failures = 0;
+  const auto t_all = std::chrono::steady_clock::now();
+  for (std::size_t r = 0; r < sc.robots.size(); ++r) {
+    const std::string robot = "robot_" + std::to_string(r + 1);
+    const auto t0 = std::chrono::steady_clock::now();
+    const planning::cspace cs = planning::build_cspace(sc, r);
+    const auto t1 = std::chrono::steady_clock::now();
+
+    sapf::sapf_field f(cs.field_shape, cs.neighbourhood);
+    sapf::map_cspace(f, cs.occupancy, cs.goal.cell);
+    auto& fw = writer.begin_field(robot, meta_of(cs, f, mode, ctx.threads()), cs.occupancy);
+    index_t free_cells = 0;
+    for (auto o : cs.occupancy) free_cells += o ? 0 : 1;
+    progress_line progress(free_cells);
+    run_options opt;
+    opt.mode = mode;
+    opt.sink = &fw;
+    opt.on_cycle = [&](const cycle_report& rep) {
+      return progress.update(rep.wavefronts, rep.active);
+    };
+    const run_result res = run(f, ctx, opt);
+    if (res.status == run_status::cancelled) {
+      std::fprintf(stderr, "\nwenn: interrupted; no run file written\n");
+      return exit_interrupted;
+    }
+    fw.finish(f.activation(), adapted_slots(f));
+    const auto t2 = std::chrono::steady_clock::now();
+
+    const auto& g = cs.grid;
+    std::printf("wenn plan: %s, %s of %zu, holonomic\n", a.scenario.c_str(), robot.c_str(),
+                sc.robots.size());
+    if (cs.three_d())
+      std::printf("  grid   %lld x %lld x %lld (cell %.4g, %.4g deg), %lld neurons, %lld free\n",
+                  static_cast<long long>(g.nx), static_cast<long long>(g.ny),
+                  static_cast<long long>(g.ntheta), g.cell, degrees(g.dtheta),
+                  static_cast<long long>(f.size()), static_cast<long long>(free_cells));
+    else
+      std::printf(
+          "  grid   %lld x %lld (cell %.4g, fixed theta %.4g deg), %lld neurons, %lld free\n",
+          static_cast<long long>(g.nx), static_cast<long long>(g.ny), g.cell, degrees(g.theta0),
+          static_cast<long long>(f.size()), static_cast<long long>(free_cells));
+    print_pose("start", cs.start, sc.starts[r], cs.three_d());
+    print_pose("goal", cs.goal, sc.goals[r], cs.three_d());
+    std::printf("  field  %lld wavefronts, %s stepper, %d thread%s; C-space %.3f s, field %.3f s\n",
+                static_cast<long long>(res.wavefronts), std::string(to_string(mode)).c_str(),
+                ctx.threads(), ctx.threads() == 1 ? "" : "s",
+                std::chrono::duration<double>(t1 - t0).count(),
+                std::chrono::duration<double>(t2 - t1).count());
+
+    std::string why;
+    if (!cs.start_free)
+      why = "the start is in collision (inside a C-obstacle or its protective layer)";
+    else if (!cs.goal_free)
+      why = "the goal is in collision (inside a C-obstacle or its protective layer)";
+    else if (f.activation()[static_cast<std::size_t>(cs.start.cell)] <= 0)
+      why = "the wave from the goal never reached the start: they are not connected in the free "
+            "C-space";
+    if (!why.empty()) {
+      std::printf("  path   none: %s\n", why.c_str());
+      ++failures;
+      continue;
+    }
+    const auto cells =
+        planning::descend(cs.field_shape, f.activation(), cs.start.cell, cs.neighbourhood);
+    const auto rows = planning::to_world(cs, cells);
+    writer.write_path(robot, "holonomic", rows);
+    std::printf("  path   %zu configurations, %zu steps, %.4g world units\n", cells.size(),
+                cells.size() - 1, planning::path_length(rows));
+  }
+  writer.commit();
+  std::printf("  run file %s (%.3f s in all)\n", a.out.c_str(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count());
+
+  if (!a.figures.empty()) {
+    std::fflush(stdout); // our summary first, then the viewer's lines
+    const std::string cmd = std::string("/usr/bin/python3 '") + WENN_VIEWER + "' figures '" +
+                            a.out + "' --out '" + a.figures + "'";
+    if (std::system(cmd.c_str()) != 0) {
+      std::fprintf(stderr, "wenn: the figures could not be drawn (%s)\n", cmd.c_str());
+      return exit_internal;
+    }
+  }
+  if (failures > 0) {
+    std::fprintf(stderr,
+                 "wenn: no path for %d robot%s; the run file holds the field%s to look at why\n",
+                 failures, failures == 1 ? "" : "s", failures == 1 ? "" : "s");
+    return exit_no_path;
+  }
+  return exit_ok;
+}
+
+} // namespace
+
+command add_plan(CLI::App& app, const std::string& command_line) {
+  auto args = std::make_shared<plan_args>();
+  CLI::App* sub = app.add_subcommand("plan", "Plan a holonomic path for every robot of a scenario");
+  sub->add_option("scenario", args->scenario, "scenario file (docs/SCENARIO_FORMAT.md)")
+      ->required();
+  sub->add_option("--out", args->out, "run file to write (HDF5)")->required();
+  sub->add_option("--mode", args->mode, "stepper: sweep or event")
+      ->check(CLI::IsMember({"sweep", "event"}))
+      ->capture_default_str();
+  sub->add_option("--threads", args->threads, "threads (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--figures", args->figures, "also draw the figures (PNG) into this folder");
+  return [args, command_line] { return plan(*args, command_line); };
+}
+
+} // namespace wenn::cli
