@@ -15,14 +15,17 @@ wenn_test(test_run_file engine/test_run_file.cpp wenn_engine wenn_sapf)
 wenn_test(test_replay engine/test_replay.cpp wenn_engine wenn_sapf)
 wenn_test(test_sapf models/sapf/test_sapf.cpp wenn_sapf)
 wenn_test(test_map_io models/maps/test_map_io.cpp wenn_maps)
-wenn_test(test_simulate_cli tools/test_simulate_cli.cpp wenn_engine wenn_sapf wenn_maps)
-target_compile_definitions(test_simulate_cli PRIVATE
-  WENN_BINARY="$<TARGET_FILE:wenn>" WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_simulate_cli wenn)
+# Tests that run the `wenn` binary (tools/cli_harness.hpp).
+function(wenn_cli_test name src)
+  wenn_test(${name} ${src} ${ARGN})
+  target_compile_definitions(${name} PRIVATE
+    WENN_BINARY="$<TARGET_FILE:wenn>" WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} wenn)
+endfunction()
+wenn_cli_test(test_simulate_cli tools/test_simulate_cli.cpp wenn_engine wenn_sapf wenn_maps)
 # hdf5 directly: the test writes a foreign file and one of another format version.
-wenn_test(test_replay_cli tools/test_replay_cli.cpp wenn_engine hdf5::hdf5)
-target_compile_definitions(test_replay_cli PRIVATE WENN_BINARY="$<TARGET_FILE:wenn>")
-add_dependencies(test_replay_cli wenn)
+wenn_cli_test(test_replay_cli tools/test_replay_cli.cpp wenn_engine hdf5::hdf5)
+wenn_cli_test(test_plan_cli tools/test_plan_cli.cpp wenn_planning)
 
 # The h5py example of docs/RUN_FILE.md, run as written on a fresh run file.
 add_test(NAME run_file_doc_example

@@ -4,10 +4,11 @@
 // run file read whole; damaged and foreign files get one line and exit 2.
 #include "wenn/engine/run_file.hpp"
 
+#include "cli_harness.hpp"
+
 #include <gtest/gtest.h>
 
 #include <hdf5.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <fstream>
@@ -20,17 +21,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct result {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using wenn::testing::random_map;
+using wenn::testing::slurp;
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> v;
@@ -41,19 +33,6 @@ std::vector<std::string> lines(const std::string& text) {
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
-}
-
-// A random Moving AI map, 0.3 blocked, with (1, 1) free.
-std::string random_map(int w, int h, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::ostringstream s;
-  s << "type octile\nheight " << h << "\nwidth " << w << "\nmap\n";
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x)
-      s << ((x == 1 && y == 1) || std::bernoulli_distribution(0.7)(rng) ? '.' : '@');
-    s << "\n";
-  }
-  return s.str();
 }
 
 // Re-writes every field of a run file through run_file_writer, changed by `edit`.
@@ -86,22 +65,8 @@ std::string neuron_text(const field_data& d, index_t i) {
   return s.str();
 }
 
-class replay_cli : public ::testing::Test {
+class replay_cli : public wenn::testing::cli_test {
 protected:
-  void SetUp() override {
-    std::string name = "wenn_test_replay_cli_";
-    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir = fs::temp_directory_path() / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  result wenn(const std::string& args) const {
-    const std::string cmd = std::string(WENN_BINARY) + " " + args + " > " +
-                            (dir / "stdout").string() + " 2> " + (dir / "stderr").string() +
-                            " < /dev/null";
-    const int st = std::system(cmd.c_str());
-    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(dir / "stdout"), slurp(dir / "stderr")};
-  }
   // A fresh `wenn simulate` run file over a random map.
   fs::path simulate(const std::string& mode, int order, int w = 61, int h = 47,
                     unsigned seed = 3) const {
@@ -114,7 +79,6 @@ protected:
     EXPECT_EQ(r.code, 0) << r.err;
     return out;
   }
-  fs::path dir;
 };
 
 } // namespace

@@ -6,47 +6,19 @@
 #include "wenn/maps/map_io.hpp"
 #include "wenn/sapf/setup.hpp"
 
+#include "cli_harness.hpp"
+
 #include <gtest/gtest.h>
-
-#include <sys/wait.h>
-
-#include <fstream>
-#include <random>
-#include <sstream>
 
 using namespace wenn;
 namespace fs = std::filesystem;
 
 namespace {
 
-struct result {
-  int code;
-  std::string out, err;
-};
+using wenn::testing::random_map;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-class simulate_cli : public ::testing::Test {
+class simulate_cli : public wenn::testing::cli_test {
 protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("wenn_test_cli_" +
-           std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  result wenn(const std::string& args) const {
-    const std::string cmd = std::string(WENN_BINARY) + " " + args + " > " +
-                            (dir / "stdout").string() + " 2> " + (dir / "stderr").string() +
-                            " < /dev/null";
-    const int st = std::system(cmd.c_str());
-    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(dir / "stdout"), slurp(dir / "stderr")};
-  }
   // Everything in the folder but our own capture files and the inputs we wrote.
   std::vector<std::string> leftovers() const {
     std::vector<std::string> v;
@@ -56,24 +28,7 @@ protected:
     }
     return v;
   }
-  void write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name) << text;
-  }
-  fs::path dir;
 };
-
-// A random Moving AI map, 0.3 blocked, with (1, 1) free.
-std::string random_map(int w, int h, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::ostringstream s;
-  s << "type octile\nheight " << h << "\nwidth " << w << "\nmap\n";
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x)
-      s << ((x == 1 && y == 1) || std::bernoulli_distribution(0.7)(rng) ? '.' : '@');
-    s << "\n";
-  }
-  return s.str();
-}
 
 } // namespace
 

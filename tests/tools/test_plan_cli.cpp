@@ -1,0 +1,212 @@
+// `wenn plan` end to end on the thesis cases 1-3: the run file holds the scenario, the
+// field and a path that is free when tested exactly against the polygons, goes
+// neighbour to neighbour down the activations to the goal's cell, and tells the case's
+// story; sweep and event agree; `wenn verify` passes; no path exits 3 with the field
+// written; bad scenarios exit 2 with one line and no file.
+#include "wenn/engine/run_file.hpp"
+#include "wenn/planning/holonomic.hpp"
+
+#include "cli_harness.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+using namespace wenn;
+namespace fs = std::filesystem;
+
+namespace {
+
+class plan_cli : public wenn::testing::cli_test {
+protected:
+  fs::path case_file(int k) const {
+    return fs::path(WENN_SOURCE_DIR) / "scenarios" / ("case" + std::to_string(k) + ".ws");
+  }
+};
+
+struct path_rows {
+  std::vector<double> rows; // K x 3
+  std::size_t size() const { return rows.size() / 3; }
+  double x(std::size_t k) const { return rows[3 * k]; }
+  double y(std::size_t k) const { return rows[3 * k + 1]; }
+  double theta(std::size_t k) const { return rows[3 * k + 2]; }
+};
+
+// The stored path against an independent check: exact polygon tests at every row, grid
+// steps, strictly falling activations, the goal cell at the end.
+path_rows check_plan_file(const fs::path& run, const fs::path& scenario_path) {
+  const run_file_reader rd(run);
+  const auto sc = scenario::read(scenario_path);
+  EXPECT_EQ(rd.scenario().value(), sc.text);
+  const field_data d = rd.read_field("robot_1");
+  const auto cs = planning::build_cspace(sc, 0);
+  EXPECT_EQ(d.occupancy, cs.occupancy);
+  EXPECT_EQ(d.meta.goal, cs.goal.coords);
+  EXPECT_EQ(d.meta.start.value(), cs.start.coords);
+  path_rows p{rd.read_path("robot_1", "holonomic").value()};
+  EXPECT_GE(p.size(), 2u);
+  const geometry::exact_collision_checker exact(cs.workspace, cs.robot);
+  const auto& g = cs.grid;
+  std::vector<index_t> prev;
+  std::int32_t prev_x = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    EXPECT_FALSE(exact.in_collision(p.x(k), p.y(k), p.theta(k))) << "row " << k;
+    // Back to grid coordinates, from the file's own cell_size / first_centre.
+    std::vector<index_t> c = {
+        std::llround((p.x(k) - d.meta.first_centre[0]) / d.meta.cell_size[0]),
+        std::llround((p.y(k) - d.meta.first_centre[1]) / d.meta.cell_size[1])};
+    if (cs.three_d()) {
+      const double steps = (p.theta(k) - d.meta.first_centre[2]) / d.meta.cell_size[2];
+      c.push_back(((std::llround(steps) % g.ntheta) + g.ntheta) % g.ntheta);
+    } else {
+      EXPECT_NEAR(p.theta(k), d.meta.fixed_theta.value(), 1e-12);
+    }
+    const std::int32_t xk = d.activation[static_cast<std::size_t>(cs.field_shape.linear(c))];
+    EXPECT_GT(xk, 0);
+    if (k > 0) {
+      EXPECT_LT(xk, prev_x) << "row " << k;
+      int changed = 0;
+      for (std::size_t a = 0; a < c.size(); ++a) {
+        index_t diff = std::abs(c[a] - prev[a]);
+        if (a == 2) diff = std::min(diff, g.ntheta - diff);
+        EXPECT_LE(diff, 1) << "row " << k << " axis " << a;
+        changed += diff != 0;
+      }
+      EXPECT_TRUE(changed >= 1 && changed <= 2) << "row " << k;
+    }
+    prev = c;
+    prev_x = xk;
+  }
+  EXPECT_EQ(prev, d.meta.goal);
+  EXPECT_EQ(prev_x, 1);
+  return p;
+}
+
+double degrees(double rad) {
+  return rad * 180.0 / std::numbers::pi;
+}
+
+} // namespace
+
+TEST_F(plan_cli, thesis_cases_plan_verify_and_agree_across_steppers) {
+  for (int k = 1; k <= 3; ++k) {
+    SCOPED_TRACE("case " + std::to_string(k));
+    std::vector<double> rows[2];
+    int m = 0;
+    for (const std::string mode : {"sweep", "event"}) {
+      const fs::path run = dir / ("case" + std::to_string(k) + "_" + mode + ".h5");
+      const auto r =
+          wenn("plan " + case_file(k).string() + " --mode " + mode + " --out " + run.string());
+      ASSERT_EQ(r.code, 0) << r.out << r.err;
+      EXPECT_NE(r.out.find("path   "), std::string::npos) << r.out;
+      rows[m++] = check_plan_file(run, case_file(k)).rows;
+      const auto v = wenn("verify " + run.string());
+      EXPECT_EQ(v.code, 0) << v.out << v.err;
+    }
+    EXPECT_EQ(rows[0], rows[1]);
+  }
+}
+
+// The stories of sections 5.1.1-5.1.3, as far as a path can show them.
+TEST_F(plan_cli, thesis_cases_tell_their_stories) {
+  std::vector<path_rows> paths;
+  for (int k = 1; k <= 3; ++k) {
+    const fs::path run = dir / ("case" + std::to_string(k) + ".h5");
+    ASSERT_EQ(wenn("plan " + case_file(k).string() + " --out " + run.string()).code, 0);
+    paths.push_back(check_plan_file(run, case_file(k)));
+  }
+  // Case 1: the point robot passes left of obstacle 3 (x < 7 while y < 11), goes up
+  // the channel between obstacles 1 and 2 (10.5 < x < 13.7) and rounds the top-left
+  // corner of obstacle 2 (13.7, 20): it is above y = 20 before it is right of x = 13.7.
+  const auto& p1 = paths[0];
+  bool in_channel = false, above_first = true;
+  for (std::size_t k = 0; k < p1.size(); ++k) {
+    if (p1.y(k) < 11) {
+      EXPECT_LT(p1.x(k), 7) << k;
+    }
+    if (p1.x(k) > 10.5 && p1.x(k) < 13.7 && p1.y(k) > 16 && p1.y(k) < 20) in_channel = true;
+    if (p1.x(k) > 13.7 && p1.y(k) < 20) above_first = false;
+  }
+  EXPECT_TRUE(in_channel);
+  EXPECT_TRUE(above_first);
+  // Case 2: the rectangle keeps 20 degrees, and at that orientation the channel is too
+  // narrow: it goes round obstacle 2 on the right instead (x > 23.5 somewhere).
+  const auto& p2 = paths[1];
+  bool right_of_2 = false;
+  for (std::size_t k = 0; k < p2.size(); ++k) {
+    EXPECT_NEAR(degrees(p2.theta(k)), 20, 1e-9);
+    if (p2.x(k) > 10.5 && p2.x(k) < 13.7) {
+      EXPECT_FALSE(p2.y(k) > 16 && p2.y(k) < 20) << k;
+    }
+    right_of_2 = right_of_2 || p2.x(k) > 23.5;
+  }
+  EXPECT_TRUE(right_of_2);
+  // Case 3: the rectangle turns anticlockwise to pass between obstacles 1 and 2 (near
+  // 90 degrees in the channel), then clockwise back to 20 degrees at the goal.
+  const auto& p3 = paths[2];
+  double max_theta = 0;
+  std::size_t at_max = 0;
+  bool through_channel = false;
+  for (std::size_t k = 0; k < p3.size(); ++k) {
+    const double t = degrees(p3.theta(k));
+    if (t > max_theta) max_theta = t, at_max = k;
+    if (p3.x(k) > 10.5 && p3.x(k) < 13.7 && p3.y(k) > 16 && p3.y(k) < 20) {
+      through_channel = true;
+      EXPECT_GE(t, 60) << "row " << k << " in the channel at " << t << " degrees";
+    }
+  }
+  EXPECT_TRUE(through_channel);
+  EXPECT_GE(max_theta, 80);
+  EXPECT_GT(at_max, 0u);
+  EXPECT_LT(at_max, p3.size() - 1);
+  EXPECT_NEAR(degrees(p3.theta(0)), 20, 1e-9);
+  EXPECT_NEAR(degrees(p3.theta(p3.size() - 1)), 20, 1e-9);
+  EXPECT_LT(path_rows(p3).size(), p2.size()); // turning is the shorter way
+}
+
+TEST_F(plan_cli, no_path_exits_3_and_keeps_the_field) {
+  // A wall across the workspace: the goal's side is cut off.
+  write("in_cut.ws", "Workspace:\n0 10\n0 10\nObstacles:\n1\nRectangle\n4 0\n6 0\n6 10\n4 "
+                     "10\nRobot:\n1\nRectangle\n"
+                     ".2 -.1\n.2 .1\n-.2 .1\n-.2 -.1\nStart:\n1 1 0\nGoal:\n9 9 0\n");
+  const auto r =
+      wenn("plan " + (dir / "in_cut.ws").string() + " --out " + (dir / "cut.h5").string());
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("never reached the start"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  const run_file_reader rd(dir / "cut.h5");
+  EXPECT_EQ(rd.field_names(), std::vector<std::string>{"robot_1"});
+  EXPECT_FALSE(rd.read_path("robot_1", "holonomic").has_value());
+  // The start inside an obstacle: said as such.
+  write("in_hit.ws", "Workspace:\n0 10\n0 10\nObstacles:\n1\nRectangle\n4 0\n6 0\n6 10\n4 "
+                     "10\nRobot:\n1\nRectangle\n"
+                     ".2 -.1\n.2 .1\n-.2 .1\n-.2 -.1\nStart:\n5 5 0\nGoal:\n9 9 0\n");
+  const auto h =
+      wenn("plan " + (dir / "in_hit.ws").string() + " --out " + (dir / "hit.h5").string());
+  EXPECT_EQ(h.code, 3);
+  EXPECT_NE(h.out.find("start is in collision"), std::string::npos) << h.out;
+  EXPECT_TRUE(fs::exists(dir / "hit.h5"));
+}
+
+TEST_F(plan_cli, bad_scenarios_get_one_line_exit_2_and_no_file) {
+  write("in_bad.ws", "Workspace:\n0 10\n0 10\nObstacles:\n1\nTriangle\n1 1\n2 2\nRobot:\n1\n");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"plan " + (dir / "in_missing.ws").string() + " --out " + (dir / "o.h5").string(),
+       "in_missing.ws"},
+      {"plan " + (dir / "in_bad.ws").string() + " --out " + (dir / "o.h5").string(),
+       "in_bad.ws:9: expected vertex 3"},
+      {"plan " + case_file(1).string() + " --mode quick --out " + (dir / "o.h5").string(), "mode"},
+      {"plan " + case_file(1).string(), "out"},
+  };
+  for (const auto& [args, expect] : cases) {
+    SCOPED_TRACE(args);
+    const auto r = wenn(args);
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "o.h5"));
+  }
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().extension() == ".tmp", false) << e.path();
+}
