@@ -2,6 +2,8 @@
 
 #include "wenn/engine/errors.hpp"
 
+#include "hdf5_detail.hpp"
+
 #include <hdf5.h>
 
 #include <algorithm>
@@ -9,56 +11,8 @@
 namespace wenn {
 namespace {
 
-// One owned HDF5 identifier (as in run_file.cpp, whose helpers are file-local).
-class handle {
-public:
-  handle() = default;
-  handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  handle(handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
-  handle& operator=(handle&& o) noexcept {
-    if (this != &o) {
-      reset();
-      id_ = o.id_;
-      close_ = o.close_;
-      o.id_ = -1;
-    }
-    return *this;
-  }
-  ~handle() { reset(); }
-  void reset() {
-    if (id_ >= 0 && close_) close_(id_);
-    id_ = -1;
-  }
-  hid_t get() const { return id_; }
-  explicit operator bool() const { return id_ >= 0; }
-
-private:
-  hid_t id_ = -1;
-  herr_t (*close_)(hid_t) = nullptr;
-};
-
-template <class T>
-hid_t native();
-template <>
-hid_t native<std::int64_t>() {
-  return H5T_NATIVE_INT64;
-}
-template <>
-hid_t native<std::int32_t>() {
-  return H5T_NATIVE_INT32;
-}
-template <>
-hid_t native<std::int8_t>() {
-  return H5T_NATIVE_INT8;
-}
-template <>
-hid_t native<std::uint8_t>() {
-  return H5T_NATIVE_UINT8;
-}
-template <>
-hid_t native<double>() {
-  return H5T_NATIVE_DOUBLE;
-}
+using h5::handle;
+using h5::native;
 
 } // namespace
 
@@ -73,60 +27,8 @@ struct field_log_reader::impl {
     throw run_file_error(file_name + ": " + where + what);
   }
 
-  handle attr(const char* a) const {
-    if (H5Aexists(group.get(), a) <= 0) fail(std::string(": attribute '") + a + "' is missing");
-    handle h(H5Aopen(group.get(), a, H5P_DEFAULT), H5Aclose);
-    if (!h) fail(std::string(": attribute '") + a + "' cannot be opened");
-    return h;
-  }
-
-  std::string text_attr(const char* a) const {
-    handle h = attr(a);
-    handle t(H5Aget_type(h.get()), H5Tclose);
-    if (H5Tget_class(t.get()) != H5T_STRING)
-      fail(std::string(": attribute '") + a + "' is not text");
-    if (H5Tis_variable_str(t.get()) > 0) {
-      handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
-      H5Tset_size(mt.get(), H5T_VARIABLE);
-      H5Tset_cset(mt.get(), H5Tget_cset(t.get()));
-      char* p = nullptr;
-      if (H5Aread(h.get(), mt.get(), &p) < 0) fail(std::string(": cannot read '") + a + "'");
-      std::string s = p ? p : "";
-      H5free_memory(p);
-      return s;
-    }
-    std::string s(H5Tget_size(t.get()), '\0');
-    if (H5Aread(h.get(), t.get(), s.data()) < 0) fail(std::string(": cannot read '") + a + "'");
-    return s.substr(0, s.find('\0'));
-  }
-
-  template <class T>
-  std::vector<T> array_attr(const char* a) const {
-    handle h = attr(a);
-    handle sp(H5Aget_space(h.get()), H5Sclose);
-    const hssize_t n = H5Sget_simple_extent_npoints(sp.get());
-    std::vector<T> v(static_cast<std::size_t>(std::max<hssize_t>(n, 0)));
-    if (H5Aread(h.get(), native<T>(), v.data()) < 0) fail(std::string(": cannot read '") + a + "'");
-    return v;
-  }
-
-  template <class T>
-  T scalar_attr(const char* a) const {
-    const auto v = array_attr<T>(a);
-    if (v.size() != 1) fail(std::string(": attribute '") + a + "' is not a scalar");
-    return v[0];
-  }
-
   handle open_dataset(const std::string& path) const {
-    // Link by link: H5Lexists fails on a missing intermediate group.
-    std::size_t pos = 0;
-    while (true) {
-      const auto next = path.find('/', pos);
-      if (H5Lexists(group.get(), path.substr(0, next).c_str(), H5P_DEFAULT) <= 0)
-        fail("/" + path + " is missing");
-      if (next == std::string::npos) break;
-      pos = next + 1;
-    }
+    if (!h5::exists(group.get(), path)) fail("/" + path + " is missing");
     handle ds(H5Dopen2(group.get(), path.c_str(), H5P_DEFAULT), H5Dclose);
     if (!ds) fail("/" + path + " cannot be opened");
     return ds;
@@ -226,18 +128,7 @@ field_log_reader::field_log_reader(const std::filesystem::path& path, const std:
   if (!m.group) m.fail(" cannot be opened");
 
   auto& meta = m.meta;
-  meta.dims = m.array_attr<std::int64_t>("dims");
-  meta.periodic = m.array_attr<std::uint8_t>("periodic");
-  meta.neighbourhood = m.text_attr("neighbourhood");
-  meta.neighbourhood_order = m.scalar_attr<std::int64_t>("neighbourhood_order");
-  meta.mode = m.text_attr("mode");
-  meta.threads = m.scalar_attr<std::int64_t>("threads");
-  meta.goal = m.array_attr<std::int64_t>("goal");
-  if (H5Aexists(m.group.get(), "start") > 0) meta.start = m.array_attr<std::int64_t>("start");
-  meta.cycles = m.scalar_attr<std::int64_t>("cycles");
-  meta.axes = m.text_attr("axes");
-  meta.cell_size = m.array_attr<double>("cell_size");
-  meta.first_centre = m.array_attr<double>("first_centre");
+  meta = h5::attributes(m.group.get(), m.file_name + ": " + m.where).field();
 
   if (meta.dims.empty()) m.fail(": attribute 'dims' is empty");
   m.size = 1;

@@ -2,6 +2,8 @@
 
 #include "wenn/engine/errors.hpp"
 
+#include "hdf5_detail.hpp"
+
 #include <hdf5.h>
 
 #include <cstdio>
@@ -15,38 +17,9 @@
 namespace wenn {
 namespace {
 
-// One owned HDF5 identifier, closed with the function that matches its kind.
-class handle {
-public:
-  handle() = default;
-  handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  handle(handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
-  handle& operator=(handle&& o) noexcept {
-    if (this != &o) {
-      reset();
-      id_ = o.id_;
-      close_ = o.close_;
-      o.id_ = -1;
-    }
-    return *this;
-  }
-  ~handle() { reset(); }
-  void reset() {
-    if (id_ >= 0 && close_) close_(id_);
-    id_ = -1;
-  }
-  hid_t get() const { return id_; }
-  explicit operator bool() const { return id_ >= 0; }
-
-private:
-  hid_t id_ = -1;
-  herr_t (*close_)(hid_t) = nullptr;
-};
-
-// HDF5's own error stack goes to stderr by default; we report our own one-line errors.
-void quiet_hdf5() {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-}
+using h5::handle;
+using h5::native;
+using h5::string_type;
 
 hid_t check(hid_t id, const std::string& what) {
   if (id < 0) throw std::runtime_error("HDF5: " + what);
@@ -64,13 +37,6 @@ handle group(hid_t parent, const std::string& path) {
           H5Gclose};
 }
 
-handle string_type() {
-  handle t(check(H5Tcopy(H5T_C_S1), "string type"), H5Tclose);
-  H5Tset_size(t.get(), H5T_VARIABLE);
-  H5Tset_cset(t.get(), H5T_CSET_UTF8);
-  return t;
-}
-
 void attr_string(hid_t obj, const char* name, const std::string& value) {
   handle t = string_type();
   handle sp(H5Screate(H5S_SCALAR), H5Sclose);
@@ -78,29 +44,6 @@ void attr_string(hid_t obj, const char* name, const std::string& value) {
            H5Aclose);
   const char* p = value.c_str();
   check(H5Awrite(a.get(), t.get(), &p), name);
-}
-
-template <class T>
-hid_t native();
-template <>
-hid_t native<std::int64_t>() {
-  return H5T_NATIVE_INT64;
-}
-template <>
-hid_t native<std::int32_t>() {
-  return H5T_NATIVE_INT32;
-}
-template <>
-hid_t native<std::int8_t>() {
-  return H5T_NATIVE_INT8;
-}
-template <>
-hid_t native<std::uint8_t>() {
-  return H5T_NATIVE_UINT8;
-}
-template <>
-hid_t native<double>() {
-  return H5T_NATIVE_DOUBLE;
 }
 
 template <class T>
@@ -239,7 +182,7 @@ struct run_file_writer::impl {
 
 run_file_writer::run_file_writer(const std::filesystem::path& path, const std::string& command_line)
     : impl_(std::make_unique<impl>()) {
-  quiet_hdf5();
+  h5::quiet();
   impl_->final_path = path;
   const auto folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   // Built with += : GCC 12 warns falsely (-Wrestrict) on "." + std::string.
@@ -343,56 +286,9 @@ struct run_file_reader::impl {
     throw run_file_error(name + ": " + what);
   }
 
-  bool exists(hid_t obj, const std::string& path) const {
-    // Walk the path one link at a time; H5Lexists fails on a missing intermediate.
-    std::size_t pos = 0;
-    while (true) {
-      const auto next = path.find('/', pos);
-      const std::string prefix = path.substr(0, next);
-      if (H5Lexists(obj, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
-      if (next == std::string::npos) return true;
-      pos = next + 1;
-    }
-  }
-
-  handle open_attr(hid_t obj, const char* attr, const std::string& where) const {
-    if (H5Aexists(obj, attr) <= 0) fail(where + ": attribute '" + attr + "' is missing");
-    return {H5Aopen(obj, attr, H5P_DEFAULT), H5Aclose};
-  }
-
-  std::string read_string_attr(hid_t obj, const char* attr, const std::string& where) const {
-    handle a = open_attr(obj, attr, where);
-    handle t(H5Aget_type(a.get()), H5Tclose);
-    if (H5Tget_class(t.get()) != H5T_STRING) fail(where + ": attribute '" + attr + "' is not text");
-    if (H5Tis_variable_str(t.get()) > 0) {
-      char* p = nullptr;
-      handle mt = string_type();
-      if (H5Aread(a.get(), mt.get(), &p) < 0) fail(where + ": cannot read '" + attr + "'");
-      std::string s = p ? p : "";
-      H5free_memory(p);
-      return s;
-    }
-    const std::size_t n = H5Tget_size(t.get());
-    std::string s(n, '\0');
-    if (H5Aread(a.get(), t.get(), s.data()) < 0) fail(where + ": cannot read '" + attr + "'");
-    return s.substr(0, s.find('\0'));
-  }
-
-  template <class T>
-  std::vector<T> read_array_attr(hid_t obj, const char* attr, const std::string& where) const {
-    handle a = open_attr(obj, attr, where);
-    handle sp(H5Aget_space(a.get()), H5Sclose);
-    const hssize_t n = H5Sget_simple_extent_npoints(sp.get());
-    std::vector<T> v(static_cast<std::size_t>(std::max<hssize_t>(n, 0)));
-    if (H5Aread(a.get(), native<T>(), v.data()) < 0) fail(where + ": cannot read '" + attr + "'");
-    return v;
-  }
-
-  template <class T>
-  T read_scalar_attr(hid_t obj, const char* attr, const std::string& where) const {
-    auto v = read_array_attr<T>(obj, attr, where);
-    if (v.size() != 1) fail(where + ": attribute '" + attr + "' is not a scalar");
-    return v[0];
+  bool exists(hid_t obj, const std::string& path) const { return h5::exists(obj, path); }
+  h5::attributes attrs(hid_t obj, const std::string& where) const {
+    return {obj, name + ": " + where};
   }
 
   template <class T>
@@ -417,7 +313,7 @@ struct run_file_reader::impl {
 
 run_file_reader::run_file_reader(const std::filesystem::path& path)
     : impl_(std::make_unique<impl>()) {
-  quiet_hdf5();
+  h5::quiet();
   impl_->name = path.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) impl_->fail("no such run file");
@@ -435,13 +331,13 @@ run_file_reader::run_file_reader(const std::filesystem::path& path)
 run_file_reader::~run_file_reader() = default;
 
 std::int64_t run_file_reader::format_version() const {
-  return impl_->read_scalar_attr<std::int64_t>(impl_->file.get(), "format_version", "/");
+  return impl_->attrs(impl_->file.get(), "/").scalar<std::int64_t>("format_version");
 }
 std::string run_file_reader::wenn_version() const {
-  return impl_->read_string_attr(impl_->file.get(), "wenn_version", "/");
+  return impl_->attrs(impl_->file.get(), "/").text("wenn_version");
 }
 std::string run_file_reader::command_line() const {
-  return impl_->read_string_attr(impl_->file.get(), "command_line", "/");
+  return impl_->attrs(impl_->file.get(), "/").text("command_line");
 }
 
 std::optional<std::string> run_file_reader::scenario() const {
@@ -483,21 +379,7 @@ field_data run_file_reader::read_field(const std::string& name) const {
   const hid_t gg = g.get();
   field_data d;
   auto& m = d.meta;
-  m.dims = impl_->read_array_attr<std::int64_t>(gg, "dims", where);
-  m.periodic = impl_->read_array_attr<std::uint8_t>(gg, "periodic", where);
-  m.neighbourhood = impl_->read_string_attr(gg, "neighbourhood", where);
-  m.neighbourhood_order = impl_->read_scalar_attr<std::int64_t>(gg, "neighbourhood_order", where);
-  m.mode = impl_->read_string_attr(gg, "mode", where);
-  m.threads = impl_->read_scalar_attr<std::int64_t>(gg, "threads", where);
-  m.goal = impl_->read_array_attr<std::int64_t>(gg, "goal", where);
-  if (H5Aexists(gg, "start") > 0)
-    m.start = impl_->read_array_attr<std::int64_t>(gg, "start", where);
-  m.cycles = impl_->read_scalar_attr<std::int64_t>(gg, "cycles", where);
-  m.axes = impl_->read_string_attr(gg, "axes", where);
-  m.cell_size = impl_->read_array_attr<double>(gg, "cell_size", where);
-  m.first_centre = impl_->read_array_attr<double>(gg, "first_centre", where);
-  if (H5Aexists(gg, "fixed_theta") > 0)
-    m.fixed_theta = impl_->read_scalar_attr<double>(gg, "fixed_theta", where);
+  m = impl_->attrs(gg, where).field();
 
   std::int64_t n = 1;
   for (auto v : m.dims) n *= v;

@@ -1,0 +1,175 @@
+#pragma once
+// Private to engine/src: the HDF5 pieces the run-file writer, its reader and replay
+// share. Nothing here is installed or seen outside the engine's sources.
+#include "wenn/engine/run_file.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace wenn::h5 {
+
+/// One owned HDF5 identifier, closed with the function that matches its kind.
+class handle {
+public:
+  handle() = default;
+  handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  handle(handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  handle& operator=(handle&& o) noexcept {
+    if (this != &o) {
+      reset();
+      id_ = o.id_;
+      close_ = o.close_;
+      o.id_ = -1;
+    }
+    return *this;
+  }
+  handle(const handle&) = delete;
+  handle& operator=(const handle&) = delete;
+  ~handle() { reset(); }
+  void reset() {
+    if (id_ >= 0 && close_) close_(id_);
+    id_ = -1;
+  }
+  hid_t get() const { return id_; }
+  explicit operator bool() const { return id_ >= 0; }
+
+private:
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+/// HDF5's own error stack goes to stderr by default; we report our own one-line errors.
+inline void quiet() {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+/// Variable-length UTF-8 text, which h5py reads as str.
+inline handle string_type() {
+  handle t(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(t.get(), H5T_VARIABLE);
+  H5Tset_cset(t.get(), H5T_CSET_UTF8);
+  return t;
+}
+
+template <class T>
+hid_t native();
+template <>
+inline hid_t native<std::int64_t>() {
+  return H5T_NATIVE_INT64;
+}
+template <>
+inline hid_t native<std::int32_t>() {
+  return H5T_NATIVE_INT32;
+}
+template <>
+inline hid_t native<std::int8_t>() {
+  return H5T_NATIVE_INT8;
+}
+template <>
+inline hid_t native<std::uint8_t>() {
+  return H5T_NATIVE_UINT8;
+}
+template <>
+inline hid_t native<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
+
+/// Whether a path exists below obj, walked link by link (H5Lexists fails on a missing
+/// intermediate group).
+inline bool exists(hid_t obj, const std::string& path) {
+  std::size_t pos = 0;
+  while (true) {
+    const auto next = path.find('/', pos);
+    if (H5Lexists(obj, path.substr(0, next).c_str(), H5P_DEFAULT) <= 0) return false;
+    if (next == std::string::npos) return true;
+    pos = next + 1;
+  }
+}
+
+/// Reads the attributes of one object; a missing or malformed one throws
+/// run_file_error("<where>: attribute 'NAME' ...") where `where` names file and object.
+class attributes {
+public:
+  attributes(hid_t obj, std::string where) : obj_(obj), where_(std::move(where)) {}
+
+  bool has(const char* a) const { return H5Aexists(obj_, a) > 0; }
+
+  std::string text(const char* a) const {
+    handle h = open(a);
+    handle t(H5Aget_type(h.get()), H5Tclose);
+    if (H5Tget_class(t.get()) != H5T_STRING) fail(a, "is not text");
+    if (H5Tis_variable_str(t.get()) > 0) {
+      handle mt = string_type();
+      char* p = nullptr;
+      if (H5Aread(h.get(), mt.get(), &p) < 0) fail(a, "cannot be read");
+      std::string s = p ? p : "";
+      H5free_memory(p);
+      return s;
+    }
+    std::string s(H5Tget_size(t.get()), '\0');
+    if (H5Aread(h.get(), t.get(), s.data()) < 0) fail(a, "cannot be read");
+    return s.substr(0, s.find('\0'));
+  }
+
+  template <class T>
+  std::vector<T> array(const char* a) const {
+    handle h = open(a);
+    handle sp(H5Aget_space(h.get()), H5Sclose);
+    const hssize_t n = H5Sget_simple_extent_npoints(sp.get());
+    std::vector<T> v(static_cast<std::size_t>(std::max<hssize_t>(n, 0)));
+    if (H5Aread(h.get(), native<T>(), v.data()) < 0) fail(a, "cannot be read");
+    return v;
+  }
+
+  template <class T>
+  T scalar(const char* a) const {
+    const auto v = array<T>(a);
+    if (v.size() != 1) fail(a, "is not a scalar");
+    return v[0];
+  }
+
+  /// The attributes of a /fields/<name> group (docs/RUN_FILE.md).
+  field_meta field() const {
+    field_meta m;
+    m.dims = array<std::int64_t>("dims");
+    m.periodic = array<std::uint8_t>("periodic");
+    m.neighbourhood = text("neighbourhood");
+    m.neighbourhood_order = scalar<std::int64_t>("neighbourhood_order");
+    m.mode = text("mode");
+    m.threads = scalar<std::int64_t>("threads");
+    m.goal = array<std::int64_t>("goal");
+    if (has("start")) m.start = array<std::int64_t>("start");
+    m.cycles = scalar<std::int64_t>("cycles");
+    m.axes = text("axes");
+    m.cell_size = array<double>("cell_size");
+    m.first_centre = array<double>("first_centre");
+    if (has("fixed_theta")) m.fixed_theta = scalar<double>("fixed_theta");
+    return m;
+  }
+
+private:
+  handle open(const char* a) const {
+    if (!has(a)) fail(a, "is missing");
+    handle h(H5Aopen(obj_, a, H5P_DEFAULT), H5Aclose);
+    if (!h) fail(a, "cannot be opened");
+    return h;
+  }
+  [[noreturn]] void fail(const char* a, const char* what) const {
+    std::string msg = where_;
+    msg += ": attribute '";
+    msg += a;
+    msg += "' ";
+    msg += what;
+    throw run_file_error(msg);
+  }
+
+  hid_t obj_;
+  std::string where_;
+};
+
+} // namespace wenn::h5
