@@ -8,6 +8,7 @@
 #include "wenn/maps/map_io.hpp"
 
 #include "wenn/engine/errors.hpp"
+#include "wenn/engine/messages.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -25,41 +26,19 @@ namespace {
 // Largest grid we accept; keeps width * height far from overflow and allocation absurdity.
 constexpr std::uint64_t max_cells = std::uint64_t{1} << 32;
 
-// Error messages must stay on one line whatever the file holds, so bytes that are not
-// printable ASCII are shown as \xNN, and long excerpts are cut.
-std::string printable(std::string_view text, std::size_t limit = 40) {
-  std::string out;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    if (i == limit) {
-      out += "...";
-      break;
-    }
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "\\x%02X", static_cast<unsigned>(c));
-      out += hex;
-    }
-  }
-  return out;
+// Messages quote at most 40 characters of the file.
+std::string printable(std::string_view text) {
+  return wenn::printable(text, 40);
 }
-
-// Built with += rather than "'" + ...: GCC 12 gives a false -Wrestrict warning on that
-// at -O2 (GCC bug 105329).
 std::string quoted(std::string_view text) {
-  std::string out = "'";
-  out += printable(text);
-  out += '\'';
-  return out;
+  return wenn::quoted(text, 40);
 }
 
 // Builds the one-line "FILE:LINE: expected ..., got ..." errors for one file.
 class reporter {
 public:
   explicit reporter(const std::filesystem::path& path)
-      : name_(printable(path.string(), std::string_view::npos)) {}
+      : name_(wenn::printable(path.string(), std::string_view::npos)) {}
 
   [[noreturn]] void fail(const std::string& what) const { throw input_error(name_ + ": " + what); }
   [[noreturn]] void fail(std::int64_t line, const std::string& what) const {

@@ -7,6 +7,7 @@
 #include "wenn/scenario/scenario.hpp"
 
 #include "wenn/engine/errors.hpp"
+#include "wenn/engine/messages.hpp"
 
 #include <algorithm>
 #include <array>
@@ -37,34 +38,9 @@ constexpr double right_angle_tolerance = 1e-9;
 // near-degenerate shapes are rejected rather than judged by rounding noise.
 constexpr double collinear_tolerance = 1e-12;
 
-// Error messages must stay on one line whatever the file holds, so bytes that are not
-// printable ASCII are shown as \xNN, and long excerpts are cut.
-std::string printable(std::string_view text, std::size_t limit = 60) {
-  std::string out;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    if (i == limit) {
-      out += "...";
-      break;
-    }
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "\\x%02X", static_cast<unsigned>(c));
-      out += hex;
-    }
-  }
-  return out;
-}
-
-// Built with += rather than "'" + ...: GCC 12 gives a false -Wrestrict warning on that
-// at -O2 (GCC bug 105329).
+// Messages quote at most 60 characters of the file.
 std::string in_quotes(std::string_view text) {
-  std::string out = "'";
-  out += printable(text);
-  out += '\'';
-  return out;
+  return wenn::quoted(text, 60);
 }
 
 // Concatenates strings, characters and string_views by appending (see in_quotes()).
@@ -277,7 +253,7 @@ std::string rectangle_problem(const std::vector<vertex_at>& vs) {
 class parser {
 public:
   parser(std::string_view text, const std::string& source)
-      : source_(printable(source, std::string_view::npos)) {
+      : source_(wenn::printable(source, std::string_view::npos)) {
     split(text);
   }
 
@@ -638,7 +614,7 @@ scenario parse(std::string_view text, const std::string& source) {
 scenario read(const std::filesystem::path& path) {
   const std::string name = path.string();
   auto fail = [&](const char* what) {
-    throw input_error(cat(printable(name, std::string_view::npos), ": ", what));
+    throw input_error(cat(wenn::printable(name, std::string_view::npos), ": ", what));
   };
   // A directory opens as a stream on Linux and then reads as empty; reject it up front.
   std::error_code ignored;
