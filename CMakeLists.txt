@@ -11,6 +11,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(WENN_BUILD_TESTS "Build the test suite" ON)
+# We always build where we run (setup.sh), so the sweep's kernels may use every vector
+# unit of this machine's CPU.
+option(WENN_NATIVE "Optimise for the CPU of the building machine" ON)
+if(WENN_NATIVE)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+endif()
 option(WENN_BUILD_BENCH "Build the benchmarks" ON)
 
 find_package(TBB REQUIRED)

@@ -45,8 +45,9 @@ index_t shape::linear(std::span<const index_t> c) const {
 void shape::coords(index_t i, std::span<index_t> out) const {
   for (int a = rank() - 1; a >= 0; --a) {
     const auto ua = static_cast<std::size_t>(a);
-    out[ua] = i % dims_[ua];
-    i /= dims_[ua];
+    const index_t q = i / dims_[ua]; // one division per axis
+    out[ua] = i - q * dims_[ua];
+    i = q;
   }
 }
 

@@ -114,7 +114,8 @@ struct outcome {
   run_result result;
 };
 
-outcome simulate(const random_case& c, stepper_mode mode, int threads, index_t max_cycles = -1) {
+outcome simulate(const random_case& c, stepper_mode mode, int threads, index_t max_cycles = -1,
+                 kernel_choice kernel = kernel_choice::automatic) {
   sapf::sapf_field f(shape(c.dims, c.periodic), c.k);
   sapf::map_cspace(f, c.occupancy, c.goal);
   const execution_context ctx(threads);
@@ -123,6 +124,7 @@ outcome simulate(const random_case& c, stepper_mode mode, int threads, index_t m
   opt.mode = mode;
   opt.sink = &log;
   opt.max_cycles = max_cycles;
+  opt.kernel = kernel;
   outcome o;
   o.result = run(f, ctx, opt);
   o.x.assign(f.activation().begin(), f.activation().end());
@@ -173,8 +175,9 @@ void expect_weights_follow_priority(const random_case& c, const outcome& o) {
         }
       }
     }
+    // Slot-major planes: w_{i_s, i} at s * N + i.
     for (std::size_t slot = 0; slot < n; ++slot)
-      ASSERT_EQ(o.w[ui * n + slot], static_cast<int>(slot) == want ? 1 : 0)
+      ASSERT_EQ(o.w[slot * static_cast<std::size_t>(s.size()) + ui], static_cast<int>(slot) == want ? 1 : 0)
           << "neuron " << i << " slot " << slot;
   }
 }
@@ -185,7 +188,8 @@ void check_family(int rank, bool periodic, std::uint64_t seed, int cases) {
     for (int k = 1; k <= rank; ++k) {
       const random_case c = make_case(rng, rank, periodic, k);
       SCOPED_TRACE(c.name);
-      const outcome ref = simulate(c, stepper_mode::sweep, 1);
+      // The reference: the scalar update everywhere, one thread.
+      const outcome ref = simulate(c, stepper_mode::sweep, 1, -1, kernel_choice::scalar);
       expect_equals_bfs(c, ref);
       expect_weights_follow_priority(c, ref);
       for (const auto mode : {stepper_mode::sweep, stepper_mode::event})
@@ -243,6 +247,40 @@ TEST(steppers, large_field_parallel_paths_agree) {
       ASSERT_EQ(o.neurons, ref.neurons);
       ASSERT_EQ(o.offsets, ref.offsets);
     }
+}
+
+// Long rows: the run kernel's chunks (256 neurons) and tails, rows shorter than a chunk,
+// periodic last and outer axes, against the scalar update and the BFS.
+TEST(steppers, run_kernel_equals_scalar_update_on_long_rows) {
+  std::mt19937_64 rng(31);
+  const std::vector<std::vector<index_t>> shapes = {{5, 700}, {3, 257}, {9, 513}, {4, 3, 600}, {6, 5, 300}};
+  for (const auto& dims : shapes)
+    for (int k = 1; k <= static_cast<int>(dims.size()); ++k)
+      for (const bool periodic : {false, true}) {
+        random_case c;
+        c.dims = dims;
+        c.periodic.assign(dims.size(), false);
+        if (periodic) c.periodic.front() = c.periodic.back() = true;
+        c.k = k;
+        index_t n = 1;
+        for (auto d : dims) n *= d;
+        c.occupancy.resize(static_cast<std::size_t>(n));
+        std::bernoulli_distribution wall(0.15);
+        for (auto& o : c.occupancy) o = wall(rng) ? 1 : 0;
+        c.goal = std::uniform_int_distribution<index_t>(0, n - 1)(rng);
+        c.occupancy[static_cast<std::size_t>(c.goal)] = 0;
+        SCOPED_TRACE(::testing::Message() << "dims " << dims.size() << "-D last " << dims.back() << " K=" << k
+                                          << (periodic ? " periodic" : ""));
+        const outcome scalar = simulate(c, stepper_mode::sweep, 1, -1, kernel_choice::scalar);
+        expect_equals_bfs(c, scalar);
+        for (const int threads : {1, 2}) {
+          const outcome kern = simulate(c, stepper_mode::sweep, threads);
+          ASSERT_EQ(kern.x, scalar.x);
+          ASSERT_EQ(kern.w, scalar.w);
+          ASSERT_EQ(kern.neurons, scalar.neurons);
+          ASSERT_EQ(kern.offsets, scalar.offsets);
+        }
+      }
 }
 
 TEST(steppers, cycle_budget_stops_early_with_the_same_prefix) {

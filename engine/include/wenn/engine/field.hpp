@@ -2,6 +2,7 @@
 // The field: one neuron per grid cell, each holding its literal state (eq. 3.1-3.5):
 // activation x_i, weight vector w_i over its n neighbourhood slots, and its external
 // inhibitory and excitatory inputs. Stored as structure of arrays, C-order.
+#include "wenn/engine/errors.hpp"
 #include "wenn/engine/neighbourhood.hpp"
 #include "wenn/engine/neuron_model.hpp"
 #include "wenn/engine/shape.hpp"
@@ -36,9 +37,24 @@ public:
 
   std::span<activation_type> activation() { return x_; }
   std::span<const activation_type> activation() const { return x_; }
-  /// Neuron i's weight vector is weights()[i*n, (i+1)*n), slot order of the neighbourhood.
+  /// All weights, one plane per neighbourhood slot: w_{i_s, i} is weights()[s * N + i].
+  /// Slot-major so that a run of neighbouring neurons reads each slot contiguously,
+  /// which is what lets a sweep kernel vectorise.
   std::span<weight_type> weights() { return w_; }
   std::span<const weight_type> weights() const { return w_; }
+  /// The plane of slot s: N weights, one per neuron.
+  weight_type* weight_plane(int s) {
+    return w_.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(size());
+  }
+  const weight_type* weight_plane(int s) const {
+    return w_.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(size());
+  }
+  /// Exchanges the activation array with another of the same size: the sweep's double
+  /// buffer flips without copying.
+  void swap_activation(std::vector<activation_type>& other) {
+    if (other.size() != x_.size()) throw logic_error("swap_activation: size mismatch");
+    x_.swap(other);
+  }
   std::span<input_type> inhibitory() { return alpha_; }
   std::span<const input_type> inhibitory() const { return alpha_; }
   std::span<input_type> excitatory() { return beta_; }
@@ -71,12 +87,11 @@ namespace wenn {
 
 template <neuron_model M>
 int field<M>::adapted_slot(index_t i) const {
-  const auto n = static_cast<std::size_t>(hood_.size());
   int slot = -1;
-  for (std::size_t s = 0; s < n; ++s) {
-    if (w_[static_cast<std::size_t>(i) * n + s] != weight_type{}) {
+  for (int s = 0; s < hood_.size(); ++s) {
+    if (weight_plane(s)[i] != weight_type{}) {
       if (slot >= 0) throw logic_error("neuron has more than one adapted connection");
-      slot = static_cast<int>(s);
+      slot = s;
     }
   }
   return slot;

@@ -2,6 +2,7 @@
 // What the engine asks of a neuron model. The steppers are templates over a model M and
 // never name SAPF: a new model is a new folder under models/, not an edit here.
 #include <concepts>
+#include <cstdint>
 #include <span>
 
 namespace wenn {
@@ -30,7 +31,31 @@ concept neuron_model = requires(typename M::activation_type x, typename M::weigh
 /// a cycle only if it is inactive and either has a non-zero excitatory input or a
 /// neighbour that turned active in the cycle before; active neurons never change. This
 /// is what lets the event stepper skip everyone else and still equal the sweep.
+///
+/// It also says which neurons can never change again, frozen(x, alpha): the event
+/// stepper leaves them off its candidate list, as the thesis's list holds only the
+/// "uninhibited and inactive" neighbours of the last wavefront (Figure 3.3).
 template <class M>
-concept wavefront_local_model = neuron_model<M> && M::wavefront_local;
+concept wavefront_local_model = neuron_model<M> && M::wavefront_local &&
+    requires(typename M::activation_type x, typename M::input_type in) {
+  { M::frozen(x, in) } -> std::convertible_to<bool>;
+};
+
+/// A model that can also update a run of neurons lying away from every border, where
+/// neighbour s of neuron i is i + deltas[s], in one call the compiler can vectorise:
+///   run_kernel_fits(n, N)  whether the kernel is exact for n neighbours and N neurons
+///                          (it may use narrower arithmetic than update());
+///   update_run(x, y, w, deltas, n, alpha, beta, first, len)
+///                          for i in [first, first + len): y[i] = the next activation,
+///                          weights w[s][i] updated in place (w: n slot planes).
+/// It must compute exactly what update() computes; the steppers' tests compare both.
+template <class M>
+concept run_kernel_model = neuron_model<M> &&
+    requires(const typename M::activation_type* x, typename M::activation_type* y,
+             typename M::weight_type* const* w, const std::int64_t* d,
+             const typename M::input_type* in, std::int64_t i) {
+  { M::run_kernel_fits(int{}, i) } -> std::convertible_to<bool>;
+  M::update_run(x, y, w, d, int{}, in, in, i, i);
+};
 
 } // namespace wenn

@@ -22,6 +22,11 @@ namespace wenn {
 
 enum class stepper_mode { sweep, event };
 
+/// Which code evaluates the interior of the field in a sweep: the model's run kernel
+/// when it has one and says it fits (automatic), or the scalar update everywhere.
+/// Both must give the same field; the choice exists so tests can compare them.
+enum class kernel_choice { automatic, scalar };
+
 inline std::string_view to_string(stepper_mode m) {
   return m == stepper_mode::sweep ? "sweep" : "event";
 }
@@ -39,6 +44,8 @@ struct run_options {
   index_t max_cycles = -1;
   /// Receives every wavefront; may be null.
   wavefront_sink* sink = nullptr;
+  /// Sweep only: see kernel_choice.
+  kernel_choice kernel = kernel_choice::automatic;
   /// Called after each cycle that produced a wavefront; returning false cancels the run.
   std::function<bool(const cycle_report&)> on_cycle;
 };
@@ -104,12 +111,33 @@ run_result run(field<M>& f, const execution_context& ctx, const run_options& opt
 
 namespace detail {
 
+/// One neuron through the model's scalar update: its weights are gathered from the
+/// slot planes and written back, so models see w_i as n contiguous values.
+template <neuron_model M>
+inline typename M::activation_type update_one(field<M>& f,
+                                              std::span<const typename M::activation_type> x,
+                                              index_t i, const typename M::activation_type* nx) {
+  using W = typename M::weight_type;
+  const int n = f.connectivity();
+  std::array<W, max_neighbours> w; // only n are used: no need to clear them
+  for (int s = 0; s < n; ++s) w[static_cast<std::size_t>(s)] = f.weight_plane(s)[i];
+  const auto ui = static_cast<std::size_t>(i);
+  const auto xn =
+      M::update(x[ui], w.data(),
+                std::span<const typename M::activation_type>(nx, static_cast<std::size_t>(n)),
+                f.inhibitory()[ui], f.excitatory()[ui]);
+  for (int s = 0; s < n; ++s) f.weight_plane(s)[i] = w[static_cast<std::size_t>(s)];
+  return xn;
+}
+
 template <neuron_model M>
 class sweep_stepper {
 public:
   using A = typename M::activation_type;
+  using W = typename M::weight_type;
 
-  sweep_stepper(field<M>& f, const execution_context& ctx) : f_(f), ctx_(ctx) {
+  sweep_stepper(field<M>& f, const execution_context& ctx, kernel_choice kernel)
+      : f_(f), ctx_(ctx) {
     next_.resize(static_cast<std::size_t>(f.size()));
     // A few blocks per thread balance the borders' slower path; the split does not
     // change the result, only who computes it.
@@ -117,6 +145,10 @@ public:
     blocks_ = static_cast<std::size_t>(std::max<index_t>(1, (f.size() + target - 1) / target));
     block_len_ = (f.size() + static_cast<index_t>(blocks_) - 1) / static_cast<index_t>(blocks_);
     found_.resize(blocks_);
+    if constexpr (run_kernel_model<M>)
+      use_kernel_ =
+          kernel == kernel_choice::automatic && M::run_kernel_fits(f.connectivity(), f.size());
+    for (int s = 0; s < f.connectivity(); ++s) planes_.push_back(f.weight_plane(s));
   }
 
   /// One cycle; returns the neurons that turned active, ascending.
@@ -124,10 +156,6 @@ public:
     const shape& sh = f_.geometry();
     const neighbourhood& hood = f_.hood();
     const std::span<const A> x = f_.activation();
-    const auto w = f_.weights();
-    const auto alpha = f_.inhibitory();
-    const auto beta = f_.excitatory();
-    const int n = hood.size();
     const int last = sh.rank() - 1;
     const index_t len = sh.dim(last);
 
@@ -142,25 +170,37 @@ public:
       if (i0 >= i1) return;
       sh.coords(i0, c);
       bool outer = outer_interior(sh, c);
-      for (index_t i = i0; i < i1; ++i) {
+      for (index_t i = i0; i < i1;) {
         const index_t p = c[static_cast<std::size_t>(last)];
         const bool interior = outer && p >= 1 && p <= len - 2;
+        if (interior && use_kernel_) {
+          // The interior of a row in one call of the model's run kernel.
+          const index_t run_len = std::min(i1 - i, len - 1 - p);
+          if constexpr (run_kernel_model<M>)
+            M::update_run(x.data(), next_.data(), planes_.data(), hood.deltas().data(), hood.size(),
+                          f_.inhibitory().data(), f_.excitatory().data(), i, run_len);
+          for (index_t q = i; q < i + run_len; ++q)
+            if (!M::is_active(x[static_cast<std::size_t>(q)]) &&
+                M::is_active(next_[static_cast<std::size_t>(q)]))
+              found.push_back(q);
+          i += run_len;
+          c[static_cast<std::size_t>(last)] += run_len; // stays <= len - 2: no carry
+          continue;
+        }
         gather<A>(sh, hood, x, i, c, interior, nx.data());
         const A xo = x[static_cast<std::size_t>(i)];
-        const auto ui = static_cast<std::size_t>(i);
-        const A xn = M::update(xo, w.data() + ui * static_cast<std::size_t>(n),
-                               std::span<const A>(nx.data(), static_cast<std::size_t>(n)),
-                               alpha[ui], beta[ui]);
-        next_[ui] = xn;
+        const A xn = update_one<M>(f_, x, i, nx.data());
+        next_[static_cast<std::size_t>(i)] = xn;
         if (!M::is_active(xo) && M::is_active(xn)) found.push_back(i);
-        // Step the coordinates to i + 1 (C order).
+        ++i;
+        // Step the coordinates to i (C order).
         int a = last;
         while (a >= 0 && ++c[static_cast<std::size_t>(a)] == sh.dim(a))
           c[static_cast<std::size_t>(a--)] = 0;
         if (a < last) outer = outer_interior(sh, c);
       }
     });
-    std::copy(next_.begin(), next_.end(), f_.activation().begin());
+    f_.swap_activation(next_);
     wave_.clear();
     for (const auto& fb : found_) wave_.insert(wave_.end(), fb.begin(), fb.end());
     return wave_;
@@ -176,6 +216,8 @@ private:
   index_t block_len_ = 0;
   std::vector<std::vector<index_t>> found_;
   std::vector<index_t> wave_;
+  std::vector<W*> planes_;
+  bool use_kernel_ = false;
 };
 
 template <wavefront_local_model M>
@@ -185,12 +227,14 @@ public:
 
   event_stepper(field<M>& f, const execution_context& ctx) : f_(f), ctx_(ctx) {
     seen_.assign(static_cast<std::size_t>(f.size()), 0);
+    lists_.resize(static_cast<std::size_t>(f.connectivity()));
+    merged_.resize(lists_.size());
     // First cycle: only excited inactive neurons can change (wavefront_local_model).
     const auto beta = f.excitatory();
     const auto x = f.activation();
     for (index_t i = 0; i < f.size(); ++i)
       if (beta[static_cast<std::size_t>(i)] != typename M::input_type{} &&
-          !M::is_active(x[static_cast<std::size_t>(i)]))
+          !M::frozen(x[static_cast<std::size_t>(i)], f.inhibitory()[static_cast<std::size_t>(i)]))
         candidates_.push_back(i);
   }
 
@@ -200,9 +244,6 @@ public:
     const int n = hood.size();
     const auto xs = f_.activation();
     const std::span<const A> x = xs;
-    const auto w = f_.weights();
-    const auto alpha = f_.inhibitory();
-    const auto beta = f_.excitatory();
     evaluated_ = static_cast<index_t>(candidates_.size());
 
     // Evaluate every candidate against the old activations; big lists in parallel
@@ -222,59 +263,114 @@ public:
       const std::size_t e = std::min(m, (b + 1) * per);
       for (std::size_t q = b * per; q < e; ++q) {
         const index_t i = candidates_[q];
-        const auto ui = static_cast<std::size_t>(i);
         sh.coords(i, c);
-        gather<A>(sh, hood, x, i, c, hood.interior(sh, c), nx.data());
-        const A xo = x[ui];
-        const A xn = M::update(xo, w.data() + ui * static_cast<std::size_t>(n),
-                               std::span<const A>(nx.data(), static_cast<std::size_t>(n)),
-                               alpha[ui], beta[ui]);
-        if (xn != xo) out.push_back({i, xn, !M::is_active(xo) && M::is_active(xn)});
+        const bool interior = hood.interior(sh, c);
+        gather<A>(sh, hood, x, i, c, interior, nx.data());
+        const A xo = x[static_cast<std::size_t>(i)];
+        const A xn = update_one<M>(f_, x, i, nx.data());
+        if (xn != xo) out.push_back({i, xn, !M::is_active(xo) && M::is_active(xn), interior});
       }
     });
 
     wave_.clear();
+    interior_.clear();
     for (std::size_t b = 0; b < blocks; ++b)
       for (const auto& ch : pending_[b]) {
         xs[static_cast<std::size_t>(ch.i)] = ch.x;
-        if (ch.turned_active) wave_.push_back(ch.i);
+        if (ch.turned_active) {
+          wave_.push_back(ch.i);
+          interior_.push_back(ch.interior);
+        }
       }
-
-    // Candidates of the next cycle: inactive neighbours of this wavefront, each once,
-    // ascending so that the wavefront comes out in the sweep's order.
-    candidates_.clear();
-    std::array<index_t, max_rank> cbuf{};
-    const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
-    const auto d = hood.deltas();
-    for (const index_t i : wave_) {
-      sh.coords(i, c);
-      const bool interior = hood.interior(sh, c);
-      for (int s = 0; s < n; ++s) {
-        const index_t j = interior ? i + d[static_cast<std::size_t>(s)] : hood.neighbour(sh, c, s);
-        if (j < 0) continue;
-        const auto uj = static_cast<std::size_t>(j);
-        if (seen_[uj] || M::is_active(x[uj])) continue;
-        seen_[uj] = 1;
-        candidates_.push_back(j);
-      }
-    }
-    for (const index_t j : candidates_) seen_[static_cast<std::size_t>(j)] = 0;
-    std::sort(candidates_.begin(), candidates_.end());
+    next_candidates(sh, hood, n, x);
     return wave_;
   }
 
   index_t updates_per_cycle() const { return evaluated_; }
 
 private:
+  // Candidates of the next cycle: the inactive neighbours of this wavefront, each once,
+  // ascending so that the wavefront comes out in the sweep's order. Collected slot by
+  // slot: within a slot, i + delta is ascending in i wherever no wrap intervenes, so the
+  // per-slot lists are usually sorted already and a merge replaces a sort.
+  void next_candidates(const shape& sh, const neighbourhood& hood, int n, std::span<const A> x) {
+    const auto alpha = f_.inhibitory();
+    // interior_[k] came with wave_[k] from its evaluation: no second division.
+    std::array<index_t, max_rank> cbuf{};
+    const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
+    const auto d = hood.deltas();
+    bool sorted = true;
+    for (int s = 0; s < n; ++s) {
+      auto& list = lists_[static_cast<std::size_t>(s)];
+      list.clear();
+      for (std::size_t k = 0; k < wave_.size(); ++k) {
+        const index_t i = wave_[k];
+        index_t j;
+        if (interior_[k]) {
+          j = i + d[static_cast<std::size_t>(s)];
+        } else {
+          sh.coords(i, c);
+          j = hood.neighbour(sh, c, s);
+          if (j < 0) continue;
+        }
+        const auto uj = static_cast<std::size_t>(j);
+        if (seen_[uj] || M::frozen(x[uj], alpha[uj])) continue;
+        seen_[uj] = 1;
+        if (!list.empty() && j < list.back()) sorted = false;
+        list.push_back(j);
+      }
+    }
+    candidates_.clear();
+    for (const auto& list : lists_)
+      for (const index_t j : list) seen_[static_cast<std::size_t>(j)] = 0;
+    if (sorted && n <= 8) {
+      merge_lists();
+    } else {
+      for (const auto& list : lists_)
+        candidates_.insert(candidates_.end(), list.begin(), list.end());
+      std::sort(candidates_.begin(), candidates_.end());
+    }
+  }
+
+  // n sorted, disjoint lists into one ascending list, merged pairwise (each element
+  // takes part in log2(n) merges).
+  void merge_lists() {
+    std::vector<index_t>* in = nullptr;
+    std::size_t k = lists_.size();
+    for (std::size_t s = 0; s < k; ++s) merged_[s] = std::move(lists_[s]);
+    while (k > 1) {
+      const std::size_t half = (k + 1) / 2;
+      for (std::size_t s = 0; s < k / 2; ++s) {
+        auto& out = spare_;
+        out.clear();
+        out.resize(merged_[2 * s].size() + merged_[2 * s + 1].size());
+        std::merge(merged_[2 * s].begin(), merged_[2 * s].end(), merged_[2 * s + 1].begin(),
+                   merged_[2 * s + 1].end(), out.begin());
+        std::swap(merged_[2 * s], out);
+        std::swap(merged_[s], merged_[2 * s]);
+      }
+      if (k % 2) std::swap(merged_[k / 2], merged_[k - 1]);
+      k = half;
+    }
+    in = &merged_[0];
+    candidates_.swap(*in);
+    // Give the lists their buffers back for the next cycle.
+    for (std::size_t s = 0; s < lists_.size(); ++s) std::swap(lists_[s], merged_[s]);
+  }
+
   struct change {
     index_t i;
     A x;
     bool turned_active;
+    bool interior;
   };
   field<M>& f_;
   const execution_context& ctx_;
   std::vector<std::uint8_t> seen_;
   std::vector<index_t> candidates_;
+  std::vector<std::vector<index_t>> lists_, merged_;
+  std::vector<index_t> spare_;
+  std::vector<std::uint8_t> interior_;
   std::vector<std::vector<change>> pending_;
   std::vector<index_t> wave_;
   index_t evaluated_ = 0;
@@ -315,7 +411,7 @@ run_result run(field<M>& f, const execution_context& ctx, const run_options& opt
   index_t active = 0;
   for (const auto& v : f.activation()) active += M::is_active(v) ? 1 : 0;
   if (opt.mode == stepper_mode::sweep) {
-    detail::sweep_stepper<M> s(f, ctx);
+    detail::sweep_stepper<M> s(f, ctx, opt.kernel);
     return detail::drive(s, active, opt);
   }
   if constexpr (wavefront_local_model<M>) {

@@ -10,6 +10,8 @@
 // taken in int64 so that gamma plus any activation cannot overflow.
 #include "wenn/engine/neuron_model.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <span>
 
@@ -82,14 +84,99 @@ struct model {
   static constexpr bool wavefront_local = true;
 
   static constexpr bool is_active(activation x) { return x > 0; }
+  /// I(x_i + alpha_i) = gamma (eq. 3.11): the neuron is active or inhibited, and r(.)
+  /// and U(.) keep it as it is for good.
+  static constexpr bool frozen(activation x, input alpha) { return wide{x} + alpha > 0; }
 
   static activation update(activation x, weight* w, std::span<const activation> X, input alpha,
                            input beta) {
     learn(x, w, X, alpha);
     return activate(x, w, X, alpha, beta);
   }
+
+  /// The run kernel (engine's run_kernel_model) evaluates eq. 3.10 then 3.9 exactly as
+  /// update() does, over a run of interior neurons, in int32 with gamma32 = -2^29 so
+  /// that a vector lane holds 8 or 16 neurons. The outputs of U(.) and r(.) depend only
+  /// on signs, and gamma32 still outweighs every positive term when n (N + 2) < 2^29:
+  /// activations are at most N, sums of n of them at most n N.
+  static constexpr std::int32_t gamma32 = -(std::int32_t{1} << 29);
+  static constexpr bool run_kernel_fits(int n, std::int64_t neurons) {
+    return n >= 1 && std::int64_t{n} * (neurons + 2) < (std::int64_t{1} << 29);
+  }
+  static void update_run(const activation* x, activation* y, weight* const* w,
+                         const std::int64_t* deltas, int n, const input* alpha, const input* beta,
+                         std::int64_t first, std::int64_t len) {
+    switch (n) {
+    case 4:
+      return run_n<4>(x, y, w, deltas, alpha, beta, first, len);
+    case 6:
+      return run_n<6>(x, y, w, deltas, alpha, beta, first, len);
+    case 8:
+      return run_n<8>(x, y, w, deltas, alpha, beta, first, len);
+    case 18:
+      return run_n<18>(x, y, w, deltas, alpha, beta, first, len);
+    case 26:
+      return run_n<26>(x, y, w, deltas, alpha, beta, first, len);
+    default:
+      break;
+    }
+    // Other neighbourhood sizes: the scalar update, n not known at compile time.
+    std::array<activation, 127> X{};
+    std::array<weight, 127> ws{};
+    for (std::int64_t i = first; i < first + len; ++i) {
+      for (int s = 0; s < n; ++s) {
+        X[static_cast<std::size_t>(s)] = x[i + deltas[s]];
+        ws[static_cast<std::size_t>(s)] = w[s][i];
+      }
+      y[i] = update(x[i], ws.data(),
+                    std::span<const activation>(X.data(), static_cast<std::size_t>(n)), alpha[i],
+                    beta[i]);
+      for (int s = 0; s < n; ++s) w[s][i] = ws[static_cast<std::size_t>(s)];
+    }
+  }
+
+private:
+  // Chunks of neurons are computed into local buffers first: stores to locals cannot
+  // alias the field's arrays, which is what lets the compiler vectorise the loop.
+  template <int N>
+  static void run_n(const activation* x, activation* y, weight* const* w,
+                    const std::int64_t* deltas, const input* alpha, const input* beta,
+                    std::int64_t first, std::int64_t len) {
+    constexpr int chunk = 256;
+    alignas(64) std::int32_t ybuf[chunk];
+    alignas(64) std::uint8_t wbuf[N][chunk];
+    const activation* nb[N];
+    for (int s = 0; s < N; ++s) nb[s] = x + deltas[s];
+    for (std::int64_t c0 = first; c0 < first + len; c0 += chunk) {
+      const int m = static_cast<int>(std::min<std::int64_t>(chunk, first + len - c0));
+      for (int q = 0; q < m; ++q) {
+        const std::int64_t i = c0 + q;
+        const std::int32_t xi = x[i];
+        // I(x_i + alpha_i), eq. 3.11
+        const std::int32_t self = xi + alpha[i] > 0 ? gamma32 : 0;
+        std::int32_t earlier = 0;
+        std::int32_t drive = self + beta[i];
+        for (int s = 0; s < N; ++s) {
+          const std::int32_t xs = nb[s][i];
+          // V_k of eq. 3.12: x_ik, inhibited once an earlier slot is active
+          const std::int32_t v = s == 0 ? xs : xs + (earlier > 0 ? gamma32 : 0);
+          // eq. 3.10: w += U(I(x_i + alpha_i) + V_k)
+          const std::int32_t wk = w[s][i] + (self + v > 0 ? 1 : 0);
+          wbuf[s][q] = static_cast<std::uint8_t>(wk);
+          // eq. 3.9: the propagatory term w_ji (x_j + 1)
+          drive += wk * (xs + 1);
+          earlier += xs;
+        }
+        // eq. 3.9: x_i + r(...)
+        ybuf[q] = xi + (drive > 0 ? drive : 0);
+      }
+      std::copy(ybuf, ybuf + m, y + c0);
+      for (int s = 0; s < N; ++s) std::copy(wbuf[s], wbuf[s] + m, w[s] + c0);
+    }
+  }
 };
 
 static_assert(wavefront_local_model<model>);
+static_assert(run_kernel_model<model>);
 
 } // namespace wenn::sapf
