@@ -211,6 +211,117 @@ void BM_ceiling_stream(benchmark::State& state) {
       static_cast<double>(state.iterations()) * static_cast<double>(stream_words) * 8 / total_s * 1e-9;
 }
 
+// ---------------------------------------------------------------------------------------
+// Paired probes. On a shared machine the separate benchmarks above sample different
+// moments (one BM_sweep repetition lasts 10-20 s, one ceiling repetition 60 ms), so a
+// ratio of their medians mixes quiet and busy moments. These measure both sides of a
+// ratio back to back in every iteration, order reversed on every other iteration, and
+// report the ratio of the summed times.
+
+/// Full sweep runs on 1 vs 2 threads (as BM_sweep; a cycle budget would not do: the
+/// cost of an update depends on the field's state), bracketed by the compute ceiling
+/// 1 vs 2 threads at about 1 s per side.
+void BM_paired_sweep_vs_ceiling(benchmark::State& state) {
+  constexpr std::int64_t iters = 16 * compute_iters;
+  const auto& g = the_grid();
+  const wenn::execution_context ctx1(1), ctx2(2);
+  wenn::sapf::sapf_field f(wenn::shape({bench::side, bench::side}), 1);
+  wenn::run_options opt;
+  opt.mode = wenn::stepper_mode::sweep;
+  bool ok = true;
+  wenn::index_t updates_per_run = 0;
+  auto sweep = [&](const wenn::execution_context& ctx) {
+    const auto t0 = clock_type::now();
+    wenn::sapf::map_cspace(f, g.occupancy, g.goal);
+    const auto r = wenn::run(f, ctx, opt);
+    benchmark::DoNotOptimize(f.activation().data());
+    benchmark::ClobberMemory();
+    const double s = seconds(clock_type::now() - t0);
+    ok = ok && r.status == wenn::run_status::equilibrium && r.active == g.reachable;
+    updates_per_run = r.neuron_updates;
+    return s;
+  };
+  auto compute = [&](int threads) {
+    const auto t0 = clock_type::now();
+    auto r = split_run(threads, iters, [](std::int64_t b, std::int64_t e) {
+      return xorshift_loop(static_cast<std::uint64_t>(b) + 0x9e3779b97f4a7c15ULL, e - b);
+    });
+    benchmark::DoNotOptimize(r.data());
+    return seconds(clock_type::now() - t0);
+  };
+  static bool flip = false; // kept across repetitions, which run one iteration each
+  double s1 = 0, s2 = 0, c1 = 0, c2 = 0;
+  for (auto _ : state) {
+    if (!flip) {
+      c1 += compute(1);
+      s1 += sweep(ctx1);
+      s2 += sweep(ctx2);
+      c2 += compute(2);
+    } else {
+      c2 += compute(2);
+      s2 += sweep(ctx2);
+      s1 += sweep(ctx1);
+      c1 += compute(1);
+    }
+    flip = !flip;
+  }
+  if (!ok) {
+    state.SkipWithError("sweep result differs from the plain BFS");
+    return;
+  }
+  const double updates = static_cast<double>(state.iterations()) * static_cast<double>(updates_per_run);
+  state.counters["sweep_ns_per_update_1t"] = s1 * 1e9 / updates;
+  state.counters["sweep_ns_per_update_2t"] = s2 * 1e9 / updates;
+  state.counters["sweep_speedup"] = s1 / s2;
+  state.counters["ceiling_speedup"] = c1 / c2;
+  state.counters["fraction_of_ceiling"] = (s1 / s2) / (c1 / c2);
+}
+
+/// Event stepper (1 thread) vs the plain BFS, back to back.
+void BM_paired_event_vs_bfs(benchmark::State& state) {
+  const auto& g = the_grid();
+  const wenn::execution_context ctx(1);
+  wenn::sapf::sapf_field f(wenn::shape({bench::side, bench::side}), 1);
+  wenn::run_options opt;
+  opt.mode = wenn::stepper_mode::event;
+  std::vector<std::int32_t> dist(static_cast<std::size_t>(bench::cells));
+  std::vector<std::int64_t> q;
+  q.reserve(static_cast<std::size_t>(bench::cells));
+  auto event = [&] {
+    const auto t0 = clock_type::now();
+    wenn::sapf::map_cspace(f, g.occupancy, g.goal);
+    const auto r = wenn::run(f, ctx, opt);
+    benchmark::DoNotOptimize(r);
+    benchmark::DoNotOptimize(f.activation().data());
+    benchmark::ClobberMemory();
+    return seconds(clock_type::now() - t0);
+  };
+  auto bfs = [&] {
+    const auto t0 = clock_type::now();
+    const auto n = bench::plain_bfs(g.occupancy.data(), dist.data(), q, g.goal);
+    benchmark::DoNotOptimize(n);
+    benchmark::DoNotOptimize(dist.data());
+    benchmark::ClobberMemory();
+    return seconds(clock_type::now() - t0);
+  };
+  double te = 0, tb = 0;
+  bool flip = false;
+  for (auto _ : state) {
+    if (!flip) {
+      tb += bfs();
+      te += event();
+    } else {
+      te += event();
+      tb += bfs();
+    }
+    flip = !flip;
+  }
+  const double it = static_cast<double>(state.iterations());
+  state.counters["event_ns_per_neuron"] = te * 1e9 / (it * static_cast<double>(bench::cells));
+  state.counters["bfs_ns_per_neuron"] = tb * 1e9 / (it * static_cast<double>(bench::cells));
+  state.counters["event_over_bfs"] = te / tb;
+}
+
 } // namespace
 
 BENCHMARK(BM_ceiling_compute)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
@@ -219,5 +330,7 @@ BENCHMARK(BM_bfs)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_map_cspace)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_event)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_sweep)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_paired_sweep_vs_ceiling)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_paired_event_vs_bfs)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
