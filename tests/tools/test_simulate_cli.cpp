@@ -115,3 +115,20 @@ TEST_F(simulate_cli, bad_input_gets_one_line_exit_2_and_no_file) {
     EXPECT_TRUE(leftovers().empty()) << "left behind: " << leftovers().front();
   }
 }
+
+// Ctrl-C between cycles: exit 130 and nothing under the name asked for, no temporary
+// file left either. The field (1200 x 1200, sweep on one thread) takes seconds, the
+// signal comes after 0.3 s.
+TEST_F(simulate_cli, interrupted_run_leaves_no_file) {
+  write("in_big.map", random_map(1200, 1200, 11));
+  const std::string cmd =
+      std::string(WENN_BINARY) + " simulate --map " + (dir / "in_big.map").string() +
+      " --goal 1 1 --mode sweep --threads 1 --out " + (dir / "run.h5").string() +
+      " > /dev/null 2> " + (dir / "stderr").string() +
+      " & pid=$!; sleep 0.3; kill -INT $pid; wait $pid";
+  const int st = std::system(("sh -c '" + cmd + "'").c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 130) << wenn::testing::slurp(dir / "stderr");
+  EXPECT_NE(wenn::testing::slurp(dir / "stderr").find("interrupted"), std::string::npos);
+  EXPECT_TRUE(leftovers().empty()) << leftovers().front();
+}
