@@ -162,8 +162,10 @@ void run_file_writer::field_writer::finish(std::span<const std::int32_t> activat
                                            std::span<const std::int8_t> weights) {
   auto& m = *impl_;
   std::vector<hsize_t> dims(m.meta.dims.begin(), m.meta.dims.end());
-  dataset<std::int32_t>(m.grp.get(), "activation", dims, activation, true);
-  dataset<std::int8_t>(m.grp.get(), "weights", dims, weights, true);
+  // Written raw: deflate on these two cost more than the whole event-stepper run at
+  // 1.6e7 neurons (bench/SCALING.md); occupancy, mostly runs of 0 and 1, stays deflated.
+  dataset<std::int32_t>(m.grp.get(), "activation", dims, activation, false);
+  dataset<std::int8_t>(m.grp.get(), "weights", dims, weights, false);
   m.neurons.flush();
   m.offsets.flush();
   m.neurons.close();
