@@ -5,3 +5,4 @@ target_link_libraries(bench_field PRIVATE wenn_engine wenn_sapf wenn_warnings be
 # Peak RSS per neuron of one stepper, one fresh process per measurement.
 add_executable(bench_memory bench_memory.cpp)
 target_link_libraries(bench_memory PRIVATE wenn_engine wenn_sapf wenn_warnings)
+add_subdirectory(scaling)
