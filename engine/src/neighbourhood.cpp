@@ -56,12 +56,4 @@ index_t neighbourhood::neighbour(const shape& sh, std::span<const index_t> c, in
   return i;
 }
 
-bool neighbourhood::interior(const shape& sh, std::span<const index_t> c) const {
-  for (int a = 0; a < rank_; ++a) {
-    const auto ua = static_cast<std::size_t>(a);
-    if (c[ua] < 1 || c[ua] > sh.dim(a) - 2) return false;
-  }
-  return true;
-}
-
 } // namespace wenn

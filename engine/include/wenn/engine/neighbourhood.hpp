@@ -36,7 +36,13 @@ public:
   /// neighbour falls off a non-periodic border.
   index_t neighbour(const shape& sh, std::span<const index_t> coords, int slot) const;
   /// True when every neighbour of coords is i + deltas()[s], with no border or wrap.
-  bool interior(const shape& sh, std::span<const index_t> coords) const;
+  bool interior(const shape& sh, std::span<const index_t> coords) const {
+    for (int a = 0; a < rank_; ++a) {
+      const auto ua = static_cast<std::size_t>(a);
+      if (coords[ua] < 1 || coords[ua] > sh.dim(a) - 2) return false;
+    }
+    return true;
+  }
 
   /// Text for the run file, e.g. "k<=1".
   std::string describe() const { return "k<=" + std::to_string(k_); }

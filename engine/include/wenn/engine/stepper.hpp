@@ -126,7 +126,11 @@ inline typename M::activation_type update_one(field<M>& f,
       M::update(x[ui], w.data(),
                 std::span<const typename M::activation_type>(nx, static_cast<std::size_t>(n)),
                 f.inhibitory()[ui], f.excitatory()[ui]);
-  for (int s = 0; s < n; ++s) f.weight_plane(s)[i] = w[static_cast<std::size_t>(s)];
+  // Written back only where they changed: in a wave, one slot of the one neuron that
+  // turns active.
+  for (int s = 0; s < n; ++s)
+    if (f.weight_plane(s)[i] != w[static_cast<std::size_t>(s)])
+      f.weight_plane(s)[i] = w[static_cast<std::size_t>(s)];
   return xn;
 }
 
@@ -179,10 +183,19 @@ public:
           if constexpr (run_kernel_model<M>)
             M::update_run(x.data(), next_.data(), planes_.data(), hood.deltas().data(), hood.size(),
                           f_.inhibitory().data(), f_.excitatory().data(), i, run_len);
-          for (index_t q = i; q < i + run_len; ++q)
-            if (!M::is_active(x[static_cast<std::size_t>(q)]) &&
-                M::is_active(next_[static_cast<std::size_t>(q)]))
-              found.push_back(q);
+          // Newly active neurons, appended without a branch: a random field makes
+          // "turned active" unpredictable, and locals keep the loop free of reloads.
+          const std::size_t at = found.size();
+          found.resize(at + static_cast<std::size_t>(run_len));
+          index_t* out = found.data() + at;
+          const A* xo = x.data();
+          const A* xn = next_.data();
+          std::size_t k = 0;
+          for (index_t q = i; q < i + run_len; ++q) {
+            out[k] = q;
+            k += static_cast<std::size_t>(!M::is_active(xo[q]) & M::is_active(xn[q]));
+          }
+          found.resize(at + k);
           i += run_len;
           c[static_cast<std::size_t>(last)] += run_len; // stays <= len - 2: no carry
           continue;
