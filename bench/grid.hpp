@@ -15,20 +15,21 @@ inline constexpr std::int64_t side = 1024;
 inline constexpr std::int64_t cells = side * side;
 inline constexpr double obstacle_density = 0.3;
 
-/// Plain queue BFS over a byte grid (1 = obstacle) from goal, 4-neighbours with bounds
-/// checks. dist gets -1 for unreachable cells; q is the FIFO (vector + head index) and
-/// keeps its capacity between calls. Returns the number of reached cells.
-inline std::int64_t plain_bfs(const std::uint8_t* occ, std::int32_t* dist, std::vector<std::int64_t>& q,
-                              std::int64_t goal) {
-  for (std::int64_t i = 0; i < cells; ++i) dist[i] = -1;
+/// Plain queue BFS over a rows x cols byte grid (1 = obstacle, C-order) from goal,
+/// 4-neighbours with bounds checks. dist gets -1 for unreachable cells; q is the FIFO
+/// (vector + head index) and keeps its capacity between calls. Returns the number of
+/// reached cells.
+inline std::int64_t bfs_grid(const std::uint8_t* occ, std::int32_t* dist, std::vector<std::int64_t>& q,
+                             std::int64_t rows, std::int64_t cols, std::int64_t goal) {
+  for (std::int64_t i = 0; i < rows * cols; ++i) dist[i] = -1;
   q.clear();
   q.push_back(goal);
   dist[goal] = 0;
   std::size_t head = 0;
   while (head < q.size()) {
     const std::int64_t i = q[head++];
-    const std::int64_t y = i / side;
-    const std::int64_t x = i % side;
+    const std::int64_t y = i / cols;
+    const std::int64_t x = i - y * cols;
     const std::int32_t nd = dist[i] + 1;
     auto visit = [&](std::int64_t j) {
       if (!occ[j] && dist[j] < 0) {
@@ -36,12 +37,19 @@ inline std::int64_t plain_bfs(const std::uint8_t* occ, std::int32_t* dist, std::
         q.push_back(j);
       }
     };
-    if (y > 0) visit(i - side);
+    if (y > 0) visit(i - cols);
     if (x > 0) visit(i - 1);
-    if (x < side - 1) visit(i + 1);
-    if (y < side - 1) visit(i + side);
+    if (x < cols - 1) visit(i + 1);
+    if (y < rows - 1) visit(i + cols);
   }
   return static_cast<std::int64_t>(q.size());
+}
+
+/// bfs_grid on the 1024 x 1024 benchmark grid; inlined with constant sides, so its
+/// coordinates cost a shift.
+inline std::int64_t plain_bfs(const std::uint8_t* occ, std::int32_t* dist, std::vector<std::int64_t>& q,
+                              std::int64_t goal) {
+  return bfs_grid(occ, dist, q, side, side, goal);
 }
 
 struct grid {

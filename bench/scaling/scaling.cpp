@@ -104,33 +104,9 @@ problem make_problem(std::vector<i64> dims, bool three_d, double density, std::u
   return p;
 }
 
-/// Plain queue BFS over a byte grid, 2-D, 4-neighbours with bounds checks: bench::plain_bfs
-/// with the side as a parameter (grid.hpp's is fixed at 1024 x 1024; main() checks the two
-/// agree there). Returns the number of reached cells.
+/// The 2-D floor is bench::bfs_grid (grid.hpp) with this study's sides.
 i64 bfs2d(const std::uint8_t* occ, std::int32_t* dist, std::vector<i64>& q, i64 A, i64 B, i64 goal) {
-  const i64 cells = A * B;
-  for (i64 i = 0; i < cells; ++i) dist[i] = -1;
-  q.clear();
-  q.push_back(goal);
-  dist[goal] = 0;
-  std::size_t head = 0;
-  while (head < q.size()) {
-    const i64 i = q[head++];
-    const i64 a = i / B;
-    const i64 b = i % B;
-    const std::int32_t nd = dist[i] + 1;
-    auto visit = [&](i64 j) {
-      if (!occ[j] && dist[j] < 0) {
-        dist[j] = nd;
-        q.push_back(j);
-      }
-    };
-    if (a > 0) visit(i - B);
-    if (b > 0) visit(i - 1);
-    if (b < B - 1) visit(i + 1);
-    if (a < A - 1) visit(i + B);
-  }
-  return static_cast<i64>(q.size());
+  return bench::bfs_grid(occ, dist, q, A, B, goal);
 }
 
 /// The same in 3-D with 6-neighbours, the last axis (theta, T >= 3) wrapping.
