@@ -52,7 +52,9 @@ bool matches_bfs(const wenn::sapf::sapf_field& f) {
   return true;
 }
 
-double seconds(clock_type::duration d) { return std::chrono::duration<double>(d).count(); }
+double seconds(clock_type::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
 
 void grid_counters(benchmark::State& state, double total_s) {
   const auto& g = the_grid();
@@ -91,8 +93,12 @@ void run_stepper(benchmark::State& state, wenn::stepper_mode mode) {
   state.counters["updates_per_s"] = it * static_cast<double>(r.neuron_updates) / total_s;
 }
 
-void BM_event(benchmark::State& state) { run_stepper(state, wenn::stepper_mode::event); }
-void BM_sweep(benchmark::State& state) { run_stepper(state, wenn::stepper_mode::sweep); }
+void BM_event(benchmark::State& state) {
+  run_stepper(state, wenn::stepper_mode::event);
+}
+void BM_sweep(benchmark::State& state) {
+  run_stepper(state, wenn::stepper_mode::sweep);
+}
 
 /// map_cspace alone: the part of BM_event / BM_sweep that is not run().
 void BM_map_cspace(benchmark::State& state) {
@@ -144,7 +150,9 @@ std::vector<std::uint64_t> split_run(int threads, std::int64_t total, F part) {
   const std::int64_t per = (total + threads - 1) / threads;
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t)
-    pool.emplace_back([&, t] { out[static_cast<std::size_t>(t)] = part(t * per, std::min(total, (t + 1) * per)); });
+    pool.emplace_back([&, t] {
+      out[static_cast<std::size_t>(t)] = part(t * per, std::min(total, (t + 1) * per));
+    });
   out[0] = part(0, std::min(total, per));
   for (auto& th : pool) th.join();
   return out;
@@ -176,7 +184,8 @@ void BM_ceiling_compute(benchmark::State& state) {
     total_s += seconds(clock_type::now() - t0);
   }
   state.counters["ns_per_iter"] =
-      total_s * 1e9 / (static_cast<double>(state.iterations()) * static_cast<double>(compute_iters));
+      total_s * 1e9 /
+      (static_cast<double>(state.iterations()) * static_cast<double>(compute_iters));
 }
 
 constexpr std::int64_t stream_words = (std::int64_t{256} << 20) / 8; // 256 MiB of uint64
@@ -202,13 +211,14 @@ void BM_ceiling_stream(benchmark::State& state) {
   double total_s = 0;
   for (auto _ : state) {
     const auto t0 = clock_type::now();
-    auto r = split_run(threads, stream_words, [p](std::int64_t b, std::int64_t e) { return sum_range(p + b, e - b); });
+    auto r = split_run(threads, stream_words,
+                       [p](std::int64_t b, std::int64_t e) { return sum_range(p + b, e - b); });
     benchmark::DoNotOptimize(r.data());
     benchmark::ClobberMemory();
     total_s += seconds(clock_type::now() - t0);
   }
-  state.counters["GB_per_s"] =
-      static_cast<double>(state.iterations()) * static_cast<double>(stream_words) * 8 / total_s * 1e-9;
+  state.counters["GB_per_s"] = static_cast<double>(state.iterations()) *
+                               static_cast<double>(stream_words) * 8 / total_s * 1e-9;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -269,7 +279,8 @@ void BM_paired_sweep_vs_ceiling(benchmark::State& state) {
     state.SkipWithError("sweep result differs from the plain BFS");
     return;
   }
-  const double updates = static_cast<double>(state.iterations()) * static_cast<double>(updates_per_run);
+  const double updates =
+      static_cast<double>(state.iterations()) * static_cast<double>(updates_per_run);
   state.counters["sweep_ns_per_update_1t"] = s1 * 1e9 / updates;
   state.counters["sweep_ns_per_update_2t"] = s2 * 1e9 / updates;
   state.counters["sweep_speedup"] = s1 / s2;
@@ -324,12 +335,24 @@ void BM_paired_event_vs_bfs(benchmark::State& state) {
 
 } // namespace
 
-BENCHMARK(BM_ceiling_compute)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ceiling_stream)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ceiling_compute)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ceiling_stream)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_bfs)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_map_cspace)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_event)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_sweep)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_event)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(
+    benchmark::kMillisecond);
+BENCHMARK(BM_sweep)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(
+    benchmark::kMillisecond);
 BENCHMARK(BM_paired_sweep_vs_ceiling)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_paired_event_vs_bfs)->UseRealTime()->Unit(benchmark::kMillisecond);
 

@@ -9,6 +9,7 @@
 //   sweep  field + run(sweep)
 //   bfs    int32 distance array + int64 FIFO, as BM_bfs (queue not reserved: grows)
 #include "grid.hpp"
+#include "rss.hpp"
 
 #include "wenn/engine/execution.hpp"
 #include "wenn/engine/stepper.hpp"
@@ -23,21 +24,8 @@
 
 namespace {
 
-/// A "VmXXX:  1234 kB" line of /proc/self/status, in bytes; -1 if absent.
-long long status_bytes(const std::string& key) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind(key + ":", 0) == 0) return std::atoll(line.c_str() + key.size() + 1) * 1024;
-  return -1;
-}
-
-bool reset_peak() {
-  std::ofstream out("/proc/self/clear_refs");
-  out << "5";
-  out.flush();
-  return static_cast<bool>(out);
-}
+using bench::reset_peak;
+using bench::status_bytes;
 
 } // namespace
 
@@ -92,11 +80,13 @@ int main(int argc, char** argv) {
   }
   const long long peak = status_bytes("VmHWM");
   const double per = static_cast<double>(peak - before) / static_cast<double>(bench::cells);
-  std::printf("%s threads=%d N=%lld reachable=%lld rss_before=%lld peak=%lld delta=%lld bytes_per_neuron=%.2f",
-              mode.c_str(), threads, static_cast<long long>(bench::cells), static_cast<long long>(g.reachable), before,
-              peak, peak - before, per);
+  std::printf("%s threads=%d N=%lld reachable=%lld rss_before=%lld peak=%lld delta=%lld "
+              "bytes_per_neuron=%.2f",
+              mode.c_str(), threads, static_cast<long long>(bench::cells),
+              static_cast<long long>(g.reachable), before, peak, peak - before, per);
   if (mode == "bfs") std::printf(" queue_capacity=%lld", extra);
-  if (mode == "event" || mode == "sweep") std::printf(" cycles=%lld max_wavefront=%lld", cycles, extra);
+  if (mode == "event" || mode == "sweep")
+    std::printf(" cycles=%lld max_wavefront=%lld", cycles, extra);
   std::printf("\n");
   return 0;
 }

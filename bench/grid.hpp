@@ -19,8 +19,9 @@ inline constexpr double obstacle_density = 0.3;
 /// 4-neighbours with bounds checks. dist gets -1 for unreachable cells; q is the FIFO
 /// (vector + head index) and keeps its capacity between calls. Returns the number of
 /// reached cells.
-inline std::int64_t bfs_grid(const std::uint8_t* occ, std::int32_t* dist, std::vector<std::int64_t>& q,
-                             std::int64_t rows, std::int64_t cols, std::int64_t goal) {
+inline std::int64_t bfs_grid(const std::uint8_t* occ, std::int32_t* dist,
+                             std::vector<std::int64_t>& q, std::int64_t rows, std::int64_t cols,
+                             std::int64_t goal) {
   for (std::int64_t i = 0; i < rows * cols; ++i) dist[i] = -1;
   q.clear();
   q.push_back(goal);
@@ -47,8 +48,8 @@ inline std::int64_t bfs_grid(const std::uint8_t* occ, std::int32_t* dist, std::v
 
 /// bfs_grid on the 1024 x 1024 benchmark grid; inlined with constant sides, so its
 /// coordinates cost a shift.
-inline std::int64_t plain_bfs(const std::uint8_t* occ, std::int32_t* dist, std::vector<std::int64_t>& q,
-                              std::int64_t goal) {
+inline std::int64_t plain_bfs(const std::uint8_t* occ, std::int32_t* dist,
+                              std::vector<std::int64_t>& q, std::int64_t goal) {
   return bfs_grid(occ, dist, q, side, side, goal);
 }
 

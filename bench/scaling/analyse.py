@@ -103,6 +103,10 @@ def plot(rows, out):
     png = os.path.join(out, "scaling.png")
     fig.savefig(png, dpi=72)
     plt.close(fig)
+    # Only a full study replaces the committed plot; --quick (WENN_SCALING_QUICK=1)
+    # keeps its picture in the output folder.
+    if os.environ.get("WENN_SCALING_QUICK") == "1":
+        return png, png
     dest = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scaling.png")
     shutil.copyfile(png, dest)
     return png, os.path.normpath(dest)

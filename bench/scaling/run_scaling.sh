@@ -54,4 +54,4 @@ done
   echo "study_seconds $(( $(date +%s) - t0 ))"
 } >> "$out/machine.txt"
 
-/usr/bin/python3 "$here/analyse.py" "$out" | tee "$out/summary.txt"
+WENN_SCALING_QUICK=$quick /usr/bin/python3 "$here/analyse.py" "$out" | tee "$out/summary.txt"

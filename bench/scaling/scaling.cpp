@@ -4,8 +4,8 @@
 // stepper; the machine's 2-thread ceilings (compute and memory streaming) measured in
 // the same process, at the start and at the end. Writes one CSV (see write_header).
 //
-//   bench_scaling [--quick] [--out scaling.csv] [--limit-s 60] [--deadline-s S] [--theta 18] [--tmp DIR]
-//   bench_scaling --memory event|sweep|bfs|field SIDE DENSITY [threads]
+//   bench_scaling [--quick] [--out scaling.csv] [--limit-s 60] [--deadline-s S] [--theta 18] [--tmp
+//   DIR] bench_scaling --memory event|sweep|bfs|field SIDE DENSITY [threads]
 //
 // The second form is one fresh-process peak-RSS measurement on a SIDE x SIDE field, the
 // same method as bench_memory (which is fixed at 1024 x 1024): reset VmHWM, allocate and
@@ -17,6 +17,7 @@
 // distance reset. Every stepper result is checked against the BFS (activation = d + 1 on
 // reachable neurons, 0 elsewhere), outside the timed region.
 #include "grid.hpp"
+#include "rss.hpp"
 
 #include "wenn/engine/execution.hpp"
 #include "wenn/engine/run_file.hpp"
@@ -44,7 +45,9 @@ namespace {
 using clock_type = std::chrono::steady_clock;
 using i64 = std::int64_t;
 
-double seconds(clock_type::duration d) { return std::chrono::duration<double>(d).count(); }
+double seconds(clock_type::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -52,7 +55,10 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-template <class T> void keep(const T* p) { asm volatile("" : : "r"(p) : "memory"); }
+template <class T>
+void keep(const T* p) {
+  asm volatile("" : : "r"(p) : "memory");
+}
 
 // ---------------------------------------------------------------------------------------
 // Problems: dims = {a, b} (2-D) or {a, b, theta} (3-D, last axis periodic), C-order.
@@ -105,7 +111,8 @@ problem make_problem(std::vector<i64> dims, bool three_d, double density, std::u
 }
 
 /// The 2-D floor is bench::bfs_grid (grid.hpp) with this study's sides.
-i64 bfs2d(const std::uint8_t* occ, std::int32_t* dist, std::vector<i64>& q, i64 A, i64 B, i64 goal) {
+i64 bfs2d(const std::uint8_t* occ, std::int32_t* dist, std::vector<i64>& q, i64 A, i64 B,
+          i64 goal) {
   return bench::bfs_grid(occ, dist, q, A, B, goal);
 }
 
@@ -163,13 +170,15 @@ bool matches(const wenn::sapf::sapf_field& f, const std::vector<std::int32_t>& d
 // Ceiling probes (as bench_field.cpp): the same total work on 1 thread, or in halves over
 // the calling thread and one std::thread.
 
-template <class F> std::vector<std::uint64_t> split_run(int threads, i64 total, F part) {
+template <class F>
+std::vector<std::uint64_t> split_run(int threads, i64 total, F part) {
   std::vector<std::uint64_t> out(static_cast<std::size_t>(threads));
   const i64 per = (total + threads - 1) / threads;
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t)
-    pool.emplace_back(
-        [&, t] { out[static_cast<std::size_t>(t)] = part(t * per, std::min(total, (t + 1) * per)); });
+    pool.emplace_back([&, t] {
+      out[static_cast<std::size_t>(t)] = part(t * per, std::min(total, (t + 1) * per));
+    });
   out[0] = part(0, std::min(total, per));
   for (auto& th : pool) th.join();
   return out;
@@ -208,14 +217,14 @@ void write_header() {
                     "updates,active,reachable,extra,phase\n");
 }
 
-void row(const char* record, const problem* p, i64 N, const std::string& method, int threads, int reps,
-         double t, double tmin, double field_s, i64 cycles, i64 updates, i64 active, i64 reachable,
-         double extra, const char* phase = "") {
-  std::fprintf(csv, "%s,%s,%s,%lld,%.2f,%s,%d,%d,%.6g,%.6g,%.6g,%lld,%lld,%lld,%lld,%.6g,%s\n", record,
-               p ? (p->three_d ? "3d" : "2d") : "", p ? p->dims_text().c_str() : "", static_cast<long long>(N),
-               p ? p->density : 0.0, method.c_str(), threads, reps, t, tmin, field_s,
-               static_cast<long long>(cycles), static_cast<long long>(updates), static_cast<long long>(active),
-               static_cast<long long>(reachable), extra, phase);
+void row(const char* record, const problem* p, i64 N, const std::string& method, int threads,
+         int reps, double t, double tmin, double field_s, i64 cycles, i64 updates, i64 active,
+         i64 reachable, double extra, const char* phase = "") {
+  std::fprintf(csv, "%s,%s,%s,%lld,%.2f,%s,%d,%d,%.6g,%.6g,%.6g,%lld,%lld,%lld,%lld,%.6g,%s\n",
+               record, p ? (p->three_d ? "3d" : "2d") : "", p ? p->dims_text().c_str() : "",
+               static_cast<long long>(N), p ? p->density : 0.0, method.c_str(), threads, reps, t,
+               tmin, field_s, static_cast<long long>(cycles), static_cast<long long>(updates),
+               static_cast<long long>(active), static_cast<long long>(reachable), extra, phase);
   std::fflush(csv);
 }
 
@@ -239,9 +248,10 @@ void ceilings(const char* phase, bool quick) {
       t.push_back(seconds(clock_type::now() - t0));
     }
     const double m = median(t);
-    row("ceiling", nullptr, 0, "compute", threads, reps, m, *std::min_element(t.begin(), t.end()), 0, 0,
-        compute_iters, 0, 0, 0, phase);
-    std::printf("ceiling %-6s compute %d thread%s: %.3f s\n", phase, threads, threads == 1 ? " " : "s", m);
+    row("ceiling", nullptr, 0, "compute", threads, reps, m, *std::min_element(t.begin(), t.end()),
+        0, 0, compute_iters, 0, 0, 0, phase);
+    std::printf("ceiling %-6s compute %d thread%s: %.3f s\n", phase, threads,
+                threads == 1 ? " " : "s", m);
   }
   for (int threads : {1, 2}) {
     std::vector<double> t;
@@ -254,10 +264,10 @@ void ceilings(const char* phase, bool quick) {
     }
     const double m = median(t);
     const double gbs = static_cast<double>(stream_words) * 8 / m * 1e-9;
-    row("ceiling", nullptr, 0, "stream", threads, reps * 2, m, *std::min_element(t.begin(), t.end()), 0, 0,
-        stream_words * 8, 0, 0, gbs, phase);
-    std::printf("ceiling %-6s stream  %d thread%s: %.4f s, %.2f GB/s\n", phase, threads, threads == 1 ? " " : "s",
-                m, gbs);
+    row("ceiling", nullptr, 0, "stream", threads, reps * 2, m,
+        *std::min_element(t.begin(), t.end()), 0, 0, stream_words * 8, 0, 0, gbs, phase);
+    std::printf("ceiling %-6s stream  %d thread%s: %.4f s, %.2f GB/s\n", phase, threads,
+                threads == 1 ? " " : "s", m, gbs);
   }
   std::fflush(stdout);
 }
@@ -269,8 +279,8 @@ int reps_for(i64 n, bool quick) {
 
 struct options {
   bool quick = false;
-  double limit_s = 60;    ///< the sweep series stop when the next run is estimated above this
-  double deadline_s = 0;  ///< > 0: start no sweep run after this many seconds of the study
+  double limit_s = 60;   ///< the sweep series stop when the next run is estimated above this
+  double deadline_s = 0; ///< > 0: start no sweep run after this many seconds of the study
   i64 theta = 18;
   std::filesystem::path tmp = std::filesystem::temp_directory_path();
 };
@@ -299,8 +309,8 @@ void measure(const problem& p, const options& o, const wenn::execution_context& 
   std::int32_t maxd = 0;
   for (auto d : ref) maxd = std::max(maxd, d);
   std::printf("%s %-14s N=%-9lld density=%.2f reachable=%lld diameter(max BFS dist)=%d reps=%d\n",
-              p.three_d ? "3d" : "2d", p.dims_text().c_str(), static_cast<long long>(p.n), p.density,
-              static_cast<long long>(reachable), maxd, reps);
+              p.three_d ? "3d" : "2d", p.dims_text().c_str(), static_cast<long long>(p.n),
+              p.density, static_cast<long long>(reachable), maxd, reps);
 
   {
     std::vector<double> t;
@@ -312,14 +322,15 @@ void measure(const problem& p, const options& o, const wenn::execution_context& 
       if (n != reachable) fail("BFS not repeatable");
     }
     const double m = median(t);
-    row("run", &p, p.n, "bfs", 1, reps, m, *std::min_element(t.begin(), t.end()), 0, maxd + 1, reachable,
-        reachable, reachable, 0);
-    std::printf("   bfs     1t  %10.4f s  %7.2f ns/neuron\n", m, m * 1e9 / static_cast<double>(p.n));
+    row("run", &p, p.n, "bfs", 1, reps, m, *std::min_element(t.begin(), t.end()), 0, maxd + 1,
+        reachable, reachable, reachable, 0);
+    std::printf("   bfs     1t  %10.4f s  %7.2f ns/neuron\n", m,
+                m * 1e9 / static_cast<double>(p.n));
   }
 
   wenn::sapf::sapf_field f(shape_of(p), 1);
-  auto one_run = [&](wenn::stepper_mode mode, const wenn::execution_context& ctx, wenn::wavefront_sink* sink,
-                     wenn::run_result& r) {
+  auto one_run = [&](wenn::stepper_mode mode, const wenn::execution_context& ctx,
+                     wenn::wavefront_sink* sink, wenn::run_result& r) {
     wenn::sapf::map_cspace(f, p.occ, p.goal);
     wenn::run_options opt;
     opt.mode = mode;
@@ -330,8 +341,8 @@ void measure(const problem& p, const options& o, const wenn::execution_context& 
     return seconds(clock_type::now() - t0);
   };
   auto check = [&](const wenn::run_result& r, const char* what) {
-    if (r.status != wenn::run_status::equilibrium || r.active != reachable || r.wavefronts != maxd + 1 ||
-        !matches(f, ref))
+    if (r.status != wenn::run_status::equilibrium || r.active != reachable ||
+        r.wavefronts != maxd + 1 || !matches(f, ref))
       fail(std::string(what) + " differs from the BFS at " + p.dims_text());
   };
 
@@ -343,17 +354,18 @@ void measure(const problem& p, const options& o, const wenn::execution_context& 
         auto& st = sweeps[std::string(p.three_d ? "3d" : "2d") + std::to_string(threads) + "/" +
                           std::to_string(p.density)];
         if (st.stopped) continue;
-        const double est = st.last_t < 0 ? 0
-                                         : st.last_t * std::pow(static_cast<double>(p.n) /
-                                                                    static_cast<double>(st.last_n),
-                                                                1.5);
+        const double est =
+            st.last_t < 0
+                ? 0
+                : st.last_t *
+                      std::pow(static_cast<double>(p.n) / static_cast<double>(st.last_n), 1.5);
         const double elapsed = seconds(clock_type::now() - study_start);
         if (est > o.limit_s || (o.deadline_s > 0 && elapsed > o.deadline_s)) {
           st.stopped = true;
           row("stop", &p, p.n, name, threads, 0, 0, 0, 0, 0, 0, 0, reachable, est,
               est > o.limit_s ? "estimate" : "deadline");
-          std::printf("   %-5s   %dt  stopped: estimated %.1f s > %.0f s%s\n", name.c_str(), threads, est,
-                      o.limit_s, est > o.limit_s ? "" : " (study deadline)");
+          std::printf("   %-5s   %dt  stopped: estimated %.1f s > %.0f s%s\n", name.c_str(),
+                      threads, est, o.limit_s, est > o.limit_s ? "" : " (study deadline)");
           continue;
         }
       }
@@ -364,11 +376,12 @@ void measure(const problem& p, const options& o, const wenn::execution_context& 
         if (k == 0) check(r, name.c_str());
       }
       const double m = median(t);
-      row("run", &p, p.n, name, threads, reps, m, *std::min_element(t.begin(), t.end()), 0, r.cycles_run,
-          r.neuron_updates, r.active, reachable, 0);
-      std::printf("   %-5s   %dt  %10.4f s  %7.2f ns/neuron  %6.3f ns/update  %lld cycles\n", name.c_str(),
-                  threads, m, m * 1e9 / static_cast<double>(p.n),
-                  m * 1e9 / static_cast<double>(r.neuron_updates), static_cast<long long>(r.cycles_run));
+      row("run", &p, p.n, name, threads, reps, m, *std::min_element(t.begin(), t.end()), 0,
+          r.cycles_run, r.neuron_updates, r.active, reachable, 0);
+      std::printf("   %-5s   %dt  %10.4f s  %7.2f ns/neuron  %6.3f ns/update  %lld cycles\n",
+                  name.c_str(), threads, m, m * 1e9 / static_cast<double>(p.n),
+                  m * 1e9 / static_cast<double>(r.neuron_updates),
+                  static_cast<long long>(r.cycles_run));
       if (mode == wenn::stepper_mode::sweep) {
         auto& st = sweeps[std::string(p.three_d ? "3d" : "2d") + std::to_string(threads) + "/" +
                           std::to_string(p.density)];
@@ -434,34 +447,25 @@ void measure(const problem& p, const options& o, const wenn::execution_context& 
     }
   }
   const double mf = median(tf), mw = median(tw), mc = median(tc);
-  row("write", &p, p.n, "event", 1, reps, mw, *std::min_element(tw.begin(), tw.end()), mf, 0, 0, 0, reachable,
-      mc);
-  std::printf("   write   1t  %10.4f s with the run file vs %.4f s without: +%.1f %% (finish+commit %.4f s)\n", mw,
-              mf, (mw / mf - 1) * 100, mc);
+  row("write", &p, p.n, "event", 1, reps, mw, *std::min_element(tw.begin(), tw.end()), mf, 0, 0, 0,
+      reachable, mc);
+  std::printf("   write   1t  %10.4f s with the run file vs %.4f s without: +%.1f %% "
+              "(finish+commit %.4f s)\n",
+              mw, mf, (mw / mf - 1) * 100, mc);
   std::fflush(stdout);
 }
 
 // ---------------------------------------------------------------------------------------
 // Fresh-process peak RSS (as bench_memory, at any side).
 
-long long status_bytes(const std::string& key) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind(key + ":", 0) == 0) return std::atoll(line.c_str() + key.size() + 1) * 1024;
-  return -1;
-}
+using bench::status_bytes;
 
 int memory_main(const std::string& mode, i64 side, double density, int threads) {
-  if (mode != "field" && mode != "event" && mode != "sweep" && mode != "bfs") fail("unknown mode " + mode);
+  if (mode != "field" && mode != "event" && mode != "sweep" && mode != "bfs")
+    fail("unknown mode " + mode);
   const problem p = make_problem({side, side}, false, density);
   const wenn::execution_context ctx(threads);
-  {
-    std::ofstream out("/proc/self/clear_refs");
-    out << "5";
-    out.flush();
-    if (!out) fail("cannot reset the peak RSS (/proc/self/clear_refs)");
-  }
+  if (!bench::reset_peak()) fail("cannot reset the peak RSS (/proc/self/clear_refs)");
   const long long before = status_bytes("VmRSS");
   if (status_bytes("VmHWM") > before + (1 << 20)) fail("peak RSS was not reset");
   long long cycles = 0, active = 0;
@@ -482,10 +486,12 @@ int memory_main(const std::string& mode, i64 side, double density, int threads) 
     }
   }
   const long long peak = status_bytes("VmHWM");
-  std::printf("%s threads=%d N=%lld density=%.2f rss_before=%lld peak=%lld delta=%lld bytes_per_neuron=%.2f "
+  std::printf("%s threads=%d N=%lld density=%.2f rss_before=%lld peak=%lld delta=%lld "
+              "bytes_per_neuron=%.2f "
               "cycles=%lld active=%lld\n",
-              mode.c_str(), threads, static_cast<long long>(p.n), density, before, peak, peak - before,
-              static_cast<double>(peak - before) / static_cast<double>(p.n), cycles, active);
+              mode.c_str(), threads, static_cast<long long>(p.n), density, before, peak,
+              peak - before, static_cast<double>(peak - before) / static_cast<double>(p.n), cycles,
+              active);
   return 0;
 }
 
@@ -501,20 +507,28 @@ int main(int argc, char** argv) {
       return argv[++k];
     };
     if (a == "--memory") {
-      if (argc - k < 4) fail("usage: bench_scaling --memory field|event|sweep|bfs SIDE DENSITY [threads]");
+      if (argc - k < 4)
+        fail("usage: bench_scaling --memory field|event|sweep|bfs SIDE DENSITY [threads]");
       const std::string mode = argv[k + 1];
       const i64 side = std::atoll(argv[k + 2]);
       const double density = std::atof(argv[k + 3]);
       const int threads = argc - k > 4 ? std::atoi(argv[k + 4]) : 1;
       return memory_main(mode, side, density, threads);
     }
-    if (a == "--quick") o.quick = true;
-    else if (a == "--out") out = next();
-    else if (a == "--limit-s") o.limit_s = std::atof(next().c_str());
-    else if (a == "--deadline-s") o.deadline_s = std::atof(next().c_str());
-    else if (a == "--theta") o.theta = std::atoll(next().c_str());
-    else if (a == "--tmp") o.tmp = next();
-    else fail("unknown argument " + a);
+    if (a == "--quick")
+      o.quick = true;
+    else if (a == "--out")
+      out = next();
+    else if (a == "--limit-s")
+      o.limit_s = std::atof(next().c_str());
+    else if (a == "--deadline-s")
+      o.deadline_s = std::atof(next().c_str());
+    else if (a == "--theta")
+      o.theta = std::atoll(next().c_str());
+    else if (a == "--tmp")
+      o.tmp = next();
+    else
+      fail("unknown argument " + a);
   }
   csv = std::fopen(out.c_str(), "w");
   if (!csv) fail("cannot write " + out);
@@ -550,7 +564,8 @@ int main(int argc, char** argv) {
     }
 
   ceilings("end", o.quick);
-  std::printf("study took %.1f s; CSV in %s\n", seconds(clock_type::now() - study_start), out.c_str());
+  std::printf("study took %.1f s; CSV in %s\n", seconds(clock_type::now() - study_start),
+              out.c_str());
   std::fclose(csv);
   return 0;
 }

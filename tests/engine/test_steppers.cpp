@@ -177,7 +177,8 @@ void expect_weights_follow_priority(const random_case& c, const outcome& o) {
     }
     // Slot-major planes: w_{i_s, i} at s * N + i.
     for (std::size_t slot = 0; slot < n; ++slot)
-      ASSERT_EQ(o.w[slot * static_cast<std::size_t>(s.size()) + ui], static_cast<int>(slot) == want ? 1 : 0)
+      ASSERT_EQ(o.w[slot * static_cast<std::size_t>(s.size()) + ui],
+                static_cast<int>(slot) == want ? 1 : 0)
           << "neuron " << i << " slot " << slot;
   }
 }
@@ -253,7 +254,8 @@ TEST(steppers, large_field_parallel_paths_agree) {
 // periodic last and outer axes, against the scalar update and the BFS.
 TEST(steppers, run_kernel_equals_scalar_update_on_long_rows) {
   std::mt19937_64 rng(31);
-  const std::vector<std::vector<index_t>> shapes = {{5, 700}, {3, 257}, {9, 513}, {4, 3, 600}, {6, 5, 300}};
+  const std::vector<std::vector<index_t>> shapes = {
+      {5, 700}, {3, 257}, {9, 513}, {4, 3, 600}, {6, 5, 300}};
   for (const auto& dims : shapes)
     for (int k = 1; k <= static_cast<int>(dims.size()); ++k)
       for (const bool periodic : {false, true}) {
@@ -269,8 +271,8 @@ TEST(steppers, run_kernel_equals_scalar_update_on_long_rows) {
         for (auto& o : c.occupancy) o = wall(rng) ? 1 : 0;
         c.goal = std::uniform_int_distribution<index_t>(0, n - 1)(rng);
         c.occupancy[static_cast<std::size_t>(c.goal)] = 0;
-        SCOPED_TRACE(::testing::Message() << "dims " << dims.size() << "-D last " << dims.back() << " K=" << k
-                                          << (periodic ? " periodic" : ""));
+        SCOPED_TRACE(::testing::Message() << "dims " << dims.size() << "-D last " << dims.back()
+                                          << " K=" << k << (periodic ? " periodic" : ""));
         const outcome scalar = simulate(c, stepper_mode::sweep, 1, -1, kernel_choice::scalar);
         expect_equals_bfs(c, scalar);
         for (const int threads : {1, 2}) {
