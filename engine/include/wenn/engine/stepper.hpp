@@ -239,7 +239,15 @@ public:
   using A = typename M::activation_type;
 
   event_stepper(field<M>& f, const execution_context& ctx) : f_(f), ctx_(ctx) {
-    seen_.assign(static_cast<std::size_t>(f.size()), 0);
+    // One byte per neuron holds both marks the candidate search reads, so it costs one
+    // load per neighbour: frozen (M::frozen, kept up to date as neurons change) and
+    // "already a candidate this cycle".
+    marks_.resize(static_cast<std::size_t>(f.size()));
+    for (index_t i = 0; i < f.size(); ++i)
+      marks_[static_cast<std::size_t>(i)] = M::frozen(f.activation()[static_cast<std::size_t>(i)],
+                                                      f.inhibitory()[static_cast<std::size_t>(i)])
+                                                ? frozen_mark
+                                                : 0;
     lists_.resize(static_cast<std::size_t>(f.connectivity()));
     merged_.resize(lists_.size());
     // First cycle: only excited inactive neurons can change (wavefront_local_model).
@@ -290,12 +298,14 @@ public:
     for (std::size_t b = 0; b < blocks; ++b)
       for (const auto& ch : pending_[b]) {
         xs[static_cast<std::size_t>(ch.i)] = ch.x;
+        if (M::frozen(ch.x, f_.inhibitory()[static_cast<std::size_t>(ch.i)]))
+          marks_[static_cast<std::size_t>(ch.i)] = frozen_mark;
         if (ch.turned_active) {
           wave_.push_back(ch.i);
           interior_.push_back(ch.interior);
         }
       }
-    next_candidates(sh, hood, n, x);
+    next_candidates(sh, hood, n);
     return wave_;
   }
 
@@ -306,8 +316,7 @@ private:
   // ascending so that the wavefront comes out in the sweep's order. Collected slot by
   // slot: within a slot, i + delta is ascending in i wherever no wrap intervenes, so the
   // per-slot lists are usually sorted already and a merge replaces a sort.
-  void next_candidates(const shape& sh, const neighbourhood& hood, int n, std::span<const A> x) {
-    const auto alpha = f_.inhibitory();
+  void next_candidates(const shape& sh, const neighbourhood& hood, int n) {
     // interior_[k] came with wave_[k] from its evaluation: no second division.
     std::array<index_t, max_rank> cbuf{};
     const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
@@ -327,15 +336,15 @@ private:
           if (j < 0) continue;
         }
         const auto uj = static_cast<std::size_t>(j);
-        if (seen_[uj] || M::frozen(x[uj], alpha[uj])) continue;
-        seen_[uj] = 1;
+        if (marks_[uj] != 0) continue; // frozen, or listed already
+        marks_[uj] = seen_mark;
         if (!list.empty() && j < list.back()) sorted = false;
         list.push_back(j);
       }
     }
     candidates_.clear();
     for (const auto& list : lists_)
-      for (const index_t j : list) seen_[static_cast<std::size_t>(j)] = 0;
+      for (const index_t j : list) marks_[static_cast<std::size_t>(j)] = 0;
     if (sorted && n <= 8) {
       merge_lists();
     } else {
@@ -379,7 +388,8 @@ private:
   };
   field<M>& f_;
   const execution_context& ctx_;
-  std::vector<std::uint8_t> seen_;
+  static constexpr std::uint8_t frozen_mark = 1, seen_mark = 2;
+  std::vector<std::uint8_t> marks_;
   std::vector<index_t> candidates_;
   std::vector<std::vector<index_t>> lists_, merged_;
   std::vector<index_t> spare_;
