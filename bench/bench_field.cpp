@@ -8,6 +8,7 @@
 // The counters are computed from our own wall clock around the iteration body, which
 // is what UseRealTime() reports too.
 #include "grid.hpp"
+#include "threads.hpp"
 
 #include "wenn/engine/execution.hpp"
 #include "wenn/engine/stepper.hpp"
@@ -142,21 +143,7 @@ void BM_bfs(benchmark::State& state) {
 // Ceiling probes: the same total work on 1 thread, or split in halves over the calling
 // thread and one std::thread (as the engine's TBB arena, where the caller works too).
 
-/// Split [0, total) into `threads` parts and run part(begin, end) on each, the calling
-/// thread taking the first; returns the parts' results in order.
-template <class F>
-std::vector<std::uint64_t> split_run(int threads, std::int64_t total, F part) {
-  std::vector<std::uint64_t> out(static_cast<std::size_t>(threads));
-  const std::int64_t per = (total + threads - 1) / threads;
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t)
-    pool.emplace_back([&, t] {
-      out[static_cast<std::size_t>(t)] = part(t * per, std::min(total, (t + 1) * per));
-    });
-  out[0] = part(0, std::min(total, per));
-  for (auto& th : pool) th.join();
-  return out;
-}
+using bench::split_run;
 
 /// Iterations of the xorshift loop: about 50-60 ms on one core of the benchmark machine.
 constexpr std::int64_t compute_iters = std::int64_t{1} << 25;

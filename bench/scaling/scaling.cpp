@@ -18,6 +18,7 @@
 // reachable neurons, 0 elsewhere), outside the timed region.
 #include "grid.hpp"
 #include "rss.hpp"
+#include "threads.hpp"
 
 #include "wenn/engine/execution.hpp"
 #include "wenn/engine/run_file.hpp"
@@ -170,19 +171,7 @@ bool matches(const wenn::sapf::sapf_field& f, const std::vector<std::int32_t>& d
 // Ceiling probes (as bench_field.cpp): the same total work on 1 thread, or in halves over
 // the calling thread and one std::thread.
 
-template <class F>
-std::vector<std::uint64_t> split_run(int threads, i64 total, F part) {
-  std::vector<std::uint64_t> out(static_cast<std::size_t>(threads));
-  const i64 per = (total + threads - 1) / threads;
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t)
-    pool.emplace_back([&, t] {
-      out[static_cast<std::size_t>(t)] = part(t * per, std::min(total, (t + 1) * per));
-    });
-  out[0] = part(0, std::min(total, per));
-  for (auto& th : pool) th.join();
-  return out;
-}
+using bench::split_run;
 
 [[gnu::noinline]] std::uint64_t xorshift_loop(std::uint64_t x, i64 n) {
   x |= 1;
