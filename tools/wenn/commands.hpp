@@ -18,6 +18,14 @@ inline constexpr int exit_interrupted = 130;
 
 using command = std::function<int()>;
 
+/// --mode sweep|event and --threads N, the same on every command that runs a field.
+inline void add_stepper_options(CLI::App* sub, std::string& mode, int& threads) {
+  sub->add_option("--mode", mode, "stepper: sweep (every neuron, every cycle) or event")
+      ->check(CLI::IsMember({"sweep", "event"}))
+      ->capture_default_str();
+  sub->add_option("--threads", threads, "threads (default: all cores)")->check(CLI::PositiveNumber);
+}
+
 /// `wenn simulate`: one field from an image map, written to a run file.
 command add_simulate(CLI::App& app, const std::string& command_line);
 

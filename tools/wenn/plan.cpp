@@ -78,7 +78,7 @@ void print_pose(const char* what, const planning::snapped_pose& p, const scenari
 int plan(const plan_args& a, const std::string& command_line) {
   const scenario::scenario sc = scenario::read(a.scenario);
   const execution_context ctx(a.threads);
-  const stepper_mode mode = a.mode == "event" ? stepper_mode::event : stepper_mode::sweep;
+  const stepper_mode mode = parse_stepper_mode(a.mode).value(); // CLI11 checked it
   run_file_writer writer(a.out, command_line);
   writer.write_scenario(sc.text);
 
@@ -93,16 +93,11 @@ int plan(const plan_args& a, const std::string& command_line) {
     sapf::sapf_field f(cs.field_shape, cs.neighbourhood);
     sapf::map_cspace(f, cs.occupancy, cs.goal.cell);
     auto& fw = writer.begin_field(robot, meta_of(cs, f, mode, ctx.threads()), cs.occupancy);
-    index_t free_cells = 0;
-    for (auto o : cs.occupancy) free_cells += o ? 0 : 1;
-    progress_line progress(free_cells);
+    const index_t free = free_cells(cs.occupancy);
     run_options opt;
     opt.mode = mode;
     opt.sink = &fw;
-    opt.on_cycle = [&](const cycle_report& rep) {
-      return progress.update(rep.wavefronts, rep.active);
-    };
-    const run_result res = run(f, ctx, opt);
+    const run_result res = run_with_progress(f, ctx, opt, free);
     if (res.status == run_status::cancelled) {
       std::fprintf(stderr, "\nwenn: interrupted; no run file written\n");
       return exit_interrupted;
@@ -117,12 +112,12 @@ int plan(const plan_args& a, const std::string& command_line) {
       std::printf("  grid   %lld x %lld x %lld (cell %.4g, %.4g deg), %lld neurons, %lld free\n",
                   static_cast<long long>(g.nx), static_cast<long long>(g.ny),
                   static_cast<long long>(g.ntheta), g.cell, degrees(g.dtheta),
-                  static_cast<long long>(f.size()), static_cast<long long>(free_cells));
+                  static_cast<long long>(f.size()), static_cast<long long>(free));
     else
       std::printf(
           "  grid   %lld x %lld (cell %.4g, fixed theta %.4g deg), %lld neurons, %lld free\n",
           static_cast<long long>(g.nx), static_cast<long long>(g.ny), g.cell, degrees(g.theta0),
-          static_cast<long long>(f.size()), static_cast<long long>(free_cells));
+          static_cast<long long>(f.size()), static_cast<long long>(free));
     print_pose("start", cs.start, sc.starts[r], cs.three_d());
     print_pose("goal", cs.goal, sc.goals[r], cs.three_d());
     std::printf("  field  %lld wavefronts, %s stepper, %d thread%s; C-space %.3f s, field %.3f s\n",
@@ -181,11 +176,7 @@ command add_plan(CLI::App& app, const std::string& command_line) {
   sub->add_option("scenario", args->scenario, "scenario file (docs/SCENARIO_FORMAT.md)")
       ->required();
   sub->add_option("--out", args->out, "run file to write (HDF5)")->required();
-  sub->add_option("--mode", args->mode, "stepper: sweep or event")
-      ->check(CLI::IsMember({"sweep", "event"}))
-      ->capture_default_str();
-  sub->add_option("--threads", args->threads, "threads (default: all cores)")
-      ->check(CLI::PositiveNumber);
+  add_stepper_options(sub, args->mode, args->threads);
   sub->add_option("--figures", args->figures, "also draw the figures (PNG) into this folder");
   return [args, command_line] { return plan(*args, command_line); };
 }

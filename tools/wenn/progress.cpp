@@ -44,4 +44,11 @@ bool progress_line::update(std::int64_t wavefronts, std::int64_t active) {
   return true;
 }
 
+run_result run_with_progress(sapf::sapf_field& f, const execution_context& ctx, run_options opt,
+                             index_t free_neurons) {
+  progress_line progress(free_neurons);
+  opt.on_cycle = [&](const cycle_report& r) { return progress.update(r.wavefronts, r.active); };
+  return run(f, ctx, opt);
+}
+
 } // namespace wenn::cli

@@ -1,9 +1,13 @@
 #pragma once
 // A progress line on stderr for runs longer than a second, only on a terminal; and the
 // interrupt flag that Ctrl-C sets, so a run stops between cycles and leaves no file.
+#include "wenn/engine/stepper.hpp"
+#include "wenn/sapf/setup.hpp"
+
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <span>
 
 namespace wenn::cli {
 
@@ -25,5 +29,18 @@ private:
   std::int64_t free_;
   clock::time_point start_, last_;
 };
+
+/// Free cells of an occupancy grid (1 = obstacle): what the progress line and the
+/// summaries count against.
+inline index_t free_cells(std::span<const std::uint8_t> occupancy) {
+  index_t n = 0;
+  for (const auto o : occupancy) n += o ? 0 : 1;
+  return n;
+}
+
+/// run(f, ctx, opt) with the progress line over `free_neurons`; Ctrl-C stops it between
+/// cycles with status cancelled. opt.on_cycle is replaced.
+run_result run_with_progress(sapf::sapf_field& f, const execution_context& ctx, run_options opt,
+                             index_t free_neurons);
 
 } // namespace wenn::cli

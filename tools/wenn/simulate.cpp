@@ -51,7 +51,7 @@ int simulate(const simulate_args& a, const std::string& command_line) {
   sapf::sapf_field f(shape({grid.width, grid.height}), a.neighbourhood);
   sapf::map_cspace(f, grid.cells, goal);
   const execution_context ctx(a.threads);
-  const stepper_mode mode = a.mode == "event" ? stepper_mode::event : stepper_mode::sweep;
+  const stepper_mode mode = parse_stepper_mode(a.mode).value(); // CLI11 checked it
 
   field_meta meta;
   meta.dims = {grid.width, grid.height};
@@ -67,19 +67,16 @@ int simulate(const simulate_args& a, const std::string& command_line) {
   meta.cell_size = {1.0, 1.0};
   meta.first_centre = {0.5, 0.5};
 
-  index_t free_neurons = 0;
-  for (auto c : grid.cells) free_neurons += c ? 0 : 1;
+  const index_t free_neurons = free_cells(grid.cells);
 
   run_file_writer writer(a.out, command_line);
   auto& fw = writer.begin_field("map", meta, grid.cells);
-  progress_line progress(free_neurons);
   run_options opt;
   opt.mode = mode;
   opt.sink = &fw;
-  opt.on_cycle = [&](const cycle_report& r) { return progress.update(r.wavefronts, r.active); };
 
   const auto t0 = std::chrono::steady_clock::now();
-  const run_result r = run(f, ctx, opt);
+  const run_result r = run_with_progress(f, ctx, opt, free_neurons);
   const auto t1 = std::chrono::steady_clock::now();
   if (r.status == run_status::cancelled) {
     std::fprintf(stderr, "\nwenn: interrupted after %lld wavefronts; no run file written\n",
@@ -131,11 +128,7 @@ command add_simulate(CLI::App& app, const std::string& command_line) {
   sub->add_option("--start", args->start,
                   "start cell X Y: the summary says whether the wave reached it")
       ->expected(2);
-  sub->add_option("--mode", args->mode, "stepper: sweep (every neuron, every cycle) or event")
-      ->check(CLI::IsMember({"sweep", "event"}))
-      ->capture_default_str();
-  sub->add_option("--threads", args->threads, "threads (default: all cores)")
-      ->check(CLI::PositiveNumber);
+  add_stepper_options(sub, args->mode, args->threads);
   sub->add_option("--neighbourhood", args->neighbourhood,
                   "K: every k-neighbour with k <= K (1 or 2)")
       ->check(CLI::Range(1, 2))

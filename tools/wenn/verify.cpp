@@ -149,8 +149,8 @@ int verify_field(const std::string& file, const std::string& name, const field_d
   const auto rank = m.dims.size();
   if (m.periodic.size() != rank) bad_field(file, name, "attribute 'periodic' does not fit 'dims'");
   if (m.goal.size() != rank) bad_field(file, name, "attribute 'goal' does not fit 'dims'");
-  if (m.mode != "sweep" && m.mode != "event")
-    bad_field(file, name, "attribute 'mode' is '" + m.mode + "', expected sweep or event");
+  const std::optional<stepper_mode> mode = parse_stepper_mode(m.mode);
+  if (!mode) bad_field(file, name, "attribute 'mode' is '" + m.mode + "', expected sweep or event");
   if (m.threads < 1 || m.threads > 4096)
     bad_field(file, name, "attribute 'threads' is out of range");
   std::optional<sapf::sapf_field> f;
@@ -167,20 +167,15 @@ int verify_field(const std::string& file, const std::string& name, const field_d
     bad_field(file, name, e.what());
   }
   const locator at(m);
-  const stepper_mode mode = m.mode == "event" ? stepper_mode::event : stepper_mode::sweep;
   const execution_context ctx(static_cast<int>(m.threads));
 
   sapf::map_cspace(*f, d.occupancy, goal);
-  index_t free_neurons = 0;
-  for (const auto o : d.occupancy) free_neurons += o ? 0 : 1;
-  progress_line progress(free_neurons);
   wavefront_log sim;
   run_options opt;
-  opt.mode = mode;
+  opt.mode = *mode;
   opt.max_cycles = m.cycles; // see the file comment
   opt.sink = &sim;
-  opt.on_cycle = [&](const cycle_report& r) { return progress.update(r.wavefronts, r.active); };
-  const run_result r = run(*f, ctx, opt);
+  const run_result r = run_with_progress(*f, ctx, opt, free_cells(d.occupancy));
   if (r.status == run_status::cancelled) {
     std::fprintf(stderr, "\nwenn: interrupted while verifying field %s\n", name.c_str());
     return exit_interrupted;

@@ -30,8 +30,8 @@ namespace wenn {
 
 /// Parts of one field of a run file, read on demand. Opening checks the file as
 /// run_file_reader does and reads the field's attributes, the arrays' shapes and the
-/// first and last offset, no array itself. (It repeats a little of run_file.cpp's
-/// attribute reading; folding it into run_file_reader would remove that.) Every read
+/// first and last offset, no array itself (attributes through the same reader as
+/// run_file_reader's). Every read
 /// throws run_file_error for a damaged or inconsistent file; asking for a range outside
 /// the log is a logic_error (the caller's bug).
 class field_log_reader {

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <functional>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -29,6 +30,13 @@ enum class kernel_choice { automatic, scalar };
 
 inline std::string_view to_string(stepper_mode m) {
   return m == stepper_mode::sweep ? "sweep" : "event";
+}
+
+/// The inverse of to_string; nothing for any other text.
+inline std::optional<stepper_mode> parse_stepper_mode(std::string_view text) {
+  if (text == "sweep") return stepper_mode::sweep;
+  if (text == "event") return stepper_mode::event;
+  return std::nullopt;
 }
 
 /// After every cycle that produced a wavefront.
@@ -357,25 +365,22 @@ private:
   // n sorted, disjoint lists into one ascending list, merged pairwise (each element
   // takes part in log2(n) merges).
   void merge_lists() {
-    std::vector<index_t>* in = nullptr;
     std::size_t k = lists_.size();
     for (std::size_t s = 0; s < k; ++s) merged_[s] = std::move(lists_[s]);
     while (k > 1) {
       const std::size_t half = (k + 1) / 2;
+      // Lists 2s and 2s+1 merge into spare_, which then becomes list s.
       for (std::size_t s = 0; s < k / 2; ++s) {
-        auto& out = spare_;
-        out.clear();
-        out.resize(merged_[2 * s].size() + merged_[2 * s + 1].size());
+        spare_.resize(merged_[2 * s].size() + merged_[2 * s + 1].size());
         std::merge(merged_[2 * s].begin(), merged_[2 * s].end(), merged_[2 * s + 1].begin(),
-                   merged_[2 * s + 1].end(), out.begin());
-        std::swap(merged_[2 * s], out);
+                   merged_[2 * s + 1].end(), spare_.begin());
+        std::swap(merged_[2 * s], spare_);
         std::swap(merged_[s], merged_[2 * s]);
       }
       if (k % 2) std::swap(merged_[k / 2], merged_[k - 1]);
       k = half;
     }
-    in = &merged_[0];
-    candidates_.swap(*in);
+    candidates_.swap(merged_[0]);
     // Give the lists their buffers back for the next cycle.
     for (std::size_t s = 0; s < lists_.size(); ++s) std::swap(lists_[s], merged_[s]);
   }
