@@ -5,7 +5,12 @@
 // the same process, at the start and at the end. Writes one CSV (see write_header).
 //
 //   bench_scaling [--quick] [--out scaling.csv] [--limit-s 60] [--deadline-s S] [--theta 18] [--tmp
-//   DIR] bench_scaling --memory event|sweep|bfs|field SIDE DENSITY [threads]
+//   DIR] [--point SIDE DENSITY] [--no-sweep]
+//   bench_scaling --memory event|sweep|bfs|field SIDE DENSITY [threads]
+//
+// --point measures one 2-D SIDE x SIDE field at one density (BFS, event, sweep, write)
+// and skips the 3-D series: the quick loop for working on one size. --no-sweep leaves
+// the sweep out.
 //
 // The second form is one fresh-process peak-RSS measurement on a SIDE x SIDE field, the
 // same method as bench_memory (which is fixed at 1024 x 1024): reset VmHWM, allocate and
@@ -272,6 +277,9 @@ struct options {
   double deadline_s = 0; ///< > 0: start no sweep run after this many seconds of the study
   i64 theta = 18;
   std::filesystem::path tmp = std::filesystem::temp_directory_path();
+  i64 point_side = 0; ///< > 0: only this 2-D side (--point)
+  double point_density = 0;
+  bool sweep = true; ///< --no-sweep: false
 };
 
 struct series_state {
@@ -339,6 +347,7 @@ void measure(const problem& p, const options& o, const wenn::execution_context& 
     for (const int threads : {1, 2}) {
       const auto& ctx = threads == 1 ? ctx1 : ctx2;
       const std::string name(wenn::to_string(mode));
+      if (mode == wenn::stepper_mode::sweep && !o.sweep) continue;
       if (mode == wenn::stepper_mode::sweep) {
         auto& st = sweeps[std::string(p.three_d ? "3d" : "2d") + std::to_string(threads) + "/" +
                           std::to_string(p.density)];
@@ -516,6 +525,13 @@ int main(int argc, char** argv) {
       o.theta = std::atoll(next().c_str());
     else if (a == "--tmp")
       o.tmp = next();
+    else if (a == "--no-sweep")
+      o.sweep = false;
+    else if (a == "--point") {
+      o.point_side = std::atoll(next().c_str());
+      o.point_density = std::atof(next().c_str());
+      if (o.point_side < 3) fail("--point needs a side of at least 3");
+    }
     else
       fail("unknown argument " + a);
   }
@@ -535,6 +551,13 @@ int main(int argc, char** argv) {
   }
 
   const wenn::execution_context ctx1(1), ctx2(2);
+  if (o.point_side > 0) { // no ceilings: a point is for comparing versions, not speedups
+    std::map<std::string, series_state> sweeps;
+    measure(make_problem({o.point_side, o.point_side}, false, o.point_density), o, ctx1, ctx2,
+            sweeps);
+    std::fclose(csv);
+    return 0;
+  }
   ceilings("start", o.quick);
 
   std::vector<i64> sides2 = {32, 100, 316, 1000, 2000, 4000};

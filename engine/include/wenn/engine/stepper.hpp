@@ -241,167 +241,318 @@ private:
   bool use_kernel_ = false;
 };
 
+/// Hints the cache that p will be read soon (a no-op where the compiler has no builtin).
+inline void prefetch(const void* p) {
+#if defined(__GNUC__)
+  __builtin_prefetch(p);
+#else
+  (void)p;
+#endif
+}
+
+/// Merges the sorted ranges [a, ae) and [b, be) into out without a data-dependent
+/// branch: candidate lists interleave unpredictably, and a mispredicted branch per
+/// element costs more than the two selects.
+inline index_t* merge_branchless(const index_t* a, const index_t* ae, const index_t* b,
+                                 const index_t* be, index_t* out) {
+  while (a < ae && b < be) {
+    const index_t va = *a, vb = *b;
+    const bool take_b = vb < va;
+    *out++ = take_b ? vb : va;
+    a += !take_b;
+    b += take_b;
+  }
+  out = std::copy(a, ae, out);
+  return std::copy(b, be, out);
+}
+
 template <wavefront_local_model M>
 class event_stepper {
 public:
   using A = typename M::activation_type;
+  using W = typename M::weight_type;
 
   event_stepper(field<M>& f, const execution_context& ctx) : f_(f), ctx_(ctx) {
-    // One byte per neuron holds both marks the candidate search reads, so it costs one
-    // load per neighbour: frozen (M::frozen, kept up to date as neurons change) and
-    // "already a candidate this cycle".
-    marks_.resize(static_cast<std::size_t>(f.size()));
-    for (index_t i = 0; i < f.size(); ++i)
-      marks_[static_cast<std::size_t>(i)] = M::frozen(f.activation()[static_cast<std::size_t>(i)],
-                                                      f.inhibitory()[static_cast<std::size_t>(i)])
-                                                ? frozen_mark
-                                                : 0;
-    lists_.resize(static_cast<std::size_t>(f.connectivity()));
-    merged_.resize(lists_.size());
+    const index_t N = f.size();
+    const A* x = f.activation().data();
+    const auto* alpha = f.inhibitory().data();
+    const auto* beta = f.excitatory().data();
+    // One byte per neuron holds all the stepper asks of a neighbour, so the candidate
+    // search loads one byte per neighbour: frozen (M::frozen, kept up to date as neurons
+    // change), "already a candidate this cycle", and "on a border or a wrap" (its
+    // neighbours are not i + delta; precomputed so no candidate needs a division).
+    marks_.assign(static_cast<std::size_t>(N), 0);
+    mark_borders();
+    std::uint8_t* mk = marks_.data();
+    for (index_t i = 0; i < N; ++i)
+      mk[i] = static_cast<std::uint8_t>(mk[i] | (M::frozen(x[i], alpha[i]) ? frozen_mark : 0));
     // First cycle: only excited inactive neurons can change (wavefront_local_model).
-    const auto beta = f.excitatory();
-    const auto x = f.activation();
-    for (index_t i = 0; i < f.size(); ++i)
-      if (beta[static_cast<std::size_t>(i)] != typename M::input_type{} &&
-          !M::frozen(x[static_cast<std::size_t>(i)], f.inhibitory()[static_cast<std::size_t>(i)]))
-        candidates_.push_back(i);
+    for (index_t i = 0; i < N; ++i)
+      if (beta[i] != typename M::input_type{} && !(mk[i] & frozen_mark)) candidates_.push_back(i);
+    lists_.resize(static_cast<std::size_t>(f.connectivity()));
+    for (int s = 0; s < f.connectivity(); ++s) planes_.push_back(f.weight_plane(s));
+    // Prefetching pays only once the state no longer fits the caches (about 10 bytes a
+    // neuron against 1 MiB of L2 here); below that it is pure overhead.
+    prefetch_ = N >= (index_t{1} << 18);
+    for (int a = 0; a < f.geometry().rank(); ++a) wraps_ = wraps_ || f.geometry().periodic(a);
   }
 
   const std::vector<index_t>& cycle() {
-    const shape& sh = f_.geometry();
-    const neighbourhood& hood = f_.hood();
-    const int n = hood.size();
-    const auto xs = f_.activation();
-    const std::span<const A> x = xs;
-    evaluated_ = static_cast<index_t>(candidates_.size());
-
-    // Evaluate every candidate against the old activations; big lists in parallel
-    // blocks whose results are concatenated in order, so the outcome is the same.
-    const std::size_t m = candidates_.size();
-    const std::size_t blocks =
-        m < 8192 ? 1
-                 : std::min<std::size_t>(static_cast<std::size_t>(ctx_.threads()) * 4, m / 2048);
-    if (pending_.size() < blocks) pending_.resize(blocks);
-    const std::size_t per = (m + blocks - 1) / std::max<std::size_t>(blocks, 1);
-    ctx_.for_each_block(blocks, [&](std::size_t b) {
-      auto& out = pending_[b];
-      out.clear();
-      std::array<index_t, max_rank> cbuf{};
-      const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
-      std::array<A, max_neighbours> nx{};
-      const std::size_t e = std::min(m, (b + 1) * per);
-      for (std::size_t q = b * per; q < e; ++q) {
-        const index_t i = candidates_[q];
-        sh.coords(i, c);
-        const bool interior = hood.interior(sh, c);
-        gather<A>(sh, hood, x, i, c, interior, nx.data());
-        const A xo = x[static_cast<std::size_t>(i)];
-        const A xn = update_one<M>(f_, x, i, nx.data());
-        if (xn != xo) out.push_back({i, xn, !M::is_active(xo) && M::is_active(xn), interior});
-      }
-    });
-
-    wave_.clear();
-    interior_.clear();
-    for (std::size_t b = 0; b < blocks; ++b)
-      for (const auto& ch : pending_[b]) {
-        xs[static_cast<std::size_t>(ch.i)] = ch.x;
-        if (M::frozen(ch.x, f_.inhibitory()[static_cast<std::size_t>(ch.i)]))
-          marks_[static_cast<std::size_t>(ch.i)] = frozen_mark;
-        if (ch.turned_active) {
-          wave_.push_back(ch.i);
-          interior_.push_back(ch.interior);
-        }
-      }
-    next_candidates(sh, hood, n);
-    return wave_;
+    // n known at compile time for the usual neighbourhoods: the model's loops unroll.
+    switch (f_.connectivity()) {
+    case 4:
+      return cycle_n<4>();
+    case 6:
+      return cycle_n<6>();
+    case 8:
+      return cycle_n<8>();
+    default:
+      return cycle_n<0>();
+    }
   }
 
   index_t updates_per_cycle() const { return evaluated_; }
 
 private:
-  // Candidates of the next cycle: the inactive neighbours of this wavefront, each once,
-  // ascending so that the wavefront comes out in the sweep's order. Collected slot by
-  // slot: within a slot, i + delta is ascending in i wherever no wrap intervenes, so the
-  // per-slot lists are usually sorted already and a merge replaces a sort.
-  void next_candidates(const shape& sh, const neighbourhood& hood, int n) {
-    // interior_[k] came with wave_[k] from its evaluation: no second division.
+  static constexpr std::uint8_t frozen_mark = 1, seen_mark = 2, border_mark = 4;
+  // How many candidates ahead the evaluation and the search prefetch: at the sizes
+  // where it matters a wavefront's neighbours are scattered over as many rows as the
+  // wavefront is long, and each is a cache miss.
+  static constexpr std::size_t ahead = 16;
+
+  template <int NN>
+  const std::vector<index_t>& cycle_n() {
+    A* xs = f_.activation().data();
+    const std::size_t m = candidates_.size();
+    evaluated_ = static_cast<index_t>(m);
+    if (next_x_.size() < m) next_x_.resize(m);
+
+    // Evaluate every candidate against the old activations into next_x_; big lists in
+    // parallel blocks. Each candidate is evaluated once, by one block, so the outcome
+    // does not depend on the split.
+    const std::size_t blocks =
+        m < 4096 ? 1
+                 : std::min<std::size_t>(static_cast<std::size_t>(ctx_.threads()) * 2, m / 2048);
+    if (blocks <= 1) {
+      evaluate<NN>(0, m);
+    } else {
+      const std::size_t per = (m + blocks - 1) / blocks;
+      ctx_.for_each_block(
+          blocks, [&](std::size_t b) { evaluate<NN>(b * per, std::min(m, (b + 1) * per)); });
+    }
+
+    // Apply: candidates are ascending, so the wavefront comes out in the sweep's order.
+    if (wave_.size() < m) wave_.resize(m);
+    std::size_t k = 0;
+    const auto* alpha = f_.inhibitory().data();
+    std::uint8_t* mk = marks_.data();
+    for (std::size_t q = 0; q < m; ++q) {
+      const index_t i = candidates_[q];
+      const A xo = xs[i], xn = next_x_[q];
+      if (xn == xo) continue;
+      xs[i] = xn;
+      if (M::frozen(xn, alpha[i])) mk[i] |= frozen_mark;
+      wave_[k] = i;
+      k += (!M::is_active(xo) && M::is_active(xn)) ? 1 : 0;
+    }
+    wave_.resize(k);
+    next_candidates<NN>();
+    return wave_;
+  }
+
+  // Sets border_mark on every neuron whose coordinates are not neighbourhood::interior:
+  // the first and last index of each axis, walked as slabs so that no division is needed.
+  void mark_borders() {
+    const shape& sh = f_.geometry();
+    for (int a = 0; a < sh.rank(); ++a) {
+      const index_t stride = sh.stride(a), dim = sh.dim(a);
+      const index_t outer = sh.size() / (stride * dim); // slabs before axis a
+      for (index_t o = 0; o < outer; ++o)
+        for (const index_t c : {index_t{0}, dim - 1}) {
+          const index_t base = (o * dim + c) * stride;
+          std::fill_n(marks_.begin() + base, stride, border_mark);
+        }
+    }
+  }
+
+  // i + delta clamped into the field: a prefetch address that is always valid.
+  index_t clamp(index_t j) const { return std::min(std::max(j, index_t{0}), f_.size() - 1); }
+
+  // Candidates [b, e) into next_x_; weights updated in place (no two blocks share a
+  // neuron). Clears each candidate's seen mark for the next search: its byte is read
+  // here anyway. NN > 0: n == NN.
+  template <int NN>
+  void evaluate(std::size_t b, std::size_t e) {
+    const shape& sh = f_.geometry();
+    const neighbourhood& hood = f_.hood();
+    const int n = NN > 0 ? NN : hood.size();
+    constexpr std::size_t slots = NN > 0 ? std::size_t{NN} : std::size_t{max_neighbours};
+    const std::span<const A> xspan = f_.activation();
+    const A* x = xspan.data();
+    const index_t* d = hood.deltas().data();
+    const auto* alpha = f_.inhibitory().data();
+    const auto* beta = f_.excitatory().data();
+    W* const* planes = planes_.data();
+    std::uint8_t* mk = marks_.data();
+    const index_t* cand = candidates_.data();
+    A* out = next_x_.data();
     std::array<index_t, max_rank> cbuf{};
     const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
-    const auto d = hood.deltas();
-    bool sorted = true;
+    std::array<A, slots> nx{};
+    std::array<W, slots> w{};
+    const bool pf = prefetch_;
+    for (std::size_t q = b; q < e; ++q) {
+      if (pf && q + ahead < e) {
+        const index_t j = cand[q + ahead];
+        for (int s = 0; s < n; ++s) {
+          prefetch(x + clamp(j + d[s]));
+          prefetch(planes[s] + j);
+        }
+        prefetch(alpha + j);
+        prefetch(beta + j);
+      }
+      const index_t i = cand[q];
+      const std::uint8_t mi = mk[i];
+      mk[i] = static_cast<std::uint8_t>(mi & ~seen_mark);
+      if (!(mi & border_mark)) {
+        for (int s = 0; s < n; ++s) nx[static_cast<std::size_t>(s)] = x[i + d[s]];
+      } else {
+        sh.coords(i, c);
+        gather<A>(sh, hood, xspan, i, c, false, nx.data());
+      }
+      // The model sees w_i as n contiguous values. Stored back unconditionally: which
+      // slot adapts is as random as the field, and a store is cheaper than a miss.
+      for (int s = 0; s < n; ++s) w[static_cast<std::size_t>(s)] = planes[s][i];
+      out[q] = M::update(x[i], w.data(), std::span<const A>(nx.data(), static_cast<std::size_t>(n)),
+                         alpha[i], beta[i]);
+      for (int s = 0; s < n; ++s) planes[s][i] = w[static_cast<std::size_t>(s)];
+    }
+  }
+
+  // Candidates of the next cycle: the neighbours of this wavefront that are neither
+  // frozen nor listed already, each once, ascending so that the wavefront comes out in
+  // the sweep's order. One pass over the wavefront fills one list per slot: within a
+  // slot, the neighbour of i is i + delta (or absent at a border), ascending in i, so
+  // the lists are sorted unless a periodic axis wraps, and a merge replaces a sort.
+  template <int NN>
+  void next_candidates() {
+    const shape& sh = f_.geometry();
+    const neighbourhood& hood = f_.hood();
+    const int n = NN > 0 ? NN : hood.size();
+    std::array<index_t, max_rank> cbuf{};
+    const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
+    const index_t* d = hood.deltas().data();
+    const std::size_t m = wave_.size();
+    const index_t* wave = wave_.data();
+    std::uint8_t* mk = marks_.data();
+    const bool pf = prefetch_;
+    constexpr std::size_t slots = NN > 0 ? std::size_t{NN} : std::size_t{max_neighbours};
+    std::array<index_t*, slots> out{};
     for (int s = 0; s < n; ++s) {
       auto& list = lists_[static_cast<std::size_t>(s)];
-      list.clear();
-      for (std::size_t k = 0; k < wave_.size(); ++k) {
-        const index_t i = wave_[k];
-        index_t j;
-        if (interior_[k]) {
-          j = i + d[static_cast<std::size_t>(s)];
-        } else {
-          sh.coords(i, c);
-          j = hood.neighbour(sh, c, s);
-          if (j < 0) continue;
+      if (list.size() < m) list.resize(m);
+      out[static_cast<std::size_t>(s)] = list.data();
+    }
+    for (std::size_t r = 0; r < m; ++r) {
+      if (pf && r + ahead < m) {
+        const index_t ia = wave[r + ahead];
+        for (int s = 0; s < n; ++s) prefetch(mk + clamp(ia + d[s]));
+      }
+      const index_t i = wave[r];
+      if (!(mk[i] & border_mark)) {
+        for (int s = 0; s < n; ++s) {
+          const index_t j = i + d[s];
+          // Branch-free: whether a neighbour is new is as unpredictable as the obstacles.
+          const std::uint8_t mj = mk[j];
+          const bool fresh = !(mj & (frozen_mark | seen_mark));
+          mk[j] = static_cast<std::uint8_t>(mj | (fresh ? seen_mark : 0));
+          auto& o = out[static_cast<std::size_t>(s)];
+          *o = j;
+          o += fresh ? 1 : 0;
         }
-        const auto uj = static_cast<std::size_t>(j);
-        if (marks_[uj] != 0) continue; // frozen, or listed already
-        marks_[uj] = seen_mark;
-        if (!list.empty() && j < list.back()) sorted = false;
-        list.push_back(j);
+      } else {
+        sh.coords(i, c);
+        for (int s = 0; s < n; ++s) {
+          const index_t j = hood.neighbour(sh, c, s);
+          if (j < 0 || (mk[j] & (frozen_mark | seen_mark))) continue;
+          mk[j] |= seen_mark;
+          *out[static_cast<std::size_t>(s)]++ = j;
+        }
       }
     }
-    candidates_.clear();
-    for (const auto& list : lists_)
-      for (const index_t j : list) marks_[static_cast<std::size_t>(j)] = 0;
+    std::size_t total = 0;
+    bool sorted = true;
+    for (int s = 0; s < n; ++s) {
+      const auto us = static_cast<std::size_t>(s);
+      counts_[us] = static_cast<std::size_t>(out[us] - lists_[us].data());
+      total += counts_[us];
+      if (wraps_) sorted = sorted && std::is_sorted(lists_[us].data(), out[us]);
+    }
+    candidates_.resize(total);
     if (sorted && n <= 8) {
-      merge_lists();
+      merge_lists(n, total);
     } else {
-      for (const auto& list : lists_)
-        candidates_.insert(candidates_.end(), list.begin(), list.end());
+      index_t* o = candidates_.data();
+      for (int s = 0; s < n; ++s)
+        o = std::copy_n(lists_[static_cast<std::size_t>(s)].data(),
+                        counts_[static_cast<std::size_t>(s)], o);
       std::sort(candidates_.begin(), candidates_.end());
     }
   }
 
-  // n sorted, disjoint lists into one ascending list, merged pairwise (each element
-  // takes part in log2(n) merges).
-  void merge_lists() {
-    std::size_t k = lists_.size();
-    for (std::size_t s = 0; s < k; ++s) merged_[s] = std::move(lists_[s]);
-    while (k > 1) {
-      const std::size_t half = (k + 1) / 2;
-      // Lists 2s and 2s+1 merge into spare_, which then becomes list s.
-      for (std::size_t s = 0; s < k / 2; ++s) {
-        spare_.resize(merged_[2 * s].size() + merged_[2 * s + 1].size());
-        std::merge(merged_[2 * s].begin(), merged_[2 * s].end(), merged_[2 * s + 1].begin(),
-                   merged_[2 * s + 1].end(), spare_.begin());
-        std::swap(merged_[2 * s], spare_);
-        std::swap(merged_[s], merged_[2 * s]);
-      }
-      if (k % 2) std::swap(merged_[k / 2], merged_[k - 1]);
-      k = half;
+  // n <= 8 sorted, disjoint lists (their first counts_[s] entries) into candidates_,
+  // merged pairwise: each element takes part in log2(n) merges.
+  void merge_lists(int n, std::size_t total) {
+    // Ranges into two ping-pong buffers; level 0 reads the lists themselves.
+    std::array<const index_t*, 8> lo{}, hi{};
+    for (int s = 0; s < n; ++s) {
+      lo[static_cast<std::size_t>(s)] = lists_[static_cast<std::size_t>(s)].data();
+      hi[static_cast<std::size_t>(s)] =
+          lo[static_cast<std::size_t>(s)] + counts_[static_cast<std::size_t>(s)];
     }
-    candidates_.swap(merged_[0]);
-    // Give the lists their buffers back for the next cycle.
-    for (std::size_t s = 0; s < lists_.size(); ++s) std::swap(lists_[s], merged_[s]);
+    if (n == 1) {
+      std::copy(lo[0], hi[0], candidates_.begin());
+      return;
+    }
+    if (spare_.size() < total) spare_.resize(total);
+    // The last level writes candidates_; levels alternate so that holds.
+    int levels = 0;
+    for (int k = n; k > 1; k = (k + 1) / 2) ++levels;
+    index_t* bufs[2] = {candidates_.data(), spare_.data()};
+    int target = (levels % 2 == 1) ? 0 : 1;
+    int k = n;
+    while (k > 1) {
+      index_t* out = bufs[target];
+      int r = 0;
+      for (int s = 0; s < k; s += 2) {
+        const auto us = static_cast<std::size_t>(s);
+        index_t* begin = out;
+        if (s + 1 < k)
+          out = merge_branchless(lo[us], hi[us], lo[us + 1], hi[us + 1], out);
+        else
+          out = std::copy(lo[us], hi[us], out);
+        lo[static_cast<std::size_t>(r)] = begin;
+        hi[static_cast<std::size_t>(r)] = out;
+        ++r;
+      }
+      k = r;
+      target ^= 1;
+    }
   }
 
-  struct change {
-    index_t i;
-    A x;
-    bool turned_active;
-    bool interior;
-  };
   field<M>& f_;
   const execution_context& ctx_;
-  static constexpr std::uint8_t frozen_mark = 1, seen_mark = 2;
   std::vector<std::uint8_t> marks_;
+  std::vector<W*> planes_;
   std::vector<index_t> candidates_;
-  std::vector<std::vector<index_t>> lists_, merged_;
+  std::vector<A> next_x_;
+  std::vector<std::vector<index_t>> lists_;
+  std::array<std::size_t, max_neighbours> counts_{};
   std::vector<index_t> spare_;
-  std::vector<std::uint8_t> interior_;
-  std::vector<std::vector<change>> pending_;
   std::vector<index_t> wave_;
   index_t evaluated_ = 0;
+  bool prefetch_ = false;
+  bool wraps_ = false; ///< a periodic axis: slot lists may be out of order
 };
 
 template <class S>
