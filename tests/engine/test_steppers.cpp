@@ -175,10 +175,9 @@ void expect_weights_follow_priority(const random_case& c, const outcome& o) {
         }
       }
     }
-    // Slot-major planes: w_{i_s, i} at s * N + i.
+    // Neuron-major: w_{i_s, i} at i * n + s.
     for (std::size_t slot = 0; slot < n; ++slot)
-      ASSERT_EQ(o.w[slot * static_cast<std::size_t>(s.size()) + ui],
-                static_cast<int>(slot) == want ? 1 : 0)
+      ASSERT_EQ(o.w[ui * n + slot], static_cast<int>(slot) == want ? 1 : 0)
           << "neuron " << i << " slot " << slot;
   }
 }

@@ -37,17 +37,17 @@ public:
 
   std::span<activation_type> activation() { return x_; }
   std::span<const activation_type> activation() const { return x_; }
-  /// All weights, one plane per neighbourhood slot: w_{i_s, i} is weights()[s * N + i].
-  /// Slot-major so that a run of neighbouring neurons reads each slot contiguously,
-  /// which is what lets a sweep kernel vectorise.
+  /// All weights, neuron-major: w_{i_s, i} is weights()[i * n + s]. A neuron's n weights
+  /// share a cache line, which is what the event stepper's scattered neurons need, and
+  /// are the contiguous w_i the model's update takes.
   std::span<weight_type> weights() { return w_; }
   std::span<const weight_type> weights() const { return w_; }
-  /// The plane of slot s: N weights, one per neuron.
-  weight_type* weight_plane(int s) {
-    return w_.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(size());
+  /// The n weights of neuron i.
+  weight_type* weights_of(index_t i) {
+    return w_.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(connectivity());
   }
-  const weight_type* weight_plane(int s) const {
-    return w_.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(size());
+  const weight_type* weights_of(index_t i) const {
+    return w_.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(connectivity());
   }
   /// Exchanges the activation array with another of the same size: the sweep's double
   /// buffer flips without copying.
@@ -88,8 +88,9 @@ namespace wenn {
 template <neuron_model M>
 int field<M>::adapted_slot(index_t i) const {
   int slot = -1;
+  const weight_type* w = weights_of(i);
   for (int s = 0; s < hood_.size(); ++s) {
-    if (weight_plane(s)[i] != weight_type{}) {
+    if (w[s] != weight_type{}) {
       if (slot >= 0) throw logic_error("neuron has more than one adapted connection");
       slot = s;
     }

@@ -47,13 +47,14 @@ concept wavefront_local_model = neuron_model<M> && M::wavefront_local &&
 ///                          (it may use narrower arithmetic than update());
 ///   update_run(x, y, w, deltas, n, alpha, beta, first, len)
 ///                          for i in [first, first + len): y[i] = the next activation,
-///                          weights w[s][i] updated in place (w: n slot planes).
+///                          weights w[i * n + s] updated in place (neuron-major, as
+///                          field::weights()).
 /// It must compute exactly what update() computes; the steppers' tests compare both.
 template <class M>
 concept run_kernel_model = neuron_model<M> &&
     requires(const typename M::activation_type* x, typename M::activation_type* y,
-             typename M::weight_type* const* w, const std::int64_t* d,
-             const typename M::input_type* in, std::int64_t i) {
+             typename M::weight_type* w, const std::int64_t* d, const typename M::input_type* in,
+             std::int64_t i) {
   { M::run_kernel_fits(int{}, i) } -> std::convertible_to<bool>;
   M::update_run(x, y, w, d, int{}, in, in, i, i);
 };

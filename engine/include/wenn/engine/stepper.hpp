@@ -119,27 +119,16 @@ run_result run(field<M>& f, const execution_context& ctx, const run_options& opt
 
 namespace detail {
 
-/// One neuron through the model's scalar update: its weights are gathered from the
-/// slot planes and written back, so models see w_i as n contiguous values.
+/// One neuron through the model's scalar update; its weights are updated in place.
 template <neuron_model M>
 inline typename M::activation_type update_one(field<M>& f,
                                               std::span<const typename M::activation_type> x,
                                               index_t i, const typename M::activation_type* nx) {
-  using W = typename M::weight_type;
-  const int n = f.connectivity();
-  std::array<W, max_neighbours> w; // only n are used: no need to clear them
-  for (int s = 0; s < n; ++s) w[static_cast<std::size_t>(s)] = f.weight_plane(s)[i];
   const auto ui = static_cast<std::size_t>(i);
-  const auto xn =
-      M::update(x[ui], w.data(),
-                std::span<const typename M::activation_type>(nx, static_cast<std::size_t>(n)),
-                f.inhibitory()[ui], f.excitatory()[ui]);
-  // Written back only where they changed: in a wave, one slot of the one neuron that
-  // turns active.
-  for (int s = 0; s < n; ++s)
-    if (f.weight_plane(s)[i] != w[static_cast<std::size_t>(s)])
-      f.weight_plane(s)[i] = w[static_cast<std::size_t>(s)];
-  return xn;
+  return M::update(
+      x[ui], f.weights_of(i),
+      std::span<const typename M::activation_type>(nx, static_cast<std::size_t>(f.connectivity())),
+      f.inhibitory()[ui], f.excitatory()[ui]);
 }
 
 template <neuron_model M>
@@ -160,7 +149,6 @@ public:
     if constexpr (run_kernel_model<M>)
       use_kernel_ =
           kernel == kernel_choice::automatic && M::run_kernel_fits(f.connectivity(), f.size());
-    for (int s = 0; s < f.connectivity(); ++s) planes_.push_back(f.weight_plane(s));
   }
 
   /// One cycle; returns the neurons that turned active, ascending.
@@ -189,8 +177,8 @@ public:
           // The interior of a row in one call of the model's run kernel.
           const index_t run_len = std::min(i1 - i, len - 1 - p);
           if constexpr (run_kernel_model<M>)
-            M::update_run(x.data(), next_.data(), planes_.data(), hood.deltas().data(), hood.size(),
-                          f_.inhibitory().data(), f_.excitatory().data(), i, run_len);
+            M::update_run(x.data(), next_.data(), f_.weights().data(), hood.deltas().data(),
+                          hood.size(), f_.inhibitory().data(), f_.excitatory().data(), i, run_len);
           // Newly active neurons, appended without a branch: a random field makes
           // "turned active" unpredictable, and locals keep the loop free of reloads.
           const std::size_t at = found.size();
@@ -237,7 +225,6 @@ private:
   index_t block_len_ = 0;
   std::vector<std::vector<index_t>> found_;
   std::vector<index_t> wave_;
-  std::vector<W*> planes_;
   bool use_kernel_ = false;
 };
 
@@ -290,7 +277,6 @@ public:
     for (index_t i = 0; i < N; ++i)
       if (beta[i] != typename M::input_type{} && !(mk[i] & frozen_mark)) candidates_.push_back(i);
     lists_.resize(static_cast<std::size_t>(f.connectivity()));
-    for (int s = 0; s < f.connectivity(); ++s) planes_.push_back(f.weight_plane(s));
     // Prefetching pays only once the state no longer fits the caches (about 10 bytes a
     // neuron against 1 MiB of L2 here); below that it is pure overhead.
     prefetch_ = N >= (index_t{1} << 18);
@@ -392,22 +378,19 @@ private:
     const index_t* d = hood.deltas().data();
     const auto* alpha = f_.inhibitory().data();
     const auto* beta = f_.excitatory().data();
-    W* const* planes = planes_.data();
+    W* const w = f_.weights().data();
     std::uint8_t* mk = marks_.data();
     const index_t* cand = candidates_.data();
     A* out = next_x_.data();
     std::array<index_t, max_rank> cbuf{};
     const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
     std::array<A, slots> nx{};
-    std::array<W, slots> w{};
     const bool pf = prefetch_;
     for (std::size_t q = b; q < e; ++q) {
       if (pf && q + ahead < e) {
         const index_t j = cand[q + ahead];
-        for (int s = 0; s < n; ++s) {
-          prefetch(x + clamp(j + d[s]));
-          prefetch(planes[s] + j);
-        }
+        for (int s = 0; s < n; ++s) prefetch(x + clamp(j + d[s]));
+        prefetch(w + j * n);
         prefetch(alpha + j);
         prefetch(beta + j);
       }
@@ -420,12 +403,10 @@ private:
         sh.coords(i, c);
         gather<A>(sh, hood, xspan, i, c, false, nx.data());
       }
-      // The model sees w_i as n contiguous values. Stored back unconditionally: which
-      // slot adapts is as random as the field, and a store is cheaper than a miss.
-      for (int s = 0; s < n; ++s) w[static_cast<std::size_t>(s)] = planes[s][i];
-      out[q] = M::update(x[i], w.data(), std::span<const A>(nx.data(), static_cast<std::size_t>(n)),
-                         alpha[i], beta[i]);
-      for (int s = 0; s < n; ++s) planes[s][i] = w[static_cast<std::size_t>(s)];
+      // w_i in place: a neuron's weights are its own, no other neuron reads them.
+      out[q] =
+          M::update(x[i], w + i * n, std::span<const A>(nx.data(), static_cast<std::size_t>(n)),
+                    alpha[i], beta[i]);
     }
   }
 
@@ -543,7 +524,6 @@ private:
   field<M>& f_;
   const execution_context& ctx_;
   std::vector<std::uint8_t> marks_;
-  std::vector<W*> planes_;
   std::vector<index_t> candidates_;
   std::vector<A> next_x_;
   std::vector<std::vector<index_t>> lists_;

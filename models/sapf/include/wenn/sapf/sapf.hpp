@@ -12,8 +12,11 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstdint>
+#include <cstring>
 #include <span>
+#include <type_traits>
 
 namespace wenn::sapf {
 
@@ -103,9 +106,9 @@ struct model {
   static constexpr bool run_kernel_fits(int n, std::int64_t neurons) {
     return n >= 1 && std::int64_t{n} * (neurons + 2) < (std::int64_t{1} << 29);
   }
-  static void update_run(const activation* x, activation* y, weight* const* w,
-                         const std::int64_t* deltas, int n, const input* alpha, const input* beta,
-                         std::int64_t first, std::int64_t len) {
+  static void update_run(const activation* x, activation* y, weight* w, const std::int64_t* deltas,
+                         int n, const input* alpha, const input* beta, std::int64_t first,
+                         std::int64_t len) {
     switch (n) {
     case 4:
       return run_n<4>(x, y, w, deltas, alpha, beta, first, len);
@@ -122,16 +125,11 @@ struct model {
     }
     // Other neighbourhood sizes: the scalar update, n not known at compile time.
     std::array<activation, 127> X{};
-    std::array<weight, 127> ws{};
     for (std::int64_t i = first; i < first + len; ++i) {
-      for (int s = 0; s < n; ++s) {
-        X[static_cast<std::size_t>(s)] = x[i + deltas[s]];
-        ws[static_cast<std::size_t>(s)] = w[s][i];
-      }
-      y[i] = update(x[i], ws.data(),
+      for (int s = 0; s < n; ++s) X[static_cast<std::size_t>(s)] = x[i + deltas[s]];
+      y[i] = update(x[i], w + i * n,
                     std::span<const activation>(X.data(), static_cast<std::size_t>(n)), alpha[i],
                     beta[i]);
-      for (int s = 0; s < n; ++s) w[s][i] = ws[static_cast<std::size_t>(s)];
     }
   }
 
@@ -139,12 +137,13 @@ private:
   // Chunks of neurons are computed into local buffers first: stores to locals cannot
   // alias the field's arrays, which is what lets the compiler vectorise the loop.
   template <int N>
-  static void run_n(const activation* x, activation* y, weight* const* w,
-                    const std::int64_t* deltas, const input* alpha, const input* beta,
-                    std::int64_t first, std::int64_t len) {
+  static void run_n(const activation* x, activation* y, weight* w, const std::int64_t* deltas,
+                    const input* alpha, const input* beta, std::int64_t first, std::int64_t len) {
     constexpr int chunk = 256;
+    constexpr bool packed = (N == 4 || N == 8) && std::endian::native == std::endian::little;
+    using word = std::conditional_t<N == 4, std::uint32_t, std::uint64_t>;
     alignas(64) std::int32_t ybuf[chunk];
-    alignas(64) std::uint8_t wbuf[N][chunk];
+    alignas(64) std::uint8_t wbuf[chunk * N]; // neuron-major, as the field
     const activation* nb[N];
     for (int s = 0; s < N; ++s) nb[s] = x + deltas[s];
     for (std::int64_t c0 = first; c0 < first + len; c0 += chunk) {
@@ -156,22 +155,40 @@ private:
         const std::int32_t self = xi + alpha[i] > 0 ? gamma32 : 0;
         std::int32_t earlier = 0;
         std::int32_t drive = self + beta[i];
-        for (int s = 0; s < N; ++s) {
-          const std::int32_t xs = nb[s][i];
-          // V_k of eq. 3.12: x_ik, inhibited once an earlier slot is active
-          const std::int32_t v = s == 0 ? xs : xs + (earlier > 0 ? gamma32 : 0);
-          // eq. 3.10: w += U(I(x_i + alpha_i) + V_k)
-          const std::int32_t wk = w[s][i] + (self + v > 0 ? 1 : 0);
-          wbuf[s][q] = static_cast<std::uint8_t>(wk);
-          // eq. 3.9: the propagatory term w_ji (x_j + 1)
-          drive += wk * (xs + 1);
-          earlier += xs;
+        if constexpr (packed) {
+          // The N weights of neuron i as one word (byte s = slot s): one lane per neuron
+          // where N separate byte loads would not vectorise.
+          word in;
+          std::memcpy(&in, w + i * N, sizeof in);
+          word out = 0;
+          for (int s = 0; s < N; ++s) {
+            const std::int32_t xs = nb[s][i];
+            // V_k of eq. 3.12: x_ik, inhibited once an earlier slot is active
+            const std::int32_t v = s == 0 ? xs : xs + (earlier > 0 ? gamma32 : 0);
+            // eq. 3.10: w += U(I(x_i + alpha_i) + V_k)
+            const std::int32_t wk =
+                static_cast<std::int32_t>((in >> (8 * s)) & 0xff) + (self + v > 0 ? 1 : 0);
+            out |= static_cast<word>(wk & 0xff) << (8 * s);
+            // eq. 3.9: the propagatory term w_ji (x_j + 1)
+            drive += wk * (xs + 1);
+            earlier += xs;
+          }
+          std::memcpy(wbuf + q * N, &out, sizeof out);
+        } else {
+          for (int s = 0; s < N; ++s) {
+            const std::int32_t xs = nb[s][i];
+            const std::int32_t v = s == 0 ? xs : xs + (earlier > 0 ? gamma32 : 0); // eq. 3.12
+            const std::int32_t wk = w[i * N + s] + (self + v > 0 ? 1 : 0);         // eq. 3.10
+            wbuf[q * N + s] = static_cast<std::uint8_t>(wk);
+            drive += wk * (xs + 1); // eq. 3.9
+            earlier += xs;
+          }
         }
         // eq. 3.9: x_i + r(...)
         ybuf[q] = xi + (drive > 0 ? drive : 0);
       }
       std::copy(ybuf, ybuf + m, y + c0);
-      for (int s = 0; s < N; ++s) std::copy(wbuf[s], wbuf[s] + m, w[s] + c0);
+      std::copy(wbuf, wbuf + m * N, w + c0 * N);
     }
   }
 };
