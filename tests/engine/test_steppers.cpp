@@ -249,6 +249,53 @@ TEST(steppers, large_field_parallel_paths_agree) {
     }
 }
 
+// Wavefronts long enough (>= 2048 neurons) that the event stepper searches them in
+// parallel blocks with serial seams: 2 and 3 threads against 1 and the BFS, in 2-D
+// (K = 1, 2; with and without a periodic axis) and 3-D with a periodic theta.
+TEST(steppers, event_parallel_search_equals_serial_and_bfs) {
+  std::mt19937_64 rng(2024);
+  struct shape_case {
+    std::vector<index_t> dims;
+    std::vector<bool> periodic;
+    int k;
+  };
+  const std::vector<shape_case> cases = {{{1600, 1500}, {false, false}, 1},
+                                         {{1000, 1100}, {false, false}, 2},
+                                         {{1500, 1501}, {true, false}, 1},
+                                         {{150, 160, 18}, {false, false, true}, 1},
+                                         {{80, 90, 18}, {false, false, true}, 2}};
+  for (const auto& sc : cases) {
+    random_case c;
+    c.dims = sc.dims;
+    c.periodic = sc.periodic;
+    c.k = sc.k;
+    index_t n = 1;
+    for (auto d : c.dims) n *= d;
+    c.occupancy.resize(static_cast<std::size_t>(n));
+    std::bernoulli_distribution wall(0.1);
+    for (auto& o : c.occupancy) o = wall(rng) ? 1 : 0;
+    c.goal = n / 2 + c.dims.back() / 3; // near the middle: the longest wavefronts
+    c.occupancy[static_cast<std::size_t>(c.goal)] = 0;
+    SCOPED_TRACE(::testing::Message() << c.dims.size() << "-D K=" << c.k << " first axis "
+                                      << (sc.periodic[0] ? "periodic" : "bounded"));
+    const outcome ref = simulate(c, stepper_mode::event, 1);
+    expect_equals_bfs(c, ref);
+    std::size_t longest = 0;
+    for (std::size_t q = 0; q + 1 < ref.offsets.size(); ++q)
+      longest = std::max<std::size_t>(
+          longest, static_cast<std::size_t>(ref.offsets[q + 1] - ref.offsets[q]));
+    ASSERT_GE(longest, 2048u) << "the case does not reach the parallel search";
+    for (const int threads : {2, 3}) {
+      const outcome o = simulate(c, stepper_mode::event, threads);
+      ASSERT_EQ(o.x, ref.x);
+      ASSERT_EQ(o.w, ref.w);
+      ASSERT_EQ(o.neurons, ref.neurons);
+      ASSERT_EQ(o.offsets, ref.offsets);
+      ASSERT_EQ(o.result.neuron_updates, ref.result.neuron_updates);
+    }
+  }
+}
+
 // Long rows: the run kernel's chunks (256 neurons) and tails, rows shorter than a chunk,
 // periodic last and outer axes, against the scalar update and the BFS.
 TEST(steppers, run_kernel_equals_scalar_update_on_long_rows) {

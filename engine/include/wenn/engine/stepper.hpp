@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <array>
 #include <functional>
+#include <limits>
+#include <memory>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -258,26 +260,48 @@ class event_stepper {
 public:
   using A = typename M::activation_type;
   using W = typename M::weight_type;
+  using I = typename M::input_type;
 
   event_stepper(field<M>& f, const execution_context& ctx) : f_(f), ctx_(ctx) {
     const index_t N = f.size();
     const A* x = f.activation().data();
-    const auto* alpha = f.inhibitory().data();
-    const auto* beta = f.excitatory().data();
-    // One byte per neuron holds all the stepper asks of a neighbour, so the candidate
-    // search loads one byte per neighbour: frozen (M::frozen, kept up to date as neurons
-    // change), "already a candidate this cycle", and "on a border or a wrap" (its
-    // neighbours are not i + delta; precomputed so no candidate needs a division).
-    marks_.assign(static_cast<std::size_t>(N), 0);
+    const I* alpha = f.inhibitory().data();
+    const I* beta = f.excitatory().data();
+    const int n = f.connectivity();
+    // One cell per neuron holds all the stepper asks of a neuron besides x and w: the
+    // marks (frozen, by M::frozen, kept up to date as neurons change; "found already
+    // this cycle"; "on a border or a wrap", its neighbours not i + delta, precomputed so
+    // that no neuron needs a division) and a copy of its two inputs, which a run never
+    // changes. One array instead of three: at large N each array a neuron reads is one
+    // more cache miss. Left uninitialised by new[]: the loop writes every cell.
+    cells_.reset(new cell[static_cast<std::size_t>(N)]);
+    cell* cl = cells_.get();
+    parts_.resize(static_cast<std::size_t>(std::max(1, ctx.threads())));
+    for (auto& pt : parts_) pt.resize(n);
+    deferred_.resize(static_cast<std::size_t>(n));
+    lists_.resize(static_cast<std::size_t>(n));
+    // First cycle: only excited inactive neurons can change (wavefront_local_model);
+    // they go to part 0, slot 0, ascending. In parallel blocks: at 1.6e7 neurons this
+    // pass, the first touch of the cells' pages, is a tenth of a whole run.
+    const index_t chunk = index_t{1} << 20;
+    const auto chunks = static_cast<std::size_t>((N + chunk - 1) / chunk);
+    std::vector<std::vector<index_t>> excited(chunks);
+    ctx.for_each_block(chunks, [&](std::size_t b) {
+      const index_t i0 = static_cast<index_t>(b) * chunk, i1 = std::min(N, i0 + chunk);
+      for (index_t i = i0; i < i1; ++i) {
+        const bool frozen = M::frozen(x[i], alpha[i]);
+        cl[i] = {static_cast<std::uint8_t>(frozen ? frozen_mark : 0), alpha[i], beta[i]};
+        if (beta[i] != I{} && !frozen) excited[b].push_back(i);
+      }
+    });
+    auto& first = parts_[0].list[0];
+    for (const auto& e : excited) first.insert(first.end(), e.begin(), e.end());
     mark_borders();
-    std::uint8_t* mk = marks_.data();
-    for (index_t i = 0; i < N; ++i)
-      mk[i] = static_cast<std::uint8_t>(mk[i] | (M::frozen(x[i], alpha[i]) ? frozen_mark : 0));
-    // First cycle: only excited inactive neurons can change (wavefront_local_model).
-    for (index_t i = 0; i < N; ++i)
-      if (beta[i] != typename M::input_type{} && !(mk[i] & frozen_mark)) candidates_.push_back(i);
-    lists_.resize(static_cast<std::size_t>(f.connectivity()));
-    // Prefetching pays only once the state no longer fits the caches (about 10 bytes a
+    parts_[0].value[0].resize(first.size());
+    parts_[0].count[0] = first.size();
+    seeded_ = true;
+    for (const index_t d : f.hood().deltas()) reach_ = std::max(reach_, d < 0 ? -d : d);
+    // Prefetching pays only once the state no longer fits the caches (about 13 bytes a
     // neuron against 1 MiB of L2 here); below that it is pure overhead.
     prefetch_ = N >= (index_t{1} << 18);
     for (int a = 0; a < f.geometry().rank(); ++a) wraps_ = wraps_ || f.geometry().periodic(a);
@@ -301,48 +325,74 @@ public:
 
 private:
   static constexpr std::uint8_t frozen_mark = 1, seen_mark = 2, border_mark = 4;
-  // How many candidates ahead the evaluation and the search prefetch: at the sizes
-  // where it matters a wavefront's neighbours are scattered over as many rows as the
-  // wavefront is long, and each is a cache miss.
-  static constexpr std::size_t ahead = 16;
+  // How many wavefront neurons ahead the search prefetches: at the sizes where it
+  // matters a wavefront's neighbours are scattered over as many rows as the wavefront
+  // is long, and each is a cache miss.
+  static constexpr std::size_t ahead = 8;
+  // Wavefronts shorter than this are searched by one thread: a parallel region costs
+  // a few microseconds, about a thousand neurons' worth.
+  static constexpr std::size_t parallel_from = 2048;
 
+  struct cell {
+    std::uint8_t mark;
+    I alpha, beta;
+  };
+
+  // What one block of the search found: per slot, the neurons and their new values,
+  // ascending; and the neighbours it left to the serial pass (neuron, slot).
+  struct part {
+    std::vector<std::vector<index_t>> list;
+    std::vector<std::vector<A>> value;
+    std::array<std::size_t, max_neighbours> count{};
+    std::vector<std::pair<index_t, int>> left;
+    void resize(int n) {
+      list.resize(static_cast<std::size_t>(n));
+      value.resize(static_cast<std::size_t>(n));
+    }
+  };
+
+  // One cycle in three passes:
+  //   find     the neighbours of the last wavefront that are neither frozen nor found
+  //            already (the thesis's list, Figure 3.3), one list per slot, and evaluate
+  //            each as it is found. Nothing changes x during the search, so every neuron
+  //            sees the activations of the cycle before, as in the sweep;
+  //   apply    the new activations, and keep per slot the neurons that turned active;
+  //   merge    those lists into the wavefront, ascending: within a slot the neighbour
+  //            of i is i + delta (or absent at a border), ascending in i like the
+  //            wavefront itself, so the lists are sorted unless a periodic axis wraps.
   template <int NN>
   const std::vector<index_t>& cycle_n() {
-    A* xs = f_.activation().data();
-    const std::size_t m = candidates_.size();
-    evaluated_ = static_cast<index_t>(m);
-    if (next_x_.size() < m) next_x_.resize(m);
-
-    // Evaluate every candidate against the old activations into next_x_; big lists in
-    // parallel blocks. Each candidate is evaluated once, by one block, so the outcome
-    // does not depend on the split.
-    const std::size_t blocks =
-        m < 4096 ? 1
-                 : std::min<std::size_t>(static_cast<std::size_t>(ctx_.threads()) * 2, m / 2048);
-    if (blocks <= 1) {
-      evaluate<NN>(0, m);
+    const int n = NN > 0 ? NN : f_.connectivity();
+    std::size_t blocks = 1;
+    if (seeded_) {
+      // The first cycle's neurons are listed already: evaluate them where they are.
+      seeded_ = false;
+      evaluate_first<NN>();
+      for (int s = 1; s < n; ++s) parts_[0].count[static_cast<std::size_t>(s)] = 0;
+      bounds_.assign({0, 0});
+      for (auto& dl : deferred_) dl.clear();
     } else {
-      const std::size_t per = (m + blocks - 1) / blocks;
-      ctx_.for_each_block(
-          blocks, [&](std::size_t b) { evaluate<NN>(b * per, std::min(m, (b + 1) * per)); });
+      blocks = find<NN>();
     }
-
-    // Apply: candidates are ascending, so the wavefront comes out in the sweep's order.
-    if (wave_.size() < m) wave_.resize(m);
-    std::size_t k = 0;
-    const auto* alpha = f_.inhibitory().data();
-    std::uint8_t* mk = marks_.data();
-    for (std::size_t q = 0; q < m; ++q) {
-      const index_t i = candidates_[q];
-      const A xo = xs[i], xn = next_x_[q];
-      if (xn == xo) continue;
-      xs[i] = xn;
-      if (M::frozen(xn, alpha[i])) mk[i] |= frozen_mark;
-      wave_[k] = i;
-      k += (!M::is_active(xo) && M::is_active(xn)) ? 1 : 0;
+    apply(n, blocks);
+    std::size_t total = 0;
+    bool sorted = true;
+    for (int s = 0; s < n; ++s) {
+      const auto us = static_cast<std::size_t>(s);
+      total += counts_[us];
+      if (wraps_)
+        sorted = sorted && std::is_sorted(lists_[us].data(), lists_[us].data() + counts_[us]);
     }
-    wave_.resize(k);
-    next_candidates<NN>();
+    wave_.resize(total);
+    if (sorted && n <= 8) {
+      merge_lists(n, total);
+    } else {
+      index_t* o = wave_.data();
+      for (int s = 0; s < n; ++s)
+        o = std::copy_n(lists_[static_cast<std::size_t>(s)].data(),
+                        counts_[static_cast<std::size_t>(s)], o);
+      std::sort(wave_.begin(), wave_.end());
+    }
     return wave_;
   }
 
@@ -356,7 +406,7 @@ private:
       for (index_t o = 0; o < outer; ++o)
         for (const index_t c : {index_t{0}, dim - 1}) {
           const index_t base = (o * dim + c) * stride;
-          std::fill_n(marks_.begin() + base, stride, border_mark);
+          for (index_t i = base; i < base + stride; ++i) cells_[i].mark |= border_mark;
         }
     }
   }
@@ -364,156 +414,243 @@ private:
   // i + delta clamped into the field: a prefetch address that is always valid.
   index_t clamp(index_t j) const { return std::min(std::max(j, index_t{0}), f_.size() - 1); }
 
-  // Candidates [b, e) into next_x_; weights updated in place (no two blocks share a
-  // neuron). Clears each candidate's seen mark for the next search: its byte is read
-  // here anyway. NN > 0: n == NN.
+  // One evaluation of neuron i against x (the activations of the cycle before): the
+  // model's update with w_i in place, a neuron's weights being its own.
   template <int NN>
-  void evaluate(std::size_t b, std::size_t e) {
-    const shape& sh = f_.geometry();
+  A evaluate_one(index_t i, const A* x, const cell* cl, std::span<index_t> c) {
     const neighbourhood& hood = f_.hood();
     const int n = NN > 0 ? NN : hood.size();
     constexpr std::size_t slots = NN > 0 ? std::size_t{NN} : std::size_t{max_neighbours};
-    const std::span<const A> xspan = f_.activation();
-    const A* x = xspan.data();
     const index_t* d = hood.deltas().data();
-    const auto* alpha = f_.inhibitory().data();
-    const auto* beta = f_.excitatory().data();
-    W* const w = f_.weights().data();
-    std::uint8_t* mk = marks_.data();
-    const index_t* cand = candidates_.data();
-    A* out = next_x_.data();
+    std::array<A, slots> nx;
+    if (!(cl[i].mark & border_mark)) {
+      for (int s = 0; s < n; ++s) nx[static_cast<std::size_t>(s)] = x[i + d[s]];
+    } else {
+      const shape& sh = f_.geometry();
+      sh.coords(i, c);
+      gather<A>(sh, hood, f_.activation(), i, c, false, nx.data());
+    }
+    return M::update(x[i], f_.weights().data() + i * n,
+                     std::span<const A>(nx.data(), static_cast<std::size_t>(n)), cl[i].alpha,
+                     cl[i].beta);
+  }
+
+  template <int NN>
+  void evaluate_first() {
+    auto& pt = parts_[0];
     std::array<index_t, max_rank> cbuf{};
-    const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
-    std::array<A, slots> nx{};
-    const bool pf = prefetch_;
-    for (std::size_t q = b; q < e; ++q) {
-      if (pf && q + ahead < e) {
-        const index_t j = cand[q + ahead];
-        for (int s = 0; s < n; ++s) prefetch(x + clamp(j + d[s]));
-        prefetch(w + j * n);
-        prefetch(alpha + j);
-        prefetch(beta + j);
-      }
-      const index_t i = cand[q];
-      const std::uint8_t mi = mk[i];
-      mk[i] = static_cast<std::uint8_t>(mi & ~seen_mark);
-      if (!(mi & border_mark)) {
-        for (int s = 0; s < n; ++s) nx[static_cast<std::size_t>(s)] = x[i + d[s]];
-      } else {
-        sh.coords(i, c);
-        gather<A>(sh, hood, xspan, i, c, false, nx.data());
-      }
-      // w_i in place: a neuron's weights are its own, no other neuron reads them.
-      out[q] =
-          M::update(x[i], w + i * n, std::span<const A>(nx.data(), static_cast<std::size_t>(n)),
-                    alpha[i], beta[i]);
+    const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(f_.geometry().rank()));
+    const A* x = f_.activation().data();
+    cell* cl = cells_.get();
+    for (std::size_t r = 0; r < pt.count[0]; ++r) {
+      const index_t i = pt.list[0][r];
+      cl[i].mark |= seen_mark;
+      pt.value[0][r] = evaluate_one<NN>(i, x, cl, c);
     }
   }
 
-  // Candidates of the next cycle: the neighbours of this wavefront that are neither
-  // frozen nor listed already, each once, ascending so that the wavefront comes out in
-  // the sweep's order. One pass over the wavefront fills one list per slot: within a
-  // slot, the neighbour of i is i + delta (or absent at a border), ascending in i, so
-  // the lists are sorted unless a periodic axis wraps, and a merge replaces a sort.
+  // The search, in blocks of the wavefront. Block b takes the neighbours in its own
+  // stretch of the field, [bounds_[b] + reach, bounds_[b + 1] - reach), where no other
+  // block can find them, so blocks share no neuron and need no locks; the few
+  // neighbours near the seams go to a serial pass. Returns the number of blocks.
   template <int NN>
-  void next_candidates() {
+  std::size_t find() {
+    const std::size_t m = wave_.size();
+    std::size_t blocks = 1;
+    if (m >= parallel_from && parts_.size() > 1)
+      blocks = std::min(parts_.size(), m / (parallel_from / 2));
+    bounds_.resize(blocks + 1);
+    starts_.resize(blocks + 1);
+    const index_t lowest = std::numeric_limits<index_t>::min() / 2;
+    const index_t highest = std::numeric_limits<index_t>::max() / 2;
+    for (std::size_t b = 0; b <= blocks; ++b) {
+      starts_[b] = b * m / blocks;
+      bounds_[b] = b == 0 ? lowest : (b == blocks ? highest : wave_[starts_[b]]);
+    }
+    if (blocks == 1) {
+      find_block<NN>(0, 0, m, lowest, highest);
+    } else {
+      ctx_.for_each_block(blocks, [&](std::size_t b) {
+        find_block<NN>(b, starts_[b], starts_[b + 1], b == 0 ? lowest : bounds_[b] + reach_,
+                       b + 1 == blocks ? highest : bounds_[b + 1] - reach_);
+      });
+    }
+    // The seams, serially and in block order: claim, evaluate, then sort per slot.
+    const int n = NN > 0 ? NN : f_.connectivity();
+    for (auto& dl : deferred_) dl.clear();
+    std::array<index_t, max_rank> cbuf{};
+    const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(f_.geometry().rank()));
+    const A* x = f_.activation().data();
+    cell* cl = cells_.get();
+    for (std::size_t b = 0; b < blocks; ++b)
+      for (const auto& [j, s] : parts_[b].left) {
+        if (cl[j].mark & (frozen_mark | seen_mark)) continue;
+        cl[j].mark |= seen_mark;
+        deferred_[static_cast<std::size_t>(s)].push_back({j, evaluate_one<NN>(j, x, cl, c)});
+      }
+    for (int s = 0; s < n; ++s) {
+      auto& dl = deferred_[static_cast<std::size_t>(s)];
+      if (dl.size() > 1)
+        std::sort(dl.begin(), dl.end(),
+                  [](const auto& p, const auto& q) { return p.first < q.first; });
+    }
+    return blocks;
+  }
+
+  // Wavefront neurons [r0, r1) into part b: the new neighbours in [lo, hi), each
+  // evaluated; the others into part b's left list.
+  template <int NN>
+  void find_block(std::size_t b, std::size_t r0, std::size_t r1, index_t lo, index_t hi) {
     const shape& sh = f_.geometry();
     const neighbourhood& hood = f_.hood();
     const int n = NN > 0 ? NN : hood.size();
+    constexpr std::size_t slots = NN > 0 ? std::size_t{NN} : std::size_t{max_neighbours};
     std::array<index_t, max_rank> cbuf{};
     const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
     const index_t* d = hood.deltas().data();
-    const std::size_t m = wave_.size();
     const index_t* wave = wave_.data();
-    std::uint8_t* mk = marks_.data();
+    const A* x = f_.activation().data();
+    const W* w = f_.weights().data();
+    cell* cl = cells_.get();
     const bool pf = prefetch_;
-    constexpr std::size_t slots = NN > 0 ? std::size_t{NN} : std::size_t{max_neighbours};
+    part& pt = parts_[b];
+    pt.left.clear();
     std::array<index_t*, slots> out{};
-    for (int s = 0; s < n; ++s) {
-      auto& list = lists_[static_cast<std::size_t>(s)];
-      if (list.size() < m) list.resize(m);
-      out[static_cast<std::size_t>(s)] = list.data();
-    }
-    for (std::size_t r = 0; r < m; ++r) {
-      if (pf && r + ahead < m) {
-        const index_t ia = wave[r + ahead];
-        for (int s = 0; s < n; ++s) prefetch(mk + clamp(ia + d[s]));
-      }
-      const index_t i = wave[r];
-      if (!(mk[i] & border_mark)) {
-        for (int s = 0; s < n; ++s) {
-          const index_t j = i + d[s];
-          // Branch-free: whether a neighbour is new is as unpredictable as the obstacles.
-          const std::uint8_t mj = mk[j];
-          const bool fresh = !(mj & (frozen_mark | seen_mark));
-          mk[j] = static_cast<std::uint8_t>(mj | (fresh ? seen_mark : 0));
-          auto& o = out[static_cast<std::size_t>(s)];
-          *o = j;
-          o += fresh ? 1 : 0;
-        }
-      } else {
-        sh.coords(i, c);
-        for (int s = 0; s < n; ++s) {
-          const index_t j = hood.neighbour(sh, c, s);
-          if (j < 0 || (mk[j] & (frozen_mark | seen_mark))) continue;
-          mk[j] |= seen_mark;
-          *out[static_cast<std::size_t>(s)]++ = j;
-        }
-      }
-    }
-    std::size_t total = 0;
-    bool sorted = true;
+    std::array<A*, slots> val{};
     for (int s = 0; s < n; ++s) {
       const auto us = static_cast<std::size_t>(s);
-      counts_[us] = static_cast<std::size_t>(out[us] - lists_[us].data());
-      total += counts_[us];
-      if (wraps_) sorted = sorted && std::is_sorted(lists_[us].data(), out[us]);
+      if (pt.list[us].size() < r1 - r0) {
+        pt.list[us].resize(r1 - r0);
+        pt.value[us].resize(r1 - r0);
+      }
+      out[us] = pt.list[us].data();
+      val[us] = pt.value[us].data();
     }
-    candidates_.resize(total);
-    if (sorted && n <= 8) {
-      merge_lists(n, total);
-    } else {
-      index_t* o = candidates_.data();
-      for (int s = 0; s < n; ++s)
-        o = std::copy_n(lists_[static_cast<std::size_t>(s)].data(),
-                        counts_[static_cast<std::size_t>(s)], o);
-      std::sort(candidates_.begin(), candidates_.end());
+    auto take = [&](index_t j, int s) {
+      const auto us = static_cast<std::size_t>(s);
+      if (j < lo || j >= hi) {
+        pt.left.push_back({j, s});
+        return;
+      }
+      const std::uint8_t mj = cl[j].mark;
+      if (mj & (frozen_mark | seen_mark)) return;
+      cl[j].mark = static_cast<std::uint8_t>(mj | seen_mark);
+      *val[us]++ = evaluate_one<NN>(j, x, cl, c);
+      *out[us]++ = j;
+    };
+    for (std::size_t r = r0; r < r1; ++r) {
+      if (pf && r + ahead < r1) {
+        // What the neighbours of a wavefront neuron read: their cells and weights, and
+        // the activations up to two steps away.
+        const index_t ia = wave[r + ahead];
+        for (int s = 0; s < n; ++s) {
+          const index_t ja = clamp(ia + d[s]);
+          prefetch(cl + ja);
+          prefetch(w + ja * n);
+          prefetch(x + clamp(ia + 2 * d[s]));
+        }
+      }
+      const index_t i = wave[r];
+      if (!(cl[i].mark & border_mark)) {
+        for (int s = 0; s < n; ++s) take(i + d[s], s);
+      } else {
+        sh.coords(i, c);
+        std::array<index_t, slots> js;
+        for (int s = 0; s < n; ++s) js[static_cast<std::size_t>(s)] = hood.neighbour(sh, c, s);
+        for (int s = 0; s < n; ++s)
+          if (js[static_cast<std::size_t>(s)] >= 0) take(js[static_cast<std::size_t>(s)], s);
+      }
+    }
+    for (int s = 0; s < n; ++s) {
+      const auto us = static_cast<std::size_t>(s);
+      pt.count[us] = static_cast<std::size_t>(out[us] - pt.list[us].data());
     }
   }
 
-  // n <= 8 sorted, disjoint lists (their first counts_[s] entries) into candidates_,
-  // merged pairwise: each element takes part in log2(n) merges.
+  // New activations into x and the marks; per slot, the neurons that turned active go
+  // to lists_ in ascending order: block 0's, the seam after it, block 1's, ... Slots
+  // touch disjoint neurons, so after a parallel search they are applied in parallel
+  // too: each thread then finds part of its data in its own cache.
+  void apply(int n, std::size_t blocks) {
+    std::size_t found = 0;
+    for (int s = 0; s < n; ++s) {
+      const auto us = static_cast<std::size_t>(s);
+      std::size_t need = deferred_[us].size();
+      for (std::size_t b = 0; b < blocks; ++b) need += parts_[b].count[us];
+      found += need;
+      if (lists_[us].size() < need) lists_[us].resize(need);
+    }
+    evaluated_ = static_cast<index_t>(found);
+    if (blocks > 1) {
+      const std::size_t groups = std::min(parts_.size(), static_cast<std::size_t>(n));
+      ctx_.for_each_block(groups, [&](std::size_t g) {
+        for (std::size_t s = g; s < static_cast<std::size_t>(n); s += groups) apply_slot(s, blocks);
+      });
+    } else {
+      for (std::size_t s = 0; s < static_cast<std::size_t>(n); ++s) apply_slot(s, blocks);
+    }
+  }
+
+  void apply_slot(std::size_t us, std::size_t blocks) {
+    A* xs = f_.activation().data();
+    cell* cl = cells_.get();
+    index_t* out = lists_[us].data();
+    std::size_t k = 0;
+    auto one = [&](index_t j, A xn) {
+      const A xo = xs[j];
+      xs[j] = xn;
+      const std::uint8_t mj = static_cast<std::uint8_t>(cl[j].mark & ~seen_mark);
+      cl[j].mark = static_cast<std::uint8_t>(mj | (M::frozen(xn, cl[j].alpha) ? frozen_mark : 0));
+      out[k] = j;
+      k += (!M::is_active(xo) && M::is_active(xn)) ? 1 : 0;
+    };
+    const auto& dl = deferred_[us];
+    std::size_t q = 0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const part& pt = parts_[b];
+      const index_t* list = pt.list[us].data();
+      const A* xv = pt.value[us].data();
+      for (std::size_t r = 0; r < pt.count[us]; ++r) one(list[r], xv[r]);
+      // The seam after block b ends where block b + 1's own stretch begins.
+      const index_t seam_end =
+          b + 1 < blocks ? bounds_[b + 1] + reach_ : std::numeric_limits<index_t>::max();
+      for (; q < dl.size() && dl[q].first < seam_end; ++q) one(dl[q].first, dl[q].second);
+    }
+    counts_[us] = k;
+  }
+
+  // n <= 8 sorted, disjoint lists (their first counts_[s] entries) into wave_, merged
+  // pairwise: each element takes part in log2(n) merges.
   void merge_lists(int n, std::size_t total) {
-    // Ranges into two ping-pong buffers; level 0 reads the lists themselves.
     std::array<const index_t*, 8> lo{}, hi{};
     for (int s = 0; s < n; ++s) {
-      lo[static_cast<std::size_t>(s)] = lists_[static_cast<std::size_t>(s)].data();
-      hi[static_cast<std::size_t>(s)] =
-          lo[static_cast<std::size_t>(s)] + counts_[static_cast<std::size_t>(s)];
+      const auto us = static_cast<std::size_t>(s);
+      lo[us] = lists_[us].data();
+      hi[us] = lo[us] + counts_[us];
     }
     if (n == 1) {
-      std::copy(lo[0], hi[0], candidates_.begin());
+      std::copy(lo[0], hi[0], wave_.begin());
       return;
     }
     if (spare_.size() < total) spare_.resize(total);
-    // The last level writes candidates_; levels alternate so that holds.
+    // Levels alternate between wave_ and spare_, arranged so that the last writes wave_.
     int levels = 0;
     for (int k = n; k > 1; k = (k + 1) / 2) ++levels;
-    index_t* bufs[2] = {candidates_.data(), spare_.data()};
+    index_t* bufs[2] = {wave_.data(), spare_.data()};
     int target = (levels % 2 == 1) ? 0 : 1;
     int k = n;
     while (k > 1) {
-      index_t* out = bufs[target];
+      index_t* o = bufs[target];
       int r = 0;
       for (int s = 0; s < k; s += 2) {
         const auto us = static_cast<std::size_t>(s);
-        index_t* begin = out;
+        index_t* begin = o;
         if (s + 1 < k)
-          out = merge_branchless(lo[us], hi[us], lo[us + 1], hi[us + 1], out);
+          o = merge_branchless(lo[us], hi[us], lo[us + 1], hi[us + 1], o);
         else
-          out = std::copy(lo[us], hi[us], out);
+          o = std::copy(lo[us], hi[us], o);
         lo[static_cast<std::size_t>(r)] = begin;
-        hi[static_cast<std::size_t>(r)] = out;
+        hi[static_cast<std::size_t>(r)] = o;
         ++r;
       }
       k = r;
@@ -523,14 +660,18 @@ private:
 
   field<M>& f_;
   const execution_context& ctx_;
-  std::vector<std::uint8_t> marks_;
-  std::vector<index_t> candidates_;
-  std::vector<A> next_x_;
-  std::vector<std::vector<index_t>> lists_;
+  std::unique_ptr<cell[]> cells_;
+  std::vector<part> parts_;
+  std::vector<std::vector<std::pair<index_t, A>>> deferred_; ///< per slot, evaluated
+  std::vector<index_t> bounds_;     ///< per block: the index its wavefront stretch starts at
+  std::vector<std::size_t> starts_; ///< per block: its first wavefront position
+  std::vector<std::vector<index_t>> lists_; ///< per slot: turned active, ascending
   std::array<std::size_t, max_neighbours> counts_{};
   std::vector<index_t> spare_;
   std::vector<index_t> wave_;
   index_t evaluated_ = 0;
+  index_t reach_ = 0; ///< the largest |delta|: how far a neighbour lies in index
+  bool seeded_ = false;
   bool prefetch_ = false;
   bool wraps_ = false; ///< a periodic axis: slot lists may be out of order
 };
@@ -567,8 +708,19 @@ template <neuron_model M>
 run_result run(field<M>& f, const execution_context& ctx, const run_options& opt) {
   if (f.geometry().rank() > detail::max_rank)
     throw input_error("fields of more than 16 dimensions are not supported");
+  // Active neurons before the run, counted in parallel blocks: a pass over all of x.
+  const index_t chunk = index_t{1} << 20;
+  const auto chunks = static_cast<std::size_t>((f.size() + chunk - 1) / chunk);
+  std::vector<index_t> counts(chunks, 0);
+  const auto x = f.activation();
+  ctx.for_each_block(chunks, [&](std::size_t b) {
+    const index_t i0 = static_cast<index_t>(b) * chunk, i1 = std::min(f.size(), i0 + chunk);
+    index_t c = 0;
+    for (index_t i = i0; i < i1; ++i) c += M::is_active(x[static_cast<std::size_t>(i)]) ? 1 : 0;
+    counts[b] = c;
+  });
   index_t active = 0;
-  for (const auto& v : f.activation()) active += M::is_active(v) ? 1 : 0;
+  for (const index_t c : counts) active += c;
   if (opt.mode == stepper_mode::sweep) {
     detail::sweep_stepper<M> s(f, ctx, opt.kernel);
     return detail::drive(s, active, opt);
