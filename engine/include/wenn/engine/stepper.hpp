@@ -640,20 +640,33 @@ private:
     int target = (levels % 2 == 1) ? 0 : 1;
     int k = n;
     while (k > 1) {
+      // Each pair's output starts after the pairs before it, so the merges of a level
+      // are independent: in parallel once the wavefront is long.
+      const int pairs = (k + 1) / 2;
+      std::array<index_t*, 8> at{};
       index_t* o = bufs[target];
-      int r = 0;
-      for (int s = 0; s < k; s += 2) {
-        const auto us = static_cast<std::size_t>(s);
-        index_t* begin = o;
-        if (s + 1 < k)
-          o = merge_branchless(lo[us], hi[us], lo[us + 1], hi[us + 1], o);
-        else
-          o = std::copy(lo[us], hi[us], o);
-        lo[static_cast<std::size_t>(r)] = begin;
-        hi[static_cast<std::size_t>(r)] = o;
-        ++r;
+      for (int r = 0; r < pairs; ++r) {
+        const auto us = static_cast<std::size_t>(2 * r);
+        at[static_cast<std::size_t>(r)] = o;
+        o += (hi[us] - lo[us]) + (2 * r + 1 < k ? hi[us + 1] - lo[us + 1] : 0);
       }
-      k = r;
+      auto merge_pair = [&](std::size_t r) {
+        const std::size_t us = 2 * r;
+        if (static_cast<int>(us) + 1 < k)
+          merge_branchless(lo[us], hi[us], lo[us + 1], hi[us + 1], at[r]);
+        else
+          std::copy(lo[us], hi[us], at[r]);
+      };
+      if (pairs > 1 && parts_.size() > 1 && total >= parallel_from)
+        ctx_.for_each_block(static_cast<std::size_t>(pairs), merge_pair);
+      else
+        for (int r = 0; r < pairs; ++r) merge_pair(static_cast<std::size_t>(r));
+      for (int r = 0; r < pairs; ++r) {
+        const auto ur = static_cast<std::size_t>(r);
+        lo[ur] = at[ur];
+        hi[ur] = r + 1 < pairs ? at[ur + 1] : o;
+      }
+      k = pairs;
       target ^= 1;
     }
   }
