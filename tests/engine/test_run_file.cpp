@@ -6,8 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <csignal>
 #include <fstream>
+#include <numeric>
 #include <random>
+
+#include <sys/resource.h>
 
 using namespace wenn;
 namespace fs = std::filesystem;
@@ -21,6 +26,10 @@ fs::path temp_dir() {
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
+}
+
+std::ptrdiff_t files_in(const fs::path& dir) {
+  return std::distance(fs::directory_iterator(dir), fs::directory_iterator{});
 }
 
 field_meta meta_for(const shape& s, const std::string& mode, index_t goal) {
@@ -150,4 +159,218 @@ TEST(run_file, refuses_foreign_truncated_and_missing_files) {
   } catch (const run_file_error& e) {
     EXPECT_NE(std::string(e.what()).find("cut.h5"), std::string::npos);
   }
+}
+
+// A synthetic run over a field of 2.2e6 neurons in 5.6e5 wavefronts: both wavefront
+// datasets outgrow the writer's first buffer (2^19 entries) and are written over several
+// buffers by the writer thread; the occupancy's compressed chunks start at elements that
+// are not multiples of 8 (it is copied packed to bits).
+TEST(run_file, many_wavefronts_over_several_buffers_read_back_identically) {
+  const fs::path dir = temp_dir();
+  const shape s({1601, 1403});
+  const auto n = static_cast<std::size_t>(s.size());
+  std::mt19937 rng(7);
+  std::vector<std::uint8_t> occ(n);
+  for (auto& o : occ) o = std::bernoulli_distribution(0.3)(rng);
+  std::vector<index_t> order(n);
+  std::iota(order.begin(), order.end(), index_t{0});
+  std::shuffle(order.begin(), order.end(), rng);
+  std::vector<index_t> offsets{0};
+  while (offsets.back() < static_cast<index_t>(n))
+    offsets.push_back(std::min<index_t>(offsets.back() + std::uniform_int_distribution<>(1, 7)(rng),
+                                        static_cast<index_t>(n)));
+  for (std::size_t k = 0; k + 1 < offsets.size(); ++k)
+    std::sort(order.begin() + offsets[k], order.begin() + offsets[k + 1]);
+  ASSERT_GT(offsets.size(), std::size_t{1} << 19);
+  std::vector<std::int32_t> act(n);
+  std::vector<std::int8_t> wts(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    act[i] = static_cast<std::int32_t>(rng());
+    wts[i] = static_cast<std::int8_t>(static_cast<int>(rng() % 5) - 1);
+  }
+  const field_meta meta = meta_for(s, "event", order.front());
+  {
+    run_file_writer w(dir / "run.h5", "wenn test");
+    auto& fw = w.begin_field("map", meta, occ);
+    for (std::size_t k = 0; k + 1 < offsets.size(); ++k)
+      fw.on_wavefront(std::span<const index_t>(order).subspan(
+          static_cast<std::size_t>(offsets[k]),
+          static_cast<std::size_t>(offsets[k + 1] - offsets[k])));
+    fw.finish(act, wts);
+    w.commit();
+  }
+  EXPECT_EQ(files_in(dir), 1);
+  const field_data d = run_file_reader(dir / "run.h5").read_field("map");
+  EXPECT_EQ(d.meta.cycles, static_cast<std::int64_t>(offsets.size()) - 1);
+  EXPECT_TRUE(d.wavefront_neurons == order) << "wavefront neurons differ";
+  EXPECT_TRUE(d.wavefront_offsets == offsets) << "wavefront offsets differ";
+  EXPECT_TRUE(d.occupancy == occ) << "occupancy differs";
+  EXPECT_TRUE(d.activation == act) << "activation differs";
+  EXPECT_TRUE(d.weights == wts) << "weights differ";
+}
+
+// Rows longer than one of the writer's buffers (the equilibrium arrays go in blocks
+// along the last axis), an occupancy that is not all 0/1 (copied as bytes), and a large
+// field without wavefronts (empty neurons dataset).
+TEST(run_file, long_rows_and_any_occupancy_bytes_read_back) {
+  const fs::path dir = temp_dir();
+  const shape s({2, 1100000});
+  const auto n = static_cast<std::size_t>(s.size());
+  std::mt19937 rng(3);
+  std::vector<std::uint8_t> bits(n), bytes(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    bits[i] = std::bernoulli_distribution(0.5)(rng);
+    bytes[i] = static_cast<std::uint8_t>(rng());
+  }
+  std::vector<std::int32_t> act(n);
+  std::iota(act.begin(), act.end(), -7);
+  std::vector<std::int8_t> wts(n);
+  for (std::size_t i = 0; i < n; ++i) wts[i] = static_cast<std::int8_t>(i % 9) - 1;
+  {
+    run_file_writer w(dir / "run.h5", "wenn test");
+    for (const auto* occ : {&bits, &bytes}) {
+      auto& fw = w.begin_field(occ == &bits ? "bits" : "bytes", meta_for(s, "sweep", 0), *occ);
+      fw.finish(act, wts);
+    }
+    w.commit();
+  }
+  const run_file_reader r(dir / "run.h5");
+  for (const auto* occ : {&bits, &bytes}) {
+    const field_data d = r.read_field(occ == &bits ? "bits" : "bytes");
+    EXPECT_TRUE(d.occupancy == *occ) << "occupancy differs";
+    EXPECT_TRUE(d.activation == act) << "activation differs";
+    EXPECT_TRUE(d.weights == wts) << "weights differ";
+    EXPECT_EQ(d.meta.cycles, 0);
+    EXPECT_TRUE(d.wavefront_neurons.empty());
+    EXPECT_EQ(d.wavefront_offsets, std::vector<index_t>{0});
+  }
+}
+
+// A run that fits in the writer's first buffer gets exact-size wavefront datasets:
+// no chunk of 2^16 entries or more (once at least 1 MiB a file) is left mostly empty.
+TEST(run_file, small_run_makes_a_small_file) {
+  const fs::path dir = temp_dir();
+  const shape s({10, 10});
+  std::vector<std::uint8_t> occ(100, 0);
+  occ[55] = 1;
+  std::vector<std::int32_t> act(100, 0);
+  std::vector<std::int8_t> wts(100, -1);
+  {
+    run_file_writer w(dir / "run.h5", "wenn test");
+    auto& fw = w.begin_field("map", meta_for(s, "event", 0), occ);
+    for (index_t k = 0; k < 5; ++k) {
+      const std::vector<index_t> wave = {k, 10 + k};
+      fw.on_wavefront(wave);
+    }
+    fw.finish(act, wts);
+    // And a field without a single wavefront.
+    w.begin_field("empty", meta_for(s, "event", 0), occ).finish(act, wts);
+    w.commit();
+  }
+  EXPECT_LT(fs::file_size(dir / "run.h5"), 64u << 10);
+  const run_file_reader r(dir / "run.h5");
+  const field_data d = r.read_field("map");
+  EXPECT_EQ(d.meta.cycles, 5);
+  EXPECT_EQ(d.wavefront_neurons, (std::vector<index_t>{0, 10, 1, 11, 2, 12, 3, 13, 4, 14}));
+  EXPECT_EQ(d.wavefront_offsets, (std::vector<index_t>{0, 2, 4, 6, 8, 10}));
+  EXPECT_EQ(d.occupancy, occ);
+  const field_data e = r.read_field("empty");
+  EXPECT_EQ(e.meta.cycles, 0);
+  EXPECT_TRUE(e.wavefront_neurons.empty());
+  EXPECT_EQ(e.wavefront_offsets, std::vector<index_t>{0});
+
+  // A short run on a large field: its wavefront datasets take no more room than their
+  // entries either (no 4 MiB chunk for a handful of them).
+  const shape big({2000, 1500});
+  const auto n = static_cast<std::size_t>(big.size());
+  {
+    const std::vector<std::uint8_t> zeros(n, 0);
+    const std::vector<std::int32_t> big_act(n, 1);
+    const std::vector<std::int8_t> big_wts(n, 0);
+    run_file_writer w(dir / "big.h5", "wenn test");
+    auto& fw = w.begin_field("map", meta_for(big, "event", 0), zeros);
+    const std::vector<index_t> wave = {0, 1, 2};
+    for (int k = 0; k < 3; ++k) fw.on_wavefront(wave);
+    fw.finish(big_act, big_wts);
+    w.commit();
+  }
+  // activation and weights raw (5 bytes a neuron), the rest small.
+  EXPECT_LT(fs::file_size(dir / "big.h5"), n * 5 + (64u << 10));
+  EXPECT_EQ(run_file_reader(dir / "big.h5").read_field("map").wavefront_neurons.size(), 9u);
+}
+
+// Abandoned with work still queued for the writer thread (large buffers in flight, the
+// occupancy not yet compressed), and after finish() without commit(): nothing is left,
+// neither the file nor its temporary.
+TEST(run_file, abandoned_writer_with_queued_work_leaves_nothing) {
+  const fs::path dir = temp_dir();
+  const shape s({2000, 1500});
+  const auto n = static_cast<std::size_t>(s.size());
+  std::vector<std::uint8_t> occ(n, 0);
+  std::vector<index_t> wave(1 << 16);
+  std::iota(wave.begin(), wave.end(), index_t{0});
+  for (const bool finish : {false, true}) {
+    {
+      run_file_writer w(dir / "run.h5", "wenn test");
+      auto& fw = w.begin_field("map", meta_for(s, "event", 0), occ);
+      for (int k = 0; k < 40; ++k) fw.on_wavefront(wave);
+      if (finish) {
+        const std::vector<std::int32_t> act(n, 1);
+        const std::vector<std::int8_t> wts(n, 0);
+        fw.finish(act, wts);
+      }
+      EXPECT_TRUE(fs::exists(w.temporary_path()));
+    }
+    EXPECT_EQ(files_in(dir), 0) << (finish ? "after finish()" : "during the run");
+  }
+}
+
+// A write that fails on the writer thread (here: the file may not grow past 1 MiB, as
+// on a full disk) is thrown on the caller's thread by a later call, not std::terminate;
+// the writer then cleans up as any abandoned one.
+TEST(run_file, writer_thread_failure_is_thrown_to_the_caller) {
+  const fs::path dir = temp_dir();
+  const shape s({2000, 2000});
+  const auto n = static_cast<std::size_t>(s.size());
+  std::vector<std::uint8_t> occ(n, 0);
+  std::vector<index_t> wave(4000);
+  std::iota(wave.begin(), wave.end(), index_t{0});
+  const std::vector<std::int32_t> act(n, 1);
+  const std::vector<std::int8_t> wts(n, 0);
+
+  struct file_size_limit { // RLIMIT_FSIZE for this process; writes past it fail (EFBIG)
+    rlimit saved{};
+    void (*saved_handler)(int) = SIG_DFL;
+    explicit file_size_limit(rlim_t bytes) {
+      getrlimit(RLIMIT_FSIZE, &saved);
+      saved_handler = std::signal(SIGXFSZ, SIG_IGN);
+      rlimit r = saved;
+      r.rlim_cur = bytes;
+      setrlimit(RLIMIT_FSIZE, &r);
+    }
+    ~file_size_limit() {
+      setrlimit(RLIMIT_FSIZE, &saved);
+      std::signal(SIGXFSZ, saved_handler);
+    }
+  };
+
+  std::string thrown_by;
+  {
+    run_file_writer w(dir / "run.h5", "wenn test");
+    const file_size_limit limit(1 << 20);
+    try {
+      auto& fw = w.begin_field("map", meta_for(s, "event", 0), occ);
+      thrown_by = "on_wavefront";
+      for (int k = 0; k < 1000; ++k) fw.on_wavefront(wave);
+      thrown_by = "finish";
+      fw.finish(act, wts);
+      thrown_by = "commit";
+      w.commit();
+      thrown_by.clear();
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("HDF5"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_FALSE(thrown_by.empty()) << "a file of 8+ MiB was written under a 1 MiB limit";
+  EXPECT_EQ(files_in(dir), 0);
 }

@@ -1,9 +1,16 @@
 #pragma once
 // The HDF5 run file (docs/RUN_FILE.md): a public format. The writer streams wavefronts
-// into extendible datasets while the field runs and writes under a temporary name in the
-// target's folder, renamed only by commit(): a run that fails or is killed leaves no
-// file under the name asked for. The reader is what tests and replay use.
+// into the file while the field runs and writes under a temporary name in the target's
+// folder, renamed only by commit(): a run that fails or is killed leaves no file under
+// the name asked for. The reader is what tests and replay use.
 // No HDF5 type appears here.
+//
+// Threads: a run_file_writer owns one thread that makes all its HDF5 calls (compression
+// and disk writes included) once the file is open. The calls below copy what they are
+// given and queue it, so nothing handed over needs to outlive the call; an HDF5 or disk
+// failure on that thread is thrown by the caller's next on_wavefront, finish, begin_field,
+// write_scenario, write_path or commit. A writer and its field writers are used from one
+// thread at a time.
 #include "wenn/engine/recorder.hpp"
 
 #include <cstdint>
@@ -48,7 +55,8 @@ public:
   /// Opens <folder of path>/.<name>.<pid>.tmp for writing and records the root
   /// attributes (format_version, wenn_version, command_line).
   run_file_writer(const std::filesystem::path& path, const std::string& command_line);
-  /// Without commit(): closes and deletes the temporary file.
+  /// Without commit(): stops the writer thread, closes and deletes the temporary file.
+  /// Never throws.
   ~run_file_writer();
   run_file_writer(const run_file_writer&) = delete;
   run_file_writer& operator=(const run_file_writer&) = delete;
@@ -60,9 +68,12 @@ public:
   class field_writer : public wavefront_sink {
   public:
     ~field_writer() override;
+    /// Copies the wavefront into a buffer; full buffers (4 MiB) go to the writer thread.
+    /// Waits only when that thread is far behind (32 to 64 MiB queued for it).
     void on_wavefront(std::span<const index_t> neurons) override;
-    /// Equilibrium arrays and the cycles attribute; meta.cycles is taken from the
-    /// number of wavefronts received.
+    /// Equilibrium arrays (one value per neuron) and the cycles attribute; meta.cycles is
+    /// taken from the number of wavefronts received. The arrays are copied block by block
+    /// as the writer thread writes them, and need not outlive the call.
     void finish(std::span<const std::int32_t> activation, std::span<const std::int8_t> weights);
 
   private:
@@ -72,7 +83,8 @@ public:
     std::unique_ptr<impl> impl_;
   };
 
-  /// Creates /fields/<name> with its attributes and occupancy (C-order over meta.dims).
+  /// Creates /fields/<name> with its attributes and occupancy (C-order over meta.dims,
+  /// one value per neuron; copied, and compressed by the writer thread during the run).
   field_writer& begin_field(const std::string& name, const field_meta& meta,
                             std::span<const std::uint8_t> occupancy);
 
@@ -80,7 +92,8 @@ public:
   void write_path(const std::string& robot, const std::string& kind,
                   std::span<const double> xyz_rows);
 
-  /// Flushes, closes and renames the file to its final name.
+  /// Waits for the writer thread to write everything, closes the file and renames it to
+  /// its final name. Every field must be finished.
   void commit();
 
   const std::filesystem::path& temporary_path() const;
