@@ -425,7 +425,7 @@ void measure(const problem& p, const options& o, const wenn::execution_context& 
         opt.sink = &fw;
         r = wenn::run(f, ctx1, opt);
         const auto c0 = clock_type::now();
-        fw.finish(f.activation(), wenn::adapted_slots(f));
+        wenn::finish_field(fw, f);
         w.commit();
         const auto c1 = clock_type::now();
         tc.push_back(seconds(c1 - c0));
@@ -531,8 +531,7 @@ int main(int argc, char** argv) {
       o.point_side = std::atoll(next().c_str());
       o.point_density = std::atof(next().c_str());
       if (o.point_side < 3) fail("--point needs a side of at least 3");
-    }
-    else
+    } else
       fail("unknown argument " + a);
   }
   csv = std::fopen(out.c_str(), "w");

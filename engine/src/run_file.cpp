@@ -714,17 +714,19 @@ struct run_file_writer::field_writer::impl {
     }
   }
 
-  // Copies v block by block into buffers for the writer thread to write into dataset
-  // `which` of the field.
-  template <class T>
-  void write_array(std::span<const T> v, handle field_state::*which, const char* what) {
+  // fill(first, n, out) writes elements [first, first + n) of an array of the field's
+  // size to out, block by block into buffers for the writer thread to write into
+  // dataset `which` of the field.
+  template <class T, class Fill>
+  void write_array(Fill&& fill, handle field_state::*which, const char* what) {
     const hsize_t limit = buffer_bytes / sizeof(T);
-    const std::size_t bytes = std::min<std::size_t>(buffer_bytes, v.size() * sizeof(T));
+    const std::size_t bytes = std::min<std::size_t>(buffer_bytes, st->n * sizeof(T));
     field_state* f = st;
     for (hsize_t pos = 0; pos < f->n;) {
       block b = block_at(f->dims, limit, pos);
       byte_buffer buf = worker->acquire(bytes);
-      std::memcpy(buf.data(), v.data() + b.first, b.n * sizeof(T));
+      fill(static_cast<index_t>(b.first), static_cast<index_t>(b.n),
+           reinterpret_cast<T*>(buf.data()));
       pos += b.n;
       worker->submit([f, which, what, b = std::move(b)](
                          std::byte* p) { write_block((f->*which).get(), native<T>(), b, p, what); },
@@ -797,20 +799,35 @@ void run_file_writer::field_writer::on_wavefront(std::span<const index_t> neuron
 
 void run_file_writer::field_writer::finish(std::span<const std::int32_t> activation,
                                            std::span<const std::int8_t> weights) {
+  if (weights.size() != impl_->st->n)
+    throw logic_error("run file field '" + impl_->st->name + "': a weights array of " +
+                      std::to_string(weights.size()) + " values for " +
+                      std::to_string(impl_->st->n) + " neurons");
+  finish(activation, [weights](index_t first, index_t n, std::int8_t* out) {
+    std::memcpy(out, weights.data() + first, static_cast<std::size_t>(n));
+  });
+}
+
+void run_file_writer::field_writer::finish(std::span<const std::int32_t> activation,
+                                           const slot_fill& weights) {
   auto& m = *impl_;
   m.worker->rethrow_if_failed();
   if (m.finished) throw logic_error("run file field finished twice");
-  if (activation.size() != m.st->n || weights.size() != m.st->n)
-    throw logic_error("run file field '" + m.st->name + "': equilibrium arrays of " +
-                      std::to_string(activation.size()) + " and " + std::to_string(weights.size()) +
-                      " values for " + std::to_string(m.st->n) + " neurons");
+  if (activation.size() != m.st->n)
+    throw logic_error("run file field '" + m.st->name + "': an activation array of " +
+                      std::to_string(activation.size()) + " values for " + std::to_string(m.st->n) +
+                      " neurons");
   field_state* f = m.st;
   // Ahead of the data in the queue: no zeros may land after it.
   m.worker->submit([f](std::byte*) { f->prefilling = false; });
   m.hand_over(m.neurons, true, true);
   m.hand_over(m.offsets, false, true);
-  m.write_array(activation, &field_state::activation, "activation");
-  m.write_array(weights, &field_state::weights, "weights");
+  m.write_array<std::int32_t>(
+      [activation](index_t first, index_t n, std::int32_t* out) {
+        std::memcpy(out, activation.data() + first, static_cast<std::size_t>(n) * sizeof *out);
+      },
+      &field_state::activation, "activation");
+  m.write_array<std::int8_t>(weights, &field_state::weights, "weights");
   const std::int64_t cycles = m.cycles;
   m.worker->submit([f, cycles](std::byte*) {
     close_checked(f->activation, "activation");

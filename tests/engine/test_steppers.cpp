@@ -375,3 +375,29 @@ TEST(steppers, cancelled_run_reports_cancelled) {
   EXPECT_EQ(r.status, run_status::cancelled);
   EXPECT_EQ(r.wavefronts, 2);
 }
+
+// adapted_slots (branch-free, per n) against adapted_slot neuron by neuron, on random
+// weights with at most one non-zero per neuron, for every neighbourhood size the
+// dispatch knows and one it does not; two non-zero weights must throw.
+TEST(steppers, adapted_slots_equals_adapted_slot) {
+  std::mt19937_64 rng(77);
+  const std::vector<std::pair<std::vector<index_t>, int>> cases = {
+      {{40, 37}, 1}, {{9, 10, 11}, 1}, {{40, 37}, 2}, {{9, 10, 11}, 2}};
+  for (const auto& [dims, k] : cases) {
+    sapf::sapf_field f(shape(dims), k);
+    const int n = f.connectivity();
+    std::uniform_int_distribution<int> pick(-1, n - 1);
+    for (index_t i = 0; i < f.size(); ++i) {
+      const int s = pick(rng);
+      if (s >= 0) f.weights_of(i)[s] = static_cast<sapf::weight>(1 + (rng() % 3));
+    }
+    const auto slots = adapted_slots(f);
+    ASSERT_EQ(slots.size(), static_cast<std::size_t>(f.size()));
+    for (index_t i = 0; i < f.size(); ++i)
+      ASSERT_EQ(slots[static_cast<std::size_t>(i)], f.adapted_slot(i))
+          << "n " << n << " neuron " << i;
+    f.weights_of(f.size() / 2)[0] = 1;
+    f.weights_of(f.size() / 2)[n - 1] = 1;
+    EXPECT_THROW(adapted_slots(f), logic_error) << "n " << n;
+  }
+}

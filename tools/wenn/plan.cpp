@@ -102,7 +102,7 @@ int plan(const plan_args& a, const std::string& command_line) {
       std::fprintf(stderr, "\nwenn: interrupted; no run file written\n");
       return exit_interrupted;
     }
-    fw.finish(f.activation(), adapted_slots(f));
+    finish_field(fw, f);
     const auto t2 = std::chrono::steady_clock::now();
 
     const auto& g = cs.grid;

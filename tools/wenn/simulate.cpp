@@ -83,7 +83,7 @@ int simulate(const simulate_args& a, const std::string& command_line) {
                  static_cast<long long>(r.wavefronts));
     return exit_interrupted;
   }
-  fw.finish(f.activation(), adapted_slots(f));
+  finish_field(fw, f);
   writer.commit();
   const auto t2 = std::chrono::steady_clock::now();
 

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 namespace wenn {
@@ -102,12 +103,58 @@ int field<M>::adapted_slot(index_t i) const {
 
 namespace wenn {
 
-/// The run file's "weights" array: per neuron, its adapted slot or -1.
+/// The run file's "weights" array for neurons [first, first + count): per neuron, its
+/// adapted slot or -1, into out. Throws logic_error (as adapted_slot) if a neuron has
+/// more than one adapted connection.
+template <neuron_model M>
+void adapted_slots(const field<M>& f, index_t first, index_t count, std::int8_t* out) {
+  const int n = f.connectivity();
+  const auto* w = f.weights().data();
+  // Branch-free over all neurons (the last non-zero slot and a count of non-zero ones),
+  // so that the loop vectorises for the usual n: it runs after every simulation, and a
+  // branch per weight made it a tenth of a 1.6e7-neuron run. The count is checked after.
+  auto scan = [&](auto nn) {
+    constexpr int NN = decltype(nn)::value;
+    const int m = NN > 0 ? NN : n;
+    int most = 0;
+    for (index_t q = 0; q < count; ++q) {
+      const index_t i = first + q;
+      int slot = -1, seen = 0;
+      for (int s = 0; s < m; ++s) {
+        const bool nz = w[i * m + s] != typename M::weight_type{};
+        slot = nz ? s : slot;
+        seen += nz ? 1 : 0;
+      }
+      out[q] = static_cast<std::int8_t>(slot);
+      most = seen > most ? seen : most;
+    }
+    return most;
+  };
+  int most = 0;
+  switch (n) {
+  case 4:
+    most = scan(std::integral_constant<int, 4>{});
+    break;
+  case 6:
+    most = scan(std::integral_constant<int, 6>{});
+    break;
+  case 8:
+    most = scan(std::integral_constant<int, 8>{});
+    break;
+  default:
+    most = scan(std::integral_constant<int, 0>{});
+    break;
+  }
+  if (most > 1)
+    for (index_t i = first; i < first + count; ++i)
+      (void)f.adapted_slot(i); // the first such one throws
+}
+
+/// adapted_slots for the whole field.
 template <neuron_model M>
 std::vector<std::int8_t> adapted_slots(const field<M>& f) {
   std::vector<std::int8_t> out(static_cast<std::size_t>(f.size()));
-  for (index_t i = 0; i < f.size(); ++i)
-    out[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(f.adapted_slot(i));
+  adapted_slots(f, 0, f.size(), out.data());
   return out;
 }
 

@@ -11,10 +11,12 @@
 // failure on that thread is thrown by the caller's next on_wavefront, finish, begin_field,
 // write_scenario, write_path or commit. A writer and its field writers are used from one
 // thread at a time.
+#include "wenn/engine/field.hpp"
 #include "wenn/engine/recorder.hpp"
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -75,6 +77,11 @@ public:
     /// taken from the number of wavefronts received. The arrays are copied block by block
     /// as the writer thread writes them, and need not outlive the call.
     void finish(std::span<const std::int32_t> activation, std::span<const std::int8_t> weights);
+    /// The same with the weights made block by block: weights(first, n, out) writes
+    /// values [first, first + n) to out. No array of N weights need exist: finish_field
+    /// computes a field's adapted slots straight into the writer's buffers.
+    using slot_fill = std::function<void(index_t first, index_t n, std::int8_t* out)>;
+    void finish(std::span<const std::int32_t> activation, const slot_fill& weights);
 
   private:
     friend class run_file_writer;
@@ -102,6 +109,16 @@ private:
   struct impl;
   std::unique_ptr<impl> impl_;
 };
+
+/// Finishes a field's run-file entry from the field itself: its activations and its
+/// adapted slots (adapted_slots), computed block by block into the writer's buffers.
+template <neuron_model M>
+void finish_field(run_file_writer::field_writer& fw, const field<M>& f) {
+  static_assert(std::is_same_v<typename M::activation_type, std::int32_t>,
+                "the run file stores int32 activations");
+  fw.finish(f.activation(),
+            [&f](index_t first, index_t n, std::int8_t* out) { adapted_slots(f, first, n, out); });
+}
 
 /// One field as read back.
 struct field_data {
