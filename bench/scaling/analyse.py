@@ -208,23 +208,27 @@ def main(out):
     p("")
 
     # Event / BFS.
-    p("## Event stepper (1 thread) over the plain BFS\n")
-    p("| dim | density | N | BFS [s] | BFS ns/neuron | event [s] | event ns/neuron | event/BFS |")
-    p("|---|---|---|---|---|---|---|---|")
+    p("## Event stepper over the plain BFS (1-thread BFS; event on 1 and 2 threads)\n")
+    p("| dim | density | N | BFS [s] | BFS ns/neuron | event 1t [s] | event 1t ns/neuron | event 1t/BFS | event 2t [s] | event 2t/BFS |")
+    p("|---|---|---|---|---|---|---|---|---|---|")
     ratio_target = None
     for dim in ("2d", "3d"):
         for d in DENSITIES:
             b = {n: t for n, t, _ in series(rows, dim, "bfs", 1, d)}
             e = {n: t for n, t, _ in series(rows, dim, "event", 1, d)}
+            e2 = {n: t for n, t, _ in series(rows, dim, "event", 2, d)}
             for n in sorted(b):
                 if n not in e or n < 1e4:
                     continue
                 r = e[n] / b[n]
+                t2 = f"{e2[n]:.4g}" if n in e2 else "-"
+                r2 = f"{e2[n] / b[n]:.2f}" if n in e2 else "-"
                 p(f"| {dim} | {int(round(d * 100))}% | {fmt_n(n)} | {b[n]:.4g} | {b[n] * 1e9 / n:.2f} | "
-                  f"{e[n]:.4g} | {e[n] * 1e9 / n:.2f} | {r:.2f} |")
+                  f"{e[n]:.4g} | {e[n] * 1e9 / n:.2f} | {r:.2f} | {t2} | {r2} |")
             if dim == "2d" and abs(d - 0.2) < 1e-9 and b:
                 nmax = max(n for n in b if n in e)
-                ratio_target = (nmax, e[nmax] / b[nmax])
+                ratio_target = (nmax, e[nmax] / b[nmax],
+                                e2[nmax] / b[nmax] if nmax in e2 else None)
     p("")
 
     # Sweep updates/s.
@@ -253,12 +257,15 @@ def main(out):
     p("| density | N | field only [s] | with run file [s] | finish+commit [s] | overhead |")
     p("|---|---|---|---|---|---|")
     worst_large = None
+    at_largest = {}
     for d in DENSITIES:
         for r in sorted((r for r in rows if r["record"] == "write" and abs(r["density"] - d) < 1e-9),
                         key=lambda r: r["N"]):
             ov = (r["time_s"] / r["field_s"] - 1) * 100
             if r["N"] >= 1e6:
                 worst_large = max(worst_large or -1e9, ov)
+            if d not in at_largest or r["N"] > at_largest[d][0]:
+                at_largest[d] = (r["N"], ov)
             p(f"| {int(round(d * 100))}% | {fmt_n(r['N'])} | {r['field_s']:.4g} | {r['time_s']:.4g} | "
               f"{r['extra']:.4g} | {ov:+.0f} % |")
     p("")
@@ -281,9 +288,12 @@ def main(out):
     p("| target | measured | met |")
     p("|---|---|---|")
     if ratio_target:
-        n, r = ratio_target
-        p(f"| event/BFS <= {TARGET_EVENT_OVER_BFS} at 2-D 20% (largest N {fmt_n(n)}) | {r:.2f}x | "
-          f"{'yes' if r <= TARGET_EVENT_OVER_BFS else 'no (%.1fx over)' % (r / TARGET_EVENT_OVER_BFS)} |")
+        n, r, r2 = ratio_target
+        for label, v in (("event 1t", r), ("event 2t", r2)):
+            if v is None:
+                continue
+            p(f"| {label}/BFS <= {TARGET_EVENT_OVER_BFS} at 2-D 20% (largest N {fmt_n(n)}) | {v:.2f}x | "
+              f"{'yes' if v <= TARGET_EVENT_OVER_BFS else 'no (%.1fx over)' % (v / TARGET_EVENT_OVER_BFS)} |")
     if best_sweep[1]:
         u, (n, d, t) = best_sweep
         p(f"| sweep >= 1e9 updates/s on 2-D K=1 (best: N {fmt_n(n)}, {int(round(d * 100))}%, {t}t) | {u:.3g}/s | "
@@ -291,6 +301,9 @@ def main(out):
     if worst_large is not None:
         p(f"| run file overhead <= {TARGET_WRITE_OVERHEAD:.0f}% (worst at N >= 1e6) | {worst_large:+.0f} % | "
           f"{'yes' if worst_large <= TARGET_WRITE_OVERHEAD else 'no'} |")
+    for d, (n, ov) in sorted(at_largest.items()):
+        p(f"| run file overhead <= {TARGET_WRITE_OVERHEAD:.0f}% at N {fmt_n(n)}, {int(round(d * 100))}% | {ov:+.0f} % | "
+          f"{'yes' if ov <= TARGET_WRITE_OVERHEAD else 'no'} |")
     for (what, t), b in sorted(bytes_big.items()):
         if what in ("event", "sweep"):
             p(f"| {what} {t}t <= {TARGET_BYTES:.0f} B/neuron (2-D, largest N) | {b:.2f} B | "
