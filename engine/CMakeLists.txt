@@ -2,6 +2,7 @@ add_library(wenn_engine
   src/shape.cpp
   src/neighbourhood.cpp
   src/execution.cpp
+  src/buffer.cpp
   src/run_file.cpp
   src/replay.cpp
 )

@@ -1,5 +1,6 @@
 #include "wenn/engine/run_file.hpp"
 
+#include "wenn/engine/buffer.hpp"
 #include "wenn/engine/errors.hpp"
 
 #include "hdf5_detail.hpp"
@@ -140,10 +141,6 @@ void close_checked(handle& h, const char* what) {
 
 // --- buffers -----------------------------------------------------------------------------
 
-constexpr std::size_t huge_page = std::size_t{2} << 20;
-// From this size on a buffer gets huge pages (rounded up): zeroing one 2 MiB page costs
-// less than faulting in 64 small ones.
-constexpr std::size_t huge_from = std::size_t{256} << 10;
 // What the caller's thread hands the writer thread at a time: one stream chunk of 2^19
 // int64 wavefront entries, or one block of an equilibrium array.
 constexpr std::size_t buffer_bytes = std::size_t{4} << 20;
@@ -155,69 +152,6 @@ constexpr std::size_t pool_max = queue_limit_bytes / buffer_bytes;
 // Full-size buffers in circulation before the caller waits for one to come back rather
 // than fault in a new one; the writer thread faults them in ahead of a large field.
 constexpr std::size_t pool_target = 8;
-
-// A byte buffer. Large ones are mapped on 2 MiB-aligned transparent huge pages: where
-// page faults are dear (a VM), every 4 KiB page costs one on first touch and about as
-// much again the first time the kernel reads it in write(); a huge page costs one.
-class byte_buffer {
-public:
-  byte_buffer() = default;
-  explicit byte_buffer(std::size_t bytes) : size_(bytes) {
-    if (bytes < huge_from) {
-      p_ = static_cast<std::byte*>(::operator new(std::max<std::size_t>(bytes, 1)));
-      return;
-    }
-    mapped_ = (bytes + huge_page - 1) / huge_page * huge_page;
-    void* m = ::mmap(nullptr, mapped_ + huge_page, PROT_READ | PROT_WRITE,
-                     MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (m == MAP_FAILED) throw std::bad_alloc();
-    auto* base = static_cast<std::byte*>(m);
-    const auto misalign = reinterpret_cast<std::uintptr_t>(base) % huge_page;
-    const std::size_t head = misalign ? huge_page - misalign : 0;
-    if (head) ::munmap(base, head);
-    ::munmap(base + head + mapped_, huge_page - head);
-    p_ = base + head;
-    ::madvise(p_, mapped_, MADV_HUGEPAGE); // a hint: without it, ordinary pages
-  }
-  byte_buffer(byte_buffer&& o) noexcept
-      : p_(std::exchange(o.p_, nullptr)), size_(std::exchange(o.size_, 0)),
-        mapped_(std::exchange(o.mapped_, 0)) {}
-  byte_buffer& operator=(byte_buffer&& o) noexcept {
-    if (this != &o) {
-      reset();
-      p_ = std::exchange(o.p_, nullptr);
-      size_ = std::exchange(o.size_, 0);
-      mapped_ = std::exchange(o.mapped_, 0);
-    }
-    return *this;
-  }
-  byte_buffer(const byte_buffer&) = delete;
-  byte_buffer& operator=(const byte_buffer&) = delete;
-  ~byte_buffer() { reset(); }
-
-  void reset() noexcept {
-    if (!p_) return;
-    if (mapped_)
-      ::munmap(p_, mapped_);
-    else
-      ::operator delete(p_);
-    p_ = nullptr;
-    size_ = mapped_ = 0;
-  }
-  std::byte* data() const { return p_; }
-  std::size_t size() const { return size_; }
-  explicit operator bool() const { return p_ != nullptr; }
-
-  /// Faults the pages in, here rather than where the buffer is first filled. A write per
-  /// page: fresh anonymous memory is zero already, and a read would map the zero page.
-  void fault_in() {
-    for (std::size_t off = 0; off < size_; off += 4096) p_[off] = std::byte{0};
-  }
-
-private:
-  std::byte* p_ = nullptr;
-  std::size_t size_ = 0, mapped_ = 0;
-};
 
 // --- occupancy, one bit a neuron ------------------------------------------------------
 
@@ -670,7 +604,7 @@ struct run_file_writer::impl {
   writer_thread worker;
 
   const std::byte* zero_buffer() {
-    static_assert(buffer_bytes >= huge_from, "mapped, hence zero from the start");
+    static_assert(buffer_bytes >= byte_buffer::mapped_from, "mapped, hence zero from the start");
     if (!zeros) {
       zeros = byte_buffer(buffer_bytes);
       zeros.fault_in();

@@ -8,6 +8,7 @@
 //          emulation, Figure 3.3): O(N).
 // A run starts from the field's current state and goes until equilibrium (the first
 // cycle in which no neuron turns active), a cycle budget, or cancellation.
+#include "wenn/engine/buffer.hpp"
 #include "wenn/engine/execution.hpp"
 #include "wenn/engine/field.hpp"
 #include "wenn/engine/recorder.hpp"
@@ -273,9 +274,13 @@ public:
     // this cycle"; "on a border or a wrap", its neighbours not i + delta, precomputed so
     // that no neuron needs a division) and a copy of its two inputs, which a run never
     // changes. One array instead of three: at large N each array a neuron reads is one
-    // more cache miss. Left uninitialised by new[]: the loop writes every cell.
-    cells_.reset(new cell[static_cast<std::size_t>(N)]);
-    cell* cl = cells_.get();
+    // more cache miss. On huge pages (byte_buffer): faulting in 3 B/neuron of small pages
+    // was a sixth of a 1.6e7-neuron run here. The loop below writes every cell.
+    cell_memory_ = byte_buffer(static_cast<std::size_t>(N) * sizeof(cell));
+    cells_ = std::uninitialized_default_construct_n(reinterpret_cast<cell*>(cell_memory_.data()),
+                                                    static_cast<std::size_t>(N)) -
+             static_cast<std::size_t>(N);
+    cell* cl = cells_;
     parts_.resize(static_cast<std::size_t>(std::max(1, ctx.threads())));
     for (auto& pt : parts_) pt.resize(n);
     deferred_.resize(static_cast<std::size_t>(n));
@@ -441,7 +446,7 @@ private:
     std::array<index_t, max_rank> cbuf{};
     const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(f_.geometry().rank()));
     const A* x = f_.activation().data();
-    cell* cl = cells_.get();
+    cell* cl = cells_;
     for (std::size_t r = 0; r < pt.count[0]; ++r) {
       const index_t i = pt.list[0][r];
       cl[i].mark |= seen_mark;
@@ -481,7 +486,7 @@ private:
     std::array<index_t, max_rank> cbuf{};
     const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(f_.geometry().rank()));
     const A* x = f_.activation().data();
-    cell* cl = cells_.get();
+    cell* cl = cells_;
     for (std::size_t b = 0; b < blocks; ++b)
       for (const auto& [j, s] : parts_[b].left) {
         if (cl[j].mark & (frozen_mark | seen_mark)) continue;
@@ -511,7 +516,7 @@ private:
     const index_t* wave = wave_.data();
     const A* x = f_.activation().data();
     const W* w = f_.weights().data();
-    cell* cl = cells_.get();
+    cell* cl = cells_;
     const bool pf = prefetch_;
     part& pt = parts_[b];
     pt.left.clear();
@@ -593,7 +598,7 @@ private:
 
   void apply_slot(std::size_t us, std::size_t blocks) {
     A* xs = f_.activation().data();
-    cell* cl = cells_.get();
+    cell* cl = cells_;
     index_t* out = lists_[us].data();
     std::size_t k = 0;
     auto one = [&](index_t j, A xn) {
@@ -673,7 +678,8 @@ private:
 
   field<M>& f_;
   const execution_context& ctx_;
-  std::unique_ptr<cell[]> cells_;
+  byte_buffer cell_memory_;
+  cell* cells_ = nullptr; ///< N cells in cell_memory_
   std::vector<part> parts_;
   std::vector<std::vector<std::pair<index_t, A>>> deferred_; ///< per slot, evaluated
   std::vector<index_t> bounds_;     ///< per block: the index its wavefront stretch starts at
