@@ -5,8 +5,30 @@
 // bench/SCALING.md), and a huge page costs one fault instead of 512.
 #include <cstddef>
 #include <cstdint>
+#include <new>
 
 namespace wenn {
+
+/// bytes of fresh, zero-filled memory on 2 MiB-aligned huge pages (rounded up); throws
+/// std::bad_alloc. Give it back with unmap_huge(p, the same bytes).
+std::byte* map_huge(std::size_t bytes);
+void unmap_huge(std::byte* p, std::size_t bytes) noexcept;
+
+/// A std::allocator that puts allocations of byte_buffer::mapped_from bytes or more on
+/// huge pages: the field's arrays, 10 B/neuron, cost a page fault per 4 KiB otherwise.
+template <class T>
+struct huge_allocator {
+  using value_type = T;
+  huge_allocator() = default;
+  template <class U>
+  huge_allocator(const huge_allocator<U>&) noexcept {}
+  T* allocate(std::size_t n);
+  void deallocate(T* p, std::size_t n) noexcept;
+  template <class U>
+  bool operator==(const huge_allocator<U>&) const noexcept {
+    return true;
+  }
+};
 
 class byte_buffer {
 public:
@@ -36,5 +58,22 @@ private:
   std::byte* p_ = nullptr;
   std::size_t size_ = 0, mapped_ = 0;
 };
+
+template <class T>
+T* huge_allocator<T>::allocate(std::size_t n) {
+  if (n > std::size_t(-1) / sizeof(T)) throw std::bad_alloc();
+  const std::size_t bytes = n * sizeof(T);
+  if (bytes < byte_buffer::mapped_from) return static_cast<T*>(::operator new(bytes));
+  return reinterpret_cast<T*>(map_huge(bytes));
+}
+
+template <class T>
+void huge_allocator<T>::deallocate(T* p, std::size_t n) noexcept {
+  const std::size_t bytes = n * sizeof(T);
+  if (bytes < byte_buffer::mapped_from)
+    ::operator delete(p);
+  else
+    unmap_huge(reinterpret_cast<std::byte*>(p), bytes);
+}
 
 } // namespace wenn

@@ -2,6 +2,7 @@
 // The field: one neuron per grid cell, each holding its literal state (eq. 3.1-3.5):
 // activation x_i, weight vector w_i over its n neighbourhood slots, and its external
 // inhibitory and excitatory inputs. Stored as structure of arrays, C-order.
+#include "wenn/engine/buffer.hpp"
 #include "wenn/engine/errors.hpp"
 #include "wenn/engine/neighbourhood.hpp"
 #include "wenn/engine/neuron_model.hpp"
@@ -13,6 +14,10 @@
 #include <vector>
 
 namespace wenn {
+
+/// The storage of a field's per-neuron arrays: on huge pages once they are large.
+template <class T>
+using field_array = std::vector<T, huge_allocator<T>>;
 
 template <neuron_model M>
 class field {
@@ -52,7 +57,7 @@ public:
   }
   /// Exchanges the activation array with another of the same size: the sweep's double
   /// buffer flips without copying.
-  void swap_activation(std::vector<activation_type>& other) {
+  void swap_activation(field_array<activation_type>& other) {
     if (other.size() != x_.size()) throw logic_error("swap_activation: size mismatch");
     x_.swap(other);
   }
@@ -74,10 +79,10 @@ public:
 private:
   shape shape_;
   neighbourhood hood_;
-  std::vector<activation_type> x_;
-  std::vector<weight_type> w_;
-  std::vector<input_type> alpha_;
-  std::vector<input_type> beta_;
+  field_array<activation_type> x_;
+  field_array<weight_type> w_;
+  field_array<input_type> alpha_;
+  field_array<input_type> beta_;
 };
 
 } // namespace wenn

@@ -223,7 +223,7 @@ public:
 private:
   field<M>& f_;
   const execution_context& ctx_;
-  std::vector<A> next_;
+  field_array<A> next_;
   std::size_t blocks_ = 1;
   index_t block_len_ = 0;
   std::vector<std::vector<index_t>> found_;
