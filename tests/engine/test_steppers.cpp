@@ -134,6 +134,15 @@ outcome simulate(const random_case& c, stepper_mode mode, int threads, index_t m
   return o;
 }
 
+// The same run, bit for bit: activations, weights, and every wavefront in order.
+void assert_same_run(const outcome& got, const outcome& want) {
+  ASSERT_EQ(got.x, want.x);
+  ASSERT_EQ(got.w, want.w);
+  ASSERT_EQ(got.neurons, want.neurons);
+  ASSERT_EQ(got.offsets, want.offsets);
+  ASSERT_EQ(got.result.wavefronts, want.result.wavefronts);
+}
+
 void expect_equals_bfs(const random_case& c, const outcome& o) {
   const auto dist = bfs(c);
   index_t max_d = -1;
@@ -196,11 +205,7 @@ void check_family(int rank, bool periodic, std::uint64_t seed, int cases) {
         for (const int threads : {1, 2}) {
           SCOPED_TRACE(std::string(to_string(mode)) + " threads=" + std::to_string(threads));
           const outcome o = simulate(c, mode, threads);
-          ASSERT_EQ(o.x, ref.x);
-          ASSERT_EQ(o.w, ref.w);
-          ASSERT_EQ(o.neurons, ref.neurons);
-          ASSERT_EQ(o.offsets, ref.offsets);
-          ASSERT_EQ(o.result.wavefronts, ref.result.wavefronts);
+          ASSERT_NO_FATAL_FAILURE(assert_same_run(o, ref));
         }
     }
   }
@@ -242,10 +247,7 @@ TEST(steppers, large_field_parallel_paths_agree) {
   for (const auto mode : {stepper_mode::sweep, stepper_mode::event})
     for (const int threads : {1, 2}) {
       const outcome o = simulate(c, mode, threads);
-      ASSERT_EQ(o.x, ref.x);
-      ASSERT_EQ(o.w, ref.w);
-      ASSERT_EQ(o.neurons, ref.neurons);
-      ASSERT_EQ(o.offsets, ref.offsets);
+      ASSERT_NO_FATAL_FAILURE(assert_same_run(o, ref));
     }
 }
 
@@ -287,10 +289,7 @@ TEST(steppers, event_parallel_search_equals_serial_and_bfs) {
     ASSERT_GE(longest, 2048u) << "the case does not reach the parallel search";
     for (const int threads : {2, 3}) {
       const outcome o = simulate(c, stepper_mode::event, threads);
-      ASSERT_EQ(o.x, ref.x);
-      ASSERT_EQ(o.w, ref.w);
-      ASSERT_EQ(o.neurons, ref.neurons);
-      ASSERT_EQ(o.offsets, ref.offsets);
+      ASSERT_NO_FATAL_FAILURE(assert_same_run(o, ref));
       ASSERT_EQ(o.result.neuron_updates, ref.result.neuron_updates);
     }
   }
@@ -323,10 +322,7 @@ TEST(steppers, run_kernel_equals_scalar_update_on_long_rows) {
         expect_equals_bfs(c, scalar);
         for (const int threads : {1, 2}) {
           const outcome kern = simulate(c, stepper_mode::sweep, threads);
-          ASSERT_EQ(kern.x, scalar.x);
-          ASSERT_EQ(kern.w, scalar.w);
-          ASSERT_EQ(kern.neurons, scalar.neurons);
-          ASSERT_EQ(kern.offsets, scalar.offsets);
+          ASSERT_NO_FATAL_FAILURE(assert_same_run(kern, scalar));
         }
       }
 }
