@@ -14,11 +14,15 @@
 
 // Boost 1.74's is_valid trips GCC 12's -Wmaybe-uninitialized inside its rescale policy
 // (a false positive in Boost's own code); silenced for Boost's lines only.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/register/point.hpp>
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 
 #include <algorithm>
 #include <array>

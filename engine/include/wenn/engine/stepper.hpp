@@ -192,7 +192,7 @@ public:
           std::size_t k = 0;
           for (index_t q = i; q < i + run_len; ++q) {
             out[k] = q;
-            k += static_cast<std::size_t>(!M::is_active(xo[q]) & M::is_active(xn[q]));
+            k += static_cast<std::size_t>(int{!M::is_active(xo[q])} & int{M::is_active(xn[q])});
           }
           found.resize(at + k);
           i += run_len;
