@@ -112,6 +112,22 @@ inline bool outer_interior(const shape& sh, std::span<const index_t> c) {
 
 inline constexpr int max_rank = 16;
 
+/// The passes over every neuron that a run makes besides its cycles go in chunks of
+/// 2^20 neurons, in parallel: chunks_of(n) of them.
+inline constexpr index_t chunk_neurons = index_t{1} << 20;
+inline std::size_t chunks_of(index_t n) {
+  return static_cast<std::size_t>((n + chunk_neurons - 1) / chunk_neurons);
+}
+
+/// body(b, i0, i1) for chunk b = [i0, i1) of [0, n), b in [0, chunks_of(n)), in parallel.
+template <class Body>
+void for_each_chunk(const execution_context& ctx, index_t n, Body&& body) {
+  ctx.for_each_block(chunks_of(n), [&](std::size_t b) {
+    const index_t i0 = static_cast<index_t>(b) * chunk_neurons;
+    body(b, i0, std::min(n, i0 + chunk_neurons));
+  });
+}
+
 } // namespace detail
 
 /// Runs the field f until a termination condition; see the file comment.
@@ -288,11 +304,8 @@ public:
     // First cycle: only excited inactive neurons can change (wavefront_local_model);
     // they go to part 0, slot 0, ascending. In parallel blocks: at 1.6e7 neurons this
     // pass, the first touch of the cells' pages, is a tenth of a whole run.
-    const index_t chunk = index_t{1} << 20;
-    const auto chunks = static_cast<std::size_t>((N + chunk - 1) / chunk);
-    std::vector<std::vector<index_t>> excited(chunks);
-    ctx.for_each_block(chunks, [&](std::size_t b) {
-      const index_t i0 = static_cast<index_t>(b) * chunk, i1 = std::min(N, i0 + chunk);
+    std::vector<std::vector<index_t>> excited(chunks_of(N));
+    for_each_chunk(ctx, N, [&](std::size_t b, index_t i0, index_t i1) {
       for (index_t i = i0; i < i1; ++i) {
         const bool frozen = M::frozen(x[i], alpha[i]);
         cl[i] = {static_cast<std::uint8_t>(frozen ? frozen_mark : 0), alpha[i], beta[i]};
@@ -374,7 +387,6 @@ private:
       seeded_ = false;
       evaluate_first<NN>();
       for (int s = 1; s < n; ++s) parts_[0].count[static_cast<std::size_t>(s)] = 0;
-      bounds_.assign({0, 0});
       for (auto& dl : deferred_) dl.clear();
     } else {
       blocks = find<NN>();
@@ -728,12 +740,9 @@ run_result run(field<M>& f, const execution_context& ctx, const run_options& opt
   if (f.geometry().rank() > detail::max_rank)
     throw input_error("fields of more than 16 dimensions are not supported");
   // Active neurons before the run, counted in parallel blocks: a pass over all of x.
-  const index_t chunk = index_t{1} << 20;
-  const auto chunks = static_cast<std::size_t>((f.size() + chunk - 1) / chunk);
-  std::vector<index_t> counts(chunks, 0);
+  std::vector<index_t> counts(detail::chunks_of(f.size()), 0);
   const auto x = f.activation();
-  ctx.for_each_block(chunks, [&](std::size_t b) {
-    const index_t i0 = static_cast<index_t>(b) * chunk, i1 = std::min(f.size(), i0 + chunk);
+  detail::for_each_chunk(ctx, f.size(), [&](std::size_t b, index_t i0, index_t i1) {
     index_t c = 0;
     for (index_t i = i0; i < i1; ++i) c += M::is_active(x[static_cast<std::size_t>(i)]) ? 1 : 0;
     counts[b] = c;
