@@ -155,6 +155,18 @@ private:
         const std::int32_t self = xi + alpha[i] > 0 ? gamma32 : 0;
         std::int32_t earlier = 0;
         std::int32_t drive = self + beta[i];
+        // Slot s with old weight w_old: returns the new weight and adds slot s's terms.
+        auto slot = [&](int s, std::int32_t w_old) {
+          const std::int32_t xs = nb[s][i];
+          // V_k of eq. 3.12: x_ik, inhibited once an earlier slot is active
+          const std::int32_t v = s == 0 ? xs : xs + (earlier > 0 ? gamma32 : 0);
+          // eq. 3.10: w += U(I(x_i + alpha_i) + V_k)
+          const std::int32_t wk = w_old + (self + v > 0 ? 1 : 0);
+          // eq. 3.9: the propagatory term w_ji (x_j + 1)
+          drive += wk * (xs + 1);
+          earlier += xs;
+          return wk;
+        };
         if constexpr (packed) {
           // The N weights of neuron i as one word (byte s = slot s): one lane per neuron
           // where N separate byte loads would not vectorise.
@@ -162,27 +174,13 @@ private:
           std::memcpy(&in, w + i * N, sizeof in);
           word out = 0;
           for (int s = 0; s < N; ++s) {
-            const std::int32_t xs = nb[s][i];
-            // V_k of eq. 3.12: x_ik, inhibited once an earlier slot is active
-            const std::int32_t v = s == 0 ? xs : xs + (earlier > 0 ? gamma32 : 0);
-            // eq. 3.10: w += U(I(x_i + alpha_i) + V_k)
-            const std::int32_t wk =
-                static_cast<std::int32_t>((in >> (8 * s)) & 0xff) + (self + v > 0 ? 1 : 0);
+            const std::int32_t wk = slot(s, static_cast<std::int32_t>((in >> (8 * s)) & 0xff));
             out |= static_cast<word>(wk & 0xff) << (8 * s);
-            // eq. 3.9: the propagatory term w_ji (x_j + 1)
-            drive += wk * (xs + 1);
-            earlier += xs;
           }
           std::memcpy(wbuf + q * N, &out, sizeof out);
         } else {
-          for (int s = 0; s < N; ++s) {
-            const std::int32_t xs = nb[s][i];
-            const std::int32_t v = s == 0 ? xs : xs + (earlier > 0 ? gamma32 : 0); // eq. 3.12
-            const std::int32_t wk = w[i * N + s] + (self + v > 0 ? 1 : 0);         // eq. 3.10
-            wbuf[q * N + s] = static_cast<std::uint8_t>(wk);
-            drive += wk * (xs + 1); // eq. 3.9
-            earlier += xs;
-          }
+          for (int s = 0; s < N; ++s)
+            wbuf[q * N + s] = static_cast<std::uint8_t>(slot(s, w[i * N + s]));
         }
         // eq. 3.9: x_i + r(...)
         ybuf[q] = xi + (drive > 0 ? drive : 0);
