@@ -604,7 +604,7 @@ struct run_file_writer::impl {
   writer_thread worker;
 
   const std::byte* zero_buffer() {
-    static_assert(buffer_bytes >= byte_buffer::mapped_from, "mapped, hence zero from the start");
+    static_assert(buffer_bytes >= mapped_from, "mapped, hence zero from the start");
     if (!zeros) {
       zeros = byte_buffer(buffer_bytes);
       zeros.fault_in();
