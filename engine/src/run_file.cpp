@@ -119,18 +119,13 @@ handle create_dataset(hid_t parent, const char* name, hid_t type, std::span<cons
           H5Dclose};
 }
 
+// A small array written whole, contiguous (large ones go block by block, the occupancy
+// compressed: see create_field).
 template <class T>
-void dataset(hid_t parent, const char* name, std::span<const hsize_t> dims, const T* data,
-             bool compress) {
-  handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  const hsize_t total = product(dims);
-  if (compress && total > compress_above) {
-    const auto chunk = compressed_chunk(dims, sizeof(T));
-    H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
-    H5Pset_deflate(dcpl.get(), 1);
-  }
-  handle ds = create_dataset(parent, name, native<T>(), dims, dcpl.get());
-  if (total > 0) check(H5Dwrite(ds.get(), native<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
+void dataset(hid_t parent, const char* name, std::span<const hsize_t> dims, const T* data) {
+  handle ds = create_dataset(parent, name, native<T>(), dims, H5P_DEFAULT);
+  if (product(dims) > 0)
+    check(H5Dwrite(ds.get(), native<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
 }
 
 // Closes a dataset and reports a failure: closing is where HDF5 flushes what it cached
@@ -707,7 +702,7 @@ void run_file_writer::impl::create_field(field_state& st) {
     worker.add_idle([steps] { return (*steps)(); });
   } else {
     std::vector<std::uint8_t> scratch;
-    dataset<std::uint8_t>(g, "occupancy", st.dims, occupancy_bytes(st, 0, st.n, scratch), false);
+    dataset<std::uint8_t>(g, "occupancy", st.dims, occupancy_bytes(st, 0, st.n, scratch));
     st.occupancy.reset();
   }
   st.wavefronts = group(g, "wavefronts");
@@ -891,7 +886,7 @@ void run_file_writer::write_path(const std::string& robot, const std::string& ki
       [w, robot, kind, rows = std::vector<double>(xyz_rows.begin(), xyz_rows.end())](std::byte*) {
         handle g = open_or_create_group(w->file.get(), "paths/" + robot);
         const hsize_t dims[2] = {rows.size() / 3, 3};
-        dataset<double>(g.get(), kind.c_str(), dims, rows.data(), false);
+        dataset<double>(g.get(), kind.c_str(), dims, rows.data());
       });
 }
 
