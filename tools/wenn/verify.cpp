@@ -120,27 +120,24 @@ std::optional<std::string> first_difference(const field_data& d, const wavefront
       return msg;
     }
   }
-  for (std::size_t i = 0; i < x.size(); ++i)
-    if (x[i] != d.activation[i]) {
-      std::string msg = "activation of ";
-      msg += at(static_cast<index_t>(i));
-      msg += ": expected ";
-      msg += std::to_string(x[i]);
-      msg += ", found ";
-      msg += std::to_string(d.activation[i]);
-      return msg;
-    }
-  for (std::size_t i = 0; i < w.size(); ++i)
-    if (w[i] != d.weights[i]) {
-      std::string msg = "weights (adapted slot) of ";
-      msg += at(static_cast<index_t>(i));
-      msg += ": expected ";
-      msg += std::to_string(w[i]);
-      msg += ", found ";
-      msg += std::to_string(d.weights[i]);
-      return msg;
-    }
-  return std::nullopt;
+  // The first neuron where an equilibrium array differs, as "<what> of <neuron>: ...".
+  auto array_difference = [&](const char* what, const auto& expected,
+                              const auto& found) -> std::optional<std::string> {
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      if (expected[i] != found[i]) {
+        std::string msg = what;
+        msg += " of ";
+        msg += at(static_cast<index_t>(i));
+        msg += ": expected ";
+        msg += std::to_string(expected[i]);
+        msg += ", found ";
+        msg += std::to_string(found[i]);
+        return msg;
+      }
+    return std::nullopt;
+  };
+  if (auto diff = array_difference("activation", x, d.activation)) return diff;
+  return array_difference("weights (adapted slot)", w, d.weights);
 }
 
 // Simulates one field again and compares; returns the exit code.
