@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -115,9 +116,11 @@ struct outcome {
 };
 
 outcome simulate(const random_case& c, stepper_mode mode, int threads, index_t max_cycles = -1,
-                 kernel_choice kernel = kernel_choice::automatic) {
+                 kernel_choice kernel = kernel_choice::automatic,
+                 const std::function<void(sapf::sapf_field&)>& prepare = {}) {
   sapf::sapf_field f(shape(c.dims, c.periodic), c.k);
   sapf::map_cspace(f, c.occupancy, c.goal);
+  if (prepare) prepare(f);
   const execution_context ctx(threads);
   wavefront_log log;
   run_options opt;
@@ -396,4 +399,171 @@ TEST(steppers, adapted_slots_equals_adapted_slot) {
     f.weights_of(f.size() / 2)[n - 1] = 1;
     EXPECT_THROW(adapted_slots(f), logic_error) << "n " << n;
   }
+}
+
+// Inputs other than 0 and 1: obstacles and some free neurons inhibited by 1 .. 255, the
+// goal and two more neurons excited by 1 .. 200. The event stepper reads an input only
+// where its one-byte cell says it is non-zero; the sweep reads every input. Both must
+// give the same run, bit for bit, in 2-D and 3-D at every K (n up to 26, where most
+// adapted slots are past what a weight code holds).
+TEST(steppers, event_equals_sweep_with_non_unit_inputs) {
+  std::mt19937_64 rng(4242);
+  for (const int rank : {2, 3})
+    for (int t = 0; t < 6; ++t)
+      for (int k = 1; k <= rank; ++k) {
+        const random_case c = make_case(rng, rank, t % 2 == 1, k);
+        SCOPED_TRACE(c.name);
+        const std::uint64_t seed = rng();
+        auto prepare = [&](sapf::sapf_field& f) {
+          std::mt19937_64 r(seed);
+          auto alpha = f.inhibitory();
+          auto beta = f.excitatory();
+          for (std::size_t i = 0; i < alpha.size(); ++i)
+            if (alpha[i] != 0 || r() % 20 == 0) alpha[i] = static_cast<sapf::input>(1 + r() % 255);
+          alpha[static_cast<std::size_t>(c.goal)] = 0;
+          beta[static_cast<std::size_t>(c.goal)] = static_cast<sapf::input>(1 + r() % 200);
+          for (int e = 0; e < 2; ++e) {
+            const std::size_t i = r() % beta.size();
+            if (alpha[i] == 0) beta[i] = static_cast<sapf::input>(1 + r() % 200);
+          }
+        };
+        const outcome ref = simulate(c, stepper_mode::sweep, 1, -1, kernel_choice::scalar, prepare);
+        for (const int threads : {1, 2}) {
+          const outcome o =
+              simulate(c, stepper_mode::event, threads, -1, kernel_choice::automatic, prepare);
+          ASSERT_NO_FATAL_FAILURE(assert_same_run(o, ref));
+        }
+      }
+}
+
+// A run stopped by its cycle budget and then run again to equilibrium on the same field
+// ends as one uninterrupted run, and the two runs' wavefronts are its wavefronts. The
+// second run starts where the first stopped: with neurons active, and the neighbours
+// of the last wavefront still to evaluate.
+TEST(steppers, resumed_run_equals_one_run) {
+  std::mt19937_64 rng(808);
+  for (const int rank : {2, 3})
+    for (int t = 0; t < 8; ++t) {
+      const random_case c = make_case(rng, rank, t % 2 == 1, 1 + t % rank);
+      SCOPED_TRACE(c.name);
+      const outcome whole = simulate(c, stepper_mode::sweep, 1);
+      const index_t budget = 1 + static_cast<index_t>(rng() % 6);
+      for (const auto mode : {stepper_mode::sweep, stepper_mode::event})
+        for (const int threads : {1, 2}) {
+          SCOPED_TRACE(std::string(to_string(mode)) + " threads=" + std::to_string(threads) +
+                       " budget=" + std::to_string(budget));
+          sapf::sapf_field f(shape(c.dims, c.periodic), c.k);
+          sapf::map_cspace(f, c.occupancy, c.goal);
+          const execution_context ctx(threads);
+          wavefront_log first, second;
+          run_options opt;
+          opt.mode = mode;
+          opt.sink = &first;
+          opt.max_cycles = budget;
+          const run_result r1 = run(f, ctx, opt);
+          opt.sink = &second;
+          opt.max_cycles = -1;
+          const run_result r2 = run(f, ctx, opt);
+          EXPECT_EQ(r2.status, run_status::equilibrium);
+          EXPECT_EQ(r1.wavefronts + r2.wavefronts, whole.result.wavefronts);
+          EXPECT_EQ(r2.active, whole.result.active);
+          ASSERT_TRUE(std::equal(f.activation().begin(), f.activation().end(), whole.x.begin()));
+          ASSERT_TRUE(std::equal(f.weights().begin(), f.weights().end(), whole.w.begin()));
+          std::vector<index_t> neurons(first.neurons().begin(), first.neurons().end());
+          neurons.insert(neurons.end(), second.neurons().begin(), second.neurons().end());
+          ASSERT_EQ(neurons, whole.neurons);
+        }
+    }
+}
+
+namespace {
+
+// A wavefront-local model unlike SAPF, to reach the event stepper's paths that SAPF never
+// takes: every active neighbour's weight grows by 1 .. 3 (several non-zero weights, and
+// weights other than 1); the weights a neuron starts with count once a neighbour is
+// active (non-zero weights on neurons the run has not reached); and an inhibitory input
+// below 200 does not freeze a neuron but adds to its activation (the value of an input
+// on a neuron the stepper evaluates).
+struct spreading_model {
+  using activation_type = std::int32_t;
+  using weight_type = std::uint8_t;
+  using input_type = std::uint8_t;
+  static constexpr bool wavefront_local = true;
+  static constexpr bool is_active(std::int32_t x) { return x > 0; }
+  static constexpr bool frozen(std::int32_t x, std::uint8_t alpha) { return x > 0 || alpha >= 200; }
+  static std::int32_t update(std::int32_t x, std::uint8_t* w, std::span<const std::int32_t> X,
+                             std::uint8_t alpha, std::uint8_t beta) {
+    if (frozen(x, alpha)) return x;
+    std::int32_t best = 0;
+    for (std::size_t s = 0; s < X.size(); ++s)
+      if (X[s] > 0) {
+        w[s] = static_cast<std::uint8_t>(w[s] + 1 + s % 3);
+        best = std::max(best, X[s] + w[s]);
+      }
+    return x + beta + (best > 0 ? best + alpha : 0);
+  }
+};
+
+} // namespace
+
+// The event stepper equals the sweep on spreading_model from random weights: on small
+// random fields, and on one whose wavefronts are long enough for the parallel search.
+TEST(steppers, event_equals_sweep_for_a_model_with_many_weights) {
+  std::mt19937_64 rng(31337);
+  auto one = [&](const random_case& c, std::initializer_list<int> threads,
+                 std::size_t longest_at_least) {
+    SCOPED_TRACE(c.name);
+    const std::uint64_t seed = rng();
+    auto go = [&](stepper_mode mode, int th, std::vector<std::int32_t>& x,
+                  std::vector<std::uint8_t>& w, std::vector<index_t>& wave, std::size_t& longest) {
+      field<spreading_model> f(shape(c.dims, c.periodic), c.k);
+      std::mt19937_64 r(seed);
+      auto alpha = f.inhibitory();
+      for (std::size_t i = 0; i < alpha.size(); ++i)
+        alpha[i] = static_cast<std::uint8_t>(c.occupancy[i] ? 200 + r() % 56
+                                                            : (r() % 3 == 0 ? r() % 200 : 0));
+      f.excitatory()[static_cast<std::size_t>(c.goal)] = static_cast<std::uint8_t>(1 + r() % 9);
+      for (auto& v : f.weights()) v = r() % 4 == 0 ? static_cast<std::uint8_t>(1 + r() % 3) : 0;
+      const execution_context ctx(th);
+      wavefront_log log;
+      run_options opt;
+      opt.mode = mode;
+      opt.sink = &log;
+      const run_result res = run(f, ctx, opt);
+      EXPECT_EQ(res.status, run_status::equilibrium);
+      x.assign(f.activation().begin(), f.activation().end());
+      w.assign(f.weights().begin(), f.weights().end());
+      wave.assign(log.neurons().begin(), log.neurons().end());
+      const auto off = log.offsets();
+      longest = 0;
+      for (std::size_t q = 0; q + 1 < off.size(); ++q)
+        longest = std::max(longest, static_cast<std::size_t>(off[q + 1] - off[q]));
+    };
+    std::vector<std::int32_t> rx, x;
+    std::vector<std::uint8_t> rw, w;
+    std::vector<index_t> rwave, wave;
+    std::size_t longest = 0;
+    go(stepper_mode::sweep, 1, rx, rw, rwave, longest);
+    ASSERT_GT(rwave.size(), 1u);
+    ASSERT_GE(longest, longest_at_least) << "the case does not reach the parallel search";
+    for (const int th : threads) {
+      go(stepper_mode::event, th, x, w, wave, longest);
+      ASSERT_EQ(x, rx) << "threads " << th;
+      ASSERT_EQ(w, rw) << "threads " << th;
+      ASSERT_EQ(wave, rwave) << "threads " << th;
+    }
+  };
+  for (const int rank : {2, 3})
+    for (int t = 0; t < 6; ++t) one(make_case(rng, rank, t % 2 == 1, 1 + t % rank), {1, 2}, 0);
+  random_case big;
+  big.dims = {700, 650};
+  big.periodic = {false, false};
+  big.k = 2;
+  big.occupancy.resize(700 * 650);
+  std::bernoulli_distribution wall(0.1);
+  for (auto& o : big.occupancy) o = wall(rng) ? 1 : 0;
+  big.goal = 350 * 650 + 300;
+  big.occupancy[static_cast<std::size_t>(big.goal)] = 0;
+  big.name = "2-D 700 650 K=2";
+  one(big, {1, 2, 3}, 2048);
 }

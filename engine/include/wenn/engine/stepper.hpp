@@ -279,42 +279,82 @@ public:
   using W = typename M::weight_type;
   using I = typename M::input_type;
 
-  event_stepper(field<M>& f, const execution_context& ctx) : f_(f), ctx_(ctx) {
+  /// resumed: some neurons are active already (a run that stopped on its cycle budget,
+  /// say), so the first cycle must also evaluate the neighbours of active neurons.
+  event_stepper(field<M>& f, const execution_context& ctx, bool resumed)
+      : f_(f), ctx_(ctx), alpha_(f.inhibitory().data()), beta_(f.excitatory().data()) {
     const index_t N = f.size();
     const A* x = f.activation().data();
-    const I* alpha = f.inhibitory().data();
-    const I* beta = f.excitatory().data();
+    const I* alpha = alpha_;
+    const I* beta = beta_;
+    const W* w = f.weights().data();
     const int n = f.connectivity();
-    // One cell per neuron holds all the stepper asks of a neuron besides x and w: the
-    // marks (frozen, by M::frozen, kept up to date as neurons change; "found already
-    // this cycle"; "on a border or a wrap", its neighbours not i + delta, precomputed so
-    // that no neuron needs a division) and a copy of its two inputs, which a run never
-    // changes. One array instead of three: at large N each array a neuron reads is one
-    // more cache miss. On huge pages (byte_buffer): faulting in 3 B/neuron of small pages
-    // was a sixth of a 1.6e7-neuron run here. The loop below writes every cell.
-    cell_memory_ = byte_buffer(static_cast<std::size_t>(N) * sizeof(cell));
-    cells_ = std::uninitialized_default_construct_n(reinterpret_cast<cell*>(cell_memory_.data()),
-                                                    static_cast<std::size_t>(N)) -
-             static_cast<std::size_t>(N);
-    cell* cl = cells_;
+    // One byte per neuron holds all the stepper asks of a neuron besides x: the marks
+    // (frozen, by M::frozen, kept up to date as neurons change; "found already this
+    // cycle"; "on a border or a wrap", its neighbours not i + delta, precomputed so that
+    // no neuron needs a division), whether each input is non-zero (the values are read
+    // only then: at the goal, or on an obstacle that is not frozen), and the neuron's
+    // weights while the run changes them (weight codes, below). At large N every array
+    // a neuron reads is one more cache miss, and the wavefront's working set decides
+    // whether the last cycle's lines are still cached: one byte here against 4 of w and
+    // 3 of the earlier cell took the search from 11 to 5 bytes a neuron, the BFS's 5.
+    // On huge pages (byte_buffer): faulting in small pages was a sixth of a 1.6e7-neuron
+    // run here. The loop below writes every cell.
+    cell_memory_ = byte_buffer(static_cast<std::size_t>(N));
+    cells_ = reinterpret_cast<std::uint8_t*>(cell_memory_.data());
+    std::uint8_t* cl = cells_;
     parts_.resize(static_cast<std::size_t>(std::max(1, ctx.threads())));
     for (auto& pt : parts_) pt.resize(n);
     deferred_.resize(static_cast<std::size_t>(n));
-    lists_.resize(static_cast<std::size_t>(n));
-    // First cycle: only excited inactive neurons can change (wavefront_local_model);
-    // they go to part 0, slot 0, ascending. In parallel blocks: at 1.6e7 neurons this
-    // pass, the first touch of the cells' pages, is a tenth of a whole run.
-    std::vector<std::vector<index_t>> excited(chunks_of(N));
+    // First cycle: only inactive neurons that are excited or next to an active one can
+    // change (wavefront_local_model: in a fresh field, the excited ones); they go to
+    // part 0, slot 0, ascending. In parallel blocks: at 1.6e7 neurons this pass, the
+    // first touch of the cells' pages, is a tenth of a whole run.
+    std::vector<std::vector<index_t>> first_lists(chunks_of(N));
     for_each_chunk(ctx, N, [&](std::size_t b, index_t i0, index_t i1) {
+      // All weights 0 in the chunk, as in a fresh field, is one pass without branches.
+      bool weighted = false;
+      for (index_t k = i0 * n; k < i1 * n; ++k) weighted |= w[k] != W{};
       for (index_t i = i0; i < i1; ++i) {
         const bool frozen = M::frozen(x[i], alpha[i]);
-        cl[i] = {static_cast<std::uint8_t>(frozen ? frozen_mark : 0), alpha[i], beta[i]};
-        if (beta[i] != I{} && !frozen) excited[b].push_back(i);
+        unsigned m = frozen ? frozen_mark : 0;
+        if (alpha[i] != I{}) m |= alpha_mark;
+        if (beta[i] != I{}) m |= beta_mark;
+        // Frozen neurons are never evaluated, and their weights stay as they are.
+        if (weighted && !frozen &&
+            !std::all_of(w + i * n, w + (i + 1) * n, [](W v) { return v == W{}; }))
+          m |= in_field << code_shift;
+        cl[i] = static_cast<std::uint8_t>(m);
+        if (!resumed && beta[i] != I{} && !frozen) first_lists[b].push_back(i);
       }
     });
-    auto& first = parts_[0].list[0];
-    for (const auto& e : excited) first.insert(first.end(), e.begin(), e.end());
     mark_borders();
+    if (resumed) {
+      const shape& sh = f.geometry();
+      const neighbourhood& hood = f.hood();
+      const index_t* d = hood.deltas().data();
+      for_each_chunk(ctx, N, [&](std::size_t b, index_t i0, index_t i1) {
+        std::array<index_t, max_rank> cbuf{};
+        const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
+        std::array<A, max_neighbours> nx{};
+        for (index_t i = i0; i < i1; ++i) {
+          const unsigned m = cl[i];
+          if (m & frozen_mark) continue;
+          bool next_to_active = false;
+          if (!(m & border_mark)) {
+            for (int s = 0; s < n; ++s) next_to_active |= M::is_active(x[i + d[s]]);
+          } else {
+            sh.coords(i, c);
+            gather<A>(sh, hood, f.activation(), i, c, false, nx.data());
+            for (int s = 0; s < n; ++s)
+              next_to_active |= M::is_active(nx[static_cast<std::size_t>(s)]);
+          }
+          if (next_to_active || (m & beta_mark)) first_lists[b].push_back(i);
+        }
+      });
+    }
+    auto& first = parts_[0].list[0];
+    for (const auto& e : first_lists) first.insert(first.end(), e.begin(), e.end());
     parts_[0].value[0].resize(first.size());
     parts_[0].count[0] = first.size();
     seeded_ = true;
@@ -341,8 +381,33 @@ public:
 
   index_t updates_per_cycle() const { return evaluated_; }
 
+  /// Writes the weights kept in codes into the field: run() ends with this, and the
+  /// destructor does it if run() did not get there (an exception from a sink).
+  void finish() {
+    if (finished_) return;
+    for_each_chunk(ctx_, f_.size(), [&](std::size_t, index_t i0, index_t i1) { flush(i0, i1); });
+    finished_ = true;
+  }
+
+  ~event_stepper() {
+    if (!finished_) flush(0, f_.size());
+  }
+
+  event_stepper(const event_stepper&) = delete;
+  event_stepper& operator=(const event_stepper&) = delete;
+
 private:
-  static constexpr std::uint8_t frozen_mark = 1, seen_mark = 2, border_mark = 4;
+  static constexpr unsigned frozen_mark = 1, seen_mark = 2, border_mark = 4, alpha_mark = 8,
+                            beta_mark = 16;
+  // Weight codes, the top three bits of a cell. A run changes the weights of the
+  // neurons it evaluates, and in the SAPF model eq. 3.10 makes exactly one of them 1
+  // where all were 0: the code keeps that in the cell, and w is written once, in
+  // order, when the run ends (finish), instead of a cache miss per neuron mid-run.
+  //   0           all weights 0, in the field as well;
+  //   1 .. 6      weight code - 1 is 1 and the others 0; the field still holds zeros;
+  //   in_field    anything else: the field holds the weights, read and written there.
+  static constexpr unsigned code_shift = 5, in_field = 7;
+  static constexpr unsigned code_mask = in_field << code_shift;
   // How many wavefront neurons ahead the search prefetches: at the sizes where it
   // matters a wavefront's neighbours are scattered over as many rows as the wavefront
   // is long, and each is a cache miss.
@@ -351,11 +416,6 @@ private:
   // a few microseconds, about a thousand neurons' worth.
   static constexpr std::size_t parallel_from = 2048;
 
-  struct cell {
-    std::uint8_t mark;
-    I alpha, beta;
-  };
-
   // What one block of the search found: per slot, the neurons and their new values,
   // ascending; and the neighbours it left to the serial pass (neuron, slot).
   struct part {
@@ -363,6 +423,7 @@ private:
     std::vector<std::vector<A>> value;
     std::array<std::size_t, max_neighbours> count{};
     std::vector<std::pair<index_t, int>> left;
+    std::vector<index_t> merged, spare; ///< its neurons that turned active, ascending
     void resize(int n) {
       list.resize(static_cast<std::size_t>(n));
       value.resize(static_cast<std::size_t>(n));
@@ -374,10 +435,10 @@ private:
   //            already (the thesis's list, Figure 3.3), one list per slot, and evaluate
   //            each as it is found. Nothing changes x during the search, so every neuron
   //            sees the activations of the cycle before, as in the sweep;
-  //   apply    the new activations, and keep per slot the neurons that turned active;
-  //   merge    those lists into the wavefront, ascending: within a slot the neighbour
-  //            of i is i + delta (or absent at a border), ascending in i like the
-  //            wavefront itself, so the lists are sorted unless a periodic axis wraps.
+  //   settle   the new activations, and the neurons that turned active merged per
+  //            block into one ascending list (settle), each block on its own thread;
+  //            then the seams' few neurons;
+  //   join     the blocks' lists and the seams' into the wavefront, in order.
   template <int NN>
   const std::vector<index_t>& cycle_n() {
     const int n = NN > 0 ? NN : f_.connectivity();
@@ -391,25 +452,38 @@ private:
     } else {
       blocks = find<NN>();
     }
-    apply(n, blocks);
-    std::size_t total = 0;
-    bool sorted = true;
+    std::size_t found = 0;
     for (int s = 0; s < n; ++s) {
       const auto us = static_cast<std::size_t>(s);
-      total += counts_[us];
-      if (wraps_)
-        sorted = sorted && std::is_sorted(lists_[us].data(), lists_[us].data() + counts_[us]);
+      found += deferred_[us].size();
+      for (std::size_t b = 0; b < blocks; ++b) found += parts_[b].count[us];
     }
+    evaluated_ = static_cast<index_t>(found);
+    if (blocks > 1)
+      ctx_.for_each_block(blocks, [&](std::size_t b) { settle(parts_[b], n); });
+    else
+      settle(parts_[0], n);
+    // The seams, serially: few neurons.
+    seam_.clear();
+    for (const auto& dl : deferred_)
+      for (const auto& [j, xn] : dl)
+        if (apply_one(j, xn)) seam_.push_back(j);
+    std::sort(seam_.begin(), seam_.end());
+    // The wavefront in order: the seam before block b lies below block b's own stretch,
+    // which lies below the seam after it (a periodic axis aside: then sorted).
+    std::size_t total = seam_.size();
+    for (std::size_t b = 0; b < blocks; ++b) total += parts_[b].merged.size();
     wave_.resize(total);
-    if (sorted && n <= 8) {
-      merge_lists(n, total);
-    } else {
-      index_t* o = wave_.data();
-      for (int s = 0; s < n; ++s)
-        o = std::copy_n(lists_[static_cast<std::size_t>(s)].data(),
-                        counts_[static_cast<std::size_t>(s)], o);
-      std::sort(wave_.begin(), wave_.end());
+    index_t* o = wave_.data();
+    auto q = seam_.begin();
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const index_t own_from = b == 0 ? std::numeric_limits<index_t>::min() : bounds_[b] + reach_;
+      for (; q != seam_.end() && *q < own_from; ++q) *o++ = *q;
+      o = std::copy(parts_[b].merged.begin(), parts_[b].merged.end(), o);
     }
+    std::copy(q, seam_.end(), o);
+    if (wraps_ && !std::is_sorted(wave_.begin(), wave_.end()))
+      std::sort(wave_.begin(), wave_.end());
     return wave_;
   }
 
@@ -423,7 +497,7 @@ private:
       for (index_t o = 0; o < outer; ++o)
         for (const index_t c : {index_t{0}, dim - 1}) {
           const index_t base = (o * dim + c) * stride;
-          for (index_t i = base; i < base + stride; ++i) cells_[i].mark |= border_mark;
+          for (index_t i = base; i < base + stride; ++i) cells_[i] |= border_mark;
         }
     }
   }
@@ -431,25 +505,63 @@ private:
   // i + delta clamped into the field: a prefetch address that is always valid.
   index_t clamp(index_t j) const { return std::min(std::max(j, index_t{0}), f_.size() - 1); }
 
+  // Neuron j's inputs: read from the field only where its cell says they are non-zero.
+  I alpha_of(index_t j, unsigned m) const { return (m & alpha_mark) ? alpha_[j] : I{}; }
+  I beta_of(index_t j, unsigned m) const { return (m & beta_mark) ? beta_[j] : I{}; }
+
   // One evaluation of neuron i against x (the activations of the cycle before): the
-  // model's update with w_i in place, a neuron's weights being its own.
+  // model's update (eq. 3.10, then 3.9 for SAPF) with w_i as its weight code gives it,
+  // and the weights it leaves back into the code, or into the field where no code fits.
   template <int NN>
-  A evaluate_one(index_t i, const A* x, const cell* cl, std::span<index_t> c) {
+  A evaluate_one(index_t i, const A* x, std::uint8_t* cl, std::span<index_t> c) {
     const neighbourhood& hood = f_.hood();
     const int n = NN > 0 ? NN : hood.size();
     constexpr std::size_t slots = NN > 0 ? std::size_t{NN} : std::size_t{max_neighbours};
     const index_t* d = hood.deltas().data();
+    const unsigned m = cl[i];
     std::array<A, slots> nx;
-    if (!(cl[i].mark & border_mark)) {
+    if (!(m & border_mark)) {
       for (int s = 0; s < n; ++s) nx[static_cast<std::size_t>(s)] = x[i + d[s]];
     } else {
       const shape& sh = f_.geometry();
       sh.coords(i, c);
       gather<A>(sh, hood, f_.activation(), i, c, false, nx.data());
     }
-    return M::update(x[i], f_.weights().data() + i * n,
-                     std::span<const A>(nx.data(), static_cast<std::size_t>(n)), cl[i].alpha,
-                     cl[i].beta);
+    W* wf = f_.weights().data() + i * n;
+    std::array<W, slots> w{};
+    const unsigned code = m >> code_shift;
+    if (code == in_field)
+      std::copy_n(wf, n, w.data());
+    else if (code != 0)
+      w[code - 1] = W{1};
+    const A xn =
+        M::update(x[i], w.data(), std::span<const A>(nx.data(), static_cast<std::size_t>(n)),
+                  alpha_of(i, m), beta_of(i, m));
+    unsigned next = 0, nonzero = 0;
+    bool one = true;
+    for (int s = 0; s < n; ++s) {
+      const W v = w[static_cast<std::size_t>(s)];
+      if (v == W{}) continue;
+      ++nonzero;
+      one = v == W{1};
+      next = static_cast<unsigned>(s) + 1;
+    }
+    if (code == in_field || nonzero > 1 || !one || next >= in_field) {
+      std::copy_n(w.data(), n, wf);
+      next = in_field;
+    }
+    cl[i] = static_cast<std::uint8_t>((m & ~code_mask) | (next << code_shift));
+    return xn;
+  }
+
+  // The weight codes of neurons [i0, i1) into the field (see finish).
+  void flush(index_t i0, index_t i1) noexcept {
+    const index_t n = f_.connectivity();
+    W* w = f_.weights().data();
+    for (index_t i = i0; i < i1; ++i) {
+      const unsigned code = cells_[i] >> code_shift;
+      if (code != 0 && code != in_field) w[i * n + code - 1] = W{1};
+    }
   }
 
   template <int NN>
@@ -458,10 +570,10 @@ private:
     std::array<index_t, max_rank> cbuf{};
     const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(f_.geometry().rank()));
     const A* x = f_.activation().data();
-    cell* cl = cells_;
+    std::uint8_t* cl = cells_;
     for (std::size_t r = 0; r < pt.count[0]; ++r) {
       const index_t i = pt.list[0][r];
-      cl[i].mark |= seen_mark;
+      cl[i] |= seen_mark;
       pt.value[0][r] = evaluate_one<NN>(i, x, cl, c);
     }
   }
@@ -492,25 +604,18 @@ private:
                        b + 1 == blocks ? highest : bounds_[b + 1] - reach_);
       });
     }
-    // The seams, serially and in block order: claim, evaluate, then sort per slot.
-    const int n = NN > 0 ? NN : f_.connectivity();
+    // The seams, serially and in block order: claim and evaluate.
     for (auto& dl : deferred_) dl.clear();
     std::array<index_t, max_rank> cbuf{};
     const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(f_.geometry().rank()));
     const A* x = f_.activation().data();
-    cell* cl = cells_;
+    std::uint8_t* cl = cells_;
     for (std::size_t b = 0; b < blocks; ++b)
       for (const auto& [j, s] : parts_[b].left) {
-        if (cl[j].mark & (frozen_mark | seen_mark)) continue;
-        cl[j].mark |= seen_mark;
+        if (cl[j] & (frozen_mark | seen_mark)) continue;
+        cl[j] |= seen_mark;
         deferred_[static_cast<std::size_t>(s)].push_back({j, evaluate_one<NN>(j, x, cl, c)});
       }
-    for (int s = 0; s < n; ++s) {
-      auto& dl = deferred_[static_cast<std::size_t>(s)];
-      if (dl.size() > 1)
-        std::sort(dl.begin(), dl.end(),
-                  [](const auto& p, const auto& q) { return p.first < q.first; });
-    }
     return blocks;
   }
 
@@ -527,8 +632,7 @@ private:
     const index_t* d = hood.deltas().data();
     const index_t* wave = wave_.data();
     const A* x = f_.activation().data();
-    const W* w = f_.weights().data();
-    cell* cl = cells_;
+    std::uint8_t* cl = cells_;
     const bool pf = prefetch_;
     part& pt = parts_[b];
     pt.left.clear();
@@ -549,26 +653,24 @@ private:
         pt.left.push_back({j, s});
         return;
       }
-      const std::uint8_t mj = cl[j].mark;
+      const unsigned mj = cl[j];
       if (mj & (frozen_mark | seen_mark)) return;
-      cl[j].mark = static_cast<std::uint8_t>(mj | seen_mark);
+      cl[j] = static_cast<std::uint8_t>(mj | seen_mark);
       *val[us]++ = evaluate_one<NN>(j, x, cl, c);
       *out[us]++ = j;
     };
     for (std::size_t r = r0; r < r1; ++r) {
       if (pf && r + ahead < r1) {
-        // What the neighbours of a wavefront neuron read: their cells and weights, and
-        // the activations up to two steps away.
+        // What the neighbours of a wavefront neuron read: their cells, and the
+        // activations up to two steps away.
         const index_t ia = wave[r + ahead];
         for (int s = 0; s < n; ++s) {
-          const index_t ja = clamp(ia + d[s]);
-          prefetch(cl + ja);
-          prefetch(w + ja * n);
+          prefetch(cl + clamp(ia + d[s]));
           prefetch(x + clamp(ia + 2 * d[s]));
         }
       }
       const index_t i = wave[r];
-      if (!(cl[i].mark & border_mark)) {
+      if (!(cl[i] & border_mark)) {
         for (int s = 0; s < n; ++s) take(i + d[s], s);
       } else {
         sh.coords(i, c);
@@ -584,104 +686,76 @@ private:
     }
   }
 
-  // New activations into x and the marks; per slot, the neurons that turned active go
-  // to lists_ in ascending order: block 0's, the seam after it, block 1's, ... Slots
-  // touch disjoint neurons, so after a parallel search they are applied in parallel
-  // too: each thread then finds part of its data in its own cache.
-  void apply(int n, std::size_t blocks) {
-    std::size_t found = 0;
-    for (int s = 0; s < n; ++s) {
-      const auto us = static_cast<std::size_t>(s);
-      std::size_t need = deferred_[us].size();
-      for (std::size_t b = 0; b < blocks; ++b) need += parts_[b].count[us];
-      found += need;
-      if (lists_[us].size() < need) lists_[us].resize(need);
-    }
-    evaluated_ = static_cast<index_t>(found);
-    if (blocks > 1) {
-      const std::size_t groups = std::min(parts_.size(), static_cast<std::size_t>(n));
-      ctx_.for_each_block(groups, [&](std::size_t g) {
-        for (std::size_t s = g; s < static_cast<std::size_t>(n); s += groups) apply_slot(s, blocks);
-      });
-    } else {
-      for (std::size_t s = 0; s < static_cast<std::size_t>(n); ++s) apply_slot(s, blocks);
-    }
-  }
-
-  void apply_slot(std::size_t us, std::size_t blocks) {
+  // New activation xn of neuron j into x and its marks; whether j turned active.
+  bool apply_one(index_t j, A xn) {
     A* xs = f_.activation().data();
-    cell* cl = cells_;
-    index_t* out = lists_[us].data();
-    std::size_t k = 0;
-    auto one = [&](index_t j, A xn) {
-      const A xo = xs[j];
-      xs[j] = xn;
-      const std::uint8_t mj = static_cast<std::uint8_t>(cl[j].mark & ~seen_mark);
-      cl[j].mark = static_cast<std::uint8_t>(mj | (M::frozen(xn, cl[j].alpha) ? frozen_mark : 0));
-      out[k] = j;
-      k += (!M::is_active(xo) && M::is_active(xn)) ? 1 : 0;
-    };
-    const auto& dl = deferred_[us];
-    std::size_t q = 0;
-    for (std::size_t b = 0; b < blocks; ++b) {
-      const part& pt = parts_[b];
-      const index_t* list = pt.list[us].data();
-      const A* xv = pt.value[us].data();
-      for (std::size_t r = 0; r < pt.count[us]; ++r) one(list[r], xv[r]);
-      // The seam after block b ends where block b + 1's own stretch begins.
-      const index_t seam_end =
-          b + 1 < blocks ? bounds_[b + 1] + reach_ : std::numeric_limits<index_t>::max();
-      for (; q < dl.size() && dl[q].first < seam_end; ++q) one(dl[q].first, dl[q].second);
-    }
-    counts_[us] = k;
+    const A xo = xs[j];
+    xs[j] = xn;
+    const unsigned mj = cells_[j] & ~seen_mark;
+    cells_[j] = static_cast<std::uint8_t>(mj | (M::frozen(xn, alpha_of(j, mj)) ? frozen_mark : 0));
+    return !M::is_active(xo) && M::is_active(xn);
   }
 
-  // n <= 8 sorted, disjoint lists (their first counts_[s] entries) into wave_, merged
-  // pairwise: each element takes part in log2(n) merges.
-  void merge_lists(int n, std::size_t total) {
-    std::array<const index_t*, 8> lo{}, hi{};
+  // Part pt's new activations into x and the marks, and the neurons that turned active
+  // merged, ascending, into pt.merged. After a parallel search each block does this to
+  // its own stretch of the field, most of which is still in its own core's cache; blocks
+  // touch disjoint neurons, and their lists and their merge are their own.
+  void settle(part& pt, int n) {
+    std::array<const index_t*, max_neighbours> lo{}, hi{};
     for (int s = 0; s < n; ++s) {
       const auto us = static_cast<std::size_t>(s);
-      lo[us] = lists_[us].data();
-      hi[us] = lo[us] + counts_[us];
+      index_t* list = pt.list[us].data();
+      const A* xv = pt.value[us].data();
+      // Kept in place, without a branch: "turned active" is unpredictable.
+      std::size_t k = 0;
+      for (std::size_t r = 0; r < pt.count[us]; ++r) {
+        const index_t j = list[r];
+        const bool turned = apply_one(j, xv[r]);
+        list[k] = j;
+        k += turned ? 1 : 0;
+      }
+      // Within a slot the neighbour of i is i + delta (or absent at a border), ascending
+      // in i like the wavefront, unless a periodic axis wraps.
+      if (wraps_ && !std::is_sorted(list, list + k)) std::sort(list, list + k);
+      lo[us] = list;
+      hi[us] = list + k;
     }
+    merge_lists(lo, hi, n, pt.merged, pt.spare);
+  }
+
+  // The sorted, disjoint ranges [lo[s], hi[s]), s < n, merged into out (resized),
+  // pairwise: each element takes part in log2(n) merges. spare: scratch.
+  static void merge_lists(std::array<const index_t*, max_neighbours> lo,
+                          std::array<const index_t*, max_neighbours> hi, int n,
+                          std::vector<index_t>& out, std::vector<index_t>& spare) {
+    std::size_t total = 0;
+    for (int s = 0; s < n; ++s)
+      total += static_cast<std::size_t>(hi[static_cast<std::size_t>(s)] -
+                                        lo[static_cast<std::size_t>(s)]);
+    out.resize(total);
     if (n == 1) {
-      std::copy(lo[0], hi[0], wave_.begin());
+      std::copy(lo[0], hi[0], out.begin());
       return;
     }
-    if (spare_.size() < total) spare_.resize(total);
-    // Levels alternate between wave_ and spare_, arranged so that the last writes wave_.
+    if (spare.size() < total) spare.resize(total);
+    // Levels alternate between out and spare, arranged so that the last writes out.
     int levels = 0;
     for (int k = n; k > 1; k = (k + 1) / 2) ++levels;
-    index_t* bufs[2] = {wave_.data(), spare_.data()};
+    index_t* bufs[2] = {out.data(), spare.data()};
     int target = (levels % 2 == 1) ? 0 : 1;
     int k = n;
     while (k > 1) {
-      // Each pair's output starts after the pairs before it, so the merges of a level
-      // are independent: in parallel once the wavefront is long.
       const int pairs = (k + 1) / 2;
-      std::array<index_t*, 8> at{};
       index_t* o = bufs[target];
       for (int r = 0; r < pairs; ++r) {
         const auto us = static_cast<std::size_t>(2 * r);
-        at[static_cast<std::size_t>(r)] = o;
-        o += (hi[us] - lo[us]) + (2 * r + 1 < k ? hi[us + 1] - lo[us + 1] : 0);
-      }
-      auto merge_pair = [&](std::size_t r) {
-        const std::size_t us = 2 * r;
-        if (static_cast<int>(us) + 1 < k)
-          merge_branchless(lo[us], hi[us], lo[us + 1], hi[us + 1], at[r]);
+        index_t* at = o;
+        if (2 * r + 1 < k)
+          o = merge_branchless(lo[us], hi[us], lo[us + 1], hi[us + 1], o);
         else
-          std::copy(lo[us], hi[us], at[r]);
-      };
-      if (pairs > 1 && parts_.size() > 1 && total >= parallel_from)
-        ctx_.for_each_block(static_cast<std::size_t>(pairs), merge_pair);
-      else
-        for (int r = 0; r < pairs; ++r) merge_pair(static_cast<std::size_t>(r));
-      for (int r = 0; r < pairs; ++r) {
-        const auto ur = static_cast<std::size_t>(r);
-        lo[ur] = at[ur];
-        hi[ur] = r + 1 < pairs ? at[ur + 1] : o;
+          o = std::copy(lo[us], hi[us], o);
+        lo[static_cast<std::size_t>(r)] = at;
+        hi[static_cast<std::size_t>(r)] = o;
       }
       k = pairs;
       target ^= 1;
@@ -691,14 +765,15 @@ private:
   field<M>& f_;
   const execution_context& ctx_;
   byte_buffer cell_memory_;
-  cell* cells_ = nullptr; ///< N cells in cell_memory_
+  std::uint8_t* cells_ = nullptr; ///< N cells in cell_memory_
+  const I* alpha_;
+  const I* beta_;
+  bool finished_ = false;
   std::vector<part> parts_;
   std::vector<std::vector<std::pair<index_t, A>>> deferred_; ///< per slot, evaluated
   std::vector<index_t> bounds_;     ///< per block: the index its wavefront stretch starts at
   std::vector<std::size_t> starts_; ///< per block: its first wavefront position
-  std::vector<std::vector<index_t>> lists_; ///< per slot: turned active, ascending
-  std::array<std::size_t, max_neighbours> counts_{};
-  std::vector<index_t> spare_;
+  std::vector<index_t> seam_;       ///< the seams' neurons that turned active
   std::vector<index_t> wave_;
   index_t evaluated_ = 0;
   index_t reach_ = 0; ///< the largest |delta|: how far a neighbour lies in index
@@ -754,8 +829,10 @@ run_result run(field<M>& f, const execution_context& ctx, const run_options& opt
     return detail::drive(s, active, opt);
   }
   if constexpr (wavefront_local_model<M>) {
-    detail::event_stepper<M> s(f, ctx);
-    return detail::drive(s, active, opt);
+    detail::event_stepper<M> s(f, ctx, active > 0);
+    const run_result r = detail::drive(s, active, opt);
+    s.finish();
+    return r;
   } else {
     throw input_error("the event stepper needs a wavefront-local neuron model");
   }
