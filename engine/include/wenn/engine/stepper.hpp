@@ -15,6 +15,8 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -279,9 +281,7 @@ public:
   using W = typename M::weight_type;
   using I = typename M::input_type;
 
-  /// resumed: some neurons are active already (a run that stopped on its cycle budget,
-  /// say), so the first cycle must also evaluate the neighbours of active neurons.
-  event_stepper(field<M>& f, const execution_context& ctx, bool resumed)
+  event_stepper(field<M>& f, const execution_context& ctx)
       : f_(f), ctx_(ctx), alpha_(f.inhibitory().data()), beta_(f.excitatory().data()) {
     const index_t N = f.size();
     const A* x = f.activation().data();
@@ -311,25 +311,38 @@ public:
     // part 0, slot 0, ascending. In parallel blocks: at 1.6e7 neurons this pass, the
     // first touch of the cells' pages, is a tenth of a whole run.
     std::vector<std::vector<index_t>> first_lists(chunks_of(N));
+    std::vector<index_t> actives(chunks_of(N), 0);
     for_each_chunk(ctx, N, [&](std::size_t b, index_t i0, index_t i1) {
-      // All weights 0 in the chunk, as in a fresh field, is one pass without branches.
-      bool weighted = false;
-      for (index_t k = i0 * n; k < i1 * n; ++k) weighted |= w[k] != W{};
+      // Loops without branches over unaliased pointers, which the compiler vectorises
+      // (-fopt-info-vec): this pass streams through all of the field.
+      const A* __restrict xr = x;
+      const I* __restrict ar = alpha;
+      const I* __restrict br = beta;
+      const W* __restrict wr = w;
+      std::uint8_t* __restrict cr = cl;
+      index_t act = 0;
       for (index_t i = i0; i < i1; ++i) {
-        const bool frozen = M::frozen(x[i], alpha[i]);
-        unsigned m = frozen ? frozen_mark : 0;
-        if (alpha[i] != I{}) m |= alpha_mark;
-        if (beta[i] != I{}) m |= beta_mark;
-        // Frozen neurons are never evaluated, and their weights stay as they are.
-        if (weighted && !frozen &&
-            !std::all_of(w + i * n, w + (i + 1) * n, [](W v) { return v == W{}; }))
-          m |= in_field << code_shift;
-        cl[i] = static_cast<std::uint8_t>(m);
-        if (!resumed && beta[i] != I{} && !frozen) first_lists[b].push_back(i);
+        act += M::is_active(xr[i]) ? 1 : 0;
+        cr[i] = static_cast<std::uint8_t>((M::frozen(xr[i], ar[i]) ? frozen_mark : 0) |
+                                          (ar[i] != I{} ? alpha_mark : 0) |
+                                          (br[i] != I{} ? beta_mark : 0));
       }
+      actives[b] = act;
+      // All weights 0 in the chunk, as in a fresh field, is one more such loop. Frozen
+      // neurons are never evaluated, and their weights stay as they are.
+      unsigned weighted = 0;
+      for (index_t k = i0 * n; k < i1 * n; ++k) weighted |= wr[k] != W{} ? 1u : 0u;
+      if (weighted != 0)
+        for (index_t i = i0; i < i1; ++i)
+          if (!(cl[i] & frozen_mark) &&
+              !std::all_of(w + i * n, w + (i + 1) * n, [](W v) { return v == W{}; }))
+            cl[i] = static_cast<std::uint8_t>(cl[i] | in_field << code_shift);
+      for (index_t i = i0; i < i1; ++i)
+        if ((cl[i] & (beta_mark | frozen_mark)) == beta_mark) first_lists[b].push_back(i);
     });
+    for (const index_t a : actives) active_ += a;
     mark_borders();
-    if (resumed) {
+    if (active_ > 0) {
       const shape& sh = f.geometry();
       const neighbourhood& hood = f.hood();
       const index_t* d = hood.deltas().data();
@@ -337,6 +350,7 @@ public:
         std::array<index_t, max_rank> cbuf{};
         const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
         std::array<A, max_neighbours> nx{};
+        first_lists[b].clear(); // the excited ones again, in order with the others
         for (index_t i = i0; i < i1; ++i) {
           const unsigned m = cl[i];
           if (m & frozen_mark) continue;
@@ -381,6 +395,12 @@ public:
 
   index_t updates_per_cycle() const { return evaluated_; }
 
+  /// Active neurons when the stepper was made. Where there are some (a run that stopped
+  /// on its cycle budget, say), the first cycle also evaluates the inactive neighbours
+  /// of active neurons: the last wavefront is not known, and they are a superset of its
+  /// neighbours.
+  index_t active_at_start() const { return active_; }
+
   /// Writes the weights kept in codes into the field: run() ends with this, and the
   /// destructor does it if run() did not get there (an exception from a sink).
   void finish() {
@@ -414,7 +434,7 @@ private:
   static constexpr std::size_t ahead = 8;
   // Wavefronts shorter than this are searched by one thread: a parallel region costs
   // a few microseconds, about a thousand neurons' worth.
-  static constexpr std::size_t parallel_from = 2048;
+  static constexpr std::size_t parallel_from = 768;
 
   // What one block of the search found: per slot, the neurons and their new values,
   // ascending; and the neighbours it left to the serial pass (neuron, slot).
@@ -556,11 +576,48 @@ private:
 
   // The weight codes of neurons [i0, i1) into the field (see finish).
   void flush(index_t i0, index_t i1) noexcept {
-    const index_t n = f_.connectivity();
+    switch (f_.connectivity()) {
+    case 4:
+      return flush_n<4>(i0, i1);
+    case 6:
+      return flush_n<6>(i0, i1);
+    case 8:
+      return flush_n<8>(i0, i1);
+    default:
+      return flush_n<0>(i0, i1);
+    }
+  }
+
+  // Every weight of [i0, i1) rewritten, without a branch: with n known, the compiler
+  // vectorises this; codes are unpredictable where obstacles are random.
+  template <int NN>
+  void flush_n(index_t i0, index_t i1) noexcept {
+    const index_t n = NN > 0 ? NN : f_.connectivity();
     W* w = f_.weights().data();
+    if constexpr ((NN == 4 || NN == 8) && sizeof(W) == 1 &&
+                  std::endian::native == std::endian::little) {
+      // A neuron's weights as one word, rewritten whole where it has a one-hot code (its
+      // weights in the field are all 0 then), as it was elsewhere: a loop without
+      // branches the compiler vectorises. Byte s of the word is slot s.
+      using word = std::conditional_t<NN == 4, std::uint32_t, std::uint64_t>;
+      const std::uint8_t* __restrict cr = cells_;
+      std::byte* __restrict wb = reinterpret_cast<std::byte*>(w);
+      for (index_t i = i0; i < i1; ++i) {
+        const unsigned code = cr[i] >> code_shift;
+        const bool one_hot = code - 1u < in_field - 1u; // 1 .. in_field - 1
+        word v;
+        std::memcpy(&v, wb + i * NN, sizeof v);
+        // (The modulo only keeps the shift defined where the code is not one-hot.)
+        v = one_hot ? word{1} << (8 * (code - 1) % (8 * sizeof(word))) : v;
+        std::memcpy(wb + i * NN, &v, sizeof v);
+      }
+      return;
+    }
     for (index_t i = i0; i < i1; ++i) {
       const unsigned code = cells_[i] >> code_shift;
-      if (code != 0 && code != in_field) w[i * n + code - 1] = W{1};
+      const bool one_hot = code - 1u < in_field - 1u; // 1 .. in_field - 1
+      const index_t slot = static_cast<index_t>(code) - 1;
+      if (one_hot) w[i * n + slot] = W{1};
     }
   }
 
@@ -768,6 +825,7 @@ private:
   std::uint8_t* cells_ = nullptr; ///< N cells in cell_memory_
   const I* alpha_;
   const I* beta_;
+  index_t active_ = 0;
   bool finished_ = false;
   std::vector<part> parts_;
   std::vector<std::vector<std::pair<index_t, A>>> deferred_; ///< per slot, evaluated
@@ -814,23 +872,24 @@ template <neuron_model M>
 run_result run(field<M>& f, const execution_context& ctx, const run_options& opt) {
   if (f.geometry().rank() > detail::max_rank)
     throw input_error("fields of more than 16 dimensions are not supported");
-  // Active neurons before the run, counted in parallel blocks: a pass over all of x.
-  std::vector<index_t> counts(detail::chunks_of(f.size()), 0);
-  const auto x = f.activation();
-  detail::for_each_chunk(ctx, f.size(), [&](std::size_t b, index_t i0, index_t i1) {
-    index_t c = 0;
-    for (index_t i = i0; i < i1; ++i) c += M::is_active(x[static_cast<std::size_t>(i)]) ? 1 : 0;
-    counts[b] = c;
-  });
-  index_t active = 0;
-  for (const index_t c : counts) active += c;
   if (opt.mode == stepper_mode::sweep) {
+    // Active neurons before the run, counted in parallel blocks: a pass over all of x.
+    std::vector<index_t> counts(detail::chunks_of(f.size()), 0);
+    const auto x = f.activation();
+    detail::for_each_chunk(ctx, f.size(), [&](std::size_t b, index_t i0, index_t i1) {
+      index_t c = 0;
+      for (index_t i = i0; i < i1; ++i) c += M::is_active(x[static_cast<std::size_t>(i)]) ? 1 : 0;
+      counts[b] = c;
+    });
+    index_t active = 0;
+    for (const index_t c : counts) active += c;
     detail::sweep_stepper<M> s(f, ctx, opt.kernel);
     return detail::drive(s, active, opt);
   }
   if constexpr (wavefront_local_model<M>) {
-    detail::event_stepper<M> s(f, ctx, active > 0);
-    const run_result r = detail::drive(s, active, opt);
+    // The stepper's own first pass over the field counts the active neurons.
+    detail::event_stepper<M> s(f, ctx);
+    const run_result r = detail::drive(s, s.active_at_start(), opt);
     s.finish();
     return r;
   } else {
