@@ -313,25 +313,28 @@ public:
     std::vector<std::vector<index_t>> first_lists(chunks_of(N));
     std::vector<index_t> actives(chunks_of(N), 0);
     for_each_chunk(ctx, N, [&](std::size_t b, index_t i0, index_t i1) {
-      // Loops without branches over unaliased pointers, which the compiler vectorises
-      // (-fopt-info-vec): this pass streams through all of the field.
-      const A* __restrict xr = x;
-      const I* __restrict ar = alpha;
-      const I* __restrict br = beta;
-      const W* __restrict wr = w;
-      std::uint8_t* __restrict cr = cl;
-      index_t act = 0;
-      for (index_t i = i0; i < i1; ++i) {
-        act += M::is_active(xr[i]) ? 1 : 0;
-        cr[i] = static_cast<std::uint8_t>((M::frozen(xr[i], ar[i]) ? frozen_mark : 0) |
-                                          (ar[i] != I{} ? alpha_mark : 0) |
-                                          (br[i] != I{} ? beta_mark : 0));
-      }
-      actives[b] = act;
-      // All weights 0 in the chunk, as in a fresh field, is one more such loop. Frozen
-      // neurons are never evaluated, and their weights stay as they are.
+      // Loops without branches over unaliased pointers (in their own block, as restrict
+      // asks), which the compiler vectorises (-fopt-info-vec): this pass streams
+      // through all of the field.
       unsigned weighted = 0;
-      for (index_t k = i0 * n; k < i1 * n; ++k) weighted |= wr[k] != W{} ? 1u : 0u;
+      {
+        const A* __restrict xr = x;
+        const I* __restrict ar = alpha;
+        const I* __restrict br = beta;
+        const W* __restrict wr = w;
+        std::uint8_t* __restrict cr = cl;
+        index_t act = 0;
+        for (index_t i = i0; i < i1; ++i) {
+          act += M::is_active(xr[i]) ? 1 : 0;
+          cr[i] = static_cast<std::uint8_t>((M::frozen(xr[i], ar[i]) ? frozen_mark : 0) |
+                                            (ar[i] != I{} ? alpha_mark : 0) |
+                                            (br[i] != I{} ? beta_mark : 0));
+        }
+        actives[b] = act;
+        // All weights 0 in the chunk, as in a fresh field, is one more such loop.
+        for (index_t k = i0 * n; k < i1 * n; ++k) weighted |= wr[k] != W{} ? 1u : 0u;
+      }
+      // Frozen neurons are never evaluated, and their weights stay as they are.
       if (weighted != 0)
         for (index_t i = i0; i < i1; ++i)
           if (!(cl[i] & frozen_mark) &&
@@ -373,13 +376,14 @@ public:
     parts_[0].count[0] = first.size();
     seeded_ = true;
     for (const index_t d : f.hood().deltas()) reach_ = std::max(reach_, d < 0 ? -d : d);
-    // Prefetching pays only once the state no longer fits the caches (about 13 bytes a
-    // neuron against 1 MiB of L2 here); below that it is pure overhead.
+    // Prefetching pays only once the state no longer fits the caches (about 11 bytes a
+    // neuron with the field against 1 MiB of L2 here); below that it is pure overhead.
     prefetch_ = N >= (index_t{1} << 18);
     for (int a = 0; a < f.geometry().rank(); ++a) wraps_ = wraps_ || f.geometry().periodic(a);
   }
 
   const std::vector<index_t>& cycle() {
+    if (finished_) throw logic_error("event_stepper::cycle after finish");
     // n known at compile time for the usual neighbourhoods: the model's loops unroll.
     switch (f_.connectivity()) {
     case 4:
@@ -401,8 +405,11 @@ public:
   /// neighbours.
   index_t active_at_start() const { return active_; }
 
-  /// Writes the weights kept in codes into the field: run() ends with this, and the
-  /// destructor does it if run() did not get there (an exception from a sink).
+  /// Writes the weights kept in codes into the field; the last call, after which cycle()
+  /// throws. run() ends with it, and the destructor does it if run() did not get there:
+  /// an exception from a sink or on_cycle, between cycles, leaves a consistent field. One
+  /// from inside a cycle (bad_alloc, a model's update) leaves x and w out of step, as
+  /// any half-done cycle would.
   void finish() {
     if (finished_) return;
     for_each_chunk(ctx_, f_.size(), [&](std::size_t, index_t i0, index_t i1) { flush(i0, i1); });
@@ -423,7 +430,8 @@ private:
   // neurons it evaluates, and in the SAPF model eq. 3.10 makes exactly one of them 1
   // where all were 0: the code keeps that in the cell, and w is written once, in
   // order, when the run ends (finish), instead of a cache miss per neuron mid-run.
-  //   0           all weights 0, in the field as well;
+  //   0           all weights 0, in the field as well (or a frozen neuron, never
+  //               evaluated, whose weights the field holds);
   //   1 .. 6      weight code - 1 is 1 and the others 0; the field still holds zeros;
   //   in_field    anything else: the field holds the weights, read and written there.
   static constexpr unsigned code_shift = 5, in_field = 7;
@@ -456,7 +464,8 @@ private:
   //            each as it is found. Nothing changes x during the search, so every neuron
   //            sees the activations of the cycle before, as in the sweep;
   //   settle   the new activations, and the neurons that turned active merged per
-  //            block into one ascending list (settle), each block on its own thread;
+  //            block into one ascending list (settle), the blocks in parallel, most
+  //            often each on the thread that searched it;
   //            then the seams' few neurons;
   //   join     the blocks' lists and the seams' into the wavefront, in order.
   template <int NN>
@@ -645,6 +654,10 @@ private:
     std::size_t blocks = 1;
     if (m >= parallel_from && parts_.size() > 1)
       blocks = std::min(parts_.size(), m / (parallel_from / 2));
+    // A block's own stretch is its wavefront's span less reach at each end: where spans
+    // are short against reach (3-D, K >= 2), most neurons would go to the serial seams.
+    while (blocks > 1 && (wave_.back() - wave_.front()) / static_cast<index_t>(blocks) < 8 * reach_)
+      --blocks;
     bounds_.resize(blocks + 1);
     starts_.resize(blocks + 1);
     const index_t lowest = std::numeric_limits<index_t>::min() / 2;
@@ -755,8 +768,9 @@ private:
 
   // Part pt's new activations into x and the marks, and the neurons that turned active
   // merged, ascending, into pt.merged. After a parallel search each block does this to
-  // its own stretch of the field, most of which is still in its own core's cache; blocks
-  // touch disjoint neurons, and their lists and their merge are their own.
+  // its own stretch of the field, still in the cache of the core that searched it when
+  // TBB gives the block the same thread (most often); blocks touch disjoint neurons, and
+  // their lists and their merge are their own.
   void settle(part& pt, int n) {
     std::array<const index_t*, max_neighbours> lo{}, hi{};
     for (int s = 0; s < n; ++s) {
