@@ -271,6 +271,13 @@ int reps_for(i64 n, bool quick) {
   return n <= 100000 ? 5 : (n <= 1000000 ? 3 : 1);
 }
 
+/// The BFS, event and write series take at least 3 repetitions (medians) outside --quick:
+/// at the largest sizes, where the targets are read, one run on this VM can be 50 % off.
+/// Their runs are seconds; the sweep's are minutes there.
+int reps_fast(i64 n, bool quick) {
+  return quick ? reps_for(n, quick) : std::max(3, reps_for(n, quick));
+}
+
 struct options {
   bool quick = false;
   double limit_s = 60;   ///< the sweep series stop when the next run is estimated above this
@@ -298,7 +305,8 @@ void fail(const std::string& what) {
 /// One size of one density: BFS, event and sweep on 1 and 2 threads, the write cost.
 void measure(const problem& p, const options& o, const wenn::execution_context& ctx1,
              const wenn::execution_context& ctx2, std::map<std::string, series_state>& sweeps) {
-  const int reps = reps_for(p.n, o.quick);
+  const int reps = reps_fast(p.n, o.quick);
+  const int sweep_reps = reps_for(p.n, o.quick);
   std::vector<std::int32_t> ref(static_cast<std::size_t>(p.n)), dist(static_cast<std::size_t>(p.n));
   std::vector<i64> q;
   q.reserve(static_cast<std::size_t>(p.n));
@@ -369,12 +377,13 @@ void measure(const problem& p, const options& o, const wenn::execution_context& 
       }
       std::vector<double> t;
       wenn::run_result r;
-      for (int k = 0; k < reps; ++k) {
+      const int mreps = mode == wenn::stepper_mode::sweep ? sweep_reps : reps;
+      for (int k = 0; k < mreps; ++k) {
         t.push_back(one_run(mode, ctx, nullptr, r));
         if (k == 0) check(r, name.c_str());
       }
       const double m = median(t);
-      row("run", &p, p.n, name, threads, reps, m, *std::min_element(t.begin(), t.end()), 0,
+      row("run", &p, p.n, name, threads, mreps, m, *std::min_element(t.begin(), t.end()), 0,
           r.cycles_run, r.neuron_updates, r.active, reachable, 0);
       std::printf("   %-5s   %dt  %10.4f s  %7.2f ns/neuron  %6.3f ns/update  %lld cycles\n",
                   name.c_str(), threads, m, m * 1e9 / static_cast<double>(p.n),
