@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace wenn;
@@ -48,6 +49,24 @@ random_case make_case(std::mt19937_64& rng, int rank, bool with_periodic, int k)
   for (auto d : c.dims) name << " " << d;
   name << (with_periodic ? " periodic" : "") << " K=" << k << " density=" << density;
   c.name = name.str();
+  return c;
+}
+
+// A field of the given shape with each neuron an obstacle with probability wall, and the
+// goal (kept free) at the given index.
+random_case walled_case(std::mt19937_64& rng, std::vector<index_t> dims, std::vector<bool> periodic,
+                        int k, double wall, index_t goal) {
+  random_case c;
+  c.dims = std::move(dims);
+  c.periodic = std::move(periodic);
+  c.k = k;
+  index_t n = 1;
+  for (auto d : c.dims) n *= d;
+  c.occupancy.resize(static_cast<std::size_t>(n));
+  std::bernoulli_distribution is_wall(wall);
+  for (auto& o : c.occupancy) o = is_wall(rng) ? 1 : 0;
+  c.goal = goal;
+  c.occupancy[static_cast<std::size_t>(c.goal)] = 0;
   return c;
 }
 
@@ -236,15 +255,7 @@ TEST(steppers, sweep_equals_event_equals_bfs_4d) {
 // evaluates large candidate lists in parallel.
 TEST(steppers, large_field_parallel_paths_agree) {
   std::mt19937_64 rng(99);
-  random_case c;
-  c.dims = {300, 257};
-  c.periodic = {false, true};
-  c.k = 2;
-  c.occupancy.resize(300 * 257);
-  std::bernoulli_distribution wall(0.2);
-  for (auto& o : c.occupancy) o = wall(rng) ? 1 : 0;
-  c.goal = 150 * 257 + 3;
-  c.occupancy[static_cast<std::size_t>(c.goal)] = 0;
+  const random_case c = walled_case(rng, {300, 257}, {false, true}, 2, 0.2, 150 * 257 + 3);
   const outcome ref = simulate(c, stepper_mode::sweep, 1);
   expect_equals_bfs(c, ref);
   for (const auto mode : {stepper_mode::sweep, stepper_mode::event})
@@ -270,17 +281,11 @@ TEST(steppers, event_parallel_search_equals_serial_and_bfs) {
                                          {{150, 160, 18}, {false, false, true}, 1},
                                          {{80, 90, 18}, {false, false, true}, 2}};
   for (const auto& sc : cases) {
-    random_case c;
-    c.dims = sc.dims;
-    c.periodic = sc.periodic;
-    c.k = sc.k;
     index_t n = 1;
-    for (auto d : c.dims) n *= d;
-    c.occupancy.resize(static_cast<std::size_t>(n));
-    std::bernoulli_distribution wall(0.1);
-    for (auto& o : c.occupancy) o = wall(rng) ? 1 : 0;
-    c.goal = n / 2 + c.dims.back() / 3; // near the middle: the longest wavefronts
-    c.occupancy[static_cast<std::size_t>(c.goal)] = 0;
+    for (auto d : sc.dims) n *= d;
+    // The goal near the middle: the longest wavefronts.
+    const random_case c =
+        walled_case(rng, sc.dims, sc.periodic, sc.k, 0.1, n / 2 + sc.dims.back() / 3);
     SCOPED_TRACE(::testing::Message() << c.dims.size() << "-D K=" << c.k << " first axis "
                                       << (sc.periodic[0] ? "periodic" : "bounded"));
     const outcome ref = simulate(c, stepper_mode::event, 1);
@@ -555,15 +560,7 @@ TEST(steppers, event_equals_sweep_for_a_model_with_many_weights) {
   };
   for (const int rank : {2, 3})
     for (int t = 0; t < 6; ++t) one(make_case(rng, rank, t % 2 == 1, 1 + t % rank), {1, 2}, 0);
-  random_case big;
-  big.dims = {700, 650};
-  big.periodic = {false, false};
-  big.k = 2;
-  big.occupancy.resize(700 * 650);
-  std::bernoulli_distribution wall(0.1);
-  for (auto& o : big.occupancy) o = wall(rng) ? 1 : 0;
-  big.goal = 350 * 650 + 300;
-  big.occupancy[static_cast<std::size_t>(big.goal)] = 0;
+  random_case big = walled_case(rng, {700, 650}, {false, false}, 2, 0.1, 350 * 650 + 300);
   big.name = "2-D 700 650 K=2";
   one(big, {1, 2, 3}, 2048);
 }
