@@ -305,7 +305,6 @@ public:
     std::uint8_t* cl = cells_;
     parts_.resize(static_cast<std::size_t>(std::max(1, ctx.threads())));
     for (auto& pt : parts_) pt.resize(n);
-    deferred_.resize(static_cast<std::size_t>(n));
     // First cycle: only inactive neurons that are excited or next to an active one can
     // change (wavefront_local_model: in a fresh field, the excited ones); they go to
     // part 0, slot 0, ascending. In parallel blocks: at 1.6e7 neurons this pass, the
@@ -445,12 +444,12 @@ private:
   static constexpr std::size_t parallel_from = 768;
 
   // What one block of the search found: per slot, the neurons and their new values,
-  // ascending; and the neighbours it left to the serial pass (neuron, slot).
+  // ascending; and the neighbours it left to the serial pass.
   struct part {
     std::vector<std::vector<index_t>> list;
     std::vector<std::vector<A>> value;
     std::array<std::size_t, max_neighbours> count{};
-    std::vector<std::pair<index_t, int>> left;
+    std::vector<index_t> left;
     std::vector<index_t> merged, spare; ///< its neurons that turned active, ascending
     void resize(int n) {
       list.resize(static_cast<std::size_t>(n));
@@ -477,16 +476,14 @@ private:
       seeded_ = false;
       evaluate_first<NN>();
       for (int s = 1; s < n; ++s) parts_[0].count[static_cast<std::size_t>(s)] = 0;
-      for (auto& dl : deferred_) dl.clear();
+      deferred_.clear();
     } else {
       blocks = find<NN>();
     }
-    std::size_t found = 0;
-    for (int s = 0; s < n; ++s) {
-      const auto us = static_cast<std::size_t>(s);
-      found += deferred_[us].size();
-      for (std::size_t b = 0; b < blocks; ++b) found += parts_[b].count[us];
-    }
+    std::size_t found = deferred_.size();
+    for (int s = 0; s < n; ++s)
+      for (std::size_t b = 0; b < blocks; ++b)
+        found += parts_[b].count[static_cast<std::size_t>(s)];
     evaluated_ = static_cast<index_t>(found);
     if (blocks > 1)
       ctx_.for_each_block(blocks, [&](std::size_t b) { settle(parts_[b], n); });
@@ -494,9 +491,8 @@ private:
       settle(parts_[0], n);
     // The seams, serially: few neurons.
     seam_.clear();
-    for (const auto& dl : deferred_)
-      for (const auto& [j, xn] : dl)
-        if (apply_one(j, xn)) seam_.push_back(j);
+    for (const auto& [j, xn] : deferred_)
+      if (apply_one(j, xn)) seam_.push_back(j);
     std::sort(seam_.begin(), seam_.end());
     // The wavefront in order: the seam before block b lies below block b's own stretch,
     // which lies below the seam after it (a periodic axis aside: then sorted).
@@ -675,16 +671,16 @@ private:
       });
     }
     // The seams, serially and in block order: claim and evaluate.
-    for (auto& dl : deferred_) dl.clear();
+    deferred_.clear();
     std::array<index_t, max_rank> cbuf{};
     const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(f_.geometry().rank()));
     const A* x = f_.activation().data();
     std::uint8_t* cl = cells_;
     for (std::size_t b = 0; b < blocks; ++b)
-      for (const auto& [j, s] : parts_[b].left) {
+      for (const index_t j : parts_[b].left) {
         if (cl[j] & (frozen_mark | seen_mark)) continue;
         cl[j] |= seen_mark;
-        deferred_[static_cast<std::size_t>(s)].push_back({j, evaluate_one<NN>(j, x, cl, c)});
+        deferred_.push_back({j, evaluate_one<NN>(j, x, cl, c)});
       }
     return blocks;
   }
@@ -720,7 +716,7 @@ private:
     auto take = [&](index_t j, int s) {
       const auto us = static_cast<std::size_t>(s);
       if (j < lo || j >= hi) {
-        pt.left.push_back({j, s});
+        pt.left.push_back(j);
         return;
       }
       const unsigned mj = cl[j];
@@ -842,7 +838,7 @@ private:
   index_t active_ = 0;
   bool finished_ = false;
   std::vector<part> parts_;
-  std::vector<std::vector<std::pair<index_t, A>>> deferred_; ///< per slot, evaluated
+  std::vector<std::pair<index_t, A>> deferred_; ///< the seams' neurons, evaluated
   std::vector<index_t> bounds_;     ///< per block: the index its wavefront stretch starts at
   std::vector<std::size_t> starts_; ///< per block: its first wavefront position
   std::vector<index_t> seam_;       ///< the seams' neurons that turned active
