@@ -345,26 +345,18 @@ public:
     for (const index_t a : actives) active_ += a;
     mark_borders();
     if (active_ > 0) {
-      const shape& sh = f.geometry();
-      const neighbourhood& hood = f.hood();
-      const index_t* d = hood.deltas().data();
       for_each_chunk(ctx, N, [&](std::size_t b, index_t i0, index_t i1) {
         std::array<index_t, max_rank> cbuf{};
-        const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
+        const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(f.geometry().rank()));
         std::array<A, max_neighbours> nx{};
         first_lists[b].clear(); // the excited ones again, in order with the others
         for (index_t i = i0; i < i1; ++i) {
           const unsigned m = cl[i];
           if (m & frozen_mark) continue;
+          neighbours_of(i, m, n, x, c, nx.data());
           bool next_to_active = false;
-          if (!(m & border_mark)) {
-            for (int s = 0; s < n; ++s) next_to_active |= M::is_active(x[i + d[s]]);
-          } else {
-            sh.coords(i, c);
-            gather<A>(sh, hood, f.activation(), i, c, false, nx.data());
-            for (int s = 0; s < n; ++s)
-              next_to_active |= M::is_active(nx[static_cast<std::size_t>(s)]);
-          }
+          for (int s = 0; s < n; ++s)
+            next_to_active |= M::is_active(nx[static_cast<std::size_t>(s)]);
           if (next_to_active || (m & beta_mark)) first_lists[b].push_back(i);
         }
       });
@@ -534,24 +526,28 @@ private:
   I alpha_of(index_t j, unsigned m) const { return (m & alpha_mark) ? alpha_[j] : I{}; }
   I beta_of(index_t j, unsigned m) const { return (m & beta_mark) ? beta_[j] : I{}; }
 
+  // The activations of neuron i's n neighbours (cell m) into out, an absent one as A{}:
+  // i + delta away from borders and wraps, the neighbourhood's own lookup on them.
+  void neighbours_of(index_t i, unsigned m, int n, const A* x, std::span<index_t> c, A* out) const {
+    if (!(m & border_mark)) {
+      const index_t* d = f_.hood().deltas().data();
+      for (int s = 0; s < n; ++s) out[s] = x[i + d[s]];
+    } else {
+      f_.geometry().coords(i, c);
+      gather<A>(f_.geometry(), f_.hood(), f_.activation(), i, c, false, out);
+    }
+  }
+
   // One evaluation of neuron i against x (the activations of the cycle before): the
   // model's update (eq. 3.10, then 3.9 for SAPF) with w_i as its weight code gives it,
   // and the weights it leaves back into the code, or into the field where no code fits.
   template <int NN>
   A evaluate_one(index_t i, const A* x, std::uint8_t* cl, std::span<index_t> c) {
-    const neighbourhood& hood = f_.hood();
-    const int n = NN > 0 ? NN : hood.size();
+    const int n = NN > 0 ? NN : f_.connectivity();
     constexpr std::size_t slots = NN > 0 ? std::size_t{NN} : std::size_t{max_neighbours};
-    const index_t* d = hood.deltas().data();
     const unsigned m = cl[i];
     std::array<A, slots> nx;
-    if (!(m & border_mark)) {
-      for (int s = 0; s < n; ++s) nx[static_cast<std::size_t>(s)] = x[i + d[s]];
-    } else {
-      const shape& sh = f_.geometry();
-      sh.coords(i, c);
-      gather<A>(sh, hood, f_.activation(), i, c, false, nx.data());
-    }
+    neighbours_of(i, m, n, x, c, nx.data());
     W* wf = f_.weights().data() + i * n;
     std::array<W, slots> w{};
     const unsigned code = m >> code_shift;
