@@ -11,15 +11,15 @@ Obstacles:
 3 - Number of obstacles
 Rectangle - obstacle 1 (grey in Figure 5.1)
 3.0 16.0
-10.5 16.0
-10.5 24.0
+10.45 16.0
+10.45 24.0
 3.0 24.0
 Polygon 5 - obstacle 2 (black)
-13.7 9.0
+14.05 9.0
 22.0 9.0
 23.5 14.5
 21.0 20.0
-13.7 20.0
+14.05 20.0
 Rectangle - obstacle 3 (white)
 7.0 1.5
 9.5 1.5

@@ -33,5 +33,6 @@ add_test(NAME run_file_doc_example
 wenn_test(test_holonomic models/planning/test_holonomic.cpp wenn_planning)
 wenn_test(test_scenario models/scenario/test_scenario.cpp wenn_scenario)
 wenn_test(test_geometry models/geometry/test_geometry.cpp wenn_geometry)
+wenn_test(test_cspace models/geometry/test_cspace.cpp wenn_geometry)
 
 add_test(NAME viewer COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_viewer.py $<TARGET_FILE:wenn> ${PROJECT_SOURCE_DIR})

@@ -122,10 +122,11 @@ handle create_dataset(hid_t parent, const char* name, hid_t type, std::span<cons
 // A small array written whole, contiguous (large ones go block by block, the occupancy
 // compressed: see create_field).
 template <class T>
-void dataset(hid_t parent, const char* name, std::span<const hsize_t> dims, const T* data) {
+handle dataset(hid_t parent, const char* name, std::span<const hsize_t> dims, const T* data) {
   handle ds = create_dataset(parent, name, native<T>(), dims, H5P_DEFAULT);
   if (product(dims) > 0)
     check(H5Dwrite(ds.get(), native<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
+  return ds;
 }
 
 // Closes a dataset and reports a failure: closing is where HDF5 flushes what it cached
@@ -879,15 +880,17 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
 }
 
 void run_file_writer::write_path(const std::string& robot, const std::string& kind,
-                                 std::span<const double> xyz_rows) {
+                                 std::span<const double> xyz_rows,
+                                 std::vector<std::pair<std::string, std::string>> text_attributes) {
   impl_->worker.rethrow_if_failed();
   impl* w = impl_.get();
-  w->worker.submit(
-      [w, robot, kind, rows = std::vector<double>(xyz_rows.begin(), xyz_rows.end())](std::byte*) {
-        handle g = open_or_create_group(w->file.get(), "paths/" + robot);
-        const hsize_t dims[2] = {rows.size() / 3, 3};
-        dataset<double>(g.get(), kind.c_str(), dims, rows.data());
-      });
+  w->worker.submit([w, robot, kind, rows = std::vector<double>(xyz_rows.begin(), xyz_rows.end()),
+                    attrs = std::move(text_attributes)](std::byte*) {
+    handle g = open_or_create_group(w->file.get(), "paths/" + robot);
+    const hsize_t dims[2] = {rows.size() / 3, 3};
+    handle d = dataset<double>(g.get(), kind.c_str(), dims, rows.data());
+    for (const auto& [name, value] : attrs) attr_string(d.get(), name.c_str(), value);
+  });
 }
 
 void run_file_writer::commit() {

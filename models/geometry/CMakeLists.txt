@@ -1,6 +1,8 @@
-# Polygons, C-obstacles (type A/B contacts), rasterised C-space. Boost.Geometry for the
-# exact predicates.
+# Polygons, C-obstacles (type A/B contacts), rasterised C-space. Eigen for points and
+# rigid motions (public: they are the API's types), Boost.Geometry for the exact
+# predicates.
 find_package(Boost REQUIRED)
-add_library(wenn_geometry src/geometry.cpp)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_library(wenn_geometry src/geometry.cpp src/cspace.cpp)
 target_include_directories(wenn_geometry PUBLIC include)
-target_link_libraries(wenn_geometry PUBLIC wenn_warnings PRIVATE Boost::headers)
+target_link_libraries(wenn_geometry PUBLIC wenn_warnings Eigen3::Eigen PRIVATE Boost::headers)

@@ -6,6 +6,7 @@
 #include "wenn/engine/run_file.hpp"
 #include "wenn/planning/holonomic.hpp"
 
+#include "../models/soundness.hpp"
 #include "cli_harness.hpp"
 
 #include <gtest/gtest.h>
@@ -33,8 +34,9 @@ struct path_rows {
   double theta(std::size_t k) const { return rows[3 * k + 2]; }
 };
 
-// The stored path against an independent check: exact polygon tests at every row, grid
-// steps, strictly falling activations, the goal cell at the end.
+// The stored path against an independent check: exact polygon tests at every row and
+// between rows (the motion the file's `motion` attribute names), grid steps, strictly
+// falling activations, the goal cell at the end.
 path_rows check_plan_file(const fs::path& run, const fs::path& scenario_path) {
   const run_file_reader rd(run);
   const auto sc = scenario::read(scenario_path);
@@ -80,6 +82,8 @@ path_rows check_plan_file(const fs::path& run, const fs::path& scenario_path) {
   }
   EXPECT_EQ(prev, d.meta.goal);
   EXPECT_EQ(prev_x, 1);
+  const auto motion = wenn::testing::path_motion_collides(cs.workspace, cs.robot, p.rows, 24);
+  EXPECT_EQ(motion.count, 0) << motion.first;
   return p;
 }
 
@@ -117,16 +121,16 @@ TEST_F(plan_cli, thesis_cases_tell_their_stories) {
     paths.push_back(check_plan_file(run, case_file(k)));
   }
   // Case 1: the point robot passes left of obstacle 3 (x < 7 while y < 11), goes up
-  // the channel between obstacles 1 and 2 (10.5 < x < 13.7) and rounds the top-left
-  // corner of obstacle 2 (13.7, 20): it is above y = 20 before it is right of x = 13.7.
+  // the channel between obstacles 1 and 2 (10.45 < x < 14.05) and rounds the top-left
+  // corner of obstacle 2 (14.05, 20): it is above y = 20 before it is right of x = 14.05.
   const auto& p1 = paths[0];
   bool in_channel = false, above_first = true;
   for (std::size_t k = 0; k < p1.size(); ++k) {
     if (p1.y(k) < 11) {
       EXPECT_LT(p1.x(k), 7) << k;
     }
-    if (p1.x(k) > 10.5 && p1.x(k) < 13.7 && p1.y(k) > 16 && p1.y(k) < 20) in_channel = true;
-    if (p1.x(k) > 13.7 && p1.y(k) < 20) above_first = false;
+    if (p1.x(k) > 10.45 && p1.x(k) < 14.05 && p1.y(k) > 16 && p1.y(k) < 20) in_channel = true;
+    if (p1.x(k) > 14.05 && p1.y(k) < 20) above_first = false;
   }
   EXPECT_TRUE(in_channel);
   EXPECT_TRUE(above_first);
@@ -136,7 +140,7 @@ TEST_F(plan_cli, thesis_cases_tell_their_stories) {
   bool right_of_2 = false;
   for (std::size_t k = 0; k < p2.size(); ++k) {
     EXPECT_NEAR(degrees(p2.theta(k)), 20, 1e-9);
-    if (p2.x(k) > 10.5 && p2.x(k) < 13.7) {
+    if (p2.x(k) > 10.45 && p2.x(k) < 14.05) {
       EXPECT_FALSE(p2.y(k) > 16 && p2.y(k) < 20) << k;
     }
     right_of_2 = right_of_2 || p2.x(k) > 23.5;
@@ -151,7 +155,7 @@ TEST_F(plan_cli, thesis_cases_tell_their_stories) {
   for (std::size_t k = 0; k < p3.size(); ++k) {
     const double t = degrees(p3.theta(k));
     if (t > max_theta) max_theta = t, at_max = k;
-    if (p3.x(k) > 10.5 && p3.x(k) < 13.7 && p3.y(k) > 16 && p3.y(k) < 20) {
+    if (p3.x(k) > 10.45 && p3.x(k) < 14.05 && p3.y(k) > 16 && p3.y(k) < 20) {
       through_channel = true;
       EXPECT_GE(t, 60) << "row " << k << " in the channel at " << t << " degrees";
     }
@@ -169,7 +173,7 @@ TEST_F(plan_cli, no_path_exits_3_and_keeps_the_field) {
   // A wall across the workspace: the goal's side is cut off.
   write("in_cut.ws", "Workspace:\n0 10\n0 10\nObstacles:\n1\nRectangle\n4 0\n6 0\n6 10\n4 "
                      "10\nRobot:\n1\nRectangle\n"
-                     ".2 -.1\n.2 .1\n-.2 .1\n-.2 -.1\nStart:\n1 1 0\nGoal:\n9 9 0\n");
+                     ".2 -.1\n.2 .1\n-.2 .1\n-.2 -.1\nStart:\n1 1 0\nGoal:\n8 8 0\n");
   const auto r =
       wenn("plan " + (dir / "in_cut.ws").string() + " --out " + (dir / "cut.h5").string());
   EXPECT_EQ(r.code, 3) << r.out << r.err;
@@ -187,6 +191,49 @@ TEST_F(plan_cli, no_path_exits_3_and_keeps_the_field) {
   EXPECT_EQ(h.code, 3);
   EXPECT_NE(h.out.find("start is in collision"), std::string::npos) << h.out;
   EXPECT_TRUE(fs::exists(dir / "hit.h5"));
+}
+
+// Walls thinner than a cell (0.4 on a 0.5 grid, between the centres at 9.75 and 10.25):
+// closed, there is no path; with a gap, the path goes through the gap.
+TEST_F(plan_cli, a_wall_thinner_than_a_cell_closes_the_workspace) {
+  const std::string head = "Workspace:\n0 20\n0 10\nObstacles:\n";
+  const std::string tail = "Robot:\n1\nRectangle\n.01 -.01\n.01 .01\n-.01 .01\n-.01 -.01\n"
+                           "Start:\n2 5 0\nGoal:\n18 5 0\n";
+  for (const std::string layer : {"0", "1"}) {
+    SCOPED_TRACE("protective_layer " + layer);
+    write("in_wall.ws", head + "1\nRectangle\n9.8 0\n10.2 0\n10.2 10\n9.8 10\n" + tail +
+                            "Settings:\nprotective_layer " + layer + "\n");
+    const auto r =
+        wenn("plan " + (dir / "in_wall.ws").string() + " --out " + (dir / "wall.h5").string());
+    EXPECT_EQ(r.code, 3) << r.out << r.err;
+    EXPECT_NE(r.out.find("never reached the start"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("that the centre test alone would have left free"), std::string::npos)
+        << r.out;
+    EXPECT_TRUE(fs::exists(dir / "wall.h5"));
+    // The gap: y in [3.5, 6.5] open, the wall in two pieces. 3 wide, since each
+    // protective layer takes a cell from either side.
+    write("in_gap.ws", head + "2\nRectangle\n9.8 0\n10.2 0\n10.2 3.5\n9.8 3.5\n" +
+                           "Rectangle\n9.8 6.5\n10.2 6.5\n10.2 10\n9.8 10\n" + tail +
+                           "Settings:\nprotective_layer " + layer + "\n");
+    const fs::path gap = dir / "gap.h5";
+    const auto g = wenn("plan " + (dir / "in_gap.ws").string() + " --out " + gap.string());
+    ASSERT_EQ(g.code, 0) << g.out << g.err;
+    const auto p = check_plan_file(gap, dir / "in_gap.ws");
+    bool crossed_in_gap = false;
+    for (std::size_t k = 0; k < p.size(); ++k)
+      if (p.x(k) > 9.5 && p.x(k) < 10.5) {
+        EXPECT_GT(p.y(k), 3.5) << k;
+        EXPECT_LT(p.y(k), 6.5) << k;
+        crossed_in_gap = true;
+      }
+    EXPECT_TRUE(crossed_in_gap);
+    // The file names the motion the guarantee covers, readable by h5dump.
+    const fs::path attr = dir / "motion.txt";
+    const std::string dump =
+        "h5dump -a /paths/robot_1/holonomic/motion " + gap.string() + " > " + attr.string();
+    EXPECT_EQ(std::system(dump.c_str()), 0);
+    EXPECT_NE(wenn::testing::slurp(attr).find("theta the shorter way round"), std::string::npos);
+  }
 }
 
 TEST_F(plan_cli, bad_scenarios_get_one_line_exit_2_and_no_file) {

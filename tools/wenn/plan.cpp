@@ -118,6 +118,14 @@ int plan(const plan_args& a, const std::string& command_line) {
           "  grid   %lld x %lld (cell %.4g, fixed theta %.4g deg), %lld neurons, %lld free\n",
           static_cast<long long>(g.nx), static_cast<long long>(g.ny), g.cell, degrees(g.theta0),
           static_cast<long long>(f.size()), static_cast<long long>(free));
+    std::printf(
+        "  cells  free only if the robot is free over the whole cell box; %lld cells blocked "
+        "that the centre test alone would have left free",
+        static_cast<long long>(cs.blocked_by_box_only));
+    if (cs.three_d())
+      std::printf(" (each %.4g deg step covered by %d sub-angles, margin %.3g)", degrees(g.dtheta),
+                  cs.cover.sub_angles, cs.cover.margin);
+    std::printf("\n");
     print_pose("start", cs.start, sc.starts[r], cs.three_d());
     print_pose("goal", cs.goal, sc.goals[r], cs.three_d());
     std::printf("  field  %lld wavefronts, %s stepper, %d thread%s; C-space %.3f s, field %.3f s\n",
@@ -142,7 +150,8 @@ int plan(const plan_args& a, const std::string& command_line) {
     const auto cells =
         planning::descend(cs.field_shape, f.activation(), cs.start.cell, cs.neighbourhood);
     const auto rows = planning::to_world(cs, cells);
-    writer.write_path(robot, "holonomic", rows);
+    writer.write_path(robot, "holonomic", rows,
+                      {{"motion", std::string(planning::holonomic_motion)}});
     std::printf("  path   %zu configurations, %zu steps, %.4g world units\n", cells.size(),
                 cells.size() - 1, planning::path_length(rows));
   }

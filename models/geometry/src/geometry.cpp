@@ -12,20 +12,9 @@
 // library to Boost headers: no GMP/MPFR and no CGAL compile times on a shared machine.
 #include "wenn/geometry/geometry.hpp"
 
-// Boost 1.74's is_valid trips GCC 12's -Wmaybe-uninitialized inside its rescale policy
-// (a false positive in Boost's own code); silenced for Boost's lines only.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-#include <boost/geometry.hpp>
-#include <boost/geometry/geometries/register/point.hpp>
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+#include "detail.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstddef>
 #include <numbers>
@@ -33,56 +22,22 @@
 #include <string>
 #include <utility>
 
-BOOST_GEOMETRY_REGISTER_POINT_2D(wenn::geometry::point, double, boost::geometry::cs::cartesian, x,
-                                 y)
-
-// Our polygon, as Boost sees it: an open ring, counter-clockwise. Only ever handed to
-// Boost after orienting it.
-namespace boost::geometry::traits {
-template <>
-struct tag<wenn::geometry::polygon> {
-  using type = ring_tag;
-};
-template <>
-struct point_order<wenn::geometry::polygon> {
-  static const order_selector value = counterclockwise;
-};
-template <>
-struct closure<wenn::geometry::polygon> {
-  static const closure_selector value = open;
-};
-} // namespace boost::geometry::traits
-
 namespace wenn::geometry {
 namespace {
 
 namespace bg = boost::geometry;
+using detail::bounds;
+using detail::bounds_of;
+using detail::counter_clockwise;
+using detail::cross;
+using detail::require_valid;
 
-point operator-(point a, point b) {
-  return {a.x - b.x, a.y - b.y};
-}
-point operator+(point a, point b) {
-  return {a.x + b.x, a.y + b.y};
-}
-bool operator==(point a, point b) {
-  return a.x == b.x && a.y == b.y;
-}
-
-double cross(point a, point b) {
-  return a.x * b.y - a.y * b.x;
-}
-double dot(point a, point b) {
-  return a.x * b.x + a.y * b.y;
+double dot(const point& a, const point& b) {
+  return a.dot(b);
 }
 // Positive when a, b, c turn left.
 double turn(point a, point b, point c) {
   return cross(b - a, c - b);
-}
-
-// The one rotation used everywhere (place, c_obstacle, the border test of rasterise),
-// so the rasterised border agrees with the exact checker to the last bit.
-point rotate(point p, double c, double s) {
-  return {c * p.x - s * p.y, s * p.x + c * p.y};
 }
 
 std::size_t next_index(std::size_t i, std::size_t n) {
@@ -100,11 +55,6 @@ polygon without_duplicates(const polygon& p) {
     if (out.empty() || !(out.back() == v)) out.push_back(v);
   while (out.size() > 1 && out.front() == out.back()) out.pop_back();
   return out;
-}
-
-polygon counter_clockwise(polygon p) {
-  if (signed_area(p) < 0) std::reverse(p.begin(), p.end());
-  return p;
 }
 
 // Vertices where the boundary goes straight on removed (the shape is unchanged);
@@ -130,15 +80,6 @@ polygon without_straight_vertices(polygon p) {
 // assume.
 polygon normalised(const polygon& p) {
   return without_straight_vertices(counter_clockwise(without_duplicates(p)));
-}
-
-void require_valid(const polygon& p, const char* what) {
-  const std::string problem = polygon_problem(p);
-  if (problem.empty()) return;
-  std::string message = what;
-  message += ": ";
-  message += problem;
-  throw std::invalid_argument(message);
 }
 
 // ---- Convex decomposition -------------------------------------------------------------
@@ -248,49 +189,48 @@ std::vector<std::vector<std::size_t>> merge_pieces(const polygon& p, triangulati
   return out;
 }
 
-// ---- Rasterisation helpers ------------------------------------------------------------
-
-struct bounds {
-  double xmin, xmax, ymin, ymax;
-};
-
-bounds bounds_of(const polygon& p) {
-  bounds b{p[0].x, p[0].x, p[0].y, p[0].y};
-  for (const point& v : p) {
-    b.xmin = std::min(b.xmin, v.x);
-    b.xmax = std::max(b.xmax, v.x);
-    b.ymin = std::min(b.ymin, v.y);
-    b.ymax = std::max(b.ymax, v.y);
-  }
-  return b;
-}
-
-// Cell indices whose centres v0 + i * step may lie in [lo, hi], widened by one cell each
-// side so rounding in the division never loses a centre on the boundary. Empty when
-// first > last.
-std::pair<std::int64_t, std::int64_t> index_range(double lo, double hi, double v0, double step,
-                                                  std::int64_t n) {
-  const double first = std::max(0.0, std::floor((lo - v0) / step) - 1);
-  const double last = std::min(static_cast<double>(n - 1), std::ceil((hi - v0) / step) + 1);
-  if (!(first <= last)) return {1, 0};
-  return {static_cast<std::int64_t>(first), static_cast<std::int64_t>(last)};
-}
-
 } // namespace
+
+namespace detail {
+
+polygon counter_clockwise(polygon p) {
+  if (signed_area(p) < 0) std::reverse(p.begin(), p.end());
+  return p;
+}
+
+void require_valid(const polygon& p, const char* what) {
+  const std::string problem = polygon_problem(p);
+  if (problem.empty()) return;
+  std::string message = what;
+  message += ": ";
+  message += problem;
+  throw std::invalid_argument(message);
+}
+
+} // namespace detail
 
 // ---- Basics ---------------------------------------------------------------------------
 
 // Section 4.6.1: the configuration (x, y, theta) puts the reference point at (x, y) and
 // turns the robot by theta about it.
+Eigen::Isometry2d placement(double x, double y, double theta) {
+  Eigen::Isometry2d m = Eigen::Isometry2d::Identity();
+  m.translate(point(x, y)).rotate(Eigen::Rotation2Dd(theta));
+  return m;
+}
+
 polygon place(const polygon& local, double x, double y, double theta) {
-  const double c = std::cos(theta), s = std::sin(theta);
+  const Eigen::Isometry2d m = placement(x, y, theta);
   polygon out;
   out.reserve(local.size());
-  for (const point& p : local) {
-    const point r = rotate(p, c, s);
-    out.push_back({x + r.x, y + r.y});
-  }
+  for (const point& p : local) out.push_back(m * p);
   return out;
+}
+
+double reach(const polygon& local) {
+  double r = 0;
+  for (const point& p : local) r = std::max(r, p.norm());
+  return r;
 }
 
 double signed_area(const polygon& p) {
@@ -326,7 +266,7 @@ bool is_convex(const polygon& p) {
 // Andrew's monotone chain.
 polygon convex_hull(std::vector<point> pts) {
   std::sort(pts.begin(), pts.end(),
-            [](point a, point b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+            [](point a, point b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   pts.erase(std::unique(pts.begin(), pts.end(), [](point a, point b) { return a == b; }),
             pts.end());
   if (pts.size() < 3) return pts;
@@ -346,7 +286,7 @@ polygon convex_hull(std::vector<point> pts) {
 
 std::string polygon_problem(const polygon& p) {
   for (const point& v : p)
-    if (!std::isfinite(v.x) || !std::isfinite(v.y)) return "a vertex is not a finite number";
+    if (!std::isfinite(v.x()) || !std::isfinite(v.y())) return "a vertex is not a finite number";
   const polygon q = counter_clockwise(without_duplicates(p));
   if (q.size() < 3) return "fewer than 3 distinct vertices";
   std::string message;
@@ -379,19 +319,18 @@ std::vector<polygon> convex_pieces(const polygon& p) {
 polygon c_obstacle(const polygon& robot_local, double theta, const polygon& obstacle) {
   if (!is_convex(robot_local)) throw std::invalid_argument("c_obstacle: robot is not convex");
   if (!is_convex(obstacle)) throw std::invalid_argument("c_obstacle: obstacle is not convex");
-  const double c = std::cos(theta), s = std::sin(theta);
+  const Eigen::Rotation2Dd turn_by(theta);
   polygon reflected;
   reflected.reserve(robot_local.size());
-  for (const point& r : robot_local) {
-    const point v = rotate(r, c, s);
-    reflected.push_back({-v.x, -v.y});
-  }
+  for (const point& r : robot_local) reflected.push_back(-(turn_by * r));
   const polygon obs = normalised(obstacle), rob = normalised(reflected);
   auto lowest = [](const polygon& v) {
-    return static_cast<std::size_t>(
-        std::min_element(v.begin(), v.end(),
-                         [](point a, point b) { return a.y < b.y || (a.y == b.y && a.x < b.x); }) -
-        v.begin());
+    return static_cast<std::size_t>(std::min_element(v.begin(), v.end(),
+                                                     [](point a, point b) {
+                                                       return a.y() < b.y() ||
+                                                              (a.y() == b.y() && a.x() < b.x());
+                                                     }) -
+                                    v.begin());
   };
   const std::size_t n = obs.size(), m = rob.size(), obs_start = lowest(obs),
                     rob_start = lowest(rob);
@@ -420,6 +359,20 @@ polygon c_obstacle(const polygon& robot_local, double theta, const polygon& obst
     if (order <= 0) ++j;
   }
   return without_straight_vertices(without_duplicates(out));
+}
+
+// The Minkowski sum of two convex polygons is the hull of their vertex sums. The hull,
+// rather than the contact walk of c_obstacle, since C-obstacles of thin pieces come
+// out with turns that rounding has made slightly concave; the hull of their points
+// still holds them.
+polygon grown_by_square(const polygon& convex, double half_side) {
+  if (!(half_side >= 0)) throw std::invalid_argument("grown_by_square: negative half side");
+  std::vector<point> sums;
+  sums.reserve(4 * convex.size());
+  for (const point& v : convex)
+    for (const point& corner : {point(-1, -1), point(1, -1), point(1, 1), point(-1, 1)})
+      sums.push_back(v + half_side * corner);
+  return convex_hull(std::move(sums));
 }
 
 // ---- Predicates -----------------------------------------------------------------------
@@ -463,117 +416,6 @@ bool exact_collision_checker::in_collision(double x, double y, double theta) con
     if (bg::intersects(placed, ws_.obstacles[k])) return true;
   }
   return false;
-}
-
-// ---- Rasterisation (section 4.6.1) ----------------------------------------------------
-
-std::vector<std::uint8_t> rasterise(const workspace& ws, const polygon& robot_local,
-                                    const cspace_grid& g) {
-  if (g.nx < 0 || g.ny < 0 || g.ntheta < 1)
-    throw std::invalid_argument("rasterise: grid needs nx, ny >= 0 and ntheta >= 1");
-  if (!(g.cell > 0) || !std::isfinite(g.cell) || !std::isfinite(g.x0) || !std::isfinite(g.y0) ||
-      !std::isfinite(g.theta0) || !std::isfinite(g.dtheta))
-    throw std::invalid_argument("rasterise: grid needs a positive cell and finite origins");
-  require_valid(robot_local, "rasterise: robot");
-  const auto nx = g.nx, ny = g.ny, nt = g.ntheta;
-  std::vector<std::uint8_t> occ(static_cast<std::size_t>(nx * ny * nt), 0);
-  if (occ.empty()) return occ;
-
-  // The union of piece-by-piece C-obstacles is the C-obstacle of the unions.
-  const std::vector<polygon> robot_pieces = convex_pieces(robot_local);
-  std::vector<polygon> obstacle_pieces;
-  for (const polygon& o : ws.obstacles) {
-    require_valid(o, "rasterise: obstacle");
-    for (polygon& piece : convex_pieces(o)) obstacle_pieces.push_back(std::move(piece));
-  }
-
-  auto cell_x = [&](std::int64_t i) { return g.x0 + static_cast<double>(i) * g.cell; };
-  auto cell_y = [&](std::int64_t j) { return g.y0 + static_cast<double>(j) * g.cell; };
-  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
-    return static_cast<std::size_t>((i * ny + j) * nt + k);
-  };
-
-  for (std::int64_t k = 0; k < nt; ++k) {
-    const double theta = g.theta0 + static_cast<double>(k) * g.dtheta;
-    const double c = std::cos(theta), s = std::sin(theta);
-
-    // The border: the robot touches or crosses it iff the reference point lies outside
-    // the workspace shrunk by the rotated robot's extent. Written as x + min_x(R r) <=
-    // xmin, the very sums the exact checker compares, so both agree to the bit.
-    bounds ext{0, 0, 0, 0};
-    for (std::size_t v = 0; v < robot_local.size(); ++v) {
-      const point r = rotate(robot_local[v], c, s);
-      if (v == 0) ext = {r.x, r.x, r.y, r.y};
-      ext = {std::min(ext.xmin, r.x), std::max(ext.xmax, r.x), std::min(ext.ymin, r.y),
-             std::max(ext.ymax, r.y)};
-    }
-    for (std::int64_t i = 0; i < nx; ++i) {
-      const double x = cell_x(i);
-      const bool out_x = x + ext.xmin <= ws.xmin || x + ext.xmax >= ws.xmax;
-      for (std::int64_t j = 0; j < ny; ++j) {
-        const double y = cell_y(j);
-        if (out_x || y + ext.ymin <= ws.ymin || y + ext.ymax >= ws.ymax) occ[at(i, j, k)] = 1;
-      }
-    }
-
-    // Section 4.6.1: the C-obstacles of this orientation, drawn and filled.
-    for (const polygon& rp : robot_pieces) {
-      for (const polygon& op : obstacle_pieces) {
-        const polygon cob = c_obstacle(rp, theta, op); // counter-clockwise: a Boost ring
-        const bounds b = bounds_of(cob);
-        const auto [i0, i1] = index_range(b.xmin, b.xmax, g.x0, g.cell, nx);
-        const auto [j0, j1] = index_range(b.ymin, b.ymax, g.y0, g.cell, ny);
-        for (std::int64_t i = i0; i <= i1; ++i) {
-          for (std::int64_t j = j0; j <= j1; ++j) {
-            std::uint8_t& cell = occ[at(i, j, k)];
-            if (cell == 0 && bg::covered_by(point{cell_x(i), cell_y(j)}, cob)) cell = 1;
-          }
-        }
-      }
-    }
-  }
-  return occ;
-}
-
-// ---- Protective layer (sections 4.6.1, 5.1.2) -----------------------------------------
-
-void add_protective_layer(std::vector<std::uint8_t>& occupancy, const cspace_grid& g, int layers) {
-  const auto nx = g.nx, ny = g.ny, nt = g.ntheta;
-  if (nx < 0 || ny < 0 || nt < 1 || occupancy.size() != static_cast<std::size_t>(nx * ny * nt))
-    throw std::invalid_argument("add_protective_layer: occupancy does not match the grid");
-  if (layers <= 0) return;
-  // The full neighbourhood of the planner (section 4.6.1): 8 in the plane; with theta,
-  // the 18 offsets that change one or two coordinates.
-  std::vector<std::array<std::int64_t, 3>> offsets;
-  const std::int64_t dk_max = nt > 1 ? 1 : 0;
-  for (std::int64_t di = -1; di <= 1; ++di)
-    for (std::int64_t dj = -1; dj <= 1; ++dj)
-      for (std::int64_t dk = -dk_max; dk <= dk_max; ++dk) {
-        const int nonzero = (di != 0) + (dj != 0) + (dk != 0);
-        if (nonzero == 1 || nonzero == 2) offsets.push_back({di, dj, dk});
-      }
-  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
-    return static_cast<std::size_t>((i * ny + j) * nt + k);
-  };
-  std::vector<std::uint8_t> before;
-  for (int layer = 0; layer < layers; ++layer) {
-    before = occupancy; // each layer grows from the previous one only
-    for (std::int64_t i = 0; i < nx; ++i)
-      for (std::int64_t j = 0; j < ny; ++j)
-        for (std::int64_t k = 0; k < nt; ++k) {
-          if (before[at(i, j, k)] != 0) continue;
-          for (const auto& [di, dj, dk] : offsets) {
-            const std::int64_t ii = i + di, jj = j + dj, kk = (k + dk + nt) % nt;
-            // Off the x, y grid: ignored, rasterise has already made the border an
-            // obstacle. Theta is periodic.
-            if (ii < 0 || ii >= nx || jj < 0 || jj >= ny) continue;
-            if (before[at(ii, jj, kk)] != 0) {
-              occupancy[at(i, j, k)] = 1;
-              break;
-            }
-          }
-        }
-  }
 }
 
 } // namespace wenn::geometry

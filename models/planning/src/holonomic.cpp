@@ -52,11 +52,11 @@ snapped_pose snap(const cspace& cs, const scenario::pose& p) {
 
 } // namespace
 
-cspace build_cspace(const scenario::scenario& sc, std::size_t robot) {
+cspace build_cspace(const scenario::scenario& sc, std::size_t robot, geometry::cell_test test) {
   if (robot >= sc.robots.size()) throw logic_error("robot index out of range");
   const auto& st = sc.settings;
-  cspace cs{geometry::cspace_grid{}, shape({1}), {}, {}, {}, {}, {}, false, false,
-            st.neighbourhood};
+  cspace cs{};
+  cs.neighbourhood = st.neighbourhood;
   cs.workspace = {sc.xmin, sc.xmax, sc.ymin, sc.ymax, {}};
   for (const auto& o : sc.obstacles) cs.workspace.obstacles.push_back(to_polygon(o));
   cs.robot = to_polygon(sc.robots[robot]);
@@ -88,7 +88,14 @@ cspace build_cspace(const scenario::scenario& sc, std::size_t robot) {
                       " needs a field of rank " + std::to_string(cs.neighbourhood) +
                       " or more, this one has " + std::to_string(cs.field_shape.rank()));
 
-  cs.occupancy = geometry::rasterise(cs.workspace, cs.robot, g);
+  cs.occupancy = geometry::rasterise(cs.workspace, cs.robot, g, test);
+  cs.cover = geometry::cover_of(cs.robot, g);
+  if (test == geometry::cell_test::box) {
+    // The box test blocks every cell the centre test does (a box holds its centre).
+    const auto centre = geometry::rasterise(cs.workspace, cs.robot, g, geometry::cell_test::centre);
+    for (std::size_t c = 0; c < centre.size(); ++c)
+      cs.blocked_by_box_only += cs.occupancy[c] != 0 && centre[c] == 0;
+  }
   geometry::add_protective_layer(cs.occupancy, g, st.protective_layer);
 
   cs.start = snap(cs, sc.starts[robot]);

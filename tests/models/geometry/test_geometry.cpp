@@ -2,7 +2,7 @@
 // (section 4.2) against the Minkowski sum and against direct intersection, convex
 // decomposition, rasterisation against the exact checker (section 4.6.1) and the
 // protective layer. Random cases use fixed seeds.
-#include "wenn/geometry/geometry.hpp"
+#include "wenn/geometry/cspace.hpp"
 
 #include <gtest/gtest.h>
 
@@ -31,7 +31,7 @@ int uniform_int(std::mt19937_64& rng, int lo, int hi) {
 }
 
 double turn(point a, point b, point c) {
-  return (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x);
+  return (b.x() - a.x()) * (c.y() - b.y()) - (b.y() - a.y()) * (c.x() - b.x());
 }
 
 polygon reversed(polygon p) {
@@ -89,22 +89,22 @@ bool same_polygon(polygon a, polygon b, double tol) {
   if (geo::signed_area(b) < 0) b = reversed(b);
   std::size_t start = 0;
   for (std::size_t i = 1; i < b.size(); ++i)
-    if (std::hypot(b[i].x - a[0].x, b[i].y - a[0].y) <
-        std::hypot(b[start].x - a[0].x, b[start].y - a[0].y))
+    if (std::hypot(b[i].x() - a[0].x(), b[i].y() - a[0].y()) <
+        std::hypot(b[start].x() - a[0].x(), b[start].y() - a[0].y()))
       start = i;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const point q = b[(start + i) % b.size()];
-    if (std::abs(q.x - a[i].x) > tol || std::abs(q.y - a[i].y) > tol) return false;
+    if (std::abs(q.x() - a[i].x()) > tol || std::abs(q.y() - a[i].y()) > tol) return false;
   }
   return true;
 }
 
 double segment_distance(point q, point a, point b) {
-  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double dx = b.x() - a.x(), dy = b.y() - a.y();
   const double len2 = dx * dx + dy * dy;
-  double t = len2 > 0 ? ((q.x - a.x) * dx + (q.y - a.y) * dy) / len2 : 0;
+  double t = len2 > 0 ? ((q.x() - a.x()) * dx + (q.y() - a.y()) * dy) / len2 : 0;
   t = std::clamp(t, 0.0, 1.0);
-  return std::hypot(q.x - (a.x + t * dx), q.y - (a.y + t * dy));
+  return std::hypot(q.x() - (a.x() + t * dx), q.y() - (a.y() + t * dy));
 }
 
 double boundary_distance(const polygon& p, point q) {
@@ -128,10 +128,10 @@ void expect_strictly_convex_ccw(const polygon& p) {
 TEST(geometry, place_rotates_counter_clockwise_about_the_reference_point) {
   const polygon p = geo::place({{1, 0}, {0, 2}}, 2, 3, pi / 2);
   ASSERT_EQ(p.size(), 2u);
-  EXPECT_NEAR(p[0].x, 2, 1e-15);
-  EXPECT_NEAR(p[0].y, 4, 1e-15);
-  EXPECT_NEAR(p[1].x, 0, 1e-15);
-  EXPECT_NEAR(p[1].y, 3, 1e-15);
+  EXPECT_NEAR(p[0].x(), 2, 1e-15);
+  EXPECT_NEAR(p[0].y(), 4, 1e-15);
+  EXPECT_NEAR(p[1].x(), 0, 1e-15);
+  EXPECT_NEAR(p[1].y(), 3, 1e-15);
 }
 
 TEST(geometry, area_convexity_and_hull) {
@@ -189,7 +189,7 @@ void check_against_vertex_sums(std::mt19937_64& rng, const polygon& robot) {
   const double c = std::cos(theta), s = std::sin(theta);
   for (const point& o : obstacle)
     for (const point& r : robot)
-      sums.push_back({o.x - (c * r.x - s * r.y), o.y - (s * r.x + c * r.y)});
+      sums.push_back({o.x() - (c * r.x() - s * r.y()), o.y() - (s * r.x() + c * r.y())});
   const polygon expected = geo::convex_hull(sums);
   expect_strictly_convex_ccw(cob);
   EXPECT_TRUE(same_polygon(cob, expected, 1e-9))
@@ -241,7 +241,7 @@ TEST(geometry, c_obstacle_merges_parallel_contacts) {
   polygon tri_robot{{-1, 0.5}, {1, 0.5}, {0.3, -1}}, tri_obstacle{{0, 0}, {2, 0}, {1.4, 1}};
   std::vector<point> sums;
   for (const point& o : tri_obstacle)
-    for (const point& v : tri_robot) sums.push_back({o.x - v.x, o.y - v.y});
+    for (const point& v : tri_robot) sums.push_back({o.x() - v.x(), o.y() - v.y()});
   const polygon expected = geo::convex_hull(sums);
   for (int r = 0; r < 6; ++r) {
     for (int o = 0; o < 6; ++o) {
@@ -273,15 +273,15 @@ TEST(geometry, c_obstacle_contains_exactly_the_touching_placements) {
     const polygon cob = geo::c_obstacle(robot, theta, any_orientation(rng, obstacle));
     double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
     for (const point& v : cob) {
-      xmin = std::min(xmin, v.x), xmax = std::max(xmax, v.x);
-      ymin = std::min(ymin, v.y), ymax = std::max(ymax, v.y);
+      xmin = std::min(xmin, v.x()), xmax = std::max(xmax, v.x());
+      ymin = std::min(ymin, v.y()), ymax = std::max(ymax, v.y());
     }
     for (int m = 0; m < 60; ++m) {
       const point q{uniform(rng, xmin - 1, xmax + 1), uniform(rng, ymin - 1, ymax + 1)};
       if (boundary_distance(cob, q) < 1e-7) continue;
       const bool in = geo::contains(cob, q);
-      ASSERT_EQ(in, geo::intersects(geo::place(robot, q.x, q.y, theta), obstacle))
-          << "case " << n << " point (" << q.x << ", " << q.y << ")";
+      ASSERT_EQ(in, geo::intersects(geo::place(robot, q.x(), q.y(), theta), obstacle))
+          << "case " << n << " point (" << q.x() << ", " << q.y() << ")";
       ++(in ? inside : outside);
     }
   }
@@ -327,7 +327,7 @@ std::size_t check_partition(std::mt19937_64& rng, const polygon& p, double scale
                      piece[(i + 1) % piece.size()]),
                 0);
       EXPECT_TRUE(std::any_of(p.begin(), p.end(), [&](point v) {
-        return v.x == piece[i].x && v.y == piece[i].y;
+        return v.x() == piece[i].x() && v.y() == piece[i].y();
       })) << "pieces use the polygon's vertices";
     }
   }
@@ -409,12 +409,12 @@ scene random_scene(std::mt19937_64& rng, std::int64_t ntheta) {
   for (int n = 0; n < 2; ++n) {
     const point c = somewhere(1);
     s.ws.obstacles.push_back(
-        any_orientation(rng, random_convex(rng, c.x, c.y, uniform(rng, 0.5, 2))));
+        any_orientation(rng, random_convex(rng, c.x(), c.y(), uniform(rng, 0.5, 2))));
   }
   for (int n = 0; n < 2; ++n) {
     const point c = somewhere(1);
     polygon star;
-    do star = random_star(rng, c.x, c.y, 0.3, uniform(rng, 1, 2.5), uniform_int(rng, 5, 12));
+    do star = random_star(rng, c.x(), c.y(), 0.3, uniform(rng, 1, 2.5), uniform_int(rng, 5, 12));
     while (!geo::polygon_problem(star).empty() || geo::is_convex(star));
     s.ws.obstacles.push_back(any_orientation(rng, star));
   }
@@ -434,7 +434,7 @@ scene random_scene(std::mt19937_64& rng, std::int64_t ntheta) {
 
 // Every cell against the checker at its centre; returns the number blocked.
 std::int64_t expect_matches_checker(const scene& s) {
-  const auto occ = geo::rasterise(s.ws, s.robot, s.grid);
+  const auto occ = geo::rasterise(s.ws, s.robot, s.grid, geo::cell_test::centre);
   const geo::exact_collision_checker checker(s.ws, s.robot);
   const auto& g = s.grid;
   EXPECT_EQ(occ.size(), static_cast<std::size_t>(g.nx * g.ny * g.ntheta));
@@ -488,7 +488,7 @@ TEST(geometry, rasterise_counts_touching_on_an_aligned_grid) {
   s.ws.obstacles.push_back({{6, 1}, {8, 1}, {8, 3}, {7, 3}, {7, 2}, {6, 2}}); // an L
   s.robot = rectangle(1, 1);
   s.grid = {21, 17, 1, 0, 0, 0.5, 0, 0};
-  const auto occ = geo::rasterise(s.ws, s.robot, s.grid);
+  const auto occ = geo::rasterise(s.ws, s.robot, s.grid, geo::cell_test::centre);
   auto blocked = [&](double x, double y) {
     return occ[static_cast<std::size_t>(std::lround(x / 0.5) * 17 + std::lround(y / 0.5))] != 0;
   };
@@ -516,7 +516,7 @@ TEST(geometry, rasterise_thesis_case_three) {
   s.robot = rectangle(2, 1);
   s.grid = {56, 56, 18, 0.25, 0.25, 0.5, 0, 2 * pi / 18};
   const auto t0 = std::chrono::steady_clock::now();
-  const auto occ = geo::rasterise(s.ws, s.robot, s.grid);
+  const auto occ = geo::rasterise(s.ws, s.robot, s.grid, geo::cell_test::centre);
   const auto t1 = std::chrono::steady_clock::now();
   std::cout << "rasterise 56x56x18, 3 obstacles: "
             << std::chrono::duration<double, std::milli>(t1 - t0).count() << " ms\n";

@@ -21,6 +21,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace wenn {
@@ -95,9 +96,11 @@ public:
   field_writer& begin_field(const std::string& name, const field_meta& meta,
                             std::span<const std::uint8_t> occupancy);
 
-  /// /paths/<robot>/<kind>: K x 3 rows of x, y, theta.
+  /// /paths/<robot>/<kind>: K x 3 rows of x, y, theta, with text attributes (name,
+  /// value) on the dataset, such as the motion model a planner guarantees between rows.
   void write_path(const std::string& robot, const std::string& kind,
-                  std::span<const double> xyz_rows);
+                  std::span<const double> xyz_rows,
+                  std::vector<std::pair<std::string, std::string>> text_attributes = {});
 
   /// Waits for the writer thread to write everything, closes the file and renames it to
   /// its final name. Every field must be finished.

@@ -1,20 +1,25 @@
 #pragma once
 // Polygons and configuration-space obstacles (section 4.2) for a polygonal robot among
-// polygonal obstacles, and their rasterisation into an occupancy grid, one layer per
-// orientation. Angles are radians here; the robot's reference point is its local origin.
+// polygonal obstacles. Angles are radians here; the robot's reference point is its local
+// origin. Points, rotations and placements are Eigen types, shared with the planners'
+// poses. The rasterised C-space is in cspace.hpp.
+#include <Eigen/Geometry>
+
 #include <array>
-#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace wenn::geometry {
 
-struct point {
-  double x = 0, y = 0;
-};
+/// A point or vector of the plane, in world units.
+using point = Eigen::Vector2d;
 
 /// A simple polygon: vertices in order (either orientation), not repeated at the end.
 using polygon = std::vector<point>;
+
+/// The rigid motion of configuration (x, y, theta): turn by theta about the reference
+/// point, then move it to (x, y) (section 4.6.1).
+Eigen::Isometry2d placement(double x, double y, double theta);
 
 /// The robot's polygon given in its own frame, rotated by theta and moved to (x, y).
 polygon place(const polygon& local, double x, double y, double theta);
@@ -45,6 +50,15 @@ std::vector<polygon> convex_pieces(const polygon& p);
 /// collinear vertices. Either input orientation; throws std::invalid_argument when an
 /// input is not convex.
 polygon c_obstacle(const polygon& robot_local, double theta, const polygon& obstacle);
+
+/// A convex polygon grown by an axis-aligned square of half side `half_side` >= 0: the
+/// Minkowski sum, counter-clockwise. Every point within `half_side` of the polygon in
+/// both x and y lies in it, and nothing else.
+polygon grown_by_square(const polygon& convex, double half_side);
+
+/// The largest distance of a vertex from the origin: what bounds how far any point of
+/// the polygon moves when it turns about the origin.
+double reach(const polygon& local);
 
 /// Exact predicates (Boost.Geometry) on closed simple polygons of either orientation:
 /// touching counts.
@@ -79,28 +93,5 @@ private:
   polygon robot_;                                      ///< counter-clockwise, every vertex kept
   std::vector<std::array<double, 4>> obstacle_bounds_; ///< xmin, xmax, ymin, ymax
 };
-
-/// A regular grid over (x, y, theta). Cell (i, j, k) is centred at
-/// (x0 + i * cell, y0 + j * cell, theta0 + k * dtheta).
-struct cspace_grid {
-  std::int64_t nx = 0, ny = 0, ntheta = 1;
-  double x0 = 0, y0 = 0, cell = 1;
-  double theta0 = 0, dtheta = 0;
-};
-
-/// Occupancy, C-order over [nx][ny][ntheta] (index (i * ny + j) * ntheta + k): 1 where
-/// the robot placed at the cell's centre touches an obstacle or the border, from the
-/// C-obstacles of its convex pieces. Agrees cell by cell with exact_collision_checker at
-/// the centres computed as above, theta0 + k * dtheta included (bit for bit at the
-/// border; at obstacles up to rounding on points exactly on a C-obstacle's boundary).
-std::vector<std::uint8_t> rasterise(const workspace& ws, const polygon& robot_local,
-                                    const cspace_grid& g);
-
-/// The protective layer of section 5.1.2 / 4.6.1: a configuration is free only if its
-/// neighbours are too. Grows the blocked cells `layers` times over the full
-/// neighbourhood of x, y (8) and, when ntheta > 1, theta (18, theta periodic).
-/// Neighbours off the x, y grid are ignored. Throws std::invalid_argument when the
-/// occupancy's size does not match the grid.
-void add_protective_layer(std::vector<std::uint8_t>& occupancy, const cspace_grid& g, int layers);
 
 } // namespace wenn::geometry

@@ -4,11 +4,12 @@
 // WENN (C-obstacles inhibited, the goal excited), and the path of steepest descent
 // over the equilibrium activations from the start's cell to the goal's.
 #include "wenn/engine/stepper.hpp"
-#include "wenn/geometry/geometry.hpp"
+#include "wenn/geometry/cspace.hpp"
 #include "wenn/scenario/scenario.hpp"
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace wenn::planning {
@@ -25,8 +26,12 @@ struct snapped_pose {
 /// The discretised C-space of one robot of a scenario.
 struct cspace {
   geometry::cspace_grid grid;
-  shape field_shape;                   ///< [nx, ny] or [nx, ny, ntheta], theta periodic
+  shape field_shape = shape({1});      ///< [nx, ny] or [nx, ny, ntheta], theta periodic
   std::vector<std::uint8_t> occupancy; ///< 1 = C-obstacle (protective layer included)
+  /// Cells the thesis's centre test alone would have left free that the box test
+  /// blocks, before the protective layer: what soundness costs.
+  index_t blocked_by_box_only = 0;
+  geometry::orientation_cover cover; ///< how the box test covered each orientation step
   geometry::workspace workspace;
   geometry::polygon robot; ///< in the robot's own frame
   snapped_pose start, goal;
@@ -37,17 +42,27 @@ struct cspace {
 };
 
 /// Builds robot `robot`'s C-space: the workspace's obstacles and border, the robot's
-/// polygon, the grid of the scenario's settings, the protective layer; snaps start and
-/// goal. Throws input_error (with the scenario's file and line) on impossible settings.
-cspace build_cspace(const scenario::scenario& sc, std::size_t robot);
+/// polygon, the grid of the scenario's settings, cells blocked by `test` (the sound box
+/// test unless a test asks for the thesis's centre test), the protective layer; snaps
+/// start and goal. Throws input_error (with the scenario's file and line) on impossible
+/// settings.
+cspace build_cspace(const scenario::scenario& sc, std::size_t robot,
+                    geometry::cell_test test = geometry::cell_test::box);
 
 /// The path of steepest descent (section 3.3, Figure 3.4) from `start` over an
-/// equilibrium field: each step goes to the neighbour with the smallest non-zero
-/// activation (the first in slot order on a tie) until the activation-1 goal. Uses the
-/// neighbourhood of order max(k, 2) (capped at the rank): the full neighbourhood of
-/// section 4.6.1, 8 neighbours in 2-D and 18 in 3-D. Empty when start is inactive.
+/// equilibrium field: successive cells are neighbours in the full neighbourhood, so with
+/// box-tested cells the straight motion between them is free (cspace.hpp). Each step goes to the
+/// neighbour with the smallest non-zero activation (the first in slot order on a tie) until the
+/// activation-1 goal. Uses the neighbourhood of order max(k, 2) (capped at the rank): the full
+/// neighbourhood of section 4.6.1, 8 neighbours in 2-D and 18 in 3-D. Empty when start is inactive.
 std::vector<index_t> descend(const shape& s, std::span<const std::int32_t> activation,
                              index_t start, int k);
+
+/// The motion between successive rows of a holonomic path that the box-tested cells
+/// guarantee free; written to the run file beside the path.
+inline constexpr std::string_view holonomic_motion =
+    "straight in x and y and in theta the shorter way round, between successive rows; "
+    "free all the way: each row is the centre of a cell the robot is free over whole";
 
 /// World configurations of path cells, K x 3 rows of x, y, theta (radians, [0, 2 pi)).
 std::vector<double> to_world(const cspace& cs, std::span<const index_t> cells);
