@@ -242,45 +242,57 @@ std::vector<std::uint8_t> rasterise(const workspace& ws, const polygon& robot_lo
 
 // ---- Protective layer (sections 4.6.1, 5.1.2) -----------------------------------------
 
+namespace {
+
+// dst[r] |= src[r + shift] for every r where both lie in [from, to).
+void or_shifted(std::uint8_t* dst, const std::uint8_t* src, std::size_t from, std::size_t to,
+                std::ptrdiff_t shift) {
+  const std::size_t n = to - from, s = static_cast<std::size_t>(shift < 0 ? -shift : shift);
+  if (s >= n) return;
+  if (shift > 0)
+    for (std::size_t r = from; r + s < to; ++r) dst[r] |= src[r + s];
+  else
+    for (std::size_t r = from + s; r < to; ++r) dst[r] |= src[r - s];
+}
+
+} // namespace
+
+// One layer is a dilation by the 18 offsets that change one or two coordinates by one:
+// the 3 x 3 square in x, y on the same theta layer, and the plus of x, y steps (and no
+// step) on the two theta layers next to it. Both come from shifted copies ORed
+// together: y then x for the square, theta last, so every pass is a run of byte ORs.
 void add_protective_layer(std::vector<std::uint8_t>& occupancy, const cspace_grid& g, int layers) {
   const auto nx = g.nx, ny = g.ny, nt = g.ntheta;
   if (nx < 0 || ny < 0 || nt < 1 || occupancy.size() != static_cast<std::size_t>(nx * ny * nt))
     throw std::invalid_argument("add_protective_layer: occupancy does not match the grid");
-  if (layers <= 0) return;
-  // The full neighbourhood of the planner (section 4.6.1): 8 in the plane; with theta,
-  // the 18 offsets that change one or two coordinates.
-  std::vector<std::array<std::int64_t, 3>> offsets;
-  const std::int64_t dk_max = nt > 1 ? 1 : 0;
-  for (std::int64_t di = -1; di <= 1; ++di)
-    for (std::int64_t dj = -1; dj <= 1; ++dj)
-      for (std::int64_t dk = -dk_max; dk <= dk_max; ++dk) {
-        const int nonzero = (di != 0) + (dj != 0) + (dk != 0);
-        if (nonzero == 1 || nonzero == 2) offsets.push_back({di, dj, dk});
-      }
-  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
-    return static_cast<std::size_t>((i * ny + j) * nt + k);
-  };
-  std::vector<std::uint8_t> before;
+  if (layers <= 0 || occupancy.empty()) return;
+  const auto sj = static_cast<std::size_t>(nt), si = static_cast<std::size_t>(ny * nt);
+  const std::size_t n = occupancy.size();
+  std::vector<std::uint8_t> with_y, plus, square;
   for (int layer = 0; layer < layers; ++layer) {
-    before = occupancy; // each layer grows from the previous one only
-    bool grew = false;
-    for (std::int64_t i = 0; i < nx; ++i)
-      for (std::int64_t j = 0; j < ny; ++j)
-        for (std::int64_t k = 0; k < nt; ++k) {
-          if (before[at(i, j, k)] != 0) continue;
-          for (const auto& [di, dj, dk] : offsets) {
-            const std::int64_t ii = i + di, jj = j + dj, kk = (k + dk + nt) % nt;
-            // Off the x, y grid: ignored, rasterise has already made the border an
-            // obstacle. Theta is periodic.
-            if (ii < 0 || ii >= nx || jj < 0 || jj >= ny) continue;
-            if (before[at(ii, jj, kk)] != 0) {
-              occupancy[at(i, j, k)] = 1;
-              grew = true;
-              break;
-            }
-          }
-        }
+    const std::uint8_t* a = occupancy.data();
+    with_y = occupancy; // a and its y neighbours, never across an x column
+    for (std::size_t base = 0; base < n; base += si) {
+      or_shifted(with_y.data(), a, base, base + si, -static_cast<std::ptrdiff_t>(sj));
+      or_shifted(with_y.data(), a, base, base + si, static_cast<std::ptrdiff_t>(sj));
+    }
+    plus = with_y; // a, its y and its x neighbours
+    or_shifted(plus.data(), a, 0, n, -static_cast<std::ptrdiff_t>(si));
+    or_shifted(plus.data(), a, 0, n, static_cast<std::ptrdiff_t>(si));
+    square = with_y; // the 3 x 3 square
+    or_shifted(square.data(), with_y.data(), 0, n, -static_cast<std::ptrdiff_t>(si));
+    or_shifted(square.data(), with_y.data(), 0, n, static_cast<std::ptrdiff_t>(si));
+    if (nt > 1) // the plus on the theta layers either side, theta periodic
+      for (std::size_t row = 0; row < n; row += sj) {
+        std::uint8_t* out = square.data() + row;
+        const std::uint8_t* in = plus.data() + row;
+        out[0] |= in[1 % sj] | in[sj - 1];
+        for (std::size_t k = 1; k + 1 < sj; ++k) out[k] |= in[k - 1] | in[k + 1];
+        out[sj - 1] |= in[sj - 2] | in[0];
+      }
     // A pass that blocks nothing leaves the next one nothing to grow from either.
+    const bool grew = square != occupancy;
+    occupancy.swap(square);
     if (!grew) return;
   }
 }

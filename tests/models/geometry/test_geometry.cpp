@@ -598,3 +598,47 @@ TEST(geometry, protective_layer_checks_the_size) {
 }
 
 } // namespace
+
+namespace {
+
+// The protective layer by its definition, one cell at a time, to check the shifted-copy
+// dilation against.
+std::vector<std::uint8_t> layer_by_definition(const grid_cells& c) {
+  const auto nx = c.g.nx, ny = c.g.ny, nt = c.g.ntheta;
+  std::vector<std::uint8_t> out = c.occ;
+  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return static_cast<std::size_t>((i * ny + j) * nt + k);
+  };
+  for (std::int64_t i = 0; i < nx; ++i)
+    for (std::int64_t j = 0; j < ny; ++j)
+      for (std::int64_t k = 0; k < nt; ++k)
+        for (std::int64_t di = -1; di <= 1; ++di)
+          for (std::int64_t dj = -1; dj <= 1; ++dj)
+            for (std::int64_t dk = nt > 1 ? -1 : 0; dk <= (nt > 1 ? 1 : 0); ++dk) {
+              const int changed = (di != 0) + (dj != 0) + (dk != 0);
+              const std::int64_t ii = i + di, jj = j + dj, kk = (k + dk + nt) % nt;
+              if (changed == 0 || changed == 3 || ii < 0 || jj < 0 || ii >= nx || jj >= ny)
+                continue;
+              if (c.occ[at(ii, jj, kk)]) out[at(i, j, k)] = 1;
+            }
+  return out;
+}
+
+} // namespace
+
+TEST(geometry, protective_layer_equals_its_definition_on_random_grids) {
+  std::mt19937_64 rng(518);
+  for (int t = 0; t < 30; ++t) {
+    grid_cells c(uniform_int(rng, 1, 12), uniform_int(rng, 1, 12),
+                 t % 3 == 0 ? 1 : uniform_int(rng, 3, 9));
+    for (auto& v : c.occ) v = uniform(rng, 0, 1) < 0.05;
+    for (int layers = 1; layers <= 3; ++layers) {
+      grid_cells want = c;
+      for (int l = 0; l < layers; ++l) want.occ = layer_by_definition(want);
+      grid_cells got = c;
+      geo::add_protective_layer(got.occ, got.g, layers);
+      EXPECT_EQ(got.occ, want.occ)
+          << "grid " << c.g.nx << ' ' << c.g.ny << ' ' << c.g.ntheta << ", " << layers << " layers";
+    }
+  }
+}
