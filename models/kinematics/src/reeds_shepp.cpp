@@ -26,7 +26,11 @@ constexpr double half_pi = pi / 2;
 constexpr double tol = 1e-12;
 
 // Into [-pi, pi]: the words' sign conditions are written for angles in that range.
+// Nearly every angle here is within 3 pi, where one exact subtraction (Sterbenz) gives
+// what fmod would, at a fraction of its cost.
 double mod2pi(double a) {
+  if (a >= -pi && a <= pi) return a;
+  if (a > -3 * pi && a < 3 * pi) return a > 0 ? a - two_pi : a + two_pi;
   a = std::fmod(a, two_pi);
   if (a < -pi)
     a += two_pi;
@@ -66,12 +70,20 @@ void polar(double x, double y, double& r, double& theta) {
   theta = std::atan2(y, x);
 }
 
+// atan2(y, x) < -tol for certain, without calling atan2 (the queries' time goes mostly
+// to atan2): y < 0 and the angle below -atan(2 tol) > -tol... or in the lower left.
+bool angle_below_tol(double y, double x) {
+  return y < 0 && (x <= 0 || -y > 2 * tol * x);
+}
+
 // --- The eight base words (Reeds and Shepp 1990, section 8; formula numbers there). ---
 
 // CSC, 8.1: L+ S+ L+. The straight joins the two left circles' common tangent.
 bool lsl(const frame& f, raw& r) {
+  const double xi = f.x - f.s, eta = f.y - 1 + f.c;
+  if (angle_below_tol(eta, xi)) return false;
   double u, t;
-  polar(f.x - f.s, f.y - 1 + f.c, u, t);
+  polar(xi, eta, u, t);
   if (t < -tol) return false;
   const double v = mod2pi(f.phi - t);
   if (v < -tol) return false;
@@ -82,12 +94,14 @@ bool lsl(const frame& f, raw& r) {
 // CSC, 8.2: L+ S+ R+, the inner tangent of a left and a right circle (centres >= 2R
 // apart).
 bool lsr(const frame& f, raw& r) {
-  double u1, t1;
-  polar(f.x + f.s, f.y - 1 - f.c, u1, t1);
-  const double u1sq = u1 * u1;
+  const double xi = f.x + f.s, eta = f.y - 1 - f.c;
+  const double u1sq = xi * xi + eta * eta;
   if (u1sq < 4) return false;
   const double u = std::sqrt(u1sq - 4);
-  const double t = mod2pi(t1 + std::atan2(2.0, u));
+  // t = angle(xi, eta) + angle(u, 2), one atan2 of the product of the two directions.
+  const double ty = eta * u + 2 * xi, tx = xi * u - 2 * eta;
+  if (angle_below_tol(ty, tx)) return false;
+  const double t = std::atan2(ty, tx);
   const double v = mod2pi(t - f.phi);
   if (t < -tol || v < -tol) return false;
   set(r, {L, S, R}, {t, u, v});
@@ -96,8 +110,10 @@ bool lsr(const frame& f, raw& r) {
 
 // CCC, 8.3/8.4: L+ R- L(+-), three circles in a row (outer centres <= 4R apart).
 bool lrl(const frame& f, raw& r) {
+  const double xi = f.x - f.s, eta = f.y - 1 + f.c;
+  if (xi * xi + eta * eta > 16) return false;
   double u1, theta;
-  polar(f.x - f.s, f.y - 1 + f.c, u1, theta);
+  polar(xi, eta, u1, theta);
   if (u1 > 4) return false;
   const double u = -2 * std::asin(u1 / 4);
   const double t = mod2pi(theta + u / 2 + pi);
@@ -148,12 +164,16 @@ bool lrlr_opposed(const frame& f, raw& r) {
 
 // CCSC, 8.9: L+ R-(pi/2) S- L-.
 bool lrsl(const frame& f, raw& r) {
-  double rho, theta;
-  polar(f.x - f.s, f.y - 1 + f.c, rho, theta);
-  if (rho < 2) return false;
-  const double w = std::sqrt(rho * rho - 4);
+  const double xi = f.x - f.s, eta = f.y - 1 + f.c;
+  const double rho_sq = xi * xi + eta * eta;
+  if (rho_sq < 4) return false;
+  const double w = std::sqrt(rho_sq - 4);
   const double u = 2 - w;
-  const double t = mod2pi(theta + std::atan2(w, -2.0));
+  if (u > f.len_tol) return false;
+  // t = angle(xi, eta) + angle(-2, w), as one atan2.
+  const double ty = eta * -2 + xi * w, tx = xi * -2 - eta * w;
+  if (angle_below_tol(ty, tx)) return false;
+  const double t = std::atan2(ty, tx);
   const double v = mod2pi(f.phi - half_pi - t);
   if (t < -tol || u > f.len_tol || v > tol) return false;
   set(r, {L, R, S, L}, {t, -half_pi, u, v});
@@ -163,6 +183,7 @@ bool lrsl(const frame& f, raw& r) {
 // CCSC, 8.10: L+ R-(pi/2) S- R-.
 bool lrsr(const frame& f, raw& r) {
   const double xi = f.x + f.s, eta = f.y - 1 - f.c;
+  if (xi * xi + eta * eta < 4 || angle_below_tol(xi, -eta)) return false;
   double rho, theta;
   polar(-eta, xi, rho, theta);
   if (rho < 2) return false;
@@ -177,12 +198,13 @@ bool lrsr(const frame& f, raw& r) {
 // CCSCC, 8.11: L+ R-(pi/2) S- L-(pi/2) R+.
 bool lrslr(const frame& f, raw& r) {
   const double xi = f.x + f.s, eta = f.y - 1 - f.c;
-  double rho, theta;
-  polar(xi, eta, rho, theta);
-  if (rho < 2) return false;
-  const double u = 4 - std::sqrt(rho * rho - 4);
+  const double rho_sq = xi * xi + eta * eta;
+  if (rho_sq < 4) return false;
+  const double u = 4 - std::sqrt(rho_sq - 4);
   if (u > f.len_tol) return false;
-  const double t = mod2pi(std::atan2((4 - u) * xi - 2 * eta, -2 * xi + (u - 4) * eta));
+  const double ty = (4 - u) * xi - 2 * eta, tx = -2 * xi + (u - 4) * eta;
+  if (angle_below_tol(ty, tx)) return false;
+  const double t = std::atan2(ty, tx);
   const double v = mod2pi(t - f.phi);
   if (t < -tol || v < -tol) return false;
   set(r, {L, R, S, L, R}, {t, -half_pi, u, -half_pi, v});
@@ -274,15 +296,27 @@ frame normalise(const pose& from, const pose& to, double radius) {
   f.s = std::sin(f.phi);
   f.c = std::cos(f.phi);
   f.len_tol = tol * (1 + std::abs(f.x) + std::abs(f.y));
+  if (!std::isfinite(f.x) || !std::isfinite(f.y))
+    throw input_error("expected the distance between the poses, in turning radii, to be "
+                      "finite");
   return f;
+}
+
+bool negligible(const raw& r, int i, const frame& f) {
+  return std::abs(r.t[i]) <= (r.type[i] == S ? f.len_tol : tol);
+}
+
+int significant(const raw& r, const frame& f) {
+  int n = 0;
+  for (int i = 0; i < r.n; ++i) n += !negligible(r, i, f);
+  return n;
 }
 
 curve make_curve(const pose& from, const pose& to, double radius, const raw& r, const frame& f) {
   std::array<segment, curve::max_segments> segs{};
   std::size_t n = 0;
   for (int i = 0; i < r.n; ++i) {
-    const double cut = r.type[i] == S ? f.len_tol : tol;
-    if (std::abs(r.t[i]) <= cut) continue;
+    if (negligible(r, i, f)) continue;
     segs[n++] = {r.type[i], r.t[i] < 0 ? -1 : 1, std::abs(r.t[i]) * radius};
   }
   return curve(from, to, radius, std::span<const segment>(segs.data(), n));
@@ -374,11 +408,19 @@ curve shortest(const pose& from, const pose& to, double radius) {
   for (int v = 0; v < 8; ++v) frames[v] = transform(f, v);
   raw best, r;
   double best_length = std::numeric_limits<double>::infinity();
+  int best_parts = 0;
   for (const formula& fm : formulas) {
     if (!fm.solve(frames[fm.variant], r)) continue;
     const double l = r.length();
-    if (l < best_length) {
+    // Words that degenerate to the same curve differ by rounding: of those, the one
+    // with fewest segments left (a straight line from CSC, not from CCSC).
+    const bool first = best.n == 0;
+    const double tie = 1e-14 * (1 + best_length);
+    if (!first && l > best_length + tie) continue;
+    const int parts = significant(r, f);
+    if (first || l < best_length - tie || parts < best_parts) {
       best_length = l;
+      best_parts = parts;
       untransform(r, fm.variant);
       best = r;
     }
