@@ -38,4 +38,7 @@ command add_verify(CLI::App& app, const std::string& command_line);
 /// `wenn plan`: holonomic paths for the robots of a scenario file.
 command add_plan(CLI::App& app, const std::string& command_line);
 
+/// `wenn rs`: the shortest Reeds-Shepp curve between two poses, or one per stdin line.
+command add_rs(CLI::App& app, const std::string& command_line);
+
 } // namespace wenn::cli

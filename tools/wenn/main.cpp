@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
       {"replay", add_replay(app, command_line)},
       {"verify", add_verify(app, command_line)},
       {"plan", add_plan(app, command_line)},
+      {"rs", add_rs(app, command_line)},
   };
 
   // CLI11 would only say "a subcommand is required" for a misspelt one.

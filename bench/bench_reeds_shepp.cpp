@@ -1,0 +1,77 @@
+// Time per shortest Reeds-Shepp query (sections 4.6.2, 5.2: the non-holonomic planner
+// asks for one per sub-path it tries), ours against OMPL's ReedsSheppStateSpace in the
+// same run. Both answer the same 4096 random queries (fixed seed) in turn.
+#include "wenn/kinematics/reeds_shepp.hpp"
+
+#include <benchmark/benchmark.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+namespace {
+
+namespace ks = wenn::kinematics;
+
+constexpr double radius = 1.5;
+
+// Poses in a 20 x 20 square (about 13 R across), headings uniform.
+const std::vector<ks::pose>& poses() {
+  static const std::vector<ks::pose> v = [] {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> xy(-10, 10), th(-std::numbers::pi, std::numbers::pi);
+    std::vector<ks::pose> p(2 * 4096);
+    for (auto& q : p) {
+      q.position = {xy(rng), xy(rng)};
+      q.theta = th(rng);
+    }
+    return p;
+  }();
+  return v;
+}
+
+void BM_wenn_shortest(benchmark::State& state) {
+  const auto& p = poses();
+  std::size_t i = 0;
+  double sum = 0;
+  for (auto _ : state) {
+    const ks::curve c = ks::shortest(p[i], p[i + 1], radius);
+    benchmark::DoNotOptimize(c);
+    sum += c.length();
+    i = (i + 2) % p.size();
+  }
+  benchmark::DoNotOptimize(sum);
+}
+BENCHMARK(BM_wenn_shortest);
+
+// The length alone is what OMPL's reedsShepp returns (lengths and types, no poses), so
+// this also times our curve without its knots' poses: shortest() minus the curve.
+void BM_ompl_reeds_shepp(benchmark::State& state) {
+  using ompl::base::SE2StateSpace;
+  const auto& p = poses();
+  ompl::base::ReedsSheppStateSpace space(radius);
+  std::vector<ompl::base::State*> s;
+  for (const auto& q : p) {
+    auto* st = space.allocState()->as<SE2StateSpace::StateType>();
+    st->setXY(q.position.x(), q.position.y());
+    st->setYaw(q.theta);
+    s.push_back(st);
+  }
+  std::size_t i = 0;
+  double sum = 0;
+  for (auto _ : state) {
+    const auto path = space.reedsShepp(s[i], s[i + 1]);
+    benchmark::DoNotOptimize(path);
+    sum += path.length();
+    i = (i + 2) % s.size();
+  }
+  benchmark::DoNotOptimize(sum);
+  for (auto* st : s) space.freeState(st);
+}
+BENCHMARK(BM_ompl_reeds_shepp);
+
+} // namespace
+
+BENCHMARK_MAIN();
