@@ -24,6 +24,15 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# OMPL is an independent reference for the Reeds-Shepp curves: only test_reeds_shepp
+# and bench_reeds_shepp link it, never a library. libompl.so alone: Debian's
+# omplConfig.cmake also names the unversioned Boost libraries, whose -dev packages
+# libompl-dev does not pull in; libompl.so finds its own at run time.
+option(WENN_WITH_OMPL "Check and time Reeds-Shepp curves against OMPL (libompl-dev)" ON)
+if(WENN_WITH_OMPL)
+  find_package(ompl REQUIRED)
+  find_library(WENN_OMPL_LIBRARY NAMES ompl PATHS ${OMPL_LIBRARY_DIRS} REQUIRED)
+endif()
 
 # Warnings apply to our targets only; third-party headers come in as SYSTEM.
 add_library(wenn_warnings INTERFACE)

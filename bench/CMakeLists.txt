@@ -7,10 +7,12 @@ add_executable(bench_memory bench_memory.cpp)
 target_link_libraries(bench_memory PRIVATE wenn_engine wenn_sapf wenn_warnings)
 add_subdirectory(scaling)
 
-# Shortest Reeds-Shepp query, ours against OMPL's (the only other target linking OMPL
-# is test_reeds_shepp; libompl.so alone, as there).
-find_package(ompl REQUIRED)
-find_library(WENN_OMPL_LIBRARY NAMES ompl PATHS ${OMPL_LIBRARY_DIRS} REQUIRED)
+# Shortest Reeds-Shepp query, ours against OMPL's (libompl.so alone, as for
+# test_reeds_shepp; no library links OMPL).
 add_executable(bench_reeds_shepp bench_reeds_shepp.cpp)
-target_include_directories(bench_reeds_shepp SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(bench_reeds_shepp PRIVATE wenn_kinematics wenn_warnings benchmark::benchmark ${WENN_OMPL_LIBRARY})
+target_link_libraries(bench_reeds_shepp PRIVATE wenn_kinematics wenn_warnings benchmark::benchmark)
+if(WENN_WITH_OMPL)
+  target_include_directories(bench_reeds_shepp SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(bench_reeds_shepp PRIVATE ${WENN_OMPL_LIBRARY})
+  target_compile_definitions(bench_reeds_shepp PRIVATE WENN_HAVE_OMPL)
+endif()

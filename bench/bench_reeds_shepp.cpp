@@ -4,7 +4,9 @@
 #include "wenn/kinematics/reeds_shepp.hpp"
 
 #include <benchmark/benchmark.h>
+#ifdef WENN_HAVE_OMPL
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
+#endif
 
 #include <cmath>
 #include <numbers>
@@ -46,6 +48,7 @@ void BM_wenn_shortest(benchmark::State& state) {
 }
 BENCHMARK(BM_wenn_shortest);
 
+#ifdef WENN_HAVE_OMPL
 // The length alone is what OMPL's reedsShepp returns (lengths and types, no poses), so
 // this also times our curve without its knots' poses: shortest() minus the curve.
 void BM_ompl_reeds_shepp(benchmark::State& state) {
@@ -71,6 +74,7 @@ void BM_ompl_reeds_shepp(benchmark::State& state) {
   for (auto* st : s) space.freeState(st);
 }
 BENCHMARK(BM_ompl_reeds_shepp);
+#endif
 
 } // namespace
 

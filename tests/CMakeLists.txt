@@ -37,16 +37,10 @@ wenn_test(test_geometry models/geometry/test_geometry.cpp wenn_geometry)
 add_test(NAME viewer COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_viewer.py $<TARGET_FILE:wenn> ${PROJECT_SOURCE_DIR})
 
 wenn_test(test_reeds_shepp models/kinematics/test_reeds_shepp.cpp wenn_kinematics wenn_engine)
-# OMPL as an independent reference for the Reeds-Shepp lengths; only this test and the
-# benchmark link it, never a library.
-option(WENN_WITH_OMPL "Check Reeds-Shepp curves against OMPL (libompl-dev)" ON)
 if(WENN_WITH_OMPL)
-  # libompl.so alone: Debian's omplConfig.cmake also names the unversioned Boost
-  # libraries, whose -dev packages libompl-dev does not pull in; libompl.so finds its
-  # own dependencies at run time.
-  find_package(ompl REQUIRED)
-  find_library(WENN_OMPL_LIBRARY NAMES ompl PATHS ${OMPL_LIBRARY_DIRS} REQUIRED)
   target_include_directories(test_reeds_shepp SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
   target_link_libraries(test_reeds_shepp PRIVATE ${WENN_OMPL_LIBRARY})
   target_compile_definitions(test_reeds_shepp PRIVATE WENN_HAVE_OMPL)
 endif()
+find_package(nlohmann_json REQUIRED)
+wenn_cli_test(test_rs_cli tools/test_rs_cli.cpp wenn_kinematics nlohmann_json::nlohmann_json)

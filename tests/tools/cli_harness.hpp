@@ -51,12 +51,13 @@ protected:
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
   }
-  /// Runs `wenn ARGS` with no input; stdout and stderr captured.
-  result wenn(const std::string& args) const {
+  /// Runs `wenn ARGS` with no input (or `input` as stdin); stdout and stderr captured.
+  result wenn(const std::string& args, const std::filesystem::path& input = "/dev/null") const {
     std::string cmd = WENN_BINARY;
     cmd += ' ';
     cmd += args;
-    cmd += " > " + (dir / "stdout").string() + " 2> " + (dir / "stderr").string() + " < /dev/null";
+    cmd += " > " + (dir / "stdout").string() + " 2> " + (dir / "stderr").string() + " < " +
+           input.string();
     const int st = std::system(cmd.c_str());
     return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(dir / "stdout"), slurp(dir / "stderr")};
   }
