@@ -65,11 +65,6 @@ void set(raw& r, std::initializer_list<steer> types, std::initializer_list<doubl
   std::copy(lengths.begin(), lengths.end(), r.t.begin());
 }
 
-void polar(double x, double y, double& r, double& theta) {
-  r = std::sqrt(x * x + y * y);
-  theta = std::atan2(y, x);
-}
-
 // atan2(y, x) < -tol for certain, without calling atan2 (the queries' time goes mostly
 // to atan2): y < 0 and the angle below -atan(2 tol) > -tol... or in the lower left.
 bool angle_below_tol(double y, double x) {
@@ -79,11 +74,12 @@ bool angle_below_tol(double y, double x) {
 // --- The eight base words (Reeds and Shepp 1990, section 8; formula numbers there). ---
 
 // CSC, 8.1: L+ S+ L+. The straight joins the two left circles' common tangent.
-bool lsl(const frame& f, raw& r) {
+bool lsl(const frame& f, double bound, raw& r) {
   const double xi = f.x - f.s, eta = f.y - 1 + f.c;
   if (angle_below_tol(eta, xi)) return false;
-  double u, t;
-  polar(xi, eta, u, t);
+  const double u = std::sqrt(xi * xi + eta * eta);
+  if (u > bound) return false;
+  const double t = std::atan2(eta, xi);
   if (t < -tol) return false;
   const double v = mod2pi(f.phi - t);
   if (v < -tol) return false;
@@ -93,11 +89,12 @@ bool lsl(const frame& f, raw& r) {
 
 // CSC, 8.2: L+ S+ R+, the inner tangent of a left and a right circle (centres >= 2R
 // apart).
-bool lsr(const frame& f, raw& r) {
+bool lsr(const frame& f, double bound, raw& r) {
   const double xi = f.x + f.s, eta = f.y - 1 - f.c;
   const double u1sq = xi * xi + eta * eta;
   if (u1sq < 4) return false;
   const double u = std::sqrt(u1sq - 4);
+  if (u > bound) return false;
   // t = angle(xi, eta) + angle(u, 2), one atan2 of the product of the two directions.
   const double ty = eta * u + 2 * xi, tx = xi * u - 2 * eta;
   if (angle_below_tol(ty, tx)) return false;
@@ -109,13 +106,14 @@ bool lsr(const frame& f, raw& r) {
 }
 
 // CCC, 8.3/8.4: L+ R- L(+-), three circles in a row (outer centres <= 4R apart).
-bool lrl(const frame& f, raw& r) {
+bool lrl(const frame& f, double bound, raw& r) {
   const double xi = f.x - f.s, eta = f.y - 1 + f.c;
   if (xi * xi + eta * eta > 16) return false;
-  double u1, theta;
-  polar(xi, eta, u1, theta);
+  const double u1 = std::sqrt(xi * xi + eta * eta);
   if (u1 > 4) return false;
   const double u = -2 * std::asin(u1 / 4);
+  if (-u > bound) return false;
+  const double theta = std::atan2(eta, xi);
   const double t = mod2pi(theta + u / 2 + pi);
   const double v = mod2pi(f.phi - t + u);
   if (t < -tol || u > tol) return false;
@@ -136,11 +134,12 @@ void tau_omega(double u, double v, double xi, double eta, double phi, double& ta
 }
 
 // CCCC, 8.7: L+ R+ L- R-, the middle arcs of equal length u.
-bool lrlr_equal(const frame& f, raw& r) {
+bool lrlr_equal(const frame& f, double bound, raw& r) {
   const double xi = f.x + f.s, eta = f.y - 1 - f.c;
   const double rho = 0.25 * (2 + std::sqrt(xi * xi + eta * eta));
   if (rho > 1) return false;
   const double u = std::acos(rho);
+  if (2 * u > bound) return false;
   double t, v;
   tau_omega(u, -u, xi, eta, f.phi, t, v);
   if (t < -tol || v > tol) return false;
@@ -149,12 +148,12 @@ bool lrlr_equal(const frame& f, raw& r) {
 }
 
 // CCCC, 8.8: L+ R- L- R+, the middle arcs of equal length u <= pi/2.
-bool lrlr_opposed(const frame& f, raw& r) {
+bool lrlr_opposed(const frame& f, double bound, raw& r) {
   const double xi = f.x + f.s, eta = f.y - 1 - f.c;
   const double rho = (20 - xi * xi - eta * eta) / 16;
   if (rho < 0 || rho > 1) return false;
   const double u = -std::acos(rho);
-  if (u < -half_pi) return false;
+  if (u < -half_pi || -2 * u > bound) return false;
   double t, v;
   tau_omega(u, u, xi, eta, f.phi, t, v);
   if (t < -tol || v < -tol) return false;
@@ -163,13 +162,13 @@ bool lrlr_opposed(const frame& f, raw& r) {
 }
 
 // CCSC, 8.9: L+ R-(pi/2) S- L-.
-bool lrsl(const frame& f, raw& r) {
+bool lrsl(const frame& f, double bound, raw& r) {
   const double xi = f.x - f.s, eta = f.y - 1 + f.c;
   const double rho_sq = xi * xi + eta * eta;
   if (rho_sq < 4) return false;
   const double w = std::sqrt(rho_sq - 4);
   const double u = 2 - w;
-  if (u > f.len_tol) return false;
+  if (u > f.len_tol || half_pi - u > bound) return false;
   // t = angle(xi, eta) + angle(-2, w), as one atan2.
   const double ty = eta * -2 + xi * w, tx = xi * -2 - eta * w;
   if (angle_below_tol(ty, tx)) return false;
@@ -181,14 +180,13 @@ bool lrsl(const frame& f, raw& r) {
 }
 
 // CCSC, 8.10: L+ R-(pi/2) S- R-.
-bool lrsr(const frame& f, raw& r) {
+bool lrsr(const frame& f, double bound, raw& r) {
   const double xi = f.x + f.s, eta = f.y - 1 - f.c;
   if (xi * xi + eta * eta < 4 || angle_below_tol(xi, -eta)) return false;
-  double rho, theta;
-  polar(-eta, xi, rho, theta);
-  if (rho < 2) return false;
-  const double t = theta;
+  const double rho = std::sqrt(xi * xi + eta * eta);
   const double u = 2 - rho;
+  if (rho < 2 || half_pi - u > bound) return false;
+  const double t = std::atan2(xi, -eta);
   const double v = mod2pi(t + half_pi - f.phi);
   if (t < -tol || u > f.len_tol || v > tol) return false;
   set(r, {L, R, S, R}, {t, -half_pi, u, v});
@@ -196,12 +194,12 @@ bool lrsr(const frame& f, raw& r) {
 }
 
 // CCSCC, 8.11: L+ R-(pi/2) S- L-(pi/2) R+.
-bool lrslr(const frame& f, raw& r) {
+bool lrslr(const frame& f, double bound, raw& r) {
   const double xi = f.x + f.s, eta = f.y - 1 - f.c;
   const double rho_sq = xi * xi + eta * eta;
   if (rho_sq < 4) return false;
   const double u = 4 - std::sqrt(rho_sq - 4);
-  if (u > f.len_tol) return false;
+  if (u > f.len_tol || pi - u > bound) return false;
   const double ty = (4 - u) * xi - 2 * eta, tx = -2 * xi + (u - 4) * eta;
   if (angle_below_tol(ty, tx)) return false;
   const double t = std::atan2(ty, tx);
@@ -250,7 +248,9 @@ void untransform(raw& r, int variant) {
   }
 }
 
-using base_word = bool (*)(const frame&, raw&);
+// A base word's solution, or false when it has none (or when part of its length
+// already exceeds `bound`, which spares the atan2 calls of words that cannot win).
+using base_word = bool (*)(const frame&, double bound, raw&);
 struct formula {
   base_word solve;
   int variant;
@@ -410,7 +410,9 @@ curve shortest(const pose& from, const pose& to, double radius) {
   double best_length = std::numeric_limits<double>::infinity();
   int best_parts = 0;
   for (const formula& fm : formulas) {
-    if (!fm.solve(frames[fm.variant], r)) continue;
+    // Equal lengths within `tie` may still win on fewer segments.
+    const double bound = best_length + 1e-14 * (1 + best_length);
+    if (!fm.solve(frames[fm.variant], bound, r)) continue;
     const double l = r.length();
     // Words that degenerate to the same curve differ by rounding: of those, the one
     // with fewest segments left (a straight line from CSC, not from CCSC).
@@ -437,7 +439,7 @@ std::vector<curve> candidates(const pose& from, const pose& to, double radius) {
   std::vector<curve> out;
   raw r;
   for (const formula& fm : formulas) {
-    if (!fm.solve(transform(f, fm.variant), r)) continue;
+    if (!fm.solve(transform(f, fm.variant), std::numeric_limits<double>::infinity(), r)) continue;
     untransform(r, fm.variant);
     out.push_back(make_curve(from, to, radius, r, f));
   }
