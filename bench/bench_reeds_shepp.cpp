@@ -8,6 +8,7 @@
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #endif
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -74,6 +75,54 @@ void BM_ompl_reeds_shepp(benchmark::State& state) {
   for (auto* st : s) space.freeState(st);
 }
 BENCHMARK(BM_ompl_reeds_shepp);
+
+// The machine is shared, so the two benchmarks above may see different loads. This
+// one times all 4096 queries of each side back to back in every iteration, the order
+// reversed on every other one, and reports each side's time per query and their ratio.
+void BM_paired(benchmark::State& state) {
+  using ompl::base::SE2StateSpace;
+  using clock = std::chrono::steady_clock;
+  const auto& p = poses();
+  ompl::base::ReedsSheppStateSpace space(radius);
+  std::vector<ompl::base::State*> s;
+  for (const auto& q : p) {
+    auto* st = space.allocState()->as<SE2StateSpace::StateType>();
+    st->setXY(q.position.x(), q.position.y());
+    st->setYaw(q.theta);
+    s.push_back(st);
+  }
+  const std::size_t n = p.size() / 2;
+  double ours = 0, theirs = 0, sum = 0;
+  bool flip = false;
+  auto run_ours = [&] {
+    const auto t0 = clock::now();
+    for (std::size_t i = 0; i < p.size(); i += 2)
+      sum += ks::shortest(p[i], p[i + 1], radius).length();
+    ours += std::chrono::duration<double, std::nano>(clock::now() - t0).count();
+  };
+  auto run_theirs = [&] {
+    const auto t0 = clock::now();
+    for (std::size_t i = 0; i < s.size(); i += 2) sum += space.reedsShepp(s[i], s[i + 1]).length();
+    theirs += std::chrono::duration<double, std::nano>(clock::now() - t0).count();
+  };
+  for (auto _ : state) {
+    if (flip) {
+      run_theirs();
+      run_ours();
+    } else {
+      run_ours();
+      run_theirs();
+    }
+    flip = !flip;
+  }
+  benchmark::DoNotOptimize(sum);
+  const double queries = static_cast<double>(n) * static_cast<double>(state.iterations());
+  state.counters["ns_wenn"] = ours / queries;
+  state.counters["ns_ompl"] = theirs / queries;
+  state.counters["ompl_over_wenn"] = theirs / ours;
+  for (auto* st : s) space.freeState(st);
+}
+BENCHMARK(BM_paired)->UseRealTime();
 #endif
 
 } // namespace
