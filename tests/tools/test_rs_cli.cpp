@@ -183,6 +183,7 @@ TEST_F(rs_cli, bad_arguments_exit_2_naming_them) {
            {"rs 0 0 0 1 1 1 --radius nan", "--radius"},
            {"rs 0 0 0 1 1 1 --radius inf", "--radius"},
            {"rs 0 0 0 1 1 1", "--radius"},
+           {"rs 0 0 0 1 1 1 --radius 1 --jsn", "unknown option '--jsn'"},
        }) {
     SCOPED_TRACE(b.args);
     const auto r = wenn(b.args);

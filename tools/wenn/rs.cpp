@@ -207,6 +207,10 @@ int run_rs(const rs_args& a) {
   double radius = 0;
   if (!parse_number(a.radius, radius) || !(radius > 0))
     throw input_error("--radius: expected a finite number > 0, got '" + shown(a.radius) + "'");
+  // Extras hold any unknown option too; name it rather than miscount the numbers.
+  for (const std::string& v : a.values)
+    if (v.size() > 1 && v[0] == '-' && v[1] == '-')
+      throw input_error("rs: unknown option '" + shown(v) + "'");
   if (a.values.empty()) {
     batch(radius, a.json);
     return exit_ok;
