@@ -65,8 +65,8 @@ void set(raw& r, std::initializer_list<steer> types, std::initializer_list<doubl
   std::copy(lengths.begin(), lengths.end(), r.t.begin());
 }
 
-// atan2(y, x) < -tol for certain, without calling atan2 (the queries' time goes mostly
-// to atan2): y < 0 and the angle below -atan(2 tol) > -tol... or in the lower left.
+// True only when atan2(y, x) < -tol, decided without atan2 (most of a query's time):
+// the lower left quadrant, or below -atan(2 tol), which is below -tol.
 bool angle_below_tol(double y, double x) {
   return y < 0 && (x <= 0 || -y > 2 * tol * x);
 }
