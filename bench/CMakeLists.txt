@@ -11,3 +11,13 @@ add_subdirectory(scaling)
 add_executable(bench_cspace bench_cspace.cpp)
 target_link_libraries(bench_cspace PRIVATE wenn_planning wenn_warnings benchmark::benchmark)
 target_compile_definitions(bench_cspace PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Shortest Reeds-Shepp query, ours against OMPL's (libompl.so alone, as for
+# test_reeds_shepp; no library links OMPL).
+add_executable(bench_reeds_shepp bench_reeds_shepp.cpp)
+target_link_libraries(bench_reeds_shepp PRIVATE wenn_kinematics wenn_warnings benchmark::benchmark)
+if(WENN_WITH_OMPL)
+  target_include_directories(bench_reeds_shepp SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(bench_reeds_shepp PRIVATE ${WENN_OMPL_LIBRARY})
+  target_compile_definitions(bench_reeds_shepp PRIVATE WENN_HAVE_OMPL)
+endif()

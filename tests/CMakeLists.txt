@@ -36,3 +36,12 @@ wenn_test(test_geometry models/geometry/test_geometry.cpp wenn_geometry)
 wenn_test(test_cspace models/geometry/test_cspace.cpp wenn_geometry)
 
 add_test(NAME viewer COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_viewer.py $<TARGET_FILE:wenn> ${PROJECT_SOURCE_DIR})
+
+wenn_test(test_reeds_shepp models/kinematics/test_reeds_shepp.cpp wenn_kinematics wenn_engine)
+if(WENN_WITH_OMPL)
+  target_include_directories(test_reeds_shepp SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(test_reeds_shepp PRIVATE ${WENN_OMPL_LIBRARY})
+  target_compile_definitions(test_reeds_shepp PRIVATE WENN_HAVE_OMPL)
+endif()
+find_package(nlohmann_json REQUIRED)
+wenn_cli_test(test_rs_cli tools/test_rs_cli.cpp wenn_kinematics nlohmann_json::nlohmann_json)
