@@ -257,3 +257,60 @@ TEST_F(plan_cli, bad_scenarios_get_one_line_exit_2_and_no_file) {
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().extension() == ".tmp", false) << e.path();
 }
+
+// Inputs a new user tried that once crashed, ran for hours or were silently ignored.
+TEST_F(plan_cli, bad_inputs_found_by_trying_get_clear_errors) {
+  const std::string box_robot = "Robot:\n1\nRectangle\n.2 -.1\n.2 .1\n-.2 .1\n-.2 -.1\n";
+  const std::string ws = "Workspace:\n0 10\n0 10\nObstacles:\n0\n";
+  struct bad {
+    std::string name, text, expect;
+  };
+  const std::vector<bad> cases = {
+      {"theta overflowing to NaN",
+       ws + box_robot + "Start:\n0 0 1e308\nGoal:\n8 8 0\nSettings:\norientations 18\n",
+       "in_case.ws:14: expected the start pose of robot 1 of 1 as 'x y theta_degrees' with every "
+       "number within +-1e9"},
+      {"misspelt key", ws + box_robot + "Start:\n1 1 0\nGoal:\n8 8 0\nSettings:\norientation 18\n",
+       "in_case.ws:18: expected a known setting"},
+      {"fixed orientation, goal turned", ws + box_robot + "Start:\n1 1 0\nGoal:\n8 8 45\n",
+       "in_case.ws:16: expected robot 1's goal theta to equal its start theta"},
+      {"robot that fits nowhere",
+       ws + "Robot:\n1\nRectangle\n12 -1\n12 1\n-12 1\n-12 -1\nStart:\n5 5 0\nGoal:\n6 6 0\n",
+       "in_case.ws:8: expected robot 1 to fit inside the workspace"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    write("in_case.ws", c.text);
+    const auto r =
+        wenn("plan " + (dir / "in_case.ws").string() + " --out " + (dir / "o.h5").string());
+    EXPECT_EQ(r.code, 2) << r.out << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "o.h5"));
+  }
+  // A protective layer far beyond the grid ends as soon as a pass blocks nothing more:
+  // here everything is blocked after a few passes, so there is no path (exit 3).
+  write("in_layers.ws",
+        ws + box_robot + "Start:\n1 1 0\nGoal:\n8 8 0\nSettings:\nprotective_layer 100000\n");
+  const auto r =
+      wenn("plan " + (dir / "in_layers.ws").string() + " --out " + (dir / "l.h5").string());
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("start is in collision"), std::string::npos) << r.out;
+}
+
+// --figures starts the viewer with an argument vector: a folder name with a quote and a
+// command substitution is only a name.
+TEST_F(plan_cli, figures_go_to_any_folder_name_and_run_nothing_else) {
+  const fs::path figures = dir / "a'b $(touch x)";
+  // The harness runs through a shell: quote for it, so that wenn gets the name as is.
+  std::string quoted = "'";
+  for (const char ch : figures.string())
+    quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  quoted += "'";
+  const auto r = wenn("plan " + case_file(1).string() + " --out " + (dir / "r.h5").string() +
+                      " --figures " + quoted);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_TRUE(fs::exists(figures / "path.png"));
+  EXPECT_FALSE(fs::exists(fs::path("x")));
+  EXPECT_FALSE(fs::exists(dir / "x"));
+}

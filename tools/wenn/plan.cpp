@@ -8,10 +8,16 @@
 #include "wenn/planning/holonomic.hpp"
 #include "wenn/sapf/setup.hpp"
 
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+
+extern char** environ;
 
 namespace wenn::cli {
 namespace {
@@ -62,6 +68,20 @@ field_meta meta_of(const planning::cspace& cs, const sapf::sapf_field& f, steppe
     m.fixed_theta = g.theta0;
   }
   return m;
+}
+
+// Runs argv[0] with the arguments as given and waits: its exit status, or -1 when it
+// could not be started or did not exit normally.
+int run_program(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 void print_pose(const char* what, const planning::snapped_pose& p, const scenario::pose& asked,
@@ -161,10 +181,12 @@ int plan(const plan_args& a, const std::string& command_line) {
 
   if (!a.figures.empty()) {
     std::fflush(stdout); // our summary first, then the viewer's lines
-    const std::string cmd = std::string("/usr/bin/python3 '") + WENN_VIEWER + "' figures '" +
-                            a.out + "' --out '" + a.figures + "'";
-    if (std::system(cmd.c_str()) != 0) {
-      std::fprintf(stderr, "wenn: the figures could not be drawn (%s)\n", cmd.c_str());
+    // An argument vector, no shell: a folder named "a'b $(touch x)" is just a name.
+    const std::vector<std::string> argv = {
+        "/usr/bin/python3", WENN_VIEWER, "figures", a.out, "--out", a.figures};
+    if (const int st = run_program(argv); st != 0) {
+      std::fprintf(stderr, "wenn: the figures could not be drawn (%s figures exited with %d)\n",
+                   WENN_VIEWER, st);
       return exit_internal;
     }
   }

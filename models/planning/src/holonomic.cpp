@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace wenn::planning {
@@ -14,6 +15,12 @@ constexpr double two_pi = 2.0 * std::numbers::pi;
 double wrap_angle(double a) {
   a = std::fmod(a, two_pi);
   return a < 0 ? a + two_pi : a;
+}
+
+// Degrees to radians in [0, 2 pi), reduced in degrees first: fmod is exact, so a large
+// angle keeps its value modulo 360 and never overflows on the way to radians.
+double radians_of(double degrees) {
+  return wrap_angle(std::fmod(degrees, 360.0) * std::numbers::pi / 180.0);
 }
 
 geometry::polygon to_polygon(const scenario::shape_spec& s) {
@@ -34,7 +41,7 @@ snapped_pose snap(const cspace& cs, const scenario::pose& p) {
   s.x = g.x0 + static_cast<double>(i) * g.cell;
   s.y = g.y0 + static_cast<double>(j) * g.cell;
   s.coords = {i, j};
-  const double theta = p.theta_degrees * std::numbers::pi / 180.0;
+  const double theta = radians_of(p.theta_degrees);
   if (cs.three_d()) {
     index_t k =
         static_cast<index_t>(std::llround(wrap_angle(theta - g.theta0) / g.dtheta)) % g.ntheta;
@@ -71,7 +78,7 @@ cspace build_cspace(const scenario::scenario& sc, std::size_t robot, geometry::c
   g.ntheta = st.orientations;
   if (st.orientations == 1) {
     // A fixed orientation: the start's (section 5.1.2, case 2).
-    g.theta0 = wrap_angle(sc.starts[robot].theta_degrees * std::numbers::pi / 180.0);
+    g.theta0 = radians_of(sc.starts[robot].theta_degrees);
     g.dtheta = 0;
     cs.field_shape = shape({g.nx, g.ny});
   } else {
@@ -88,6 +95,43 @@ cspace build_cspace(const scenario::scenario& sc, std::size_t robot, geometry::c
                       " needs a field of rank " + std::to_string(cs.neighbourhood) +
                       " or more, this one has " + std::to_string(cs.field_shape.rank()));
 
+  // The parser has checked every shape with its own tolerance; Boost's validity may
+  // still refuse one, and that is the user's data, not our bug: name the shape's line.
+  auto require_valid = [&](const geometry::polygon& p, const scenario::shape_spec& spec,
+                           const std::string& what) {
+    if (const std::string problem = geometry::polygon_problem(p); !problem.empty())
+      throw input_error(sc.source + ":" + std::to_string(spec.line) + ": expected " + what +
+                        " to be a valid simple polygon, got " + problem);
+  };
+  require_valid(cs.robot, sc.robots[robot], "robot " + std::to_string(robot + 1));
+  for (std::size_t o = 0; o < sc.obstacles.size(); ++o)
+    require_valid(cs.workspace.obstacles[o], sc.obstacles[o], "obstacle " + std::to_string(o + 1));
+  // A robot wider than the workspace at every orientation the grid has cannot be placed
+  // anywhere: that is a mistake in the file (a unit, a sign), not a planning failure.
+  {
+    double best_x = INFINITY, best_y = INFINITY;
+    bool fits = false;
+    for (index_t k = 0; k < g.ntheta && !fits; ++k) {
+      const auto placed =
+          geometry::place(cs.robot, 0, 0, g.theta0 + static_cast<double>(k) * g.dtheta);
+      double lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
+      for (const auto& v : placed) {
+        lo_x = std::min(lo_x, v.x()), hi_x = std::max(hi_x, v.x());
+        lo_y = std::min(lo_y, v.y()), hi_y = std::max(hi_y, v.y());
+      }
+      fits = hi_x - lo_x < sc.xmax - sc.xmin && hi_y - lo_y < sc.ymax - sc.ymin;
+      if (hi_x - lo_x + hi_y - lo_y < best_x + best_y) best_x = hi_x - lo_x, best_y = hi_y - lo_y;
+    }
+    if (!fits) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "expected robot %zu to fit inside the workspace at one of its %lld "
+                    "orientations, got at best %.6g x %.6g in a %.6g x %.6g workspace",
+                    robot + 1, static_cast<long long>(g.ntheta), best_x, best_y, sc.xmax - sc.xmin,
+                    sc.ymax - sc.ymin);
+      throw input_error(sc.source + ":" + std::to_string(sc.robots[robot].line) + ": " + buf);
+    }
+  }
   cs.occupancy = geometry::rasterise(cs.workspace, cs.robot, g, test);
   cs.cover = geometry::cover_of(cs.robot, g);
   if (test == geometry::cell_test::box) {

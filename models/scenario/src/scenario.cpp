@@ -27,6 +27,9 @@ namespace {
 
 // The C-space grid may hold at most this many cells (x * y * orientations).
 constexpr double max_cells = 2147483648.0; // 2^31
+// Coordinates, sizes and angles in a scenario file: far inside what double arithmetic
+// on them (products of differences) can hold, far beyond any workspace.
+constexpr double max_coordinate = 1e9;
 // Cap on "Polygon N": the simplicity test is O(N^2), and the thesis's shapes have a few
 // vertices, so this only guards against a typo taking minutes.
 constexpr long long max_polygon_vertices = 10000;
@@ -371,7 +374,9 @@ private:
     return cat("after ", std::to_string(count), " ", kind, count == 1 ? "" : "s");
   }
 
-  // Exactly count numbers on line l, or "expected WHAT, got ...".
+  // Exactly count numbers on line l, each within +-max_coordinate, or "expected WHAT,
+  // got ...". The range keeps the geometry's products (cross products of coordinate
+  // differences, squared lengths) far from overflow.
   template <std::size_t count>
   std::array<double, count> numbers(const line& l, const std::string& what) const {
     std::array<double, count> out{};
@@ -379,6 +384,9 @@ private:
     for (std::size_t i = 0; i < count; ++i) {
       const auto v = parse_number(l.words[i]);
       if (!v) fail(l.number, cat("expected ", what, ", ", got(&l)));
+      if (!(std::abs(*v) <= max_coordinate)) {
+        fail(l.number, cat("expected ", what, " with every number within +-1e9, ", got(&l)));
+      }
       out[i] = *v;
     }
     return out;
@@ -554,11 +562,40 @@ private:
       }
       st.kinematics = std::string(value);
     } else {
-      // Kept for later features: the value is the rest of the line as one string.
-      const char* begin = l.words[1].data();
-      const char* end = l.words.back().data() + l.words.back().size();
-      st.extra[key] = {std::string(begin, end), l.number};
+      // A misspelt key would otherwise leave its setting at the default, silently.
+      std::string known;
+      for (const char* k : known_keys) known += cat(known.empty() ? "" : ", ", k);
+      const std::string near = nearest_key(key);
+      fail(l.number, cat("expected a known setting (", known, "), got ", in_quotes(key),
+                         near.empty() ? "" : cat(" (did you mean ", in_quotes(near), "?)")));
     }
+  }
+
+  static constexpr const char* known_keys[] = {"resolution",     "orientations",
+                                               "neighbourhood",  "protective_layer",
+                                               "turning_radius", "kinematics"};
+
+  // The known key within an edit distance of 2 (or a third of the key's length, if
+  // larger) of `key`, the closest first; empty when none is that close.
+  static std::string nearest_key(const std::string& key) {
+    std::string best;
+    std::size_t best_d = std::max<std::size_t>(2, key.size() / 3) + 1;
+    for (const char* k : known_keys) {
+      const std::string_view b(k);
+      std::vector<std::size_t> row(b.size() + 1);
+      for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+      for (std::size_t i = 1; i <= key.size(); ++i) {
+        std::size_t diag = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+          const std::size_t up = row[j];
+          row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (key[i - 1] != b[j - 1])});
+          diag = up;
+        }
+      }
+      if (row[b.size()] < best_d) best_d = row[b.size()], best = k;
+    }
+    return best;
   }
 
   static int setting_line(const settings& st, const std::string& key) {
@@ -594,6 +631,22 @@ private:
       fail(at, cat("expected at most 2147483648 cells (x * y * orientations), got ",
                    whole_text(cells[0]), " x ", whole_text(cells[1]), " x ",
                    std::to_string(st.orientations)));
+    }
+    // One fixed orientation is the start's (case 2): a goal at another would be planned
+    // at the start's theta without a word.
+    if (st.orientations == 1) {
+      for (std::size_t r = 0; r < sc.starts.size() && r < sc.goals.size(); ++r) {
+        const double turn =
+            std::remainder(sc.goals[r].theta_degrees - sc.starts[r].theta_degrees, 360.0);
+        if (std::abs(turn) > 1e-9) {
+          fail(sc.goals[r].line,
+               cat("expected robot ", std::to_string(r + 1),
+                   "'s goal theta to equal its start theta with orientations 1 (one fixed "
+                   "orientation), got start ",
+                   number_text(sc.starts[r].theta_degrees), " degrees and goal ",
+                   number_text(sc.goals[r].theta_degrees), " degrees"));
+        }
+      }
     }
     const int rank = st.orientations == 1 ? 2 : 3;
     if (st.neighbourhood > rank) {

@@ -117,8 +117,12 @@ std::string random_scenario(std::mt19937_64& rng, int orientations) {
     << hl << " " << hw << "\n"
     << -hl << " " << hw << "\n"
     << -hl << " " << -hw << "\n";
-  s << "Start:\n" << 0.5 + 19 * u(rng) << " " << 0.5 + 15 * u(rng) << " " << 360 * u(rng) << "\n";
-  s << "Goal:\n" << 0.5 + 19 * u(rng) << " " << 0.5 + 15 * u(rng) << " " << 360 * u(rng) << "\n";
+  // With one fixed orientation the goal's theta must be the start's.
+  const double start_theta = 360 * u(rng), goal_theta = 360 * u(rng);
+  s << "Start:\n" << 0.5 + 19 * u(rng) << " " << 0.5 + 15 * u(rng) << " " << start_theta << "\n";
+  s << "Goal:\n"
+    << 0.5 + 19 * u(rng) << " " << 0.5 + 15 * u(rng) << " "
+    << (orientations == 1 ? start_theta : goal_theta) << "\n";
   s << "Settings:\nresolution 0.5\norientations " << orientations
     << "\nneighbourhood 2\nprotective_layer " << static_cast<int>(u(rng) * 2) << "\n";
   return s.str();
@@ -223,9 +227,10 @@ std::string hard_scenario(std::mt19937_64& rng, int robot_kind, int orientations
   default:
     s << "Polygon 6\n-.2 -.2\n.8 -.2\n.8 .2\n.2 .2\n.2 .7\n-.2 .7\n";
   }
-  s << "Start:\n" << 1.5 + 2 * u(rng) << " " << 1.5 + 9 * u(rng) << " " << 360 * u(rng) << "\n";
+  const double start_theta = 360 * u(rng), goal_theta = 360 * u(rng);
+  s << "Start:\n" << 1.5 + 2 * u(rng) << " " << 1.5 + 9 * u(rng) << " " << start_theta << "\n";
   s << "Goal:\n" << 12.5 + 2 * u(rng) << " " << 1.5 + 9 * u(rng) << " ";
-  s << (orientations == 1 ? 0.0 : 360 * u(rng)) << "\n";
+  s << (orientations == 1 ? start_theta : goal_theta) << "\n";
   s << "Settings:\nresolution 0.5\norientations " << orientations << "\nneighbourhood " << hood
     << "\nprotective_layer " << layer << "\n";
   return s.str();

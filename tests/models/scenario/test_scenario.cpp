@@ -159,7 +159,6 @@ TEST(scenario, full_file_parses_to_its_values) {
   EXPECT_EQ(st.protective_layer, 1);
   EXPECT_EQ(st.turning_radius, 1.0);
   EXPECT_EQ(st.kinematics, "holonomic");
-  EXPECT_TRUE(st.extra.empty());
   EXPECT_EQ(st.lines.at("resolution"), 34);
   EXPECT_EQ(st.lines.at("kinematics"), 39);
 }
@@ -244,7 +243,7 @@ TEST(scenario, comments_and_blank_lines_are_ignored) {
                            "Start:\n"
                            "10 -10 1e3 # on the boundary, any theta\n"
                            "Goal:\n"
-                           "\t0   0  0\t\n"
+                           "\t0   0  280\t\n"
                            "# trailing comment, no newline at the end";
   const scenario sc = parse(text, "comments.scn");
   EXPECT_EQ(sc.text, text);
@@ -270,7 +269,6 @@ TEST(scenario, settings_default_when_absent) {
   EXPECT_EQ(st.protective_layer, 1);
   EXPECT_EQ(st.turning_radius, 1.0);
   EXPECT_EQ(st.kinematics, "holonomic");
-  EXPECT_TRUE(st.extra.empty());
   EXPECT_TRUE(st.lines.empty());
 
   // An empty Settings section and a partial one keep the other defaults too.
@@ -282,14 +280,32 @@ TEST(scenario, settings_default_when_absent) {
   EXPECT_EQ(partial.settings.protective_layer, 1);
 }
 
-TEST(scenario, unknown_settings_are_kept_with_their_line) {
-  const scenario sc = parse(append("max_cycles 5000\nlabel two words - a note\n"), "x.scn");
-  ASSERT_EQ(sc.settings.extra.size(), 2u);
-  EXPECT_EQ(sc.settings.extra.at("max_cycles").first, "5000");
-  EXPECT_EQ(sc.settings.extra.at("max_cycles").second, 40);
-  EXPECT_EQ(sc.settings.extra.at("label").first, "two words");
-  EXPECT_EQ(sc.settings.extra.at("label").second, 41);
-  EXPECT_EQ(sc.settings.lines.at("label"), 41);
+TEST(scenario, unknown_settings_are_errors_naming_the_nearest_key) {
+  // A misspelt key used to leave its setting at the default without a word.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"orientation 18", "did you mean 'orientations'?"},
+      {"protective_layers 0", "did you mean 'protective_layer'?"},
+      {"neighborhood 2", "did you mean 'neighbourhood'?"},
+      {"warp_drive on", "got 'warp_drive'"},
+  };
+  for (const auto& [text, expect] : cases) {
+    SCOPED_TRACE(text);
+    try {
+      parse(append(text + "\n"), "x.scn");
+      ADD_FAILURE() << "accepted";
+    } catch (const wenn::input_error& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("x.scn:40: expected a known setting (resolution, orientations"),
+                std::string::npos)
+          << m;
+      EXPECT_NE(m.find(expect), std::string::npos) << m;
+    }
+  }
+  try {
+    parse(append("warp_drive on\n"), "x.scn");
+  } catch (const wenn::input_error& e) {
+    EXPECT_EQ(std::string(e.what()).find("did you mean"), std::string::npos) << e.what();
+  }
 }
 
 TEST(scenario, sections_after_robot_come_in_any_order) {
@@ -504,7 +520,13 @@ TEST(scenario, malformed_files_fail_at_their_line) {
        "on line 34)"},
       {"too many cells", edit(3, 4, "0 1e6\n0 1e6"), 35,
        "at most 2147483648 cells (x * y * orientations), got 2000000 x 2000000 x 18"},
-      {"huge workspace", edit(3, 4, "-1e308 1e308\n0 28"), 34, "whole number of cells"},
+      {"huge workspace", edit(3, 4, "-1e308 1e308\n0 28"), 3, "with every number within +-1e9"},
+      {"overflowing vertex", replace(17, "1e154 1e154"), 17, "within +-1e9, got '1e154 1e154'"},
+      {"overflowing theta", edit(30, 30, "2.75 4.25 1e308"), 30, "within +-1e9"},
+      {"fixed orientation, other goal theta",
+       replace(35, "orientations 1", replace(32, "23.75 25.25 65")), 32,
+       "goal theta to equal its start theta with orientations 1 (one fixed orientation), got "
+       "start 20 degrees and goal 65 degrees"},
   };
   ASSERT_GE(cases.size(), 25u);
   for (const auto& c : cases) {

@@ -36,10 +36,8 @@ struct settings {
   int protective_layer = 1;             ///< cells added around every C-obstacle (section 5.1.2)
   double turning_radius = 1.0;          ///< car-like robots (world units)
   std::string kinematics = "holonomic"; ///< "holonomic" or "carlike"
-  /// Keys we do not know yet, kept (with their line) so later features can read them.
-  std::map<std::string, std::pair<std::string, int>> extra;
-  /// Line of every key the file sets (known and extra alike), so later checks can name
-  /// it; a key left at its default is absent.
+  /// Line of every key the file sets, so later checks can name it; a key left at its
+  /// default is absent. (A key we do not know is an error.)
   std::map<std::string, int> lines;
 };
 
