@@ -18,6 +18,16 @@ if(WENN_NATIVE)
   add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
 endif()
 option(WENN_BUILD_BENCH "Build the benchmarks" ON)
+# Sanitizer builds (tools/ci/sanitize.sh): a -fsanitize= list such as
+# "address,undefined", applied to everything we compile and link.
+set(WENN_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+if(WENN_SANITIZE)
+  add_compile_options(-fsanitize=${WENN_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${WENN_SANITIZE})
+endif()
+# libFuzzer targets for the readers (tests/fuzz/); clang only.
+option(WENN_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 find_package(TBB REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)

@@ -26,6 +26,7 @@ wenn_cli_test(test_simulate_cli tools/test_simulate_cli.cpp wenn_engine wenn_sap
 # hdf5 directly: the test writes a foreign file and one of another format version.
 wenn_cli_test(test_replay_cli tools/test_replay_cli.cpp wenn_engine hdf5::hdf5)
 wenn_cli_test(test_plan_cli tools/test_plan_cli.cpp wenn_planning)
+wenn_cli_test(test_bad_inputs tools/test_bad_inputs.cpp)
 
 # The h5py example of docs/RUN_FILE.md, run as written on a fresh run file.
 add_test(NAME run_file_doc_example
@@ -45,3 +46,5 @@ if(WENN_WITH_OMPL)
 endif()
 find_package(nlohmann_json REQUIRED)
 wenn_cli_test(test_rs_cli tools/test_rs_cli.cpp wenn_kinematics nlohmann_json::nlohmann_json)
+
+add_subdirectory(fuzz)
