@@ -11,6 +11,9 @@ namespace wenn::planning {
 namespace {
 
 constexpr double two_pi = 2.0 * std::numbers::pi;
+// About 10 s of rasterising on this project's machines (3-4 us a draw, fill included);
+// see docs/SCENARIO_FORMAT.md.
+constexpr double max_c_obstacle_draws = 2e6;
 
 double wrap_angle(double a) {
   a = std::fmod(a, two_pi);
@@ -129,6 +132,28 @@ cspace build_cspace(const scenario::scenario& sc, std::size_t robot, geometry::c
                     "orientations, got at best %.6g x %.6g in a %.6g x %.6g workspace",
                     robot + 1, static_cast<long long>(g.ntheta), best_x, best_y, sc.xmax - sc.xmin,
                     sc.ymax - sc.ymin);
+      throw input_error(sc.source + ":" + std::to_string(sc.robots[robot].line) + ": " + buf);
+    }
+  }
+  // Rasterising draws one C-obstacle per robot piece, obstacle piece, layer and
+  // sub-angle (and once more per layer for the centre test's count). Refuse, before
+  // starting, what would take far longer than any plan should (minutes to hours).
+  {
+    const double robot_pieces = static_cast<double>(geometry::convex_pieces(cs.robot).size());
+    double obstacle_pieces = 0;
+    for (const auto& o : cs.workspace.obstacles)
+      obstacle_pieces += static_cast<double>(geometry::convex_pieces(o).size());
+    const auto cover = geometry::cover_of(cs.robot, g);
+    const double draws = robot_pieces * obstacle_pieces * static_cast<double>(g.ntheta) *
+                         (cover.sub_angles + 1);
+    if (draws > max_c_obstacle_draws) {
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "expected at most %.0e C-obstacles to draw (robot pieces x obstacle pieces x "
+                    "orientations x (sub-angles + 1)), got %.0f x %.0f x %lld x %d = %.3g; use "
+                    "fewer vertices or orientations",
+                    max_c_obstacle_draws, robot_pieces, obstacle_pieces,
+                    static_cast<long long>(g.ntheta), cover.sub_angles + 1, draws);
       throw input_error(sc.source + ":" + std::to_string(sc.robots[robot].line) + ": " + buf);
     }
   }
