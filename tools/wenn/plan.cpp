@@ -2,6 +2,7 @@
 // the holonomic planner of section 4.6.1 for every robot of a scenario, each robot's
 // field and path written to the run file.
 #include "commands.hpp"
+#include "memory.hpp"
 #include "progress.hpp"
 
 #include "wenn/engine/run_file.hpp"
@@ -28,6 +29,7 @@ struct plan_args {
   std::string mode = "sweep";
   int threads = 0;
   std::string figures;
+  std::string max_memory;
 };
 
 double degrees(double rad) {
@@ -97,6 +99,18 @@ void print_pose(const char* what, const planning::snapped_pose& p, const scenari
 
 int plan(const plan_args& a, const std::string& command_line) {
   const scenario::scenario sc = scenario::read(a.scenario);
+  {
+    // The C-space of each robot, before anything is allocated: its cells, the field over
+    // them, and the rasteriser's two layers of scratch (the centre test's, the
+    // protective layer's shifted copies).
+    const auto& st = sc.settings;
+    const double cells = std::round((sc.xmax - sc.xmin) / st.resolution) *
+                         std::round((sc.ymax - sc.ymin) / st.resolution) * st.orientations;
+    const int rank = st.orientations > 1 ? 3 : 2;
+    check_memory(a.scenario, cells,
+                 field_bytes_per_cell(neighbourhood_slots(rank, st.neighbourhood)) + 4,
+                 a.max_memory);
+  }
   const execution_context ctx(a.threads);
   const stepper_mode mode = parse_stepper_mode(a.mode).value(); // CLI11 checked it
   run_file_writer writer(a.out, command_line);
@@ -209,6 +223,7 @@ command add_plan(CLI::App& app, const std::string& command_line) {
   sub->add_option("--out", args->out, "run file to write (HDF5)")->required();
   add_stepper_options(sub, args->mode, args->threads);
   sub->add_option("--figures", args->figures, "also draw the figures (PNG) into this folder");
+  add_memory_option(sub, args->max_memory);
   return [args, command_line] { return plan(*args, command_line); };
 }
 

@@ -2,6 +2,7 @@
 //  [--neighbourhood K] --out RUN.h5`: one SAPF field over an image map, every wavefront
 // logged to the run file, and a short summary.
 #include "commands.hpp"
+#include "memory.hpp"
 #include "progress.hpp"
 
 #include "wenn/engine/run_file.hpp"
@@ -26,6 +27,7 @@ struct simulate_args {
   int threads = 0;
   int neighbourhood = 1;
   std::string out;
+  std::string max_memory;
 };
 
 // A goal or start must be a free cell of the map.
@@ -48,6 +50,8 @@ int simulate(const simulate_args& a, const std::string& command_line) {
   std::optional<index_t> start;
   if (!a.start.empty()) start = cell_of(grid, a.start, a.map, "start");
 
+  check_memory(a.map, static_cast<double>(grid.cells.size()),
+               field_bytes_per_cell(neighbourhood_slots(2, a.neighbourhood)), a.max_memory);
   sapf::sapf_field f(shape({grid.width, grid.height}), a.neighbourhood);
   sapf::map_cspace(f, grid.cells, goal);
   const execution_context ctx(a.threads);
@@ -134,6 +138,7 @@ command add_simulate(CLI::App& app, const std::string& command_line) {
       ->check(CLI::Range(1, 2))
       ->capture_default_str();
   sub->add_option("--out", args->out, "run file to write (HDF5)")->required();
+  add_memory_option(sub, args->max_memory);
   return [args, command_line] { return simulate(*args, command_line); };
 }
 

@@ -1,0 +1,124 @@
+#pragma once
+// The memory guard of `wenn simulate` and `wenn plan`: before a field or a C-space is
+// allocated, its size is estimated and a run that would not fit in the machine's
+// available memory, or under --max-memory, is refused with both figures (exit 2).
+#include "wenn/engine/errors.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+#include <string>
+
+namespace wenn::cli {
+
+/// "--max-memory SIZE": bytes, or a number with K, M, G or T (powers of 1024).
+inline void add_memory_option(CLI::App* sub, std::string& max_memory) {
+  sub->add_option("--max-memory", max_memory,
+                  "refuse a run whose field would need more memory (e.g. 8G, 512M; default: "
+                  "the available memory)");
+}
+
+/// Bytes of SIZE as the option takes it; input_error when it is not one.
+inline double parse_size(const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  double scale = 1;
+  if (used + 1 == text.size()) {
+    switch (text.back()) {
+    case 'K':
+    case 'k':
+      scale = 1024.0;
+      break;
+    case 'M':
+    case 'm':
+      scale = 1024.0 * 1024;
+      break;
+    case 'G':
+    case 'g':
+      scale = 1024.0 * 1024 * 1024;
+      break;
+    case 'T':
+    case 't':
+      scale = 1024.0 * 1024 * 1024 * 1024;
+      break;
+    default:
+      used = 0;
+    }
+    if (used != 0) ++used;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v) || !(v > 0))
+    throw input_error("--max-memory " + text +
+                      ": expected a size in bytes, or with K, M, G or T (such as 8G)");
+  return v * scale;
+}
+
+/// MemAvailable of /proc/meminfo in bytes, when the kernel says.
+inline std::optional<double> available_memory() {
+  std::ifstream in("/proc/meminfo");
+  for (std::string key; in >> key;) {
+    double kib = 0;
+    std::string unit;
+    in >> kib >> unit;
+    if (key == "MemAvailable:") return kib * 1024;
+  }
+  return std::nullopt;
+}
+
+/// Throws input_error naming `what` (file or map) when `cells` at `bytes_per_cell` would
+/// not fit under --max-memory (when given) or the available memory.
+inline void check_memory(const std::string& what, double cells, double bytes_per_cell,
+                         const std::string& max_memory) {
+  const double need = cells * bytes_per_cell;
+  std::optional<double> limit = available_memory();
+  const char* source = "the available memory";
+  if (!max_memory.empty()) {
+    limit = parse_size(max_memory);
+    source = "--max-memory";
+  }
+  if (!limit || need <= *limit) return;
+  auto size = [](double bytes) {
+    char b[32];
+    if (bytes >= 1024.0 * 1024 * 1024)
+      std::snprintf(b, sizeof b, "%.3g GiB", bytes / (1024.0 * 1024 * 1024));
+    else
+      std::snprintf(b, sizeof b, "%.3g MiB", bytes / (1024.0 * 1024));
+    return std::string(b);
+  };
+  char buf[160];
+  std::snprintf(
+      buf, sizeof buf,
+      ": expected a field that fits in memory, got %.0f cells at about %.0f bytes each = ", cells,
+      bytes_per_cell);
+  throw input_error(what + buf + size(need) + ", over " + source + " (" + size(*limit) + ")");
+}
+
+/// What a field costs per neuron with `slots` weights: activation and its sweep copy
+/// (8), the inputs (2), the weights, occupancy and marks (2), the wavefront log on its
+/// way to the file (8): more than any stepper uses (bench/README.md: 11-15 bytes with
+/// 4 slots), so a refusal is never a run that would have fitted.
+inline double field_bytes_per_cell(int slots) {
+  return 8.0 + 2.0 + slots + 2.0 + 8.0;
+}
+
+/// Neighbourhood slots of a rank-r field of order K (section 3.1): sum over k <= K of
+/// C(r, k) 2^k.
+inline int neighbourhood_slots(int rank, int order) {
+  int total = 0;
+  for (int k = 1; k <= order && k <= rank; ++k) {
+    int c = 1;
+    for (int i = 0; i < k; ++i) c = c * (rank - i) / (i + 1);
+    total += c * (1 << k);
+  }
+  return total;
+}
+
+} // namespace wenn::cli
