@@ -11,7 +11,7 @@
 #include "threads.hpp"
 
 #include "wenn/engine/execution.hpp"
-#include "wenn/engine/stepper.hpp"
+#include "wenn/engine/run.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include <benchmark/benchmark.h>

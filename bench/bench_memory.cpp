@@ -12,7 +12,7 @@
 #include "rss.hpp"
 
 #include "wenn/engine/execution.hpp"
-#include "wenn/engine/stepper.hpp"
+#include "wenn/engine/run.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include <algorithm>

@@ -26,8 +26,8 @@
 #include "threads.hpp"
 
 #include "wenn/engine/execution.hpp"
+#include "wenn/engine/run.hpp"
 #include "wenn/engine/run_file.hpp"
-#include "wenn/engine/stepper.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include <algorithm>

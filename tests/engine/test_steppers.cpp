@@ -1,6 +1,6 @@
 // Sweep and event steppers against each other and against an independent plain BFS
 // (the NF1 of section 4.3), on random fields with fixed seeds.
-#include "wenn/engine/stepper.hpp"
+#include "wenn/engine/run.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include <gtest/gtest.h>
@@ -29,7 +29,7 @@ struct random_case {
 
 random_case make_case(std::mt19937_64& rng, int rank, bool with_periodic, int k) {
   random_case c;
-  std::uniform_int_distribution<int> ext(rank == 2 ? 3 : 3, rank == 2 ? 40 : (rank == 3 ? 12 : 6));
+  std::uniform_int_distribution<int> ext(3, rank == 2 ? 40 : (rank == 3 ? 12 : 6));
   index_t n = 1;
   for (int a = 0; a < rank; ++a) {
     c.dims.push_back(ext(rng));

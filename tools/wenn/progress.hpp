@@ -1,7 +1,7 @@
 #pragma once
 // A progress line on stderr for runs longer than a second, only on a terminal; and the
 // interrupt flag that Ctrl-C sets, so a run stops between cycles and leaves no file.
-#include "wenn/engine/stepper.hpp"
+#include "wenn/engine/run.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include <atomic>

@@ -35,7 +35,8 @@ public:
         alpha_(static_cast<std::size_t>(shape_.size())),
         beta_(static_cast<std::size_t>(shape_.size())) {}
 
-  const shape& geometry() const { return shape_; }
+  /// The grid the neurons lie on.
+  const shape& grid_shape() const { return shape_; }
   const neighbourhood& hood() const { return hood_; }
   index_t size() const { return shape_.size(); }
   /// n, the number of weights per neuron.
@@ -116,8 +117,8 @@ void adapted_slots(const field<M>& f, index_t first, index_t count, std::int8_t*
   const int n = f.connectivity();
   const auto* w = f.weights().data();
   // Branch-free over all neurons (the last non-zero slot and a count of non-zero ones),
-  // so that the loop vectorises for the usual n: it runs after every simulation, and a
-  // branch per weight made it a tenth of a 1.6e7-neuron run. The count is checked after.
+  // so that the loop vectorises for the usual n: it runs after every simulation. The
+  // count is checked after.
   auto scan = [&](auto nn) {
     constexpr int NN = decltype(nn)::value;
     const int m = NN > 0 ? NN : n;

@@ -16,6 +16,13 @@ namespace wenn {
 /// Largest neighbourhood we support: the run file stores the adapted slot as int8.
 inline constexpr int max_neighbours = 127;
 
+/// Whether coordinate c on an axis of extent dim is interior: c - 1 and c + 1 both lie on
+/// the axis, so every neighbour offset of +-1 there needs no border or wrap handling.
+/// The one definition the neighbourhood and both steppers use.
+inline bool interior_coordinate(index_t c, index_t dim) {
+  return c >= 1 && c <= dim - 2;
+}
+
 class neighbourhood {
 public:
   /// K in [1, rank]. K = 1: 2d neighbours; K = rank: 3^d - 1.
@@ -37,10 +44,8 @@ public:
   index_t neighbour(const shape& sh, std::span<const index_t> coords, int slot) const;
   /// True when every neighbour of coords is i + deltas()[s], with no border or wrap.
   bool interior(const shape& sh, std::span<const index_t> coords) const {
-    for (int a = 0; a < rank_; ++a) {
-      const auto ua = static_cast<std::size_t>(a);
-      if (coords[ua] < 1 || coords[ua] > sh.dim(a) - 2) return false;
-    }
+    for (int a = 0; a < rank_; ++a)
+      if (!interior_coordinate(coords[static_cast<std::size_t>(a)], sh.dim(a))) return false;
     return true;
   }
 

@@ -1,0 +1,499 @@
+#pragma once
+// The event stepper: each cycle evaluates only the neurons next to the last wavefront
+// (the thesis's list emulation, Figure 3.3), O(N) over a run. Valid for
+// wavefront_local_model; it gives the same field as the sweep.
+#include "wenn/engine/buffer.hpp"
+#include "wenn/engine/detail/cell_codes.hpp"
+#include "wenn/engine/detail/field_walk.hpp"
+#include "wenn/engine/detail/sorted_merge.hpp"
+#include "wenn/engine/errors.hpp"
+#include "wenn/engine/execution.hpp"
+#include "wenn/engine/field.hpp"
+#include "wenn/engine/neuron_model.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <utility>
+#include <vector>
+
+namespace wenn::detail {
+
+/// Hints the cache that p will be read soon (a no-op where the compiler has no builtin).
+inline void prefetch(const void* p) {
+#if defined(__GNUC__)
+  __builtin_prefetch(p);
+#else
+  (void)p;
+#endif
+}
+
+template <wavefront_local_model M>
+class event_stepper {
+public:
+  using A = typename M::activation_type;
+  using W = typename M::weight_type;
+  using I = typename M::input_type;
+
+  event_stepper(field<M>& f, const execution_context& ctx)
+      : f_(f), ctx_(ctx), alpha_(f.inhibitory().data()), beta_(f.excitatory().data()) {
+    const index_t N = f.size();
+    const A* x = f.activation().data();
+    const I* alpha = alpha_;
+    const I* beta = beta_;
+    const W* w = f.weights().data();
+    const int n = f.connectivity();
+    // One byte per neuron (its cell, cell_codes.hpp) holds all the stepper asks of a
+    // neuron besides x: at large N every array a neuron reads is one more cache miss.
+    // On huge pages (byte_buffer), which fault in faster; the loop below writes every cell.
+    cell_memory_ = byte_buffer(static_cast<std::size_t>(N));
+    cells_ = reinterpret_cast<std::uint8_t*>(cell_memory_.data());
+    std::uint8_t* cl = cells_;
+    parts_.resize(static_cast<std::size_t>(std::max(1, ctx.threads())));
+    for (auto& pt : parts_) pt.resize(n);
+    // First cycle: only inactive neurons that are excited or next to an active one can
+    // change (wavefront_local_model: in a fresh field, the excited ones); they go to
+    // part 0, slot 0, ascending. In parallel blocks, since this pass is the first touch
+    // of the cells' pages.
+    std::vector<std::vector<index_t>> first_lists(chunks_of(N));
+    std::vector<index_t> actives(chunks_of(N), 0);
+    for_each_chunk(ctx, N, [&](std::size_t b, index_t i0, index_t i1) {
+      // Loops without branches over unaliased pointers (in their own block, as restrict
+      // asks), which the compiler vectorises (-fopt-info-vec): this pass streams
+      // through all of the field.
+      unsigned weighted = 0;
+      {
+        const A* __restrict xr = x;
+        const I* __restrict ar = alpha;
+        const I* __restrict br = beta;
+        const W* __restrict wr = w;
+        std::uint8_t* __restrict cr = cl;
+        index_t act = 0;
+        for (index_t i = i0; i < i1; ++i) {
+          act += M::is_active(xr[i]) ? 1 : 0;
+          cr[i] = static_cast<std::uint8_t>((M::frozen(xr[i], ar[i]) ? cell::frozen : 0) |
+                                            (ar[i] != I{} ? cell::alpha : 0) |
+                                            (br[i] != I{} ? cell::beta : 0));
+        }
+        actives[b] = act;
+        // All weights 0 in the chunk, as in a fresh field, is one more such loop.
+        for (index_t k = i0 * n; k < i1 * n; ++k) weighted |= wr[k] != W{} ? 1u : 0u;
+      }
+      // Frozen neurons are never evaluated, and their weights stay as they are.
+      if (weighted != 0)
+        for (index_t i = i0; i < i1; ++i)
+          if (!(cl[i] & cell::frozen) &&
+              !std::all_of(w + i * n, w + (i + 1) * n, [](W v) { return v == W{}; }))
+            cl[i] = static_cast<std::uint8_t>(cl[i] | cell::in_field << cell::code_shift);
+      for (index_t i = i0; i < i1; ++i)
+        if ((cl[i] & (cell::beta | cell::frozen)) == cell::beta) first_lists[b].push_back(i);
+    });
+    for (const index_t a : actives) active_ += a;
+    cell::mark_borders(f.grid_shape(), cells_);
+    if (active_ > 0) {
+      for_each_chunk(ctx, N, [&](std::size_t b, index_t i0, index_t i1) {
+        std::array<index_t, max_rank> cbuf{};
+        const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(f.grid_shape().rank()));
+        std::array<A, max_neighbours> nx{};
+        first_lists[b].clear(); // the excited ones again, in order with the others
+        for (index_t i = i0; i < i1; ++i) {
+          const unsigned m = cl[i];
+          if (m & cell::frozen) continue;
+          neighbours_of(i, m, n, x, c, nx.data());
+          bool next_to_active = false;
+          for (int s = 0; s < n; ++s)
+            next_to_active |= M::is_active(nx[static_cast<std::size_t>(s)]);
+          if (next_to_active || (m & cell::beta)) first_lists[b].push_back(i);
+        }
+      });
+    }
+    auto& first = parts_[0].list[0];
+    for (const auto& e : first_lists) first.insert(first.end(), e.begin(), e.end());
+    parts_[0].value[0].resize(first.size());
+    parts_[0].count[0] = first.size();
+    seeded_ = true;
+    for (const index_t d : f.hood().deltas()) reach_ = std::max(reach_, d < 0 ? -d : d);
+    // Prefetching pays only once the state no longer fits the caches; below that it is
+    // pure overhead (where the threshold comes from: bench/README.md).
+    prefetch_ = N >= (index_t{1} << 18);
+    for (int a = 0; a < f.grid_shape().rank(); ++a) wraps_ = wraps_ || f.grid_shape().periodic(a);
+  }
+
+  const std::vector<index_t>& cycle() {
+    if (finished_) throw logic_error("event_stepper::cycle after finish");
+    // n known at compile time for the usual neighbourhoods: the model's loops unroll.
+    switch (f_.connectivity()) {
+    case 4:
+      return cycle_n<4>();
+    case 6:
+      return cycle_n<6>();
+    case 8:
+      return cycle_n<8>();
+    default:
+      return cycle_n<0>();
+    }
+  }
+
+  index_t updates_per_cycle() const { return evaluated_; }
+
+  /// Active neurons when the stepper was made. Where there are some (a run that stopped
+  /// on its cycle budget, say), the first cycle also evaluates the inactive neighbours
+  /// of active neurons: the last wavefront is not known, and they are a superset of its
+  /// neighbours.
+  index_t active_at_start() const { return active_; }
+
+  /// Writes the weights kept in codes into the field; the last call, after which cycle()
+  /// throws. run() ends with it, and the destructor does it if run() did not get there:
+  /// an exception from a sink or on_cycle, between cycles, leaves a consistent field. One
+  /// from inside a cycle (bad_alloc, a model's update) leaves x and w out of step, as
+  /// any half-done cycle would.
+  void finish() {
+    if (finished_) return;
+    for_each_chunk(ctx_, f_.size(), [&](std::size_t, index_t i0, index_t i1) { flush(i0, i1); });
+    finished_ = true;
+  }
+
+  ~event_stepper() {
+    if (!finished_) flush(0, f_.size());
+  }
+
+  event_stepper(const event_stepper&) = delete;
+  event_stepper& operator=(const event_stepper&) = delete;
+
+private:
+  // How many wavefront neurons ahead the search prefetches: at the sizes where it
+  // matters a wavefront's neighbours are scattered over as many rows as the wavefront
+  // is long, and each is a cache miss.
+  static constexpr std::size_t ahead = 8;
+  // Wavefronts shorter than this are searched by one thread: a parallel region costs
+  // a few microseconds, about a thousand neurons' worth.
+  static constexpr std::size_t parallel_from = 768;
+
+  // What one block of the search found: per slot, the neurons and their new values,
+  // ascending; and the neighbours it left to the serial pass.
+  struct part {
+    std::vector<std::vector<index_t>> list;
+    std::vector<std::vector<A>> value;
+    std::array<std::size_t, max_neighbours> count{};
+    std::vector<index_t> left;
+    std::vector<index_t> merged, spare; ///< its neurons that turned active, ascending
+    void resize(int n) {
+      list.resize(static_cast<std::size_t>(n));
+      value.resize(static_cast<std::size_t>(n));
+    }
+  };
+
+  // One cycle in three passes:
+  //   find     the neighbours of the last wavefront that are neither frozen nor found
+  //            already (the thesis's list, Figure 3.3), one list per slot, and evaluate
+  //            each as it is found. Nothing changes x during the search, so every neuron
+  //            sees the activations of the cycle before, as in the sweep;
+  //   settle   the new activations, and the neurons that turned active merged per
+  //            block into one ascending list (settle), the blocks in parallel, most
+  //            often each on the thread that searched it;
+  //            then the seams' few neurons;
+  //   join     the blocks' lists and the seams' into the wavefront, in order.
+  template <int NN>
+  const std::vector<index_t>& cycle_n() {
+    const int n = NN > 0 ? NN : f_.connectivity();
+    std::size_t blocks = 1;
+    if (seeded_) {
+      // The first cycle's neurons are listed already: evaluate them where they are.
+      seeded_ = false;
+      evaluate_first<NN>();
+      for (int s = 1; s < n; ++s) parts_[0].count[static_cast<std::size_t>(s)] = 0;
+      deferred_.clear();
+    } else {
+      blocks = find<NN>();
+    }
+    std::size_t found = deferred_.size();
+    for (int s = 0; s < n; ++s)
+      for (std::size_t b = 0; b < blocks; ++b)
+        found += parts_[b].count[static_cast<std::size_t>(s)];
+    evaluated_ = static_cast<index_t>(found);
+    if (blocks > 1)
+      ctx_.for_each_block(blocks, [&](std::size_t b) { settle(parts_[b], n); });
+    else
+      settle(parts_[0], n);
+    // The seams, serially: few neurons.
+    seam_.clear();
+    for (const auto& [j, xn] : deferred_)
+      if (apply_one(j, xn)) seam_.push_back(j);
+    std::sort(seam_.begin(), seam_.end());
+    // The wavefront in order: the seam before block b lies below block b's own stretch,
+    // which lies below the seam after it (a periodic axis aside: then sorted).
+    std::size_t total = seam_.size();
+    for (std::size_t b = 0; b < blocks; ++b) total += parts_[b].merged.size();
+    wave_.resize(total);
+    index_t* o = wave_.data();
+    auto q = seam_.begin();
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const index_t own_from = b == 0 ? std::numeric_limits<index_t>::min() : bounds_[b] + reach_;
+      for (; q != seam_.end() && *q < own_from; ++q) *o++ = *q;
+      o = std::copy(parts_[b].merged.begin(), parts_[b].merged.end(), o);
+    }
+    std::copy(q, seam_.end(), o);
+    if (wraps_ && !std::is_sorted(wave_.begin(), wave_.end()))
+      std::sort(wave_.begin(), wave_.end());
+    return wave_;
+  }
+
+  // i + delta clamped into the field: a prefetch address that is always valid.
+  index_t clamp(index_t j) const { return std::min(std::max(j, index_t{0}), f_.size() - 1); }
+
+  // Neuron j's inputs: read from the field only where its cell says they are non-zero.
+  I alpha_of(index_t j, unsigned m) const { return (m & cell::alpha) ? alpha_[j] : I{}; }
+  I beta_of(index_t j, unsigned m) const { return (m & cell::beta) ? beta_[j] : I{}; }
+
+  // The activations of neuron i's n neighbours (cell m) into out, an absent one as A{}:
+  // i + delta away from borders and wraps, the neighbourhood's own lookup on them.
+  void neighbours_of(index_t i, unsigned m, int n, const A* x, std::span<index_t> c, A* out) const {
+    if (!(m & cell::border)) {
+      const index_t* d = f_.hood().deltas().data();
+      for (int s = 0; s < n; ++s) out[s] = x[i + d[s]];
+    } else {
+      f_.grid_shape().coords(i, c);
+      gather<A>(f_.grid_shape(), f_.hood(), f_.activation(), i, c, false, out);
+    }
+  }
+
+  // One evaluation of neuron i against x (the activations of the cycle before): the
+  // model's update (eq. 3.10, then 3.9 for SAPF) with w_i as its weight code gives it,
+  // and the weights it leaves back into the code, or into the field where no code fits.
+  template <int NN>
+  A evaluate_one(index_t i, const A* x, std::uint8_t* cl, std::span<index_t> c) {
+    const int n = NN > 0 ? NN : f_.connectivity();
+    constexpr std::size_t slots = NN > 0 ? std::size_t{NN} : std::size_t{max_neighbours};
+    const unsigned m = cl[i];
+    std::array<A, slots> nx;
+    neighbours_of(i, m, n, x, c, nx.data());
+    W* wf = f_.weights().data() + i * n;
+    std::array<W, slots> w{};
+    const unsigned code = m >> cell::code_shift;
+    if (code == cell::in_field)
+      std::copy_n(wf, n, w.data());
+    else if (code != 0)
+      w[code - 1] = W{1};
+    const A xn =
+        M::update(x[i], w.data(), std::span<const A>(nx.data(), static_cast<std::size_t>(n)),
+                  alpha_of(i, m), beta_of(i, m));
+    unsigned next = 0, nonzero = 0;
+    bool one = true;
+    for (int s = 0; s < n; ++s) {
+      const W v = w[static_cast<std::size_t>(s)];
+      if (v == W{}) continue;
+      ++nonzero;
+      one = v == W{1};
+      next = static_cast<unsigned>(s) + 1;
+    }
+    if (code == cell::in_field || nonzero > 1 || !one || next >= cell::in_field) {
+      std::copy_n(w.data(), n, wf);
+      next = cell::in_field;
+    }
+    cl[i] = static_cast<std::uint8_t>((m & ~cell::code_mask) | (next << cell::code_shift));
+    return xn;
+  }
+
+  // The weight codes of neurons [i0, i1) into the field (see finish).
+  void flush(index_t i0, index_t i1) noexcept {
+    switch (f_.connectivity()) {
+    case 4:
+      return cell::flush_weights<4>(cells_, f_.weights().data(), f_.connectivity(), i0, i1);
+    case 6:
+      return cell::flush_weights<6>(cells_, f_.weights().data(), f_.connectivity(), i0, i1);
+    case 8:
+      return cell::flush_weights<8>(cells_, f_.weights().data(), f_.connectivity(), i0, i1);
+    default:
+      return cell::flush_weights<0>(cells_, f_.weights().data(), f_.connectivity(), i0, i1);
+    }
+  }
+
+  template <int NN>
+  void evaluate_first() {
+    auto& pt = parts_[0];
+    std::array<index_t, max_rank> cbuf{};
+    const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(f_.grid_shape().rank()));
+    const A* x = f_.activation().data();
+    std::uint8_t* cl = cells_;
+    for (std::size_t r = 0; r < pt.count[0]; ++r) {
+      const index_t i = pt.list[0][r];
+      cl[i] |= cell::seen;
+      pt.value[0][r] = evaluate_one<NN>(i, x, cl, c);
+    }
+  }
+
+  // The search, in blocks of the wavefront. Block b takes the neighbours in its own
+  // stretch of the field, [bounds_[b] + reach, bounds_[b + 1] - reach), where no other
+  // block can find them, so blocks share no neuron and need no locks; the few
+  // neighbours near the seams go to a serial pass. Returns the number of blocks.
+  template <int NN>
+  std::size_t find() {
+    const std::size_t m = wave_.size();
+    std::size_t blocks = 1;
+    if (m >= parallel_from && parts_.size() > 1)
+      blocks = std::min(parts_.size(), m / (parallel_from / 2));
+    // A block's own stretch is its wavefront's span less reach at each end: where spans
+    // are short against reach (3-D, K >= 2), most neurons would go to the serial seams.
+    while (blocks > 1 && (wave_.back() - wave_.front()) / static_cast<index_t>(blocks) < 8 * reach_)
+      --blocks;
+    bounds_.resize(blocks + 1);
+    starts_.resize(blocks + 1);
+    const index_t lowest = std::numeric_limits<index_t>::min() / 2;
+    const index_t highest = std::numeric_limits<index_t>::max() / 2;
+    for (std::size_t b = 0; b <= blocks; ++b) {
+      starts_[b] = b * m / blocks;
+      bounds_[b] = b == 0 ? lowest : (b == blocks ? highest : wave_[starts_[b]]);
+    }
+    if (blocks == 1) {
+      find_block<NN>(0, 0, m, lowest, highest);
+    } else {
+      ctx_.for_each_block(blocks, [&](std::size_t b) {
+        find_block<NN>(b, starts_[b], starts_[b + 1], b == 0 ? lowest : bounds_[b] + reach_,
+                       b + 1 == blocks ? highest : bounds_[b + 1] - reach_);
+      });
+    }
+    // The seams, serially and in block order: claim and evaluate.
+    deferred_.clear();
+    std::array<index_t, max_rank> cbuf{};
+    const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(f_.grid_shape().rank()));
+    const A* x = f_.activation().data();
+    std::uint8_t* cl = cells_;
+    for (std::size_t b = 0; b < blocks; ++b)
+      for (const index_t j : parts_[b].left) {
+        if (cl[j] & (cell::frozen | cell::seen)) continue;
+        cl[j] |= cell::seen;
+        deferred_.push_back({j, evaluate_one<NN>(j, x, cl, c)});
+      }
+    return blocks;
+  }
+
+  // Wavefront neurons [r0, r1) into part b: the new neighbours in [lo, hi), each
+  // evaluated; the others into part b's left list.
+  template <int NN>
+  void find_block(std::size_t b, std::size_t r0, std::size_t r1, index_t lo, index_t hi) {
+    const shape& sh = f_.grid_shape();
+    const neighbourhood& hood = f_.hood();
+    const int n = NN > 0 ? NN : hood.size();
+    constexpr std::size_t slots = NN > 0 ? std::size_t{NN} : std::size_t{max_neighbours};
+    std::array<index_t, max_rank> cbuf{};
+    const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
+    const index_t* d = hood.deltas().data();
+    const index_t* wave = wave_.data();
+    const A* x = f_.activation().data();
+    std::uint8_t* cl = cells_;
+    const bool pf = prefetch_;
+    part& pt = parts_[b];
+    pt.left.clear();
+    std::array<index_t*, slots> out{};
+    std::array<A*, slots> val{};
+    for (int s = 0; s < n; ++s) {
+      const auto us = static_cast<std::size_t>(s);
+      if (pt.list[us].size() < r1 - r0) {
+        pt.list[us].resize(r1 - r0);
+        pt.value[us].resize(r1 - r0);
+      }
+      out[us] = pt.list[us].data();
+      val[us] = pt.value[us].data();
+    }
+    auto take = [&](index_t j, int s) {
+      const auto us = static_cast<std::size_t>(s);
+      if (j < lo || j >= hi) {
+        pt.left.push_back(j);
+        return;
+      }
+      const unsigned mj = cl[j];
+      if (mj & (cell::frozen | cell::seen)) return;
+      cl[j] = static_cast<std::uint8_t>(mj | cell::seen);
+      *val[us]++ = evaluate_one<NN>(j, x, cl, c);
+      *out[us]++ = j;
+    };
+    for (std::size_t r = r0; r < r1; ++r) {
+      if (pf && r + ahead < r1) {
+        // What the neighbours of a wavefront neuron read: their cells, and the
+        // activations up to two steps away.
+        const index_t ia = wave[r + ahead];
+        for (int s = 0; s < n; ++s) {
+          prefetch(cl + clamp(ia + d[s]));
+          prefetch(x + clamp(ia + 2 * d[s]));
+        }
+      }
+      const index_t i = wave[r];
+      if (!(cl[i] & cell::border)) {
+        for (int s = 0; s < n; ++s) take(i + d[s], s);
+      } else {
+        sh.coords(i, c);
+        std::array<index_t, slots> js;
+        for (int s = 0; s < n; ++s) js[static_cast<std::size_t>(s)] = hood.neighbour(sh, c, s);
+        for (int s = 0; s < n; ++s)
+          if (js[static_cast<std::size_t>(s)] >= 0) take(js[static_cast<std::size_t>(s)], s);
+      }
+    }
+    for (int s = 0; s < n; ++s) {
+      const auto us = static_cast<std::size_t>(s);
+      pt.count[us] = static_cast<std::size_t>(out[us] - pt.list[us].data());
+    }
+  }
+
+  // New activation xn of neuron j into x and its marks; whether j turned active.
+  bool apply_one(index_t j, A xn) {
+    A* xs = f_.activation().data();
+    const A xo = xs[j];
+    xs[j] = xn;
+    const unsigned mj = cells_[j] & ~cell::seen;
+    cells_[j] = static_cast<std::uint8_t>(mj | (M::frozen(xn, alpha_of(j, mj)) ? cell::frozen : 0));
+    return !M::is_active(xo) && M::is_active(xn);
+  }
+
+  // Part pt's new activations into x and the marks, and the neurons that turned active
+  // merged, ascending, into pt.merged. After a parallel search each block does this to
+  // its own stretch of the field, still in the cache of the core that searched it when
+  // TBB gives the block the same thread (most often); blocks touch disjoint neurons, and
+  // their lists and their merge are their own.
+  void settle(part& pt, int n) {
+    std::array<const index_t*, max_neighbours> lo{}, hi{};
+    for (int s = 0; s < n; ++s) {
+      const auto us = static_cast<std::size_t>(s);
+      index_t* list = pt.list[us].data();
+      const A* xv = pt.value[us].data();
+      // Kept in place, without a branch: "turned active" is unpredictable.
+      std::size_t k = 0;
+      for (std::size_t r = 0; r < pt.count[us]; ++r) {
+        const index_t j = list[r];
+        const bool turned = apply_one(j, xv[r]);
+        list[k] = j;
+        k += turned ? 1 : 0;
+      }
+      // Within a slot the neighbour of i is i + delta (or absent at a border), ascending
+      // in i like the wavefront, unless a periodic axis wraps.
+      if (wraps_ && !std::is_sorted(list, list + k)) std::sort(list, list + k);
+      lo[us] = list;
+      hi[us] = list + k;
+    }
+    merge_lists(lo, hi, n, pt.merged, pt.spare);
+  }
+
+  field<M>& f_;
+  const execution_context& ctx_;
+  byte_buffer cell_memory_;
+  std::uint8_t* cells_ = nullptr; ///< N cells in cell_memory_
+  const I* alpha_;
+  const I* beta_;
+  index_t active_ = 0;
+  bool finished_ = false;
+  std::vector<part> parts_;
+  std::vector<std::pair<index_t, A>> deferred_; ///< the seams' neurons, evaluated
+  std::vector<index_t> bounds_;     ///< per block: the index its wavefront stretch starts at
+  std::vector<std::size_t> starts_; ///< per block: its first wavefront position
+  std::vector<index_t> seam_;       ///< the seams' neurons that turned active
+  std::vector<index_t> wave_;
+  index_t evaluated_ = 0;
+  index_t reach_ = 0; ///< the largest |delta|: how far a neighbour lies in index
+  bool seeded_ = false;
+  bool prefetch_ = false;
+  bool wraps_ = false; ///< a periodic axis: slot lists may be out of order
+};
+
+} // namespace wenn::detail

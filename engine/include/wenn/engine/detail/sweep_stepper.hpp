@@ -1,0 +1,134 @@
+#pragma once
+// The sweep stepper: every neuron in every cycle, in parallel, double-buffered (the
+// literal neural-network emulation of section 3.3, O(N x C)). The result does not depend
+// on the thread count: each neuron sees only the activations of the cycle before.
+#include "wenn/engine/detail/field_walk.hpp"
+#include "wenn/engine/execution.hpp"
+#include "wenn/engine/field.hpp"
+#include "wenn/engine/neighbourhood.hpp"
+#include "wenn/engine/neuron_model.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+namespace wenn::detail {
+
+/// Whether every axis but the last keeps coords c away from the border.
+inline bool outer_interior(const shape& sh, std::span<const index_t> c) {
+  for (int a = 0; a + 1 < sh.rank(); ++a)
+    if (!interior_coordinate(c[static_cast<std::size_t>(a)], sh.dim(a))) return false;
+  return true;
+}
+
+/// One neuron through the model's scalar update; its weights are updated in place.
+template <neuron_model M>
+inline typename M::activation_type update_one(field<M>& f,
+                                              std::span<const typename M::activation_type> x,
+                                              index_t i, const typename M::activation_type* nx) {
+  const auto ui = static_cast<std::size_t>(i);
+  return M::update(
+      x[ui], f.weights_of(i),
+      std::span<const typename M::activation_type>(nx, static_cast<std::size_t>(f.connectivity())),
+      f.inhibitory()[ui], f.excitatory()[ui]);
+}
+
+template <neuron_model M>
+class sweep_stepper {
+public:
+  using A = typename M::activation_type;
+
+  /// allow_kernel: use the model's run kernel where it has one that fits (else the
+  /// scalar update everywhere).
+  sweep_stepper(field<M>& f, const execution_context& ctx, bool allow_kernel) : f_(f), ctx_(ctx) {
+    next_.resize(static_cast<std::size_t>(f.size()));
+    // A few blocks per thread balance the borders' slower path; the split does not
+    // change the result, only who computes it.
+    const index_t target = std::max<index_t>(4096, f.size() / (ctx.threads() * 8));
+    blocks_ = static_cast<std::size_t>(std::max<index_t>(1, (f.size() + target - 1) / target));
+    block_len_ = (f.size() + static_cast<index_t>(blocks_) - 1) / static_cast<index_t>(blocks_);
+    found_.resize(blocks_);
+    if constexpr (run_kernel_model<M>)
+      use_kernel_ = allow_kernel && M::run_kernel_fits(f.connectivity(), f.size());
+  }
+
+  /// One cycle; returns the neurons that turned active, ascending.
+  const std::vector<index_t>& cycle() {
+    const shape& sh = f_.grid_shape();
+    const neighbourhood& hood = f_.hood();
+    const std::span<const A> x = f_.activation();
+    const int last = sh.rank() - 1;
+    const index_t len = sh.dim(last);
+
+    ctx_.for_each_block(blocks_, [&](std::size_t b) {
+      const index_t i0 = static_cast<index_t>(b) * block_len_;
+      const index_t i1 = std::min(f_.size(), i0 + block_len_);
+      auto& found = found_[b];
+      found.clear();
+      std::array<index_t, max_rank> cbuf{};
+      const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
+      std::array<A, max_neighbours> nx{};
+      if (i0 >= i1) return;
+      sh.coords(i0, c);
+      bool outer = outer_interior(sh, c);
+      for (index_t i = i0; i < i1;) {
+        const index_t p = c[static_cast<std::size_t>(last)];
+        const bool interior = outer && interior_coordinate(p, len);
+        if (interior && use_kernel_) {
+          // The interior of a row in one call of the model's run kernel.
+          const index_t run_len = std::min(i1 - i, len - 1 - p);
+          if constexpr (run_kernel_model<M>)
+            M::update_run(x.data(), next_.data(), f_.weights().data(), hood.deltas().data(),
+                          hood.size(), f_.inhibitory().data(), f_.excitatory().data(), i, run_len);
+          // Newly active neurons, appended without a branch: a random field makes
+          // "turned active" unpredictable, and locals keep the loop free of reloads.
+          const std::size_t at = found.size();
+          found.resize(at + static_cast<std::size_t>(run_len));
+          index_t* out = found.data() + at;
+          const A* xo = x.data();
+          const A* xn = next_.data();
+          std::size_t k = 0;
+          for (index_t q = i; q < i + run_len; ++q) {
+            out[k] = q;
+            k += static_cast<std::size_t>(int{!M::is_active(xo[q])} & int{M::is_active(xn[q])});
+          }
+          found.resize(at + k);
+          i += run_len;
+          c[static_cast<std::size_t>(last)] += run_len; // stays <= len - 2: no carry
+          continue;
+        }
+        gather<A>(sh, hood, x, i, c, interior, nx.data());
+        const A xo = x[static_cast<std::size_t>(i)];
+        const A xn = update_one<M>(f_, x, i, nx.data());
+        next_[static_cast<std::size_t>(i)] = xn;
+        if (!M::is_active(xo) && M::is_active(xn)) found.push_back(i);
+        ++i;
+        // Step the coordinates to i (C order).
+        int a = last;
+        while (a >= 0 && ++c[static_cast<std::size_t>(a)] == sh.dim(a))
+          c[static_cast<std::size_t>(a--)] = 0;
+        if (a < last) outer = outer_interior(sh, c);
+      }
+    });
+    f_.swap_activation(next_);
+    wave_.clear();
+    for (const auto& fb : found_) wave_.insert(wave_.end(), fb.begin(), fb.end());
+    return wave_;
+  }
+
+  index_t updates_per_cycle() const { return f_.size(); }
+
+private:
+  field<M>& f_;
+  const execution_context& ctx_;
+  field_array<A> next_;
+  std::size_t blocks_ = 1;
+  index_t block_len_ = 0;
+  std::vector<std::vector<index_t>> found_;
+  std::vector<index_t> wave_;
+  bool use_kernel_ = false;
+};
+
+} // namespace wenn::detail
