@@ -3,11 +3,20 @@ add_library(wenn_engine
   src/neighbourhood.cpp
   src/execution.cpp
   src/buffer.cpp
-  src/run_file.cpp
+  src/field_meta.cpp
+  src/h5_write.cpp
+  src/bit_pack.cpp
+  src/hyperslab.cpp
+  src/writer_thread.cpp
+  src/field_checks.cpp
+  src/run_file_writer.cpp
+  src/run_file_reader.cpp
   src/replay.cpp
 )
 target_include_directories(wenn_engine PUBLIC include)
+# spdlog for the writer thread's start, stall and finish (debug level); it stays out of
+# the public headers, as TBB and HDF5 do.
 target_link_libraries(wenn_engine
   PUBLIC wenn_warnings
-  PRIVATE TBB::tbb hdf5::hdf5)
+  PRIVATE TBB::tbb hdf5::hdf5 spdlog::spdlog)
 target_compile_definitions(wenn_engine PRIVATE WENN_VERSION="${PROJECT_VERSION}")

@@ -13,6 +13,9 @@ wenn_test(test_neighbourhood engine/test_neighbourhood.cpp wenn_engine)
 wenn_test(test_steppers engine/test_steppers.cpp wenn_engine wenn_sapf)
 wenn_test(test_run_file engine/test_run_file.cpp wenn_engine wenn_sapf)
 wenn_test(test_replay engine/test_replay.cpp wenn_engine wenn_sapf)
+# The writer thread is private to the engine: the test reaches into engine/src for it.
+wenn_test(test_writer_thread engine/test_writer_thread.cpp wenn_engine)
+target_include_directories(test_writer_thread PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 wenn_test(test_sapf models/sapf/test_sapf.cpp wenn_sapf)
 wenn_test(test_map_io models/maps/test_map_io.cpp wenn_maps)
 # Tests that run the `wenn` binary (tools/cli_harness.hpp).

@@ -2,11 +2,13 @@
 
 #include "wenn/engine/errors.hpp"
 
+#include "field_checks.hpp"
 #include "hdf5_detail.hpp"
 
 #include <hdf5.h>
 
 #include <algorithm>
+#include <optional>
 
 namespace wenn {
 namespace {
@@ -17,29 +19,17 @@ using h5::native;
 } // namespace
 
 struct field_log_reader::impl {
-  std::string file_name, name, where; // where: "/fields/<name>"
+  std::string file_name, name;
+  std::optional<h5::field_checks> check; // names file and field in every failure
   handle file, group, neurons, offsets;
   field_meta meta;
   index_t size = 0;
   index_t logged = 0;
 
-  [[noreturn]] void fail(const std::string& what) const {
-    throw run_file_error(file_name + ": " + where + what);
-  }
+  [[noreturn]] void fail(const std::string& what) const { check->fail(what); }
 
   handle open_dataset(const std::string& path) const {
-    if (!h5::exists(group.get(), path)) fail("/" + path + " is missing");
-    handle ds(H5Dopen2(group.get(), path.c_str(), H5P_DEFAULT), H5Dclose);
-    if (!ds) fail("/" + path + " cannot be opened");
-    return ds;
-  }
-
-  static std::vector<hsize_t> extent(hid_t ds) {
-    handle sp(H5Dget_space(ds), H5Sclose);
-    const int rank = H5Sget_simple_extent_ndims(sp.get());
-    std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
-    H5Sget_simple_extent_dims(sp.get(), dims.data(), nullptr);
-    return dims;
+    return check->open_dataset(group.get(), path);
   }
 
   // [begin, end) of a 1-D int64 dataset, one hyperslab.
@@ -112,7 +102,7 @@ field_log_reader::field_log_reader(const std::filesystem::path& path, const std:
   auto& m = *impl_;
   m.file_name = path.string();
   m.name = field;
-  m.where = "/fields/" + field;
+  m.check.emplace(m.file_name, field);
   {
     // The same checks and messages as every other reader: missing, not HDF5, not
     // ours, another format version. It also silences HDF5's own error printing.
@@ -124,35 +114,20 @@ field_log_reader::field_log_reader(const std::filesystem::path& path, const std:
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw run_file_error(m.file_name + ": cannot open as HDF5 (truncated?)");
   m.file = handle(f, H5Fclose);
-  m.group = handle(H5Gopen2(f, m.where.c_str(), H5P_DEFAULT), H5Gclose);
+  m.group = handle(H5Gopen2(f, m.check->where().c_str(), H5P_DEFAULT), H5Gclose);
   if (!m.group) m.fail(" cannot be opened");
 
-  auto& meta = m.meta;
-  meta = h5::attributes(m.group.get(), m.file_name + ": " + m.where).field();
-
-  if (meta.dims.empty()) m.fail(": attribute 'dims' is empty");
-  m.size = 1;
-  for (const auto d : meta.dims) {
-    if (d < 1 || m.size > (index_t{1} << 40) / d) m.fail(": attribute 'dims' is out of range");
-    m.size *= d;
-  }
+  m.meta = m.check->read_meta(m.group.get());
+  m.size = m.check->size_of(m.meta);
   // Shapes only: the arrays themselves are read when asked for.
-  const std::vector<hsize_t> want(meta.dims.begin(), meta.dims.end());
   for (const char* a : {"occupancy", "activation", "weights"})
-    if (impl::extent(m.open_dataset(a).get()) != want)
-      m.fail(std::string("/") + a + ": shape does not match the dims attribute");
+    m.check->check_shape(m.open_dataset(a).get(), m.meta, a);
   m.neurons = m.open_dataset("wavefronts/neurons");
   m.offsets = m.open_dataset("wavefronts/offsets");
-  const auto ne = impl::extent(m.neurons.get());
-  const auto oe = impl::extent(m.offsets.get());
-  if (ne.size() != 1 || oe.size() != 1 || meta.cycles < 0 ||
-      oe[0] != static_cast<hsize_t>(meta.cycles) + 1)
-    m.fail("/wavefronts: offsets do not match the cycles attribute");
-  m.logged = static_cast<index_t>(ne[0]);
+  m.logged = m.check->check_log_extents(m.neurons.get(), m.offsets.get(), m.meta);
   const auto first = m.slice(m.offsets, 0, 1, "offsets");
-  const auto last = m.slice(m.offsets, meta.cycles, meta.cycles + 1, "offsets");
-  if (first[0] != 0 || last[0] != m.logged)
-    m.fail("/wavefronts: offsets do not match the neuron count");
+  const auto last = m.slice(m.offsets, m.meta.cycles, m.meta.cycles + 1, "offsets");
+  m.check->check_offset_ends(first[0], last[0], m.logged);
 }
 
 field_log_reader::~field_log_reader() = default;
@@ -174,10 +149,7 @@ std::vector<index_t> field_log_reader::read_offsets(index_t first, index_t last)
   if (first < 0 || first > last || last > cycles())
     throw logic_error("field_log_reader: offsets outside the log");
   auto v = impl_->slice(impl_->offsets, first, last + 1, "offsets");
-  for (std::size_t k = 0; k < v.size(); ++k)
-    if (v[k] < 0 || v[k] > impl_->logged || (k > 0 && v[k] < v[k - 1]))
-      impl_->fail("/wavefronts/offsets: not ascending within [0, M] at " +
-                  std::to_string(first + static_cast<index_t>(k)));
+  impl_->check->check_offsets(v, first, impl_->logged);
   return v;
 }
 
@@ -185,9 +157,7 @@ std::vector<index_t> field_log_reader::read_neurons(index_t begin, index_t end) 
   if (begin < 0 || begin > end || end > impl_->logged)
     throw logic_error("field_log_reader: neurons outside the log");
   auto v = impl_->slice(impl_->neurons, begin, end, "neurons");
-  for (const index_t i : v)
-    if (i < 0 || i >= impl_->size)
-      impl_->fail("/wavefronts/neurons: index " + std::to_string(i) + " outside the field");
+  impl_->check->check_neurons(v, impl_->size);
   return v;
 }
 

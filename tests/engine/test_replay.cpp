@@ -3,8 +3,8 @@
 // both steppers; the slice reads return what the whole arrays hold; and replay at K
 // does not touch the log past K.
 #include "wenn/engine/replay.hpp"
+#include "wenn/engine/run.hpp"
 #include "wenn/engine/run_file.hpp"
-#include "wenn/engine/stepper.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include <gtest/gtest.h>
@@ -62,18 +62,8 @@ sapf::sapf_field simulate(const run_case& c, index_t max_cycles, wavefront_sink*
 
 // Runs the case to equilibrium and writes it through run_file_writer.
 void write_case(const run_case& c) {
-  field_meta m;
-  m.dims = c.geometry.dims();
-  for (int a = 0; a < c.geometry.rank(); ++a) m.periodic.push_back(c.geometry.periodic(a));
-  m.neighbourhood = "k<=" + std::to_string(c.order);
-  m.neighbourhood_order = c.order;
-  m.mode = std::string(to_string(c.mode));
-  m.threads = 2;
-  m.goal.resize(static_cast<std::size_t>(c.geometry.rank()));
-  c.geometry.coords(c.goal, m.goal);
-  m.axes = c.geometry.rank() == 3 ? "x,y,theta" : "x,y";
-  m.cell_size.assign(m.dims.size(), 1.0);
-  m.first_centre.assign(m.dims.size(), 0.5);
+  const field_meta m = make_field_meta(c.geometry, c.order, std::string(to_string(c.mode)), 2,
+                                       c.goal, c.geometry.rank() == 3 ? "x,y,theta" : "x,y");
   run_file_writer w(c.file, "wenn test");
   auto& fw = w.begin_field("map", m, c.occupancy);
   const auto f = simulate(c, -1, &fw);
@@ -117,8 +107,12 @@ TEST(replay, last_cycle_rebuilds_the_equilibrium) {
     for (std::size_t i = 0; i < turned.size(); ++i) {
       ASSERT_EQ(turned[i] + 1, d.activation[i]) << "neuron " << i;
     }
-    EXPECT_EQ(replayed_activation(log, s), d.activation);
-    EXPECT_EQ(replayed_weights(log, s), d.weights);
+    // The replayed arrays against a fresh simulation to equilibrium, not against the
+    // file they were read from.
+    const auto f = simulate(c, -1, nullptr);
+    const auto x = f.activation();
+    EXPECT_EQ(replayed_activation(log, s), std::vector<std::int32_t>(x.begin(), x.end()));
+    EXPECT_EQ(replayed_weights(log, s), adapted_slots(f));
   }
 }
 
@@ -223,15 +217,7 @@ TEST(replay, reads_the_log_only_up_to_k) {
   const fs::path dir = temp_dir();
   const shape s({6, 5});
   std::vector<std::uint8_t> occ(30, 0);
-  field_meta m;
-  m.dims = s.dims();
-  m.periodic = {0, 0};
-  m.neighbourhood = "k<=1";
-  m.mode = "sweep";
-  m.goal = {0, 0};
-  m.axes = "x,y";
-  m.cell_size = {1, 1};
-  m.first_centre = {0.5, 0.5};
+  const field_meta m = make_field_meta(s, 1, "sweep", 1, 0, "x,y");
   {
     run_file_writer w(dir / "run.h5", "wenn test");
     auto& fw = w.begin_field("map", m, occ);

@@ -1,7 +1,7 @@
 // The run file writer and reader: a written field reads back to the same arrays, a run
 // that is abandoned leaves no file, and foreign or damaged files are refused clearly.
+#include "wenn/engine/run.hpp"
 #include "wenn/engine/run_file.hpp"
-#include "wenn/engine/stepper.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include <gtest/gtest.h>
@@ -33,17 +33,7 @@ std::ptrdiff_t files_in(const fs::path& dir) {
 }
 
 field_meta meta_for(const shape& s, const std::string& mode, index_t goal) {
-  field_meta m;
-  m.dims = s.dims();
-  for (int a = 0; a < s.rank(); ++a) m.periodic.push_back(s.periodic(a) ? 1 : 0);
-  m.neighbourhood = "k<=1";
-  m.neighbourhood_order = 1;
-  m.mode = mode;
-  m.threads = 2;
-  std::vector<index_t> c(static_cast<std::size_t>(s.rank()));
-  s.coords(goal, c);
-  m.goal = c;
-  m.axes = s.rank() == 3 ? "x,y,theta" : "x,y";
+  field_meta m = make_field_meta(s, 1, mode, 2, goal, s.rank() == 3 ? "x,y,theta" : "x,y");
   m.cell_size.assign(static_cast<std::size_t>(s.rank()), 0.5);
   m.first_centre.assign(static_cast<std::size_t>(s.rank()), 0.25);
   return m;
@@ -354,23 +344,28 @@ TEST(run_file, writer_thread_failure_is_thrown_to_the_caller) {
     }
   };
 
-  std::string thrown_by;
+  std::string thrown_by, message; // the call that threw, and what it said
   {
     run_file_writer w(dir / "run.h5", "wenn test");
     const file_size_limit limit(1 << 20);
+    std::string calling = "begin_field";
     try {
       auto& fw = w.begin_field("map", meta_for(s, "event", 0), occ);
-      thrown_by = "on_wavefront";
+      calling = "on_wavefront";
       for (int k = 0; k < 1000; ++k) fw.on_wavefront(wave);
-      thrown_by = "finish";
+      calling = "finish";
       fw.finish(act, wts);
-      thrown_by = "commit";
+      calling = "commit";
       w.commit();
-      thrown_by.clear();
     } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("HDF5"), std::string::npos) << e.what();
+      thrown_by = calling;
+      message = e.what();
     }
   }
-  EXPECT_FALSE(thrown_by.empty()) << "a file of 8+ MiB was written under a 1 MiB limit";
+  ASSERT_FALSE(thrown_by.empty()) << "a file of 8+ MiB was written under a 1 MiB limit";
+  // The failure happens on the writer thread once data flows, and comes back as the
+  // writer's own HDF5 error from a later call.
+  EXPECT_NE(thrown_by, "begin_field") << message;
+  EXPECT_NE(message.find("HDF5"), std::string::npos) << thrown_by << " threw: " << message;
   EXPECT_EQ(files_in(dir), 0);
 }

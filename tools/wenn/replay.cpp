@@ -16,7 +16,6 @@
 #include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <vector>
 
 namespace wenn::cli {
@@ -69,27 +68,6 @@ std::string choose_field(const std::string& file, const std::string& asked) {
   throw input_error(msg);
 }
 
-// The axis names of the axes attribute, or a0, a1, ... if it does not fit the rank.
-std::vector<std::string> axis_names(const field_meta& m) {
-  std::vector<std::string> v;
-  std::stringstream ss(m.axes);
-  for (std::string a; std::getline(ss, a, ',');) v.push_back(a);
-  if (v.size() != m.dims.size()) {
-    v.clear();
-    for (std::size_t a = 0; a < m.dims.size(); ++a) v.push_back("a" + std::to_string(a));
-  }
-  return v;
-}
-
-std::string dims_text(const field_meta& m) {
-  std::string s;
-  for (const auto d : m.dims) {
-    if (!s.empty()) s += " x ";
-    s += std::to_string(d);
-  }
-  return s;
-}
-
 // "x 0..57, y 3..46", or "empty".
 std::string box_text(const bounding_box& b, const std::vector<std::string>& axes) {
   if (b.empty()) return "empty";
@@ -119,12 +97,12 @@ table wavefront_table(const field_log_reader& log, const replayed_state& s,
     t.header.push_back(a + "_min");
     t.header.push_back(a + "_max");
   }
-  const shape geometry(log.meta().dims);
+  const shape grid(log.meta().dims);
   for (index_t k = 0; k < s.cycle; ++k) {
     const auto wave = s.wavefront(k);
     std::vector<index_t> row = {k + 1, k, static_cast<index_t>(wave.size()),
                                 s.offsets[static_cast<std::size_t>(k) + 1]};
-    const bounding_box b = bounds_of(geometry, wave);
+    const bounding_box b = bounds_of(grid, wave);
     for (std::size_t a = 0; a < axes.size(); ++a) {
       row.push_back(b.empty() ? -1 : b.lo[a]);
       row.push_back(b.empty() ? -1 : b.hi[a]);
@@ -230,7 +208,7 @@ int replay_command(const replay_args& a, const std::string& command_line) {
     print_table(t, a.csv);
     if (!a.csv.empty()) write_csv(t, a.csv);
   } else {
-    const shape geometry(m.dims);
+    const shape grid(m.dims);
     std::printf("  cycle        %lld of %lld%s\n", static_cast<long long>(K),
                 static_cast<long long>(C),
                 K == C   ? " (the end of the log)"
@@ -249,7 +227,7 @@ int replay_command(const replay_args& a, const std::string& command_line) {
       const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
       std::printf("  activation   %d..%d on the active neurons, 0 elsewhere\n", *lo, *hi);
     }
-    std::printf("  bounding box %s\n", box_text(bounds_of(geometry, s.neurons), axes).c_str());
+    std::printf("  bounding box %s\n", box_text(bounds_of(grid, s.neurons), axes).c_str());
     if (!a.csv.empty()) {
       write_csv(wavefront_table(log, s, axes), a.csv);
       std::printf("  table        %lld rows (wavefronts 0..%lld) in %s\n",

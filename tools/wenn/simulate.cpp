@@ -4,8 +4,8 @@
 #include "commands.hpp"
 #include "progress.hpp"
 
+#include "wenn/engine/run.hpp"
 #include "wenn/engine/run_file.hpp"
-#include "wenn/engine/stepper.hpp"
 #include "wenn/maps/map_io.hpp"
 #include "wenn/sapf/setup.hpp"
 
@@ -53,19 +53,11 @@ int simulate(const simulate_args& a, const std::string& command_line) {
   const execution_context ctx(a.threads);
   const stepper_mode mode = parse_stepper_mode(a.mode).value(); // CLI11 checked it
 
-  field_meta meta;
-  meta.dims = {grid.width, grid.height};
-  meta.periodic = {0, 0};
-  meta.neighbourhood = f.hood().describe();
-  meta.neighbourhood_order = a.neighbourhood;
-  meta.mode = std::string(to_string(mode));
-  meta.threads = ctx.threads();
-  meta.goal = a.goal;
+  // World units are pixels, pixel (x, y) covering [x, x+1) x [y, y+1): the unit cells
+  // make_field_meta gives.
+  field_meta meta = make_field_meta(f.grid_shape(), a.neighbourhood, std::string(to_string(mode)),
+                                    ctx.threads(), goal, "x,y");
   if (start) meta.start = a.start;
-  meta.axes = "x,y";
-  // World units are pixels: pixel (x, y) covers [x, x+1) x [y, y+1).
-  meta.cell_size = {1.0, 1.0};
-  meta.first_centre = {0.5, 0.5};
 
   const index_t free_neurons = free_cells(grid.cells);
 

@@ -12,15 +12,14 @@
 #include "progress.hpp"
 
 #include "wenn/engine/errors.hpp"
+#include "wenn/engine/run.hpp"
 #include "wenn/engine/run_file.hpp"
-#include "wenn/engine/stepper.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <vector>
 
 namespace wenn::cli {
@@ -33,17 +32,10 @@ struct verify_args {
 // Where a neuron is: "neuron 1234 (x=26, y=12)".
 class locator {
 public:
-  explicit locator(const field_meta& m) : geometry_(m.dims) {
-    std::stringstream ss(m.axes);
-    for (std::string a; std::getline(ss, a, ',');) axes_.push_back(a);
-    if (axes_.size() != m.dims.size()) {
-      axes_.clear();
-      for (std::size_t a = 0; a < m.dims.size(); ++a) axes_.push_back("a" + std::to_string(a));
-    }
-  }
+  explicit locator(const field_meta& m) : grid_(m.dims), axes_(axis_names(m)) {}
   std::string operator()(index_t i) const {
     std::vector<index_t> c(axes_.size());
-    geometry_.coords(i, c);
+    grid_.coords(i, c);
     std::string s = "neuron ";
     s += std::to_string(i);
     s += " (";
@@ -58,7 +50,7 @@ public:
   }
 
 private:
-  shape geometry_;
+  shape grid_;
   std::vector<std::string> axes_;
 };
 
@@ -155,11 +147,11 @@ int verify_field(const std::string& file, const std::string& name, const field_d
   try {
     std::vector<bool> periodic;
     for (const auto p : m.periodic) periodic.push_back(p != 0);
-    const shape geometry(m.dims, periodic);
-    if (!geometry.contains(m.goal)) bad_field(file, name, "the goal is outside the field");
-    goal = geometry.linear(m.goal);
-    f.emplace(geometry, static_cast<int>(
-                            std::clamp<std::int64_t>(m.neighbourhood_order, -1, max_neighbours)));
+    const shape grid(m.dims, periodic);
+    if (!grid.contains(m.goal)) bad_field(file, name, "the goal is outside the field");
+    goal = grid.linear(m.goal);
+    f.emplace(grid, static_cast<int>(
+                        std::clamp<std::int64_t>(m.neighbourhood_order, -1, max_neighbours)));
   } catch (const input_error& e) {
     bad_field(file, name, e.what());
   }
@@ -212,14 +204,9 @@ int verify_field(const std::string& file, const std::string& name, const field_d
     state += std::to_string(next.wavefront(0).size());
     state += " neurons)";
   }
-  std::string dims;
-  for (const auto v : m.dims) {
-    if (!dims.empty()) dims += " x ";
-    dims += std::to_string(v);
-  }
   std::printf("verified: %s (%s, neighbourhood %s, %s stepper, %lld thread%s, %lld wavefronts, "
               "%lld neurons active; %s)\n",
-              name.c_str(), dims.c_str(), m.neighbourhood.c_str(), m.mode.c_str(),
+              name.c_str(), dims_text(m).c_str(), m.neighbourhood.c_str(), m.mode.c_str(),
               static_cast<long long>(m.threads), m.threads == 1 ? "" : "s",
               static_cast<long long>(m.cycles), static_cast<long long>(r.active), state.c_str());
   std::fflush(stdout);

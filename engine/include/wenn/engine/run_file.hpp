@@ -52,6 +52,20 @@ struct field_meta {
   std::optional<double> fixed_theta;
 };
 
+/// The attributes of a field on grid s with neighbourhood order k, run by stepper `mode`
+/// ("sweep" or "event") on `threads` threads from the goal neuron `goal` (a linear
+/// index): dims, periodic, neighbourhood (text and order), mode, threads, goal (as
+/// coordinates) and axes (comma separated, one name per axis). World units are left as
+/// unit cells (cell_size 1, first_centre 0.5); start, cycles and fixed_theta unset.
+field_meta make_field_meta(const shape& s, int k, const std::string& mode, int threads,
+                           index_t goal, const std::string& axes);
+
+/// The names of m.axes, or a0, a1, ... when they do not fit the rank of m.dims.
+std::vector<std::string> axis_names(const field_meta& m);
+
+/// The dims as text, e.g. "61 x 47".
+std::string dims_text(const field_meta& m);
+
 class run_file_writer {
 public:
   /// Opens <folder of path>/.<name>.<pid>.tmp for writing and records the root

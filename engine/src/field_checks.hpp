@@ -1,0 +1,62 @@
+#pragma once
+// Private to engine/src: the checks every reader of a /fields/<name> group makes before
+// it trusts the group (run_file_reader, which reads whole arrays, and field_log_reader,
+// which reads the wavefront log in slices), so both refuse a damaged file with the same
+// one-line run_file_error naming the file and the field.
+#include "hdf5_detail.hpp"
+
+#include "wenn/engine/run_file.hpp"
+#include "wenn/engine/shape.hpp"
+
+#include <hdf5.h>
+
+#include <span>
+#include <string>
+#include <vector>
+
+namespace wenn::h5 {
+
+class field_checks {
+public:
+  /// file: the run file's name; field: the field's name.
+  field_checks(std::string file, const std::string& field);
+
+  /// "/fields/<name>".
+  const std::string& where() const { return where_; }
+
+  /// Throws run_file_error("<file>: /fields/<name><what>").
+  [[noreturn]] void fail(const std::string& what) const;
+
+  /// The group's attributes, read with errors naming file and field.
+  field_meta read_meta(hid_t group) const;
+
+  /// The neuron count of m.dims: at least one axis, each >= 1, at most 2^40 neurons.
+  index_t size_of(const field_meta& m) const;
+
+  /// Dataset `path` below the group, which must exist and open.
+  handle open_dataset(hid_t group, const std::string& path) const;
+
+  /// The extent of a dataset, one entry per axis.
+  static std::vector<hsize_t> extent(hid_t ds);
+
+  /// Dataset ds (named what) has the shape of m.dims.
+  void check_shape(hid_t ds, const field_meta& m, const char* what) const;
+
+  /// The wavefront log's datasets: both 1-D, offsets of C + 1 entries (C = m.cycles >= 0).
+  /// Returns M, the number of logged neurons.
+  index_t check_log_extents(hid_t neurons, hid_t offsets, const field_meta& m) const;
+
+  /// offsets[0] = 0 and offsets[C] = M.
+  void check_offset_ends(index_t first, index_t last, index_t logged) const;
+
+  /// Offsets first_k, first_k + 1, ... (v) within [0, M] and ascending.
+  void check_offsets(std::span<const index_t> v, index_t first_k, index_t logged) const;
+
+  /// Every logged neuron in [0, size).
+  void check_neurons(std::span<const index_t> v, index_t size) const;
+
+private:
+  std::string file_, where_;
+};
+
+} // namespace wenn::h5

@@ -1,0 +1,50 @@
+#include "wenn/engine/neighbourhood.hpp"
+#include "wenn/engine/run_file.hpp"
+
+#include <sstream>
+
+namespace wenn {
+
+field_meta make_field_meta(const shape& s, int k, const std::string& mode, int threads,
+                           index_t goal, const std::string& axes) {
+  field_meta m;
+  m.dims = s.dims();
+  for (int a = 0; a < s.rank(); ++a) m.periodic.push_back(s.periodic(a) ? 1 : 0);
+  m.neighbourhood = neighbourhood(s, k).describe();
+  m.neighbourhood_order = k;
+  m.mode = mode;
+  m.threads = threads;
+  m.goal.resize(static_cast<std::size_t>(s.rank()));
+  s.coords(goal, m.goal);
+  m.axes = axes;
+  m.cell_size.assign(static_cast<std::size_t>(s.rank()), 1.0);
+  m.first_centre.assign(static_cast<std::size_t>(s.rank()), 0.5);
+  return m;
+}
+
+std::vector<std::string> axis_names(const field_meta& m) {
+  std::vector<std::string> v;
+  std::stringstream ss(m.axes);
+  for (std::string a; std::getline(ss, a, ',');) v.push_back(a);
+  if (v.size() != m.dims.size()) {
+    v.clear();
+    for (std::size_t a = 0; a < m.dims.size(); ++a) {
+      // Built with += : GCC 12 warns falsely (-Wrestrict) on "a" + std::string.
+      std::string name = "a";
+      name += std::to_string(a);
+      v.push_back(name);
+    }
+  }
+  return v;
+}
+
+std::string dims_text(const field_meta& m) {
+  std::string s;
+  for (const auto d : m.dims) {
+    if (!s.empty()) s += " x ";
+    s += std::to_string(d);
+  }
+  return s;
+}
+
+} // namespace wenn

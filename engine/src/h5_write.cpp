@@ -1,0 +1,70 @@
+#include "h5_write.hpp"
+
+#include <stdexcept>
+
+namespace wenn::h5 {
+
+hid_t check(hid_t id, const std::string& what) {
+  if (id < 0) throw std::runtime_error("HDF5: " + what);
+  return id;
+}
+
+void check(herr_t e, const std::string& what) {
+  if (e < 0) throw std::runtime_error("HDF5: " + what);
+}
+
+handle group(hid_t parent, const std::string& path) {
+  handle lcpl(check(H5Pcreate(H5P_LINK_CREATE), "lcpl"), H5Pclose);
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  return {check(H5Gcreate2(parent, path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
+                "create group " + path),
+          H5Gclose};
+}
+
+handle open_or_create_group(hid_t parent, const std::string& path) {
+  if (exists(parent, path))
+    return {check(H5Gopen2(parent, path.c_str(), H5P_DEFAULT), "open group " + path), H5Gclose};
+  return group(parent, path);
+}
+
+void attr_string(hid_t obj, const char* name, const std::string& value) {
+  handle t = string_type();
+  handle sp(H5Screate(H5S_SCALAR), H5Sclose);
+  handle a(check(H5Acreate2(obj, name, t.get(), sp.get(), H5P_DEFAULT, H5P_DEFAULT), name),
+           H5Aclose);
+  const char* p = value.c_str();
+  check(H5Awrite(a.get(), t.get(), &p), name);
+}
+
+hsize_t product(std::span<const hsize_t> dims) {
+  hsize_t n = 1;
+  for (auto d : dims) n *= d;
+  return n;
+}
+
+std::vector<hsize_t> compressed_chunk(std::span<const hsize_t> dims, std::size_t elem_size) {
+  std::vector<hsize_t> chunk(dims.begin(), dims.end());
+  hsize_t sz = product(dims) * elem_size;
+  for (std::size_t a = 0; a < chunk.size() && sz > (1u << 20); ++a) {
+    while (chunk[a] > 1 && sz > (1u << 20)) {
+      const hsize_t before = chunk[a];
+      chunk[a] = (chunk[a] + 1) / 2;
+      sz = sz / before * chunk[a];
+    }
+  }
+  return chunk;
+}
+
+handle create_dataset(hid_t parent, const char* name, hid_t type, std::span<const hsize_t> dims,
+                      hid_t dcpl) {
+  handle sp(check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), "space"),
+            H5Sclose);
+  return {check(H5Dcreate2(parent, name, type, sp.get(), H5P_DEFAULT, dcpl, H5P_DEFAULT), name),
+          H5Dclose};
+}
+
+void close_checked(handle& h, const char* what) {
+  if (h) check(H5Dclose(h.release()), what);
+}
+
+} // namespace wenn::h5

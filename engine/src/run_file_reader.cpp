@@ -1,0 +1,158 @@
+// The run-file reader (run_file.hpp): whole arrays, checked as field_checks.hpp checks
+// every reader's field.
+#include "wenn/engine/run_file.hpp"
+
+#include "field_checks.hpp"
+#include "hdf5_detail.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <system_error>
+
+namespace wenn {
+
+using h5::handle;
+using h5::native;
+using h5::string_type;
+
+// --- reader ----------------------------------------------------------------------------
+
+struct run_file_reader::impl {
+  std::string name;
+  handle file;
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw run_file_error(name + ": " + what);
+  }
+
+  bool exists(hid_t obj, const std::string& path) const { return h5::exists(obj, path); }
+  h5::attributes attrs(hid_t obj, const std::string& where) const {
+    return {obj, name + ": " + where};
+  }
+
+  // All of dataset ds (what, below the field), failing as `check` does.
+  template <class T>
+  std::vector<T> read_whole(hid_t ds, const h5::field_checks& check, const char* what) const {
+    hsize_t total = 1;
+    for (auto d : h5::field_checks::extent(ds)) total *= d;
+    std::vector<T> v(total);
+    if (total > 0 && H5Dread(ds, native<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+      check.fail(std::string("/") + what + " cannot be read (truncated file?)");
+    return v;
+  }
+
+  // All of the dataset at path below parent (a path of a planning run).
+  template <class T>
+  std::vector<T> read_dataset(hid_t parent, const std::string& path) const {
+    if (!exists(parent, path)) fail("/" + path + " is missing");
+    handle ds(H5Dopen2(parent, path.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!ds) fail("/" + path + " cannot be opened");
+    hsize_t total = 1;
+    for (auto d : h5::field_checks::extent(ds.get())) total *= d;
+    std::vector<T> v(total);
+    if (total > 0 && H5Dread(ds.get(), native<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+      fail("/" + path + " cannot be read (truncated file?)");
+    return v;
+  }
+};
+
+run_file_reader::run_file_reader(const std::filesystem::path& path)
+    : impl_(std::make_unique<impl>()) {
+  h5::quiet();
+  impl_->name = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) impl_->fail("no such run file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) impl_->fail("not an HDF5 file (or truncated)");
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) impl_->fail("cannot open as HDF5 (truncated?)");
+  impl_->file = handle(f, H5Fclose);
+  if (H5Aexists(f, "format_version") <= 0) impl_->fail("not a wenn run file (no format_version)");
+  const auto v = format_version();
+  if (v != run_file_format_version)
+    impl_->fail("run file format version " + std::to_string(v) + ", this wenn reads version " +
+                std::to_string(run_file_format_version));
+}
+
+run_file_reader::~run_file_reader() = default;
+
+std::int64_t run_file_reader::format_version() const {
+  return impl_->attrs(impl_->file.get(), "/").scalar<std::int64_t>("format_version");
+}
+std::string run_file_reader::wenn_version() const {
+  return impl_->attrs(impl_->file.get(), "/").text("wenn_version");
+}
+std::string run_file_reader::command_line() const {
+  return impl_->attrs(impl_->file.get(), "/").text("command_line");
+}
+
+std::optional<std::string> run_file_reader::scenario() const {
+  const hid_t f = impl_->file.get();
+  if (H5Lexists(f, "scenario", H5P_DEFAULT) <= 0) return std::nullopt;
+  handle ds(H5Dopen2(f, "scenario", H5P_DEFAULT), H5Dclose);
+  handle t = string_type();
+  char* p = nullptr;
+  if (H5Dread(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0)
+    impl_->fail("/scenario cannot be read");
+  std::string s = p ? p : "";
+  H5free_memory(p);
+  return s;
+}
+
+std::vector<std::string> run_file_reader::field_names() const {
+  std::vector<std::string> names;
+  const hid_t f = impl_->file.get();
+  if (H5Lexists(f, "fields", H5P_DEFAULT) <= 0) return names;
+  handle g(H5Gopen2(f, "fields", H5P_DEFAULT), H5Gclose);
+  H5G_info_t info;
+  H5Gget_info(g.get(), &info);
+  for (hsize_t k = 0; k < info.nlinks; ++k) {
+    const ssize_t n =
+        H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    std::string s(static_cast<std::size_t>(n), '\0');
+    H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, s.data(), s.size() + 1,
+                       H5P_DEFAULT);
+    names.push_back(s);
+  }
+  return names;
+}
+
+field_data run_file_reader::read_field(const std::string& name) const {
+  const h5::field_checks check(impl_->name, name);
+  const hid_t f = impl_->file.get();
+  if (!impl_->exists(f, "fields/" + name)) impl_->fail("no field '" + name + "'");
+  handle g(H5Gopen2(f, ("fields/" + name).c_str(), H5P_DEFAULT), H5Gclose);
+  if (!g) check.fail(" cannot be opened");
+  const hid_t gg = g.get();
+  field_data d;
+  d.meta = check.read_meta(gg);
+  const index_t n = check.size_of(d.meta);
+  auto array = [&](auto& out, const char* what) {
+    const handle ds = check.open_dataset(gg, what);
+    check.check_shape(ds.get(), d.meta, what);
+    out =
+        impl_->read_whole<typename std::decay_t<decltype(out)>::value_type>(ds.get(), check, what);
+  };
+  array(d.occupancy, "occupancy");
+  array(d.activation, "activation");
+  array(d.weights, "weights");
+  const handle neurons = check.open_dataset(gg, "wavefronts/neurons");
+  const handle offsets = check.open_dataset(gg, "wavefronts/offsets");
+  const index_t logged = check.check_log_extents(neurons.get(), offsets.get(), d.meta);
+  d.wavefront_neurons = impl_->read_whole<std::int64_t>(neurons.get(), check, "wavefronts/neurons");
+  d.wavefront_offsets = impl_->read_whole<std::int64_t>(offsets.get(), check, "wavefronts/offsets");
+  const auto& off = d.wavefront_offsets;
+  check.check_offset_ends(off.front(), off.back(), logged);
+  check.check_offsets(off, 0, logged);
+  check.check_neurons(d.wavefront_neurons, n);
+  return d;
+}
+
+std::optional<std::vector<double>> run_file_reader::read_path(const std::string& robot,
+                                                              const std::string& kind) const {
+  const std::string p = "paths/" + robot + "/" + kind;
+  if (!impl_->exists(impl_->file.get(), p)) return std::nullopt;
+  return impl_->read_dataset<double>(impl_->file.get(), p);
+}
+
+} // namespace wenn

@@ -1,0 +1,506 @@
+// The run-file writer (run_file.hpp): the caller's side copies into buffers for the
+// writer thread (writer_thread.hpp), which makes every HDF5 call.
+#include "wenn/engine/run_file.hpp"
+
+#include "wenn/engine/buffer.hpp"
+#include "wenn/engine/errors.hpp"
+
+#include "bit_pack.hpp"
+#include "h5_write.hpp"
+#include "hdf5_detail.hpp"
+#include "hyperslab.hpp"
+#include "writer_thread.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <system_error>
+#include <utility>
+
+#include <unistd.h>
+
+#ifndef WENN_VERSION
+#define WENN_VERSION "unknown"
+#endif
+
+namespace wenn {
+namespace {
+
+using namespace h5;
+using detail::buffer_bytes;
+using detail::buffer_entries;
+using detail::pack_bits;
+using detail::unpack_bits;
+using detail::writer_thread;
+
+// Full-size buffers the writer thread faults in ahead of a large field.
+constexpr std::size_t pool_target = writer_thread::limits{}.pool_target;
+
+// --- the writer thread's side of a field -------------------------------------------------
+
+// /fields/<name>/wavefronts/{neurons,offsets}: int64, 1-D, appended batch by batch. Made
+// at the first batch: a stream that ends within it gets an exact contiguous dataset (a
+// small run makes a small file), a longer one an extendible one whose chunks are one
+// batch each.
+class stream_dataset {
+public:
+  void append(hid_t parent, const char* name, const std::int64_t* v, hsize_t n, hsize_t chunk,
+              bool last) {
+    if (!ds_) create(parent, name, last ? n : 0, last ? 0 : chunk);
+    if (n == 0) return;
+    const hsize_t total = size_ + n;
+    if (chunked_) check(H5Dset_extent(ds_.get(), &total), "extend");
+    handle fs(check(H5Dget_space(ds_.get()), "space"), H5Sclose);
+    check(H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, &size_, nullptr, &n, nullptr), "select");
+    handle ms(check(H5Screate_simple(1, &n, nullptr), "space"), H5Sclose);
+    check(H5Dwrite(ds_.get(), H5T_NATIVE_INT64, ms.get(), fs.get(), H5P_DEFAULT, v), "append");
+    size_ = total;
+  }
+  void close() { close_checked(ds_, "wavefronts"); }
+
+private:
+  void create(hid_t parent, const char* name, hsize_t exact, hsize_t chunk) {
+    handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose);
+    // Every element is written exactly once: no fill values ahead of the data.
+    H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER);
+    const hsize_t zero = 0, unlimited = H5S_UNLIMITED;
+    handle sp;
+    if (chunk > 0) {
+      sp = handle(check(H5Screate_simple(1, &zero, &unlimited), "space"), H5Sclose);
+      check(H5Pset_chunk(dcpl.get(), 1, &chunk), "chunk");
+      chunked_ = true;
+    } else {
+      sp = handle(check(H5Screate_simple(1, &exact, nullptr), "space"), H5Sclose);
+    }
+    ds_ = handle(check(H5Dcreate2(parent, name, H5T_NATIVE_INT64, sp.get(), H5P_DEFAULT, dcpl.get(),
+                                  H5P_DEFAULT),
+                       name),
+                 H5Dclose);
+  }
+
+  handle ds_;
+  hsize_t size_ = 0;
+  bool chunked_ = false;
+};
+
+struct field_state {
+  std::string name;
+  field_meta meta;
+  std::vector<hsize_t> dims;
+  hsize_t n = 0;                 // neurons
+  hsize_t stream_chunk = 1;      // entries per wavefront batch
+  byte_buffer occupancy;         // the caller's copy, until written
+  bool occupancy_packed = false; // as pack_bits packed it
+  handle grp, wavefronts, activation, weights;
+  stream_dataset neurons, offsets;
+  bool prefilling = false; // zeros are being written ahead of finish()
+};
+
+// The occupancy bytes [first, first + n), unpacked into `scratch` if need be.
+const std::uint8_t* occupancy_bytes(const field_state& st, hsize_t first, hsize_t n,
+                                    std::vector<std::uint8_t>& scratch) {
+  const auto* p = reinterpret_cast<const std::uint8_t*>(st.occupancy.data());
+  if (!st.occupancy_packed) return p + first;
+  scratch.resize(n);
+  unpack_bits(p, first, n, scratch.data());
+  return scratch.data();
+}
+
+// Writes the occupancy chunk by chunk as idle work, so that wavefront batches never wait
+// long behind its compression. compressed_chunk() splits one axis at most, leading axes
+// in chunks of 1 and trailing ones whole: every chunk is a run of consecutive elements.
+struct occupancy_steps {
+  field_state* st;
+  handle ds;
+  std::vector<hsize_t> chunk, at; // at: the next chunk, in chunk-grid coordinates
+  std::vector<std::uint8_t> scratch;
+
+  bool operator()() {
+    const auto& dims = st->dims;
+    const std::size_t r = dims.size();
+    block b;
+    b.start.resize(r);
+    b.count.resize(r);
+    b.n = 1;
+    for (std::size_t a = 0; a < r; ++a) {
+      b.start[a] = at[a] * chunk[a];
+      b.count[a] = std::min(chunk[a], dims[a] - b.start[a]);
+      b.first = b.first * dims[a] + b.start[a];
+      b.n *= b.count[a];
+    }
+    write_block(ds.get(), H5T_NATIVE_UINT8, b, occupancy_bytes(*st, b.first, b.n, scratch),
+                "occupancy");
+    for (std::size_t a = r; a-- > 0;) { // next chunk, C order
+      if (++at[a] * chunk[a] < dims[a]) return true;
+      at[a] = 0;
+    }
+    close_checked(ds, "occupancy");
+    st->occupancy.reset();
+    return false;
+  }
+};
+
+// Writes zeros over activation and then weights, a buffer at a time, so that the file's
+// pages exist in the page cache before finish() overwrites them: allocating them is most
+// of the cost of a first write, and this way it falls on the writer thread during the run.
+struct prefill_steps {
+  field_state* st;
+  const std::byte* zeros; // buffer_bytes of them
+  bool weights = false;
+  hsize_t pos = 0;
+
+  bool operator()() {
+    if (!st->prefilling) return false;
+    const std::size_t esz = weights ? 1 : 4;
+    const block b = block_at(st->dims, buffer_bytes / esz, pos);
+    write_block(weights ? st->weights.get() : st->activation.get(),
+                weights ? H5T_NATIVE_INT8 : H5T_NATIVE_INT32, b, zeros, "prefill");
+    pos += b.n;
+    if (pos < st->n) return true;
+    if (weights) return st->prefilling = false;
+    weights = true;
+    pos = 0;
+    return true;
+  }
+};
+
+// Caller side of one wavefront dataset: entries gather in a buffer that goes to the
+// writer thread when full.
+struct stream_buffer {
+  byte_buffer buf;
+  std::size_t size = 0; // entries
+  std::int64_t* data() { return reinterpret_cast<std::int64_t*>(buf.data()); }
+};
+
+} // namespace
+
+// --- writer ----------------------------------------------------------------------------
+
+struct run_file_writer::impl {
+  std::filesystem::path final_path, tmp_path;
+  handle file; // the writer thread's while it runs, as is all below but `fields`
+  std::vector<std::unique_ptr<field_state>> states;
+  byte_buffer zeros;
+  std::vector<std::unique_ptr<field_writer>> fields;
+  bool committed = false;
+  // Last: destroyed (joined) first, before the ids it may still use.
+  writer_thread worker;
+
+  const std::byte* zero_buffer() {
+    static_assert(buffer_bytes >= mapped_from, "mapped, hence zero from the start");
+    if (!zeros) {
+      zeros = byte_buffer(buffer_bytes);
+      zeros.fault_in();
+    }
+    return zeros.data();
+  }
+  void create_field(field_state& st);
+};
+
+struct run_file_writer::field_writer::impl {
+  writer_thread* worker = nullptr;
+  field_state* st = nullptr;
+  std::size_t cap = 1; // entries per stream buffer
+  stream_buffer neurons, offsets;
+  std::int64_t written = 0;
+  std::int64_t cycles = 0;
+  bool finished = false;
+
+  void hand_over(stream_buffer& s, bool is_neurons, bool last) {
+    const hsize_t n = s.size;
+    s.size = 0;
+    field_state* f = st;
+    worker->submit(
+        [f, is_neurons, n, last](std::byte* p) {
+          (is_neurons ? f->neurons : f->offsets)
+              .append(f->wavefronts.get(), is_neurons ? "neurons" : "offsets",
+                      reinterpret_cast<const std::int64_t*>(p), n, f->stream_chunk, last);
+        },
+        std::move(s.buf));
+  }
+
+  void push(stream_buffer& s, bool is_neurons, const std::int64_t* v, std::size_t n) {
+    while (n > 0) {
+      if (!s.buf) s.buf = worker->acquire(cap * sizeof(std::int64_t));
+      const std::size_t k = std::min(n, cap - s.size);
+      std::memcpy(s.data() + s.size, v, k * sizeof(std::int64_t));
+      s.size += k;
+      v += k;
+      n -= k;
+      if (s.size == cap) hand_over(s, is_neurons, false);
+    }
+  }
+
+  // fill(first, n, out) writes elements [first, first + n) of an array of the field's
+  // size to out, block by block into buffers for the writer thread to write into
+  // dataset `which` of the field.
+  template <class T, class Fill>
+  void write_array(Fill&& fill, handle field_state::*which, const char* what) {
+    const hsize_t limit = buffer_bytes / sizeof(T);
+    const std::size_t bytes = std::min<std::size_t>(buffer_bytes, st->n * sizeof(T));
+    field_state* f = st;
+    for (hsize_t pos = 0; pos < f->n;) {
+      block b = block_at(f->dims, limit, pos);
+      byte_buffer buf = worker->acquire(bytes);
+      fill(static_cast<index_t>(b.first), static_cast<index_t>(b.n),
+           reinterpret_cast<T*>(buf.data()));
+      pos += b.n;
+      worker->submit([f, which, what, b = std::move(b)](
+                         std::byte* p) { write_block((f->*which).get(), native<T>(), b, p, what); },
+                     std::move(buf));
+    }
+  }
+};
+
+void run_file_writer::impl::create_field(field_state& st) {
+  st.grp = group(file.get(), "fields/" + st.name);
+  const hid_t g = st.grp.get();
+  const field_meta& meta = st.meta;
+  attr_array<std::int64_t>(g, "dims", meta.dims);
+  attr_array<std::uint8_t>(g, "periodic", meta.periodic);
+  attr_string(g, "neighbourhood", meta.neighbourhood);
+  attr_scalar<std::int64_t>(g, "neighbourhood_order", meta.neighbourhood_order);
+  attr_string(g, "mode", meta.mode);
+  attr_scalar<std::int64_t>(g, "threads", meta.threads);
+  attr_array<std::int64_t>(g, "goal", meta.goal);
+  if (meta.start) attr_array<std::int64_t>(g, "start", *meta.start);
+  attr_string(g, "axes", meta.axes);
+  attr_array<double>(g, "cell_size", meta.cell_size);
+  attr_array<double>(g, "first_centre", meta.first_centre);
+  if (meta.fixed_theta) attr_scalar<double>(g, "fixed_theta", *meta.fixed_theta);
+
+  // Written raw, contiguous: deflating these two costs more than a whole event run on a
+  // large field (bench/README.md). Every element is written (by finish()).
+  {
+    handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose);
+    H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER);
+    st.activation = create_dataset(g, "activation", H5T_NATIVE_INT32, st.dims, dcpl.get());
+    st.weights = create_dataset(g, "weights", H5T_NATIVE_INT8, st.dims, dcpl.get());
+  }
+
+  if (st.n > compress_above) {
+    const auto chunk = compressed_chunk(st.dims, 1);
+    handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose);
+    check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), "chunk");
+    check(H5Pset_deflate(dcpl.get(), 1), "deflate");
+    handle ds = create_dataset(g, "occupancy", H5T_NATIVE_UINT8, st.dims, dcpl.get());
+    // Held by a shared_ptr: std::function wants a copyable target, handles are not.
+    auto steps = std::make_shared<occupancy_steps>(
+        occupancy_steps{&st, std::move(ds), chunk, std::vector<hsize_t>(st.dims.size(), 0), {}});
+    worker.add_idle([steps] { return (*steps)(); });
+  } else {
+    std::vector<std::uint8_t> scratch;
+    dataset<std::uint8_t>(g, "occupancy", st.dims, occupancy_bytes(st, 0, st.n, scratch));
+    st.occupancy.reset();
+  }
+  st.wavefronts = group(g, "wavefronts");
+
+  if (st.n * sizeof(std::int32_t) >= buffer_bytes) {
+    st.prefilling = true;
+    worker.add_idle(prefill_steps{&st, zero_buffer()});
+  }
+}
+
+run_file_writer::field_writer::field_writer(std::unique_ptr<impl> p) : impl_(std::move(p)) {}
+run_file_writer::field_writer::~field_writer() = default;
+
+void run_file_writer::field_writer::on_wavefront(std::span<const index_t> neurons) {
+  auto& m = *impl_;
+  m.worker->rethrow_if_failed();
+  if (m.finished) throw logic_error("wavefront for a finished run file field");
+  m.push(m.neurons, true, neurons.data(), neurons.size());
+  m.written += static_cast<std::int64_t>(neurons.size());
+  m.push(m.offsets, false, &m.written, 1);
+  ++m.cycles;
+}
+
+void run_file_writer::field_writer::finish(std::span<const std::int32_t> activation,
+                                           std::span<const std::int8_t> weights) {
+  if (weights.size() != impl_->st->n)
+    throw logic_error("run file field '" + impl_->st->name + "': a weights array of " +
+                      std::to_string(weights.size()) + " values for " +
+                      std::to_string(impl_->st->n) + " neurons");
+  finish(activation, [weights](index_t first, index_t n, std::int8_t* out) {
+    std::memcpy(out, weights.data() + first, static_cast<std::size_t>(n));
+  });
+}
+
+void run_file_writer::field_writer::finish(std::span<const std::int32_t> activation,
+                                           const slot_fill& weights) {
+  auto& m = *impl_;
+  m.worker->rethrow_if_failed();
+  if (m.finished) throw logic_error("run file field finished twice");
+  if (activation.size() != m.st->n)
+    throw logic_error("run file field '" + m.st->name + "': an activation array of " +
+                      std::to_string(activation.size()) + " values for " + std::to_string(m.st->n) +
+                      " neurons");
+  field_state* f = m.st;
+  // Ahead of the data in the queue: no zeros may land after it.
+  m.worker->submit([f](std::byte*) { f->prefilling = false; });
+  m.hand_over(m.neurons, true, true);
+  m.hand_over(m.offsets, false, true);
+  m.write_array<std::int32_t>(
+      [activation](index_t first, index_t n, std::int32_t* out) {
+        std::memcpy(out, activation.data() + first, static_cast<std::size_t>(n) * sizeof *out);
+      },
+      &field_state::activation, "activation");
+  m.write_array<std::int8_t>(weights, &field_state::weights, "weights");
+  const std::int64_t cycles = m.cycles;
+  m.worker->submit([f, cycles](std::byte*) {
+    close_checked(f->activation, "activation");
+    close_checked(f->weights, "weights");
+    f->neurons.close();
+    f->offsets.close();
+    attr_scalar<std::int64_t>(f->grp.get(), "cycles", cycles);
+    f->wavefronts.reset();
+    f->grp.reset();
+  });
+  m.finished = true;
+}
+
+run_file_writer::run_file_writer(const std::filesystem::path& path, const std::string& command_line)
+    : impl_(std::make_unique<impl>()) {
+  h5::quiet();
+  impl_->final_path = path;
+  const auto folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  // Built with += : GCC 12 warns falsely (-Wrestrict) on "." + std::string.
+  std::string tmp_name = ".";
+  tmp_name += path.filename().string();
+  tmp_name += '.';
+  tmp_name += std::to_string(::getpid());
+  tmp_name += ".tmp";
+  impl_->tmp_path = folder / tmp_name;
+  const hid_t f = H5Fcreate(impl_->tmp_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0)
+    throw input_error(path.string() + ": cannot create the run file in " + folder.string());
+  impl_->file = handle(f, H5Fclose);
+  try {
+    attr_scalar<std::int64_t>(f, "format_version", run_file_format_version);
+    attr_string(f, "wenn_version", WENN_VERSION);
+    attr_string(f, "command_line", command_line);
+    attr_string(f, "format", "wenn run file");
+    // From here on only the writer thread calls HDF5.
+    impl_->worker.start();
+  } catch (...) {
+    impl_->file.reset();
+    std::error_code ec;
+    std::filesystem::remove(impl_->tmp_path, ec);
+    throw;
+  }
+}
+
+run_file_writer::~run_file_writer() {
+  if (!impl_) return;
+  impl_->worker.abandon();
+  if (impl_->committed) return;
+  // The writer thread is gone: its ids are closed here, then the file is removed.
+  impl_->fields.clear();
+  impl_->states.clear();
+  impl_->file.reset();
+  std::error_code ec;
+  std::filesystem::remove(impl_->tmp_path, ec);
+}
+
+const std::filesystem::path& run_file_writer::temporary_path() const {
+  return impl_->tmp_path;
+}
+
+void run_file_writer::write_scenario(const std::string& text) {
+  impl_->worker.rethrow_if_failed();
+  impl* w = impl_.get();
+  w->worker.submit([w, text](std::byte*) {
+    handle t = string_type();
+    handle sp(H5Screate(H5S_SCALAR), H5Sclose);
+    handle ds(check(H5Dcreate2(w->file.get(), "scenario", t.get(), sp.get(), H5P_DEFAULT,
+                               H5P_DEFAULT, H5P_DEFAULT),
+                    "scenario"),
+              H5Dclose);
+    const char* p = text.c_str();
+    check(H5Dwrite(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), "scenario");
+  });
+}
+
+run_file_writer::field_writer&
+run_file_writer::begin_field(const std::string& name, const field_meta& meta,
+                             std::span<const std::uint8_t> occupancy) {
+  impl_->worker.rethrow_if_failed();
+  if (meta.dims.empty()) throw logic_error("run file field '" + name + "' without axes");
+  for (const auto& s : impl_->states)
+    if (s->name == name) throw std::runtime_error("HDF5: create group fields/" + name);
+  auto st = std::make_unique<field_state>();
+  st->name = name;
+  st->meta = meta;
+  st->dims.assign(meta.dims.begin(), meta.dims.end());
+  st->n = product(st->dims);
+  if (occupancy.size() != st->n)
+    throw logic_error("run file field '" + name + "': occupancy of " +
+                      std::to_string(occupancy.size()) + " values for " + std::to_string(st->n) +
+                      " neurons");
+  // A run touches each neuron at most once, so N + 1 entries hold a field's wavefronts
+  // and offsets; a small field keeps to small buffers.
+  const std::size_t cap =
+      static_cast<std::size_t>(std::min<hsize_t>(buffer_entries, std::max<hsize_t>(st->n + 1, 16)));
+  st->stream_chunk = cap;
+  st->occupancy_packed = pack_bits(occupancy, st->occupancy);
+  if (!st->occupancy_packed) {
+    st->occupancy = byte_buffer(occupancy.size());
+    if (!occupancy.empty()) std::memcpy(st->occupancy.data(), occupancy.data(), occupancy.size());
+  }
+
+  impl* w = impl_.get();
+  field_state* f = st.get();
+  if (cap == buffer_entries) {
+    const std::size_t k = std::min<std::size_t>(pool_target, 1 + st->n / buffer_entries);
+    w->worker.submit([w, k](std::byte*) { w->worker.warm(k); });
+  }
+  impl_->states.push_back(std::move(st));
+  w->worker.submit([w, f](std::byte*) { w->create_field(*f); });
+
+  auto p = std::make_unique<field_writer::impl>();
+  p->worker = &w->worker;
+  p->st = f;
+  p->cap = cap;
+  const std::int64_t zero = 0;
+  p->push(p->offsets, false, &zero, 1);
+  impl_->fields.push_back(std::unique_ptr<field_writer>(new field_writer(std::move(p))));
+  return *impl_->fields.back();
+}
+
+void run_file_writer::write_path(const std::string& robot, const std::string& kind,
+                                 std::span<const double> xyz_rows) {
+  impl_->worker.rethrow_if_failed();
+  impl* w = impl_.get();
+  w->worker.submit(
+      [w, robot, kind, rows = std::vector<double>(xyz_rows.begin(), xyz_rows.end())](std::byte*) {
+        handle g = open_or_create_group(w->file.get(), "paths/" + robot);
+        const hsize_t dims[2] = {rows.size() / 3, 3};
+        dataset<double>(g.get(), kind.c_str(), dims, rows.data());
+      });
+}
+
+void run_file_writer::commit() {
+  if (!impl_->worker.running()) throw logic_error("run file writer already closed");
+  for (const auto& f : impl_->fields)
+    if (!f->impl_->finished) throw logic_error("run file committed with an unfinished field");
+  impl_->worker.rethrow_if_failed();
+  impl* w = impl_.get();
+  w->worker.finish_and_join([w] {
+    w->states.clear();
+    w->zeros.reset();
+    check(H5Fclose(w->file.release()), "close");
+  });
+  impl_->worker.rethrow_if_failed();
+  impl_->fields.clear();
+  std::error_code ec;
+  std::filesystem::rename(impl_->tmp_path, impl_->final_path, ec);
+  if (ec)
+    throw input_error(impl_->final_path.string() + ": cannot write the run file (" + ec.message() +
+                      ")");
+  impl_->committed = true;
+}
+
+} // namespace wenn
