@@ -1,14 +1,17 @@
-// `wenn simulate` end to end: the run file it writes reads back (through the reader
-// replay uses) to the arrays of an in-process simulation; bad input gets one line,
-// exit code 2 and no file.
+// `wenn simulate` end to end: the run file it writes reads back to the distances of an
+// independent breadth-first search; bad input gets one line, exit code 2 and no file.
+#include "wenn/engine/neighbourhood.hpp"
 #include "wenn/engine/run_file.hpp"
-#include "wenn/engine/stepper.hpp"
 #include "wenn/maps/map_io.hpp"
-#include "wenn/sapf/setup.hpp"
 
 #include "cli_harness.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <deque>
+#include <utility>
+#include <vector>
 
 using namespace wenn;
 namespace fs = std::filesystem;
@@ -30,28 +33,60 @@ protected:
   }
 };
 
+// Grid distances from the goal over the 8-neighbourhood (K = 2 in 2-D), -1 where the
+// wave cannot go: a plain breadth-first search, independent of the engine.
+std::vector<index_t> bfs_distances(const maps::occupancy_grid& g, index_t gx, index_t gy) {
+  const index_t w = g.width, h = g.height;
+  std::vector<index_t> dist(static_cast<std::size_t>(w * h), -1);
+  std::deque<std::pair<index_t, index_t>> queue{{gx, gy}};
+  dist[static_cast<std::size_t>(gx * h + gy)] = 0;
+  while (!queue.empty()) {
+    const auto [x, y] = queue.front();
+    queue.pop_front();
+    for (index_t dx = -1; dx <= 1; ++dx)
+      for (index_t dy = -1; dy <= 1; ++dy) {
+        const index_t nx = x + dx, ny = y + dy;
+        if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h || g.blocked(nx, ny))
+          continue;
+        auto& d = dist[static_cast<std::size_t>(nx * h + ny)];
+        if (d >= 0) continue;
+        d = dist[static_cast<std::size_t>(x * h + y)] + 1;
+        queue.push_back({nx, ny});
+      }
+  }
+  return dist;
+}
+
 } // namespace
 
-TEST_F(simulate_cli, run_file_reads_back_to_the_simulated_field) {
+TEST_F(simulate_cli, run_file_holds_the_breadth_first_distances) {
   write("in_map.map", random_map(61, 47, 3));
   const maps::occupancy_grid g = maps::read_map(dir / "in_map.map");
-  // In-process reference: the same field through the engine directly.
-  sapf::sapf_field f(shape({g.width, g.height}), 2);
-  sapf::map_cspace(f, g.cells, 1 * g.height + 1);
-  const execution_context ctx(1);
-  wavefront_log log;
-  run_options opt;
-  opt.sink = &log;
-  run(f, ctx, opt);
+  const index_t h = g.height;
+  const auto dist = bfs_distances(g, 1, 1);
+  // The start: the reachable cell farthest from the goal, so "reached" means the wave
+  // crossed the map.
+  const auto far = std::max_element(dist.begin(), dist.end()) - dist.begin();
+  const index_t sx = far / h, sy = far % h, far_dist = dist[static_cast<std::size_t>(far)];
+  ASSERT_GT(far_dist, 20);
+  // Wavefront k: the cells at distance k, ascending.
+  std::vector<index_t> neurons, offsets{0};
+  for (index_t k = 0; k <= far_dist; ++k) {
+    for (index_t i = 0; i < static_cast<index_t>(dist.size()); ++i)
+      if (dist[static_cast<std::size_t>(i)] == k) neurons.push_back(i);
+    offsets.push_back(static_cast<index_t>(neurons.size()));
+  }
+  const neighbourhood hood(shape({g.width, g.height}), 2);
 
   for (const std::string mode : {"sweep", "event"}) {
     SCOPED_TRACE(mode);
     const fs::path out = dir / ("run_" + mode + ".h5");
-    const auto r =
-        wenn("simulate --map " + (dir / "in_map.map").string() + " --goal 1 1 --start 1 1 --mode " +
-             mode + " --threads 2 --neighbourhood 2 --out " + out.string());
+    const auto r = wenn("simulate --map " + (dir / "in_map.map").string() + " --goal 1 1 --start " +
+                        std::to_string(sx) + " " + std::to_string(sy) + " --mode " + mode +
+                        " --threads 2 --neighbourhood 2 --out " + out.string());
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.out.find("reached, activation 1"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("reached, activation " + std::to_string(far_dist + 1)), std::string::npos)
+        << r.out;
     const run_file_reader rd(out);
     EXPECT_NE(rd.command_line().find("simulate"), std::string::npos);
     const field_data d = rd.read_field("map");
@@ -60,15 +95,26 @@ TEST_F(simulate_cli, run_file_reads_back_to_the_simulated_field) {
     EXPECT_EQ(d.meta.threads, 2);
     EXPECT_EQ(d.meta.neighbourhood_order, 2);
     EXPECT_EQ(d.meta.goal, (std::vector<std::int64_t>{1, 1}));
+    EXPECT_EQ(d.meta.start, (std::vector<std::int64_t>{sx, sy}));
     EXPECT_EQ(d.occupancy, g.cells);
-    EXPECT_EQ(d.activation,
-              std::vector<std::int32_t>(f.activation().begin(), f.activation().end()));
-    EXPECT_EQ(d.weights, adapted_slots(f));
-    EXPECT_EQ(d.meta.cycles, log.size());
-    EXPECT_EQ(d.wavefront_neurons,
-              std::vector<index_t>(log.neurons().begin(), log.neurons().end()));
-    EXPECT_EQ(d.wavefront_offsets,
-              std::vector<index_t>(log.offsets().begin(), log.offsets().end()));
+    EXPECT_EQ(d.meta.cycles, far_dist + 1);
+    EXPECT_EQ(d.wavefront_neurons, neurons);
+    EXPECT_EQ(d.wavefront_offsets, offsets);
+    for (std::size_t i = 0; i < dist.size(); ++i) {
+      // Activation = distance + 1 on the reachable set, 0 elsewhere; the adapted slot
+      // points at a neighbour one step nearer the goal (none at the goal or off the set).
+      ASSERT_EQ(d.activation[i], dist[i] + 1) << "cell " << i;
+      const int slot = d.weights[i];
+      if (dist[i] <= 0) {
+        ASSERT_EQ(slot, -1) << "cell " << i;
+        continue;
+      }
+      ASSERT_GE(slot, 0) << "cell " << i;
+      ASSERT_LT(slot, hood.size()) << "cell " << i;
+      const auto o = hood.offset(slot);
+      const index_t x = static_cast<index_t>(i) / h + o[0], y = static_cast<index_t>(i) % h + o[1];
+      ASSERT_EQ(dist[static_cast<std::size_t>(x * h + y)], dist[i] - 1) << "cell " << i;
+    }
   }
 }
 
@@ -117,15 +163,17 @@ TEST_F(simulate_cli, bad_input_gets_one_line_exit_2_and_no_file) {
 }
 
 // Ctrl-C between cycles: exit 130 and nothing under the name asked for, no temporary
-// file left either. The field (1200 x 1200, sweep on one thread) takes seconds, the
-// signal comes after 0.3 s.
+// file left either. The signal goes once the temporary run file exists, which the
+// writer makes before the first cycle; the field (1200 x 1200, sweep on one thread)
+// takes seconds to run, so the signal lands in its cycles.
 TEST_F(simulate_cli, interrupted_run_leaves_no_file) {
   write("in_big.map", random_map(1200, 1200, 11));
+  const std::string tmp = (dir / ".run.h5.").string() + "$pid.tmp";
   const std::string cmd =
       std::string(WENN_BINARY) + " simulate --map " + (dir / "in_big.map").string() +
       " --goal 1 1 --mode sweep --threads 1 --out " + (dir / "run.h5").string() +
-      " > /dev/null 2> " + (dir / "stderr").string() +
-      " & pid=$!; sleep 0.3; kill -INT $pid; wait $pid";
+      " > /dev/null 2> " + (dir / "stderr").string() + " & pid=$!; while kill -0 $pid && [ ! -e " +
+      tmp + " ]; do sleep 0.01; done; kill -INT $pid; wait $pid";
   const int st = std::system(("sh -c '" + cmd + "'").c_str());
   ASSERT_TRUE(WIFEXITED(st));
   EXPECT_EQ(WEXITSTATUS(st), 130) << wenn::testing::slurp(dir / "stderr");

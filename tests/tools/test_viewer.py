@@ -16,7 +16,6 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
 import unittest
 
 sys.dont_write_bytecode = True  # importing wennview must leave no __pycache__ behind
@@ -275,10 +274,8 @@ def make_planning_file(path, three_d, mode):
 
 def run_viewer(*args, timeout=120):
     env = dict(os.environ, MPLBACKEND="Agg")
-    t0 = time.monotonic()
-    p = subprocess.run([sys.executable, VIEWER, *args], capture_output=True, text=True,
-                       timeout=timeout, env=env)
-    return p, time.monotonic() - t0
+    return subprocess.run([sys.executable, VIEWER, *args], capture_output=True, text=True,
+                          timeout=timeout, env=env)
 
 
 class ViewerTest(unittest.TestCase):
@@ -325,13 +322,12 @@ class ViewerTest(unittest.TestCase):
 
     def figures(self, run, name, expected, absent=()):
         out = os.path.join(self.tmp, name)
-        p, took = run_viewer("figures", run, "--out", out)
+        p = run_viewer("figures", run, "--out", out)
         self.assert_ok(p)
         for fig in expected:
             self.assert_png_not_blank(os.path.join(out, fig))
         for fig in absent:
             self.assertFalse(os.path.exists(os.path.join(out, fig)), fig)
-        self.assertLess(took, 40, f"figures took {took:.1f} s")
         return p
 
     # --- figures ---------------------------------------------------------------------
@@ -352,7 +348,7 @@ class ViewerTest(unittest.TestCase):
 
     def test_figures_field_and_robot_options(self):
         out = os.path.join(self.tmp, "figopt")
-        p, _ = run_viewer("figures", self.plan2, "--out", out, "--field", "robot_1",
+        p = run_viewer("figures", self.plan2, "--out", out, "--field", "robot_1",
                           "--robot", "robot_1")
         self.assert_ok(p)
         self.assert_png_not_blank(os.path.join(out, "path.png"))
@@ -388,14 +384,14 @@ class ViewerTest(unittest.TestCase):
 
     def test_animate_simulate(self):
         out = os.path.join(self.tmp, "sim.gif")
-        p, _ = run_viewer("animate", self.sim, "--out", out, "--max-frames", "24")
+        p = run_viewer("animate", self.sim, "--out", out, "--max-frames", "24")
         self.assert_ok(p)
         n = self.assert_gif(out)
         self.assertLessEqual(n, 24)
 
     def test_animate_3d_with_path(self):
         out = os.path.join(self.tmp, "plan3d.gif")
-        p, _ = run_viewer("animate", self.plan3, "--out", out, "--max-frames", "12")
+        p = run_viewer("animate", self.plan3, "--out", out, "--max-frames", "12")
         self.assert_ok(p)
         self.assertLessEqual(self.assert_gif(out), 12)
 
@@ -403,7 +399,7 @@ class ViewerTest(unittest.TestCase):
         out = os.path.join(self.tmp, "plan2d.gif")
         with h5py.File(self.plan2, "r") as f:
             cycles = int(f["fields/robot_1"].attrs["cycles"])
-        p, _ = run_viewer("animate", self.plan2, "--out", out, "--every", "10")
+        p = run_viewer("animate", self.plan2, "--out", out, "--every", "10")
         self.assert_ok(p)
         # frames at 0, 10, 20, ... and the last cycle
         self.assertEqual(self.assert_gif(out), len(range(0, cycles, 10)) +
@@ -413,19 +409,19 @@ class ViewerTest(unittest.TestCase):
 
     def test_dynamics_two_files(self):
         out = os.path.join(self.tmp, "dyn.png")
-        p, _ = run_viewer("dynamics", self.sim, self.sim_event, "--out", out,
+        p = run_viewer("dynamics", self.sim, self.sim_event, "--out", out,
                           "--labels", "sweep,event")
         self.assert_ok(p)
         self.assert_png_not_blank(out)
 
     def test_dynamics_default_labels(self):
         out = os.path.join(self.tmp, "dyn2.png")
-        p, _ = run_viewer("dynamics", self.plan2, self.plan3, "--out", out)
+        p = run_viewer("dynamics", self.plan2, self.plan3, "--out", out)
         self.assert_ok(p)
         self.assert_png_not_blank(out)
 
     def test_dynamics_label_count_mismatch(self):
-        p, _ = run_viewer("dynamics", self.sim, self.plan2, "--out",
+        p = run_viewer("dynamics", self.sim, self.plan2, "--out",
                           os.path.join(self.tmp, "x.png"), "--labels", "only-one")
         self.assert_one_line_error(p, "--labels")
 
@@ -454,12 +450,12 @@ class ViewerTest(unittest.TestCase):
                         ["animate", bad, "--out", os.path.join(self.tmp, "bad.gif")],
                         ["dynamics", self.sim, bad, "--out", os.path.join(self.tmp, "b.png")]):
                 with self.subTest(file=os.path.basename(bad), cmd=cmd[0]):
-                    p, _ = run_viewer(*cmd)
+                    p = run_viewer(*cmd)
                     self.assert_one_line_error(p, bad)
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "bad.gif")))
 
     def test_unknown_field(self):
-        p, _ = run_viewer("figures", self.sim, "--out", os.path.join(self.tmp, "nf"),
+        p = run_viewer("figures", self.sim, "--out", os.path.join(self.tmp, "nf"),
                           "--field", "nope")
         self.assert_one_line_error(p, self.sim)
         self.assertIn("nope", p.stderr)

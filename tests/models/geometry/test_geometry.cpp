@@ -7,10 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <iostream>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -515,11 +513,6 @@ TEST(geometry, rasterise_thesis_case_three) {
       {{6.2, 17.1}, {12.3, 17.4}, {12.1, 24.2}, {9.7, 24.3}, {9.9, 19.6}, {6.3, 19.4}});
   s.robot = rectangle(2, 1);
   s.grid = {56, 56, 18, 0.25, 0.25, 0.5, 0, 2 * pi / 18};
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto occ = geo::rasterise(s.ws, s.robot, s.grid);
-  const auto t1 = std::chrono::steady_clock::now();
-  std::cout << "rasterise 56x56x18, 3 obstacles: "
-            << std::chrono::duration<double, std::milli>(t1 - t0).count() << " ms\n";
   expect_matches_checker(s);
 }
 

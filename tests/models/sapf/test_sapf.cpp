@@ -14,7 +14,7 @@ TEST(sapf, inhibitory_function_eq_3_11) {
   EXPECT_EQ(inhibit(1), inhibitory_gamma);
   EXPECT_EQ(inhibit(1 << 30), inhibitory_gamma);
   // inhibitory_gamma outweighs any activation a field can hold, so r(.) and U(.) give 0.
-  EXPECT_LT(inhibitory_gamma + wide{2} * std::numeric_limits<activation>::max() + 127 * 2, 0);
+  static_assert(inhibitory_gamma + wide{2} * std::numeric_limits<activation>::max() + 127 * 2 < 0);
 }
 
 TEST(sapf, ramp_and_step) {
