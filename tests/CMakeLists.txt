@@ -10,6 +10,7 @@ endfunction()
 
 wenn_test(test_shape engine/test_shape.cpp wenn_engine)
 wenn_test(test_neighbourhood engine/test_neighbourhood.cpp wenn_engine)
+wenn_test(test_execution engine/test_execution.cpp wenn_engine)
 wenn_test(test_steppers engine/test_steppers.cpp wenn_engine wenn_sapf)
 wenn_test(test_run_file engine/test_run_file.cpp wenn_engine wenn_sapf)
 wenn_test(test_replay engine/test_replay.cpp wenn_engine wenn_sapf)

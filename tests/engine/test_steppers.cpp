@@ -5,11 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <functional>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -563,4 +565,56 @@ TEST(steppers, event_equals_sweep_for_a_model_with_many_weights) {
   random_case big = walled_case(rng, {700, 650}, {false, false}, 2, 0.1, 350 * 650 + 300);
   big.name = "2-D 700 650 K=2";
   one(big, {1, 2, 3}, 2048);
+}
+
+// The sweep counts the updates it makes (the run kernel's rows and the scalar path's
+// neurons): every neuron in every cycle, for either kernel and any thread count. The
+// event stepper evaluates every neuron that turns active at least once, and fewer in
+// all than the sweep.
+TEST(steppers, sweep_counts_every_neuron_in_every_cycle) {
+  std::mt19937_64 rng(17);
+  for (const int rank : {2, 3}) {
+    const random_case c = make_case(rng, rank, rank == 3, 1);
+    SCOPED_TRACE(c.name);
+    index_t n = 1;
+    for (const auto d : c.dims) n *= d;
+    for (const auto kernel : {kernel_choice::automatic, kernel_choice::scalar})
+      for (const int threads : {1, 2}) {
+        const outcome o = simulate(c, stepper_mode::sweep, threads, -1, kernel);
+        EXPECT_EQ(o.result.neuron_updates, o.result.cycles_run * n) << "threads " << threads;
+      }
+    const outcome e = simulate(c, stepper_mode::event, 2);
+    EXPECT_GE(e.result.neuron_updates, e.result.active);
+    EXPECT_LT(e.result.neuron_updates, e.result.cycles_run * n);
+  }
+}
+
+// A sink that throws mid-run: run() passes the exception on, and the event stepper's
+// destructor has written the weights its cells held into the field, so the field is the
+// state after the cycles that ran, as if a cycle budget had stopped the run there.
+TEST(steppers, event_field_is_complete_when_a_sink_throws) {
+  std::mt19937_64 rng(11);
+  const random_case c = walled_case(rng, {60, 50}, {false, false}, 1, 0.2, 25 * 50 + 25);
+  struct throwing_sink : wavefront_sink {
+    int seen = 0;
+    void on_wavefront(std::span<const index_t>) override {
+      if (++seen == 4) throw std::runtime_error("disk full");
+    }
+  };
+  const outcome full = simulate(c, stepper_mode::sweep, 1);
+  ASSERT_GT(full.result.wavefronts, 5);
+  const outcome want = simulate(c, stepper_mode::sweep, 1, 4); // the cycles that ran
+  ASSERT_GT(std::count(want.w.begin(), want.w.end(), 1), 0) << "no weight to lose";
+  for (const int threads : {1, 2}) {
+    sapf::sapf_field f(shape(c.dims, c.periodic), c.k);
+    sapf::map_cspace(f, c.occupancy, c.goal);
+    const execution_context ctx(threads);
+    throwing_sink sink;
+    run_options opt;
+    opt.mode = stepper_mode::event;
+    opt.sink = &sink;
+    EXPECT_THROW(run(f, ctx, opt), std::runtime_error);
+    EXPECT_EQ(std::vector<sapf::activation>(f.activation().begin(), f.activation().end()), want.x);
+    EXPECT_EQ(std::vector<sapf::weight>(f.weights().begin(), f.weights().end()), want.w);
+  }
 }

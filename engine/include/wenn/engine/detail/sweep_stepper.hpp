@@ -50,6 +50,7 @@ public:
     blocks_ = static_cast<std::size_t>(std::max<index_t>(1, (f.size() + target - 1) / target));
     block_len_ = (f.size() + static_cast<index_t>(blocks_) - 1) / static_cast<index_t>(blocks_);
     found_.resize(blocks_);
+    updates_.resize(blocks_);
     if constexpr (run_kernel_model<M>)
       use_kernel_ = allow_kernel && M::run_kernel_fits(f.connectivity(), f.size());
   }
@@ -67,12 +68,14 @@ public:
       const index_t i1 = std::min(f_.size(), i0 + block_len_);
       auto& found = found_[b];
       found.clear();
+      updates_[b] = 0;
       std::array<index_t, max_rank> cbuf{};
       const std::span<index_t> c(cbuf.data(), static_cast<std::size_t>(sh.rank()));
       std::array<A, max_neighbours> nx{};
       if (i0 >= i1) return;
       sh.coords(i0, c);
       bool outer = outer_interior(sh, c);
+      index_t updated = 0; // counted, not assumed: the updates this block made
       for (index_t i = i0; i < i1;) {
         const index_t p = c[static_cast<std::size_t>(last)];
         const bool interior = outer && interior_coordinate(p, len);
@@ -95,6 +98,7 @@ public:
             k += static_cast<std::size_t>(int{!M::is_active(xo[q])} & int{M::is_active(xn[q])});
           }
           found.resize(at + k);
+          updated += run_len;
           i += run_len;
           c[static_cast<std::size_t>(last)] += run_len; // stays <= len - 2: no carry
           continue;
@@ -104,6 +108,7 @@ public:
         const A xn = update_one<M>(f_, x, i, nx.data());
         next_[static_cast<std::size_t>(i)] = xn;
         if (!M::is_active(xo) && M::is_active(xn)) found.push_back(i);
+        ++updated;
         ++i;
         // Step the coordinates to i (C order).
         int a = last;
@@ -111,6 +116,7 @@ public:
           c[static_cast<std::size_t>(a--)] = 0;
         if (a < last) outer = outer_interior(sh, c);
       }
+      updates_[b] = updated;
     });
     f_.swap_activation(next_);
     wave_.clear();
@@ -118,7 +124,12 @@ public:
     return wave_;
   }
 
-  index_t updates_per_cycle() const { return f_.size(); }
+  /// The model updates the last cycle made, as counted by its blocks.
+  index_t updates_per_cycle() const {
+    index_t n = 0;
+    for (const index_t u : updates_) n += u;
+    return n;
+  }
 
 private:
   field<M>& f_;
@@ -127,6 +138,7 @@ private:
   std::size_t blocks_ = 1;
   index_t block_len_ = 0;
   std::vector<std::vector<index_t>> found_;
+  std::vector<index_t> updates_; ///< per block: the updates of the last cycle
   std::vector<index_t> wave_;
   bool use_kernel_ = false;
 };
