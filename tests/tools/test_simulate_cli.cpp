@@ -9,7 +9,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <deque>
+#include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -179,4 +182,59 @@ TEST_F(simulate_cli, interrupted_run_leaves_no_file) {
   EXPECT_EQ(WEXITSTATUS(st), 130) << wenn::testing::slurp(dir / "stderr");
   EXPECT_NE(wenn::testing::slurp(dir / "stderr").find("interrupted"), std::string::npos);
   EXPECT_TRUE(leftovers().empty()) << leftovers().front();
+}
+
+// Logging: nothing on stderr by default and the summary as it was; -v adds info lines on
+// stderr (the command line among them) and leaves stdout alone; -vv and
+// WENN_LOG_LEVEL=debug add the run-file writer's debug lines; a bad WENN_LOG_LEVEL is
+// bad input.
+TEST_F(simulate_cli, logs_go_to_stderr_only_when_asked) {
+  write("in_map.map", random_map(30, 20, 5));
+  const std::string args = "simulate --map " + (dir / "in_map.map").string() +
+                           " --goal 1 1 --start 1 1 --out " + (dir / "run.h5").string();
+  // The summary's lines without their timings, which differ from run to run.
+  auto summary = [](const std::string& out) {
+    std::istringstream in(out);
+    std::string kept;
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("  wall time", 0) != 0 && line.rfind("  updates", 0) != 0) kept += line + "\n";
+    return kept;
+  };
+  const auto quiet = wenn(args);
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  std::vector<std::string> prefixes;
+  std::istringstream in(quiet.out);
+  for (std::string line; std::getline(in, line);) prefixes.push_back(line.substr(0, 13));
+  EXPECT_EQ(prefixes, (std::vector<std::string>{"wenn simulate", "  neurons    ", "  cycles     ",
+                                                "  start      ", "  wall time  ", "  updates    ",
+                                                "  run file   "}));
+
+  const auto verbose = wenn(args + " -v");
+  ASSERT_EQ(verbose.code, 0) << verbose.err;
+  EXPECT_EQ(summary(verbose.out), summary(quiet.out));
+  EXPECT_NE(verbose.err.find("wenn: [info] wenn "), std::string::npos) << verbose.err;
+  EXPECT_NE(verbose.err.find(args), std::string::npos) << verbose.err;
+  EXPECT_NE(verbose.err.find("[info] simulate done"), std::string::npos) << verbose.err;
+  EXPECT_EQ(verbose.err.find("[debug]"), std::string::npos) << verbose.err;
+
+  const auto debug = wenn(args + " -vv");
+  ASSERT_EQ(debug.code, 0) << debug.err;
+  EXPECT_EQ(summary(debug.out), summary(quiet.out));
+  EXPECT_NE(debug.err.find("[debug] run file writer: thread started"), std::string::npos)
+      << debug.err;
+  EXPECT_NE(debug.err.find("[debug] run file writer: thread finished"), std::string::npos)
+      << debug.err;
+
+  ::setenv("WENN_LOG_LEVEL", "debug", 1);
+  const auto from_env = wenn(args);
+  ::setenv("WENN_LOG_LEVEL", "loud", 1);
+  const auto bad = wenn(args);
+  ::unsetenv("WENN_LOG_LEVEL");
+  EXPECT_EQ(from_env.code, 0) << from_env.err;
+  EXPECT_NE(from_env.err.find("[debug] run file writer: thread started"), std::string::npos)
+      << from_env.err;
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_NE(bad.err.find("WENN_LOG_LEVEL is 'loud'"), std::string::npos) << bad.err;
 }

@@ -1,12 +1,17 @@
 // `wenn`: the command line. Errors the user can fix print one line and exit 2; see the
 // README for every exit code.
 #include "commands.hpp"
+#include "logging.hpp"
 #include "progress.hpp"
 
 #include "wenn/engine/errors.hpp"
 #include "wenn/engine/run_file.hpp"
 
+#include <spdlog/spdlog.h>
+
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,6 +24,11 @@ int main(int argc, char** argv) {
   CLI::App app{"wenn: the Wave Expansion Neural Network simulator and motion planner"};
   app.require_subcommand(1);
   app.set_version_flag("--version", WENN_VERSION);
+  // Logs go to stderr from warnings up; each -v shows more (info, debug, trace), as does
+  // WENN_LOG_LEVEL. Accepted after the subcommand's options too.
+  int verbosity = 0;
+  app.add_flag("-v,--verbose", verbosity, "log more to stderr: -v info, -vv debug, -vvv trace");
+  app.fallthrough();
   // Every subcommand registers itself here; add new ones as one line each.
   const std::vector<std::pair<std::string, command>> commands = {
       {"simulate", add_simulate(app, command_line)},
@@ -63,9 +73,18 @@ int main(int argc, char** argv) {
 
   install_interrupt_handler();
   try {
+    set_up_logging(log_level(std::getenv("WENN_LOG_LEVEL"), verbosity));
+    spdlog::info("wenn {}: {}", WENN_VERSION, command_line);
     for (CLI::App* sub : app.get_subcommands())
       for (const auto& [name, run] : commands)
-        if (sub->get_name() == name) return run();
+        if (sub->get_name() == name) {
+          const auto t0 = std::chrono::steady_clock::now();
+          const int code = run();
+          spdlog::info("{} done in {:.3f} s, exit code {}", name,
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                       code);
+          return code;
+        }
     return exit_internal;
   } catch (const wenn::input_error& e) {
     std::fprintf(stderr, "wenn: %s\n", e.what());
