@@ -496,6 +496,7 @@ struct spreading_model {
   using weight_type = std::uint8_t;
   using input_type = std::uint8_t;
   static constexpr bool wavefront_local = true;
+  static constexpr bool turns_active_at_once = true; // best + alpha > 0 next to the wave
   static constexpr bool is_active(std::int32_t x) { return x > 0; }
   static constexpr bool frozen(std::int32_t x, std::uint8_t alpha) { return x > 0 || alpha >= 200; }
   static std::int32_t update(std::int32_t x, std::uint8_t* w, std::span<const std::int32_t> X,
@@ -617,4 +618,49 @@ TEST(steppers, event_field_is_complete_when_a_sink_throws) {
     EXPECT_EQ(std::vector<sapf::activation>(f.activation().begin(), f.activation().end()), want.x);
     EXPECT_EQ(std::vector<sapf::weight>(f.weights().begin(), f.weights().end()), want.w);
   }
+}
+
+namespace {
+
+// A neuron model but for one property: its excited neuron counts up for `ramp` cycles
+// before it is active, so cycles pass in which no neuron turns active and yet one
+// changes. run()'s equilibrium test, the event stepper's first-cycle-only evaluation of
+// excited neurons and replay would all be wrong for it; it says so, and the concept
+// refuses it.
+struct ramping_model {
+  using activation_type = std::int32_t;
+  using weight_type = std::uint8_t;
+  using input_type = std::uint8_t;
+  static constexpr std::int32_t ramp = 3;
+  static constexpr bool wavefront_local = true;
+  static constexpr bool turns_active_at_once = false;
+  static constexpr bool is_active(std::int32_t x) { return x >= ramp; }
+  static constexpr bool frozen(std::int32_t x, std::uint8_t alpha) { return x >= ramp || alpha; }
+  static std::int32_t update(std::int32_t x, std::uint8_t*, std::span<const std::int32_t> X,
+                             std::uint8_t alpha, std::uint8_t beta) {
+    if (frozen(x, alpha)) return x;
+    if (beta) return x + 1;
+    for (const auto v : X)
+      if (is_active(v)) return ramp;
+    return x;
+  }
+};
+
+// The same model, declaring what it is not.
+struct ramping_model_claiming_at_once : ramping_model {
+  static constexpr bool turns_active_at_once = true;
+};
+
+} // namespace
+
+// The contract is checked where the engine is used: neither field nor run() accepts a
+// model that does not turn neurons active at once (a compile-time error naming the
+// concept), and its twin that claims to is accepted, so the refusal is the flag's, not
+// the model's shape.
+TEST(steppers, a_model_that_ramps_up_is_refused) {
+  static_assert(!neuron_model<ramping_model>);
+  static_assert(!wavefront_local_model<ramping_model>);
+  static_assert(neuron_model<ramping_model_claiming_at_once>);
+  static_assert(wavefront_local_model<ramping_model_claiming_at_once>);
+  static_assert(neuron_model<sapf::model> && wavefront_local_model<spreading_model>);
 }

@@ -19,10 +19,20 @@ namespace wenn {
 ///                    neighbours read as a resting activation, X[s] = activation_type{}).
 /// It must be a pure function of its arguments, so that any evaluation order and any
 /// thread count give the same field.
+///
+/// It must also turn neurons active at once, and declare so (turns_active_at_once): a
+/// neuron's activation and weights change only in the cycle it turns active; until then
+/// an update leaves it at rest, and after that as it is. run() relies on it (a cycle in
+/// which no neuron turns active is the equilibrium: it changed nothing), the event
+/// stepper too (an excited neuron is evaluated in the first cycle only, any other one
+/// only after a neighbour turned active), and so does replay (the state at cycle K
+/// follows from the first K wavefronts and the final arrays). A model whose neurons
+/// need several cycles to turn active is not a neuron_model: it needs a stepper that
+/// runs until nothing changes, which the engine does not have.
 template <class M>
-concept neuron_model = requires(typename M::activation_type x, typename M::weight_type* w,
-                                std::span<const typename M::activation_type> nx,
-                                typename M::input_type in) {
+concept neuron_model = M::turns_active_at_once &&
+    requires(typename M::activation_type x, typename M::weight_type* w,
+             std::span<const typename M::activation_type> nx, typename M::input_type in) {
   { M::is_active(x) } -> std::convertible_to<bool>;
   { M::update(x, w, nx, in, in) } -> std::same_as<typename M::activation_type>;
 };

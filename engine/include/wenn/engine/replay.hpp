@@ -5,9 +5,9 @@
 // those wavefronts, and the wavefront a neuron appears in is the one at which it turned
 // active. That much holds for any neuron model.
 //
-// Activations and weights at K need one assumption more, the one the event stepper
-// already makes (wavefront_local_model): an active neuron never changes, and a neuron
-// changes from rest only in the cycle it turns active. Then a neuron active at K already
+// Activations and weights at K need one assumption more, which every neuron_model
+// declares (turns_active_at_once, neuron_model.hpp): an active neuron never changes, and
+// a neuron changes from rest only in the cycle it turns active. Then a neuron active at K already
 // holds its equilibrium value (the file's activation and weights), and every other one
 // is still at rest (activation 0, no adapted connection, -1). For SAPF this is eq. 3.9
 // and 3.10 with I(x_i + alpha_i) = gamma, and it gives activation k + 1 for wavefront k;

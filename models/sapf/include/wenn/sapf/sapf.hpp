@@ -85,6 +85,9 @@ struct model {
   /// Active neurons never change and inactive ones change only next to the last
   /// wavefront (or at the excited goal): I(x_i + alpha_i) = gamma blocks the rest.
   static constexpr bool wavefront_local = true;
+  /// A neuron next to the wavefront adapts its connection (eq. 3.10) and turns active
+  /// (eq. 3.9) in the same cycle; frozen, it never changes again.
+  static constexpr bool turns_active_at_once = true;
 
   static constexpr bool is_active(activation x) { return x > 0; }
   /// I(x_i + alpha_i) = gamma (eq. 3.11): the neuron is active or inhibited, and r(.)
