@@ -1,15 +1,17 @@
 // Sweep and event steppers against each other and against an independent plain BFS
 // (the NF1 of section 4.3), on random fields with fixed seeds.
-#include "wenn/engine/stepper.hpp"
+#include "wenn/engine/run.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <functional>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,7 +31,7 @@ struct random_case {
 
 random_case make_case(std::mt19937_64& rng, int rank, bool with_periodic, int k) {
   random_case c;
-  std::uniform_int_distribution<int> ext(rank == 2 ? 3 : 3, rank == 2 ? 40 : (rank == 3 ? 12 : 6));
+  std::uniform_int_distribution<int> ext(3, rank == 2 ? 40 : (rank == 3 ? 12 : 6));
   index_t n = 1;
   for (int a = 0; a < rank; ++a) {
     c.dims.push_back(ext(rng));
@@ -494,6 +496,7 @@ struct spreading_model {
   using weight_type = std::uint8_t;
   using input_type = std::uint8_t;
   static constexpr bool wavefront_local = true;
+  static constexpr bool turns_active_at_once = true; // best + alpha > 0 next to the wave
   static constexpr bool is_active(std::int32_t x) { return x > 0; }
   static constexpr bool frozen(std::int32_t x, std::uint8_t alpha) { return x > 0 || alpha >= 200; }
   static std::int32_t update(std::int32_t x, std::uint8_t* w, std::span<const std::int32_t> X,
@@ -563,4 +566,101 @@ TEST(steppers, event_equals_sweep_for_a_model_with_many_weights) {
   random_case big = walled_case(rng, {700, 650}, {false, false}, 2, 0.1, 350 * 650 + 300);
   big.name = "2-D 700 650 K=2";
   one(big, {1, 2, 3}, 2048);
+}
+
+// The sweep counts the updates it makes (the run kernel's rows and the scalar path's
+// neurons): every neuron in every cycle, for either kernel and any thread count. The
+// event stepper evaluates every neuron that turns active at least once, and fewer in
+// all than the sweep.
+TEST(steppers, sweep_counts_every_neuron_in_every_cycle) {
+  std::mt19937_64 rng(17);
+  for (const int rank : {2, 3}) {
+    const random_case c = make_case(rng, rank, rank == 3, 1);
+    SCOPED_TRACE(c.name);
+    index_t n = 1;
+    for (const auto d : c.dims) n *= d;
+    for (const auto kernel : {kernel_choice::automatic, kernel_choice::scalar})
+      for (const int threads : {1, 2}) {
+        const outcome o = simulate(c, stepper_mode::sweep, threads, -1, kernel);
+        EXPECT_EQ(o.result.neuron_updates, o.result.cycles_run * n) << "threads " << threads;
+      }
+    const outcome e = simulate(c, stepper_mode::event, 2);
+    EXPECT_GE(e.result.neuron_updates, e.result.active);
+    EXPECT_LT(e.result.neuron_updates, e.result.cycles_run * n);
+  }
+}
+
+// A sink that throws mid-run: run() passes the exception on, and the event stepper's
+// destructor has written the weights its cells held into the field, so the field is the
+// state after the cycles that ran, as if a cycle budget had stopped the run there.
+TEST(steppers, event_field_is_complete_when_a_sink_throws) {
+  std::mt19937_64 rng(11);
+  const random_case c = walled_case(rng, {60, 50}, {false, false}, 1, 0.2, 25 * 50 + 25);
+  struct throwing_sink : wavefront_sink {
+    int seen = 0;
+    void on_wavefront(std::span<const index_t>) override {
+      if (++seen == 4) throw std::runtime_error("disk full");
+    }
+  };
+  const outcome full = simulate(c, stepper_mode::sweep, 1);
+  ASSERT_GT(full.result.wavefronts, 5);
+  const outcome want = simulate(c, stepper_mode::sweep, 1, 4); // the cycles that ran
+  ASSERT_GT(std::count(want.w.begin(), want.w.end(), 1), 0) << "no weight to lose";
+  for (const int threads : {1, 2}) {
+    sapf::sapf_field f(shape(c.dims, c.periodic), c.k);
+    sapf::map_cspace(f, c.occupancy, c.goal);
+    const execution_context ctx(threads);
+    throwing_sink sink;
+    run_options opt;
+    opt.mode = stepper_mode::event;
+    opt.sink = &sink;
+    EXPECT_THROW(run(f, ctx, opt), std::runtime_error);
+    EXPECT_EQ(std::vector<sapf::activation>(f.activation().begin(), f.activation().end()), want.x);
+    EXPECT_EQ(std::vector<sapf::weight>(f.weights().begin(), f.weights().end()), want.w);
+  }
+}
+
+namespace {
+
+// A neuron model but for one property: its excited neuron counts up for `ramp` cycles
+// before it is active, so cycles pass in which no neuron turns active and yet one
+// changes. run()'s equilibrium test, the event stepper's first-cycle-only evaluation of
+// excited neurons and replay would all be wrong for it; it says so, and the concept
+// refuses it.
+struct ramping_model {
+  using activation_type = std::int32_t;
+  using weight_type = std::uint8_t;
+  using input_type = std::uint8_t;
+  static constexpr std::int32_t ramp = 3;
+  static constexpr bool wavefront_local = true;
+  static constexpr bool turns_active_at_once = false;
+  static constexpr bool is_active(std::int32_t x) { return x >= ramp; }
+  static constexpr bool frozen(std::int32_t x, std::uint8_t alpha) { return x >= ramp || alpha; }
+  static std::int32_t update(std::int32_t x, std::uint8_t*, std::span<const std::int32_t> X,
+                             std::uint8_t alpha, std::uint8_t beta) {
+    if (frozen(x, alpha)) return x;
+    if (beta) return x + 1;
+    for (const auto v : X)
+      if (is_active(v)) return ramp;
+    return x;
+  }
+};
+
+// The same model, declaring what it is not.
+struct ramping_model_claiming_at_once : ramping_model {
+  static constexpr bool turns_active_at_once = true;
+};
+
+} // namespace
+
+// The contract is checked where the engine is used: neither field nor run() accepts a
+// model that does not turn neurons active at once (a compile-time error naming the
+// concept), and its twin that claims to is accepted, so the refusal is the flag's, not
+// the model's shape.
+TEST(steppers, a_model_that_ramps_up_is_refused) {
+  static_assert(!neuron_model<ramping_model>);
+  static_assert(!wavefront_local_model<ramping_model>);
+  static_assert(neuron_model<ramping_model_claiming_at_once>);
+  static_assert(wavefront_local_model<ramping_model_claiming_at_once>);
+  static_assert(neuron_model<sapf::model> && wavefront_local_model<spreading_model>);
 }

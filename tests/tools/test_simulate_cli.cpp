@@ -1,14 +1,20 @@
-// `wenn simulate` end to end: the run file it writes reads back (through the reader
-// replay uses) to the arrays of an in-process simulation; bad input gets one line,
-// exit code 2 and no file.
+// `wenn simulate` end to end: the run file it writes reads back to the distances of an
+// independent breadth-first search; bad input gets one line, exit code 2 and no file.
+#include "wenn/engine/neighbourhood.hpp"
 #include "wenn/engine/run_file.hpp"
-#include "wenn/engine/stepper.hpp"
 #include "wenn/maps/map_io.hpp"
-#include "wenn/sapf/setup.hpp"
 
 #include "cli_harness.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <deque>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 using namespace wenn;
 namespace fs = std::filesystem;
@@ -30,28 +36,60 @@ protected:
   }
 };
 
+// Grid distances from the goal over the 8-neighbourhood (K = 2 in 2-D), -1 where the
+// wave cannot go: a plain breadth-first search, independent of the engine.
+std::vector<index_t> bfs_distances(const maps::occupancy_grid& g, index_t gx, index_t gy) {
+  const index_t w = g.width, h = g.height;
+  std::vector<index_t> dist(static_cast<std::size_t>(w * h), -1);
+  std::deque<std::pair<index_t, index_t>> queue{{gx, gy}};
+  dist[static_cast<std::size_t>(gx * h + gy)] = 0;
+  while (!queue.empty()) {
+    const auto [x, y] = queue.front();
+    queue.pop_front();
+    for (index_t dx = -1; dx <= 1; ++dx)
+      for (index_t dy = -1; dy <= 1; ++dy) {
+        const index_t nx = x + dx, ny = y + dy;
+        if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h || g.blocked(nx, ny))
+          continue;
+        auto& d = dist[static_cast<std::size_t>(nx * h + ny)];
+        if (d >= 0) continue;
+        d = dist[static_cast<std::size_t>(x * h + y)] + 1;
+        queue.push_back({nx, ny});
+      }
+  }
+  return dist;
+}
+
 } // namespace
 
-TEST_F(simulate_cli, run_file_reads_back_to_the_simulated_field) {
+TEST_F(simulate_cli, run_file_holds_the_breadth_first_distances) {
   write("in_map.map", random_map(61, 47, 3));
   const maps::occupancy_grid g = maps::read_map(dir / "in_map.map");
-  // In-process reference: the same field through the engine directly.
-  sapf::sapf_field f(shape({g.width, g.height}), 2);
-  sapf::map_cspace(f, g.cells, 1 * g.height + 1);
-  const execution_context ctx(1);
-  wavefront_log log;
-  run_options opt;
-  opt.sink = &log;
-  run(f, ctx, opt);
+  const index_t h = g.height;
+  const auto dist = bfs_distances(g, 1, 1);
+  // The start: the reachable cell farthest from the goal, so "reached" means the wave
+  // crossed the map.
+  const auto far = std::max_element(dist.begin(), dist.end()) - dist.begin();
+  const index_t sx = far / h, sy = far % h, far_dist = dist[static_cast<std::size_t>(far)];
+  ASSERT_GT(far_dist, 20);
+  // Wavefront k: the cells at distance k, ascending.
+  std::vector<index_t> neurons, offsets{0};
+  for (index_t k = 0; k <= far_dist; ++k) {
+    for (index_t i = 0; i < static_cast<index_t>(dist.size()); ++i)
+      if (dist[static_cast<std::size_t>(i)] == k) neurons.push_back(i);
+    offsets.push_back(static_cast<index_t>(neurons.size()));
+  }
+  const neighbourhood hood(shape({g.width, g.height}), 2);
 
   for (const std::string mode : {"sweep", "event"}) {
     SCOPED_TRACE(mode);
     const fs::path out = dir / ("run_" + mode + ".h5");
-    const auto r =
-        wenn("simulate --map " + (dir / "in_map.map").string() + " --goal 1 1 --start 1 1 --mode " +
-             mode + " --threads 2 --neighbourhood 2 --out " + out.string());
+    const auto r = wenn("simulate --map " + (dir / "in_map.map").string() + " --goal 1 1 --start " +
+                        std::to_string(sx) + " " + std::to_string(sy) + " --mode " + mode +
+                        " --threads 2 --neighbourhood 2 --out " + out.string());
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.out.find("reached, activation 1"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("reached, activation " + std::to_string(far_dist + 1)), std::string::npos)
+        << r.out;
     const run_file_reader rd(out);
     EXPECT_NE(rd.command_line().find("simulate"), std::string::npos);
     const field_data d = rd.read_field("map");
@@ -60,15 +98,26 @@ TEST_F(simulate_cli, run_file_reads_back_to_the_simulated_field) {
     EXPECT_EQ(d.meta.threads, 2);
     EXPECT_EQ(d.meta.neighbourhood_order, 2);
     EXPECT_EQ(d.meta.goal, (std::vector<std::int64_t>{1, 1}));
+    EXPECT_EQ(d.meta.start, (std::vector<std::int64_t>{sx, sy}));
     EXPECT_EQ(d.occupancy, g.cells);
-    EXPECT_EQ(d.activation,
-              std::vector<std::int32_t>(f.activation().begin(), f.activation().end()));
-    EXPECT_EQ(d.weights, adapted_slots(f));
-    EXPECT_EQ(d.meta.cycles, log.size());
-    EXPECT_EQ(d.wavefront_neurons,
-              std::vector<index_t>(log.neurons().begin(), log.neurons().end()));
-    EXPECT_EQ(d.wavefront_offsets,
-              std::vector<index_t>(log.offsets().begin(), log.offsets().end()));
+    EXPECT_EQ(d.meta.cycles, far_dist + 1);
+    EXPECT_EQ(d.wavefront_neurons, neurons);
+    EXPECT_EQ(d.wavefront_offsets, offsets);
+    for (std::size_t i = 0; i < dist.size(); ++i) {
+      // Activation = distance + 1 on the reachable set, 0 elsewhere; the adapted slot
+      // points at a neighbour one step nearer the goal (none at the goal or off the set).
+      ASSERT_EQ(d.activation[i], dist[i] + 1) << "cell " << i;
+      const int slot = d.weights[i];
+      if (dist[i] <= 0) {
+        ASSERT_EQ(slot, -1) << "cell " << i;
+        continue;
+      }
+      ASSERT_GE(slot, 0) << "cell " << i;
+      ASSERT_LT(slot, hood.size()) << "cell " << i;
+      const auto o = hood.offset(slot);
+      const index_t x = static_cast<index_t>(i) / h + o[0], y = static_cast<index_t>(i) % h + o[1];
+      ASSERT_EQ(dist[static_cast<std::size_t>(x * h + y)], dist[i] - 1) << "cell " << i;
+    }
   }
 }
 
@@ -117,18 +166,75 @@ TEST_F(simulate_cli, bad_input_gets_one_line_exit_2_and_no_file) {
 }
 
 // Ctrl-C between cycles: exit 130 and nothing under the name asked for, no temporary
-// file left either. The field (1200 x 1200, sweep on one thread) takes seconds, the
-// signal comes after 0.3 s.
+// file left either. The signal goes once the temporary run file exists, which the
+// writer makes before the first cycle; the field (1200 x 1200, sweep on one thread)
+// takes seconds to run, so the signal lands in its cycles.
 TEST_F(simulate_cli, interrupted_run_leaves_no_file) {
   write("in_big.map", random_map(1200, 1200, 11));
+  const std::string tmp = (dir / ".run.h5.").string() + "$pid.tmp";
   const std::string cmd =
       std::string(WENN_BINARY) + " simulate --map " + (dir / "in_big.map").string() +
       " --goal 1 1 --mode sweep --threads 1 --out " + (dir / "run.h5").string() +
-      " > /dev/null 2> " + (dir / "stderr").string() +
-      " & pid=$!; sleep 0.3; kill -INT $pid; wait $pid";
+      " > /dev/null 2> " + (dir / "stderr").string() + " & pid=$!; while kill -0 $pid && [ ! -e " +
+      tmp + " ]; do sleep 0.01; done; kill -INT $pid; wait $pid";
   const int st = std::system(("sh -c '" + cmd + "'").c_str());
   ASSERT_TRUE(WIFEXITED(st));
   EXPECT_EQ(WEXITSTATUS(st), 130) << wenn::testing::slurp(dir / "stderr");
   EXPECT_NE(wenn::testing::slurp(dir / "stderr").find("interrupted"), std::string::npos);
   EXPECT_TRUE(leftovers().empty()) << leftovers().front();
+}
+
+// Logging: nothing on stderr by default and the summary as it was; -v adds info lines on
+// stderr (the command line among them) and leaves stdout alone; -vv and
+// WENN_LOG_LEVEL=debug add the run-file writer's debug lines; a bad WENN_LOG_LEVEL is
+// bad input.
+TEST_F(simulate_cli, logs_go_to_stderr_only_when_asked) {
+  write("in_map.map", random_map(30, 20, 5));
+  const std::string args = "simulate --map " + (dir / "in_map.map").string() +
+                           " --goal 1 1 --start 1 1 --out " + (dir / "run.h5").string();
+  // The summary's lines without their timings, which differ from run to run.
+  auto summary = [](const std::string& out) {
+    std::istringstream in(out);
+    std::string kept;
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("  wall time", 0) != 0 && line.rfind("  updates", 0) != 0) kept += line + "\n";
+    return kept;
+  };
+  const auto quiet = wenn(args);
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  std::vector<std::string> prefixes;
+  std::istringstream in(quiet.out);
+  for (std::string line; std::getline(in, line);) prefixes.push_back(line.substr(0, 13));
+  EXPECT_EQ(prefixes, (std::vector<std::string>{"wenn simulate", "  neurons    ", "  cycles     ",
+                                                "  start      ", "  wall time  ", "  updates    ",
+                                                "  run file   "}));
+
+  const auto verbose = wenn(args + " -v");
+  ASSERT_EQ(verbose.code, 0) << verbose.err;
+  EXPECT_EQ(summary(verbose.out), summary(quiet.out));
+  EXPECT_NE(verbose.err.find("wenn: [info] wenn "), std::string::npos) << verbose.err;
+  EXPECT_NE(verbose.err.find(args), std::string::npos) << verbose.err;
+  EXPECT_NE(verbose.err.find("[info] simulate done"), std::string::npos) << verbose.err;
+  EXPECT_EQ(verbose.err.find("[debug]"), std::string::npos) << verbose.err;
+
+  const auto debug = wenn(args + " -vv");
+  ASSERT_EQ(debug.code, 0) << debug.err;
+  EXPECT_EQ(summary(debug.out), summary(quiet.out));
+  EXPECT_NE(debug.err.find("[debug] run file writer: thread started"), std::string::npos)
+      << debug.err;
+  EXPECT_NE(debug.err.find("[debug] run file writer: thread finished"), std::string::npos)
+      << debug.err;
+
+  ::setenv("WENN_LOG_LEVEL", "debug", 1);
+  const auto from_env = wenn(args);
+  ::setenv("WENN_LOG_LEVEL", "loud", 1);
+  const auto bad = wenn(args);
+  ::unsetenv("WENN_LOG_LEVEL");
+  EXPECT_EQ(from_env.code, 0) << from_env.err;
+  EXPECT_NE(from_env.err.find("[debug] run file writer: thread started"), std::string::npos)
+      << from_env.err;
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_NE(bad.err.find("WENN_LOG_LEVEL is 'loud'"), std::string::npos) << bad.err;
 }
