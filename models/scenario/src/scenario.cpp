@@ -547,6 +547,12 @@ private:
       whole(st.neighbourhood, 1);
     } else if (key == "protective_layer") {
       whole(st.protective_layer, 0);
+    } else if (key == "shortcut_iterations") {
+      whole(st.shortcut_iterations, 0);
+    } else if (key == "seed") {
+      int seed = 0;
+      whole(seed, 0);
+      st.seed = seed;
     } else if (key == "kinematics") {
       if (!one_value || (value != "holonomic" && value != "carlike")) {
         fail(l.number,
@@ -594,6 +600,13 @@ private:
       fail(at, cat("expected at most 2147483648 cells (x * y * orientations), got ",
                    whole_text(cells[0]), " x ", whole_text(cells[1]), " x ",
                    std::to_string(st.orientations)));
+    }
+    // A car must turn (section 4.6.2): its curves are certified over theta cells.
+    if (st.kinematics == "carlike" && st.orientations == 1) {
+      const int at = setting_line(st, "orientations");
+      fail(at != 0 ? at : setting_line(st, "kinematics"),
+           cat("expected 'orientations' >= 3 with 'kinematics carlike' (a car must turn), got ",
+               at != 0 ? "'orientations 1'" : "the default 'orientations 1'"));
     }
     const int rank = st.orientations == 1 ? 2 : 3;
     if (st.neighbourhood > rank) {

@@ -159,6 +159,8 @@ TEST(scenario, full_file_parses_to_its_values) {
   EXPECT_EQ(st.protective_layer, 1);
   EXPECT_EQ(st.turning_radius, 1.0);
   EXPECT_EQ(st.kinematics, "holonomic");
+  EXPECT_EQ(st.shortcut_iterations, 200);
+  EXPECT_EQ(st.seed, 1);
   EXPECT_TRUE(st.extra.empty());
   EXPECT_EQ(st.lines.at("resolution"), 34);
   EXPECT_EQ(st.lines.at("kinematics"), 39);
@@ -270,16 +272,28 @@ TEST(scenario, settings_default_when_absent) {
   EXPECT_EQ(st.protective_layer, 1);
   EXPECT_EQ(st.turning_radius, 1.0);
   EXPECT_EQ(st.kinematics, "holonomic");
+  EXPECT_EQ(st.shortcut_iterations, 200);
+  EXPECT_EQ(st.seed, 1);
   EXPECT_TRUE(st.extra.empty());
   EXPECT_TRUE(st.lines.empty());
 
   // An empty Settings section and a partial one keep the other defaults too.
   EXPECT_EQ(parse(edit(34, 39, ""), "empty.scn").settings.orientations, 1);
-  const scenario partial = parse(edit(34, 39, "kinematics carlike\nturning_radius 2.5"), "p.scn");
+  // (A car needs orientation layers: kinematics carlike with orientations 1 is an error.)
+  const scenario partial =
+      parse(edit(34, 39, "kinematics carlike\nturning_radius 2.5\norientations 12"), "p.scn");
   EXPECT_EQ(partial.settings.kinematics, "carlike");
   EXPECT_EQ(partial.settings.turning_radius, 2.5);
   EXPECT_EQ(partial.settings.resolution, 0.5);
   EXPECT_EQ(partial.settings.protective_layer, 1);
+}
+
+TEST(scenario, car_like_settings_are_read) {
+  const scenario sc = parse(append("shortcut_iterations 0\nseed 2147483647\n"), "c.scn");
+  EXPECT_EQ(sc.settings.shortcut_iterations, 0);
+  EXPECT_EQ(sc.settings.seed, 2147483647);
+  EXPECT_EQ(sc.settings.lines.at("seed"), 41);
+  EXPECT_TRUE(sc.settings.extra.empty());
 }
 
 TEST(scenario, unknown_settings_are_kept_with_their_line) {
@@ -498,6 +512,13 @@ TEST(scenario, malformed_files_fail_at_their_line) {
       {"negative layer", replace(37, "protective_layer -1"), 37, "whole number >= 0"},
       {"negative radius", replace(38, "turning_radius -1"), 38, "number > 0"},
       {"unknown kinematics", replace(39, "kinematics diffdrive"), 39, "'holonomic' or 'carlike'"},
+      {"car with a fixed orientation", edit(35, 39, "orientations 1\nkinematics carlike"), 35,
+       "'orientations' >= 3 with 'kinematics carlike' (a car must turn), got 'orientations 1'"},
+      {"car with the default orientations", edit(35, 39, "kinematics carlike"), 35,
+       "got the default 'orientations 1'"},
+      {"negative shortcut iterations", append("shortcut_iterations -1\n"), 40,
+       "'shortcut_iterations' followed by a whole number >= 0"},
+      {"fractional seed", append("seed 1.5\n"), 40, "'seed' followed by a whole number >= 0"},
       {"capitalised key", replace(34, "Resolution 0.5"), 34, "lowercase letters"},
       {"duplicate key", append("resolution 0.25\n"), 40,
        "a second 'resolution' (the first is "

@@ -4,6 +4,7 @@
 // everything it can before the C-space is built (syntax, ranges, simple polygons, true
 // rectangles, a grid that tiles the workspace) and reports the first problem as one
 // line "FILE:LINE: what was expected, what was found" (wenn::input_error).
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -36,6 +37,8 @@ struct settings {
   int protective_layer = 1;             ///< cells added around every C-obstacle (section 5.1.2)
   double turning_radius = 1.0;          ///< car-like robots (world units)
   std::string kinematics = "holonomic"; ///< "holonomic" or "carlike"
+  int shortcut_iterations = 200;        ///< car-like: random shortcut attempts (section 4.6.2)
+  std::int64_t seed = 1;                ///< car-like: seed of the shortcut's generator
   /// Keys we do not know yet, kept (with their line) so later features can read them.
   std::map<std::string, std::pair<std::string, int>> extra;
   /// Line of every key the file sets (known and extra alike), so later checks can name
