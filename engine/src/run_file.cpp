@@ -881,13 +881,16 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
 
 void run_file_writer::write_path(const std::string& robot, const std::string& kind,
                                  std::span<const double> xyz_rows,
-                                 std::vector<std::pair<std::string, std::string>> text_attributes) {
+                                 std::vector<std::pair<std::string, std::string>> text_attributes,
+                                 std::size_t columns) {
   impl_->worker.rethrow_if_failed();
+  if (columns == 0 || xyz_rows.size() % columns != 0)
+    throw logic_error("path rows do not fill whole rows of the columns given");
   impl* w = impl_.get();
   w->worker.submit([w, robot, kind, rows = std::vector<double>(xyz_rows.begin(), xyz_rows.end()),
-                    attrs = std::move(text_attributes)](std::byte*) {
+                    attrs = std::move(text_attributes), columns](std::byte*) {
     handle g = open_or_create_group(w->file.get(), "paths/" + robot);
-    const hsize_t dims[2] = {rows.size() / 3, 3};
+    const hsize_t dims[2] = {rows.size() / columns, columns};
     handle d = dataset<double>(g.get(), kind.c_str(), dims, rows.data());
     for (const auto& [name, value] : attrs) attr_string(d.get(), name.c_str(), value);
   });

@@ -87,6 +87,10 @@ TEST(run_file, field_reads_back_identically) {
     fw.finish(f.activation(), adapted_slots(f));
     const std::vector<double> path = {1, 2, 0.5, 3, 4, 0.25};
     w.write_path("robot_1", "holonomic", path);
+    // A car-like path has a fourth column, the direction of travel.
+    w.write_path("robot_1", "carlike", std::vector<double>{1, 2, 0.5, 1, 3, 4, 0.25, -1},
+                 {{"words", "L+ | S-"}}, 4);
+    EXPECT_THROW(w.write_path("robot_1", "odd", path, {}, 4), wenn::logic_error);
     w.commit();
   }
   ASSERT_TRUE(fs::exists(dir / "run.h5"));
@@ -115,7 +119,9 @@ TEST(run_file, field_reads_back_identically) {
   EXPECT_EQ(d.wavefront_offsets, std::vector<index_t>(log.offsets().begin(), log.offsets().end()));
   EXPECT_EQ(r.read_path("robot_1", "holonomic").value(),
             (std::vector<double>{1, 2, 0.5, 3, 4, 0.25}));
-  EXPECT_FALSE(r.read_path("robot_1", "carlike").has_value());
+  EXPECT_EQ(r.read_path("robot_1", "carlike").value(),
+            (std::vector<double>{1, 2, 0.5, 1, 3, 4, 0.25, -1}));
+  EXPECT_FALSE(r.read_path("robot_1", "other").has_value());
 }
 
 TEST(run_file, abandoned_writer_leaves_no_file) {

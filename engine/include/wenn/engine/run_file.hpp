@@ -96,11 +96,13 @@ public:
   field_writer& begin_field(const std::string& name, const field_meta& meta,
                             std::span<const std::uint8_t> occupancy);
 
-  /// /paths/<robot>/<kind>: K x 3 rows of x, y, theta, with text attributes (name,
-  /// value) on the dataset, such as the motion model a planner guarantees between rows.
+  /// /paths/<robot>/<kind>: K x `columns` rows (x, y, theta, then any more columns, such
+  /// as a car's direction of travel), with text attributes (name, value) on the dataset,
+  /// such as the motion model a planner guarantees between rows.
   void write_path(const std::string& robot, const std::string& kind,
                   std::span<const double> xyz_rows,
-                  std::vector<std::pair<std::string, std::string>> text_attributes = {});
+                  std::vector<std::pair<std::string, std::string>> text_attributes = {},
+                  std::size_t columns = 3);
 
   /// Waits for the writer thread to write everything, closes the file and renames it to
   /// its final name. Every field must be finished.
@@ -147,7 +149,7 @@ public:
   std::optional<std::string> scenario() const;
   std::vector<std::string> field_names() const;
   field_data read_field(const std::string& name) const;
-  /// The K x 3 rows of /paths/<robot>/<kind>, if present.
+  /// The rows of /paths/<robot>/<kind> (K x 3, or K x 4 for `carlike`), if present.
   std::optional<std::vector<double>> read_path(const std::string& robot,
                                                const std::string& kind) const;
 
