@@ -1,10 +1,12 @@
 // `wenn plan SCENARIO --out RUN.h5 [--mode sweep|event] [--threads N] [--figures DIR]`:
 // the holonomic planner of section 4.6.1 for every robot of a scenario, each robot's
-// field and path written to the run file.
+// field and path written to the run file; for car-like robots also the Reeds-Shepp path
+// of section 4.6.2.
 #include "commands.hpp"
 #include "progress.hpp"
 
 #include "wenn/engine/run_file.hpp"
+#include "wenn/planning/carlike.hpp"
 #include "wenn/planning/holonomic.hpp"
 #include "wenn/sapf/setup.hpp"
 
@@ -73,6 +75,47 @@ void print_pose(const char* what, const planning::snapped_pose& p, const scenari
     std::printf(", moved %.3g%s", p.moved,
                 three_d ? (", turned " + std::to_string(p.turned_degrees) + " deg").c_str() : "");
   std::printf("\n");
+}
+
+kinematics::pose pose_of(const scenario::pose& p) {
+  return {Eigen::Vector2d(p.x, p.y), p.theta_degrees * std::numbers::pi / 180.0};
+}
+
+// Section 4.6.2: the holonomic path made drivable by Reeds-Shepp curves, then shortened.
+// False (after saying why) when no certified car-like path was found.
+bool plan_carlike(run_file_writer& writer, const scenario::scenario& sc, std::size_t r,
+                  const planning::cspace& cs, const std::vector<double>& rows) {
+  const std::string robot = "robot_" + std::to_string(r + 1);
+  planning::carlike_options opt;
+  opt.radius = sc.settings.turning_radius;
+  opt.step = planning::default_step(cs, opt.radius);
+  opt.shortcut_iterations = sc.settings.shortcut_iterations;
+  opt.seed = static_cast<std::uint64_t>(sc.settings.seed);
+  const auto t0 = std::chrono::steady_clock::now();
+  const planning::carlike_path car =
+      planning::to_carlike(cs, rows, pose_of(sc.starts[r]), pose_of(sc.goals[r]), opt);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!car.found) {
+    std::printf("  car    none (turning radius %.4g): %s\n", opt.radius, car.why.c_str());
+    return false;
+  }
+  const auto samples = planning::sample_rows(car, opt.step);
+  writer.write_path(robot, "carlike", samples,
+                    {{"motion", std::string(planning::carlike_motion)},
+                     {"words", car.words()},
+                     {"pieces", std::to_string(car.pieces.size())},
+                     {"turning_radius", std::to_string(opt.radius)},
+                     {"step", std::to_string(opt.step)}},
+                    4);
+  std::printf("  car    turning radius %.4g, from the exact start to the exact goal; curves "
+              "certified at every %.3g of arc length\n",
+              opt.radius, opt.step);
+  std::printf("  car    %d pieces, %.4g world units before shortcutting; after %d of %d "
+              "shortcuts: %zu pieces, %.4g world units, %d reversals; %.3f s\n",
+              car.pieces_before_shortcut, car.length_before_shortcut, car.shortcuts,
+              opt.shortcut_iterations, car.pieces.size(), car.length(), car.reversals(), secs);
+  std::printf("  car    words %s; %zu samples\n", car.words().c_str(), samples.size() / 4);
+  return true;
 }
 
 int plan(const plan_args& a, const std::string& command_line) {
@@ -154,6 +197,7 @@ int plan(const plan_args& a, const std::string& command_line) {
                       {{"motion", std::string(planning::holonomic_motion)}});
     std::printf("  path   %zu configurations, %zu steps, %.4g world units\n", cells.size(),
                 cells.size() - 1, planning::path_length(rows));
+    if (sc.settings.kinematics == "carlike" && !plan_carlike(writer, sc, r, cs, rows)) ++failures;
   }
   writer.commit();
   std::printf("  run file %s (%.3f s in all)\n", a.out.c_str(),
@@ -181,7 +225,8 @@ int plan(const plan_args& a, const std::string& command_line) {
 
 command add_plan(CLI::App& app, const std::string& command_line) {
   auto args = std::make_shared<plan_args>();
-  CLI::App* sub = app.add_subcommand("plan", "Plan a holonomic path for every robot of a scenario");
+  CLI::App* sub = app.add_subcommand("plan", "Plan a holonomic (and, for car-like robots, a "
+                                             "Reeds-Shepp) path for every robot of a scenario");
   sub->add_option("scenario", args->scenario, "scenario file (docs/SCENARIO_FORMAT.md)")
       ->required();
   sub->add_option("--out", args->out, "run file to write (HDF5)")->required();

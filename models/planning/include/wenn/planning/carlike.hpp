@@ -1,0 +1,93 @@
+#pragma once
+// The non-holonomic converter of section 4.6.2: a holonomic path (section 4.6.1) made
+// drivable by a car of minimum turning radius R, from Reeds-Shepp curves (section
+// 4.4.2), with the WENN field's cells as the collision checker. Then the thesis's
+// optimisation: random pairs of path configurations joined by the shortest curve when
+// it is free and shorter (section 4.6.2, Figure 5.7).
+//
+// Soundness (docs/PLANNING.md, "Car-like paths"): a curve is accepted only when every
+// sample, taken at most ds apart in arc length, is certified: every cell whose closed box
+// meets [x +- ds/2] x [y +- ds/2] x [theta +- ds/(2R)] is free. Every point of the curve
+// is within ds/2 of arc length of a sample, and along a Reeds-Shepp curve the position
+// moves at most the arc length and the heading at most arc length / R, so every point
+// lies in a free cell's box, which is free for the robot over whole.
+#include "wenn/kinematics/reeds_shepp.hpp"
+#include "wenn/planning/holonomic.hpp"
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace wenn::planning {
+
+/// The cells of a C-space as a checker of car poses and Reeds-Shepp curves.
+class cell_certifier {
+public:
+  /// `cs` must be 3-D (orientations > 1) and outlive the certifier; `step` is ds.
+  cell_certifier(const cspace& cs, double radius, double step);
+
+  double step() const { return step_; }
+  double radius() const { return radius_; }
+  /// True when every cell whose closed box meets q's certification box
+  /// [x +- ds/2] x [y +- ds/2] x [theta +- ds/(2R)] is free (theta periodic). A box that
+  /// reaches past the grid is not certified.
+  bool certified(const kinematics::pose& q) const;
+  /// Every sample of `c` at step ds is certified: the whole curve is free.
+  bool certified(const kinematics::curve& c) const;
+
+private:
+  const cspace& cs_;
+  double radius_, step_;
+};
+
+/// The default ds: an eighth of the smaller of a cell and the arc R * dtheta that turns
+/// the car by one orientation step, so a certification box meets at most two cells on
+/// each axis and one curve's samples are far less than half a cell apart.
+double default_step(const cspace& cs, double radius);
+
+struct carlike_options {
+  double radius = 1;
+  double step = 0;               ///< ds; 0 = default_step
+  int shortcut_iterations = 200; ///< random shortcut attempts
+  std::uint64_t seed = 1;        ///< of the shortcut's generator (std::mt19937_64)
+};
+
+struct carlike_path {
+  bool found = false;
+  std::string why;                       ///< when not found: what could not be made feasible
+  std::vector<kinematics::curve> pieces; ///< successive, each starting where the last ended
+  double length_before_shortcut = 0;     ///< after the splitting, before the optimisation
+  int pieces_before_shortcut = 0;
+  int shortcuts = 0; ///< accepted shortcuts
+
+  double length() const;
+  /// Changes of the direction of travel along the whole path (cusps inside pieces and
+  /// at the joints between them).
+  int reversals() const;
+  /// The pieces' words, separated by " | ".
+  std::string words() const;
+};
+
+/// The car-like path from the exact `start` to the exact `goal` along the holonomic path
+/// `rows` (K x 3, as to_world; its first and last rows are replaced by start and goal):
+/// the whole path as one shortest curve, split at the configuration halving its length
+/// while a piece is not certified; then `shortcut_iterations` random shortcuts.
+/// Not found (with `why`) when start or goal is not certified, or a single holonomic step
+/// has no certified curve.
+carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
+                        const kinematics::pose& start, const kinematics::pose& goal,
+                        const carlike_options& options);
+
+/// The path sampled at arc-length steps of at most `step` (and cusps and joints as
+/// samples): K x 4 rows of x, y, theta (radians, [0, 2 pi)), and the direction of travel
+/// (+1 forward, -1 reverse) from the row to the next (the last row: its segment's).
+std::vector<double> sample_rows(const carlike_path& path, double step);
+
+/// The motion between successive rows of a car-like path, for the run file.
+inline constexpr std::string_view carlike_motion =
+    "along the Reeds-Shepp curves of the words attribute, through successive rows: arcs of "
+    "the turning radius and straight lines, no sideways motion; free all the way: every "
+    "point lies in the box of a free cell";
+
+} // namespace wenn::planning

@@ -1,0 +1,279 @@
+// The car-like converter (section 4.6.2) on random scenarios and hand-made ones: along
+// every path found the curvature never exceeds 1/R, samples move along their heading
+// (no sideways motion, no turning on the spot), the robot touches no obstacle at any
+// sample or between samples (exact polygon tests, never the cells), and the path runs
+// from the exact start to the exact goal; shortcutting never lengthens it and a seed
+// repeats it. The certifier blocks what it must. A pocket needing a turn tighter than
+// R has a holonomic path and no car-like one.
+#include "wenn/planning/carlike.hpp"
+#include "wenn/sapf/setup.hpp"
+
+#include "../soundness.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+using namespace wenn;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+kinematics::pose pose_of(const scenario::pose& p) {
+  return {Eigen::Vector2d(p.x, p.y), p.theta_degrees * pi / 180.0};
+}
+
+// The holonomic path of robot 0 (empty when there is none).
+std::vector<double> holonomic_rows(const planning::cspace& cs) {
+  if (!cs.start_free || !cs.goal_free) return {};
+  sapf::sapf_field f(cs.field_shape, cs.neighbourhood);
+  sapf::map_cspace(f, cs.occupancy, cs.goal.cell);
+  const execution_context ctx(1);
+  run(f, ctx, run_options{});
+  const auto cells = planning::descend(cs.field_shape, f.activation(), cs.start.cell, 2);
+  return planning::to_world(cs, cells);
+}
+
+struct converted {
+  planning::cspace cs;
+  std::vector<double> holonomic;
+  planning::carlike_path car;
+  planning::carlike_options opt;
+};
+
+converted convert(const scenario::scenario& sc, int iterations, std::uint64_t seed) {
+  converted c{planning::build_cspace(sc, 0), {}, {}, {}};
+  c.holonomic = holonomic_rows(c.cs);
+  c.opt.radius = sc.settings.turning_radius;
+  c.opt.step = planning::default_step(c.cs, c.opt.radius);
+  c.opt.shortcut_iterations = iterations;
+  c.opt.seed = seed;
+  if (!c.holonomic.empty())
+    c.car =
+        planning::to_carlike(c.cs, c.holonomic, pose_of(sc.starts[0]), pose_of(sc.goals[0]), c.opt);
+  return c;
+}
+
+// What must hold along a car-like path, from its sampled rows (K x 4) and its curves,
+// checked without the cells.
+void check_car(const converted& c, const scenario::scenario& sc) {
+  const auto& car = c.car;
+  ASSERT_TRUE(car.found) << car.why;
+  const double R = c.opt.radius;
+  const auto rows = planning::sample_rows(car, c.opt.step);
+  ASSERT_EQ(rows.size() % 4, 0u);
+  const std::size_t K = rows.size() / 4;
+  ASSERT_GE(K, 2u);
+  // Exact start and goal.
+  const auto s = pose_of(sc.starts[0]), g = pose_of(sc.goals[0]);
+  EXPECT_EQ(rows[0], s.position.x());
+  EXPECT_EQ(rows[1], s.position.y());
+  EXPECT_NEAR(std::remainder(rows[2] - s.theta, 2 * pi), 0, 1e-12);
+  EXPECT_EQ(rows[4 * K - 4], g.position.x());
+  EXPECT_EQ(rows[4 * K - 3], g.position.y());
+  EXPECT_NEAR(std::remainder(rows[4 * K - 2] - g.theta, 2 * pi), 0, 1e-9);
+
+  const geometry::exact_collision_checker exact(c.cs.workspace, c.cs.robot);
+  for (std::size_t k = 0; k < K; ++k) {
+    const double* a = &rows[4 * k];
+    EXPECT_FALSE(exact.in_collision(a[0], a[1], a[2])) << "sample " << k;
+    EXPECT_TRUE(a[3] == 1 || a[3] == -1);
+    if (k + 1 == K) break;
+    const double* b = a + 4;
+    const Eigen::Vector2d d(b[0] - a[0], b[1] - a[1]);
+    const double turn = std::remainder(b[2] - a[2], 2 * pi);
+    const double chord = d.norm();
+    EXPECT_LE(chord, 0.5 * c.cs.grid.cell + 1e-12) << "samples " << k << " too far apart";
+    // On an arc of radius r the chord is 2 r sin(turn / 2): curvature <= 1 / R; a turn
+    // with no chord would be a turn on the spot.
+    EXPECT_LE(2 * std::sin(std::abs(turn) / 2), chord / R * (1 + 1e-9) + 1e-12)
+        << "sample " << k << ": curvature above 1/R";
+    if (chord < 1e-12) continue;
+    // The chord of an arc or a line runs at the mean heading, in the direction of travel.
+    const double mid = a[2] + turn / 2;
+    const Eigen::Vector2d h(std::cos(mid), std::sin(mid));
+    EXPECT_LE(std::abs(h.x() * d.y() - h.y() * d.x()), 1e-9 * std::max(1.0, chord))
+        << "sample " << k << ": sideways motion";
+    EXPECT_GT(a[3] * h.dot(d), 0) << "sample " << k << ": against its direction of travel";
+  }
+  // Between samples: the curves themselves, exactly, at ten points per step.
+  for (const auto& piece : car.pieces) {
+    const int n = static_cast<int>(std::ceil(piece.length() / (c.opt.step / 10))) + 1;
+    for (int i = 0; i <= n; ++i) {
+      const auto q = piece.at(piece.length() * i / n);
+      EXPECT_FALSE(exact.in_collision(q.position.x(), q.position.y(), q.theta))
+          << piece.word() << " at " << piece.length() * i / n;
+    }
+  }
+  // Pieces join up.
+  for (std::size_t i = 1; i < car.pieces.size(); ++i) {
+    const auto& e = car.pieces[i - 1].at(car.pieces[i - 1].length());
+    const auto& f = car.pieces[i].start();
+    EXPECT_LT((e.position - f.position).norm(), 1e-9);
+    EXPECT_NEAR(std::remainder(e.theta - f.theta, 2 * pi), 0, 1e-9);
+  }
+  EXPECT_LE(car.length(), car.length_before_shortcut + 1e-9);
+}
+
+std::string random_scenario(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::ostringstream s;
+  s.precision(17);
+  s << "Workspace:\n0 20\n0 16\nObstacles:\n";
+  const int n = 1 + static_cast<int>(u(rng) * 3);
+  s << n << "\n";
+  for (int i = 0; i < n; ++i) {
+    const double cx = 4 + 12 * u(rng), cy = 4 + 8 * u(rng), rx = 0.5 + 2 * u(rng),
+                 ry = 0.5 + 2 * u(rng);
+    s << "Rectangle\n"
+      << cx - rx << " " << cy - ry << "\n"
+      << cx + rx << " " << cy - ry << "\n"
+      << cx + rx << " " << cy + ry << "\n"
+      << cx - rx << " " << cy + ry << "\n";
+  }
+  const double hl = 0.3 + 0.4 * u(rng), hw = 0.2 + 0.2 * u(rng);
+  s << "Robot:\n1\nRectangle\n"
+    << hl << " " << -hw << "\n"
+    << hl << " " << hw << "\n"
+    << -hl << " " << hw << "\n"
+    << -hl << " " << -hw << "\n";
+  s << "Start:\n" << 1.5 + 3 * u(rng) << " " << 1.5 + 13 * u(rng) << " " << 360 * u(rng) << "\n";
+  s << "Goal:\n" << 15.5 + 3 * u(rng) << " " << 1.5 + 13 * u(rng) << " " << 360 * u(rng) << "\n";
+  s << "Settings:\nresolution 0.5\norientations 18\nprotective_layer 0\nkinematics carlike\n"
+    << "turning_radius " << 0.5 + u(rng) << "\n";
+  return s.str();
+}
+
+TEST(carlike, random_scenarios_give_drivable_free_paths) {
+  std::mt19937_64 rng(20261216);
+  int found = 0, shortened = 0;
+  for (int t = 0; t < 16; ++t) {
+    const auto text = random_scenario(rng);
+    SCOPED_TRACE(text);
+    const auto sc = scenario::parse(text, "random.ws");
+    const auto c = convert(sc, 100, 7);
+    if (c.holonomic.empty() || !c.car.found) continue;
+    ++found;
+    check_car(c, sc);
+    shortened += c.car.length() < c.car.length_before_shortcut - 1e-9;
+    // The same seed, the same path; shortcutting off leaves the splitting's path.
+    const auto again = convert(sc, 100, 7);
+    EXPECT_EQ(planning::sample_rows(again.car, c.opt.step),
+              planning::sample_rows(c.car, c.opt.step));
+    const auto none = convert(sc, 0, 7);
+    EXPECT_EQ(none.car.length(), c.car.length_before_shortcut);
+    EXPECT_EQ(none.car.shortcuts, 0);
+  }
+  // Most of these open scenarios must convert, or the checks above tested nothing.
+  EXPECT_GE(found, 8);
+  EXPECT_GE(shortened, 1);
+}
+
+// One robot in an empty 10 x 10 room: the whole path is one curve.
+std::string room(double sx, double sy, double st, double gx, double gy, double gt,
+                 const std::string& extra = "") {
+  std::ostringstream s;
+  s << "Workspace:\n0 10\n0 10\nObstacles:\n0\nRobot:\n1\nRectangle\n"
+    << ".6 -.3\n.6 .3\n-.3 .3\n-.3 -.3\nStart:\n"
+    << sx << " " << sy << " " << st << "\nGoal:\n"
+    << gx << " " << gy << " " << gt
+    << "\nSettings:\nresolution 0.5\norientations 18\nkinematics carlike\n"
+    << extra;
+  return s.str();
+}
+
+TEST(carlike, an_open_room_takes_the_shortest_curve_from_the_exact_start) {
+  const auto sc = scenario::parse(room(2.1, 2.3, 10, 7.9, 6.7, 95), "room.ws");
+  const auto c = convert(sc, 50, 1);
+  check_car(c, sc);
+  ASSERT_EQ(c.car.pieces.size(), 1u);
+  const auto best = kinematics::shortest(pose_of(sc.starts[0]), pose_of(sc.goals[0]), 1.0);
+  EXPECT_NEAR(c.car.length(), best.length(), 1e-12);
+  EXPECT_EQ(c.car.words(), best.word());
+}
+
+TEST(carlike, the_certifier_needs_every_cell_its_box_meets) {
+  const auto sc = scenario::parse(room(5, 5, 0, 6, 6, 0), "room.ws");
+  auto cs = planning::build_cspace(sc, 0);
+  const auto& g = cs.grid;
+  const double ds = 0.1;
+  // Cell (10, 10, 0) is centred at (5.25, 5.25, 0); block it.
+  const auto cell = [&](index_t i, index_t j, index_t k) {
+    return static_cast<std::size_t>((i * g.ny + j) * g.ntheta + k);
+  };
+  std::fill(cs.occupancy.begin(), cs.occupancy.end(), 0);
+  cs.occupancy[cell(10, 10, 0)] = 1;
+  const planning::cell_certifier cert(cs, 1.0, ds);
+  auto q = [](double x, double y, double t) { return kinematics::pose{{x, y}, t}; };
+  EXPECT_FALSE(cert.certified(q(5.25, 5.25, 0)));
+  // Boxes of half side 0.05: one that stops short of the blocked cell's box and one
+  // that reaches into it, in x and in y.
+  EXPECT_TRUE(cert.certified(q(4.94, 5.25, 0)));
+  EXPECT_FALSE(cert.certified(q(4.96, 5.25, 0)));
+  EXPECT_TRUE(cert.certified(q(5.25, 5.56, 0)));
+  EXPECT_FALSE(cert.certified(q(5.25, 5.54, 0)));
+  // Theta: layer 0 covers [-10, 10] degrees; a heading box of +-0.05 rad (2.9 degrees)
+  // reaches it from 12 degrees but not from 13, and wraps from 359.
+  const double deg = pi / 180;
+  EXPECT_FALSE(cert.certified(q(5.25, 5.25, 12 * deg)));
+  EXPECT_TRUE(cert.certified(q(5.25, 5.25, 13 * deg)));
+  EXPECT_FALSE(cert.certified(q(5.25, 5.25, 2 * pi - 1 * deg)));
+  EXPECT_FALSE(cert.certified(q(5.25, 5.25, -1 * deg)));
+  // Off the grid (half a box past the last cell's box) is not certified.
+  EXPECT_TRUE(cert.certified(q(0.06, 0.06, 1)));
+  EXPECT_FALSE(cert.certified(q(0.04, 3, 1)));
+  EXPECT_FALSE(cert.certified(q(3, 9.97, 1)));
+  // A straight curve over the blocked cell is refused, one beside it accepted.
+  EXPECT_FALSE(cert.certified(kinematics::shortest(q(3, 5.3, 0), q(7, 5.3, 0), 1)));
+  EXPECT_TRUE(cert.certified(kinematics::shortest(q(3, 4.6, 0), q(7, 4.6, 0), 1)));
+}
+
+// A dead-end corridor one robot wide, turning at a right angle: the robot can turn
+// there on the spot, a car of turning radius 3 cannot.
+std::string pocket() {
+  return "Workspace:\n0 10\n0 10\nObstacles:\n2\n"
+         "Rectangle\n0 2.5\n7.5 2.5\n7.5 10\n0 10\n"
+         "Rectangle\n9 0\n10 0\n10 10\n9 10\n"
+         "Robot:\n1\nRectangle\n.4 -.2\n.4 .2\n-.4 .2\n-.4 -.2\n"
+         "Start:\n1.5 1.25 0\nGoal:\n8.25 8.5 90\n"
+         "Settings:\nresolution 0.25\norientations 18\nprotective_layer 0\n"
+         "kinematics carlike\nturning_radius 3\n";
+}
+
+TEST(carlike, a_turn_tighter_than_the_radius_has_no_car_path) {
+  const auto sc = scenario::parse(pocket(), "pocket.ws");
+  const auto c = convert(sc, 10, 1);
+  ASSERT_FALSE(c.holonomic.empty()) << "the holonomic robot must get through";
+  EXPECT_FALSE(c.car.found);
+  EXPECT_TRUE(c.car.pieces.empty());
+  EXPECT_NE(c.car.why.find("no Reeds-Shepp curve"), std::string::npos) << c.car.why;
+}
+
+TEST(carlike, an_exact_start_or_goal_the_cells_do_not_certify_is_refused) {
+  // The start (2, 2) lies on the corner of four cells; block one of them at every
+  // orientation: the start's own snapped cell may be free, its box is not.
+  const auto sc = scenario::parse(room(2, 2, 0, 7, 7, 0), "room.ws");
+  auto cs = planning::build_cspace(sc, 0);
+  const auto& g = cs.grid;
+  for (index_t k = 0; k < g.ntheta; ++k)
+    cs.occupancy[static_cast<std::size_t>((4 * g.ny + 3) * g.ntheta + k)] = 1;
+  planning::carlike_options opt;
+  const std::vector<double> rows = {2, 2, 0, 7, 7, 0};
+  const auto car = planning::to_carlike(cs, rows, pose_of(sc.starts[0]), pose_of(sc.goals[0]), opt);
+  EXPECT_FALSE(car.found);
+  EXPECT_NE(car.why.find("exact start pose"), std::string::npos) << car.why;
+  const auto back =
+      planning::to_carlike(cs, rows, pose_of(sc.goals[0]), pose_of(sc.starts[0]), opt);
+  EXPECT_FALSE(back.found);
+  EXPECT_NE(back.why.find("exact goal pose"), std::string::npos) << back.why;
+  // Unblocked, the same query converts.
+  const auto cs_free = planning::build_cspace(sc, 0);
+  EXPECT_TRUE(
+      planning::to_carlike(cs_free, rows, pose_of(sc.starts[0]), pose_of(sc.goals[0]), opt).found);
+}
+
+} // namespace
