@@ -74,9 +74,12 @@ std::optional<kinematics::curve> shortest_certified(const cell_certifier& cert,
 
 } // namespace
 
-cell_certifier::cell_certifier(const cspace& cs, double radius, double step)
-    : cs_(cs), radius_(radius), step_(step) {
+cell_certifier::cell_certifier(const cspace& cs, std::span<const std::uint8_t> occupancy,
+                               double radius, double step)
+    : cs_(cs), occ_(occupancy), radius_(radius), step_(step) {
   if (!cs.three_d()) throw logic_error("car-like certification needs orientation layers");
+  if (occupancy.size() != static_cast<std::size_t>(cs.grid.nx * cs.grid.ny * cs.grid.ntheta))
+    throw logic_error("car-like certification on an occupancy of the wrong size");
   if (!(radius > 0 && step > 0 && std::isfinite(radius) && std::isfinite(step)))
     throw logic_error("car-like certification needs a radius and a step > 0");
 }
@@ -100,8 +103,7 @@ bool cell_certifier::certified(const kinematics::pose& q) const {
     for (std::int64_t j = j0; j <= j1; ++j)
       for (std::int64_t k = k0; k <= k1; ++k) {
         const std::int64_t kk = ((k % g.ntheta) + g.ntheta) % g.ntheta;
-        if (cs_.occupancy[static_cast<std::size_t>((i * g.ny + j) * g.ntheta + kk)] != 0)
-          return false;
+        if (occ_[static_cast<std::size_t>((i * g.ny + j) * g.ntheta + kk)] != 0) return false;
       }
   return true;
 }
@@ -148,7 +150,8 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
                         const kinematics::pose& start, const kinematics::pose& goal,
                         const carlike_options& options) {
   const double R = options.radius;
-  const cell_certifier cert(cs, R, options.step > 0 ? options.step : default_step(cs, R));
+  const cell_certifier cert(cs, options.certify_protective_layer ? cs.occupancy : cs.box_occupancy,
+                            R, options.step > 0 ? options.step : default_step(cs, R));
   carlike_path out;
   if (!cert.certified(start)) {
     out.why = "the exact start pose " + pose_text(start) +

@@ -96,6 +96,7 @@ cspace build_cspace(const scenario::scenario& sc, std::size_t robot, geometry::c
     for (std::size_t c = 0; c < centre.size(); ++c)
       cs.blocked_by_box_only += cs.occupancy[c] != 0 && centre[c] == 0;
   }
+  cs.box_occupancy = cs.occupancy;
   geometry::add_protective_layer(cs.occupancy, g, st.protective_layer);
 
   cs.start = snap(cs, sc.starts[robot]);

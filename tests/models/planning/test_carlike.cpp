@@ -207,7 +207,7 @@ TEST(carlike, the_certifier_needs_every_cell_its_box_meets) {
   };
   std::fill(cs.occupancy.begin(), cs.occupancy.end(), 0);
   cs.occupancy[cell(10, 10, 0)] = 1;
-  const planning::cell_certifier cert(cs, 1.0, ds);
+  const planning::cell_certifier cert(cs, cs.occupancy, 1.0, ds);
   auto q = [](double x, double y, double t) { return kinematics::pose{{x, y}, t}; };
   EXPECT_FALSE(cert.certified(q(5.25, 5.25, 0)));
   // Boxes of half side 0.05: one that stops short of the blocked cell's box and one
@@ -251,6 +251,12 @@ TEST(carlike, a_turn_tighter_than_the_radius_has_no_car_path) {
   EXPECT_FALSE(c.car.found);
   EXPECT_TRUE(c.car.pieces.empty());
   EXPECT_NE(c.car.why.find("no Reeds-Shepp curve"), std::string::npos) << c.car.why;
+  // Nor when the protective layer is counted as obstacle (here it is 0 anyway).
+  auto strict = c.opt;
+  strict.certify_protective_layer = true;
+  EXPECT_FALSE(
+      planning::to_carlike(c.cs, c.holonomic, pose_of(sc.starts[0]), pose_of(sc.goals[0]), strict)
+          .found);
 }
 
 TEST(carlike, an_exact_start_or_goal_the_cells_do_not_certify_is_refused) {
@@ -260,7 +266,7 @@ TEST(carlike, an_exact_start_or_goal_the_cells_do_not_certify_is_refused) {
   auto cs = planning::build_cspace(sc, 0);
   const auto& g = cs.grid;
   for (index_t k = 0; k < g.ntheta; ++k)
-    cs.occupancy[static_cast<std::size_t>((4 * g.ny + 3) * g.ntheta + k)] = 1;
+    cs.box_occupancy[static_cast<std::size_t>((4 * g.ny + 3) * g.ntheta + k)] = 1;
   planning::carlike_options opt;
   const std::vector<double> rows = {2, 2, 0, 7, 7, 0};
   const auto car = planning::to_carlike(cs, rows, pose_of(sc.starts[0]), pose_of(sc.goals[0]), opt);

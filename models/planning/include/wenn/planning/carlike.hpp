@@ -7,10 +7,11 @@
 //
 // Soundness (docs/PLANNING.md, "Car-like paths"): a curve is accepted only when every
 // sample, taken at most ds apart in arc length, is certified: every cell whose closed box
-// meets [x +- ds/2] x [y +- ds/2] x [theta +- ds/(2R)] is free. Every point of the curve
-// is within ds/2 of arc length of a sample, and along a Reeds-Shepp curve the position
-// moves at most the arc length and the heading at most arc length / R, so every point
-// lies in a free cell's box, which is free for the robot over whole.
+// meets [x +- ds/2] x [y +- ds/2] x [theta +- ds/(2R)] is free (box-tested cells, by
+// default before the protective layer, which is clearance on top of soundness). Every point of the
+// curve is within ds/2 of arc length of a sample, and along a Reeds-Shepp curve the position moves
+// at most the arc length and the heading at most arc length / R, so every point lies in a free
+// cell's box, which is free for the robot over whole.
 #include "wenn/kinematics/reeds_shepp.hpp"
 #include "wenn/planning/holonomic.hpp"
 
@@ -24,8 +25,10 @@ namespace wenn::planning {
 /// The cells of a C-space as a checker of car poses and Reeds-Shepp curves.
 class cell_certifier {
 public:
-  /// `cs` must be 3-D (orientations > 1) and outlive the certifier; `step` is ds.
-  cell_certifier(const cspace& cs, double radius, double step);
+  /// Certifies on `occupancy` (cs.box_occupancy or cs.occupancy, C-order over cs.grid);
+  /// `cs` must be 3-D (orientations > 1), and both must outlive the certifier; `step` is ds.
+  cell_certifier(const cspace& cs, std::span<const std::uint8_t> occupancy, double radius,
+                 double step);
 
   double step() const { return step_; }
   double radius() const { return radius_; }
@@ -38,6 +41,7 @@ public:
 
 private:
   const cspace& cs_;
+  std::span<const std::uint8_t> occ_;
   double radius_, step_;
 };
 
@@ -51,6 +55,11 @@ struct carlike_options {
   double step = 0;               ///< ds; 0 = default_step
   int shortcut_iterations = 200; ///< random shortcut attempts
   std::uint64_t seed = 1;        ///< of the shortcut's generator (std::mt19937_64)
+  /// Certify on cs.occupancy (the protective layer counted as obstacle) rather than on
+  /// cs.box_occupancy. Off by default: the holonomic path runs along the edge of the
+  /// grown free space, and a curve through its configurations needs room beyond that
+  /// edge (docs/PLANNING.md, "Car-like paths"); both are sound.
+  bool certify_protective_layer = false;
 };
 
 struct carlike_path {

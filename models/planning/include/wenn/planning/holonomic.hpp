@@ -28,6 +28,9 @@ struct cspace {
   geometry::cspace_grid grid;
   shape field_shape = shape({1});      ///< [nx, ny] or [nx, ny, ntheta], theta periodic
   std::vector<std::uint8_t> occupancy; ///< 1 = C-obstacle (protective layer included)
+  /// The box test alone, before the protective layer: sound too (PLANNING.md). The
+  /// car-like converter certifies its curves on it, the layer being the room they need.
+  std::vector<std::uint8_t> box_occupancy;
   /// Cells the thesis's centre test alone would have left free that the box test
   /// blocks, before the protective layer: what soundness costs.
   index_t blocked_by_box_only = 0;
