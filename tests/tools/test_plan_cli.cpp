@@ -4,6 +4,7 @@
 // story; sweep and event agree; `wenn verify` passes; no path exits 3 with the field
 // written; bad scenarios exit 2 with one line and no file.
 #include "wenn/engine/run_file.hpp"
+#include "wenn/kinematics/reeds_shepp.hpp"
 #include "wenn/planning/holonomic.hpp"
 
 #include "../models/soundness.hpp"
@@ -256,4 +257,148 @@ TEST_F(plan_cli, bad_scenarios_get_one_line_exit_2_and_no_file) {
   }
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().extension() == ".tmp", false) << e.path();
+}
+
+// --- car-like robots (section 4.6.2) ---------------------------------------------------
+
+namespace {
+
+// A car-like path from the run file (K x 4) against what a car can drive, checked
+// without the cells: curvature at most 1/R, motion along the heading, no collision at
+// the rows and on the arcs and lines between them (exact polygon tests), the exact
+// start and goal at the ends, rows at most half a cell apart. Returns the rows.
+std::vector<double> check_car_file(const fs::path& run, const fs::path& scenario_path) {
+  const run_file_reader rd(run);
+  const auto sc = scenario::read(scenario_path);
+  const auto cs = planning::build_cspace(sc, 0);
+  const double R = sc.settings.turning_radius, pi = std::numbers::pi;
+  const auto rows = rd.read_path("robot_1", "carlike").value();
+  EXPECT_EQ(rows.size() % 4, 0u);
+  const std::size_t K = rows.size() / 4;
+  EXPECT_GE(K, 2u);
+  if (K < 2) return rows;
+  const auto& s = sc.starts[0];
+  const auto& g = sc.goals[0];
+  EXPECT_EQ(rows[0], s.x);
+  EXPECT_EQ(rows[1], s.y);
+  EXPECT_NEAR(std::remainder(rows[2] - s.theta_degrees * pi / 180, 2 * pi), 0, 1e-12);
+  EXPECT_EQ(rows[4 * K - 4], g.x);
+  EXPECT_EQ(rows[4 * K - 3], g.y);
+  EXPECT_NEAR(std::remainder(rows[4 * K - 2] - g.theta_degrees * pi / 180, 2 * pi), 0, 1e-9);
+  const geometry::exact_collision_checker exact(cs.workspace, cs.robot);
+  for (std::size_t k = 0; k < K; ++k) {
+    const double* a = &rows[4 * k];
+    EXPECT_FALSE(exact.in_collision(a[0], a[1], a[2])) << "row " << k;
+    EXPECT_TRUE(a[3] == 1 || a[3] == -1) << "row " << k;
+    if (k + 1 == K) break;
+    const double* b = a + 4;
+    const double dx = b[0] - a[0], dy = b[1] - a[1], chord = std::hypot(dx, dy);
+    const double turn = std::remainder(b[2] - a[2], 2 * pi);
+    EXPECT_LE(chord, 0.5 * sc.settings.resolution + 1e-12) << "rows " << k;
+    // An arc of radius R has chord 2 R sin(turn / 2); a sharper turn, or one with no
+    // chord (on the spot), is more than the car can do.
+    EXPECT_LE(2 * std::sin(std::abs(turn) / 2), chord / R * (1 + 1e-9) + 1e-12) << "row " << k;
+    EXPECT_GT(chord, 0) << "row " << k << ": a repeated row";
+    if (chord <= 0) continue;
+    // The chord of an arc or a line runs at the mean heading: no sideways motion.
+    const double mid = a[2] + turn / 2;
+    EXPECT_LE(std::abs(std::cos(mid) * dy - std::sin(mid) * dx), 1e-9) << "row " << k;
+    EXPECT_GT(a[3] * (std::cos(mid) * dx + std::sin(mid) * dy), 0) << "row " << k;
+    // Between the rows: the arc (or line) itself at four inner points.
+    const kinematics::pose qa{Eigen::Vector2d(a[0], a[1]), a[2]};
+    const bool arc = std::abs(turn) > 1e-12;
+    const double len = arc ? R * std::abs(turn) : chord;
+    const auto steer = !arc              ? kinematics::steer::straight
+                       : turn * a[3] > 0 ? kinematics::steer::left
+                                         : kinematics::steer::right;
+    const auto end = kinematics::advance(qa, steer, a[3] * len, R);
+    EXPECT_LT((end.position - Eigen::Vector2d(b[0], b[1])).norm(), 1e-6) << "row " << k;
+    for (int i = 1; i <= 4; ++i) {
+      const auto q = kinematics::advance(qa, steer, a[3] * len * i / 5.0, R);
+      EXPECT_FALSE(exact.in_collision(q.position.x(), q.position.y(), q.theta))
+          << "between rows " << k << " and " << k + 1;
+    }
+  }
+  return rows;
+}
+
+} // namespace
+
+TEST_F(plan_cli, case4_drives_the_car_from_start_to_goal) {
+  const fs::path run = dir / "case4.h5";
+  const auto r = wenn("plan " + case_file(4).string() + " --out " + run.string());
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  for (const char* part : {"before shortcutting", "reversals", "pieces", "words"})
+    EXPECT_NE(r.out.find(part), std::string::npos) << part << "\n" << r.out;
+  // Lengths before and after shortcutting, as printed: never longer after.
+  const auto at = r.out.find("world units before shortcutting");
+  ASSERT_NE(at, std::string::npos);
+  const double before = std::stod(r.out.substr(r.out.rfind(' ', at - 2) + 1));
+  const auto after_at = r.out.find(" world units, ", at + 10);
+  const double after = std::stod(r.out.substr(r.out.rfind(' ', after_at - 1) + 1));
+  EXPECT_LE(after, before);
+  EXPECT_GT(after, 0);
+  check_plan_file(run, case_file(4)); // the holonomic path under it, as for cases 1-3
+  const auto rows = check_car_file(run, case_file(4));
+  // Section 5.2.2: left of obstacle 3 while below its top (x < 7 while y < 11), through
+  // the channel between obstacles 1 and 2, and a right turn at the end.
+  bool in_channel = false;
+  for (std::size_t k = 0; k < rows.size() / 4; ++k) {
+    const double x = rows[4 * k], y = rows[4 * k + 1];
+    if (y < 11) {
+      EXPECT_LT(x, 7) << k;
+    }
+    in_channel = in_channel || (x > 10.45 && x < 14.05 && y > 16 && y < 20);
+  }
+  EXPECT_TRUE(in_channel);
+  // The same seed, the same path.
+  const fs::path again = dir / "case4_again.h5";
+  ASSERT_EQ(wenn("plan " + case_file(4).string() + " --mode event --out " + again.string()).code,
+            0);
+  EXPECT_EQ(run_file_reader(again).read_path("robot_1", "carlike").value(), rows);
+  const auto v = wenn("verify " + run.string());
+  EXPECT_EQ(v.code, 0) << v.out << v.err;
+}
+
+TEST_F(plan_cli, a_car_that_cannot_turn_in_the_pocket_exits_3) {
+  // A corridor two robots wide turning at a right angle: the robot turns there on the
+  // spot, a car of turning radius 3 cannot.
+  const std::string pocket = "Workspace:\n0 10\n0 10\nObstacles:\n2\n"
+                             "Rectangle\n0 2.5\n7.5 2.5\n7.5 10\n0 10\n"
+                             "Rectangle\n9.5 0\n10 0\n10 10\n9.5 10\n"
+                             "Robot:\n1\nRectangle\n.4 -.2\n.4 .2\n-.4 .2\n-.4 -.2\n"
+                             "Start:\n1.5 1.25 0\nGoal:\n8.5 8.5 90\n"
+                             "Settings:\nresolution 0.25\norientations 18\nprotective_layer 1\n"
+                             "kinematics carlike\nturning_radius 3\n";
+  write("in_pocket.ws", pocket);
+  const auto r =
+      wenn("plan " + (dir / "in_pocket.ws").string() + " --out " + (dir / "pocket.h5").string());
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("car    none (turning radius 3): no Reeds-Shepp curve"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  const run_file_reader rd(dir / "pocket.h5");
+  EXPECT_TRUE(rd.read_path("robot_1", "holonomic").has_value());
+  EXPECT_FALSE(rd.read_path("robot_1", "carlike").has_value());
+  // The same pocket with a car that turns tightly enough.
+  std::string tight = pocket;
+  tight.replace(tight.find("turning_radius 3"), 16, "turning_radius 0.3");
+  write("in_tight.ws", tight);
+  const auto t =
+      wenn("plan " + (dir / "in_tight.ws").string() + " --out " + (dir / "tight.h5").string());
+  ASSERT_EQ(t.code, 0) << t.out << t.err;
+  check_car_file(dir / "tight.h5", dir / "in_tight.ws");
+}
+
+TEST_F(plan_cli, a_car_with_a_fixed_orientation_is_bad_input) {
+  std::string text = wenn::testing::slurp(case_file(4));
+  text.replace(text.find("orientations 18"), 15, "orientations 1");
+  write("in_fixed_car.ws", text);
+  const auto r =
+      wenn("plan " + (dir / "in_fixed_car.ws").string() + " --out " + (dir / "o.h5").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("in_fixed_car.ws:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a car must turn"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o.h5"));
 }

@@ -232,15 +232,15 @@ TEST(carlike, the_certifier_needs_every_cell_its_box_meets) {
   EXPECT_TRUE(cert.certified(kinematics::shortest(q(3, 4.6, 0), q(7, 4.6, 0), 1)));
 }
 
-// A dead-end corridor one robot wide, turning at a right angle: the robot can turn
+// A corridor two robots wide, turning at a right angle: the robot can turn
 // there on the spot, a car of turning radius 3 cannot.
 std::string pocket() {
   return "Workspace:\n0 10\n0 10\nObstacles:\n2\n"
          "Rectangle\n0 2.5\n7.5 2.5\n7.5 10\n0 10\n"
-         "Rectangle\n9 0\n10 0\n10 10\n9 10\n"
+         "Rectangle\n9.5 0\n10 0\n10 10\n9.5 10\n"
          "Robot:\n1\nRectangle\n.4 -.2\n.4 .2\n-.4 .2\n-.4 -.2\n"
-         "Start:\n1.5 1.25 0\nGoal:\n8.25 8.5 90\n"
-         "Settings:\nresolution 0.25\norientations 18\nprotective_layer 0\n"
+         "Start:\n1.5 1.25 0\nGoal:\n8.5 8.5 90\n"
+         "Settings:\nresolution 0.25\norientations 18\nprotective_layer 1\n"
          "kinematics carlike\nturning_radius 3\n";
 }
 
@@ -251,7 +251,12 @@ TEST(carlike, a_turn_tighter_than_the_radius_has_no_car_path) {
   EXPECT_FALSE(c.car.found);
   EXPECT_TRUE(c.car.pieces.empty());
   EXPECT_NE(c.car.why.find("no Reeds-Shepp curve"), std::string::npos) << c.car.why;
-  // Nor when the protective layer is counted as obstacle (here it is 0 anyway).
+  // A car that turns tightly enough gets through.
+  auto tight_text = pocket();
+  tight_text.replace(tight_text.find("turning_radius 3"), 16, "turning_radius 0.3");
+  const auto tight_sc = scenario::parse(tight_text, "tight.ws");
+  check_car(convert(tight_sc, 10, 1), tight_sc);
+  // Nor when the protective layer is counted as obstacle, the stricter test.
   auto strict = c.opt;
   strict.certify_protective_layer = true;
   EXPECT_FALSE(
