@@ -375,6 +375,49 @@ class ViewerTest(unittest.TestCase):
                 for name in want:
                     self.assert_png_not_blank(os.path.join(out, name))
 
+    def plan_car(self, name, scenario_path):
+        run = os.path.join(self.tmp, f"{name}.h5")
+        out = os.path.join(self.tmp, f"fig{name}")
+        p = subprocess.run([WENN, "plan", scenario_path, "--out", run, "--figures", out],
+                           capture_output=True, text=True, timeout=300)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        return run, out, p
+
+    def test_figures_of_case_4_the_car(self):
+        """Figure 5.7 from the run file: carlike.png, its reversals those of the file."""
+        run, out, p = self.plan_car("case4", os.path.join(SOURCE, "scenarios", "case4.ws"))
+        for name in ("workspace.png", "cspace_stack.png", "path.png", "carlike.png"):
+            self.assert_png_not_blank(os.path.join(out, name))
+        with h5py.File(run, "r") as f:
+            car = f["paths/robot_1/carlike"]
+            self.assertEqual(car.shape[1], 4)
+            words = car.attrs["words"]
+            words = words.decode() if isinstance(words, bytes) else str(words)
+            self.assertEqual(len(words.split(" | ")), int(car.attrs["pieces"]))
+            d = car[:, 3]
+        self.assertTrue(set(np.unique(d)) <= {-1.0, 1.0})
+        cusps = int((d[1:] != d[:-1]).sum())
+        self.assertIn(f"carlike.png ({cusps} reversal", p.stdout)
+        gif = os.path.join(self.tmp, "case4.gif")
+        a, _ = run_viewer("animate", run, "--out", gif, "--max-frames", "8")
+        self.assert_ok(a)
+        self.assert_gif(gif)
+
+    def test_figures_mark_the_reversals(self):
+        """A sideways shift in an open room needs reversals; the figure marks each one."""
+        scenario = os.path.join(self.tmp, "shift.ws")
+        with open(scenario, "w") as f:
+            f.write("Workspace:\n0 10\n0 10\nObstacles:\n0\nRobot:\n1\nRectangle\n"
+                    ".6 -.3\n.6 .3\n-.3 .3\n-.3 -.3\nStart:\n5 5 0\nGoal:\n5 6.5 0\n"
+                    "Settings:\nresolution 0.5\norientations 18\nkinematics carlike\n")
+        run, out, p = self.plan_car("shift", scenario)
+        with h5py.File(run, "r") as f:
+            d = f["paths/robot_1/carlike"][:, 3]
+        cusps = int((d[1:] != d[:-1]).sum())
+        self.assertGreaterEqual(cusps, 1)
+        self.assertIn(f"carlike.png ({cusps} reversal", p.stdout)
+        self.assert_png_not_blank(os.path.join(out, "carlike.png"))
+
     # --- animation -------------------------------------------------------------------
 
     def assert_gif(self, path, min_frames=2):

@@ -7,6 +7,7 @@
       cspace_stack.png  3-D fields: the C-obstacles stacked over theta    (Figure 5.5)
       field.png       the potential field (equilibrium activation)
       path.png        the path(s) with robot footprints and headings   (Figures 5.2/5.4/5.6)
+      carlike.png     a car-like path: footprints, forward/reverse, reversals (Figure 5.7)
   wenn_view.py animate RUN.h5 --out FILE.gif [--field NAME] [--every N] [--max-frames 200]
       the wavefront expanding, one frame per N cycles
   wenn_view.py dynamics RUN.h5 [RUN2.h5 ...] --out FILE.png [--labels a,b]
@@ -109,6 +110,9 @@ def cmd_figures(a):
         print(f"note: no /paths/{a.robot}/holonomic in the file: path.png skipped")
     else:
         emit("path.png", figures.path_figure)
+    if "carlike" in view.paths and sc is not None and sc.workspace is not None:
+        out, cusps = figures.carlike_figure(view, os.path.join(folder, "carlike.png"))
+        print(f"wrote {out} ({cusps} reversal{'s' if cusps != 1 else ''} marked)")
     return 0
 
 

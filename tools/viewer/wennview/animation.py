@@ -68,6 +68,7 @@ def animate(run, field, robot, out, every=None, max_frames=200, scenario=None):
     images = []
     dynamic = []  # what changes from frame to frame, redrawn over a saved background
     hol = run.paths.get(robot, {}).get("holonomic")
+    car = run.paths.get(robot, {}).get("carlike")
     no_scenario = run.scenario_text is None
 
     def take(a, s):
@@ -81,6 +82,11 @@ def animate(run, field, robot, out, every=None, max_frames=200, scenario=None):
         over = []
         if hol is not None and len(hol):
             over += ax.plot(hol[:, 0], hol[:, 1], "-", color="#ff2fd0",
+                            linewidth=1.6 if s is None else 1.0,
+                            path_effects=[draw.pe.withStroke(linewidth=2.6 if s is None else 1.8,
+                                                             foreground="black")])
+        if car is not None and len(car):
+            over += ax.plot(car[:, 0], car[:, 1], "-", color=draw.CARLIKE_COLOUR,
                             linewidth=1.6 if s is None else 1.0,
                             path_effects=[draw.pe.withStroke(linewidth=2.6 if s is None else 1.8,
                                                              foreground="black")])
@@ -117,7 +123,8 @@ def animate(run, field, robot, out, every=None, max_frames=200, scenario=None):
     title = fig.text(0.5, 1 - 0.2 / fig_h, "", ha="center", va="top", fontsize=11,
                      animated=True)
     fig.text(0.01, 0.08 / fig_h, "white: the current wavefront   grey: not yet active   "
-             "black: obstacle" + ("   magenta: path" if hol is not None else ""),
+             "black: obstacle" + ("   magenta: path" if hol is not None else "")
+             + ("   orange: car-like path" if car is not None else ""),
              fontsize=7, color="#333333", va="bottom")
     fig.canvas.draw()
     background = fig.canvas.copy_from_bbox(fig.bbox)

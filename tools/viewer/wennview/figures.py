@@ -496,3 +496,69 @@ def path_figure(view, out):
     fig.tight_layout()
     draw.save(fig, out)
     return out
+
+
+# --- Figure 5.7 ------------------------------------------------------------------------
+
+def reversal_indices(directions):
+    """Rows where the direction of travel changes: the cusps of a car-like path."""
+    d = np.asarray(directions)
+    return [int(k) for k in np.nonzero(d[1:] != d[:-1])[0] + 1]
+
+
+def carlike_figure(view, out):
+    """The car's footprints along its Reeds-Shepp path, reversals marked (Figure 5.7).
+    Returns (out, number of reversals marked)."""
+    sc = view.sc
+    car = view.paths["carlike"]
+    dirs = view.run.directions.get(view.robot, {}).get("carlike")
+    if dirs is None:
+        dirs = np.ones(len(car))
+    attrs = view.run.path_attrs.get(view.robot, {}).get("carlike", {})
+    fig, ax = draw.new_figure(view.figsize())
+    draw.draw_workspace(ax, sc)
+    draw.draw_obstacles(ax, sc, filled=True, numbers=True)
+    verts = view.robot_vertices
+    arrow_len = max(0.5, 0.6 * draw.robot_length(verts or [(0, 0)]))
+    handles = []
+    hol = view.paths.get("holonomic")
+    if hol is not None and len(hol):
+        handles += ax.plot(hol[:, 0], hol[:, 1], ":", color="#777777", linewidth=1.2, zorder=3,
+                           label="holonomic path it was made from")
+    for n, i in enumerate(_pose_indices(car, verts, view.field.cell_size[0])):
+        draw.draw_pose(ax, verts, *car[i], draw.CARLIKE_COLOUR, fill_alpha=0.08, lw=0.9,
+                       arrow=True, arrow_len=arrow_len, zorder=4)
+    # Forward stretches solid, reverse ones dashed: a run of rows per direction, each
+    # including the row where the next run starts.
+    starts = [0] + reversal_indices(dirs) + [len(car) - 1]
+    seen = set()
+    for a, b in zip(starts[:-1], starts[1:]):
+        forward = dirs[a] > 0
+        label = None if forward in seen else ("forward" if forward else "reverse")
+        seen.add(forward)
+        line = ax.plot(car[a:b + 1, 0], car[a:b + 1, 1], "-" if forward else "--",
+                       color=draw.CARLIKE_COLOUR if forward else "#5e3c99", linewidth=2.0,
+                       zorder=5, label=label)
+        if label:
+            handles += line
+    cusps = reversal_indices(dirs)
+    if cusps:
+        handles += ax.plot(car[cusps, 0], car[cusps, 1], "X", color="#d7191c", markersize=10,
+                           markeredgecolor="black", zorder=7,
+                           label=f"reversal ({len(cusps)})")
+    handles.append(MplPolygon([[0, 0]], facecolor=(0, 0, 0, 0), edgecolor=draw.CARLIKE_COLOUR,
+                              label="car footprint"))
+    sp, gp = view.start_pose(), view.goal_pose()
+    handles += draw.start_goal_markers(ax, sp[:2] if sp else None, gp[:2] if gp else None)
+    draw.legend_below(ax, handles, ncol=3)
+    draw.workspace_axes(ax, sc)
+    length = np.hypot(np.diff(car[:, 0]), np.diff(car[:, 1])).sum()
+    radius = attrs.get("turning_radius")
+    what = f"turning radius {float(radius):g}, " if radius else ""
+    pieces = attrs.get("pieces")
+    what += f"{pieces} Reeds-Shepp pieces, " if pieces else ""
+    _title(ax, fig, view, f"Car-like path of {view.robot} ({what}length {length:.1f}, "
+                          f"{len(cusps)} reversal{'s' if len(cusps) != 1 else ''})")
+    fig.tight_layout()
+    draw.save(fig, out)
+    return out, len(cusps)

@@ -96,6 +96,9 @@ class RunFile:
     fields: dict = field(default_factory=dict)      # name -> Field, file order
     scenario_text: str = None
     paths: dict = field(default_factory=dict)       # robot -> {kind: float64[K,3]}
+    # robot -> {kind: float64[K]}: the direction of travel (+1/-1), for K x 4 paths
+    directions: dict = field(default_factory=dict)
+    path_attrs: dict = field(default_factory=dict)  # robot -> {kind: {name: text}}
 
     def field_names(self):
         return list(self.fields)
@@ -210,15 +213,21 @@ def read(path):
                 rf.scenario_text = _text(f["scenario"][()])
             if "paths" in f:
                 for robot in f["paths"]:
-                    kinds = {}
+                    kinds, dirs, attrs = {}, {}, {}
                     for kind in f["paths"][robot]:
-                        a = np.asarray(f["paths"][robot][kind][...], dtype=float)
+                        ds = f["paths"][robot][kind]
+                        a = np.asarray(ds[...], dtype=float)
+                        attrs[kind] = {k: _text(v) for k, v in ds.attrs.items()}
                         if a.ndim != 2 or a.shape[1] < 2:
                             raise RunFileError(f"/paths/{robot}/{kind}: expected K x 3 rows")
                         if a.shape[1] == 2:
                             a = np.column_stack([a, np.zeros(len(a))])
+                        if a.shape[1] >= 4:  # a car-like path: x, y, theta, direction
+                            dirs[kind] = a[:, 3]
                         kinds[kind] = a[:, :3]
                     rf.paths[robot] = kinds
+                    rf.directions[robot] = dirs
+                    rf.path_attrs[robot] = attrs
         except (KeyError, OSError, TypeError) as e:
             raise RunFileError(f"damaged run file ({e})")
     return rf
