@@ -21,3 +21,8 @@ if(WENN_WITH_OMPL)
   target_link_libraries(bench_reeds_shepp PRIVATE ${WENN_OMPL_LIBRARY})
   target_compile_definitions(bench_reeds_shepp PRIVATE WENN_HAVE_OMPL)
 endif()
+
+# The car-like converter on case 4 (bench/README.md).
+add_executable(bench_carlike bench_carlike.cpp)
+target_link_libraries(bench_carlike PRIVATE wenn_planning wenn_warnings benchmark::benchmark)
+target_compile_definitions(bench_carlike PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
