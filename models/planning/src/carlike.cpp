@@ -262,20 +262,19 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
 
 std::vector<double> sample_rows(const carlike_path& path, double step) {
   std::vector<double> rows;
-  for (std::size_t i = 0; i < path.pieces.size(); ++i) {
-    const bool last_piece = i + 1 == path.pieces.size();
-    const auto& c = path.pieces[i];
-    if (c.length() <= 0 && !(last_piece && rows.empty())) continue;
-    const auto pts = kinematics::sample(c, step);
-    // A joint is the next piece's first sample, with that piece's direction of travel.
-    const std::size_t n = last_piece ? pts.size() : pts.size() - 1;
-    for (std::size_t k = 0; k < n; ++k) {
-      rows.push_back(pts[k].q.position.x());
-      rows.push_back(pts[k].q.position.y());
-      rows.push_back(wrap_2pi(pts[k].q.theta));
-      rows.push_back(pts[k].direction);
+  for (const auto& c : path.pieces)
+    for (const auto& p : kinematics::sample(c, step)) {
+      const double x = p.q.position.x(), y = p.q.position.y(), t = wrap_2pi(p.q.theta);
+      const std::size_t n = rows.size();
+      // A joint, or a piece of no length, repeats the last row: keep one row, with the
+      // direction of travel onwards.
+      if (n >= 4 && std::abs(rows[n - 4] - x) < 1e-12 && std::abs(rows[n - 3] - y) < 1e-12 &&
+          std::abs(std::remainder(rows[n - 2] - t, two_pi)) < 1e-9) {
+        rows[n - 1] = p.direction;
+        continue;
+      }
+      rows.insert(rows.end(), {x, y, t, static_cast<double>(p.direction)});
     }
-  }
   return rows;
 }
 
