@@ -80,8 +80,9 @@ struct carlike_path {
 
 /// The car-like path from the exact `start` to the exact `goal` along the holonomic path
 /// `rows` (K x 3, as to_world; its first and last rows are replaced by start and goal):
-/// the whole path as one shortest curve, split at the configuration halving its length
-/// while a piece is not certified; then `shortcut_iterations` random shortcuts.
+/// the whole path as one shortest curve (or, when that one is not certified, the shortest
+/// certified candidate of the 48 words), split at the configuration halving its length
+/// while a piece has none; then `shortcut_iterations` random shortcuts.
 /// Not found (with `why`) when start or goal is not certified, or a single holonomic step
 /// has no certified curve.
 carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
