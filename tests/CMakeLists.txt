@@ -50,5 +50,6 @@ if(WENN_WITH_OMPL)
 endif()
 find_package(nlohmann_json REQUIRED)
 wenn_cli_test(test_rs_cli tools/test_rs_cli.cpp wenn_kinematics nlohmann_json::nlohmann_json)
+wenn_test(test_carlike models/planning/test_carlike.cpp wenn_planning)
 
 add_subdirectory(fuzz)

@@ -240,6 +240,9 @@ command add_rs(CLI::App& app, const std::string&) {
   // The six numbers are taken as extras, not a positional option: CLI11 reads "-.5" as
   // an unknown option, not as a positional value.
   sub->allow_extras();
+  // Extras stay here rather than falling through to `wenn`, which would refuse them
+  // (so -v goes before `rs`: `wenn -v rs ...`).
+  sub->fallthrough(false);
   sub->footer("Positionals: X0 Y0 TH0 X1 Y1 TH1 (degrees); none: one query per line of "
               "standard input.");
   sub->add_option("--radius", args->radius, "turning radius, > 0")->required();
