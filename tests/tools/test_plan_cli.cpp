@@ -459,3 +459,26 @@ TEST_F(plan_cli, a_car_with_a_fixed_orientation_is_bad_input) {
   EXPECT_NE(r.err.find("a car must turn"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "o.h5"));
 }
+
+// The planner's phases are logged at info: silent by default, on stderr with -v, the
+// summary on stdout unchanged.
+TEST_F(plan_cli, minus_v_logs_the_planner_phases) {
+  const std::string args = "plan " + case_file(1).string() + " --out " + (dir / "r.h5").string();
+  const auto quiet = wenn(args);
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  const auto verbose = wenn(args + " -v");
+  ASSERT_EQ(verbose.code, 0) << verbose.err;
+  for (const char* phase : {"plan: robot_1: building the C-space", "simulating the field",
+                            "plan: robot_1: field done", "descending"})
+    EXPECT_NE(verbose.err.find(phase), std::string::npos) << phase << "\n" << verbose.err;
+  // Only the timings differ between the two summaries.
+  auto without_times = [](std::string s) {
+    std::string out;
+    std::istringstream in(s);
+    for (std::string l; std::getline(in, l);)
+      if (l.find(" s") == std::string::npos) out += l + "\n";
+    return out;
+  };
+  EXPECT_EQ(without_times(verbose.out), without_times(quiet.out));
+}

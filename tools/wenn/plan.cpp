@@ -11,6 +11,8 @@
 #include "wenn/planning/holonomic.hpp"
 #include "wenn/sapf/setup.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -164,8 +166,11 @@ int plan(const plan_args& a, const std::string& command_line) {
   for (std::size_t r = 0; r < sc.robots.size(); ++r) {
     const std::string robot = "robot_" + std::to_string(r + 1);
     const auto t0 = std::chrono::steady_clock::now();
+    spdlog::info("plan: {}: building the C-space", robot);
     const planning::cspace cs = planning::build_cspace(sc, r);
     const auto t1 = std::chrono::steady_clock::now();
+    spdlog::info("plan: {}: C-space {} cells in {:.3f} s; simulating the field", robot,
+                 cs.occupancy.size(), std::chrono::duration<double>(t1 - t0).count());
 
     sapf::sapf_field f(cs.field_shape, cs.neighbourhood);
     sapf::map_cspace(f, cs.occupancy, cs.goal.cell);
@@ -224,6 +229,7 @@ int plan(const plan_args& a, const std::string& command_line) {
       ++failures;
       continue;
     }
+    spdlog::info("plan: {}: field done, {} wavefronts; descending", robot, res.wavefronts);
     const auto cells =
         planning::descend(cs.field_shape, f.activation(), cs.start.cell, cs.neighbourhood);
     const auto rows = planning::to_world(cs, cells);
@@ -231,7 +237,10 @@ int plan(const plan_args& a, const std::string& command_line) {
                       {{"motion", std::string(planning::holonomic_motion)}});
     std::printf("  path   %zu configurations, %zu steps, %.4g world units\n", cells.size(),
                 cells.size() - 1, planning::path_length(rows));
-    if (sc.settings.kinematics == "carlike" && !plan_carlike(writer, sc, r, cs, rows)) ++failures;
+    if (sc.settings.kinematics == "carlike") {
+      spdlog::info("plan: {}: converting to a car-like path", robot);
+      if (!plan_carlike(writer, sc, r, cs, rows)) ++failures;
+    }
   }
   writer.commit();
   std::printf("  run file %s (%.3f s in all)\n", a.out.c_str(),
