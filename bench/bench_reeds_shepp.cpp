@@ -50,19 +50,25 @@ void BM_wenn_shortest(benchmark::State& state) {
 BENCHMARK(BM_wenn_shortest);
 
 #ifdef WENN_HAVE_OMPL
-// The length alone is what OMPL's reedsShepp returns (lengths and types, no poses), so
-// this also times our curve without its knots' poses: shortest() minus the curve.
-void BM_ompl_reeds_shepp(benchmark::State& state) {
-  using ompl::base::SE2StateSpace;
-  const auto& p = poses();
-  ompl::base::ReedsSheppStateSpace space(radius);
+// The poses as OMPL states of `space`, allocated by it.
+std::vector<ompl::base::State*> ompl_states(ompl::base::ReedsSheppStateSpace& space,
+                                            const std::vector<ks::pose>& p) {
   std::vector<ompl::base::State*> s;
   for (const auto& q : p) {
-    auto* st = space.allocState()->as<SE2StateSpace::StateType>();
+    auto* st = space.allocState()->as<ompl::base::SE2StateSpace::StateType>();
     st->setXY(q.position.x(), q.position.y());
     st->setYaw(q.theta);
     s.push_back(st);
   }
+  return s;
+}
+
+// The length alone is what OMPL's reedsShepp returns (lengths and types, no poses), so
+// this also times our curve without its knots' poses: shortest() minus the curve.
+void BM_ompl_reeds_shepp(benchmark::State& state) {
+  const auto& p = poses();
+  ompl::base::ReedsSheppStateSpace space(radius);
+  std::vector<ompl::base::State*> s = ompl_states(space, p);
   std::size_t i = 0;
   double sum = 0;
   for (auto _ : state) {
@@ -80,17 +86,10 @@ BENCHMARK(BM_ompl_reeds_shepp);
 // one times all 4096 queries of each side back to back in every iteration, the order
 // reversed on every other one, and reports each side's time per query and their ratio.
 void BM_paired(benchmark::State& state) {
-  using ompl::base::SE2StateSpace;
   using clock = std::chrono::steady_clock;
   const auto& p = poses();
   ompl::base::ReedsSheppStateSpace space(radius);
-  std::vector<ompl::base::State*> s;
-  for (const auto& q : p) {
-    auto* st = space.allocState()->as<SE2StateSpace::StateType>();
-    st->setXY(q.position.x(), q.position.y());
-    st->setYaw(q.theta);
-    s.push_back(st);
-  }
+  std::vector<ompl::base::State*> s = ompl_states(space, p);
   const std::size_t n = p.size() / 2;
   double ours = 0, theirs = 0, sum = 0;
   bool flip = false;

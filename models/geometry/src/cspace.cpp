@@ -109,9 +109,6 @@ void rasterise_centres(const workspace& ws, const polygon& robot_local,
                        const std::vector<polygon>& obstacle_pieces, const cspace_grid& g,
                        std::vector<std::uint8_t>& occ) {
   const auto nx = g.nx, ny = g.ny, nt = g.ntheta;
-  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
-    return static_cast<std::size_t>((i * ny + j) * nt + k);
-  };
   for (std::int64_t k = 0; k < nt; ++k) {
     const double theta = g.theta0 + static_cast<double>(k) * g.dtheta;
     // The border: written as x + min_x(R r) <= xmin over the very vertices and rotation
@@ -123,7 +120,7 @@ void rasterise_centres(const workspace& ws, const polygon& robot_local,
       const bool out_x = x + ext.xmin <= ws.xmin || x + ext.xmax >= ws.xmax;
       for (std::int64_t j = 0; j < ny; ++j) {
         const double y = g.y0 + static_cast<double>(j) * g.cell;
-        if (out_x || y + ext.ymin <= ws.ymin || y + ext.ymax >= ws.ymax) occ[at(i, j, k)] = 1;
+        if (out_x || y + ext.ymin <= ws.ymin || y + ext.ymax >= ws.ymax) occ[g.index(i, j, k)] = 1;
       }
     }
     for (const polygon& rp : robot_pieces) {
@@ -134,7 +131,7 @@ void rasterise_centres(const workspace& ws, const polygon& robot_local,
         const auto [j0, j1] = index_range(b.ymin, b.ymax, g.y0, g.cell, ny);
         for (std::int64_t i = i0; i <= i1; ++i) {
           for (std::int64_t j = j0; j <= j1; ++j) {
-            std::uint8_t& cell = occ[at(i, j, k)];
+            std::uint8_t& cell = occ[g.index(i, j, k)];
             const point centre(g.x0 + static_cast<double>(i) * g.cell,
                                g.y0 + static_cast<double>(j) * g.cell);
             if (cell == 0 && bg::covered_by(centre, cob)) cell = 1;
@@ -151,9 +148,6 @@ void rasterise_boxes(const workspace& ws, const polygon& robot_local,
                      const std::vector<polygon>& obstacle_pieces, const cspace_grid& g,
                      std::vector<std::uint8_t>& occ) {
   const auto nx = g.nx, ny = g.ny, nt = g.ntheta;
-  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
-    return static_cast<std::size_t>((i * ny + j) * nt + k);
-  };
   const double h = g.half_cell(), d = g.half_turn();
   // Rounding slack, relative to the largest coordinate in play: computed boundaries
   // may be off by a few ulps, and slack only ever blocks more.
@@ -179,7 +173,7 @@ void rasterise_boxes(const workspace& ws, const polygon& robot_local,
       for (std::int64_t j = 0; j < ny; ++j) {
         const double y = g.y0 + static_cast<double>(j) * g.cell;
         if (out_x || y - h + ext.ymin <= ws.ymin + slack || y + h + ext.ymax >= ws.ymax - slack)
-          occ[at(i, j, k)] = 1;
+          occ[g.index(i, j, k)] = 1;
       }
     }
     for (int s = 0; s < cover.sub_angles; ++s) {
@@ -198,7 +192,7 @@ void rasterise_boxes(const workspace& ws, const polygon& robot_local,
             const double jhi =
                 std::min(static_cast<double>(ny - 1), std::floor((yhi - g.y0) / g.cell));
             for (auto j = static_cast<std::int64_t>(jlo); j <= static_cast<std::int64_t>(jhi); ++j)
-              occ[at(i, j, k)] = 1;
+              occ[g.index(i, j, k)] = 1;
           }
         }
       }

@@ -27,6 +27,10 @@ struct cspace_grid {
   /// Half the size of a cell's box on x and y, and on theta (0 when ntheta is 1).
   double half_cell() const { return 0.5 * cell; }
   double half_turn() const { return ntheta > 1 ? 0.5 * dtheta : 0.0; }
+  /// Index of cell (i, j, k) in an occupancy (C-order over [nx][ny][ntheta]).
+  std::size_t index(std::int64_t i, std::int64_t j, std::int64_t k) const {
+    return static_cast<std::size_t>((i * ny + j) * ntheta + k);
+  }
 };
 
 /// How rasterise decides that a cell is blocked.
