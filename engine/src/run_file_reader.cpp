@@ -105,10 +105,13 @@ std::vector<std::string> run_file_reader::field_names() const {
   if (H5Lexists(f, "fields", H5P_DEFAULT) <= 0) return names;
   handle g(H5Gopen2(f, "fields", H5P_DEFAULT), H5Gclose);
   H5G_info_t info;
-  H5Gget_info(g.get(), &info);
+  // A damaged file can fail here; found by fuzzing (a length of -1 became a string of
+  // 2^64 - 1 characters).
+  if (!g || H5Gget_info(g.get(), &info) < 0) impl_->fail("/fields cannot be read (damaged file?)");
   for (hsize_t k = 0; k < info.nlinks; ++k) {
     const ssize_t n =
         H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    if (n < 0) impl_->fail("/fields: a field's name cannot be read (damaged file?)");
     std::string s(static_cast<std::size_t>(n), '\0');
     H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, s.data(), s.size() + 1,
                        H5P_DEFAULT);
