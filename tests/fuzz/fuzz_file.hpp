@@ -13,8 +13,8 @@ namespace wenn::fuzz {
 
 inline std::filesystem::path input_file(const std::uint8_t* data, std::size_t size,
                                         const char* suffix) {
-  const std::filesystem::path p = std::filesystem::temp_directory_path() /
-                                  ("wenn_fuzz_" + std::to_string(getpid()) + suffix);
+  const std::filesystem::path p =
+      std::filesystem::temp_directory_path() / ("wenn_fuzz_" + std::to_string(getpid()) + suffix);
   std::ofstream(p, std::ios::binary | std::ios::trunc)
       .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return p;

@@ -144,8 +144,8 @@ cspace build_cspace(const scenario::scenario& sc, std::size_t robot, geometry::c
     for (const auto& o : cs.workspace.obstacles)
       obstacle_pieces += static_cast<double>(geometry::convex_pieces(o).size());
     const auto cover = geometry::cover_of(cs.robot, g);
-    const double draws = robot_pieces * obstacle_pieces * static_cast<double>(g.ntheta) *
-                         (cover.sub_angles + 1);
+    const double draws =
+        robot_pieces * obstacle_pieces * static_cast<double>(g.ntheta) * (cover.sub_angles + 1);
     if (draws > max_c_obstacle_draws) {
       char buf[320];
       std::snprintf(buf, sizeof buf,

@@ -578,8 +578,8 @@ private:
   }
 
   static constexpr const char* known_keys[] = {
-      "resolution", "orientations", "neighbourhood",       "protective_layer",
-      "turning_radius", "kinematics", "shortcut_iterations", "seed"};
+      "resolution",     "orientations", "neighbourhood",       "protective_layer",
+      "turning_radius", "kinematics",   "shortcut_iterations", "seed"};
 
   // The known key within an edit distance of 2 (or a third of the key's length, if
   // larger) of `key`, the closest first; empty when none is that close.
