@@ -158,4 +158,14 @@ std::optional<std::vector<double>> run_file_reader::read_path(const std::string&
   return impl_->read_dataset<double>(impl_->file.get(), p);
 }
 
+std::optional<std::pair<std::vector<double>, std::vector<std::uint64_t>>>
+run_file_reader::read_array(const std::string& path) const {
+  if (!impl_->exists(impl_->file.get(), path)) return std::nullopt;
+  handle ds(H5Dopen2(impl_->file.get(), path.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!ds) impl_->fail("/" + path + " cannot be opened");
+  std::vector<std::uint64_t> dims;
+  for (auto d : h5::field_checks::extent(ds.get())) dims.push_back(d);
+  return std::make_pair(impl_->read_dataset<double>(impl_->file.get(), path), dims);
+}
+
 } // namespace wenn

@@ -487,6 +487,26 @@ void run_file_writer::write_path(const std::string& robot, const std::string& ki
   });
 }
 
+void run_file_writer::write_array(const std::string& path, std::span<const double> values,
+                                  std::vector<std::uint64_t> dims,
+                                  std::vector<std::pair<std::string, std::string>> text_attributes,
+                                  std::vector<std::pair<std::string, double>> number_attributes) {
+  impl_->worker.rethrow_if_failed();
+  std::uint64_t total = 1;
+  for (auto d : dims) total *= d;
+  if (dims.empty() || total != values.size())
+    throw logic_error("array values do not fill the extents given");
+  impl* w = impl_.get();
+  w->worker.submit([w, path, v = std::vector<double>(values.begin(), values.end()),
+                    hd = std::vector<hsize_t>(dims.begin(), dims.end()),
+                    texts = std::move(text_attributes),
+                    numbers = std::move(number_attributes)](std::byte*) {
+    handle d = dataset<double>(w->file.get(), path.c_str(), hd, v.data());
+    for (const auto& [name, value] : texts) attr_string(d.get(), name.c_str(), value);
+    for (const auto& [name, value] : numbers) attr_scalar(d.get(), name.c_str(), value);
+  });
+}
+
 void run_file_writer::commit() {
   if (!impl_->worker.running()) throw logic_error("run file writer already closed");
   for (const auto& f : impl_->fields)

@@ -3,6 +3,7 @@
 // field and path written to the run file; for car-like robots also the Reeds-Shepp path
 // of section 4.6.2.
 #include "commands.hpp"
+#include "coordinate.hpp"
 #include "memory.hpp"
 #include "progress.hpp"
 
@@ -106,8 +107,8 @@ kinematics::pose pose_of(const scenario::pose& p) {
 }
 
 // Section 4.6.2: the holonomic path made drivable by Reeds-Shepp curves, then shortened.
-// False (after saying why) when no certified car-like path was found.
-bool plan_carlike(run_file_writer& writer, const scenario::scenario& sc, std::size_t r,
+// Nothing (after saying why) when no certified car-like path was found.
+std::optional<planning::carlike_path> plan_carlike(run_file_writer& writer, const scenario::scenario& sc, std::size_t r,
                   const planning::cspace& cs, const std::vector<double>& rows) {
   const std::string robot = "robot_" + std::to_string(r + 1);
   planning::carlike_options opt;
@@ -121,7 +122,7 @@ bool plan_carlike(run_file_writer& writer, const scenario::scenario& sc, std::si
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!car.found) {
     std::printf("  car    none (turning radius %.4g): %s\n", opt.radius, car.why.c_str());
-    return false;
+    return std::nullopt;
   }
   const auto samples = planning::sample_rows(car, opt.step);
   writer.write_path(robot, "carlike", samples,
@@ -139,7 +140,7 @@ bool plan_carlike(run_file_writer& writer, const scenario::scenario& sc, std::si
               car.pieces_before_shortcut, car.length_before_shortcut, car.shortcuts,
               opt.shortcut_iterations, car.pieces.size(), car.length(), car.reversals(), secs);
   std::printf("  car    words %s; %zu samples\n", car.words().c_str(), samples.size() / 4);
-  return true;
+  return car;
 }
 
 int plan(const plan_args& a, const std::string& command_line) {
@@ -162,6 +163,11 @@ int plan(const plan_args& a, const std::string& command_line) {
   writer.write_scenario(sc.text);
 
   int failures = 0;
+  // Several robots are coordinated (section 4.6.3) along the paths planned here alone.
+  const bool coordinated = sc.robots.size() > 1 && sc.settings.coordination != "off";
+  const double spacing = coordinated ? coordination_spacing(sc) : 0;
+  std::vector<coordination::robot_path> paths;
+  bool coordination_failed = false; // said so on stderr already
   const auto t_all = std::chrono::steady_clock::now();
   for (std::size_t r = 0; r < sc.robots.size(); ++r) {
     const std::string robot = "robot_" + std::to_string(r + 1);
@@ -239,8 +245,23 @@ int plan(const plan_args& a, const std::string& command_line) {
                 cells.size() - 1, planning::path_length(rows));
     if (sc.settings.kinematics == "carlike") {
       spdlog::info("plan: {}: converting to a car-like path", robot);
-      if (!plan_carlike(writer, sc, r, cs, rows)) ++failures;
+      const auto car = plan_carlike(writer, sc, r, cs, rows);
+      if (!car)
+        ++failures;
+      else if (coordinated)
+        paths.push_back(coordination::robot_path::from_curves(car->pieces, pose_of(sc.goals[r]),
+                                                              cs.robot, spacing));
+    } else if (coordinated) {
+      paths.push_back(coordination::robot_path::from_rows(rows, cs.robot, spacing));
     }
+  }
+  if (coordinated && failures == 0) {
+    const int st = coordinate(writer, sc, paths, mode, ctx, a.max_memory);
+    if (st == exit_interrupted) return st;
+    if (st != exit_ok) coordination_failed = true;
+  } else if (coordinated) {
+    std::printf("wenn plan: %s, no coordination: not every robot has a path\n",
+                a.scenario.c_str());
   }
   writer.commit();
   std::printf("  run file %s (%.3f s in all)\n", a.out.c_str(),
@@ -263,7 +284,7 @@ int plan(const plan_args& a, const std::string& command_line) {
                  failures, failures == 1 ? "" : "s", failures == 1 ? "" : "s");
     return exit_no_path;
   }
-  return exit_ok;
+  return coordination_failed ? exit_no_path : exit_ok;
 }
 
 } // namespace

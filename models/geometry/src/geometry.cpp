@@ -377,6 +377,12 @@ polygon grown_by_square(const polygon& convex, double half_side) {
 
 // ---- Predicates -----------------------------------------------------------------------
 
+double distance(const polygon& a, const polygon& b) {
+  const auto pa = counter_clockwise(a), pb = counter_clockwise(b);
+  // bg::distance measures between boundaries; one polygon inside the other is overlap.
+  return bg::intersects(pa, pb) ? 0.0 : bg::distance(pa, pb);
+}
+
 bool intersects(const polygon& a, const polygon& b) {
   return bg::intersects(counter_clockwise(a), counter_clockwise(b));
 }

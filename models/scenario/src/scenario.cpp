@@ -561,6 +561,14 @@ private:
       int seed = 0;
       whole(seed, 0);
       st.seed = seed;
+    } else if (key == "coordination_spacing") {
+      positive(st.coordination_spacing, "world units of travel between samples");
+    } else if (key == "coordination") {
+      if (!one_value || (value != "circles" && value != "polygons" && value != "off")) {
+        fail(l.number, cat("expected 'coordination' followed by 'circles', 'polygons' or 'off', ",
+                           got(&l)));
+      }
+      st.coordination = std::string(value);
     } else if (key == "kinematics") {
       if (!one_value || (value != "holonomic" && value != "carlike")) {
         fail(l.number,
@@ -579,7 +587,8 @@ private:
 
   static constexpr const char* known_keys[] = {
       "resolution",     "orientations", "neighbourhood",       "protective_layer",
-      "turning_radius", "kinematics",   "shortcut_iterations", "seed"};
+      "turning_radius", "kinematics",   "shortcut_iterations", "seed",
+      "coordination",   "coordination_spacing"};
 
   // The known key within an edit distance of 2 (or a third of the key's length, if
   // larger) of `key`, the closest first; empty when none is that close.

@@ -118,6 +118,13 @@ public:
                   std::vector<std::pair<std::string, std::string>> text_attributes = {},
                   std::size_t columns = 3);
 
+  /// A float64 array at `path` (e.g. "schedule": a dataset at the root) of extents
+  /// `dims` (C-order, their product = values.size()), with text and number attributes.
+  void write_array(const std::string& path, std::span<const double> values,
+                   std::vector<std::uint64_t> dims,
+                   std::vector<std::pair<std::string, std::string>> text_attributes = {},
+                   std::vector<std::pair<std::string, double>> number_attributes = {});
+
   /// Waits for the writer thread to write everything, closes the file and renames it to
   /// its final name. Every field must be finished.
   void commit();
@@ -166,6 +173,9 @@ public:
   /// The rows of /paths/<robot>/<kind> (K x 3, or K x 4 for `carlike`), if present.
   std::optional<std::vector<double>> read_path(const std::string& robot,
                                                const std::string& kind) const;
+  /// The float64 array at `path` and its extents, if present (see write_array).
+  std::optional<std::pair<std::vector<double>, std::vector<std::uint64_t>>>
+  read_array(const std::string& path) const;
 
 private:
   struct impl;

@@ -64,6 +64,9 @@ double reach(const polygon& local);
 /// touching counts.
 bool intersects(const polygon& a, const polygon& b);
 bool contains(const polygon& p, point q);
+/// The smallest distance between two closed polygons (Boost.Geometry): 0 when they
+/// touch or overlap.
+double distance(const polygon& a, const polygon& b);
 
 struct workspace {
   double xmin = 0, xmax = 0, ymin = 0, ymax = 0;

@@ -39,6 +39,13 @@ struct settings {
   std::string kinematics = "holonomic"; ///< "holonomic" or "carlike"
   int shortcut_iterations = 200;        ///< car-like: random shortcut attempts (section 4.6.2)
   std::int64_t seed = 1;                ///< car-like: seed of the shortcut's generator
+  /// Several robots: how the coordination space (section 4.6.3) tests two robots for
+  /// collision: "circles" (bounding circles, the thesis's), "polygons" (exact, less
+  /// conservative) or "off" (each robot planned alone, as if the others were absent).
+  std::string coordination = "circles";
+  /// Spacing of the samples along each path in the coordination space (world units of
+  /// travel); 0 = a tenth of the smallest robot's smaller side.
+  double coordination_spacing = 0;
   /// Line of every key the file sets, so later checks can name it; a key left at its
   /// default is absent. (A key we do not know is an error.)
   std::map<std::string, int> lines;
