@@ -53,3 +53,7 @@ wenn_cli_test(test_rs_cli tools/test_rs_cli.cpp wenn_kinematics nlohmann_json::n
 wenn_test(test_carlike models/planning/test_carlike.cpp wenn_planning)
 
 add_subdirectory(fuzz)
+wenn_test(test_coordination models/coordination/test_coordination.cpp wenn_coordination wenn_sapf)
+# Cases 5-8 end to end (about 10 s each): left out of the sanitizer run for time.
+wenn_test(test_coordination_cases models/coordination/test_cases.cpp wenn_coordination wenn_planning)
+target_compile_definitions(test_coordination_cases PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -39,16 +39,13 @@ constexpr const char* coordination_motion =
 
 double coordination_spacing(const scenario::scenario& sc) {
   if (sc.settings.coordination_spacing > 0) return sc.settings.coordination_spacing;
-  double smallest = INFINITY;
+  std::vector<geometry::polygon> robots;
   for (const auto& r : sc.robots) {
-    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-    for (const auto& v : r.vertices) {
-      x0 = std::min(x0, v.x), x1 = std::max(x1, v.x);
-      y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
-    }
-    smallest = std::min({smallest, x1 - x0, y1 - y0});
+    geometry::polygon p;
+    for (const auto& v : r.vertices) p.emplace_back(v.x, v.y);
+    robots.push_back(std::move(p));
   }
-  return smallest / 10;
+  return coordination::default_spacing(robots);
 }
 
 int coordinate(run_file_writer& writer, const scenario::scenario& sc,
@@ -67,7 +64,7 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
   try {
     check_memory(sc.source + ": the coordination space of " + std::to_string(k) + " robots (" +
                      dims + ")",
-                 cells, field_bytes_per_cell(neighbourhood_slots(k, k)) + 3, max_memory);
+                 cells, field_bytes_per_cell(neighbourhood_slots(k, coordination::field_order(k))) + 3, max_memory);
   } catch (const input_error& e) {
     throw input_error(std::string(e.what()) +
                       "; a larger coordination_spacing gives fewer samples a path");
@@ -82,13 +79,13 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
   std::string axes;
   for (int a = 0; a < k; ++a) axes += (a ? "," : "") + coordination::robot_name(a);
   field_meta meta =
-      make_field_meta(d.grid, k, std::string(to_string(mode)), ctx.threads(), goal, axes);
+      make_field_meta(d.grid, d.order, std::string(to_string(mode)), ctx.threads(), goal, axes);
   meta.start = std::vector<std::int64_t>(static_cast<std::size_t>(k), 0);
   meta.first_centre.assign(static_cast<std::size_t>(k), 0.0); // an axis counts samples
 
   spdlog::info("plan: coordination: simulating the field");
   const auto t1 = clock::now();
-  sapf::sapf_field f(d.grid, k); // the full neighbourhood: any robots may advance at once
+  sapf::sapf_field f(d.grid, d.order); // any d.order robots may advance at once
   sapf::map_cspace(f, d.occupancy, goal);
   auto& fw = writer.begin_field("coordination", meta, d.occupancy);
   const index_t free = free_cells(d.occupancy);
@@ -128,10 +125,10 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
               test == coordination::collision_test::polygons ? "exact polygons"
                                                              : "bounding circles",
               static_cast<long long>(free), cells);
-  std::printf("  field    %lld wavefronts, %s stepper, full neighbourhood (%d); diagram %.3f s, "
-              "field %.3f s\n",
+  std::printf("  field    %lld wavefronts, %s stepper, neighbourhood k<=%d (%d neighbours: up to "
+              "%d robots advance in one step); diagram %.3f s, field %.3f s\n",
               static_cast<long long>(res.wavefronts), std::string(to_string(mode)).c_str(),
-              neighbourhood_slots(k, k), build_s, field_s);
+              d.order, neighbourhood_slots(k, d.order), d.order, build_s, field_s);
   if (s.status != coordination::outcome::found) {
     std::printf("  schedule none: %s\n", s.why.c_str());
     std::fprintf(stderr, "wenn: no coordinated schedule: %s\n", s.why.c_str());

@@ -2,6 +2,7 @@
 #include "wenn/coordination/coordination.hpp"
 
 #include "wenn/engine/errors.hpp"
+#include "wenn/engine/neighbourhood.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -98,6 +99,17 @@ std::vector<std::uint8_t> pair_table(const robot_path& a, const robot_path& b,
   return t;
 }
 
+int field_order(int robots) {
+  int order = 0, slots = 0, choose = 1;
+  for (int j = 1; j <= robots; ++j) {
+    choose = choose * (robots - j + 1) / j; // C(robots, j)
+    slots += choose << j;                   // the j-neighbours: C(k, j) 2^j
+    if (slots > max_neighbours) break;
+    order = j;
+  }
+  return order;
+}
+
 double diagram_cells(std::span<const robot_path> paths) {
   double n = 1;
   for (const auto& p : paths) n *= static_cast<double>(p.size());
@@ -111,6 +123,7 @@ diagram build_diagram(std::span<const robot_path> paths, collision_test test) {
   for (const auto& p : paths) dims.push_back(p.size());
   diagram d;
   d.grid = shape(dims);
+  d.order = field_order(k);
   for (int a = 0; a < k; ++a)
     for (int b = a + 1; b < k; ++b) {
       d.pairs.push_back(pair_table(paths[static_cast<std::size_t>(a)],
@@ -179,11 +192,15 @@ schedule_result schedule(const diagram& d, std::span<const std::int32_t> activat
         " block each other for good: along these paths no schedule keeps them apart");
 
   // Monotone offsets: each mask m advances the robots of its bits by one sample.
+  // Masks advancing more robots than the field's order connects are never taken.
   const int masks = 1 << k;
   std::vector<index_t> off(static_cast<std::size_t>(masks), 0);
-  for (int m = 1; m < masks; ++m)
+  std::vector<std::uint8_t> allowed(static_cast<std::size_t>(masks), 0);
+  for (int m = 1; m < masks; ++m) {
     for (int a = 0; a < k; ++a)
       if (m & (1 << a)) off[static_cast<std::size_t>(m)] += g.stride(a);
+    allowed[static_cast<std::size_t>(m)] = std::popcount(static_cast<unsigned>(m)) <= d.order;
+  }
   // live: reachable from the start by advancing, and able to reach the goal so; every
   // live cell but the goal has a live successor, so the descent below cannot stick.
   std::vector<std::uint8_t> from(u(N), 0), to(u(N), 0);
@@ -199,7 +216,7 @@ schedule_result schedule(const diagram& d, std::span<const std::int32_t> activat
       bool ok = i == 0;
       const int low = axes_mask(true);
       for (int m = 1; m < masks && !ok; ++m)
-        ok = (m & ~low) == 0 && from[u(i - off[u(m)])];
+        ok = allowed[u(m)] && (m & ~low) == 0 && from[u(i - off[u(m)])];
       from[u(i)] = ok;
     }
     for (int a = k - 1; a >= 0; --a) {
@@ -213,7 +230,7 @@ schedule_result schedule(const diagram& d, std::span<const std::int32_t> activat
       bool ok = i == goal;
       const int high = axes_mask(false);
       for (int m = 1; m < masks && !ok; ++m)
-        ok = (m & ~high) == 0 && to[u(i + off[u(m)])];
+        ok = allowed[u(m)] && (m & ~high) == 0 && to[u(i + off[u(m)])];
       to[u(i)] = ok;
     }
     for (int a = k - 1; a >= 0; --a) {
@@ -236,7 +253,7 @@ schedule_result schedule(const diagram& d, std::span<const std::int32_t> activat
     const int high = axes_mask(false);
     int best = 0;
     for (int m = 1; m < masks; ++m) {
-      if ((m & ~high) != 0) continue;
+      if (!allowed[u(m)] || (m & ~high) != 0) continue;
       const index_t j = i + off[u(m)];
       if (!to[u(j)] || activation[u(j)] <= 0) continue;
       if (best == 0) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace wenn::coordination {
 
@@ -91,6 +92,18 @@ kinematics::pose robot_path::at(double t) const {
                              [](double v, const leg& l) { return v < static_cast<double>(l.first); });
   const leg& l = *std::prev(it);
   return leg_at(l, (t - static_cast<double>(l.first)) / static_cast<double>(l.steps));
+}
+
+double default_spacing(std::span<const geometry::polygon> robots) {
+  double smallest = INFINITY;
+  for (const auto& r : robots) {
+    const Eigen::Vector2d lo = std::accumulate(r.begin(), r.end(), r.front(),
+                                               [](const auto& a, const auto& b) { return a.cwiseMin(b).eval(); });
+    const Eigen::Vector2d hi = std::accumulate(r.begin(), r.end(), r.front(),
+                                               [](const auto& a, const auto& b) { return a.cwiseMax(b).eval(); });
+    smallest = std::min({smallest, hi.x() - lo.x(), hi.y() - lo.y()});
+  }
+  return smallest / 10;
 }
 
 std::string robot_name(int r) {

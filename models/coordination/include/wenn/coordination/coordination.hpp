@@ -80,9 +80,16 @@ enum class collision_test {
   polygons ///< exact polygon distance (Boost.Geometry), less conservative
 };
 
+/// The neighbourhood order of the coordination field of k robots: k (the full
+/// neighbourhood, any robots advancing at once) while its 3^k - 1 neighbours fit the
+/// engine's max_neighbours (k <= 4), else the largest order that fits (2 for 5 robots:
+/// at most two advance in one step).
+int field_order(int robots);
+
 /// The coordination diagram: the grid n_1 x ... x n_k and its obstacle cells.
 struct diagram {
   shape grid = shape({1});
+  int order = 1; ///< field_order(k): how many robots may advance in one step
   std::vector<std::uint8_t> occupancy; ///< 1 = some pair collides; C-order over grid
   /// For each pair (a, b), a < b, in order (0,1), (0,2), ..., (1,2), ...: n_a x n_b
   /// bytes, 1 where a at sample i and b at sample j collide (over their boxes).
@@ -124,14 +131,18 @@ struct schedule_result {
 };
 
 /// The schedule from the equilibrium activations of the WENN field over the diagram
-/// (goal neuron at the last index of every path, full neighbourhood): from the first
-/// index of every path, each step goes to the neighbour with the smallest non-zero
-/// activation among those that advance some robots by one sample and leave the others
-/// waiting, and from which the goal can still be reached so (ties: more robots advancing,
+/// (goal neuron at the last index of every path, neighbourhood order d.order): from the
+/// first index of every path, each step goes to the neighbour with the smallest non-zero
+/// activation among those that advance at most d.order robots by one sample and leave
+/// the others waiting, and from which the goal can still be reached so (ties: more robots advancing,
 /// then the lower offset). A robot never moves back along its path (section 4.6.3's
 /// coordination is monotone); when only a schedule that does exists, or none, the
 /// result says so and names the robots whose pair causes it.
 schedule_result schedule(const diagram& d, std::span<const std::int32_t> activation);
+
+/// The default sample spacing: a tenth of the smallest robot's smaller side (of its
+/// bounding box in its own frame), small against every robot.
+double default_spacing(std::span<const geometry::polygon> robots);
 
 /// Name of robot r (0-based) in messages and the run file: "robot_<r+1>".
 std::string robot_name(int r);

@@ -1,0 +1,407 @@
+// Path coordination (section 4.6.3) checked against exact polygon tests: at every step
+// of a schedule and between steps no two robots overlap; every robot ends at its goal
+// and only advances or waits; failures match an independent search of the diagram.
+#include "wenn/coordination/coordination.hpp"
+
+#include "wenn/engine/execution.hpp"
+#include "wenn/engine/stepper.hpp"
+#include "wenn/sapf/setup.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <deque>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+namespace wenn {
+namespace {
+
+using coordination::collision_test;
+using coordination::outcome;
+using coordination::robot_path;
+using kinematics::pose;
+
+geometry::polygon rect(double w, double h) {
+  return {{w / 2, -h / 2}, {w / 2, h / 2}, {-w / 2, h / 2}, {-w / 2, -h / 2}};
+}
+
+// The holonomic motion between two samples, computed here: straight in x and y,
+// theta the shorter way round.
+pose lerp(const pose& a, const pose& b, double u) {
+  return {a.position + u * (b.position - a.position),
+          a.theta + u * std::remainder(b.theta - a.theta, 2 * std::numbers::pi)};
+}
+
+// Robot a's pose at real parameter t: for straight (holonomic) paths from the samples
+// alone; for car-like ones from the path's curves.
+pose pose_at(const robot_path& p, double t, bool straight) {
+  if (!straight) return p.at(t);
+  const double i = std::floor(t);
+  if (i >= static_cast<double>(p.size() - 1)) return p.sample(p.size() - 1);
+  return lerp(p.sample(static_cast<index_t>(i)), p.sample(static_cast<index_t>(i) + 1), t - i);
+}
+
+geometry::polygon placed(const robot_path& p, const pose& q) {
+  return geometry::place(p.robot(), q.position.x(), q.position.y(), q.theta);
+}
+
+// Every rule a schedule must keep, checked at every step and at `between` points of each
+// step's way; returns the first broken rule, empty when none.
+std::string schedule_problem(const std::vector<robot_path>& paths,
+                             const coordination::schedule_result& s, bool straight,
+                             const geometry::collision_checker* obstacles_of_robot0 = nullptr,
+                             int between = 4) {
+  const int k = static_cast<int>(paths.size());
+  const index_t T = s.length();
+  if (T < 1) return "empty schedule";
+  auto idx = [&](index_t t, int a) { return s.steps[static_cast<std::size_t>(t * k + a)]; };
+  for (int a = 0; a < k; ++a) {
+    if (idx(0, a) != 0) return "robot " + std::to_string(a) + " does not start at sample 0";
+    if (idx(T - 1, a) != paths[static_cast<std::size_t>(a)].size() - 1)
+      return "robot " + std::to_string(a) + " does not end at its last sample";
+    for (index_t t = 1; t < T; ++t) {
+      const index_t d = idx(t, a) - idx(t - 1, a);
+      if (d != 0 && d != 1) return "robot " + std::to_string(a) + " jumps or goes back";
+    }
+  }
+  for (index_t t = 0; t < T; ++t)
+    for (int q = 0; q < (t + 1 < T ? between : 1); ++q) {
+      const double tau = static_cast<double>(q) / between;
+      std::vector<geometry::polygon> polys;
+      for (int a = 0; a < k; ++a) {
+        const double from = static_cast<double>(idx(t, a));
+        const double to = t + 1 < T ? static_cast<double>(idx(t + 1, a)) : from;
+        const auto& p = paths[static_cast<std::size_t>(a)];
+        const pose qa = pose_at(p, from + tau * (to - from), straight);
+        polys.push_back(placed(p, qa));
+        if (a == 0 && obstacles_of_robot0 &&
+            obstacles_of_robot0->in_collision(qa.position.x(), qa.position.y(), qa.theta))
+          return "robot 0 hits an obstacle";
+      }
+      for (int a = 0; a < k; ++a)
+        for (int b = a + 1; b < k; ++b)
+          if (geometry::intersects(polys[static_cast<std::size_t>(a)],
+                                   polys[static_cast<std::size_t>(b)])) {
+            std::ostringstream m;
+            m << "robots " << a << " and " << b << " overlap at step " << t << " + " << tau;
+            return m.str();
+          }
+    }
+  return {};
+}
+
+// The diagram's free cells searched here, independently of coordination.cpp: connected
+// from the start to the goal over the full neighbourhood, and by advancing only.
+struct reachability {
+  bool connected = false, monotone = false;
+};
+reachability search(const coordination::diagram& d) {
+  const shape& g = d.grid;
+  const int k = g.rank();
+  const index_t N = g.size();
+  std::vector<index_t> c(static_cast<std::size_t>(k)), n(static_cast<std::size_t>(k));
+  reachability r;
+  if (d.occupancy[0] || d.occupancy[static_cast<std::size_t>(N - 1)]) return r;
+  for (int monotone = 0; monotone < 2; ++monotone) {
+    std::vector<std::uint8_t> seen(static_cast<std::size_t>(N), 0);
+    std::deque<index_t> queue{0};
+    seen[0] = 1;
+    int lo = monotone ? 0 : -1;
+    while (!queue.empty()) {
+      const index_t i = queue.front();
+      queue.pop_front();
+      g.coords(i, c);
+      int offsets = 1;
+      for (int a = 0; a < k; ++a) offsets *= 2 - lo;
+      for (int o = 0; o < offsets; ++o) {
+        int rest = o;
+        bool inside = true, moves = false;
+        int moving = 0;
+        for (int a = 0; a < k; ++a) {
+          const int delta = rest % (2 - lo) + lo;
+          rest /= 2 - lo;
+          n[static_cast<std::size_t>(a)] = c[static_cast<std::size_t>(a)] + delta;
+          moves = moves || delta != 0;
+          moving += delta != 0;
+          inside = inside && n[static_cast<std::size_t>(a)] >= 0 &&
+                   n[static_cast<std::size_t>(a)] < g.dim(a);
+        }
+        if (!inside || !moves || moving > d.order) continue;
+        const index_t j = g.linear(n);
+        if (d.occupancy[static_cast<std::size_t>(j)] || seen[static_cast<std::size_t>(j)]) continue;
+        seen[static_cast<std::size_t>(j)] = 1;
+        queue.push_back(j);
+      }
+    }
+    (monotone ? r.monotone : r.connected) = seen[static_cast<std::size_t>(N - 1)] != 0;
+  }
+  return r;
+}
+
+// The WENN field over a diagram (goal at the last index of every path), run by `mode`.
+std::vector<std::int32_t> field_of(const coordination::diagram& d, stepper_mode mode) {
+  sapf::sapf_field f(d.grid, d.order);
+  sapf::map_cspace(f, d.occupancy, d.grid.size() - 1);
+  const execution_context ctx(2);
+  run_options opt;
+  opt.mode = mode;
+  run(f, ctx, opt);
+  return {f.activation().begin(), f.activation().end()};
+}
+
+// k random rectangles crossing a small square along straight holonomic paths (turning on
+// the way), with starts and goals apart.
+std::vector<robot_path> random_paths(int k, double spacing, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> side(0.6, 1.4), at(0.0, 6.0),
+      angle(-std::numbers::pi, std::numbers::pi);
+  for (;;) {
+    std::vector<robot_path> paths;
+    std::vector<double> reach;
+    std::vector<Eigen::Vector2d> starts, goals;
+    for (int a = 0; a < k; ++a) {
+      const auto robot = rect(side(rng), side(rng));
+      const double rows[6] = {at(rng), at(rng), angle(rng), at(rng), at(rng), angle(rng)};
+      paths.push_back(robot_path::from_rows(rows, robot, spacing));
+      reach.push_back(geometry::reach(robot));
+      starts.emplace_back(rows[0], rows[1]);
+      goals.emplace_back(rows[3], rows[4]);
+    }
+    bool apart = true;
+    for (int a = 0; a < k; ++a)
+      for (int b = a + 1; b < k; ++b) {
+        const double need = reach[static_cast<std::size_t>(a)] + reach[static_cast<std::size_t>(b)] + spacing;
+        apart = apart && (starts[static_cast<std::size_t>(a)] - starts[static_cast<std::size_t>(b)]).norm() > need &&
+                (goals[static_cast<std::size_t>(a)] - goals[static_cast<std::size_t>(b)]).norm() > need;
+      }
+    if (apart) return paths;
+  }
+}
+
+TEST(RobotPath, SamplesAreAtMostTheSpacingApartAndEndExactly) {
+  const auto robot = rect(2, 1);
+  const double rows[9] = {0, 0, 0, 3, 4, 1.0, 3, 4, -2.5};
+  const auto p = robot_path::from_rows(rows, robot, 0.3);
+  EXPECT_EQ(p.sample(0).position, Eigen::Vector2d(0, 0));
+  EXPECT_EQ(p.sample(p.size() - 1).position, Eigen::Vector2d(3, 4));
+  EXPECT_NEAR(p.length(), 5, 1e-12);
+  const double r = geometry::reach(robot);
+  for (index_t i = 0; i + 1 < p.size(); ++i) {
+    // Every vertex moves at most point_step between samples, itself at most the spacing.
+    const auto a = placed(p, p.sample(i)), b = placed(p, p.sample(i + 1));
+    for (std::size_t v = 0; v < a.size(); ++v)
+      EXPECT_LE((a[v] - b[v]).norm(), p.point_step() + 1e-12);
+    EXPECT_LE((p.sample(i).position - p.sample(i + 1).position).norm(),
+              p.reference_step() + 1e-12);
+  }
+  EXPECT_LE(p.point_step(), 0.3 + 1e-12);
+  EXPECT_GT(p.point_step(), 0.3 * 0.5); // not needlessly fine
+  EXPECT_GT(r, 0);
+}
+
+TEST(RobotPath, CarlikeSamplesFollowTheCurvesAndEndAtTheExactGoal) {
+  const pose a{{0, 0}, 0}, b{{4, 3}, 1.2}, c{{1, 6}, 3.0};
+  const auto c1 = kinematics::shortest(a, b, 1.5), c2 = kinematics::shortest(b, c, 1.5);
+  const auto p = robot_path::from_curves({c1, c2}, c, rect(1, 0.6), 0.25);
+  EXPECT_EQ(p.sample(p.size() - 1).position, c.position);
+  EXPECT_EQ(p.sample(p.size() - 1).theta, c.theta);
+  EXPECT_NEAR(p.length(), c1.length() + c2.length(), 1e-9);
+  // The motion between samples is the curves': the pose at t sweeps c1 then c2.
+  const index_t n1 = static_cast<index_t>(std::ceil(c1.length() * (1 + geometry::reach(rect(1, 0.6)) / 1.5) / 0.25));
+  for (int q = 0; q <= 20; ++q) {
+    const double u = q / 20.0;
+    const auto expect = c1.at(u * c1.length());
+    const auto got = p.at(u * static_cast<double>(n1));
+    EXPECT_NEAR((got.position - expect.position).norm(), 0, 1e-9) << u;
+  }
+}
+
+TEST(PairTable, FreeCellsKeepTheRobotsApartOverTheirWholeBoxes) {
+  std::mt19937_64 rng(7);
+  for (const auto test : {collision_test::circles, collision_test::polygons}) {
+    int free = 0, blocked = 0;
+    for (int trial = 0; trial < 6; ++trial) {
+      const auto paths = random_paths(2, 0.3, rng);
+      const auto t = coordination::pair_table(paths[0], paths[1], test);
+      const index_t na = paths[0].size(), nb = paths[1].size();
+      for (index_t i = 0; i < na; ++i)
+        for (index_t j = 0; j < nb; ++j) {
+          if (t[static_cast<std::size_t>(i * nb + j)]) {
+            ++blocked;
+            continue;
+          }
+          ++free;
+          // Anywhere within half a sample of (i, j): 5 x 5 points of the box.
+          for (int u = -2; u <= 2; ++u)
+            for (int v = -2; v <= 2; ++v) {
+              const auto qa = pose_at(paths[0], std::clamp(i + u / 4.0, 0.0, na - 1.0), true);
+              const auto qb = pose_at(paths[1], std::clamp(j + v / 4.0, 0.0, nb - 1.0), true);
+              ASSERT_FALSE(geometry::intersects(placed(paths[0], qa), placed(paths[1], qb)))
+                  << "cell (" << i << ", " << j << ") free but robots overlap at offsets " << u
+                  << "/4, " << v << "/4";
+            }
+        }
+    }
+    EXPECT_GT(free, 100);
+    EXPECT_GT(blocked, 0);
+  }
+}
+
+TEST(PairTable, PolygonsBlockNoCellCirclesLeaveFreeAndFreeSomeTheyBlock) {
+  // Long thin robots: their bounding circles are far larger than they are.
+  const double ra[6] = {0, 0, 0, 10, 0, 0}, rb[6] = {5, -3, std::numbers::pi / 2, 5, 3,
+                                                     std::numbers::pi / 2};
+  const auto a = robot_path::from_rows(ra, rect(3, 0.4), 0.2);
+  const auto b = robot_path::from_rows(rb, rect(3, 0.4), 0.2);
+  const auto circles = coordination::pair_table(a, b, collision_test::circles);
+  const auto polygons = coordination::pair_table(a, b, collision_test::polygons);
+  std::size_t freed = 0;
+  for (std::size_t c = 0; c < circles.size(); ++c) {
+    EXPECT_FALSE(polygons[c] && !circles[c]) << c;
+    freed += circles[c] && !polygons[c];
+  }
+  EXPECT_GT(freed, 50u);
+}
+
+TEST(Schedule, RandomScenariosOfTwoToFiveRobotsAreSoundOrFailAsTheDiagramSays) {
+  std::mt19937_64 rng(2026);
+  int found = 0, waited = 0, failed = 0;
+  const struct {
+    int k, trials;
+    double spacing;
+  } plans[] = {{2, 16, 0.25}, {3, 8, 0.4}, {4, 4, 0.7}, {5, 3, 1.0}};
+  for (const auto& plan : plans)
+    for (int trial = 0; trial < plan.trials; ++trial) {
+      SCOPED_TRACE("k = " + std::to_string(plan.k) + ", trial " + std::to_string(trial));
+      const auto paths = random_paths(plan.k, plan.spacing, rng);
+      const auto test = trial % 2 ? collision_test::polygons : collision_test::circles;
+      const auto d = coordination::build_diagram(paths, test);
+      const auto act = field_of(d, stepper_mode::event);
+      if (plan.k <= 3) {
+        ASSERT_EQ(act, field_of(d, stepper_mode::sweep));
+      }
+      const auto s = coordination::schedule(d, act);
+      const auto truth = search(d);
+      if (s.status == outcome::found) {
+        ASSERT_TRUE(truth.monotone);
+        ASSERT_EQ(schedule_problem(paths, s, true), "");
+        ++found;
+        const int k = plan.k;
+        bool someone_waits = false;
+        for (index_t t = 1; t < s.length(); ++t)
+          for (int a = 0; a < k; ++a) {
+            const index_t now = s.steps[static_cast<std::size_t>(t * k + a)];
+            someone_waits = someone_waits ||
+                            (now == s.steps[static_cast<std::size_t>((t - 1) * k + a)] &&
+                             now != paths[static_cast<std::size_t>(a)].size() - 1);
+          }
+        waited += someone_waits;
+      } else {
+        ++failed;
+        ASSERT_FALSE(truth.monotone) << s.why;
+        ASSERT_EQ(s.status == outcome::blocked, !truth.connected) << s.why;
+        ASSERT_EQ(s.status == outcome::must_back_up, truth.connected) << s.why;
+        ASSERT_GE(s.robots.size(), 2u) << s.why;
+      }
+    }
+  // The cases must exercise what they claim to: schedules found, some with a robot
+  // waiting for another.
+  EXPECT_GE(found, 20);
+  EXPECT_GE(waited, 5);
+  RecordProperty("failed", failed);
+}
+
+// A diagram made by hand from one pair table (1 = collision), for the failure modes.
+coordination::diagram hand_made(const std::vector<std::string>& rows) {
+  coordination::diagram d;
+  const auto na = static_cast<index_t>(rows.size()), nb = static_cast<index_t>(rows[0].size());
+  d.grid = shape({na, nb});
+  d.order = 2;
+  std::vector<std::uint8_t> t;
+  for (const auto& r : rows)
+    for (const char ch : r) t.push_back(ch == '#' ? 1 : 0);
+  d.occupancy = t;
+  d.pairs = {t};
+  d.pair_robots = {{0, 1}};
+  return d;
+}
+
+TEST(Schedule, AWallAcrossTheDiagramIsBlockedForGoodNamingBothRobots) {
+  const auto d = hand_made({"....", "....", "####", "...."});
+  const auto s = coordination::schedule(d, field_of(d, stepper_mode::event));
+  EXPECT_EQ(s.status, outcome::blocked);
+  EXPECT_EQ(s.robots, (std::vector<int>{0, 1}));
+  EXPECT_NE(s.why.find("robot_1 and robot_2 block each other for good"), std::string::npos)
+      << s.why;
+  EXPECT_TRUE(s.steps.empty());
+}
+
+TEST(Schedule, ARouteThatNeedsAStepBackIsRefusedNotTaken) {
+  // Robot 1 (rows) must reach row 10 to get past the first wall (robot 2 at columns 3
+  // and 4), then go back to row 9 to get past the second: connected, but not by
+  // advancing alone.
+  std::vector<std::string> rows(10, "...##.......");
+  rows.insert(rows.end(), 2, "......####..");
+  const auto d = hand_made(rows);
+  const auto truth = search(d);
+  ASSERT_TRUE(truth.connected);
+  ASSERT_FALSE(truth.monotone);
+  const auto s = coordination::schedule(d, field_of(d, stepper_mode::event));
+  EXPECT_EQ(s.status, outcome::must_back_up) << s.why;
+  EXPECT_EQ(s.robots, (std::vector<int>{0, 1}));
+  EXPECT_NE(s.why.find("move back"), std::string::npos) << s.why;
+}
+
+TEST(Schedule, RobotsOverlappingAtTheirStartsOrGoalsAreNamed) {
+  auto d = hand_made({"#...", "....", "...."});
+  auto s = coordination::schedule(d, field_of(d, stepper_mode::event));
+  EXPECT_EQ(s.status, outcome::start_collides);
+  EXPECT_NE(s.why.find("robot_1 and robot_2 collide at their starts"), std::string::npos);
+  d = hand_made({"....", "....", "...#"});
+  s = coordination::schedule(d, field_of(d, stepper_mode::event));
+  EXPECT_EQ(s.status, outcome::goal_collides);
+}
+
+TEST(Schedule, TwoRobotsSwappingAlongOneLineBlockEachOtherForGood) {
+  // A corridor swap: each robot's path runs through the other's start.
+  const double ra[6] = {0, 0, 0, 8, 0, 0}, rb[6] = {8, 0, 0, 0, 0, 0};
+  std::vector<robot_path> paths{robot_path::from_rows(ra, rect(1, 1), 0.25),
+                                robot_path::from_rows(rb, rect(1, 1), 0.25)};
+  for (const auto test : {collision_test::circles, collision_test::polygons}) {
+    const auto d = coordination::build_diagram(paths, test);
+    const auto s = coordination::schedule(d, field_of(d, stepper_mode::event));
+    EXPECT_EQ(s.status, outcome::blocked);
+    EXPECT_EQ(s.robots, (std::vector<int>{0, 1}));
+  }
+}
+
+TEST(Schedule, AThirdRobotClearOfTheSwapStillNamesOnlyThePair) {
+  const double ra[6] = {0, 0, 0, 8, 0, 0}, rb[6] = {8, 0, 0, 0, 0, 0},
+               rc[6] = {0, 10, 0, 8, 10, 0};
+  std::vector<robot_path> paths{robot_path::from_rows(ra, rect(1, 1), 0.5),
+                                robot_path::from_rows(rb, rect(1, 1), 0.5),
+                                robot_path::from_rows(rc, rect(1, 1), 0.5)};
+  const auto d = coordination::build_diagram(paths, collision_test::circles);
+  const auto s = coordination::schedule(d, field_of(d, stepper_mode::event));
+  EXPECT_EQ(s.status, outcome::blocked);
+  EXPECT_EQ(s.robots, (std::vector<int>{0, 1})) << s.why;
+}
+
+TEST(Schedule, ARobotCrossingAnotherWaitsOrGoesFirstAndNeitherOverlaps) {
+  // Two robots crossing at right angles through the same point at the same speed: going
+  // together they would meet, so one must wait.
+  const double ra[6] = {-5, 0, 0, 5, 0, 0}, rb[6] = {0, -5, std::numbers::pi / 2, 0, 5,
+                                                     std::numbers::pi / 2};
+  std::vector<robot_path> paths{robot_path::from_rows(ra, rect(1, 1), 0.25),
+                                robot_path::from_rows(rb, rect(1, 1), 0.25)};
+  const auto d = coordination::build_diagram(paths, collision_test::polygons);
+  const auto s = coordination::schedule(d, field_of(d, stepper_mode::event));
+  ASSERT_EQ(s.status, outcome::found) << s.why;
+  EXPECT_EQ(schedule_problem(paths, s, true, nullptr, 16), "");
+  // Going together would take 40 steps; the crossing costs some.
+  EXPECT_GT(s.length() - 1, 40);
+}
+
+} // namespace
+} // namespace wenn
