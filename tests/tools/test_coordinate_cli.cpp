@@ -1,0 +1,228 @@
+// `wenn plan` on scenarios with several robots (section 4.6.3): the coordination field,
+// the resampled paths and /schedule in the run file, checked with exact polygon tests at
+// and between steps; the documented failures (exit 3, the robots named); the memory
+// guard for a coordination space too large (exit 2, no file); verify and replay.
+#include "wenn/engine/run_file.hpp"
+#include "wenn/geometry/geometry.hpp"
+
+#include "cli_harness.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+using namespace wenn;
+namespace fs = std::filesystem;
+
+namespace {
+
+class coordinate_cli : public wenn::testing::cli_test {};
+
+const geometry::polygon unit_square = {{.5, -.5}, {.5, .5}, {-.5, .5}, {-.5, -.5}};
+
+// Two unit squares crossing at right angles through the middle of an open room.
+const char* crossing = R"(Workspace:
+0 12
+0 12
+Obstacles:
+0
+Robots:
+2
+Rectangle
+.5 -.5
+.5 .5
+-.5 .5
+-.5 -.5
+Rectangle
+.5 -.5
+.5 .5
+-.5 .5
+-.5 -.5
+Start:
+2 6 0
+6 2 0
+Goal:
+10 6 0
+6 10 0
+Settings:
+resolution 0.5
+protective_layer 0
+coordination polygons
+)";
+
+struct stored_schedule {
+  std::vector<double> poses;   // T x R x 3
+  std::vector<double> samples; // T x R
+  std::size_t T = 0, R = 0;
+};
+
+stored_schedule read_schedule(const fs::path& run) {
+  const run_file_reader rd(run);
+  stored_schedule s;
+  const auto poses = rd.read_array("schedule");
+  const auto samples = rd.read_array("schedule_samples");
+  EXPECT_TRUE(poses && samples);
+  if (!poses || !samples) return s;
+  EXPECT_EQ(poses->second.size(), 3u);
+  EXPECT_EQ(poses->second[2], 3u);
+  s.T = poses->second[0];
+  s.R = poses->second[1];
+  EXPECT_EQ(samples->second, (std::vector<std::uint64_t>{s.T, s.R}));
+  s.poses = poses->first;
+  s.samples = samples->first;
+  return s;
+}
+
+TEST_F(coordinate_cli, two_robots_crossing_are_scheduled_apart_at_and_between_steps) {
+  write("cross.ws", crossing);
+  const fs::path run = dir / "cross.h5";
+  const auto r = wenn("plan " + (dir / "cross.ws").string() + " --mode event --out " + run.string());
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  for (const char* part : {"coordination of 2 robots", "makespan", "robot_1  path",
+                           "robot_2  path", "waits", "exact polygons"})
+    EXPECT_NE(r.out.find(part), std::string::npos) << part << "\n" << r.out;
+  const run_file_reader rd(run);
+  EXPECT_EQ(rd.field_names(), (std::vector<std::string>{"coordination", "robot_1", "robot_2"}));
+  const auto field = rd.read_field("coordination");
+  EXPECT_EQ(field.meta.axes, "robot_1,robot_2");
+  const auto s = read_schedule(run);
+  ASSERT_EQ(s.R, 2u);
+  ASSERT_GE(s.T, 2u);
+  std::vector<std::vector<double>> paths;
+  for (const char* robot : {"robot_1", "robot_2"})
+    paths.push_back(rd.read_path(robot, "coordination").value());
+  EXPECT_EQ(field.meta.dims, (std::vector<std::int64_t>{
+                                 static_cast<std::int64_t>(paths[0].size() / 3),
+                                 static_cast<std::int64_t>(paths[1].size() / 3)}));
+  // The schedule's poses are the paths' samples; each robot advances or waits.
+  int waits = 0;
+  for (std::size_t t = 0; t < s.T; ++t)
+    for (std::size_t a = 0; a < 2; ++a) {
+      const auto i = static_cast<std::size_t>(s.samples[t * 2 + a]);
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(s.poses[(t * 2 + a) * 3 + c], paths[a][3 * i + c]) << t << " " << a;
+      if (t == 0) {
+        EXPECT_EQ(i, 0u);
+        continue;
+      }
+      const double d = s.samples[t * 2 + a] - s.samples[(t - 1) * 2 + a];
+      EXPECT_TRUE(d == 0 || d == 1) << t;
+      waits += d == 0 && i + 1 < paths[a].size() / 3;
+    }
+  EXPECT_EQ(s.samples[(s.T - 1) * 2], paths[0].size() / 3 - 1.0);
+  EXPECT_EQ(s.samples[(s.T - 1) * 2 + 1], paths[1].size() / 3 - 1.0);
+  EXPECT_GT(waits, 0) << "crossing at the same speed, one of them must wait";
+  // Exact polygons at every step and at 7 points on the way to the next (a holonomic
+  // motion: straight between samples, at a fixed orientation here).
+  for (std::size_t t = 0; t + 1 < s.T; ++t)
+    for (int q = 0; q < 8; ++q) {
+      std::vector<geometry::polygon> at;
+      for (std::size_t a = 0; a < 2; ++a) {
+        const double* p0 = &s.poses[(t * 2 + a) * 3];
+        const double* p1 = &s.poses[((t + 1) * 2 + a) * 3];
+        const double u = q / 8.0;
+        at.push_back(geometry::place(unit_square, p0[0] + u * (p1[0] - p0[0]),
+                                     p0[1] + u * (p1[1] - p0[1]), p0[2]));
+      }
+      ASSERT_FALSE(geometry::intersects(at[0], at[1])) << "step " << t << " + " << q << "/8";
+    }
+  // The same schedule from the sweep stepper; the file verifies and replays.
+  const fs::path sweep = dir / "cross_sweep.h5";
+  ASSERT_EQ(wenn("plan " + (dir / "cross.ws").string() + " --out " + sweep.string()).code, 0);
+  EXPECT_EQ(read_schedule(sweep).poses, s.poses);
+  const auto v = wenn("verify " + run.string());
+  EXPECT_EQ(v.code, 0) << v.out << v.err;
+  EXPECT_NE(v.out.find("verified: coordination"), std::string::npos) << v.out;
+  const auto rp = wenn("replay " + run.string() + " --field coordination --cycle 3");
+  EXPECT_EQ(rp.code, 0) << rp.out << rp.err;
+  EXPECT_NE(rp.out.find("robot_1, robot_2"), std::string::npos) << rp.out;
+}
+
+TEST_F(coordinate_cli, robots_swapping_places_in_a_corridor_exit_3_naming_both) {
+  write("swap.ws", R"(Workspace:
+0 20
+0 1.6
+Obstacles:
+0
+Robots:
+2
+Rectangle
+.5 -.5
+.5 .5
+-.5 .5
+-.5 -.5
+Rectangle
+.5 -.5
+.5 .5
+-.5 .5
+-.5 -.5
+Start:
+2 0.8 0
+18 0.8 0
+Goal:
+18 0.8 0
+2 0.8 0
+Settings:
+resolution 0.2
+protective_layer 0
+)");
+  const fs::path run = dir / "swap.h5";
+  const auto r = wenn("plan " + (dir / "swap.ws").string() + " --mode event --out " + run.string());
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("robot_1 and robot_2 block each other for good"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("schedule none"), std::string::npos) << r.out;
+  // The run file keeps every field, to look at why; no schedule.
+  const run_file_reader rd(run);
+  EXPECT_EQ(rd.field_names(), (std::vector<std::string>{"coordination", "robot_1", "robot_2"}));
+  EXPECT_FALSE(rd.read_array("schedule").has_value());
+}
+
+TEST_F(coordinate_cli, coordination_off_plans_each_robot_alone) {
+  std::string text = crossing;
+  text.replace(text.find("coordination polygons"), 21, "coordination off");
+  write("alone.ws", text);
+  const fs::path run = dir / "alone.h5";
+  const auto r = wenn("plan " + (dir / "alone.ws").string() + " --mode event --out " + run.string());
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out.find("coordination of"), std::string::npos) << r.out;
+  const run_file_reader rd(run);
+  EXPECT_EQ(rd.field_names(), (std::vector<std::string>{"robot_1", "robot_2"}));
+  EXPECT_FALSE(rd.read_array("schedule").has_value());
+}
+
+TEST_F(coordinate_cli, a_coordination_space_over_the_memory_limit_is_refused_before_it_is_made) {
+  const fs::path run = dir / "big.h5";
+  const auto r = wenn("plan " + (fs::path(WENN_SOURCE_DIR) / "scenarios/case5.ws").string() +
+                      " --mode event --max-memory 64M --out " + run.string());
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  for (const char* part : {"case5.ws", "coordination space of 3 robots", "--max-memory",
+                           "coordination_spacing"})
+    EXPECT_NE(r.err.find(part), std::string::npos) << part << "\n" << r.err;
+  // Nothing under the name asked for, and no temporary left beside it.
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename() != "stdout" && e.path().filename() != "stderr")
+      left.push_back(e.path().filename().string());
+  EXPECT_TRUE(left.empty()) << left.front();
+}
+
+TEST_F(coordinate_cli, case8_is_coordinated_and_every_robot_ends_at_its_goal) {
+  const fs::path run = dir / "case8.h5";
+  const auto r = wenn("plan " + (fs::path(WENN_SOURCE_DIR) / "scenarios/case8.ws").string() +
+                      " --mode event --out " + run.string());
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("coordination of 3 robots"), std::string::npos) << r.out;
+  const auto s = read_schedule(run);
+  ASSERT_EQ(s.R, 3u);
+  const double goals[3][2] = {{70, 80}, {45, 30}, {20, 80}};
+  for (std::size_t a = 0; a < 3; ++a) {
+    EXPECT_EQ(s.poses[((s.T - 1) * 3 + a) * 3], goals[a][0]);
+    EXPECT_EQ(s.poses[((s.T - 1) * 3 + a) * 3 + 1], goals[a][1]);
+  }
+}
+
+} // namespace
