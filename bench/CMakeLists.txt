@@ -26,3 +26,7 @@ endif()
 add_executable(bench_carlike bench_carlike.cpp)
 target_link_libraries(bench_carlike PRIVATE wenn_planning wenn_warnings benchmark::benchmark)
 target_compile_definitions(bench_carlike PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The coordination space against the number of robots (bench/README.md).
+add_executable(bench_coordination bench_coordination.cpp)
+target_link_libraries(bench_coordination PRIVATE wenn_coordination wenn_sapf wenn_warnings benchmark::benchmark)

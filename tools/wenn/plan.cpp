@@ -96,9 +96,8 @@ void print_pose(const char* what, const planning::snapped_pose& p, const scenari
   std::printf("  %-6s (%.4g, %.4g, %.4g deg) -> cell %s at (%.4g, %.4g, %.4g deg)", what, asked.x,
               asked.y, asked.theta_degrees, coords_text(p.coords).c_str(), p.x, p.y,
               degrees(p.theta));
-  if (p.moved > 1e-12 || (three_d && p.turned_degrees != 0))
-    std::printf(", moved %.3g%s", p.moved,
-                three_d ? (", turned " + std::to_string(p.turned_degrees) + " deg").c_str() : "");
+  if (p.moved > 1e-12) std::printf(", moved %.3g", p.moved);
+  if (three_d && p.turned_degrees != 0) std::printf(", turned %.3g deg", p.turned_degrees);
   std::printf("\n");
 }
 
