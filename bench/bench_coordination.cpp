@@ -27,8 +27,7 @@ std::vector<coordination::robot_path> ring(int k, int samples) {
     const double t = std::numbers::pi * a / k; // half a turn: no two paths the same line
     const double rows[6] = {-radius * std::cos(t), -radius * std::sin(t), t,
                             radius * std::cos(t),  radius * std::sin(t),  t};
-    paths.push_back(
-        coordination::robot_path::from_rows(rows, square, 2 * radius / (samples - 1)));
+    paths.push_back(coordination::robot_path::from_rows(rows, square, 2 * radius / (samples - 1)));
   }
   return paths;
 }

@@ -77,10 +77,11 @@ stored_schedule read_schedule(const fs::path& run) {
 TEST_F(coordinate_cli, two_robots_crossing_are_scheduled_apart_at_and_between_steps) {
   write("cross.ws", crossing);
   const fs::path run = dir / "cross.h5";
-  const auto r = wenn("plan " + (dir / "cross.ws").string() + " --mode event --out " + run.string());
+  const auto r =
+      wenn("plan " + (dir / "cross.ws").string() + " --mode event --out " + run.string());
   ASSERT_EQ(r.code, 0) << r.out << r.err;
-  for (const char* part : {"coordination of 2 robots", "makespan", "robot_1  path",
-                           "robot_2  path", "waits", "exact polygons"})
+  for (const char* part : {"coordination of 2 robots", "makespan", "robot_1  path", "robot_2  path",
+                           "waits", "exact polygons"})
     EXPECT_NE(r.out.find(part), std::string::npos) << part << "\n" << r.out;
   const run_file_reader rd(run);
   EXPECT_EQ(rd.field_names(), (std::vector<std::string>{"coordination", "robot_1", "robot_2"}));
@@ -92,9 +93,9 @@ TEST_F(coordinate_cli, two_robots_crossing_are_scheduled_apart_at_and_between_st
   std::vector<std::vector<double>> paths;
   for (const char* robot : {"robot_1", "robot_2"})
     paths.push_back(rd.read_path(robot, "coordination").value());
-  EXPECT_EQ(field.meta.dims, (std::vector<std::int64_t>{
-                                 static_cast<std::int64_t>(paths[0].size() / 3),
-                                 static_cast<std::int64_t>(paths[1].size() / 3)}));
+  EXPECT_EQ(field.meta.dims,
+            (std::vector<std::int64_t>{static_cast<std::int64_t>(paths[0].size() / 3),
+                                       static_cast<std::int64_t>(paths[1].size() / 3)}));
   // The schedule's poses are the paths' samples; each robot advances or waits.
   int waits = 0;
   for (std::size_t t = 0; t < s.T; ++t)
@@ -185,7 +186,8 @@ TEST_F(coordinate_cli, coordination_off_plans_each_robot_alone) {
   text.replace(text.find("coordination polygons"), 21, "coordination off");
   write("alone.ws", text);
   const fs::path run = dir / "alone.h5";
-  const auto r = wenn("plan " + (dir / "alone.ws").string() + " --mode event --out " + run.string());
+  const auto r =
+      wenn("plan " + (dir / "alone.ws").string() + " --mode event --out " + run.string());
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_EQ(r.out.find("coordination of"), std::string::npos) << r.out;
   const run_file_reader rd(run);
@@ -199,8 +201,8 @@ TEST_F(coordinate_cli, a_coordination_space_over_the_memory_limit_is_refused_bef
                       " --mode event --max-memory 64M --out " + run.string());
   EXPECT_EQ(r.code, 2) << r.out << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  for (const char* part : {"case5.ws", "coordination space of 3 robots", "--max-memory",
-                           "coordination_spacing"})
+  for (const char* part :
+       {"case5.ws", "coordination space of 3 robots", "--max-memory", "coordination_spacing"})
     EXPECT_NE(r.err.find(part), std::string::npos) << part << "\n" << r.err;
   // Nothing under the name asked for, and no temporary left beside it.
   std::vector<std::string> left;

@@ -62,9 +62,10 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
   // the schedule's two bytes of reachability a cell.
   const double cells = coordination::diagram_cells(paths);
   try {
-    check_memory(sc.source + ": the coordination space of " + std::to_string(k) + " robots (" +
-                     dims + ")",
-                 cells, field_bytes_per_cell(neighbourhood_slots(k, coordination::field_order(k))) + 3, max_memory);
+    check_memory(
+        sc.source + ": the coordination space of " + std::to_string(k) + " robots (" + dims + ")",
+        cells, field_bytes_per_cell(neighbourhood_slots(k, coordination::field_order(k))) + 3,
+        max_memory);
   } catch (const input_error& e) {
     throw input_error(std::string(e.what()) +
                       "; a larger coordination_spacing gives fewer samples a path");
@@ -127,8 +128,8 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
               static_cast<long long>(free), cells);
   std::printf("  field    %lld wavefronts, %s stepper, neighbourhood k<=%d (%d neighbours: up to "
               "%d robots advance in one step); diagram %.3f s, field %.3f s\n",
-              static_cast<long long>(res.wavefronts), std::string(to_string(mode)).c_str(),
-              d.order, neighbourhood_slots(k, d.order), d.order, build_s, field_s);
+              static_cast<long long>(res.wavefronts), std::string(to_string(mode)).c_str(), d.order,
+              neighbourhood_slots(k, d.order), d.order, build_s, field_s);
   if (s.status != coordination::outcome::found) {
     std::printf("  schedule none: %s\n", s.why.c_str());
     std::fprintf(stderr, "wenn: no coordinated schedule: %s\n", s.why.c_str());
@@ -146,8 +147,7 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
     }
   const auto T64 = static_cast<std::uint64_t>(T), k64 = static_cast<std::uint64_t>(k);
   writer.write_array("schedule", poses, {T64, k64, 3},
-                     {{"robots", axes}, {"motion", coordination_motion}},
-                     {{"spacing", spacing}});
+                     {{"robots", axes}, {"motion", coordination_motion}}, {{"spacing", spacing}});
   writer.write_array("schedule_samples", samples, {T64, k64}, {{"robots", axes}});
 
   for (int a = 0; a < k; ++a) {

@@ -107,8 +107,10 @@ kinematics::pose pose_of(const scenario::pose& p) {
 
 // Section 4.6.2: the holonomic path made drivable by Reeds-Shepp curves, then shortened.
 // Nothing (after saying why) when no certified car-like path was found.
-std::optional<planning::carlike_path> plan_carlike(run_file_writer& writer, const scenario::scenario& sc, std::size_t r,
-                  const planning::cspace& cs, const std::vector<double>& rows) {
+std::optional<planning::carlike_path> plan_carlike(run_file_writer& writer,
+                                                   const scenario::scenario& sc, std::size_t r,
+                                                   const planning::cspace& cs,
+                                                   const std::vector<double>& rows) {
   const std::string robot = "robot_" + std::to_string(r + 1);
   planning::carlike_options opt;
   opt.radius = sc.settings.turning_radius;
@@ -259,8 +261,7 @@ int plan(const plan_args& a, const std::string& command_line) {
     if (st == exit_interrupted) return st;
     if (st != exit_ok) coordination_failed = true;
   } else if (coordinated) {
-    std::printf("wenn plan: %s, no coordination: not every robot has a path\n",
-                a.scenario.c_str());
+    std::printf("wenn plan: %s, no coordination: not every robot has a path\n", a.scenario.c_str());
   }
   writer.commit();
   std::printf("  run file %s (%.3f s in all)\n", a.out.c_str(),

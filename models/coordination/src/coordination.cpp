@@ -40,10 +40,9 @@ bool pair_route(const std::vector<std::uint8_t>& t, index_t na, index_t nb, bool
       for (index_t j = 0; j < nb; ++j) {
         const index_t c = i * nb + j;
         if (t[static_cast<std::size_t>(c)]) continue;
-        const bool from =
-            c == 0 || (i > 0 && seen[static_cast<std::size_t>(c - nb)]) ||
-            (j > 0 && seen[static_cast<std::size_t>(c - 1)]) ||
-            (i > 0 && j > 0 && seen[static_cast<std::size_t>(c - nb - 1)]);
+        const bool from = c == 0 || (i > 0 && seen[static_cast<std::size_t>(c - nb)]) ||
+                          (j > 0 && seen[static_cast<std::size_t>(c - 1)]) ||
+                          (i > 0 && j > 0 && seen[static_cast<std::size_t>(c - nb - 1)]);
         seen[static_cast<std::size_t>(c)] = from;
       }
     return seen.back() != 0;
@@ -126,8 +125,8 @@ diagram build_diagram(std::span<const robot_path> paths, collision_test test) {
   d.order = field_order(k);
   for (int a = 0; a < k; ++a)
     for (int b = a + 1; b < k; ++b) {
-      d.pairs.push_back(pair_table(paths[static_cast<std::size_t>(a)],
-                                   paths[static_cast<std::size_t>(b)], test));
+      d.pairs.push_back(
+          pair_table(paths[static_cast<std::size_t>(a)], paths[static_cast<std::size_t>(b)], test));
       d.pair_robots.emplace_back(a, b);
     }
   // A cell is an obstacle where any pair collides: walk every cell with its
@@ -138,7 +137,8 @@ diagram build_diagram(std::span<const robot_path> paths, collision_test test) {
     std::uint8_t blocked = 0;
     for (std::size_t p = 0; p < d.pairs.size() && !blocked; ++p) {
       const auto [a, b] = d.pair_robots[p];
-      blocked = d.pairs[p][static_cast<std::size_t>(c[static_cast<std::size_t>(a)] * dims[static_cast<std::size_t>(b)] +
+      blocked = d.pairs[p][static_cast<std::size_t>(c[static_cast<std::size_t>(a)] *
+                                                        dims[static_cast<std::size_t>(b)] +
                                                     c[static_cast<std::size_t>(b)])];
     }
     d.occupancy[static_cast<std::size_t>(i)] = blocked;
@@ -178,13 +178,13 @@ schedule_result schedule(const diagram& d, std::span<const std::int32_t> activat
   };
 
   if (d.occupancy[0])
-    return fail(outcome::start_collides,
-                [](const auto& t, index_t, index_t) { return t.front() != 0; },
-                " collide at their starts");
+    return fail(
+        outcome::start_collides, [](const auto& t, index_t, index_t) { return t.front() != 0; },
+        " collide at their starts");
   if (d.occupancy[u(goal)])
-    return fail(outcome::goal_collides,
-                [](const auto& t, index_t, index_t) { return t.back() != 0; },
-                " collide at their goals");
+    return fail(
+        outcome::goal_collides, [](const auto& t, index_t, index_t) { return t.back() != 0; },
+        " collide at their goals");
   if (activation[0] <= 0)
     return fail(
         outcome::blocked,

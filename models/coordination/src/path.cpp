@@ -19,8 +19,7 @@ void robot_path::add_leg(leg l, double reference_length, double point_length, do
   point_step_ = std::max(point_step_, point_length / n);
   length_ += reference_length;
   if (samples_.empty()) samples_.push_back(leg_at(l, 0));
-  for (index_t i = 1; i <= l.steps; ++i)
-    samples_.push_back(leg_at(l, static_cast<double>(i) / n));
+  for (index_t i = 1; i <= l.steps; ++i) samples_.push_back(leg_at(l, static_cast<double>(i) / n));
   legs_.push_back(std::move(l));
 }
 
@@ -88,8 +87,9 @@ kinematics::pose robot_path::at(double t) const {
   if (t >= static_cast<double>(size() - 1)) return samples_.back();
   if (t == std::floor(t)) return samples_[static_cast<std::size_t>(t)];
   // The leg holding t: legs are in order of `first`.
-  auto it = std::upper_bound(legs_.begin(), legs_.end(), t,
-                             [](double v, const leg& l) { return v < static_cast<double>(l.first); });
+  auto it = std::upper_bound(legs_.begin(), legs_.end(), t, [](double v, const leg& l) {
+    return v < static_cast<double>(l.first);
+  });
   const leg& l = *std::prev(it);
   return leg_at(l, (t - static_cast<double>(l.first)) / static_cast<double>(l.steps));
 }
@@ -97,10 +97,12 @@ kinematics::pose robot_path::at(double t) const {
 double default_spacing(std::span<const geometry::polygon> robots) {
   double smallest = INFINITY;
   for (const auto& r : robots) {
-    const Eigen::Vector2d lo = std::accumulate(r.begin(), r.end(), r.front(),
-                                               [](const auto& a, const auto& b) { return a.cwiseMin(b).eval(); });
-    const Eigen::Vector2d hi = std::accumulate(r.begin(), r.end(), r.front(),
-                                               [](const auto& a, const auto& b) { return a.cwiseMax(b).eval(); });
+    const Eigen::Vector2d lo =
+        std::accumulate(r.begin(), r.end(), r.front(),
+                        [](const auto& a, const auto& b) { return a.cwiseMin(b).eval(); });
+    const Eigen::Vector2d hi =
+        std::accumulate(r.begin(), r.end(), r.front(),
+                        [](const auto& a, const auto& b) { return a.cwiseMax(b).eval(); });
     smallest = std::min({smallest, hi.x() - lo.x(), hi.y() - lo.y()});
   }
   return smallest / 10;

@@ -565,8 +565,8 @@ private:
       positive(st.coordination_spacing, "world units of travel between samples");
     } else if (key == "coordination") {
       if (!one_value || (value != "circles" && value != "polygons" && value != "off")) {
-        fail(l.number, cat("expected 'coordination' followed by 'circles', 'polygons' or 'off', ",
-                           got(&l)));
+        fail(l.number,
+             cat("expected 'coordination' followed by 'circles', 'polygons' or 'off', ", got(&l)));
       }
       st.coordination = std::string(value);
     } else if (key == "kinematics") {
@@ -586,8 +586,8 @@ private:
   }
 
   static constexpr const char* known_keys[] = {
-      "resolution",     "orientations", "neighbourhood",       "protective_layer",
-      "turning_radius", "kinematics",   "shortcut_iterations", "seed",
+      "resolution",     "orientations",        "neighbourhood",       "protective_layer",
+      "turning_radius", "kinematics",          "shortcut_iterations", "seed",
       "coordination",   "coordination_spacing"};
 
   // The known key within an edit distance of 2 (or a third of the key's length, if

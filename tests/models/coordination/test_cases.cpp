@@ -61,7 +61,8 @@ planned plan_scenario(const scenario::scenario& sc, const std::string& file, dou
     co.step = planning::default_step(cs, co.radius);
     co.shortcut_iterations = sc.settings.shortcut_iterations;
     co.seed = static_cast<std::uint64_t>(sc.settings.seed);
-    const auto car = planning::to_carlike(cs, rows, pose_of(sc.starts[r]), pose_of(sc.goals[r]), co);
+    const auto car =
+        planning::to_carlike(cs, rows, pose_of(sc.starts[r]), pose_of(sc.goals[r]), co);
     EXPECT_TRUE(car.found) << file << " robot " << r << ": " << car.why;
     p.paths.push_back(
         coordination::robot_path::from_curves(car.pieces, pose_of(sc.goals[r]), cs.robot, spacing));
@@ -109,7 +110,8 @@ int check_all_the_way(const planned& p, bool straight) {
         const double t_a = from + (to - from) * q / 4.0;
         // Holonomic legs: straight between samples, computed here from the samples.
         const auto lo = path.sample(static_cast<index_t>(std::floor(t_a)));
-        const auto hi = path.sample(std::min<index_t>(static_cast<index_t>(std::floor(t_a)) + 1, path.size() - 1));
+        const auto hi = path.sample(
+            std::min<index_t>(static_cast<index_t>(std::floor(t_a)) + 1, path.size() - 1));
         const double u = t_a - std::floor(t_a);
         const kinematics::pose pose =
             straight ? kinematics::pose{lo.position + u * (hi.position - lo.position),
@@ -121,8 +123,8 @@ int check_all_the_way(const planned& p, bool straight) {
             << "robot " << a << " hits an obstacle or the border at step " << t << " + " << q
             << "/4";
         if (::testing::Test::HasFailure()) return checks;
-        polys.push_back(geometry::place(path.robot(), pose.position.x(), pose.position.y(),
-                                        pose.theta));
+        polys.push_back(
+            geometry::place(path.robot(), pose.position.x(), pose.position.y(), pose.theta));
       }
       for (int a = 0; a < k; ++a)
         for (int b = a + 1; b < k; ++b) {
@@ -162,18 +164,21 @@ TEST_P(ThesisCase, ScheduleKeepsEveryRobotApartAndOffTheObstaclesAllTheWay) {
 // to the right, in shuffled order so their paths cross, past two obstacles in the
 // middle.
 std::string random_scenario(int k, std::mt19937_64& rng, bool polygons) {
-  std::uniform_real_distribution<double> side(0.5, 0.8), jitter(-0.2, 0.2),
-      angle(0, 180);
+  std::uniform_real_distribution<double> side(0.5, 0.8), jitter(-0.2, 0.2), angle(0, 180);
   std::vector<int> order(static_cast<std::size_t>(k));
   std::iota(order.begin(), order.end(), 0);
   std::shuffle(order.begin(), order.end(), rng);
   std::ostringstream s;
   s << "Workspace:\n0 14\n0 14\nObstacles:\n2\nRectangle\n6 3\n8 3\n8 5\n6 5\n"
-    << "Rectangle\n6 9\n8 9\n8 11\n6 11\nRobots:\n" << k << "\n";
+    << "Rectangle\n6 9\n8 9\n8 11\n6 11\nRobots:\n"
+    << k << "\n";
   for (int a = 0; a < k; ++a) {
     const double w = side(rng) / 2, h = side(rng) / 2;
-    s << "Rectangle\n" << w << " " << -h << "\n" << w << " " << h << "\n" << -w << " " << h
-      << "\n" << -w << " " << -h << "\n";
+    s << "Rectangle\n"
+      << w << " " << -h << "\n"
+      << w << " " << h << "\n"
+      << -w << " " << h << "\n"
+      << -w << " " << -h << "\n";
   }
   const double slot = 11.0 / k;
   std::vector<double> theta;
@@ -185,8 +190,9 @@ std::string random_scenario(int k, std::mt19937_64& rng, bool polygons) {
   }
   s << "Goal:\n";
   for (int a = 0; a < k; ++a)
-    s << 12 + jitter(rng) << " " << 1.5 + slot * (order[static_cast<std::size_t>(a)] + 0.5) + jitter(rng)
-      << " " << theta[static_cast<std::size_t>(a)] << "\n";
+    s << 12 + jitter(rng) << " "
+      << 1.5 + slot * (order[static_cast<std::size_t>(a)] + 0.5) + jitter(rng) << " "
+      << theta[static_cast<std::size_t>(a)] << "\n";
   s << "Settings:\nresolution 0.5\nprotective_layer 0\ncoordination "
     << (polygons ? "polygons" : "circles") << "\n";
   return s.str();

@@ -171,9 +171,13 @@ std::vector<robot_path> random_paths(int k, double spacing, std::mt19937_64& rng
     bool apart = true;
     for (int a = 0; a < k; ++a)
       for (int b = a + 1; b < k; ++b) {
-        const double need = reach[static_cast<std::size_t>(a)] + reach[static_cast<std::size_t>(b)] + spacing;
-        apart = apart && (starts[static_cast<std::size_t>(a)] - starts[static_cast<std::size_t>(b)]).norm() > need &&
-                (goals[static_cast<std::size_t>(a)] - goals[static_cast<std::size_t>(b)]).norm() > need;
+        const double need =
+            reach[static_cast<std::size_t>(a)] + reach[static_cast<std::size_t>(b)] + spacing;
+        apart =
+            apart &&
+            (starts[static_cast<std::size_t>(a)] - starts[static_cast<std::size_t>(b)]).norm() >
+                need &&
+            (goals[static_cast<std::size_t>(a)] - goals[static_cast<std::size_t>(b)]).norm() > need;
       }
     if (apart) return paths;
   }
@@ -192,8 +196,7 @@ TEST(RobotPath, SamplesAreAtMostTheSpacingApartAndEndExactly) {
     const auto a = placed(p, p.sample(i)), b = placed(p, p.sample(i + 1));
     for (std::size_t v = 0; v < a.size(); ++v)
       EXPECT_LE((a[v] - b[v]).norm(), p.point_step() + 1e-12);
-    EXPECT_LE((p.sample(i).position - p.sample(i + 1).position).norm(),
-              p.reference_step() + 1e-12);
+    EXPECT_LE((p.sample(i).position - p.sample(i + 1).position).norm(), p.reference_step() + 1e-12);
   }
   EXPECT_LE(p.point_step(), 0.3 + 1e-12);
   EXPECT_GT(p.point_step(), 0.3 * 0.5); // not needlessly fine
@@ -208,7 +211,8 @@ TEST(RobotPath, CarlikeSamplesFollowTheCurvesAndEndAtTheExactGoal) {
   EXPECT_EQ(p.sample(p.size() - 1).theta, c.theta);
   EXPECT_NEAR(p.length(), c1.length() + c2.length(), 1e-9);
   // The motion between samples is the curves': the pose at t sweeps c1 then c2.
-  const index_t n1 = static_cast<index_t>(std::ceil(c1.length() * (1 + geometry::reach(rect(1, 0.6)) / 1.5) / 0.25));
+  const index_t n1 = static_cast<index_t>(
+      std::ceil(c1.length() * (1 + geometry::reach(rect(1, 0.6)) / 1.5) / 0.25));
   for (int q = 0; q <= 20; ++q) {
     const double u = q / 20.0;
     const auto expect = c1.at(u * c1.length());
@@ -250,8 +254,8 @@ TEST(PairTable, FreeCellsKeepTheRobotsApartOverTheirWholeBoxes) {
 
 TEST(PairTable, PolygonsBlockNoCellCirclesLeaveFreeAndFreeSomeTheyBlock) {
   // Long thin robots: their bounding circles are far larger than they are.
-  const double ra[6] = {0, 0, 0, 10, 0, 0}, rb[6] = {5, -3, std::numbers::pi / 2, 5, 3,
-                                                     std::numbers::pi / 2};
+  const double ra[6] = {0, 0, 0, 10, 0, 0},
+               rb[6] = {5, -3, std::numbers::pi / 2, 5, 3, std::numbers::pi / 2};
   const auto a = robot_path::from_rows(ra, rect(3, 0.4), 0.2);
   const auto b = robot_path::from_rows(rb, rect(3, 0.4), 0.2);
   const auto circles = coordination::pair_table(a, b, collision_test::circles);
@@ -292,9 +296,9 @@ TEST(Schedule, RandomScenariosOfTwoToFiveRobotsAreSoundOrFailAsTheDiagramSays) {
         for (index_t t = 1; t < s.length(); ++t)
           for (int a = 0; a < k; ++a) {
             const index_t now = s.steps[static_cast<std::size_t>(t * k + a)];
-            someone_waits = someone_waits ||
-                            (now == s.steps[static_cast<std::size_t>((t - 1) * k + a)] &&
-                             now != paths[static_cast<std::size_t>(a)].size() - 1);
+            someone_waits =
+                someone_waits || (now == s.steps[static_cast<std::size_t>((t - 1) * k + a)] &&
+                                  now != paths[static_cast<std::size_t>(a)].size() - 1);
           }
         waited += someone_waits;
       } else {
@@ -377,8 +381,7 @@ TEST(Schedule, TwoRobotsSwappingAlongOneLineBlockEachOtherForGood) {
 }
 
 TEST(Schedule, AThirdRobotClearOfTheSwapStillNamesOnlyThePair) {
-  const double ra[6] = {0, 0, 0, 8, 0, 0}, rb[6] = {8, 0, 0, 0, 0, 0},
-               rc[6] = {0, 10, 0, 8, 10, 0};
+  const double ra[6] = {0, 0, 0, 8, 0, 0}, rb[6] = {8, 0, 0, 0, 0, 0}, rc[6] = {0, 10, 0, 8, 10, 0};
   std::vector<robot_path> paths{robot_path::from_rows(ra, rect(1, 1), 0.5),
                                 robot_path::from_rows(rb, rect(1, 1), 0.5),
                                 robot_path::from_rows(rc, rect(1, 1), 0.5)};
@@ -391,8 +394,8 @@ TEST(Schedule, AThirdRobotClearOfTheSwapStillNamesOnlyThePair) {
 TEST(Schedule, ARobotCrossingAnotherWaitsOrGoesFirstAndNeitherOverlaps) {
   // Two robots crossing at right angles through the same point at the same speed: going
   // together they would meet, so one must wait.
-  const double ra[6] = {-5, 0, 0, 5, 0, 0}, rb[6] = {0, -5, std::numbers::pi / 2, 0, 5,
-                                                     std::numbers::pi / 2};
+  const double ra[6] = {-5, 0, 0, 5, 0, 0},
+               rb[6] = {0, -5, std::numbers::pi / 2, 0, 5, std::numbers::pi / 2};
   std::vector<robot_path> paths{robot_path::from_rows(ra, rect(1, 1), 0.25),
                                 robot_path::from_rows(rb, rect(1, 1), 0.25)};
   const auto d = coordination::build_diagram(paths, collision_test::polygons);

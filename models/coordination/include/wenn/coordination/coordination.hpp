@@ -32,9 +32,8 @@ public:
   /// A car-like path: successive Reeds-Shepp curves, each cut into equal arc-length
   /// steps of at most `spacing`; the last sample is `goal` exactly. `robot` is the polygon in
   /// its own frame (for its reach).
-  static robot_path from_curves(std::vector<kinematics::curve> pieces,
-                                const kinematics::pose& goal, const geometry::polygon& robot,
-                                double spacing);
+  static robot_path from_curves(std::vector<kinematics::curve> pieces, const kinematics::pose& goal,
+                                const geometry::polygon& robot, double spacing);
   /// A holonomic path: K x 3 rows (x, y, theta in radians), straight in x and y and in
   /// theta the shorter way round between rows; each row-to-row motion is cut into equal
   /// sub-steps in which no point of the robot travels more than `spacing`.
@@ -42,9 +41,7 @@ public:
                               double spacing);
 
   index_t size() const { return static_cast<index_t>(samples_.size()); }
-  const kinematics::pose& sample(index_t i) const {
-    return samples_[static_cast<std::size_t>(i)];
-  }
+  const kinematics::pose& sample(index_t i) const { return samples_[static_cast<std::size_t>(i)]; }
   /// The exact pose at parameter t (clamped to [0, size()-1]); at(i) = sample(i).
   kinematics::pose at(double t) const;
   /// Upper bounds, between two successive samples, on how far the reference point
@@ -89,7 +86,7 @@ int field_order(int robots);
 /// The coordination diagram: the grid n_1 x ... x n_k and its obstacle cells.
 struct diagram {
   shape grid = shape({1});
-  int order = 1; ///< field_order(k): how many robots may advance in one step
+  int order = 1;                       ///< field_order(k): how many robots may advance in one step
   std::vector<std::uint8_t> occupancy; ///< 1 = some pair collides; C-order over grid
   /// For each pair (a, b), a < b, in order (0,1), (0,2), ..., (1,2), ...: n_a x n_b
   /// bytes, 1 where a at sample i and b at sample j collide (over their boxes).
@@ -99,8 +96,7 @@ struct diagram {
 
 /// The pair table of robots a and b: 1 where they collide with a anywhere in sample
 /// i's box and b in sample j's box.
-std::vector<std::uint8_t> pair_table(const robot_path& a, const robot_path& b,
-                                     collision_test test);
+std::vector<std::uint8_t> pair_table(const robot_path& a, const robot_path& b, collision_test test);
 
 /// Number of cells of the diagram of these paths (a double: it may not fit an index).
 double diagram_cells(std::span<const robot_path> paths);
@@ -111,10 +107,10 @@ diagram build_diagram(std::span<const robot_path> paths, collision_test test);
 
 enum class outcome {
   found,
-  start_collides,   ///< two robots overlap at their starts
-  goal_collides,    ///< two robots overlap at their goals
-  blocked,          ///< no free route at all: the paths block each other for good
-  must_back_up,     ///< only a schedule that moves a robot back along its path exists
+  start_collides, ///< two robots overlap at their starts
+  goal_collides,  ///< two robots overlap at their goals
+  blocked,        ///< no free route at all: the paths block each other for good
+  must_back_up,   ///< only a schedule that moves a robot back along its path exists
 };
 
 struct schedule_result {
@@ -134,8 +130,8 @@ struct schedule_result {
 /// (goal neuron at the last index of every path, neighbourhood order d.order): from the
 /// first index of every path, each step goes to the neighbour with the smallest non-zero
 /// activation among those that advance at most d.order robots by one sample and leave
-/// the others waiting, and from which the goal can still be reached so (ties: more robots advancing,
-/// then the lower offset). A robot never moves back along its path (section 4.6.3's
+/// the others waiting, and from which the goal can still be reached so (ties: more robots
+/// advancing, then the lower offset). A robot never moves back along its path (section 4.6.3's
 /// coordination is monotone); when only a schedule that does exists, or none, the
 /// result says so and names the robots whose pair causes it.
 schedule_result schedule(const diagram& d, std::span<const std::int32_t> activation);
