@@ -54,6 +54,12 @@ class Field:
     def has_theta(self):
         return self.ndim == 3 and self.axes[2] == "theta"
 
+    @property
+    def is_coordination(self):
+        """The coordination space of several robots: one axis per robot (robot_1, ...),
+        the sample index along its path, not a place in the workspace."""
+        return self.name == "coordination" or all(a.startswith("robot_") for a in self.axes)
+
     def wavefront_sizes(self):
         return np.diff(self.offsets)
 
@@ -90,6 +96,40 @@ class Field:
 
 
 @dataclass
+class Schedule:
+    """/schedule and /schedule_samples: the coordinated motion of R robots in T steps."""
+    robots: list            # ["robot_1", ...], R names
+    poses: np.ndarray       # float64[T, R, 3]: x, y, theta (radians) of robot r at step t
+    samples: np.ndarray     # float64[T, R]: sample index along each robot's path, or None
+    motion: str = ""
+    spacing: float = None
+
+    @property
+    def steps(self):
+        return self.poses.shape[0]
+
+    def arrival(self, r):
+        """The first step from which robot r stays at its last pose."""
+        if self.samples is not None:
+            s = self.samples[:, r]
+            moving = np.nonzero(s != s[-1])[0]
+        else:
+            p = self.poses[:, r, :]
+            moving = np.nonzero(np.abs(p - p[-1]).max(axis=1) > 1e-12)[0]
+        return int(moving[-1]) + 1 if len(moving) else 0
+
+    def waits(self, r):
+        """Steps before its arrival in which robot r does not move."""
+        end = self.arrival(r)
+        if self.samples is not None:
+            d = np.diff(self.samples[:end + 1, r]) == 0
+        else:
+            p = self.poses[:end + 1, r, :]
+            d = np.abs(np.diff(p, axis=0)).max(axis=1) <= 1e-12
+        return int(d.sum())
+
+
+@dataclass
 class RunFile:
     path: str
     attrs: dict
@@ -99,6 +139,7 @@ class RunFile:
     # robot -> {kind: float64[K]}: the direction of travel (+1/-1), for K x 4 paths
     directions: dict = field(default_factory=dict)
     path_attrs: dict = field(default_factory=dict)  # robot -> {kind: {name: text}}
+    schedule: Schedule = None  # the coordinated motion of several robots, when there is one
 
     def field_names(self):
         return list(self.fields)
@@ -117,6 +158,9 @@ class RunFile:
         if name not in self.fields:
             raise RunFileError(f"no field '{name}' (the file has: {', '.join(self.fields)})")
         return self.fields[name]
+
+    def coordination_field(self):
+        return next((f for f in self.fields.values() if f.is_coordination), None)
 
 
 def _attr(group, name, where, required=True):
@@ -228,6 +272,40 @@ def read(path):
                     rf.paths[robot] = kinds
                     rf.directions[robot] = dirs
                     rf.path_attrs[robot] = attrs
-        except (KeyError, OSError, TypeError) as e:
+            if "schedule" in f:
+                rf.schedule = _read_schedule(f)
+        except (KeyError, OSError, TypeError, ValueError) as e:
             raise RunFileError(f"damaged run file ({e})")
     return rf
+
+
+def _read_schedule(f):
+    import h5py
+    ds = f["schedule"]
+    if not isinstance(ds, h5py.Dataset):
+        raise RunFileError("/schedule: expected a dataset, found a group")
+    poses = np.asarray(ds[...], dtype=float)
+    if poses.ndim != 3 or poses.shape[2] != 3 or poses.shape[0] < 1 or poses.shape[1] < 1:
+        raise RunFileError(f"/schedule: expected T x R x 3 values, found shape {poses.shape}")
+    if not np.isfinite(poses).all():
+        raise RunFileError("/schedule: values that are not finite")
+    t, r = poses.shape[:2]
+    names = ds.attrs.get("robots")
+    robots = [n.strip() for n in _text(names).split(",")] if names is not None else []
+    if names is None:
+        robots = [f"robot_{i + 1}" for i in range(r)]
+    elif len(robots) != r:
+        raise RunFileError(f"/schedule: attribute 'robots' names {len(robots)} robots, "
+                           f"the dataset has {r}")
+    samples = None
+    if "schedule_samples" in f:
+        samples = np.asarray(f["schedule_samples"][...], dtype=float)
+        if samples.shape != (t, r):
+            raise RunFileError(f"/schedule_samples: shape {samples.shape}, /schedule has "
+                               f"{t} steps of {r} robots")
+    spacing = ds.attrs.get("spacing")
+    motion = ds.attrs.get("motion")
+    return Schedule(robots=robots, poses=poses, samples=samples,
+                    motion=_text(motion) if motion is not None else "",
+                    spacing=float(np.asarray(spacing).reshape(-1)[0])
+                    if spacing is not None else None)
