@@ -97,13 +97,18 @@ def cmd_figures(a):
         emit("workspace.png", figures.workspace)
     else:
         print("note: no /scenario workspace in the file: workspace.png skipped")
-    emit("cspace.png", figures.cspace)
-    if field.has_theta:
-        emit("cspace_stack.png", figures.cspace_stack)
-    elif field.ndim == 3:
-        print(f"note: field {field.name} has axes {field.axes_text()}, not x,y,theta: "
-              "cspace_stack.png skipped")
-    emit("field.png", figures.field_map)
+    if field.is_coordination:
+        print(f"note: field {field.name} is the coordination space (axes "
+              f"{field.axes_text()}), not a place in the workspace: cspace.png, "
+              "cspace_stack.png and field.png skipped (see coordination_*.png)")
+    else:
+        emit("cspace.png", figures.cspace)
+        if field.has_theta:
+            emit("cspace_stack.png", figures.cspace_stack)
+        elif field.ndim == 3:
+            print(f"note: field {field.name} has axes {field.axes_text()}, not x,y,theta: "
+                  "cspace_stack.png skipped")
+        emit("field.png", figures.field_map)
     if sc is None or sc.workspace is None:
         print("note: no /scenario in the file: path.png skipped")
     elif "holonomic" not in view.paths:
@@ -113,7 +118,32 @@ def cmd_figures(a):
     if "carlike" in view.paths and sc is not None and sc.workspace is not None:
         out, cusps = figures.carlike_figure(view, os.path.join(folder, "carlike.png"))
         print(f"wrote {out} ({cusps} reversal{'s' if cusps != 1 else ''} marked)")
+    coordination_figures(run, sc, folder)
     return 0
+
+
+def coordination_figures(run, sc, folder):
+    """The figures of several coordinated robots, when the file has /schedule."""
+    cf = run.coordination_field()
+    if run.schedule is None:
+        if cf is not None:
+            print("note: no /schedule in the file (the robots were not coordinated): "
+                  "coordination_*.png and coordination.gif skipped")
+        return
+    from wennview import coordination
+    motion = coordination.Motion(run, sc)
+    for name, fn in (("coordination_start.png", coordination.start_figure),
+                     ("coordination_paths.png", coordination.paths_figure),
+                     ("coordination_time.png", coordination.time_figure)):
+        print(f"wrote {fn(motion, os.path.join(folder, name))}")
+    if cf is not None and cf.ndim == 2:
+        print(f"wrote {coordination.diagram_figure(motion, cf, os.path.join(folder, 'coordination_diagram.png'))}")
+    elif cf is not None:
+        print(f"note: the coordination space of {cf.ndim} robots is not drawn "
+              "(coordination_diagram.png is for 2 robots)")
+    out, frames, n = coordination.motion_gif(motion, os.path.join(folder, "coordination.gif"))
+    print(f"wrote {out}: {frames} frames, every {n} step{'s' if n > 1 else ''} "
+          f"of {run.schedule.steps}")
 
 
 def cmd_animate(a):
@@ -130,6 +160,28 @@ def cmd_animate(a):
         raise Failure(run.path, str(e))
     print(f"wrote {out}: {nframes} frames, every {n} cycle{'s' if n > 1 else ''} "
           f"of {len(field.offsets) - 1}")
+    return 0
+
+
+def cmd_motion(a):
+    run = load(a.run)
+    if run.schedule is None:
+        raise Failure(run.path, "no /schedule in the file: it is not a coordinated run of "
+                                "several robots (or they could not be coordinated)")
+    if a.every is not None and a.every < 1:
+        raise Failure(a.out, "--every must be 1 or more")
+    if a.max_frames < 1:
+        raise Failure(a.out, "--max-frames must be 1 or more")
+    sc = parse_scenario(run)
+    out_file(a.out)
+    from wennview import coordination
+    try:
+        out, frames, n = coordination.motion_gif(coordination.Motion(run, sc), a.out,
+                                                 every=a.every, max_frames=a.max_frames)
+    except ValueError as e:
+        raise Failure(run.path, str(e))
+    print(f"wrote {out}: {frames} frames, every {n} step{'s' if n > 1 else ''} "
+          f"of {run.schedule.steps}")
     return 0
 
 
@@ -176,6 +228,14 @@ def main(argv=None):
                     help="one frame per N cycles (default: at most --max-frames frames)")
     an.add_argument("--max-frames", type=int, default=200, metavar="M")
     an.set_defaults(fn=cmd_animate)
+
+    m = sub.add_parser("motion", help="all robots of a coordinated run moving, as a GIF")
+    m.add_argument("run", metavar="RUN.h5")
+    m.add_argument("--out", required=True, metavar="FILE.gif")
+    m.add_argument("--every", type=int, metavar="N",
+                   help="one frame per N steps (default: at most --max-frames frames)")
+    m.add_argument("--max-frames", type=int, default=200, metavar="M")
+    m.set_defaults(fn=cmd_motion)
 
     d = sub.add_parser("dynamics", help="wavefront size against cycle, one line per file")
     d.add_argument("runs", nargs="+", metavar="RUN.h5")
