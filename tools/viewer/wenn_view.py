@@ -101,6 +101,8 @@ def cmd_figures(a):
         print(f"note: field {field.name} is the coordination space (axes "
               f"{field.axes_text()}), not a place in the workspace: cspace.png, "
               "cspace_stack.png and field.png skipped (see coordination_*.png)")
+        if a.robot in run.fields:  # the path figures use the robot's own field
+            view = figures.View(run, run.fields[a.robot], sc, a.robot)
     else:
         emit("cspace.png", figures.cspace)
         if field.has_theta:

@@ -36,6 +36,9 @@ def frame_cycles(cycles, every, max_frames):
 
 def animate(run, field, robot, out, every=None, max_frames=200, scenario=None):
     f = field
+    if f.ndim not in (2, 3):
+        raise ValueError(f"field '{f.name}' has {f.ndim} axes ({f.axes_text()}): animate "
+                         "draws fields of 2 or 3 axes")
     wave = f.wave_index()
     occ = f.occupancy > 0
     act = f.activation
@@ -67,9 +70,14 @@ def animate(run, field, robot, out, every=None, max_frames=200, scenario=None):
     cax = fig.add_axes(((fig_w - mr + 0.2) / fig_w, mb / fig_h, 0.16 / fig_w, panel_h / fig_h))
     images = []
     dynamic = []  # what changes from frame to frame, redrawn over a saved background
-    hol = run.paths.get(robot, {}).get("holonomic")
-    car = run.paths.get(robot, {}).get("carlike")
-    no_scenario = run.scenario_text is None
+    # A coordination field's axes are sample indices along the robots' paths, not the
+    # workspace: no path is drawn on it, but the schedule is (on a 2-D one).
+    coord = f.is_coordination
+    hol = None if coord else run.paths.get(robot, {}).get("holonomic")
+    car = None if coord else run.paths.get(robot, {}).get("carlike")
+    sched = (run.schedule.samples if coord and f.ndim == 2 and run.schedule is not None
+             else None)
+    no_scenario = run.scenario_text is None and not coord
 
     def take(a, s):
         return a if s is None else a[:, :, s]
@@ -90,6 +98,10 @@ def animate(run, field, robot, out, every=None, max_frames=200, scenario=None):
                             linewidth=1.6 if s is None else 1.0,
                             path_effects=[draw.pe.withStroke(linewidth=2.6 if s is None else 1.8,
                                                              foreground="black")])
+        if sched is not None and sched.shape[1] == 2:
+            over += ax.plot(f.centre(0, sched[:, 0]), f.centre(1, sched[:, 1]), "-",
+                            color="#ff7f00", linewidth=1.6,
+                            path_effects=[draw.pe.withStroke(linewidth=2.6, foreground="black")])
         if f.goal is not None and (s is None or f.goal[2] == s):
             over += ax.plot(*f.grid_to_world(f.goal), "*", color=draw.GOAL_COLOUR,
                             markeredgecolor="white", markersize=12 if s is None else 8)
@@ -108,11 +120,15 @@ def animate(run, field, robot, out, every=None, max_frames=200, scenario=None):
             ax.set_title(f"θ = {math.degrees(f.theta_of(s)):.0f}°" if f.has_theta
                          else f"{f.axes[2]} = {s}", fontsize=10)
             ax.tick_params(labelsize=7)
-        ax.set_xlabel("x (column)" if no_scenario else "x (world units)",
-                      fontsize=10 if s is None else 8)
+        if coord:
+            xlabel, ylabel = f"{f.axes[0]} (sample)", f"{f.axes[1]} (sample)"
+        elif no_scenario:
+            xlabel, ylabel = "x (column)", "y (row from the top)"
+        else:
+            xlabel, ylabel = "x (world units)", "y (world units)"
+        ax.set_xlabel(xlabel, fontsize=10 if s is None else 8)
         if ax is axes[0]:
-            ax.set_ylabel("y (row from the top)" if no_scenario else "y (world units)",
-                          fontsize=10 if s is None else 8)
+            ax.set_ylabel(ylabel, fontsize=10 if s is None else 8)
         else:
             ax.set_yticklabels([])
     sm = ScalarMappable(norm=norm, cmap=cmap)
@@ -124,7 +140,8 @@ def animate(run, field, robot, out, every=None, max_frames=200, scenario=None):
                      animated=True)
     fig.text(0.01, 0.08 / fig_h, "white: the current wavefront   grey: not yet active   "
              "black: obstacle" + ("   magenta: path" if hol is not None else "")
-             + ("   orange: car-like path" if car is not None else ""),
+             + ("   orange: car-like path" if car is not None else "")
+             + ("   orange: the schedule" if sched is not None else ""),
              fontsize=7, color="#333333", va="bottom")
     fig.canvas.draw()
     background = fig.canvas.copy_from_bbox(fig.bbox)

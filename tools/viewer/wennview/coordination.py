@@ -137,14 +137,28 @@ def _polygon(ax, verts, pose, colour, face_alpha, lw=1.2, ls="-", zorder=4, edge
     return patch
 
 
-def _label(ax, motion, x, y, text, colour, size=9):
-    """A label beside (x, y), towards the middle of the workspace."""
+def _labels(ax, motion, entries):
+    """Labels [(x, y, text, colour, size)] beside their points, towards the middle of
+    the workspace; labels of points closer than a robot's size (a goal that is another
+    robot's start) are stacked one under the other instead of on top of each other."""
     xmin, xmax, ymin, ymax = motion.extent()
-    right, up = x < (xmin + xmax) / 2, y < (ymin + ymax) / 2
-    ax.annotate(text, (x, y), xytext=(16 if right else -16, 14 if up else -14),
-                textcoords="offset points", fontsize=size, color=colour, fontweight="bold",
-                ha="left" if right else "right", va="bottom" if up else "top", zorder=9,
-                path_effects=draw.OUTLINE)
+    near = max([motion.size(r) for r in range(motion.count)] + [1e-9])
+    placed = []  # (x, y, lines so far)
+    for x, y, text, colour, size in entries:
+        line = 0
+        for k, (px, py, n) in enumerate(placed):
+            if math.hypot(x - px, y - py) < near:
+                x, y, line = px, py, n
+                placed[k] = (px, py, n + 1)
+                break
+        else:
+            placed.append((x, y, 1))
+        right, up = x < (xmin + xmax) / 2, y < (ymin + ymax) / 2
+        dy = 14 + 12 * line
+        ax.annotate(text, (x, y), xytext=(16 if right else -16, dy if up else -dy),
+                    textcoords="offset points", fontsize=size, color=colour,
+                    fontweight="bold", ha="left" if right else "right",
+                    va="bottom" if up else "top", zorder=9, path_effects=draw.OUTLINE)
 
 
 def _heading(ax, motion, r, pose, zorder=6):
@@ -161,20 +175,22 @@ def start_figure(motion, out):
     fig, ax = draw.new_figure(motion.figsize())
     _scene(ax, motion)
     handles = []
+    starts, goals = [], []
     for r in range(motion.count):
         c = robot_colour(r)
         verts = motion.vertices[r]
         s, g = motion.start(r), motion.goal(r)
-        _polygon(ax, verts, g, c, 0.0, lw=1.6, ls="--", zorder=4)
         _polygon(ax, verts, s, c, 1.0, lw=1.0, zorder=5, edge="black")
+        _polygon(ax, verts, g, c, 0.0, lw=1.8, ls="--", zorder=6)  # over another's start
         _heading(ax, motion, r, s)
-        _label(ax, motion, s[0], s[1], motion.robots[r], c)
-        _label(ax, motion, g[0], g[1], f"{motion.robots[r]} goal", c, size=8)
+        starts.append((s[0], s[1], motion.robots[r], c, 9))
+        goals.append((g[0], g[1], f"{motion.robots[r]} goal", c, 8))
         handles.append(Patch(facecolor=c, edgecolor="black",
                              label=f"{motion.robots[r]} at its start ({s[0]:g}, {s[1]:g}, "
                                    f"{math.degrees(s[2]):g}°)"))
         handles.append(Patch(facecolor="none", edgecolor=c, linestyle="--",
                              label=f"its goal ({g[0]:g}, {g[1]:g}, {math.degrees(g[2]):g}°)"))
+    _labels(ax, motion, starts + goals)
     handles += _obstacle_handles(motion)
     draw.legend_below(ax, handles, ncol=2)
     _axes(ax, motion)
@@ -202,7 +218,7 @@ def _footprint_rows(path, spacing):
 def paths_figure(motion, out):
     fig, ax = draw.new_figure(motion.figsize())
     _scene(ax, motion)
-    handles = []
+    handles, labels = [], []
     for r in range(motion.count):
         c = robot_colour(r)
         verts = motion.vertices[r]
@@ -214,7 +230,8 @@ def paths_figure(motion, out):
         s, g = motion.start(r), motion.goal(r)
         _polygon(ax, verts, s, c, 0.55, lw=1.2, zorder=6, edge="black")
         _polygon(ax, verts, g, c, 0.0, lw=1.6, ls="--", zorder=6)
-        _label(ax, motion, s[0], s[1], motion.robots[r], c)
+        labels.append((s[0], s[1], motion.robots[r], c, 9))
+    _labels(ax, motion, labels)
     handles.append(MplPolygon([[0, 0]], facecolor=(0, 0, 0, 0.12), edgecolor="black",
                               linewidth=0.8, label="footprints along the path"))
     handles.append(Patch(facecolor="#999999", edgecolor="black", label="start"))
@@ -241,11 +258,20 @@ def layer_steps(steps, max_layers=MAX_LAYERS):
     return rows, n
 
 
+def _ordinal(n):
+    if 10 <= n % 100 <= 20:
+        return f"{n}th"
+    return f"{n}{ {1: 'st', 2: 'nd', 3: 'rd'}.get(n % 10, 'th') }"
+
+
 def time_figure(motion, out):
     s = motion.schedule
     rows, n = layer_steps(s.steps)
     fig = plt.figure(figsize=(8.4, 7.8), dpi=draw.DPI)
     ax = fig.add_subplot(projection="3d")
+    # The floor first, then the stacks: matplotlib's depth sort of whole collections
+    # would put a flat obstacle on the floor over the polygons standing above it.
+    ax.computed_zorder = False
     xmin, xmax, ymin, ymax = motion.extent()
     top = max(s.steps - 1, 1)
     sc = motion.sc
@@ -257,15 +283,17 @@ def time_figure(motion, out):
             floor_colours.append(to_rgba(draw.obstacle_colour(i), 0.9))
     if floor:
         ax.add_collection3d(Poly3DCollection(floor, facecolors=floor_colours,
-                                             edgecolors="black", linewidths=0.6))
+                                             edgecolors="black", linewidths=0.6,
+                                             zorder=1))
     ax.plot([xmin, xmax, xmax, xmin, xmin], [ymin, ymin, ymax, ymax, ymin], [0] * 5,
-            color="black", linewidth=1.0)
+            color="black", linewidth=1.0, zorder=1)
     handles = []
     for r in range(motion.count):
         c = robot_colour(r)
         verts = motion.vertices[r]
         p = s.poses[:, r, :]
-        ax.plot(p[:, 0], p[:, 1], np.arange(s.steps), color=c, linewidth=1.0, alpha=0.9)
+        ax.plot(p[:, 0], p[:, 1], np.arange(s.steps), color=c, linewidth=1.0, alpha=0.9,
+                zorder=2 + 2 * r)
         if verts is not None and len(verts) >= 3:
             polys = [np.column_stack([draw.footprint(verts, *p[t]), np.full(len(verts), t)])
                      for t in rows]
@@ -278,7 +306,7 @@ def time_figure(motion, out):
             face = np.array([to_rgba(c, 0.5 if w else 0.22) for w in still])
             edge = np.array([to_rgba(c, 0.9)] * len(rows))
             ax.add_collection3d(Poly3DCollection(polys, facecolors=face, edgecolors=edge,
-                                                 linewidths=0.4))
+                                                 linewidths=0.4, zorder=3 + 2 * r))
         handles.append(Patch(facecolor=to_rgba(c, 0.35), edgecolor=c,
                              label=motion.summary(r)))
     ax.set_xlim(xmin, xmax)
@@ -290,7 +318,7 @@ def time_figure(motion, out):
     ax.set_xlabel("x")
     ax.set_ylabel("y")
     ax.set_zlabel("step")
-    every = f", every {n}th step of {s.steps}" if n > 1 else f", all {s.steps} steps"
+    every = f", every {_ordinal(n)} step of {s.steps}" if n > 1 else f", all {s.steps} steps"
     ax.set_title(f"Coordinated motion in time: each robot's polygon at each step, "
                  f"time upwards{every}\n(a vertical stack: the robot waits)", fontsize=11)
     ax.legend(handles=handles, loc="upper left", fontsize=8, framealpha=0.9)
