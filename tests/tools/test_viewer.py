@@ -9,6 +9,10 @@ at a fixed orientation, thesis Case 2) and a 3-D one (x, y, theta: the robot tra
 and rotates, Case 3), each with the /scenario text, C-obstacles computed here, the
 activation of a breadth-first wave from the goal, its wavefronts, and a holonomic path
 by steepest descent. A third file comes from the real `wenn simulate`.
+
+For several robots: two small scenarios planned by the real `wenn plan` (two robots
+coordinated in well under a second; two that cannot swap places in a corridor, whose
+file has no /schedule), and a four-robot coordination file written with h5py.
 """
 import math
 import os
@@ -270,6 +274,142 @@ def make_planning_file(path, three_d, mode):
     return path
 
 
+# --- coordination fixtures --------------------------------------------------------------
+
+# Two robots crossing in a small room: `wenn plan` coordinates them in a 2-D coordination
+# space in well under a second (76 x 76 samples). Robot 2 is a triangle, so that the two
+# footprints differ.
+SCENARIO_TWO = """\
+# two robots crossing in a small room
+Workspace:
+0.0 24.0
+0.0 24.0
+Obstacles:
+1
+Rectangle
+16 16
+18 16
+18 18
+16 18
+Robot:
+2
+Rectangle
+1 -1
+1 1
+-1 1
+-1 -1
+Triangle
+1.2 0
+-1 1
+-1 -1
+Start:
+4.5 12.5 0
+12.5 19.5 0
+Goal:
+19.5 12.5 0
+12.5 4.5 0
+Settings:
+resolution 1
+orientations 8
+neighbourhood 2
+protective_layer 1
+coordination circles
+"""
+
+# Two robots swapping places in a corridor too narrow to pass: no schedule exists, and
+# the run file has /fields/coordination but no /schedule.
+SCENARIO_SWAP = """\
+Workspace:
+0.0 30.0
+0.0 7.0
+Obstacles:
+0
+Robot:
+2
+Rectangle
+1 -1
+1 1
+-1 1
+-1 -1
+Rectangle
+1 -1
+1 1
+-1 1
+-1 -1
+Start:
+5.5 3.5 0
+24.5 3.5 0
+Goal:
+24.5 3.5 0
+5.5 3.5 0
+Settings:
+resolution 1
+orientations 8
+neighbourhood 2
+protective_layer 1
+coordination circles
+"""
+
+
+def make_four_robot_file(path):
+    """A coordination run of four robots written with h5py as docs/RUN_FILE.md lays it
+    out: a 4-D /fields/coordination (6 samples per robot, nothing in collision), each
+    robot's coordination path, and a schedule in which the robots move one after the
+    other (so each waits while the others move)."""
+    k, n = 4, 6
+    starts = [(4.0, 4.0), (16.0, 4.0), (16.0, 16.0), (4.0, 16.0)]
+    text = ("Workspace:\n0 20\n0 20\nObstacles:\n0\nRobot:\n4\n" +
+            "Rectangle\n1 -1\n1 1\n-1 1\n-1 -1\n" * k + "Start:\n" +
+            "".join(f"{x:g} {y:g} 0\n" for x, y in starts) + "Goal:\n" +
+            "".join(f"{x:g} {y + 2.5:g} 0\n" for x, y in starts))
+    paths = [np.array([[x, y + 0.5 * i, 0.0] for i in range(n)]) for x, y in starts]
+    samples = [[0] * k]
+    for r in range(k):
+        for _ in range(n - 1):
+            samples.append(list(samples[-1]))
+            samples[-1][r] += 1
+    samples = np.array(samples, dtype=float)
+    poses = np.stack([np.stack([paths[r][int(samples[t, r])] for r in range(k)])
+                      for t in range(len(samples))])
+    dims = (n,) * k
+    dist = np.indices(dims).sum(axis=0)  # the L1 wave of k <= 1 from the last cell
+    dist = (n - 1) * k - dist
+    neurons = np.concatenate([np.flatnonzero(dist == d) for d in range(dist.max() + 1)])
+    offsets = np.concatenate([[0], np.cumsum([(dist == d).sum()
+                                              for d in range(dist.max() + 1)])])
+    robots = ",".join(f"robot_{r + 1}" for r in range(k))
+    with h5py.File(path, "w") as f:
+        f.attrs["format_version"] = np.int64(1)
+        f.attrs["format"] = "wenn run file"
+        f.attrs["wenn_version"] = "0.1.0"
+        f.attrs["command_line"] = "test_viewer.py fixture " + os.path.basename(path)
+        f.create_dataset("scenario", data=text, dtype=h5py.string_dtype())
+        g = f.create_group("fields/coordination")
+        g.attrs["dims"] = np.array(dims, dtype=np.int64)
+        g.attrs["periodic"] = np.zeros(k, dtype=np.uint8)
+        g.attrs["axes"] = robots
+        g.attrs["neighbourhood"] = "k<=1"
+        g.attrs["neighbourhood_order"] = np.int64(1)
+        g.attrs["mode"] = "event"
+        g.attrs["goal"] = np.full(k, n - 1, dtype=np.int64)
+        g.attrs["start"] = np.zeros(k, dtype=np.int64)
+        g.attrs["cycles"] = np.int64(len(offsets) - 1)
+        g.attrs["cell_size"] = np.ones(k)
+        g.attrs["first_centre"] = np.zeros(k)
+        g["occupancy"] = np.zeros(dims, dtype=np.uint8)
+        g["activation"] = (dist + 1).astype(np.int32)
+        g["wavefronts/neurons"] = neurons.astype(np.int64)
+        g["wavefronts/offsets"] = offsets.astype(np.int64)
+        for r in range(k):
+            f[f"paths/robot_{r + 1}/coordination"] = paths[r]
+        ds = f.create_dataset("schedule", data=poses)
+        ds.attrs["robots"] = robots
+        ds.attrs["motion"] = "each robot along its own path"
+        ds.attrs["spacing"] = 0.5
+        f["schedule_samples"] = samples
+    return path, len(samples)
+
+
 # --- checks -----------------------------------------------------------------------------
 
 def run_viewer(*args, timeout=120):
@@ -287,6 +427,22 @@ class ViewerTest(unittest.TestCase):
         cls.sim_event = cls.simulate("sim_event.h5", "--mode", "event")
         cls.plan2 = make_planning_file(os.path.join(cls.tmp, "plan2d.h5"), False, "sweep")
         cls.plan3 = make_planning_file(os.path.join(cls.tmp, "plan3d.h5"), True, "event")
+        cls.coord2 = cls.plan_scenario("coord2", SCENARIO_TWO, 0)
+        cls.swap = cls.plan_scenario("swap", SCENARIO_SWAP, 3)
+        cls.coord4, cls.coord4_steps = make_four_robot_file(os.path.join(cls.tmp, "coord4.h5"))
+
+    @classmethod
+    def plan_scenario(cls, name, text, status):
+        scenario = os.path.join(cls.tmp, f"{name}.ws")
+        with open(scenario, "w") as f:
+            f.write(text)
+        out = os.path.join(cls.tmp, f"{name}.h5")
+        p = subprocess.run([WENN, "plan", scenario, "--out", out, "--mode", "event"],
+                           capture_output=True, text=True, timeout=120)
+        if p.returncode != status:
+            raise RuntimeError(f"wenn plan {name}: exit {p.returncode}, expected {status}: "
+                               f"{p.stdout}{p.stderr}")
+        return out
 
     @classmethod
     def simulate(cls, name, *extra):
@@ -502,6 +658,137 @@ class ViewerTest(unittest.TestCase):
                           "--field", "nope")
         self.assert_one_line_error(p, self.sim)
         self.assertIn("nope", p.stderr)
+
+    # --- several coordinated robots ------------------------------------------------
+
+    COORDINATION_PNGS = ["coordination_start.png", "coordination_paths.png",
+                         "coordination_time.png"]
+
+    @staticmethod
+    def robot_colours():
+        sys.path.insert(0, os.path.join(SOURCE, "tools", "viewer"))
+        from wennview import coordination
+        from matplotlib.colors import to_rgb
+        return [np.array(to_rgb(coordination.robot_colour(r))) for r in range(8)]
+
+    def test_figures_of_two_coordinated_robots(self):
+        with h5py.File(self.coord2, "r") as f:
+            steps = f["schedule"].shape[0]
+            self.assertEqual(f["fields/coordination"].attrs["dims"].tolist(),
+                             [len(f["paths/robot_1/coordination"]),
+                              len(f["paths/robot_2/coordination"])])
+        self.assertLessEqual(steps, 200)
+        p = self.figures(self.coord2, "figcoord2", ["workspace.png", "path.png"] +
+                         self.COORDINATION_PNGS + ["coordination_diagram.png"])
+        out = os.path.join(self.tmp, "figcoord2")
+        gif = os.path.join(out, "coordination.gif")
+        self.assertEqual(self.assert_gif(gif), steps)  # one frame per step
+        self.assertLess(os.path.getsize(gif), 3_000_000)
+        self.assertIn(f"coordination.gif: {steps} frames", p.stdout)
+
+        # coordination_start.png: each robot's colour fills its start, and only its own;
+        # the goals are outlines only. The workspace is the only area of its fill
+        # colour, which gives the world-to-pixel map.
+        img = mpimg.imread(os.path.join(out, "coordination_start.png"))[..., :3]
+        ws = np.all(np.abs(img - np.array([251, 251, 247]) / 255) < 1.5 / 255, axis=-1)
+        rows, cols = np.nonzero(ws)
+        top, bottom, left, right = rows.min(), rows.max(), cols.min(), cols.max()
+
+        def pixel(x, y):  # the workspace is [0, 24] x [0, 24]
+            return (int(round(bottom - y / 24 * (bottom - top))),
+                    int(round(left + x / 24 * (right - left))))
+
+        def share(colour, x, y):
+            r, c = pixel(x, y)
+            win = img[r - 5:r + 6, c - 5:c + 6]
+            return float(np.all(np.abs(win - colour) < 10 / 255, axis=-1).mean())
+
+        colours = self.robot_colours()
+        starts = [(4.5, 12.5), (12.5, 19.5)]
+        goals = [(19.5, 12.5), (12.5, 4.5)]
+        for r in range(2):
+            with self.subTest(robot=r + 1):
+                self.assertGreater(share(colours[r], *starts[r]), 0.5)
+                self.assertEqual(share(colours[1 - r], *starts[r]), 0.0)
+                self.assertLess(share(colours[r], *goals[r]), 0.05)
+
+    def test_motion_gif(self):
+        with h5py.File(self.coord2, "r") as f:
+            steps = f["schedule"].shape[0]
+        out = os.path.join(self.tmp, "motion_every.gif")
+        p = run_viewer("motion", self.coord2, "--out", out, "--every", "10")
+        self.assert_ok(p)
+        # frames at steps 0, 10, 20, ... and the last step
+        self.assertEqual(self.assert_gif(out), len(range(0, steps, 10)) +
+                         (0 if (steps - 1) % 10 == 0 else 1))
+        out = os.path.join(self.tmp, "motion_max.gif")
+        p = run_viewer("motion", self.coord2, "--out", out, "--max-frames", "7")
+        self.assert_ok(p)
+        self.assertEqual(self.assert_gif(out), 7)
+        with Image.open(out) as im:
+            first = np.asarray(im.convert("RGB"), dtype=float)
+            im.seek(im.n_frames - 1)
+            last = np.asarray(im.convert("RGB"), dtype=float)
+        self.assertGreater(np.abs(first - last).max(axis=-1).astype(bool).mean(), 0.002,
+                           "the robots do not move between the first and last frames")
+
+    def test_coordination_failure_file(self):
+        """No schedule (the robots block each other): no coordination figures, no crash."""
+        with h5py.File(self.swap, "r") as f:
+            self.assertIn("fields/coordination", f)
+            self.assertNotIn("schedule", f)
+        p = self.figures(self.swap, "figswap", ["workspace.png", "cspace.png"],
+                         absent=self.COORDINATION_PNGS + ["coordination_diagram.png",
+                                                          "coordination.gif"])
+        self.assertIn("no /schedule", p.stdout)
+        p = run_viewer("motion", self.swap, "--out", os.path.join(self.tmp, "swap.gif"))
+        self.assert_one_line_error(p, self.swap)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, "swap.gif")))
+
+    def test_coordination_field_selected(self):
+        """--field coordination: the workspace figures of a field are skipped, the 2-D
+        coordination field animates; a 4-D one gives the figures it can and a one-line
+        refusal to animate."""
+        out = os.path.join(self.tmp, "figcoord4")
+        p = run_viewer("figures", self.coord4, "--out", out)
+        self.assert_ok(p)
+        for name in self.COORDINATION_PNGS:
+            self.assert_png_not_blank(os.path.join(out, name))
+        for name in ("cspace.png", "field.png", "cspace_stack.png",
+                     "coordination_diagram.png"):
+            self.assertFalse(os.path.exists(os.path.join(out, name)), name)
+        self.assertIn("coordination space", p.stdout)
+        self.assertEqual(self.assert_gif(os.path.join(out, "coordination.gif")),
+                         self.coord4_steps)
+        self.assertIn("every 1 step of", p.stdout)
+        p = run_viewer("animate", self.coord4, "--out", os.path.join(self.tmp, "c4.gif"))
+        self.assert_one_line_error(p, self.coord4)
+        self.assertIn("4 axes", p.stderr)
+        gif = os.path.join(self.tmp, "coord2_field.gif")
+        p = run_viewer("animate", self.coord2, "--field", "coordination", "--out", gif,
+                       "--max-frames", "5")
+        self.assert_ok(p)
+        self.assertLessEqual(self.assert_gif(gif), 5)
+
+    def test_schedule_reader(self):
+        sys.path.insert(0, os.path.join(SOURCE, "tools", "viewer"))
+        from wennview import runfile
+        run = runfile.read(self.coord4)
+        s = run.schedule
+        self.assertEqual(s.robots, ["robot_1", "robot_2", "robot_3", "robot_4"])
+        self.assertEqual(s.poses.shape, (self.coord4_steps, 4, 3))
+        # robot r moves in steps 5r+1 .. 5r+5 and waits the 5r steps before
+        self.assertEqual([s.arrival(r) for r in range(4)], [5, 10, 15, 20])
+        self.assertEqual([s.waits(r) for r in range(4)], [0, 5, 10, 15])
+        self.assertTrue(run.fields["coordination"].is_coordination)
+        bad = os.path.join(self.tmp, "bad_schedule.h5")
+        shutil.copy(self.coord4, bad)
+        with h5py.File(bad, "a") as f:
+            del f["schedule"]
+            f["schedule"] = np.zeros((3, 4, 2))
+        p = run_viewer("motion", bad, "--out", os.path.join(self.tmp, "bad_schedule.gif"))
+        self.assert_one_line_error(p, bad)
+        self.assertIn("/schedule", p.stderr)
 
     # --- scenario parser -------------------------------------------------------------
 

@@ -412,6 +412,7 @@ def motion_gif(motion, out, every=None, max_frames=200, dpi=GIF_DPI):
     background = fig.canvas.copy_from_bbox(fig.bbox)
     pictures = []
     arrivals = [s.arrival(r) for r in range(motion.count)]
+    palette = None
     for t in steps:
         fig.canvas.restore_region(background)
         for r, art in enumerate(robots):
@@ -427,8 +428,10 @@ def motion_gif(motion, out, every=None, max_frames=200, dpi=GIF_DPI):
         title.set_text(f"step {t} of {s.steps - 1}" +
                        (f"  (waiting: {', '.join(waiting)})" if waiting else ""))
         ax.draw_artist(title)
-        buf = np.asarray(fig.canvas.buffer_rgba())[..., :3]
-        pictures.append(Image.fromarray(buf.copy()).quantize(colors=64))
+        frame = Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
+        if palette is None:  # every frame has the colours of the first: one palette
+            palette = frame.quantize(colors=96)
+        pictures.append(frame.quantize(palette=palette, dither=Image.Dither.NONE))
     plt.close(fig)
     durations = [int(1000 / GIF_FPS)] * len(pictures)
     durations[-1] = 1500  # rest at the goals
