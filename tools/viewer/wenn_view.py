@@ -8,8 +8,21 @@
       field.png       the potential field (equilibrium activation)
       path.png        the path(s) with robot footprints and headings   (Figures 5.2/5.4/5.6)
       carlike.png     a car-like path: footprints, forward/reverse, reversals (Figure 5.7)
+    and when the file has /schedule (several robots coordinated; section 5.3, Figures
+    5.8-5.19: these three for each of cases 5-8):
+      coordination_start.png  every robot's polygon at its start, goals dashed
+      coordination_paths.png  the physical paths in 2-D with footprints
+      coordination_time.png   3-D: each robot's polygon at every step (every n-th when
+                              there are many), time upwards; a vertical stack = waiting
+      coordination_diagram.png  two robots: the coordination diagram, collisions dark,
+                              the schedule on top (section 4.6.3)
+      coordination.gif        all robots moving (as `motion`, at most 200 frames)
+    A coordination field (--field coordination; axes robot_1,robot_2,...) is not a place in
+    the workspace: cspace.png, cspace_stack.png and field.png are skipped for it.
   wenn_view.py animate RUN.h5 --out FILE.gif [--field NAME] [--every N] [--max-frames 200]
-      the wavefront expanding, one frame per N cycles
+      the wavefront expanding, one frame per N cycles (fields of 2 or 3 axes)
+  wenn_view.py motion RUN.h5 --out FILE.gif [--every N] [--max-frames 200]
+      all robots of a coordinated run moving, one frame per step (or per N steps)
   wenn_view.py dynamics RUN.h5 [RUN2.h5 ...] --out FILE.png [--labels a,b]
       wavefront size against cycle, one line per run
 
