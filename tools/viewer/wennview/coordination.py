@@ -223,8 +223,9 @@ def paths_figure(motion, out):
         c = robot_colour(r)
         verts = motion.vertices[r]
         path = motion.path(r)
-        for i in _footprint_rows(path, 1.6 * max(motion.size(r), 1e-3)):
-            _polygon(ax, verts, path[i], c, 0.12, lw=0.8, zorder=4)
+        if verts is not None:  # without /scenario the robots are points: no footprints
+            for i in _footprint_rows(path, 1.6 * max(motion.size(r), 1e-3)):
+                _polygon(ax, verts, path[i], c, 0.12, lw=0.8, zorder=4)
         handles += ax.plot(path[:, 0], path[:, 1], "-", color=c, linewidth=2.0, zorder=5,
                            label=motion.summary(r))
         s, g = motion.start(r), motion.goal(r)
