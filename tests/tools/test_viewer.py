@@ -679,7 +679,8 @@ class ViewerTest(unittest.TestCase):
                               len(f["paths/robot_2/coordination"])])
         self.assertLessEqual(steps, 200)
         p = self.figures(self.coord2, "figcoord2", ["workspace.png", "path.png"] +
-                         self.COORDINATION_PNGS + ["coordination_diagram.png"])
+                         self.COORDINATION_PNGS + ["coordination_diagram.png"],
+                         absent=["coordination_pairs.png"])
         out = os.path.join(self.tmp, "figcoord2")
         gif = os.path.join(out, "coordination.gif")
         self.assertEqual(self.assert_gif(gif), steps)  # one frame per step
@@ -739,6 +740,7 @@ class ViewerTest(unittest.TestCase):
             self.assertNotIn("schedule", f)
         p = self.figures(self.swap, "figswap", ["workspace.png", "cspace.png"],
                          absent=self.COORDINATION_PNGS + ["coordination_diagram.png",
+                                                          "coordination_pairs.png",
                                                           "coordination.gif"])
         self.assertIn("no /schedule", p.stdout)
         p = run_viewer("motion", self.swap, "--out", os.path.join(self.tmp, "swap.gif"))
@@ -746,13 +748,13 @@ class ViewerTest(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "swap.gif")))
 
     def test_coordination_field_selected(self):
-        """--field coordination: the workspace figures of a field are skipped, the 2-D
-        coordination field animates; a 4-D one gives the figures it can and a one-line
-        refusal to animate."""
+        """A coordination field is not drawn as a workspace: a 4-D one (the only field of
+        its file) gets the coordination figures, one panel per pair of robots instead of
+        the 2-robot diagram, and a one-line refusal to animate; the 2-D one animates."""
         out = os.path.join(self.tmp, "figcoord4")
         p = run_viewer("figures", self.coord4, "--out", out)
         self.assert_ok(p)
-        for name in self.COORDINATION_PNGS:
+        for name in self.COORDINATION_PNGS + ["coordination_pairs.png"]:
             self.assert_png_not_blank(os.path.join(out, name))
         for name in ("cspace.png", "field.png", "cspace_stack.png",
                      "coordination_diagram.png"):

@@ -16,6 +16,8 @@
                               there are many), time upwards; a vertical stack = waiting
       coordination_diagram.png  two robots: the coordination diagram, collisions dark,
                               the schedule on top (section 4.6.3)
+      coordination_pairs.png  3 to 6 robots: a panel per pair, the cells blocked whatever
+                              the other robots' samples, the schedule projected
       coordination.gif        all robots moving (as `motion`, at most 200 frames)
     A coordination field (--field coordination; axes robot_1,robot_2,...) is not a place in
     the workspace: cspace.png, cspace_stack.png and field.png are skipped for it.
@@ -153,9 +155,11 @@ def coordination_figures(run, sc, folder):
         print(f"wrote {fn(motion, os.path.join(folder, name))}")
     if cf is not None and cf.ndim == 2:
         print(f"wrote {coordination.diagram_figure(motion, cf, os.path.join(folder, 'coordination_diagram.png'))}")
+    elif cf is not None and cf.ndim <= coordination.MAX_PAIR_ROBOTS:
+        print(f"wrote {coordination.pairs_figure(motion, cf, os.path.join(folder, 'coordination_pairs.png'))}")
     elif cf is not None:
         print(f"note: the coordination space of {cf.ndim} robots is not drawn "
-              "(coordination_diagram.png is for 2 robots)")
+              f"(coordination_pairs.png is for {coordination.MAX_PAIR_ROBOTS} robots at most)")
     out, frames, n = coordination.motion_gif(motion, os.path.join(folder, "coordination.gif"))
     print(f"wrote {out}: {frames} frames, every {n} step{'s' if n > 1 else ''} "
           f"of {run.schedule.steps}")

@@ -375,6 +375,68 @@ def diagram_figure(motion, field, out):
     return out
 
 
+MAX_PAIR_ROBOTS = 6  # 15 panels
+
+
+def pairs_figure(motion, field, out):
+    """k >= 3: one panel per pair of robots (i, j), the k-D coordination space seen along
+    the other axes: a cell (s_i, s_j) is dark when it is blocked whatever samples the other
+    robots are at. Every collision of i with j is dark; so, rarely, is a place where
+    another robot collides with i or j wherever it is along its path. The schedule is
+    drawn projected on each panel."""
+    s = motion.schedule
+    k = field.ndim
+    occ = field.occupancy > 0
+    pairs = [(i, j) for i in range(k) for j in range(i + 1, k)]
+    cols = min(3, len(pairs))
+    rows = math.ceil(len(pairs) / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 3.5 * rows + 0.9),
+                             dpi=draw.DPI, squeeze=False)
+    cmap = draw.binary_cmap(draw.CSPACE_COLOUR)
+    for n, (i, j) in enumerate(pairs):
+        ax = axes[n // cols][n % cols]
+        others = tuple(a for a in range(k) if a not in (i, j))
+        blocked = occ.all(axis=others)  # axes i < j stay, in that order
+        ni, nj = field.dims[i], field.dims[j]
+        ax.add_patch(plt.Rectangle((-0.5, -0.5), ni, nj, facecolor="white",
+                                   edgecolor="black", zorder=0.5))
+        ax.imshow(blocked.T.astype(np.uint8), origin="lower", cmap=cmap, vmin=0, vmax=1,
+                  extent=(-0.5, ni - 0.5, -0.5, nj - 0.5), interpolation="nearest",
+                  zorder=1)
+        if s.samples is not None and s.samples.shape[1] == k:
+            ax.plot(s.samples[:, i], s.samples[:, j], "-", color="#ff7f00", linewidth=1.8,
+                    zorder=3)
+        ax.plot(0, 0, "o", color=draw.START_COLOUR, markeredgecolor="black", markersize=6,
+                zorder=4)
+        ax.plot(ni - 1, nj - 1, "*", color=draw.GOAL_COLOUR, markeredgecolor="black",
+                markersize=11, zorder=4)
+        pad = 0.03 * max(ni, nj)
+        ax.set_xlim(-0.5 - pad, ni - 0.5 + pad)
+        ax.set_ylim(-0.5 - pad, nj - 0.5 + pad)
+        ax.set_aspect("equal")
+        ax.set_xlabel(f"{field.axes[i]} sample", fontsize=9)
+        ax.set_ylabel(f"{field.axes[j]} sample", fontsize=9)
+        ax.tick_params(labelsize=7)
+        ax.set_title(f"{field.axes[i]} and {field.axes[j]}: {int(blocked.sum())} of "
+                     f"{blocked.size} dark", fontsize=9)
+    for n in range(len(pairs), rows * cols):
+        axes[n // cols][n % cols].set_axis_off()
+    handles = [Patch(facecolor=draw.CSPACE_COLOUR,
+                     label="blocked whatever the other robots' samples (includes every "
+                           "collision of the pair)"),
+               Line2D([], [], color="#ff7f00", linewidth=1.8,
+                      label=f"the schedule ({s.steps} steps), projected")]
+    legend_h = 0.75 / fig.get_size_inches()[1]  # the legend's share of the height
+    fig.legend(handles=handles, loc="lower center", bbox_to_anchor=(0.5, 0.3 * legend_h),
+               ncol=1, fontsize=8, framealpha=0.95)
+    fig.suptitle(f"Coordination space of {k} robots, seen pair by pair "
+                 f"({' x '.join(str(d) for d in field.dims)} cells)", fontsize=12)
+    fig.tight_layout(rect=(0, 1.3 * legend_h, 1, 0.97))
+    draw.subtitle(fig, motion.run, field)
+    draw.save(fig, out)
+    return out
+
+
 # --- all robots moving, as a GIF ---------------------------------------------------------
 
 def motion_gif(motion, out, every=None, max_frames=200, dpi=GIF_DPI):
