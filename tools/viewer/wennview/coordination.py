@@ -321,7 +321,8 @@ def time_figure(motion, out):
     ax.set_zlabel("step")
     every = f", every {_ordinal(n)} step of {s.steps}" if n > 1 else f", all {s.steps} steps"
     ax.set_title(f"Coordinated motion in time: each robot's polygon at each step, "
-                 f"time upwards{every}\n(a vertical stack: the robot waits)", fontsize=11)
+                 f"time upwards{every}\n(a vertical stack: the robot stands still; "
+                 f"darker: it waits before its arrival)", fontsize=11)
     ax.legend(handles=handles, loc="upper left", fontsize=8, framealpha=0.9)
     draw.subtitle(fig, motion.run)
     fig.subplots_adjust(left=0.0, right=0.96, bottom=0.04, top=0.93)
