@@ -13,7 +13,7 @@
       coordination_start.png  every robot's polygon at its start, goals dashed
       coordination_paths.png  the physical paths in 2-D with footprints
       coordination_time.png   3-D: each robot's polygon at every step (every n-th when
-                              there are many), time upwards; a vertical stack = waiting
+                              there are many), time upwards; darker where it waits
       coordination_diagram.png  two robots: the coordination diagram, collisions dark,
                               the schedule on top (section 4.6.3)
       coordination_pairs.png  3 to 6 robots: a panel per pair, the cells blocked whatever
