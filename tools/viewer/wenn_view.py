@@ -8,8 +8,23 @@
       field.png       the potential field (equilibrium activation)
       path.png        the path(s) with robot footprints and headings   (Figures 5.2/5.4/5.6)
       carlike.png     a car-like path: footprints, forward/reverse, reversals (Figure 5.7)
+    and when the file has /schedule (several robots coordinated; section 5.3, Figures
+    5.8-5.19: these three for each of cases 5-8):
+      coordination_start.png  every robot's polygon at its start, goals dashed
+      coordination_paths.png  the physical paths in 2-D with footprints
+      coordination_time.png   3-D: each robot's polygon at every step (every n-th when
+                              there are many), time upwards; darker where it waits
+      coordination_diagram.png  two robots: the coordination diagram, collisions dark,
+                              the schedule on top (section 4.6.3)
+      coordination_pairs.png  3 to 6 robots: a panel per pair, the cells blocked whatever
+                              the other robots' samples, the schedule projected
+      coordination.gif        all robots moving (as `motion`, at most 200 frames)
+    A coordination field (--field coordination; axes robot_1,robot_2,...) is not a place in
+    the workspace: cspace.png, cspace_stack.png and field.png are skipped for it.
   wenn_view.py animate RUN.h5 --out FILE.gif [--field NAME] [--every N] [--max-frames 200]
-      the wavefront expanding, one frame per N cycles
+      the wavefront expanding, one frame per N cycles (fields of 2 or 3 axes)
+  wenn_view.py motion RUN.h5 --out FILE.gif [--every N] [--max-frames 200]
+      all robots of a coordinated run moving, one frame per step (or per N steps)
   wenn_view.py dynamics RUN.h5 [RUN2.h5 ...] --out FILE.png [--labels a,b]
       wavefront size against cycle, one line per run
 
@@ -97,13 +112,20 @@ def cmd_figures(a):
         emit("workspace.png", figures.workspace)
     else:
         print("note: no /scenario workspace in the file: workspace.png skipped")
-    emit("cspace.png", figures.cspace)
-    if field.has_theta:
-        emit("cspace_stack.png", figures.cspace_stack)
-    elif field.ndim == 3:
-        print(f"note: field {field.name} has axes {field.axes_text()}, not x,y,theta: "
-              "cspace_stack.png skipped")
-    emit("field.png", figures.field_map)
+    if field.is_coordination:
+        print(f"note: field {field.name} is the coordination space (axes "
+              f"{field.axes_text()}), not a place in the workspace: cspace.png, "
+              "cspace_stack.png and field.png skipped (see coordination_*.png)")
+        if a.robot in run.fields:  # the path figures use the robot's own field
+            view = figures.View(run, run.fields[a.robot], sc, a.robot)
+    else:
+        emit("cspace.png", figures.cspace)
+        if field.has_theta:
+            emit("cspace_stack.png", figures.cspace_stack)
+        elif field.ndim == 3:
+            print(f"note: field {field.name} has axes {field.axes_text()}, not x,y,theta: "
+                  "cspace_stack.png skipped")
+        emit("field.png", figures.field_map)
     if sc is None or sc.workspace is None:
         print("note: no /scenario in the file: path.png skipped")
     elif "holonomic" not in view.paths:
@@ -113,7 +135,34 @@ def cmd_figures(a):
     if "carlike" in view.paths and sc is not None and sc.workspace is not None:
         out, cusps = figures.carlike_figure(view, os.path.join(folder, "carlike.png"))
         print(f"wrote {out} ({cusps} reversal{'s' if cusps != 1 else ''} marked)")
+    coordination_figures(run, sc, folder)
     return 0
+
+
+def coordination_figures(run, sc, folder):
+    """The figures of several coordinated robots, when the file has /schedule."""
+    cf = run.coordination_field()
+    if run.schedule is None:
+        if cf is not None:
+            print("note: no /schedule in the file (the robots were not coordinated): "
+                  "coordination_*.png and coordination.gif skipped")
+        return
+    from wennview import coordination
+    motion = coordination.Motion(run, sc)
+    for name, fn in (("coordination_start.png", coordination.start_figure),
+                     ("coordination_paths.png", coordination.paths_figure),
+                     ("coordination_time.png", coordination.time_figure)):
+        print(f"wrote {fn(motion, os.path.join(folder, name))}")
+    if cf is not None and cf.ndim == 2:
+        print(f"wrote {coordination.diagram_figure(motion, cf, os.path.join(folder, 'coordination_diagram.png'))}")
+    elif cf is not None and cf.ndim <= coordination.MAX_PAIR_ROBOTS:
+        print(f"wrote {coordination.pairs_figure(motion, cf, os.path.join(folder, 'coordination_pairs.png'))}")
+    elif cf is not None:
+        print(f"note: the coordination space of {cf.ndim} robots is not drawn "
+              f"(coordination_pairs.png is for {coordination.MAX_PAIR_ROBOTS} robots at most)")
+    out, frames, n = coordination.motion_gif(motion, os.path.join(folder, "coordination.gif"))
+    print(f"wrote {out}: {frames} frames, every {n} step{'s' if n > 1 else ''} "
+          f"of {run.schedule.steps}")
 
 
 def cmd_animate(a):
@@ -130,6 +179,28 @@ def cmd_animate(a):
         raise Failure(run.path, str(e))
     print(f"wrote {out}: {nframes} frames, every {n} cycle{'s' if n > 1 else ''} "
           f"of {len(field.offsets) - 1}")
+    return 0
+
+
+def cmd_motion(a):
+    run = load(a.run)
+    if run.schedule is None:
+        raise Failure(run.path, "no /schedule in the file: it is not a coordinated run of "
+                                "several robots (or they could not be coordinated)")
+    if a.every is not None and a.every < 1:
+        raise Failure(a.out, "--every must be 1 or more")
+    if a.max_frames < 1:
+        raise Failure(a.out, "--max-frames must be 1 or more")
+    sc = parse_scenario(run)
+    out_file(a.out)
+    from wennview import coordination
+    try:
+        out, frames, n = coordination.motion_gif(coordination.Motion(run, sc), a.out,
+                                                 every=a.every, max_frames=a.max_frames)
+    except ValueError as e:
+        raise Failure(run.path, str(e))
+    print(f"wrote {out}: {frames} frames, every {n} step{'s' if n > 1 else ''} "
+          f"of {run.schedule.steps}")
     return 0
 
 
@@ -176,6 +247,14 @@ def main(argv=None):
                     help="one frame per N cycles (default: at most --max-frames frames)")
     an.add_argument("--max-frames", type=int, default=200, metavar="M")
     an.set_defaults(fn=cmd_animate)
+
+    m = sub.add_parser("motion", help="all robots of a coordinated run moving, as a GIF")
+    m.add_argument("run", metavar="RUN.h5")
+    m.add_argument("--out", required=True, metavar="FILE.gif")
+    m.add_argument("--every", type=int, metavar="N",
+                   help="one frame per N steps (default: at most --max-frames frames)")
+    m.add_argument("--max-frames", type=int, default=200, metavar="M")
+    m.set_defaults(fn=cmd_motion)
 
     d = sub.add_parser("dynamics", help="wavefront size against cycle, one line per file")
     d.add_argument("runs", nargs="+", metavar="RUN.h5")
