@@ -297,7 +297,7 @@ command add_plan(CLI::App& app, const std::string& command_line) {
       ->required();
   sub->add_option("--out", args->out, "run file to write (HDF5)")->required();
   add_stepper_options(sub, args->mode, args->threads);
-  sub->add_option("--figures", args->figures, "also draw the figures (PNG) into this folder");
+  sub->add_option("--figures", args->figures, "also draw the figures (PNG, and a GIF of several robots moving) into this folder");
   add_memory_option(sub, args->max_memory);
   return [args, command_line] { return plan(*args, command_line); };
 }
