@@ -3,6 +3,7 @@
 #include "wenn/engine/errors.hpp"
 
 #include <algorithm>
+#include <bit>
 
 namespace wenn {
 
@@ -35,9 +36,47 @@ neighbourhood::neighbourhood(const shape& s, int k) : rank_(s.rank()), k_(k) {
                       std::to_string(max_neighbours) + " supported");
   for (const auto& v : all) {
     index_t d = 0;
-    for (int a = 0; a < rank_; ++a) d += v[static_cast<std::size_t>(a)] * s.stride(a);
+    std::uint32_t down = 0, up = 0;
+    for (int a = 0; a < rank_; ++a) {
+      d += v[static_cast<std::size_t>(a)] * s.stride(a);
+      down |= v[static_cast<std::size_t>(a)] < 0 ? 1u << a : 0u;
+      up |= v[static_cast<std::size_t>(a)] > 0 ? 1u << a : 0u;
+    }
     offsets_.insert(offsets_.end(), v.begin(), v.end());
     deltas_.push_back(d);
+    down_.push_back(down);
+    up_.push_back(up);
+  }
+}
+
+void neighbourhood::neighbours(const shape& sh, std::span<const index_t> c, index_t i,
+                               index_t* out) const {
+  // The axes where the neuron sits on the first or the last cell, and those that wrap.
+  std::uint32_t first = 0, last = 0, wrap = 0;
+  for (int a = 0; a < rank_; ++a) {
+    const index_t v = c[static_cast<std::size_t>(a)];
+    first |= v == 0 ? 1u << a : 0u;
+    last |= v == sh.dim(a) - 1 ? 1u << a : 0u;
+    wrap |= sh.periodic(a) ? 1u << a : 0u;
+  }
+  const int n = size();
+  for (int s = 0; s < n; ++s) {
+    const auto us = static_cast<std::size_t>(s);
+    const std::uint32_t below = down_[us] & first, above = up_[us] & last;
+    if ((below | above) & ~wrap) {
+      out[s] = -1; // off a border that does not wrap
+      continue;
+    }
+    index_t j = i + deltas_[us];
+    for (std::uint32_t m = below; m; m &= m - 1) {
+      const int a = std::countr_zero(m);
+      j += sh.dim(a) * sh.stride(a);
+    }
+    for (std::uint32_t m = above; m; m &= m - 1) {
+      const int a = std::countr_zero(m);
+      j -= sh.dim(a) * sh.stride(a);
+    }
+    out[s] = j;
   }
 }
 

@@ -72,3 +72,36 @@ TEST(neighbourhood, borders_and_periodic_wrap) {
   for (int slot = 0; slot < h.size(); ++slot)
     EXPECT_EQ(h.neighbour(s, c, slot), s.linear(c) + h.deltas()[static_cast<std::size_t>(slot)]);
 }
+
+// neighbours() (all slots at once, the border tests per axis) against neighbour() (per
+// slot), on every neuron of fields of rank 1 to 5 with random extents (1 included) and
+// random periodic axes, at every order.
+TEST(neighbourhood, all_at_once_equals_slot_by_slot_on_every_neuron) {
+  std::srand(5);
+  int checked = 0;
+  for (int rank = 1; rank <= 5; ++rank)
+    for (int trial = 0; trial < 4; ++trial) {
+      std::vector<index_t> dims;
+      std::vector<bool> periodic;
+      for (int a = 0; a < rank; ++a) {
+        periodic.push_back(std::rand() % 2 == 0);
+        dims.push_back(periodic.back() ? 3 + std::rand() % 3 : 1 + std::rand() % 4);
+      }
+      const shape s(dims, periodic);
+      for (int k = 1; k <= rank; ++k) {
+        if (rank == 5 && k >= 3) continue; // 130 and more neighbours: over the 127 supported
+        const neighbourhood h(s, k);
+        std::vector<index_t> c(static_cast<std::size_t>(rank)), all(static_cast<std::size_t>(h.size()));
+        for (index_t i = 0; i < s.size(); ++i) {
+          s.coords(i, c);
+          h.neighbours(s, c, i, all.data());
+          for (int slot = 0; slot < h.size(); ++slot) {
+            ASSERT_EQ(all[static_cast<std::size_t>(slot)], h.neighbour(s, c, slot))
+                << "rank " << rank << " k " << k << " neuron " << i << " slot " << slot;
+            ++checked;
+          }
+        }
+      }
+    }
+  EXPECT_GT(checked, 10000);
+}

@@ -42,6 +42,12 @@ public:
   /// Neighbour in slot s of the neuron at coords, wrapping periodic axes; -1 when the
   /// neighbour falls off a non-periodic border.
   index_t neighbour(const shape& sh, std::span<const index_t> coords, int slot) const;
+  /// Every neighbour of neuron i at coords, in slot order, into out[0 .. size()): the
+  /// same as neighbour() for each slot, with the border tests made once per axis
+  /// rather than once per slot and axis (a high-rank field, such as a coordination
+  /// space, has most of its neurons on some border and up to 127 slots).
+  void neighbours(const shape& sh, std::span<const index_t> coords, index_t i,
+                  index_t* out) const;
   /// True when every neighbour of coords is i + deltas()[s], with no border or wrap.
   bool interior(const shape& sh, std::span<const index_t> coords) const {
     for (int a = 0; a < rank_; ++a)
@@ -57,6 +63,7 @@ private:
   int k_ = 0;
   std::vector<int> offsets_;
   std::vector<index_t> deltas_;
+  std::vector<std::uint32_t> down_, up_; ///< per slot: the axes its offset is -1 / +1 on
 };
 
 } // namespace wenn

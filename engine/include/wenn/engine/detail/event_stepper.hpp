@@ -426,7 +426,7 @@ private:
       } else {
         sh.coords(i, c);
         std::array<index_t, slots> js;
-        for (int s = 0; s < n; ++s) js[static_cast<std::size_t>(s)] = hood.neighbour(sh, c, s);
+        hood.neighbours(sh, c, i, js.data());
         for (int s = 0; s < n; ++s)
           if (js[static_cast<std::size_t>(s)] >= 0) take(js[static_cast<std::size_t>(s)], s);
       }

@@ -6,6 +6,7 @@
 #include "wenn/engine/shape.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <span>
 
@@ -24,8 +25,10 @@ inline void gather(const shape& sh, const neighbourhood& hood, std::span<const A
     for (int s = 0; s < n; ++s)
       out[s] = x[static_cast<std::size_t>(i + d[static_cast<std::size_t>(s)])];
   } else {
+    std::array<index_t, max_neighbours> js;
+    hood.neighbours(sh, c, i, js.data());
     for (int s = 0; s < n; ++s) {
-      const index_t j = hood.neighbour(sh, c, s);
+      const index_t j = js[static_cast<std::size_t>(s)];
       out[s] = j < 0 ? A{} : x[static_cast<std::size_t>(j)];
     }
   }
