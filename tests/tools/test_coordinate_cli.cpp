@@ -21,25 +21,13 @@ class coordinate_cli : public wenn::testing::cli_test {};
 
 const geometry::polygon unit_square = {{.5, -.5}, {.5, .5}, {-.5, .5}, {-.5, -.5}};
 
+// The Robots section of two unit squares.
+const std::string two_squares = std::string("Robots:\n2\n") +
+                                "Rectangle\n.5 -.5\n.5 .5\n-.5 .5\n-.5 -.5\n"
+                                "Rectangle\n.5 -.5\n.5 .5\n-.5 .5\n-.5 -.5\n";
+
 // Two unit squares crossing at right angles through the middle of an open room.
-const char* crossing = R"(Workspace:
-0 12
-0 12
-Obstacles:
-0
-Robots:
-2
-Rectangle
-.5 -.5
-.5 .5
--.5 .5
--.5 -.5
-Rectangle
-.5 -.5
-.5 .5
--.5 .5
--.5 -.5
-Start:
+const std::string crossing = "Workspace:\n0 12\n0 12\nObstacles:\n0\n" + two_squares + R"(Start:
 2 6 0
 6 2 0
 Goal:
@@ -141,24 +129,7 @@ TEST_F(coordinate_cli, two_robots_crossing_are_scheduled_apart_at_and_between_st
 }
 
 TEST_F(coordinate_cli, robots_swapping_places_in_a_corridor_exit_3_naming_both) {
-  write("swap.ws", R"(Workspace:
-0 20
-0 1.6
-Obstacles:
-0
-Robots:
-2
-Rectangle
-.5 -.5
-.5 .5
--.5 .5
--.5 -.5
-Rectangle
-.5 -.5
-.5 .5
--.5 .5
--.5 -.5
-Start:
+  write("swap.ws", "Workspace:\n0 20\n0 1.6\nObstacles:\n0\n" + two_squares + R"(Start:
 2 0.8 0
 18 0.8 0
 Goal:

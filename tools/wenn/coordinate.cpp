@@ -87,18 +87,10 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
   spdlog::info("plan: coordination: simulating the field");
   const auto t1 = clock::now();
   sapf::sapf_field f(d.grid, d.order); // any d.order robots may advance at once
-  sapf::map_cspace(f, d.occupancy, goal);
-  auto& fw = writer.begin_field("coordination", meta, d.occupancy);
+  const auto ran = run_into_file(f, writer, "coordination", meta, d.occupancy, goal, mode, ctx);
+  if (!ran) return exit_interrupted;
+  const run_result& res = *ran;
   const index_t free = free_cells(d.occupancy);
-  run_options opt;
-  opt.mode = mode;
-  opt.sink = &fw;
-  const run_result res = run_with_progress(f, ctx, opt, free);
-  if (res.status == run_status::cancelled) {
-    std::fprintf(stderr, "\nwenn: interrupted; no run file written\n");
-    return exit_interrupted;
-  }
-  finish_field(fw, f);
   const double field_s = seconds_since(t1);
   const coordination::schedule_result s = coordination::schedule(d, f.activation());
 

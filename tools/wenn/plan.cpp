@@ -180,18 +180,11 @@ int plan(const plan_args& a, const std::string& command_line) {
                  cs.occupancy.size(), std::chrono::duration<double>(t1 - t0).count());
 
     sapf::sapf_field f(cs.field_shape, cs.neighbourhood);
-    sapf::map_cspace(f, cs.occupancy, cs.goal.cell);
-    auto& fw = writer.begin_field(robot, meta_of(cs, f, mode, ctx.threads()), cs.occupancy);
+    const auto ran = run_into_file(f, writer, robot, meta_of(cs, f, mode, ctx.threads()),
+                                   cs.occupancy, cs.goal.cell, mode, ctx);
+    if (!ran) return exit_interrupted;
+    const run_result& res = *ran;
     const index_t free = free_cells(cs.occupancy);
-    run_options opt;
-    opt.mode = mode;
-    opt.sink = &fw;
-    const run_result res = run_with_progress(f, ctx, opt, free);
-    if (res.status == run_status::cancelled) {
-      std::fprintf(stderr, "\nwenn: interrupted; no run file written\n");
-      return exit_interrupted;
-    }
-    finish_field(fw, f);
     const auto t2 = std::chrono::steady_clock::now();
 
     const auto& g = cs.grid;
@@ -297,7 +290,9 @@ command add_plan(CLI::App& app, const std::string& command_line) {
       ->required();
   sub->add_option("--out", args->out, "run file to write (HDF5)")->required();
   add_stepper_options(sub, args->mode, args->threads);
-  sub->add_option("--figures", args->figures, "also draw the figures (PNG, and a GIF of several robots moving) into this folder");
+  sub->add_option(
+      "--figures", args->figures,
+      "also draw the figures (PNG, and a GIF of several robots moving) into this folder");
   add_memory_option(sub, args->max_memory);
   return [args, command_line] { return plan(*args, command_line); };
 }

@@ -2,12 +2,15 @@
 // A progress line on stderr for runs longer than a second, only on a terminal; and the
 // interrupt flag that Ctrl-C sets, so a run stops between cycles and leaves no file.
 #include "wenn/engine/run.hpp"
+#include "wenn/engine/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <string>
 
 namespace wenn::cli {
 
@@ -42,5 +45,14 @@ inline index_t free_cells(std::span<const std::uint8_t> occupancy) {
 /// cycles with status cancelled. opt.on_cycle is replaced.
 run_result run_with_progress(sapf::sapf_field& f, const execution_context& ctx, run_options opt,
                              index_t free_neurons);
+
+/// A planning field into the run file: maps `occupancy` (obstacles inhibited) and the
+/// goal neuron (excited) onto f, runs it by `mode` with the progress line, streaming its
+/// wavefronts to /fields/<name>, and finishes that entry. Nothing, after saying so on
+/// stderr, when Ctrl-C stopped the run: the caller exits without committing the file.
+std::optional<run_result> run_into_file(sapf::sapf_field& f, run_file_writer& writer,
+                                        const std::string& name, const field_meta& meta,
+                                        std::span<const std::uint8_t> occupancy, index_t goal,
+                                        stepper_mode mode, const execution_context& ctx);
 
 } // namespace wenn::cli
