@@ -1,16 +1,44 @@
 #include "h5_write.hpp"
 
+#include <cstdlib>
+#include <cstring>
 #include <stdexcept>
+#include <system_error>
 
 namespace wenn::h5 {
+namespace {
+
+// HDF5 records a failed system call on its error stack as "..., errno = N, error
+// message = '...'", a format its H5Eprivate.h promises to keep for callers that read it.
+herr_t find_errno(unsigned, const H5E_error2_t* e, void* found) {
+  const char* p = e->desc ? std::strstr(e->desc, ", errno = ") : nullptr;
+  if (!p) return 0;
+  const int n = std::atoi(p + std::strlen(", errno = "));
+  if (n <= 0) return 0;
+  *static_cast<int*>(found) = n;
+  return 1;
+}
+
+[[noreturn]] void fail(const std::string& what) {
+  int err = 0;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, find_errno, &err);
+  if (err != 0) throw system_failure(what, err);
+  throw std::runtime_error("HDF5: " + what);
+}
+
+} // namespace
+
+system_failure::system_failure(const std::string& what, int error_number)
+    : std::runtime_error("HDF5: " + what + ": " + std::system_category().message(error_number)),
+      errno_(error_number) {}
 
 hid_t check(hid_t id, const std::string& what) {
-  if (id < 0) throw std::runtime_error("HDF5: " + what);
+  if (id < 0) fail(what);
   return id;
 }
 
 void check(herr_t e, const std::string& what) {
-  if (e < 0) throw std::runtime_error("HDF5: " + what);
+  if (e < 0) fail(what);
 }
 
 handle group(hid_t parent, const std::string& path) {

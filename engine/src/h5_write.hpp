@@ -1,17 +1,30 @@
 #pragma once
 // Private to engine/src: the HDF5 calls the run-file writer makes, each checked: a
-// failure throws std::runtime_error("HDF5: <what>"), which the writer thread keeps for
-// the caller's next call.
+// failure throws std::runtime_error("HDF5: <what>"), or system_failure when a system call
+// failed under it, which the writer thread keeps for the caller's next call.
 #include "hdf5_detail.hpp"
 
 #include <hdf5.h>
 
 #include <cstddef>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace wenn::h5 {
+
+/// A failed HDF5 call whose cause was a failed system call, such as a write refused by a
+/// full disk (ENOSPC) or a file size limit (EFBIG); the writer names the file and says
+/// why in the system's words.
+class system_failure : public std::runtime_error {
+public:
+  system_failure(const std::string& what, int error_number);
+  int error_number() const { return errno_; }
+
+private:
+  int errno_;
+};
 
 hid_t check(hid_t id, const std::string& what);
 void check(herr_t e, const std::string& what);

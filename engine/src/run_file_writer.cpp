@@ -37,6 +37,12 @@ using detail::pack_bits;
 using detail::unpack_bits;
 using detail::writer_thread;
 
+// When a write is refused at the last flush, H5Fclose fails and HDF5 1.10 keeps the freed
+// file under a live id, which its exit handler then closes again and crashes. We close
+// every file ourselves, so HDF5 need not clean up at exit; told before it initialises
+// (static initialisation comes first), it installs no handler.
+[[maybe_unused]] const bool no_hdf5_exit_handler = (H5dont_atexit(), true);
+
 // Full-size buffers the writer thread faults in ahead of a large field.
 constexpr std::size_t pool_target = writer_thread::limits{}.pool_target;
 
@@ -199,9 +205,29 @@ struct run_file_writer::impl {
     return zeros.data();
   }
   void create_field(field_state& st);
+
+  // What the writer thread threw, on the caller; a refused system call (a full disk, a
+  // file size limit) becomes the user's run_file_write_error, naming the file.
+  run_file_write_error write_error(const system_failure& e) const {
+    return run_file_write_error("cannot write " + final_path.string() + ": " +
+                                std::system_category().message(e.error_number()));
+  }
+  void rethrow_if_failed() const {
+    try {
+      worker.rethrow_if_failed();
+    } catch (const system_failure& e) {
+      throw write_error(e);
+    }
+  }
+  void remove_temporary() {
+    file.reset();
+    std::error_code ec;
+    std::filesystem::remove(tmp_path, ec);
+  }
 };
 
 struct run_file_writer::field_writer::impl {
+  const run_file_writer::impl* owner = nullptr;
   writer_thread* worker = nullptr;
   field_state* st = nullptr;
   std::size_t cap = 1; // entries per stream buffer
@@ -310,7 +336,7 @@ run_file_writer::field_writer::~field_writer() = default;
 
 void run_file_writer::field_writer::on_wavefront(std::span<const index_t> neurons) {
   auto& m = *impl_;
-  m.worker->rethrow_if_failed();
+  m.owner->rethrow_if_failed();
   if (m.finished) throw logic_error("wavefront for a finished run file field");
   m.push(m.neurons, true, neurons.data(), neurons.size());
   m.written += static_cast<std::int64_t>(neurons.size());
@@ -332,7 +358,7 @@ void run_file_writer::field_writer::finish(std::span<const std::int32_t> activat
 void run_file_writer::field_writer::finish(std::span<const std::int32_t> activation,
                                            const slot_fill& weights) {
   auto& m = *impl_;
-  m.worker->rethrow_if_failed();
+  m.owner->rethrow_if_failed();
   if (m.finished) throw logic_error("run file field finished twice");
   if (activation.size() != m.st->n)
     throw logic_error("run file field '" + m.st->name + "': an activation array of " +
@@ -385,10 +411,11 @@ run_file_writer::run_file_writer(const std::filesystem::path& path, const std::s
     attr_string(f, "format", "wenn run file");
     // From here on only the writer thread calls HDF5.
     impl_->worker.start();
+  } catch (const system_failure& e) {
+    impl_->remove_temporary();
+    throw impl_->write_error(e);
   } catch (...) {
-    impl_->file.reset();
-    std::error_code ec;
-    std::filesystem::remove(impl_->tmp_path, ec);
+    impl_->remove_temporary();
     throw;
   }
 }
@@ -400,9 +427,7 @@ run_file_writer::~run_file_writer() {
   // The writer thread is gone: its ids are closed here, then the file is removed.
   impl_->fields.clear();
   impl_->states.clear();
-  impl_->file.reset();
-  std::error_code ec;
-  std::filesystem::remove(impl_->tmp_path, ec);
+  impl_->remove_temporary();
 }
 
 const std::filesystem::path& run_file_writer::temporary_path() const {
@@ -410,7 +435,7 @@ const std::filesystem::path& run_file_writer::temporary_path() const {
 }
 
 void run_file_writer::write_scenario(const std::string& text) {
-  impl_->worker.rethrow_if_failed();
+  impl_->rethrow_if_failed();
   impl* w = impl_.get();
   w->worker.submit([w, text](std::byte*) {
     handle t = string_type();
@@ -427,7 +452,7 @@ void run_file_writer::write_scenario(const std::string& text) {
 run_file_writer::field_writer&
 run_file_writer::begin_field(const std::string& name, const field_meta& meta,
                              std::span<const std::uint8_t> occupancy) {
-  impl_->worker.rethrow_if_failed();
+  impl_->rethrow_if_failed();
   if (meta.dims.empty()) throw logic_error("run file field '" + name + "' without axes");
   for (const auto& s : impl_->states)
     if (s->name == name) throw std::runtime_error("HDF5: create group fields/" + name);
@@ -461,6 +486,7 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
   w->worker.submit([w, f](std::byte*) { w->create_field(*f); });
 
   auto p = std::make_unique<field_writer::impl>();
+  p->owner = w;
   p->worker = &w->worker;
   p->st = f;
   p->cap = cap;
@@ -474,7 +500,7 @@ void run_file_writer::write_path(const std::string& robot, const std::string& ki
                                  std::span<const double> xyz_rows,
                                  std::vector<std::pair<std::string, std::string>> text_attributes,
                                  std::size_t columns) {
-  impl_->worker.rethrow_if_failed();
+  impl_->rethrow_if_failed();
   if (columns == 0 || xyz_rows.size() % columns != 0)
     throw logic_error("path rows do not fill whole rows of the columns given");
   impl* w = impl_.get();
@@ -511,14 +537,14 @@ void run_file_writer::commit() {
   if (!impl_->worker.running()) throw logic_error("run file writer already closed");
   for (const auto& f : impl_->fields)
     if (!f->impl_->finished) throw logic_error("run file committed with an unfinished field");
-  impl_->worker.rethrow_if_failed();
+  impl_->rethrow_if_failed();
   impl* w = impl_.get();
   w->worker.finish_and_join([w] {
     w->states.clear();
     w->zeros.reset();
     check(H5Fclose(w->file.release()), "close");
   });
-  impl_->worker.rethrow_if_failed();
+  impl_->rethrow_if_failed();
   impl_->fields.clear();
   std::error_code ec;
   std::filesystem::rename(impl_->tmp_path, impl_->final_path, ec);

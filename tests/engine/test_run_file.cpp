@@ -322,8 +322,9 @@ TEST(run_file, abandoned_writer_with_queued_work_leaves_nothing) {
 }
 
 // A write that fails on the writer thread (here: the file may not grow past 1 MiB, as
-// on a full disk) is thrown on the caller's thread by a later call, not std::terminate;
-// the writer then cleans up as any abandoned one.
+// on a full disk) is thrown on the caller's thread by a later call, not std::terminate,
+// as a run_file_write_error in the system's words; the writer then cleans up as any
+// abandoned one.
 TEST(run_file, writer_thread_failure_is_thrown_to_the_caller) {
   const fs::path dir = temp_dir();
   const shape s({2000, 2000});
@@ -363,15 +364,15 @@ TEST(run_file, writer_thread_failure_is_thrown_to_the_caller) {
       fw.finish(act, wts);
       calling = "commit";
       w.commit();
-    } catch (const std::runtime_error& e) {
+    } catch (const run_file_write_error& e) {
       thrown_by = calling;
       message = e.what();
     }
   }
   ASSERT_FALSE(thrown_by.empty()) << "a file of 8+ MiB was written under a 1 MiB limit";
-  // The failure happens on the writer thread once data flows, and comes back as the
-  // writer's own HDF5 error from a later call.
+  // The failure happens on the writer thread once data flows, and comes back from a
+  // later call naming the file asked for and the system's reason (EFBIG).
   EXPECT_NE(thrown_by, "begin_field") << message;
-  EXPECT_NE(message.find("HDF5"), std::string::npos) << thrown_by << " threw: " << message;
+  EXPECT_EQ(message, "cannot write " + (dir / "run.h5").string() + ": File too large") << thrown_by;
   EXPECT_EQ(files_in(dir), 0);
 }

@@ -13,7 +13,8 @@ inline constexpr int exit_ok = 0;
 inline constexpr int exit_internal = 1;
 inline constexpr int exit_bad_input = 2;
 inline constexpr int exit_no_path = 3;
-inline constexpr int exit_mismatch = 4; ///< `wenn verify`: the file differs from a re-run
+inline constexpr int exit_mismatch = 4;     ///< `wenn verify`: the file differs from a re-run
+inline constexpr int exit_write_failed = 5; ///< the run file could not be written (disk full)
 inline constexpr int exit_interrupted = 130;
 
 using command = std::function<int()>;

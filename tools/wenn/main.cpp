@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -73,6 +74,10 @@ int main(int argc, char** argv) {
   }
 
   install_interrupt_handler();
+  // Past a file size limit (ulimit -f) a write fails with EFBIG, which the run-file writer
+  // reports like a full disk; the signal's default would kill us with the temporary file
+  // left behind.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     set_up_logging(log_level(std::getenv("WENN_LOG_LEVEL"), verbosity));
     spdlog::info("wenn {}: {}", WENN_VERSION, command_line);
@@ -93,6 +98,9 @@ int main(int argc, char** argv) {
   } catch (const wenn::run_file_error& e) {
     std::fprintf(stderr, "wenn: %s\n", e.what());
     return exit_bad_input;
+  } catch (const wenn::run_file_write_error& e) {
+    std::fprintf(stderr, "wenn: %s\n", e.what());
+    return exit_write_failed;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wenn: internal error: %s\n", e.what());
     return exit_internal;

@@ -35,6 +35,15 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// A run file that could not be written: the system refused a write (a full disk, a file
+/// size limit). The message is "cannot write PATH: REASON", REASON the system's own
+/// words ("No space left on device", "File too large"). Thrown by the writer's calls as
+/// any writer failure is; the temporary file is removed with the writer.
+class run_file_write_error : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
 /// The attributes of /fields/<name>.
 struct field_meta {
   std::vector<std::int64_t> dims;
