@@ -32,6 +32,7 @@ wenn_cli_test(test_replay_cli tools/test_replay_cli.cpp wenn_engine hdf5::hdf5)
 wenn_cli_test(test_plan_cli tools/test_plan_cli.cpp wenn_planning)
 wenn_cli_test(test_bad_inputs tools/test_bad_inputs.cpp)
 wenn_cli_test(test_coordinate_cli tools/test_coordinate_cli.cpp wenn_engine wenn_geometry)
+wenn_cli_test(test_run_file_safety tools/test_run_file_safety.cpp wenn_engine)
 
 # The h5py example of docs/RUN_FILE.md, run as written on a fresh run file.
 add_test(NAME run_file_doc_example

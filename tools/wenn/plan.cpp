@@ -143,6 +143,13 @@ std::optional<planning::carlike_path> plan_carlike(run_file_writer& writer, cons
   return car;
 }
 
+// Ctrl-C: the writer, unwound, removes its temporary file.
+int interrupted_exit() {
+  std::fflush(stdout);
+  std::fprintf(stderr, "\nwenn: interrupted; no run file written\n");
+  return exit_interrupted;
+}
+
 int plan(const plan_args& a, const std::string& command_line) {
   const scenario::scenario sc = scenario::read(a.scenario);
   {
@@ -174,6 +181,7 @@ int plan(const plan_args& a, const std::string& command_line) {
     const auto t0 = std::chrono::steady_clock::now();
     spdlog::info("plan: {}: building the C-space", robot);
     const planning::cspace cs = planning::build_cspace(sc, r);
+    if (interrupted.load()) return interrupted_exit();
     const auto t1 = std::chrono::steady_clock::now();
     spdlog::info("plan: {}: C-space {} cells in {:.3f} s; simulating the field", robot,
                  cs.occupancy.size(), std::chrono::duration<double>(t1 - t0).count());
@@ -186,10 +194,7 @@ int plan(const plan_args& a, const std::string& command_line) {
     opt.mode = mode;
     opt.sink = &fw;
     const run_result res = run_with_progress(f, ctx, opt, free);
-    if (res.status == run_status::cancelled) {
-      std::fprintf(stderr, "\nwenn: interrupted; no run file written\n");
-      return exit_interrupted;
-    }
+    if (res.status == run_status::cancelled) return interrupted_exit();
     finish_field(fw, f);
     const auto t2 = std::chrono::steady_clock::now();
 
@@ -263,6 +268,9 @@ int plan(const plan_args& a, const std::string& command_line) {
     std::printf("wenn plan: %s, no coordination: not every robot has a path\n",
                 a.scenario.c_str());
   }
+  // Only the fields' cycles look at Ctrl-C; the C-space, the descent and the car-like
+  // conversion do not, so it is looked at once more before the file is committed.
+  if (interrupted.load()) return interrupted_exit();
   writer.commit();
   std::printf("  run file %s (%.3f s in all)\n", a.out.c_str(),
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count());
