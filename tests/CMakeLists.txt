@@ -12,7 +12,9 @@ wenn_test(test_shape engine/test_shape.cpp wenn_engine)
 wenn_test(test_neighbourhood engine/test_neighbourhood.cpp wenn_engine)
 wenn_test(test_execution engine/test_execution.cpp wenn_engine)
 wenn_test(test_steppers engine/test_steppers.cpp wenn_engine wenn_sapf)
-wenn_test(test_run_file engine/test_run_file.cpp wenn_engine wenn_sapf)
+# hdf5 directly: the test writes text as older wenn did, and damages it.
+wenn_test(test_run_file engine/test_run_file.cpp wenn_engine wenn_sapf hdf5::hdf5)
+target_compile_definitions(test_run_file PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 wenn_test(test_replay engine/test_replay.cpp wenn_engine wenn_sapf)
 # The writer thread is private to the engine: the test reaches into engine/src for it.
 wenn_test(test_writer_thread engine/test_writer_thread.cpp wenn_engine)

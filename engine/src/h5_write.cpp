@@ -56,12 +56,11 @@ handle open_or_create_group(hid_t parent, const std::string& path) {
 }
 
 void attr_string(hid_t obj, const char* name, const std::string& value) {
-  handle t = string_type();
+  handle t = string_type(value.size() + 1);
   handle sp(H5Screate(H5S_SCALAR), H5Sclose);
   handle a(check(H5Acreate2(obj, name, t.get(), sp.get(), H5P_DEFAULT, H5P_DEFAULT), name),
            H5Aclose);
-  const char* p = value.c_str();
-  check(H5Awrite(a.get(), t.get(), &p), name);
+  check(H5Awrite(a.get(), t.get(), value.c_str()), name);
 }
 
 hsize_t product(std::span<const hsize_t> dims) {

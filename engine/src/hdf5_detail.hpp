@@ -3,6 +3,8 @@
 // share. Nothing here is installed or seen outside the engine's sources.
 #include "wenn/engine/run_file.hpp"
 
+#include "vlen_text.hpp"
+
 #include <hdf5.h>
 
 #include <algorithm>
@@ -54,12 +56,37 @@ inline void quiet() {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 }
 
-/// Variable-length UTF-8 text, which h5py reads as str.
-inline handle string_type() {
+/// UTF-8 text of a fixed `bytes` (at least 1), NUL-terminated. Not variable-length:
+/// reading a variable-length string from a damaged file can overflow the heap inside
+/// libhdf5 1.10 (H5HG_read trusts the global heap), so we write none, and read those of
+/// older files with our own checked parser (vlen_text.hpp).
+inline handle string_type(std::size_t bytes) {
   handle t(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(t.get(), H5T_VARIABLE);
+  H5Tset_size(t.get(), std::max<std::size_t>(bytes, 1));
+  H5Tset_strpad(t.get(), H5T_STR_NULLTERM);
   H5Tset_cset(t.get(), H5T_CSET_UTF8);
   return t;
+}
+
+/// The size of the file that obj is in, 0 when unknown: no text in it can be longer.
+inline hsize_t file_size_of(hid_t obj) {
+  handle f(H5Iget_file_id(obj), H5Fclose);
+  hsize_t n = 0;
+  if (!f || H5Fget_filesize(f.get(), &n) < 0) return 0;
+  return n;
+}
+
+/// Why the text of type t in dataspace sp, in a file of file_bytes, cannot be read, or
+/// nullptr when it is one string: variable-length (then `variable` is set) or of a fixed
+/// length that fits the file.
+inline const char* text_refusal(hid_t t, hid_t sp, hsize_t file_bytes, bool& variable) {
+  if (H5Tget_class(t) != H5T_STRING) return "is not text";
+  if (H5Sget_simple_extent_npoints(sp) != 1) return "is not one string";
+  variable = H5Tis_variable_str(t) != 0;
+  if (variable) return nullptr;
+  const std::size_t n = H5Tget_size(t);
+  if (n == 0 || n > file_bytes) return "is longer than the file";
+  return nullptr;
 }
 
 template <class T>
@@ -108,14 +135,14 @@ public:
   std::string text(const char* a) const {
     handle h = open(a);
     handle t(H5Aget_type(h.get()), H5Tclose);
-    if (H5Tget_class(t.get()) != H5T_STRING) fail(a, "is not text");
-    if (H5Tis_variable_str(t.get()) > 0) {
-      handle mt = string_type();
-      char* p = nullptr;
-      if (H5Aread(h.get(), mt.get(), &p) < 0) fail(a, "cannot be read");
-      std::string s = p ? p : "";
-      H5free_memory(p);
-      return s;
+    handle sp(H5Aget_space(h.get()), H5Sclose);
+    if (!t || !sp) fail(a, "cannot be read");
+    bool variable = false;
+    if (const char* why = text_refusal(t.get(), sp.get(), file_size_of(obj_), variable))
+      fail(a, why);
+    if (variable) {
+      if (auto s = read_vlen_attribute(obj_, a)) return *s;
+      fail(a, "is a damaged variable-length string");
     }
     std::string s(H5Tget_size(t.get()), '\0');
     if (H5Aread(h.get(), t.get(), s.data()) < 0) fail(a, "cannot be read");

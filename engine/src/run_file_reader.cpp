@@ -14,7 +14,6 @@ namespace wenn {
 
 using h5::handle;
 using h5::native;
-using h5::string_type;
 
 // --- reader ----------------------------------------------------------------------------
 
@@ -90,13 +89,21 @@ std::optional<std::string> run_file_reader::scenario() const {
   const hid_t f = impl_->file.get();
   if (H5Lexists(f, "scenario", H5P_DEFAULT) <= 0) return std::nullopt;
   handle ds(H5Dopen2(f, "scenario", H5P_DEFAULT), H5Dclose);
-  handle t = string_type();
-  char* p = nullptr;
-  if (H5Dread(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0)
+  if (!ds) impl_->fail("/scenario cannot be opened");
+  handle t(H5Dget_type(ds.get()), H5Tclose);
+  handle sp(H5Dget_space(ds.get()), H5Sclose);
+  if (!t || !sp) impl_->fail("/scenario cannot be read");
+  bool variable = false;
+  if (const char* why = h5::text_refusal(t.get(), sp.get(), h5::file_size_of(f), variable))
+    impl_->fail(std::string("/scenario ") + why);
+  if (variable) {
+    if (auto s = h5::read_vlen_dataset(ds.get())) return s;
+    impl_->fail("/scenario is a damaged variable-length string");
+  }
+  std::string s(H5Tget_size(t.get()), '\0');
+  if (H5Dread(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()) < 0)
     impl_->fail("/scenario cannot be read");
-  std::string s = p ? p : "";
-  H5free_memory(p);
-  return s;
+  return s.substr(0, s.find('\0'));
 }
 
 std::vector<std::string> run_file_reader::field_names() const {

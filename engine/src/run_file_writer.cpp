@@ -438,14 +438,13 @@ void run_file_writer::write_scenario(const std::string& text) {
   impl_->rethrow_if_failed();
   impl* w = impl_.get();
   w->worker.submit([w, text](std::byte*) {
-    handle t = string_type();
+    handle t = string_type(text.size() + 1);
     handle sp(H5Screate(H5S_SCALAR), H5Sclose);
     handle ds(check(H5Dcreate2(w->file.get(), "scenario", t.get(), sp.get(), H5P_DEFAULT,
                                H5P_DEFAULT, H5P_DEFAULT),
                     "scenario"),
               H5Dclose);
-    const char* p = text.c_str();
-    check(H5Dwrite(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), "scenario");
+    check(H5Dwrite(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, text.c_str()), "scenario");
   });
 }
 

@@ -5,10 +5,13 @@
 #include "wenn/sapf/setup.hpp"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <algorithm>
 #include <csignal>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 #include <numeric>
 #include <random>
 
@@ -375,4 +378,152 @@ TEST(run_file, writer_thread_failure_is_thrown_to_the_caller) {
   EXPECT_NE(thrown_by, "begin_field") << message;
   EXPECT_EQ(message, "cannot write " + (dir / "run.h5").string() + ": File too large") << thrown_by;
   EXPECT_EQ(files_in(dir), 0);
+}
+
+// Text goes into the file as fixed-length strings; variable-length ones (as wenn wrote
+// before) are read by the engine's own parser, which checks them against the file:
+// libhdf5 1.10 would overflow its heap on a damaged one (H5HG_read trusting the global
+// heap). An attribute holding several strings is refused by name.
+TEST(run_file, text_is_fixed_length_and_variable_length_text_is_checked) {
+  const fs::path dir = temp_dir();
+  const fs::path run = dir / "run.h5";
+  const shape s({4, 3});
+  const std::vector<std::uint8_t> occ(12, 0);
+  {
+    run_file_writer w(run, "wenn test --out 'x y'");
+    w.write_scenario("Workspace:\n0 28\n");
+    auto& fw = w.begin_field("map", meta_for(s, "sweep", 0), occ);
+    fw.finish(std::vector<std::int32_t>(12, 1), std::vector<std::int8_t>(12, 0));
+    w.commit();
+  }
+  {
+    const run_file_reader rd(run);
+    EXPECT_EQ(rd.command_line(), "wenn test --out 'x y'");
+    EXPECT_EQ(rd.scenario().value(), "Workspace:\n0 28\n");
+    EXPECT_EQ(rd.read_field("map").meta.mode, "sweep");
+  }
+  // Runs change(file, /fields/map) on the file, open for writing.
+  auto edit = [&](auto&& change) {
+    const hid_t f = H5Fopen(run.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    const hid_t g = H5Gopen2(f, "fields/map", H5P_DEFAULT);
+    change(f, g);
+    H5Gclose(g);
+    H5Fclose(f);
+  };
+  edit([](hid_t f, hid_t g) {
+    for (const char* name : {"mode", "neighbourhood", "axes"}) {
+      const hid_t a = H5Aopen(g, name, H5P_DEFAULT);
+      const hid_t t = H5Aget_type(a);
+      EXPECT_EQ(H5Tget_class(t), H5T_STRING) << name;
+      EXPECT_EQ(H5Tis_variable_str(t), 0) << name;
+      H5Tclose(t);
+      H5Aclose(a);
+    }
+    const hid_t ds = H5Dopen2(f, "scenario", H5P_DEFAULT);
+    const hid_t t = H5Dget_type(ds);
+    EXPECT_EQ(H5Tis_variable_str(t), 0);
+    H5Tclose(t);
+    H5Dclose(ds);
+  });
+  // What reading the file with read(reader) throws; a fresh reader each time, since HDF5
+  // will not open a file for writing that this process has open.
+  auto refusal = [&](auto&& read) {
+    try {
+      const run_file_reader rd(run);
+      read(rd);
+    } catch (const run_file_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(read)");
+  };
+
+  // 'axes' as two fixed-length strings.
+  edit([](hid_t, hid_t g) {
+    const hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, 4);
+    const hsize_t two = 2;
+    const hid_t sp = H5Screate_simple(1, &two, nullptr);
+    H5Adelete(g, "axes");
+    const hid_t a = H5Acreate2(g, "axes", t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    EXPECT_GE(H5Awrite(a, t, "x,y\0x,y\0"), 0);
+    H5Aclose(a);
+    H5Sclose(sp);
+    H5Tclose(t);
+  });
+  EXPECT_EQ(refusal([](const run_file_reader& rd) { rd.read_field("map"); }),
+            run.string() + ": /fields/map: attribute 'axes' is not one string");
+
+  // 'axes', 'mode' and /scenario as variable-length strings, as wenn wrote them before.
+  edit([](hid_t f, hid_t g) {
+    const hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, H5T_VARIABLE);
+    const hid_t sp = H5Screate(H5S_SCALAR);
+    for (const char* name : {"axes", "mode"}) {
+      H5Adelete(g, name);
+      const hid_t a = H5Acreate2(g, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+      const char* value = name[0] == 'a' ? "x,y" : "event";
+      EXPECT_GE(H5Awrite(a, t, &value), 0);
+      H5Aclose(a);
+    }
+    H5Ldelete(f, "scenario", H5P_DEFAULT);
+    const hid_t ds = H5Dcreate2(f, "scenario", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const char* text = "Workspace:";
+    EXPECT_GE(H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &text), 0);
+    H5Dclose(ds);
+    H5Sclose(sp);
+    H5Tclose(t);
+  });
+  {
+    const run_file_reader rd(run);
+    EXPECT_EQ(rd.scenario().value(), "Workspace:");
+    const field_meta m = rd.read_field("map").meta;
+    EXPECT_EQ(m.mode, "event");
+    EXPECT_EQ(m.axes, "x,y");
+  }
+
+  // Damaged: the heap objects holding "event" and "Workspace:" claim more bytes than the
+  // strings' lengths, which libhdf5 would copy into buffers of those lengths.
+  std::string image = [&] {
+    std::ifstream in(run, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  int damaged = 0;
+  for (std::size_t c = image.find("GCOL"); c != std::string::npos; c = image.find("GCOL", c + 1)) {
+    std::uint64_t size = 0;
+    std::memcpy(&size, &image[c + 8], 8); // little-endian, as the test machine
+    // Objects after the 16-byte header: index (2), references (2), reserved (4), size
+    // (8), the bytes padded to 8.
+    for (std::size_t p = c + 16; p + 16 <= c + size;) {
+      std::uint64_t n = 0;
+      std::memcpy(&n, &image[p + 8], 8);
+      if (image[p] == 0 && image[p + 1] == 0) break;
+      const std::string value = image.substr(p + 16, n);
+      if (value == "event" || value == "Workspace:") {
+        const std::uint64_t more = n + 6;
+        std::memcpy(&image[p + 8], &more, 8);
+        ++damaged;
+      }
+      p += 16 + (n + 7) / 8 * 8;
+    }
+  }
+  ASSERT_EQ(damaged, 2);
+  std::ofstream(run, std::ios::binary | std::ios::trunc) << image;
+  EXPECT_EQ(refusal([](const run_file_reader& rd) { rd.scenario(); }),
+            run.string() + ": /scenario is a damaged variable-length string");
+  EXPECT_EQ(refusal([](const run_file_reader& rd) { rd.read_field("map"); }),
+            run.string() + ": /fields/map: attribute 'mode' is a damaged variable-length string");
+}
+
+// A run file as wenn wrote it before its text was fixed-length reads as it did.
+TEST(run_file, files_with_variable_length_text_still_read) {
+  const run_file_reader rd(fs::path(WENN_SOURCE_DIR) / "tests/fuzz/corpus/run_file/tiny_vlen.h5");
+  EXPECT_EQ(rd.wenn_version(), "0.1.0");
+  EXPECT_EQ(rd.command_line(), "/work/main/build/wenn simulate --map corpus/map/tiny.map --goal "
+                               "0 0 --out corpus/run_file/tiny.h5");
+  const field_data d = rd.read_field("map");
+  EXPECT_EQ(d.meta.mode, "sweep");
+  EXPECT_EQ(d.meta.neighbourhood, "k<=1");
+  EXPECT_EQ(d.meta.axes, "x,y");
+  EXPECT_EQ(d.meta.dims, (std::vector<std::int64_t>{4, 3}));
 }
