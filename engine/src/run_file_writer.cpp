@@ -516,7 +516,7 @@ void run_file_writer::write_array(const std::string& path, std::span<const doubl
                                   std::vector<std::uint64_t> dims,
                                   std::vector<std::pair<std::string, std::string>> text_attributes,
                                   std::vector<std::pair<std::string, double>> number_attributes) {
-  impl_->worker.rethrow_if_failed();
+  impl_->rethrow_if_failed();
   std::uint64_t total = 1;
   for (auto d : dims) total *= d;
   if (dims.empty() || total != values.size())
