@@ -201,9 +201,46 @@ std::string edge_name(const std::vector<vertex_at>& vs, std::size_t i) {
              std::to_string(vs[i].line), "-", std::to_string(vs[j].line), ")");
 }
 
+// The first pair of edges (i < j, not neighbours) that meet, in the order of i then j,
+// if any. Two edges can meet only where their closed bounding boxes overlap (a crossing
+// point, or an end on the other edge, lies in both), so a sweep over x in the order of
+// the edges' left ends tests just those pairs: a 10000-vertex comb has a few per edge,
+// where testing all N^2 / 2 pairs took most of a minute.
+std::optional<std::pair<std::size_t, std::size_t>>
+first_meeting_edges(const std::vector<vertex_at>& vs) {
+  const std::size_t n = vs.size();
+  auto at = [&](std::size_t i) { return vs[i % n].v; };
+  struct box {
+    double x0, x1, y0, y1;
+    std::size_t edge;
+  };
+  std::vector<box> boxes;
+  boxes.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const vec2 a = at(i), b = at(i + 1);
+    boxes.push_back(
+        {std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y), i});
+  }
+  std::sort(boxes.begin(), boxes.end(), [](const box& a, const box& b) { return a.x0 < b.x0; });
+  std::optional<std::pair<std::size_t, std::size_t>> first;
+  std::vector<box> open; // the boxes reaching as far right as the current one's left end
+  for (const box& e : boxes) {
+    std::erase_if(open, [&](const box& o) { return o.x1 < e.x0; });
+    for (const box& o : open) {
+      if (o.y1 < e.y0 || e.y1 < o.y0) continue;
+      const std::size_t i = std::min(o.edge, e.edge), j = std::max(o.edge, e.edge);
+      if (j < i + 2 || (i == 0 && j == n - 1)) continue; // neighbours share a vertex
+      if (first && std::pair(i, j) >= *first) continue;
+      if (segments_meet(at(i), at(i + 1), at(j), at(j + 1))) first = std::pair(i, j);
+    }
+    open.push_back(e);
+  }
+  return first;
+}
+
 // What is wrong with the polygon, empty when it is simple with non-zero area: no
 // repeated neighbouring vertices, neighbouring edges meeting only at their shared
-// vertex, other edges not meeting at all. O(N^2), fine for the sizes we allow.
+// vertex, other edges not meeting at all.
 std::string simplicity_problem(const std::vector<vertex_at>& vs) {
   const std::size_t n = vs.size();
   auto at = [&](std::size_t i) { return vs[i % n].v; };
@@ -220,14 +257,8 @@ std::string simplicity_problem(const std::vector<vertex_at>& vs) {
       return cat(edge_name(vs, i), " and ", edge_name(vs, (i + 1) % n), " overlapping");
     }
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue; // neighbours across the closing edge
-      if (segments_meet(at(i), at(i + 1), at(j), at(j + 1))) {
-        return cat(edge_name(vs, i), " and ", edge_name(vs, j), " meeting");
-      }
-    }
-  }
+  if (const auto meet = first_meeting_edges(vs))
+    return cat(edge_name(vs, meet->first), " and ", edge_name(vs, meet->second), " meeting");
   double area2 = 0, extent = 0;
   for (std::size_t i = 0; i < n; ++i) {
     area2 += cross(at(i), at(i + 1));
@@ -565,8 +596,8 @@ private:
       positive(st.coordination_spacing, "world units of travel between samples");
     } else if (key == "coordination") {
       if (!one_value || (value != "circles" && value != "polygons" && value != "off")) {
-        fail(l.number, cat("expected 'coordination' followed by 'circles', 'polygons' or 'off', ",
-                           got(&l)));
+        fail(l.number,
+             cat("expected 'coordination' followed by 'circles', 'polygons' or 'off', ", got(&l)));
       }
       st.coordination = std::string(value);
     } else if (key == "kinematics") {
@@ -586,8 +617,8 @@ private:
   }
 
   static constexpr const char* known_keys[] = {
-      "resolution",     "orientations", "neighbourhood",       "protective_layer",
-      "turning_radius", "kinematics",   "shortcut_iterations", "seed",
+      "resolution",     "orientations",        "neighbourhood",       "protective_layer",
+      "turning_radius", "kinematics",          "shortcut_iterations", "seed",
       "coordination",   "coordination_spacing"};
 
   // The known key within an edit distance of 2 (or a third of the key's length, if

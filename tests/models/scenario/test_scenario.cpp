@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -560,3 +561,72 @@ TEST(scenario, malformed_files_fail_at_their_line) {
 }
 
 } // namespace
+
+// The parser finds meeting edges by a sweep over their bounding boxes (fast enough for
+// 10000-vertex combs); on random polygons, mostly self-intersecting, it must name the
+// same first pair (in the order of the first edge, then the second) as testing every
+// pair does here, with exact signs (random coordinates are never near collinear).
+TEST(scenario, meeting_edges_are_the_first_pair_every_pair_testing_finds) {
+  struct pt {
+    double x, y;
+  };
+  auto turn = [](pt p, pt q, pt r) {
+    const double c = (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
+    return (c > 0) - (c < 0);
+  };
+  auto within = [](pt p, pt q, pt r) {
+    return std::min(p.x, r.x) <= q.x && q.x <= std::max(p.x, r.x) && std::min(p.y, r.y) <= q.y &&
+           q.y <= std::max(p.y, r.y);
+  };
+  auto meet = [&](pt a, pt b, pt c, pt d) {
+    const int o1 = turn(a, b, c), o2 = turn(a, b, d), o3 = turn(c, d, a), o4 = turn(c, d, b);
+    return (o1 * o2 < 0 && o3 * o4 < 0) || (o1 == 0 && within(a, c, b)) ||
+           (o2 == 0 && within(a, d, b)) || (o3 == 0 && within(c, a, d)) ||
+           (o4 == 0 && within(c, b, d));
+  };
+  std::mt19937 rng(14);
+  int crossed = 0;
+  for (int t = 0; t < 300; ++t) {
+    const int n = std::uniform_int_distribution<int>(4, 60)(rng);
+    std::uniform_real_distribution<double> coord(16.5, 27.5);
+    std::vector<pt> p(static_cast<std::size_t>(n));
+    for (auto& v : p) v = {coord(rng), coord(rng)};
+    // Long thin shapes as well, where the boxes overlap little.
+    if (t % 3 == 0)
+      for (auto& v : p) v.y = 16.5 + (v.y - 16.5) * 0.05;
+    std::string poly = "Polygon " + std::to_string(n);
+    for (const auto& v : p) { // += piece by piece: GCC 12 warns falsely (-Wrestrict) on "\n" + s
+      poly += '\n';
+      poly += std::to_string(v.x);
+      poly += ' ';
+      poly += std::to_string(v.y);
+    }
+    // The text rounds to 6 decimals: test those coordinates.
+    for (auto& v : p) {
+      v.x = std::stod(std::to_string(v.x));
+      v.y = std::stod(std::to_string(v.y));
+    }
+    auto at = [&](int i) { return p[static_cast<std::size_t>(i % n)]; };
+    std::string expected;
+    for (int i = 0; i < n && expected.empty(); ++i)
+      for (int j = i + 2; j < n && expected.empty(); ++j) {
+        if (i == 0 && j == n - 1) continue;
+        if (!meet(at(i), at(i + 1), at(j), at(j + 1))) continue;
+        auto edge = [&](int k) {
+          const int k1 = (k + 1) % n;
+          return "edge " + std::to_string(k + 1) + "-" + std::to_string(k1 + 1) + " (lines " +
+                 std::to_string(17 + k) + "-" + std::to_string(17 + k1) + ")";
+        };
+        expected = edge(i) + " and " + edge(j) + " meeting";
+      }
+    const std::string err = error_of(edit(16, 21, poly));
+    SCOPED_TRACE(poly);
+    if (expected.empty()) {
+      EXPECT_EQ(err.find("meeting"), std::string::npos) << err;
+    } else {
+      ++crossed;
+      EXPECT_NE(err.find(expected), std::string::npos) << "expected " << expected << "\n" << err;
+    }
+  }
+  EXPECT_GT(crossed, 200);
+}
