@@ -62,6 +62,7 @@ std::optional<run_result> run_into_file(sapf::sapf_field& f, run_file_writer& wr
   opt.sink = &fw;
   const run_result res = run_with_progress(f, ctx, opt, free_cells(occupancy));
   if (res.status == run_status::cancelled) {
+    std::fflush(stdout); // the summary so far, then the reason
     std::fprintf(stderr, "\nwenn: interrupted; no run file written\n");
     return std::nullopt;
   }
