@@ -6,6 +6,7 @@ target_link_libraries(bench_field PRIVATE wenn_engine wenn_sapf wenn_warnings be
 add_executable(bench_memory bench_memory.cpp)
 target_link_libraries(bench_memory PRIVATE wenn_engine wenn_sapf wenn_warnings)
 add_subdirectory(scaling)
+add_subdirectory(whole_process)
 
 # C-space build: the centre test against the sound box test (bench/README.md).
 add_executable(bench_cspace bench_cspace.cpp)
