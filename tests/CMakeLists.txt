@@ -14,6 +14,12 @@ wenn_test(test_execution engine/test_execution.cpp wenn_engine)
 wenn_test(test_steppers engine/test_steppers.cpp wenn_engine wenn_sapf)
 wenn_test(test_run_file engine/test_run_file.cpp wenn_engine wenn_sapf)
 wenn_test(test_replay engine/test_replay.cpp wenn_engine wenn_sapf)
+# Run files of format version 1, kept to prove the readers still read them.
+foreach(t test_run_file test_replay)
+  target_compile_definitions(${t} PRIVATE WENN_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/engine/fixtures")
+endforeach()
+# hdf5 directly: the test looks at the types the writer stored, as h5py and h5dump see them.
+target_link_libraries(test_run_file PRIVATE hdf5::hdf5)
 # The writer thread is private to the engine: the test reaches into engine/src for it.
 wenn_test(test_writer_thread engine/test_writer_thread.cpp wenn_engine)
 target_include_directories(test_writer_thread PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
@@ -53,3 +59,4 @@ wenn_cli_test(test_rs_cli tools/test_rs_cli.cpp wenn_kinematics nlohmann_json::n
 wenn_test(test_carlike models/planning/test_carlike.cpp wenn_planning)
 
 add_subdirectory(fuzz)
+

@@ -4,15 +4,74 @@
 
 namespace wenn::h5 {
 
-field_checks::field_checks(std::string file, const std::string& field)
-    : file_(std::move(file)), where_("/fields/" + field) {}
+field_checks::field_checks(std::string file, const std::string& field, std::int64_t version)
+    : file_(std::move(file)), where_("/fields/" + field), version_(version) {}
 
 void field_checks::fail(const std::string& what) const {
   throw run_file_error(file_ + ": " + where_ + what);
 }
 
 field_meta field_checks::read_meta(hid_t group) const {
-  return attributes(group, file_ + ": " + where_).field();
+  const attributes a(group, file_ + ": " + where_);
+  field_meta m = a.field();
+  field_encoding& e = m.encoding;
+  if (version_ >= 2) {
+    const std::string w = a.text("weight_encoding");
+    if (w == "dense")
+      e.weights = weight_encoding::dense;
+    else if (w != "adapted_slot")
+      fail(": attribute 'weight_encoding' is '" + w + "', expected adapted_slot or dense");
+  }
+  const handle act = open_dataset(group, "activation");
+  const handle wts = open_dataset(group, "weights");
+  const auto at = stored_type(act.get()), wt = stored_type(wts.get());
+  if (!at) fail("/activation: not a number type a run file holds");
+  if (!wt) fail("/weights: not a number type a run file holds");
+  e.activation = *at;
+  e.weight = *wt;
+  if (e.weights == weight_encoding::dense) {
+    const auto x = extent(wts.get());
+    if (x.empty() || x.back() < 1 || x.back() > 4096)
+      fail("/weights: dense weights need a last axis of 1 to 4096 weights per neuron");
+    e.connectivity = static_cast<int>(x.back());
+  }
+  return m;
+}
+
+void field_checks::check_encoding(const field_encoding& want, const field_encoding& got) const {
+  if (want.weights != got.weights || want.activation != got.activation ||
+      want.weight != got.weight ||
+      (want.connectivity != 0 && want.connectivity != got.connectivity))
+    fail(" holds " + to_string(got) + ", expected " + to_string(want));
+}
+
+std::optional<number_type> field_checks::stored_type(hid_t ds) {
+  handle t(H5Dget_type(ds), H5Tclose);
+  if (!t) return std::nullopt;
+  const std::size_t size = H5Tget_size(t.get());
+  switch (H5Tget_class(t.get())) {
+  case H5T_INTEGER: {
+    const bool s = H5Tget_sign(t.get()) == H5T_SGN_2;
+    switch (size) {
+    case 1:
+      return s ? number_type::int8 : number_type::uint8;
+    case 2:
+      return s ? number_type::int16 : number_type::uint16;
+    case 4:
+      return s ? number_type::int32 : number_type::uint32;
+    case 8:
+      return s ? number_type::int64 : number_type::uint64;
+    default:
+      return std::nullopt;
+    }
+  }
+  case H5T_FLOAT:
+    if (size == 4) return number_type::float32;
+    if (size == 8) return number_type::float64;
+    return std::nullopt;
+  default:
+    return std::nullopt;
+  }
 }
 
 index_t field_checks::size_of(const field_meta& m) const {
@@ -45,12 +104,28 @@ void field_checks::check_shape(hid_t ds, const field_meta& m, const char* what) 
     fail(std::string("/") + what + ": shape does not match the dims attribute");
 }
 
+void field_checks::check_weights_shape(hid_t ds, const field_meta& m) const {
+  std::vector<hsize_t> want(m.dims.begin(), m.dims.end());
+  if (m.encoding.weights == weight_encoding::dense)
+    want.push_back(static_cast<hsize_t>(m.encoding.connectivity));
+  if (extent(ds) != want)
+    fail(m.encoding.weights == weight_encoding::dense
+             ? "/weights: shape is not the dims attribute and the weights per neuron"
+             : "/weights: shape does not match the dims attribute");
+}
+
 index_t field_checks::check_log_extents(hid_t neurons, hid_t offsets, const field_meta& m) const {
   const auto ne = extent(neurons);
   const auto oe = extent(offsets);
   if (ne.size() != 1 || oe.size() != 1 || m.cycles < 0 ||
       oe[0] != static_cast<hsize_t>(m.cycles) + 1)
     fail("/wavefronts: offsets do not match the cycles attribute");
+  // Read as int64 whatever they are stored as (uint32 since version 2): integers only.
+  for (const hid_t ds : {neurons, offsets}) {
+    const auto t = stored_type(ds);
+    if (!t || *t == number_type::float32 || *t == number_type::float64)
+      fail("/wavefronts: indices are not integers");
+  }
   return static_cast<index_t>(ne[0]);
 }
 

@@ -10,6 +10,7 @@
 
 #include <hdf5.h>
 
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -18,8 +19,9 @@ namespace wenn::h5 {
 
 class field_checks {
 public:
-  /// file: the run file's name; field: the field's name.
-  field_checks(std::string file, const std::string& field);
+  /// file: the run file's name; field: the field's name; version: the file's format
+  /// version, which says what the group must hold.
+  field_checks(std::string file, const std::string& field, std::int64_t version);
 
   /// "/fields/<name>".
   const std::string& where() const { return where_; }
@@ -27,8 +29,17 @@ public:
   /// Throws run_file_error("<file>: /fields/<name><what>").
   [[noreturn]] void fail(const std::string& what) const;
 
-  /// The group's attributes, read with errors naming file and field.
+  /// The group's attributes, read with errors naming file and field, and its encoding:
+  /// the weight_encoding attribute (version 2; version 1 is SAPF's), the types of
+  /// activation and weights, and for dense weights their last axis.
   field_meta read_meta(hid_t group) const;
+
+  /// The field is stored as `want` (its connectivity: any when 0), else a failure naming
+  /// both.
+  void check_encoding(const field_encoding& want, const field_encoding& got) const;
+
+  /// The run-file number type a dataset holds, if it is one.
+  static std::optional<number_type> stored_type(hid_t ds);
 
   /// The neuron count of m.dims: at least one axis, each >= 1, at most 2^40 neurons.
   index_t size_of(const field_meta& m) const;
@@ -42,8 +53,12 @@ public:
   /// Dataset ds (named what) has the shape of m.dims.
   void check_shape(hid_t ds, const field_meta& m, const char* what) const;
 
-  /// The wavefront log's datasets: both 1-D, offsets of C + 1 entries (C = m.cycles >= 0).
-  /// Returns M, the number of logged neurons.
+  /// The weights dataset has the shape m.encoding says: dims, with the connectivity as
+  /// a last axis for dense weights.
+  void check_weights_shape(hid_t ds, const field_meta& m) const;
+
+  /// The wavefront log's datasets: both 1-D integers, offsets of C + 1 entries (C =
+  /// m.cycles >= 0). Returns M, the number of logged neurons.
   index_t check_log_extents(hid_t neurons, hid_t offsets, const field_meta& m) const;
 
   /// offsets[0] = 0 and offsets[C] = M.
@@ -57,6 +72,7 @@ public:
 
 private:
   std::string file_, where_;
+  std::int64_t version_;
 };
 
 } // namespace wenn::h5

@@ -48,3 +48,48 @@ std::string dims_text(const field_meta& m) {
 }
 
 } // namespace wenn
+
+namespace wenn {
+
+const char* to_string(number_type t) {
+  switch (t) {
+  case number_type::int8:
+    return "int8";
+  case number_type::uint8:
+    return "uint8";
+  case number_type::int16:
+    return "int16";
+  case number_type::uint16:
+    return "uint16";
+  case number_type::int32:
+    return "int32";
+  case number_type::uint32:
+    return "uint32";
+  case number_type::int64:
+    return "int64";
+  case number_type::uint64:
+    return "uint64";
+  case number_type::float32:
+    return "float32";
+  case number_type::float64:
+    return "float64";
+  }
+  return "?";
+}
+
+const char* to_string(weight_encoding e) {
+  return e == weight_encoding::dense ? "dense" : "adapted_slot";
+}
+
+std::string to_string(const field_encoding& e) {
+  std::string s = to_string(e.activation);
+  s += " activations and ";
+  if (e.weights == weight_encoding::adapted_slot)
+    return s + "adapted slots (" + to_string(e.weight) + ")";
+  s += "dense weights (";
+  s += to_string(e.weight);
+  if (e.connectivity > 0) s += ", " + std::to_string(e.connectivity) + " per neuron";
+  return s + ")";
+}
+
+} // namespace wenn

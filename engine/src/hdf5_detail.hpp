@@ -85,6 +85,38 @@ inline hid_t native<double>() {
   return H5T_NATIVE_DOUBLE;
 }
 
+/// The native type of a run-file number type (the file holds it little-endian as is).
+inline hid_t native(number_type t) {
+  switch (t) {
+  case number_type::int8:
+    return H5T_NATIVE_INT8;
+  case number_type::uint8:
+    return H5T_NATIVE_UINT8;
+  case number_type::int16:
+    return H5T_NATIVE_INT16;
+  case number_type::uint16:
+    return H5T_NATIVE_UINT16;
+  case number_type::int32:
+    return H5T_NATIVE_INT32;
+  case number_type::uint32:
+    return H5T_NATIVE_UINT32;
+  case number_type::int64:
+    return H5T_NATIVE_INT64;
+  case number_type::uint64:
+    return H5T_NATIVE_UINT64;
+  case number_type::float32:
+    return H5T_NATIVE_FLOAT;
+  case number_type::float64:
+    return H5T_NATIVE_DOUBLE;
+  }
+  return H5T_NATIVE_INT8; // unreachable
+}
+
+/// Bytes per value of a number type.
+inline std::size_t size_of(number_type t) {
+  return H5Tget_size(native(t));
+}
+
 /// Whether a path exists below obj, walked link by link (H5Lexists fails on a missing
 /// intermediate group).
 inline bool exists(hid_t obj, const std::string& path) {

@@ -8,7 +8,9 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cstring>
 #include <optional>
+#include <string_view>
 
 namespace wenn {
 namespace {
@@ -45,56 +47,68 @@ struct field_log_reader::impl {
     return v;
   }
 
-  template <class T>
-  std::vector<T> whole(const char* what) const {
+  // All of dataset `what` as values of type t into out (room for all of them).
+  void whole(const char* what, number_type t, void* out) const {
     handle ds = open_dataset(what);
-    std::vector<T> v(static_cast<std::size_t>(size));
-    if (H5Dread(ds.get(), native<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+    if (H5Dread(ds.get(), h5::native(t), H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
       fail(std::string("/") + what + " cannot be read (truncated file?)");
-    return v;
   }
 
-  template <class T>
-  std::vector<T> at(const char* what, std::span<const index_t> neurons) const {
-    std::vector<T> out(neurons.size());
-    if (neurons.empty()) return out;
+  // The values of each given neuron in dataset `what`, as type t (which must be the
+  // stored type), in the neurons' order: one, or with `dense` the `per` along the last
+  // axis.
+  void at(const char* what, number_type t, bool dense, std::size_t per,
+          std::span<const index_t> neurons, const array_sink& sink) const {
+    const std::size_t esz = h5::size_of(t);
+    auto* out = static_cast<std::byte*>(sink(neurons.size() * per));
+    handle ds = open_dataset(what);
+    if (h5::field_checks::stored_type(ds.get()) != t)
+      fail(std::string("/") + what + " is not stored as " + to_string(t));
+    if (neurons.empty()) return;
     for (const index_t i : neurons)
       if (i < 0 || i >= size) throw logic_error("field_log_reader: neuron outside the field");
+    const std::size_t row = per * esz; // one neuron's bytes
     // Many points: one sequential read beats a point selection that revisits chunks.
     if (neurons.size() * 8 >= static_cast<std::size_t>(size)) {
-      const std::vector<T> all = whole<T>(what);
+      std::vector<std::byte> all(static_cast<std::size_t>(size) * row);
+      whole(what, t, all.data());
       for (std::size_t q = 0; q < neurons.size(); ++q)
-        out[q] = all[static_cast<std::size_t>(neurons[q])];
-      return out;
+        std::memcpy(out + q * row, all.data() + static_cast<std::size_t>(neurons[q]) * row, row);
+      return;
     }
-    // Few points: select them in ascending order (chunk by chunk), each once.
+    // Few points: select them in ascending order (chunk by chunk), each once; dense
+    // weights are `per` points a neuron, along the last axis.
     std::vector<index_t> sorted(neurons.begin(), neurons.end());
     std::sort(sorted.begin(), sorted.end());
     sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
-    const std::size_t rank = meta.dims.size();
-    std::vector<hsize_t> coords(sorted.size() * rank);
-    for (std::size_t q = 0; q < sorted.size(); ++q) {
-      index_t i = sorted[q];
-      for (std::size_t a = rank; a-- > 0;) {
-        coords[q * rank + a] = static_cast<hsize_t>(i % meta.dims[a]);
-        i /= meta.dims[a];
+    const std::size_t rank = meta.dims.size() + (dense ? 1 : 0);
+    const std::size_t count = sorted.size() * per;
+    std::vector<hsize_t> coords(count * rank);
+    for (std::size_t q = 0; q < sorted.size(); ++q)
+      for (std::size_t s = 0; s < per; ++s) {
+        hsize_t* c = coords.data() + (q * per + s) * rank;
+        index_t i = sorted[q];
+        for (std::size_t a = meta.dims.size(); a-- > 0;) {
+          c[a] = static_cast<hsize_t>(i % meta.dims[a]);
+          i /= meta.dims[a];
+        }
+        if (dense) c[rank - 1] = s;
       }
-    }
-    handle ds = open_dataset(what);
     handle fs(H5Dget_space(ds.get()), H5Sclose);
-    if (H5Sselect_elements(fs.get(), H5S_SELECT_SET, sorted.size(), coords.data()) < 0)
+    if (H5Sselect_elements(fs.get(), H5S_SELECT_SET, count, coords.data()) < 0)
       fail(std::string("/") + what + ": cannot select neurons");
-    const hsize_t count = sorted.size();
-    handle ms(H5Screate_simple(1, &count, nullptr), H5Sclose);
-    std::vector<T> got(sorted.size());
-    if (H5Dread(ds.get(), native<T>(), ms.get(), fs.get(), H5P_DEFAULT, got.data()) < 0)
+    const hsize_t n = count;
+    handle ms(H5Screate_simple(1, &n, nullptr), H5Sclose);
+    std::vector<std::byte> got(count * esz);
+    if (H5Dread(ds.get(), h5::native(t), ms.get(), fs.get(), H5P_DEFAULT, got.data()) < 0)
       fail(std::string("/") + what + " cannot be read (truncated file?)");
     for (std::size_t q = 0; q < neurons.size(); ++q) {
       const auto p = std::lower_bound(sorted.begin(), sorted.end(), neurons[q]) - sorted.begin();
-      out[q] = got[static_cast<std::size_t>(p)];
+      std::memcpy(out + q * row, got.data() + static_cast<std::size_t>(p) * row, row);
     }
-    return out;
   }
+
+  bool encoding_is_dense() const { return meta.encoding.weights == weight_encoding::dense; }
 };
 
 field_log_reader::field_log_reader(const std::filesystem::path& path, const std::string& field)
@@ -102,7 +116,6 @@ field_log_reader::field_log_reader(const std::filesystem::path& path, const std:
   auto& m = *impl_;
   m.file_name = path.string();
   m.name = field;
-  m.check.emplace(m.file_name, field);
   {
     // The same checks and messages as every other reader: missing, not HDF5, not
     // ours, another format version. It also silences HDF5's own error printing.
@@ -110,6 +123,7 @@ field_log_reader::field_log_reader(const std::filesystem::path& path, const std:
     const auto names = check.field_names();
     if (std::find(names.begin(), names.end(), field) == names.end())
       throw run_file_error(m.file_name + ": no field '" + field + "'");
+    m.check.emplace(m.file_name, field, check.format_version());
   }
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw run_file_error(m.file_name + ": cannot open as HDF5 (truncated?)");
@@ -120,8 +134,9 @@ field_log_reader::field_log_reader(const std::filesystem::path& path, const std:
   m.meta = m.check->read_meta(m.group.get());
   m.size = m.check->size_of(m.meta);
   // Shapes only: the arrays themselves are read when asked for.
-  for (const char* a : {"occupancy", "activation", "weights"})
+  for (const char* a : {"occupancy", "activation"})
     m.check->check_shape(m.open_dataset(a).get(), m.meta, a);
+  m.check->check_weights_shape(m.open_dataset("weights").get(), m.meta);
   m.neurons = m.open_dataset("wavefronts/neurons");
   m.offsets = m.open_dataset("wavefronts/offsets");
   m.logged = m.check->check_log_extents(m.neurons.get(), m.offsets.get(), m.meta);
@@ -162,16 +177,16 @@ std::vector<index_t> field_log_reader::read_neurons(index_t begin, index_t end) 
 }
 
 std::vector<std::uint8_t> field_log_reader::read_occupancy() const {
-  return impl_->whole<std::uint8_t>("occupancy");
+  std::vector<std::uint8_t> v(static_cast<std::size_t>(impl_->size));
+  impl_->whole("occupancy", number_type::uint8, v.data());
+  return v;
 }
 
-std::vector<std::int32_t>
-field_log_reader::read_activation_at(std::span<const index_t> neurons) const {
-  return impl_->at<std::int32_t>("activation", neurons);
-}
-
-std::vector<std::int8_t> field_log_reader::read_weights_at(std::span<const index_t> neurons) const {
-  return impl_->at<std::int8_t>("weights", neurons);
+void field_log_reader::read_at(const char* what, number_type t, std::span<const index_t> neurons,
+                               const array_sink& sink) const {
+  const bool dense = std::string_view(what) == "weights" && impl_->encoding_is_dense();
+  const std::size_t per = dense ? static_cast<std::size_t>(impl_->meta.encoding.connectivity) : 1;
+  impl_->at(what, t, dense, per, neurons, sink);
 }
 
 // --- replay ----------------------------------------------------------------------------
@@ -206,22 +221,6 @@ replayed_state replay(const field_log_reader& log, index_t cycle) {
   s.offsets = log.read_offsets(0, cycle);
   s.neurons = log.read_neurons(0, s.offsets.back());
   return s;
-}
-
-std::vector<std::int32_t> replayed_activation(const field_log_reader& log,
-                                              const replayed_state& state) {
-  std::vector<std::int32_t> out(static_cast<std::size_t>(log.size()), 0);
-  const auto v = log.read_activation_at(state.neurons);
-  for (std::size_t q = 0; q < v.size(); ++q) out[static_cast<std::size_t>(state.neurons[q])] = v[q];
-  return out;
-}
-
-std::vector<std::int8_t> replayed_weights(const field_log_reader& log,
-                                          const replayed_state& state) {
-  std::vector<std::int8_t> out(static_cast<std::size_t>(log.size()), -1);
-  const auto v = log.read_weights_at(state.neurons);
-  for (std::size_t q = 0; q < v.size(); ++q) out[static_cast<std::size_t>(state.neurons[q])] = v[q];
-  return out;
 }
 
 bounding_box bounds_of(const shape& s, std::span<const index_t> neurons) {

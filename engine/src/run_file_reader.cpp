@@ -31,15 +31,15 @@ struct run_file_reader::impl {
     return {obj, name + ": " + where};
   }
 
-  // All of dataset ds (what, below the field), failing as `check` does.
-  template <class T>
-  std::vector<T> read_whole(hid_t ds, const h5::field_checks& check, const char* what) const {
+  // All of dataset ds (what, below the field) as values of type t into the storage
+  // `sink` gives, failing as `check` does.
+  void read_whole(hid_t ds, number_type t, const array_sink& sink, const h5::field_checks& check,
+                  const char* what) const {
     hsize_t total = 1;
     for (auto d : h5::field_checks::extent(ds)) total *= d;
-    std::vector<T> v(total);
-    if (total > 0 && H5Dread(ds, native<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+    void* out = sink(total);
+    if (total > 0 && H5Dread(ds, h5::native(t), H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
       check.fail(std::string("/") + what + " cannot be read (truncated file?)");
-    return v;
   }
 
   // All of the dataset at path below parent (a path of a planning run).
@@ -69,8 +69,9 @@ run_file_reader::run_file_reader(const std::filesystem::path& path)
   impl_->file = handle(f, H5Fclose);
   if (H5Aexists(f, "format_version") <= 0) impl_->fail("not a wenn run file (no format_version)");
   const auto v = format_version();
-  if (v != run_file_format_version)
-    impl_->fail("run file format version " + std::to_string(v) + ", this wenn reads version " +
+  if (v < run_file_oldest_version || v > run_file_format_version)
+    impl_->fail("run file format version " + std::to_string(v) + ", this wenn reads versions " +
+                std::to_string(run_file_oldest_version) + " to " +
                 std::to_string(run_file_format_version));
 }
 
@@ -121,34 +122,44 @@ std::vector<std::string> run_file_reader::field_names() const {
 }
 
 field_data run_file_reader::read_field(const std::string& name) const {
-  const h5::field_checks check(impl_->name, name);
+  field_data d;
+  read_into(name, field_encoding{}, d, sink_into(d.activation), sink_into(d.weights));
+  return d;
+}
+
+void run_file_reader::read_into(const std::string& name, const field_encoding& want,
+                                field_meta& meta, std::vector<std::uint8_t>& occupancy,
+                                const array_sink& activation, const array_sink& weights,
+                                std::vector<index_t>& neurons,
+                                std::vector<index_t>& offsets) const {
+  const h5::field_checks check(impl_->name, name, format_version());
   const hid_t f = impl_->file.get();
   if (!impl_->exists(f, "fields/" + name)) impl_->fail("no field '" + name + "'");
   handle g(H5Gopen2(f, ("fields/" + name).c_str(), H5P_DEFAULT), H5Gclose);
   if (!g) check.fail(" cannot be opened");
   const hid_t gg = g.get();
-  field_data d;
-  d.meta = check.read_meta(gg);
-  const index_t n = check.size_of(d.meta);
-  auto array = [&](auto& out, const char* what) {
+  meta = check.read_meta(gg);
+  check.check_encoding(want, meta.encoding);
+  const index_t n = check.size_of(meta);
+  auto array = [&](const char* what, number_type t, const array_sink& sink) {
     const handle ds = check.open_dataset(gg, what);
-    check.check_shape(ds.get(), d.meta, what);
-    out =
-        impl_->read_whole<typename std::decay_t<decltype(out)>::value_type>(ds.get(), check, what);
+    if (what == std::string("weights"))
+      check.check_weights_shape(ds.get(), meta);
+    else
+      check.check_shape(ds.get(), meta, what);
+    impl_->read_whole(ds.get(), t, sink, check, what);
   };
-  array(d.occupancy, "occupancy");
-  array(d.activation, "activation");
-  array(d.weights, "weights");
-  const handle neurons = check.open_dataset(gg, "wavefronts/neurons");
-  const handle offsets = check.open_dataset(gg, "wavefronts/offsets");
-  const index_t logged = check.check_log_extents(neurons.get(), offsets.get(), d.meta);
-  d.wavefront_neurons = impl_->read_whole<std::int64_t>(neurons.get(), check, "wavefronts/neurons");
-  d.wavefront_offsets = impl_->read_whole<std::int64_t>(offsets.get(), check, "wavefronts/offsets");
-  const auto& off = d.wavefront_offsets;
-  check.check_offset_ends(off.front(), off.back(), logged);
-  check.check_offsets(off, 0, logged);
-  check.check_neurons(d.wavefront_neurons, n);
-  return d;
+  array("occupancy", number_type::uint8, sink_into(occupancy));
+  array("activation", meta.encoding.activation, activation);
+  array("weights", meta.encoding.weight, weights);
+  const handle nds = check.open_dataset(gg, "wavefronts/neurons");
+  const handle ods = check.open_dataset(gg, "wavefronts/offsets");
+  const index_t logged = check.check_log_extents(nds.get(), ods.get(), meta);
+  impl_->read_whole(nds.get(), number_type::int64, sink_into(neurons), check, "wavefronts/neurons");
+  impl_->read_whole(ods.get(), number_type::int64, sink_into(offsets), check, "wavefronts/offsets");
+  check.check_offset_ends(offsets.front(), offsets.back(), logged);
+  check.check_offsets(offsets, 0, logged);
+  check.check_neurons(neurons, n);
 }
 
 std::optional<std::vector<double>> run_file_reader::read_path(const std::string& robot,

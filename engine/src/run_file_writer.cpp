@@ -42,14 +42,14 @@ constexpr std::size_t pool_target = writer_thread::limits{}.pool_target;
 
 // --- the writer thread's side of a field -------------------------------------------------
 
-// /fields/<name>/wavefronts/{neurons,offsets}: int64, 1-D, appended batch by batch. Made
-// at the first batch: a stream that ends within it gets an exact contiguous dataset (a
-// small run makes a small file), a longer one an extendible one whose chunks are one
+// /fields/<name>/wavefronts/{neurons,offsets}: 1-D, of `type`, appended batch by batch.
+// Made at the first batch: a stream that ends within it gets an exact contiguous dataset
+// (a small run makes a small file), a longer one an extendible one whose chunks are one
 // batch each.
 class stream_dataset {
 public:
-  void append(hid_t parent, const char* name, const std::int64_t* v, hsize_t n, hsize_t chunk,
-              bool last) {
+  explicit stream_dataset(hid_t type) : type_(type) {}
+  void append(hid_t parent, const char* name, const void* v, hsize_t n, hsize_t chunk, bool last) {
     if (!ds_) create(parent, name, last ? n : 0, last ? 0 : chunk);
     if (n == 0) return;
     const hsize_t total = size_ + n;
@@ -57,7 +57,7 @@ public:
     handle fs(check(H5Dget_space(ds_.get()), "space"), H5Sclose);
     check(H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, &size_, nullptr, &n, nullptr), "select");
     handle ms(check(H5Screate_simple(1, &n, nullptr), "space"), H5Sclose);
-    check(H5Dwrite(ds_.get(), H5T_NATIVE_INT64, ms.get(), fs.get(), H5P_DEFAULT, v), "append");
+    check(H5Dwrite(ds_.get(), type_, ms.get(), fs.get(), H5P_DEFAULT, v), "append");
     size_ = total;
   }
   void close() { close_checked(ds_, "wavefronts"); }
@@ -76,27 +76,37 @@ private:
     } else {
       sp = handle(check(H5Screate_simple(1, &exact, nullptr), "space"), H5Sclose);
     }
-    ds_ = handle(check(H5Dcreate2(parent, name, H5T_NATIVE_INT64, sp.get(), H5P_DEFAULT, dcpl.get(),
-                                  H5P_DEFAULT),
-                       name),
-                 H5Dclose);
+    ds_ = handle(
+        check(H5Dcreate2(parent, name, type_, sp.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+              name),
+        H5Dclose);
   }
 
+  hid_t type_;
   handle ds_;
   hsize_t size_ = 0;
   bool chunked_ = false;
 };
 
+// Wavefront indices as uint32 when every index fits: half the bytes of the log, which
+// is most of a large file (docs/RUN_FILE.md); int64 otherwise.
+bool narrow_indices(hsize_t neurons) {
+  return neurons <= hsize_t{1} << 32;
+}
+
 struct field_state {
   std::string name;
   field_meta meta;
-  std::vector<hsize_t> dims;
-  hsize_t n = 0;                 // neurons
-  hsize_t stream_chunk = 1;      // entries per wavefront batch
-  byte_buffer occupancy;         // the caller's copy, until written
-  bool occupancy_packed = false; // as pack_bits packed it
+  std::vector<hsize_t> dims;        // the field's
+  std::vector<hsize_t> weight_dims; // dims, and the connectivity for dense weights
+  hsize_t n = 0;                    // neurons
+  hsize_t per_neuron = 1;           // weights per neuron in the file
+  hsize_t stream_chunk = 1;         // entries per wavefront batch
+  byte_buffer occupancy;            // the caller's copy, until written
+  bool occupancy_packed = false;    // as pack_bits packed it
+  bool narrow = false;              // wavefront indices as uint32
   handle grp, wavefronts, activation, weights;
-  stream_dataset neurons, offsets;
+  stream_dataset neurons{H5T_NATIVE_INT64}, offsets{H5T_NATIVE_INT64};
   bool prefilling = false; // zeros are being written ahead of finish()
 };
 
@@ -155,12 +165,11 @@ struct prefill_steps {
 
   bool operator()() {
     if (!st->prefilling) return false;
-    const std::size_t esz = weights ? 1 : 4;
-    const block b = block_at(st->dims, buffer_bytes / esz, pos);
-    write_block(weights ? st->weights.get() : st->activation.get(),
-                weights ? H5T_NATIVE_INT8 : H5T_NATIVE_INT32, b, zeros, "prefill");
+    const number_type t = weights ? st->meta.encoding.weight : st->meta.encoding.activation;
+    const block b = block_at(weights ? st->weight_dims : st->dims, buffer_bytes / size_of(t), pos);
+    write_block(weights ? st->weights.get() : st->activation.get(), native(t), b, zeros, "prefill");
     pos += b.n;
-    if (pos < st->n) return true;
+    if (pos < st->n * (weights ? st->per_neuron : 1)) return true;
     if (weights) return st->prefilling = false;
     weights = true;
     pos = 0;
@@ -173,7 +182,10 @@ struct prefill_steps {
 struct stream_buffer {
   byte_buffer buf;
   std::size_t size = 0; // entries
-  std::int64_t* data() { return reinterpret_cast<std::int64_t*>(buf.data()); }
+  template <class T>
+  T* data() {
+    return reinterpret_cast<T*>(buf.data());
+  }
 };
 
 } // namespace
@@ -206,6 +218,7 @@ struct run_file_writer::field_writer::impl {
   field_state* st = nullptr;
   std::size_t cap = 1; // entries per stream buffer
   stream_buffer neurons, offsets;
+  bool narrow = false; // neurons as uint32
   std::int64_t written = 0;
   std::int64_t cycles = 0;
   bool finished = false;
@@ -217,17 +230,23 @@ struct run_file_writer::field_writer::impl {
     worker->submit(
         [f, is_neurons, n, last](std::byte* p) {
           (is_neurons ? f->neurons : f->offsets)
-              .append(f->wavefronts.get(), is_neurons ? "neurons" : "offsets",
-                      reinterpret_cast<const std::int64_t*>(p), n, f->stream_chunk, last);
+              .append(f->wavefronts.get(), is_neurons ? "neurons" : "offsets", p, n,
+                      f->stream_chunk, last);
         },
         std::move(s.buf));
   }
 
   void push(stream_buffer& s, bool is_neurons, const std::int64_t* v, std::size_t n) {
+    const bool to32 = is_neurons && narrow;
     while (n > 0) {
-      if (!s.buf) s.buf = worker->acquire(cap * sizeof(std::int64_t));
+      if (!s.buf) s.buf = worker->acquire(cap * (to32 ? 4 : 8));
       const std::size_t k = std::min(n, cap - s.size);
-      std::memcpy(s.data() + s.size, v, k * sizeof(std::int64_t));
+      if (to32) {
+        std::uint32_t* out = s.data<std::uint32_t>() + s.size;
+        for (std::size_t q = 0; q < k; ++q) out[q] = static_cast<std::uint32_t>(v[q]);
+      } else {
+        std::memcpy(s.data<std::int64_t>() + s.size, v, k * sizeof(std::int64_t));
+      }
       s.size += k;
       v += k;
       n -= k;
@@ -235,22 +254,24 @@ struct run_file_writer::field_writer::impl {
     }
   }
 
-  // fill(first, n, out) writes elements [first, first + n) of an array of the field's
-  // size to out, block by block into buffers for the writer thread to write into
-  // dataset `which` of the field.
-  template <class T, class Fill>
-  void write_array(Fill&& fill, handle field_state::*which, const char* what) {
-    const hsize_t limit = buffer_bytes / sizeof(T);
-    const std::size_t bytes = std::min<std::size_t>(buffer_bytes, st->n * sizeof(T));
+  // fill(first, n, out) writes the values of neurons [first, first + n) (per of them a
+  // neuron, of type t) to out, block by block into buffers for the writer thread to
+  // write into dataset `which`, of shape `dims`. Blocks hold whole neurons: block_at
+  // keeps trailing axes whole, and a buffer holds far more than one neuron's values.
+  void write_array(const array_fill& fill, number_type t, const std::vector<hsize_t>& dims,
+                   hsize_t per, handle field_state::*which, const char* what) {
+    const std::size_t esz = size_of(t);
+    const hsize_t total = st->n * per;
+    const std::size_t bytes = std::min<std::size_t>(buffer_bytes, total * esz);
     field_state* f = st;
-    for (hsize_t pos = 0; pos < f->n;) {
-      block b = block_at(f->dims, limit, pos);
+    const hid_t type = native(t);
+    for (hsize_t pos = 0; pos < total;) {
+      block b = block_at(dims, buffer_bytes / esz, pos);
       byte_buffer buf = worker->acquire(bytes);
-      fill(static_cast<index_t>(b.first), static_cast<index_t>(b.n),
-           reinterpret_cast<T*>(buf.data()));
+      fill(static_cast<index_t>(b.first / per), static_cast<index_t>(b.n / per), buf.data());
       pos += b.n;
-      worker->submit([f, which, what, b = std::move(b)](
-                         std::byte* p) { write_block((f->*which).get(), native<T>(), b, p, what); },
+      worker->submit([f, which, what, type, b = std::move(b)](
+                         std::byte* p) { write_block((f->*which).get(), type, b, p, what); },
                      std::move(buf));
     }
   }
@@ -272,14 +293,17 @@ void run_file_writer::impl::create_field(field_state& st) {
   attr_array<double>(g, "cell_size", meta.cell_size);
   attr_array<double>(g, "first_centre", meta.first_centre);
   if (meta.fixed_theta) attr_scalar<double>(g, "fixed_theta", *meta.fixed_theta);
+  attr_string(g, "weight_encoding", to_string(meta.encoding.weights));
 
   // Written raw, contiguous: deflating these two costs more than a whole event run on a
   // large field (bench/README.md). Every element is written (by finish()).
   {
     handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose);
     H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER);
-    st.activation = create_dataset(g, "activation", H5T_NATIVE_INT32, st.dims, dcpl.get());
-    st.weights = create_dataset(g, "weights", H5T_NATIVE_INT8, st.dims, dcpl.get());
+    st.activation =
+        create_dataset(g, "activation", native(meta.encoding.activation), st.dims, dcpl.get());
+    st.weights =
+        create_dataset(g, "weights", native(meta.encoding.weight), st.weight_dims, dcpl.get());
   }
 
   if (st.n > compress_above) {
@@ -318,37 +342,45 @@ void run_file_writer::field_writer::on_wavefront(std::span<const index_t> neuron
   ++m.cycles;
 }
 
-void run_file_writer::field_writer::finish(std::span<const std::int32_t> activation,
-                                           std::span<const std::int8_t> weights) {
-  if (weights.size() != impl_->st->n)
-    throw logic_error("run file field '" + impl_->st->name + "': a weights array of " +
-                      std::to_string(weights.size()) + " values for " +
-                      std::to_string(impl_->st->n) + " neurons");
-  finish(activation, [weights](index_t first, index_t n, std::int8_t* out) {
-    std::memcpy(out, weights.data() + first, static_cast<std::size_t>(n));
-  });
+const field_encoding& run_file_writer::field_writer::encoding() const {
+  return impl_->st->meta.encoding;
 }
 
 void run_file_writer::field_writer::finish(std::span<const std::int32_t> activation,
-                                           const slot_fill& weights) {
+                                           std::span<const std::int8_t> weights) {
+  const field_state& st = *impl_->st;
+  if (st.meta.encoding != field_encoding{})
+    throw logic_error("run file field '" + st.name +
+                      "': int32 activations and adapted slots for a field of another encoding");
+  for (const auto& [size, what] :
+       {std::pair{activation.size(), "an activation"}, std::pair{weights.size(), "a weights"}})
+    if (size != st.n)
+      throw logic_error("run file field '" + st.name + "': " + what + " array of " +
+                        std::to_string(size) + " values for " + std::to_string(st.n) + " neurons");
+  finish(
+      [activation](index_t first, index_t n, void* out) {
+        std::memcpy(out, activation.data() + first,
+                    static_cast<std::size_t>(n) * sizeof(std::int32_t));
+      },
+      [weights](index_t first, index_t n, void* out) {
+        std::memcpy(out, weights.data() + first, static_cast<std::size_t>(n));
+      });
+}
+
+void run_file_writer::field_writer::finish(const array_fill& activation,
+                                           const array_fill& weights) {
   auto& m = *impl_;
   m.worker->rethrow_if_failed();
   if (m.finished) throw logic_error("run file field finished twice");
-  if (activation.size() != m.st->n)
-    throw logic_error("run file field '" + m.st->name + "': an activation array of " +
-                      std::to_string(activation.size()) + " values for " + std::to_string(m.st->n) +
-                      " neurons");
   field_state* f = m.st;
   // Ahead of the data in the queue: no zeros may land after it.
   m.worker->submit([f](std::byte*) { f->prefilling = false; });
   m.hand_over(m.neurons, true, true);
   m.hand_over(m.offsets, false, true);
-  m.write_array<std::int32_t>(
-      [activation](index_t first, index_t n, std::int32_t* out) {
-        std::memcpy(out, activation.data() + first, static_cast<std::size_t>(n) * sizeof *out);
-      },
-      &field_state::activation, "activation");
-  m.write_array<std::int8_t>(weights, &field_state::weights, "weights");
+  m.write_array(activation, f->meta.encoding.activation, f->dims, 1, &field_state::activation,
+                "activation");
+  m.write_array(weights, f->meta.encoding.weight, f->weight_dims, f->per_neuron,
+                &field_state::weights, "weights");
   const std::int64_t cycles = m.cycles;
   m.worker->submit([f, cycles](std::byte*) {
     close_checked(f->activation, "activation");
@@ -431,11 +463,24 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
   if (meta.dims.empty()) throw logic_error("run file field '" + name + "' without axes");
   for (const auto& s : impl_->states)
     if (s->name == name) throw std::runtime_error("HDF5: create group fields/" + name);
+  const field_encoding& e = meta.encoding;
+  if (e.weights == weight_encoding::dense ? e.connectivity < 1
+                                          : e.connectivity != 0 || e.weight != number_type::int8)
+    throw logic_error("run file field '" + name + "': an encoding of " + to_string(e.weights) +
+                      " weights with connectivity " + std::to_string(e.connectivity) + " and " +
+                      to_string(e.weight) + " values");
   auto st = std::make_unique<field_state>();
   st->name = name;
   st->meta = meta;
   st->dims.assign(meta.dims.begin(), meta.dims.end());
+  st->weight_dims = st->dims;
+  if (e.weights == weight_encoding::dense) {
+    st->per_neuron = static_cast<hsize_t>(e.connectivity);
+    st->weight_dims.push_back(st->per_neuron);
+  }
   st->n = product(st->dims);
+  st->narrow = narrow_indices(st->n);
+  if (st->narrow) st->neurons = stream_dataset(H5T_NATIVE_UINT32);
   if (occupancy.size() != st->n)
     throw logic_error("run file field '" + name + "': occupancy of " +
                       std::to_string(occupancy.size()) + " values for " + std::to_string(st->n) +
@@ -464,6 +509,7 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
   p->worker = &w->worker;
   p->st = f;
   p->cap = cap;
+  p->narrow = f->narrow;
   const std::int64_t zero = 0;
   p->push(p->offsets, false, &zero, 1);
   impl_->fields.push_back(std::unique_ptr<field_writer>(new field_writer(std::move(p))));

@@ -7,6 +7,8 @@
 #include "wenn/engine/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 
+#include "spreading_model.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -272,5 +274,103 @@ TEST(replay, refuses_missing_foreign_and_truncated_files) {
     FAIL() << "a truncated file was read";
   } catch (const run_file_error& e) {
     EXPECT_NE(std::string(e.what()).find("cut.h5"), std::string::npos) << e.what();
+  }
+}
+
+namespace {
+
+// A spreading-model field (weights not one-hot, stored dense) from rest over a run
+// case's obstacles, run for at most max_cycles cycles.
+template <class M>
+field<M> spread(const run_case& c, index_t max_cycles, wavefront_sink* sink) {
+  field<M> f(c.geometry, c.order);
+  test::spreading_inputs(f, c.occupancy, c.goal, 99);
+  run_options opt;
+  opt.mode = c.mode;
+  opt.max_cycles = max_cycles;
+  opt.sink = sink;
+  run(f, execution_context(2), opt);
+  return f;
+}
+
+template <class M>
+void dense_replay(const fs::path& dir) {
+  using A = typename M::activation_type;
+  unsigned seed = 40;
+  for (const auto mode : {stepper_mode::sweep, stepper_mode::event})
+    for (auto c : {make_case(dir, shape({31, 27}), 2, mode, seed++),
+                   make_case(dir, shape({11, 9, 8}, {false, false, true}), 1, mode, seed++)}) {
+      SCOPED_TRACE(describe(c));
+      {
+        field_meta m = make_field_meta(c.geometry, c.order, std::string(to_string(mode)), 2, c.goal,
+                                       c.geometry.rank() == 3 ? "x,y,theta" : "x,y");
+        m.encoding = encoding_of<M>(neighbourhood(c.geometry, c.order).size());
+        run_file_writer w(c.file, "wenn test");
+        auto& fw = w.begin_field("map", m, c.occupancy);
+        finish_field(fw, spread<M>(c, -1, &fw));
+        w.commit();
+      }
+      const field_log_reader log(c.file, "map");
+      ASSERT_EQ(log.encoding().weights, weight_encoding::dense);
+      const index_t C = log.cycles();
+      ASSERT_GT(C, 4);
+      for (const index_t K : {index_t{0}, index_t{1}, index_t{2}, C / 2, C - 1, C}) {
+        SCOPED_TRACE("K = " + std::to_string(K));
+        const replayed_state s = replay(log, K);
+        const field<M> want = spread<M>(c, K, nullptr);
+        const auto x = replayed_activation<A>(log, s);
+        const auto w = replayed_weights<std::uint8_t>(log, s);
+        EXPECT_TRUE(
+            std::equal(x.begin(), x.end(), want.activation().begin(), want.activation().end()))
+            << "activations at K differ";
+        EXPECT_TRUE(std::equal(w.begin(), w.end(), want.weights().begin(), want.weights().end()))
+            << "weights at K differ";
+      }
+      // Asked for SAPF's types, replay refuses rather than convert.
+      const replayed_state s = replay(log, C);
+      EXPECT_THROW((void)replayed_weights(log, s), run_file_error);
+      if constexpr (!std::is_same_v<A, std::int32_t>) {
+        EXPECT_THROW((void)replayed_activation(log, s), run_file_error);
+      }
+    }
+}
+
+} // namespace
+
+// A model whose weights are not one-hot replays from its run file: at every K tried, the
+// activations (in its own type) and the dense weight vectors equal a run with a budget
+// of K cycles.
+TEST(replay, a_model_with_dense_weights_replays) {
+  const fs::path dir = temp_dir();
+  dense_replay<test::spreading_model>(dir);
+  dense_replay<test::basic_spreading_model<std::int64_t>>(dir);
+}
+
+// The run files of format version 1 replay: at every K, the state equals SAPF run
+// again now with a budget of K cycles on the file's occupancy and goal.
+TEST(replay, format_version_1_replays) {
+  for (const auto& [file, name] :
+       {std::pair{"format_v1_simulate.h5", "map"}, std::pair{"format_v1_plan_3d.h5", "robot_1"}}) {
+    SCOPED_TRACE(file);
+    const field_log_reader log(fs::path(WENN_FIXTURES) / file, name);
+    const field_meta& m = log.meta();
+    std::vector<bool> periodic(m.periodic.begin(), m.periodic.end());
+    run_case c{shape(m.dims, periodic),
+               static_cast<int>(m.neighbourhood_order),
+               stepper_mode::sweep,
+               log.read_occupancy(),
+               0,
+               {}};
+    std::vector<index_t> goal(m.goal.begin(), m.goal.end());
+    c.goal = c.geometry.linear(goal);
+    ASSERT_GT(log.cycles(), 10);
+    for (index_t K = 0; K <= log.cycles(); ++K) {
+      const replayed_state s = replay(log, K);
+      const auto f = simulate(c, K, nullptr);
+      ASSERT_EQ(replayed_activation(log, s),
+                std::vector<std::int32_t>(f.activation().begin(), f.activation().end()))
+          << "K = " << K;
+      ASSERT_EQ(replayed_weights(log, s), adapted_slots(f)) << "K = " << K;
+    }
   }
 }

@@ -4,7 +4,10 @@
 #include "wenn/engine/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 
+#include "spreading_model.hpp"
+
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <algorithm>
 #include <csignal>
@@ -37,6 +40,34 @@ field_meta meta_for(const shape& s, const std::string& mode, index_t goal) {
   m.cell_size.assign(static_cast<std::size_t>(s.rank()), 0.5);
   m.first_centre.assign(static_cast<std::size_t>(s.rank()), 0.25);
   return m;
+}
+
+// The type a dataset of the file is stored as, asked of HDF5 itself (what h5py and
+// h5dump see): "int32", "uint8", ..., "other".
+std::string stored_type(const fs::path& file, const std::string& dataset) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t d = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
+  const hid_t t = H5Dget_type(d);
+  std::string s = "other";
+  if (H5Tget_class(t) == H5T_INTEGER)
+    s = (H5Tget_sign(t) == H5T_SGN_2 ? "int" : "uint") + std::to_string(8 * H5Tget_size(t));
+  H5Tclose(t);
+  H5Dclose(d);
+  H5Fclose(f);
+  return s;
+}
+
+// Extent of a dataset, asked of HDF5 itself.
+std::vector<hsize_t> stored_extent(const fs::path& file, const std::string& dataset) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t d = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
+  const hid_t sp = H5Dget_space(d);
+  std::vector<hsize_t> v(static_cast<std::size_t>(H5Sget_simple_extent_ndims(sp)));
+  H5Sget_simple_extent_dims(sp, v.data(), nullptr);
+  H5Sclose(sp);
+  H5Dclose(d);
+  H5Fclose(f);
+  return v;
 }
 
 } // namespace
@@ -374,4 +405,212 @@ TEST(run_file, writer_thread_failure_is_thrown_to_the_caller) {
   EXPECT_NE(thrown_by, "begin_field") << message;
   EXPECT_NE(message.find("HDF5"), std::string::npos) << thrown_by << " threw: " << message;
   EXPECT_EQ(files_in(dir), 0);
+}
+
+namespace {
+
+// A spreading-model field (test::spreading_model, from rest) over random obstacles, run
+// to equilibrium by the event stepper on 2 threads into a run file through
+// finish_field; returns the field and the wavefronts as the stepper gave them.
+template <class M>
+field<M> write_spreading(const fs::path& file, const shape& s, int k, unsigned seed,
+                         wavefront_log& log) {
+  std::mt19937 rng(seed);
+  std::vector<std::uint8_t> occ(static_cast<std::size_t>(s.size()));
+  for (auto& o : occ) o = std::bernoulli_distribution(0.2)(rng);
+  const index_t goal = std::uniform_int_distribution<index_t>(0, s.size() - 1)(rng);
+  occ[static_cast<std::size_t>(goal)] = 0;
+  field<M> f(s, k);
+  test::spreading_inputs(f, occ, goal, seed);
+  field_meta meta = make_field_meta(s, k, "event", 2, goal, s.rank() == 3 ? "x,y,theta" : "x,y");
+  meta.encoding = encoding_of(f);
+  run_file_writer w(file, "wenn test");
+  auto& fw = w.begin_field("map", meta, occ);
+  struct tee : wavefront_sink {
+    wavefront_sink* a;
+    wavefront_sink* b;
+    void on_wavefront(std::span<const index_t> n) override {
+      a->on_wavefront(n);
+      b->on_wavefront(n);
+    }
+  } t;
+  t.a = &log;
+  t.b = &fw;
+  run_options opt;
+  opt.mode = stepper_mode::event;
+  opt.sink = &t;
+  const execution_context ctx(2);
+  run(f, ctx, opt);
+  finish_field(fw, f);
+  w.commit();
+  return f;
+}
+
+// A model whose weights are not one-hot round-trips through a run file: the weight
+// vectors, dense, in the model's weight type, and the activations in its activation
+// type (int32, and int64 for the twin); the readers of another encoding refuse it. The
+// largest field's weights (8.8 MB) span several of the writer's buffers, and its arrays
+// are prefilled.
+template <class M>
+void dense_round_trip(const char* activation_type) {
+  const fs::path dir = temp_dir();
+  for (const auto& [s, k] :
+       {std::pair{shape({41, 37}), 2}, std::pair{shape({13, 11, 8}, {false, false, true}), 1},
+        std::pair{shape({1100, 1000}), 2}}) {
+    SCOPED_TRACE(std::to_string(s.size()) + " neurons, K = " + std::to_string(k));
+    const fs::path file = dir / ("dense_" + std::to_string(s.size()) + ".h5");
+    wavefront_log log;
+    const field<M> f = write_spreading<M>(file, s, k, 5 + static_cast<unsigned>(s.rank()), log);
+    const int n = f.connectivity();
+    // The case needs the dense encoding: some neuron holds several non-zero weights,
+    // and some weight is neither 0 nor 1.
+    int most = 0;
+    bool other = false;
+    for (index_t i = 0; i < f.size(); ++i) {
+      const auto* w = f.weights_of(i);
+      most = std::max<int>(
+          most, static_cast<int>(std::count_if(w, w + n, [](auto v) { return v != 0; })));
+      other = other || std::any_of(w, w + n, [](auto v) { return v > 1; });
+    }
+    ASSERT_GT(most, 1);
+    ASSERT_TRUE(other);
+    ASSERT_GT(log.size(), 5);
+
+    EXPECT_EQ(stored_type(file, "fields/map/activation"), activation_type);
+    EXPECT_EQ(stored_type(file, "fields/map/weights"), "uint8");
+    std::vector<hsize_t> wdims(s.dims().begin(), s.dims().end());
+    wdims.push_back(static_cast<hsize_t>(n));
+    EXPECT_EQ(stored_extent(file, "fields/map/weights"), wdims);
+    EXPECT_EQ(stored_type(file, "fields/map/wavefronts/neurons"), "uint32");
+
+    const run_file_reader r(file);
+    const auto d = r.read_field_of<M>("map");
+    EXPECT_EQ(d.meta.encoding, encoding_of(f));
+    EXPECT_EQ(d.meta.encoding.connectivity, n);
+    EXPECT_TRUE(std::equal(d.activation.begin(), d.activation.end(), f.activation().begin(),
+                           f.activation().end()))
+        << "activation differs";
+    EXPECT_TRUE(
+        std::equal(d.weights.begin(), d.weights.end(), f.weights().begin(), f.weights().end()))
+        << "weights differ";
+    EXPECT_EQ(d.wavefront_neurons,
+              std::vector<index_t>(log.neurons().begin(), log.neurons().end()));
+    EXPECT_EQ(d.wavefront_offsets,
+              std::vector<index_t>(log.offsets().begin(), log.offsets().end()));
+    try {
+      (void)r.read_field("map");
+      ADD_FAILURE() << "SAPF's reader read dense weights";
+    } catch (const run_file_error& e) {
+      EXPECT_NE(
+          std::string(e.what()).find("dense weights (uint8, " + std::to_string(n) + " per neuron)"),
+          std::string::npos)
+          << e.what();
+    }
+    EXPECT_THROW((void)r.read_field_of<sapf::model>("map"), run_file_error);
+  }
+}
+
+} // namespace
+
+TEST(run_file, a_model_with_dense_weights_round_trips) {
+  dense_round_trip<test::spreading_model>("int32");
+  dense_round_trip<test::basic_spreading_model<std::int64_t>>("int64");
+}
+
+// The encoding is checked where it could be lost: a field begun in SAPF's encoding
+// takes no dense model's field, one begun dense no SAPF arrays, and a SAPF field is
+// not read as a dense model's.
+TEST(run_file, encodings_are_not_mixed_up) {
+  const fs::path dir = temp_dir();
+  const shape s({6, 5});
+  std::vector<std::uint8_t> occ(30, 0);
+  field<test::spreading_model> f(s, 1);
+  {
+    run_file_writer w(dir / "a.h5", "wenn test");
+    auto& fw = w.begin_field("map", make_field_meta(s, 1, "event", 1, 0, "x,y"), occ);
+    EXPECT_THROW(finish_field(fw, f), logic_error);
+  }
+  {
+    run_file_writer w(dir / "b.h5", "wenn test");
+    field_meta m = make_field_meta(s, 1, "event", 1, 0, "x,y");
+    m.encoding = encoding_of(f);
+    auto& fw = w.begin_field("map", m, occ);
+    const std::vector<std::int32_t> act(30, 0);
+    const std::vector<std::int8_t> wts(30, -1);
+    EXPECT_THROW(fw.finish(act, wts), logic_error);
+    m.encoding.connectivity = 0; // dense weights of no slots
+    EXPECT_THROW(w.begin_field("other", m, occ), logic_error);
+  }
+  {
+    sapf::sapf_field g(s, 1);
+    sapf::map_cspace(g, occ, 0);
+    run_file_writer w(dir / "c.h5", "wenn test");
+    auto& fw = w.begin_field("map", make_field_meta(s, 1, "event", 1, 0, "x,y"), occ);
+    run_options opt;
+    opt.sink = &fw;
+    run(g, execution_context(1), opt);
+    finish_field(fw, g);
+    w.commit();
+  }
+  const run_file_reader r(dir / "c.h5");
+  EXPECT_EQ(r.read_field("map").meta.encoding, field_encoding{});
+  EXPECT_THROW((void)r.read_field_of<test::spreading_model>("map"), run_file_error);
+  EXPECT_EQ(stored_type(dir / "c.h5", "fields/map/activation"), "int32");
+  EXPECT_EQ(stored_type(dir / "c.h5", "fields/map/weights"), "int8");
+}
+
+namespace {
+
+// Field `name` of a version 1 fixture against the same field simulated again now (SAPF
+// on the file's occupancy, goal and neighbourhood, sweep on 1 thread): what the reader
+// makes of the old file is what the run was, not merely what this reader writes.
+void check_v1_field(const run_file_reader& r, const std::string& name) {
+  SCOPED_TRACE(name);
+  const field_data d = r.read_field(name);
+  EXPECT_EQ(d.meta.encoding, field_encoding{});
+  std::vector<bool> periodic(d.meta.periodic.begin(), d.meta.periodic.end());
+  const shape s(d.meta.dims, periodic);
+  sapf::sapf_field f(s, static_cast<int>(d.meta.neighbourhood_order));
+  std::vector<index_t> goal(d.meta.goal.begin(), d.meta.goal.end());
+  sapf::map_cspace(f, d.occupancy, s.linear(goal));
+  wavefront_log log;
+  run_options opt;
+  opt.mode = stepper_mode::sweep;
+  opt.sink = &log;
+  run(f, execution_context(1), opt);
+  EXPECT_EQ(d.meta.cycles, log.size());
+  EXPECT_EQ(d.activation, std::vector<std::int32_t>(f.activation().begin(), f.activation().end()));
+  EXPECT_EQ(d.weights, adapted_slots(f));
+  EXPECT_EQ(d.wavefront_neurons, std::vector<index_t>(log.neurons().begin(), log.neurons().end()));
+  EXPECT_EQ(d.wavefront_offsets, std::vector<index_t>(log.offsets().begin(), log.offsets().end()));
+}
+
+} // namespace
+
+// The fixtures of format version 1 (tests/engine/fixtures, written before version 2)
+// still read, and hold the runs they record.
+TEST(run_file, reads_format_version_1) {
+  const fs::path dir = WENN_FIXTURES;
+  {
+    const run_file_reader r(dir / "format_v1_simulate.h5");
+    EXPECT_EQ(r.format_version(), 1);
+    ASSERT_EQ(r.field_names(), std::vector<std::string>{"map"});
+    EXPECT_EQ(stored_type(dir / "format_v1_simulate.h5", "fields/map/wavefronts/neurons"), "int64");
+    check_v1_field(r, "map");
+    const field_data d = r.read_field("map");
+    EXPECT_EQ(d.meta.dims, (std::vector<std::int64_t>{16, 12}));
+    EXPECT_EQ(d.meta.neighbourhood_order, 2);
+    EXPECT_EQ(d.meta.cycles, 14);
+    EXPECT_EQ(d.meta.start, (std::vector<std::int64_t>{13, 9}));
+  }
+  {
+    const run_file_reader r(dir / "format_v1_plan_3d.h5");
+    EXPECT_EQ(r.format_version(), 1);
+    ASSERT_EQ(r.field_names(), std::vector<std::string>{"robot_1"});
+    check_v1_field(r, "robot_1");
+    EXPECT_EQ(r.read_field("robot_1").meta.periodic, (std::vector<std::uint8_t>{0, 0, 1}));
+    EXPECT_NE(r.scenario().value().find("orientations 4"), std::string::npos);
+    const auto path = r.read_path("robot_1", "holonomic").value();
+    EXPECT_EQ(path.size(), 35u * 3);
+  }
 }

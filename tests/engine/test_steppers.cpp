@@ -3,6 +3,8 @@
 #include "wenn/engine/run.hpp"
 #include "wenn/sapf/setup.hpp"
 
+#include "spreading_model.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -383,8 +385,9 @@ TEST(steppers, cancelled_run_reports_cancelled) {
 }
 
 // adapted_slots (branch-free, per n) against adapted_slot neuron by neuron, on random
-// weights with at most one non-zero per neuron, for every neighbourhood size the
-// dispatch knows and one it does not; two non-zero weights must throw.
+// one-hot weights (at most one non-zero per neuron, of 1), for every neighbourhood size
+// the dispatch knows and one it does not; two non-zero weights must throw, and so must
+// one non-zero weight other than 1, which a slot cannot hold.
 TEST(steppers, adapted_slots_equals_adapted_slot) {
   std::mt19937_64 rng(77);
   const std::vector<std::pair<std::vector<index_t>, int>> cases = {
@@ -395,16 +398,21 @@ TEST(steppers, adapted_slots_equals_adapted_slot) {
     std::uniform_int_distribution<int> pick(-1, n - 1);
     for (index_t i = 0; i < f.size(); ++i) {
       const int s = pick(rng);
-      if (s >= 0) f.weights_of(i)[s] = static_cast<sapf::weight>(1 + (rng() % 3));
+      if (s >= 0) f.weights_of(i)[s] = 1;
     }
     const auto slots = adapted_slots(f);
     ASSERT_EQ(slots.size(), static_cast<std::size_t>(f.size()));
     for (index_t i = 0; i < f.size(); ++i)
       ASSERT_EQ(slots[static_cast<std::size_t>(i)], f.adapted_slot(i))
           << "n " << n << " neuron " << i;
-    f.weights_of(f.size() / 2)[0] = 1;
-    f.weights_of(f.size() / 2)[n - 1] = 1;
-    EXPECT_THROW(adapted_slots(f), logic_error) << "n " << n;
+    const index_t j = f.size() / 2;
+    std::fill_n(f.weights_of(j), n, sapf::weight{0});
+    f.weights_of(j)[n - 1] = 2;
+    EXPECT_THROW(adapted_slots(f), logic_error) << "a weight of 2, n " << n;
+    f.weights_of(j)[n - 1] = 1;
+    EXPECT_NO_THROW(adapted_slots(f)) << "n " << n;
+    f.weights_of(j)[0] = 1;
+    EXPECT_THROW(adapted_slots(f), logic_error) << "two weights, n " << n;
   }
 }
 
@@ -483,36 +491,7 @@ TEST(steppers, resumed_run_equals_one_run) {
     }
 }
 
-namespace {
-
-// A wavefront-local model unlike SAPF, to reach the event stepper's paths that SAPF never
-// takes: every active neighbour's weight grows by 1 .. 3 (several non-zero weights, and
-// weights other than 1); the weights a neuron starts with count once a neighbour is
-// active (non-zero weights on neurons the run has not reached); and an inhibitory input
-// below 200 does not freeze a neuron but adds to its activation (the value of an input
-// on a neuron the stepper evaluates).
-struct spreading_model {
-  using activation_type = std::int32_t;
-  using weight_type = std::uint8_t;
-  using input_type = std::uint8_t;
-  static constexpr bool wavefront_local = true;
-  static constexpr bool turns_active_at_once = true; // best + alpha > 0 next to the wave
-  static constexpr bool is_active(std::int32_t x) { return x > 0; }
-  static constexpr bool frozen(std::int32_t x, std::uint8_t alpha) { return x > 0 || alpha >= 200; }
-  static std::int32_t update(std::int32_t x, std::uint8_t* w, std::span<const std::int32_t> X,
-                             std::uint8_t alpha, std::uint8_t beta) {
-    if (frozen(x, alpha)) return x;
-    std::int32_t best = 0;
-    for (std::size_t s = 0; s < X.size(); ++s)
-      if (X[s] > 0) {
-        w[s] = static_cast<std::uint8_t>(w[s] + 1 + s % 3);
-        best = std::max(best, X[s] + w[s]);
-      }
-    return x + beta + (best > 0 ? best + alpha : 0);
-  }
-};
-
-} // namespace
+using test::spreading_model;
 
 // The event stepper equals the sweep on spreading_model from random weights: on small
 // random fields, and on one whose wavefronts are long enough for the parallel search.
@@ -634,6 +613,7 @@ struct ramping_model {
   static constexpr std::int32_t ramp = 3;
   static constexpr bool wavefront_local = true;
   static constexpr bool turns_active_at_once = false;
+  static constexpr weight_encoding run_file_weights = weight_encoding::dense;
   static constexpr bool is_active(std::int32_t x) { return x >= ramp; }
   static constexpr bool frozen(std::int32_t x, std::uint8_t alpha) { return x >= ramp || alpha; }
   static std::int32_t update(std::int32_t x, std::uint8_t*, std::span<const std::int32_t> X,

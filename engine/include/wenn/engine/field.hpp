@@ -74,7 +74,8 @@ public:
   }
 
   /// The slot of neuron i's one adapted (non-zero) connection, -1 for none; the run
-  /// file's "weights" array. Throws logic_error if more than one is non-zero.
+  /// file's "weights" array for an adapted_slot model. Throws logic_error if more than
+  /// one is non-zero or one is other than 1: a slot could not hold it.
   int adapted_slot(index_t i) const;
 
 private:
@@ -99,6 +100,7 @@ int field<M>::adapted_slot(index_t i) const {
   for (int s = 0; s < hood_.size(); ++s) {
     if (w[s] != weight_type{}) {
       if (slot >= 0) throw logic_error("neuron has more than one adapted connection");
+      if (w[s] != weight_type{1}) throw logic_error("neuron has an adapted weight other than 1");
       slot = s;
     }
   }
@@ -109,9 +111,9 @@ int field<M>::adapted_slot(index_t i) const {
 
 namespace wenn {
 
-/// The run file's "weights" array for neurons [first, first + count): per neuron, its
-/// adapted slot or -1, into out. Throws logic_error (as adapted_slot) if a neuron has
-/// more than one adapted connection.
+/// The run file's "weights" array for neurons [first, first + count) of an adapted_slot
+/// model: per neuron, its adapted slot or -1, into out. Throws logic_error (as
+/// adapted_slot) if a neuron has more than one adapted connection or one other than 1.
 template <neuron_model M>
 void adapted_slots(const field<M>& f, index_t first, index_t count, std::int8_t* out) {
   const int n = f.connectivity();
@@ -122,19 +124,21 @@ void adapted_slots(const field<M>& f, index_t first, index_t count, std::int8_t*
   auto scan = [&](auto nn) {
     constexpr int NN = decltype(nn)::value;
     const int m = NN > 0 ? NN : n;
-    int most = 0;
+    int most = 0, other = 0; // other: a non-zero weight that is not 1
     for (index_t q = 0; q < count; ++q) {
       const index_t i = first + q;
       int slot = -1, seen = 0;
       for (int s = 0; s < m; ++s) {
-        const bool nz = w[i * m + s] != typename M::weight_type{};
+        const auto v = w[i * m + s];
+        const bool nz = v != typename M::weight_type{};
         slot = nz ? s : slot;
         seen += nz ? 1 : 0;
+        other |= nz && v != typename M::weight_type{1} ? 1 : 0;
       }
       out[q] = static_cast<std::int8_t>(slot);
       most = seen > most ? seen : most;
     }
-    return most;
+    return other ? 2 : most;
   };
   int most = 0;
   switch (n) {
@@ -153,7 +157,7 @@ void adapted_slots(const field<M>& f, index_t first, index_t count, std::int8_t*
   }
   if (most > 1)
     for (index_t i = first; i < first + count; ++i)
-      (void)f.adapted_slot(i); // the first such one throws
+      (void)f.adapted_slot(i); // the first such neuron throws
 }
 
 /// adapted_slots for the whole field.

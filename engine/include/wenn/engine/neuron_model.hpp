@@ -4,8 +4,20 @@
 #include <concepts>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 
 namespace wenn {
+
+/// How the run file stores a model's weights (docs/RUN_FILE.md), as the model declares
+/// in run_file_weights.
+enum class weight_encoding {
+  /// One int8 per neuron: the slot of its one non-zero weight, which must be 1, or -1
+  /// for none. Exact for one-hot weights (SAPF's learning, eq. 3.10) and n times smaller
+  /// than the vectors; a field that breaks the promise is refused when it is written.
+  adapted_slot,
+  /// Every neuron's whole weight vector: n values of weight_type.
+  dense,
+};
 
 /// A neuron model supplies the types of the literal state of eq. 3.1-3.5 and one cycle
 /// of one neuron:
@@ -17,6 +29,8 @@ namespace wenn {
 ///                    one cycle: updates the weights w (n of them, in place) and returns
 ///                    the next activation, given the neighbours' activations X (absent
 ///                    neighbours read as a resting activation, X[s] = activation_type{}).
+///   run_file_weights how the run file stores the weights (weight_encoding): adapted_slot
+///                    only if every neuron ends with at most one non-zero weight, of 1
 /// It must be a pure function of its arguments, so that any evaluation order and any
 /// thread count give the same field.
 ///
@@ -35,7 +49,23 @@ concept neuron_model = M::turns_active_at_once &&
              std::span<const typename M::activation_type> nx, typename M::input_type in) {
   { M::is_active(x) } -> std::convertible_to<bool>;
   { M::update(x, w, nx, in, in) } -> std::same_as<typename M::activation_type>;
+  { M::run_file_weights } -> std::convertible_to<weight_encoding>;
 };
+
+/// A number the run file stores as it is: a fixed-width integer or an IEEE float.
+template <class T>
+concept run_file_number = std::is_same_v<T, std::int8_t> || std::is_same_v<T, std::uint8_t> ||
+    std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t> ||
+    std::is_same_v<T, std::int32_t> || std::is_same_v<T, std::uint32_t> ||
+    std::is_same_v<T, std::int64_t> || std::is_same_v<T, std::uint64_t> ||
+    std::is_same_v<T, float> || std::is_same_v<T, double>;
+
+/// A model whose fields a run file can hold: activations in the model's own
+/// activation_type, and weights as it declares (dense ones in its weight_type).
+template <class M>
+concept recordable_model = neuron_model<M> && run_file_number<typename M::activation_type> &&
+    (M::run_file_weights == weight_encoding::adapted_slot ||
+     run_file_number<typename M::weight_type>);
 
 /// A model whose neurons change only where a wave reaches them: a neuron can change in
 /// a cycle only if it is inactive and either has a non-zero excitatory input or a

@@ -9,7 +9,9 @@
 // declares (turns_active_at_once, neuron_model.hpp): an active neuron never changes, and
 // a neuron changes from rest only in the cycle it turns active. Then a neuron active at K already
 // holds its equilibrium value (the file's activation and weights), and every other one
-// is still at rest (activation 0, no adapted connection, -1). For SAPF this is eq. 3.9
+// is still at rest (activation 0; weights all 0, or adapted slot -1), as every field of
+// wenn's tools starts: the file does not hold a state other than rest to start from.
+// Values come in the model's types (encoding_of); for SAPF this is eq. 3.9
 // and 3.10 with I(x_i + alpha_i) = gamma, and it gives activation k + 1 for wavefront k;
 // we read the stored value instead of assuming that formula, so nothing here knows SAPF.
 //
@@ -19,6 +21,8 @@
 #include "wenn/engine/run_file.hpp"
 #include "wenn/engine/shape.hpp"
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -56,11 +60,28 @@ public:
   std::vector<index_t> read_neurons(index_t begin, index_t end) const;
   /// The whole occupancy array, C order.
   std::vector<std::uint8_t> read_occupancy() const;
-  /// The equilibrium activation / weights at the given linear indices, in their order.
-  std::vector<std::int32_t> read_activation_at(std::span<const index_t> neurons) const;
-  std::vector<std::int8_t> read_weights_at(std::span<const index_t> neurons) const;
+  /// How activation and weights are stored (meta().encoding).
+  const field_encoding& encoding() const { return meta().encoding; }
+  /// The equilibrium activation at the given linear indices, in their order, as values
+  /// of type A, which must be the type stored (else a run_file_error naming both).
+  template <run_file_number A = std::int32_t>
+  std::vector<A> read_activation_at(std::span<const index_t> neurons) const {
+    std::vector<A> out;
+    read_at("activation", number_type_of<A>(), neurons, sink_into(out));
+    return out;
+  }
+  /// The same for the weights: one adapted slot per neuron (W = int8), or the
+  /// connectivity dense weights of each neuron, neuron after neuron.
+  template <run_file_number W = std::int8_t>
+  std::vector<W> read_weights_at(std::span<const index_t> neurons) const {
+    std::vector<W> out;
+    read_at("weights", number_type_of<W>(), neurons, sink_into(out));
+    return out;
+  }
 
 private:
+  void read_at(const char* what, number_type t, std::span<const index_t> neurons,
+               const array_sink& sink) const;
   struct impl;
   std::unique_ptr<impl> impl_;
 };
@@ -81,12 +102,28 @@ struct replayed_state {
 /// The state at cycle K in [0, C]; a K outside that is an input_error naming the field.
 replayed_state replay(const field_log_reader& log, index_t cycle);
 
-/// Values at cycle K over the whole field for a wavefront-local model (see the file
-/// comment): the stored equilibrium value where active, rest elsewhere (activation 0,
-/// weight slot -1).
-std::vector<std::int32_t> replayed_activation(const field_log_reader& log,
-                                              const replayed_state& state);
-std::vector<std::int8_t> replayed_weights(const field_log_reader& log, const replayed_state& state);
+/// Values at cycle K over the whole field (see the file comment): the stored
+/// equilibrium value where active, rest elsewhere (activation 0; weights 0, or adapted
+/// slot -1), in the stored types (A, W as for read_activation_at, read_weights_at).
+template <run_file_number A = std::int32_t>
+std::vector<A> replayed_activation(const field_log_reader& log, const replayed_state& state) {
+  std::vector<A> out(static_cast<std::size_t>(log.size()), A{});
+  const auto v = log.read_activation_at<A>(state.neurons);
+  for (std::size_t q = 0; q < v.size(); ++q) out[static_cast<std::size_t>(state.neurons[q])] = v[q];
+  return out;
+}
+template <run_file_number W = std::int8_t>
+std::vector<W> replayed_weights(const field_log_reader& log, const replayed_state& state) {
+  const bool dense = log.encoding().weights == weight_encoding::dense;
+  const std::size_t per = dense ? static_cast<std::size_t>(log.encoding().connectivity) : 1;
+  std::vector<W> out(static_cast<std::size_t>(log.size()) * per, dense ? W{} : W(-1));
+  const auto v = log.read_weights_at<W>(state.neurons);
+  for (std::size_t q = 0; q < state.neurons.size(); ++q)
+    std::copy_n(v.begin() + static_cast<std::ptrdiff_t>(q * per), per,
+                out.begin() +
+                    static_cast<std::ptrdiff_t>(static_cast<std::size_t>(state.neurons[q]) * per));
+  return out;
+}
 
 /// Per-axis bounds of a set of neurons: lo[a] <= coordinate a <= hi[a]. Empty when the
 /// set is.

@@ -15,18 +15,91 @@
 #include "wenn/engine/recorder.hpp"
 
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 namespace wenn {
 
-inline constexpr std::int64_t run_file_format_version = 1;
+/// The version the writer writes: 2 declares each field's weight encoding, stores
+/// activations in the model's type and wavefront indices as uint32 when they fit.
+inline constexpr std::int64_t run_file_format_version = 2;
+/// The oldest version the readers still read (1: SAPF's encoding, int64 indices).
+inline constexpr std::int64_t run_file_oldest_version = 1;
+
+/// The number types of the run file's arrays, by their names in docs/RUN_FILE.md.
+enum class number_type {
+  int8,
+  uint8,
+  int16,
+  uint16,
+  int32,
+  uint32,
+  int64,
+  uint64,
+  float32,
+  float64
+};
+const char* to_string(number_type t);
+const char* to_string(weight_encoding e);
+
+template <run_file_number T>
+constexpr number_type number_type_of() {
+  if constexpr (std::is_floating_point_v<T>) {
+    return sizeof(T) == 4 ? number_type::float32 : number_type::float64;
+  } else {
+    constexpr bool s = std::is_signed_v<T>;
+    switch (sizeof(T)) {
+    case 1:
+      return s ? number_type::int8 : number_type::uint8;
+    case 2:
+      return s ? number_type::int16 : number_type::uint16;
+    case 4:
+      return s ? number_type::int32 : number_type::uint32;
+    default:
+      return s ? number_type::int64 : number_type::uint64;
+    }
+  }
+}
+
+/// How a field's activations and weights are stored: what a model declares
+/// (encoding_of), or what a reader found in the file.
+struct field_encoding {
+  weight_encoding weights = weight_encoding::adapted_slot;
+  number_type activation = number_type::int32;
+  /// int8 for adapted slots, the model's weight_type for dense weights.
+  number_type weight = number_type::int8;
+  /// Dense weights per neuron, the weights array's last axis; 0 for adapted slots.
+  int connectivity = 0;
+  bool operator==(const field_encoding&) const = default;
+};
+/// E.g. "int32 activations and dense weights (uint8, 4 per neuron)", for messages.
+std::string to_string(const field_encoding& e);
+
+/// Model M's encoding for a field of n weights per neuron. The default field_encoding
+/// is SAPF's: int32 activations, adapted slots.
+template <recordable_model M>
+field_encoding encoding_of(int n) {
+  field_encoding e;
+  e.weights = M::run_file_weights;
+  e.activation = number_type_of<typename M::activation_type>();
+  if constexpr (M::run_file_weights == weight_encoding::dense) {
+    e.weight = number_type_of<typename M::weight_type>();
+    e.connectivity = n;
+  }
+  return e;
+}
+template <recordable_model M>
+field_encoding encoding_of(const field<M>& f) {
+  return encoding_of<M>(f.connectivity());
+}
 
 /// A problem with a run file being read: missing, not ours, of another version, or
 /// truncated. The message names the file.
@@ -51,13 +124,17 @@ struct field_meta {
   std::vector<double> first_centre;
   /// The one orientation of a 2-D planning field (radians), when it has one.
   std::optional<double> fixed_theta;
+  /// How activation and weights are stored (the attribute weight_encoding and the two
+  /// arrays' types); the default is SAPF's.
+  field_encoding encoding;
 };
 
 /// The attributes of a field on grid s with neighbourhood order k, run by stepper `mode`
 /// ("sweep" or "event") on `threads` threads from the goal neuron `goal` (a linear
 /// index): dims, periodic, neighbourhood (text and order), mode, threads, goal (as
 /// coordinates) and axes (comma separated, one name per axis). World units are left as
-/// unit cells (cell_size 1, first_centre 0.5); start, cycles and fixed_theta unset.
+/// unit cells (cell_size 1, first_centre 0.5); start, cycles and fixed_theta unset; the
+/// encoding SAPF's (set meta.encoding = encoding_of(f) for another model).
 field_meta make_field_meta(const shape& s, int k, const std::string& mode, int threads,
                            index_t goal, const std::string& axes);
 
@@ -88,15 +165,19 @@ public:
     /// Copies the wavefront into a buffer; full buffers (4 MiB) go to the writer thread.
     /// Waits only when that thread is far behind (32 to 64 MiB queued for it).
     void on_wavefront(std::span<const index_t> neurons) override;
-    /// Equilibrium arrays (one value per neuron) and the cycles attribute; meta.cycles is
-    /// taken from the number of wavefronts received. The arrays are copied block by block
-    /// as the writer thread writes them, and need not outlive the call.
+    /// The equilibrium arrays and the cycles attribute; meta.cycles is taken from the
+    /// number of wavefronts received. Each array is made block by block into the writer's
+    /// buffers: fill(first, n, out) writes the values of neurons [first, first + n) to
+    /// out, in the types of the field's encoding (dense weights: n * connectivity values,
+    /// neuron-major as field::weights()). No whole array need exist: finish_field
+    /// computes a field's adapted slots straight into the buffers.
+    using array_fill = std::function<void(index_t first, index_t n, void* out)>;
+    void finish(const array_fill& activation, const array_fill& weights);
+    /// The same from whole arrays (one value per neuron), for SAPF's encoding only; they
+    /// are copied as the writer thread writes them, and need not outlive the call.
     void finish(std::span<const std::int32_t> activation, std::span<const std::int8_t> weights);
-    /// The same with the weights made block by block: weights(first, n, out) writes
-    /// values [first, first + n) to out. No array of N weights need exist: finish_field
-    /// computes a field's adapted slots straight into the writer's buffers.
-    using slot_fill = std::function<void(index_t first, index_t n, std::int8_t* out)>;
-    void finish(std::span<const std::int32_t> activation, const slot_fill& weights);
+    /// The encoding the field was begun with (its meta.encoding).
+    const field_encoding& encoding() const;
 
   private:
     friend class run_file_writer;
@@ -129,29 +210,68 @@ private:
   std::unique_ptr<impl> impl_;
 };
 
-/// Finishes a field's run-file entry from the field itself: its activations and its
-/// adapted slots (adapted_slots), computed block by block into the writer's buffers.
-template <neuron_model M>
+/// Finishes a field's run-file entry from the field itself, in its model's encoding
+/// (which the field must have been begun with): its activations, and its adapted slots
+/// (adapted_slots) or weight vectors, block by block into the writer's buffers.
+template <recordable_model M>
 void finish_field(run_file_writer::field_writer& fw, const field<M>& f) {
-  static_assert(std::is_same_v<typename M::activation_type, std::int32_t>,
-                "the run file stores int32 activations");
-  fw.finish(f.activation(),
-            [&f](index_t first, index_t n, std::int8_t* out) { adapted_slots(f, first, n, out); });
+  if (fw.encoding() != encoding_of(f))
+    throw logic_error("finish_field: the run file field was begun with another encoding "
+                      "than its model's (set meta.encoding = encoding_of(f))");
+  const auto* x = f.activation().data();
+  const auto activation = [x](index_t first, index_t n, void* out) {
+    std::memcpy(out, x + first, static_cast<std::size_t>(n) * sizeof *x);
+  };
+  if constexpr (M::run_file_weights == weight_encoding::adapted_slot) {
+    fw.finish(activation, [&f](index_t first, index_t n, void* out) {
+      adapted_slots(f, first, n, static_cast<std::int8_t*>(out));
+    });
+  } else {
+    const auto* w = f.weights().data();
+    const auto c = static_cast<std::size_t>(f.connectivity());
+    fw.finish(activation, [w, c](index_t first, index_t n, void* out) {
+      std::memcpy(out, w + static_cast<std::size_t>(first) * c,
+                  static_cast<std::size_t>(n) * c * sizeof *w);
+    });
+  }
 }
 
-/// One field as read back.
-struct field_data {
+/// One field as read back, activations of type A and weights of type W.
+template <class A, class W>
+struct basic_field_data {
   field_meta meta;
   std::vector<std::uint8_t> occupancy;
-  std::vector<std::int32_t> activation;
-  std::vector<std::int8_t> weights;
+  std::vector<A> activation;
+  /// One adapted slot per neuron, or connectivity dense values per neuron, neuron-major.
+  std::vector<W> weights;
   std::vector<index_t> wavefront_neurons;
   std::vector<index_t> wavefront_offsets;
 };
+/// A field in SAPF's encoding: int32 activations, adapted slots.
+using field_data = basic_field_data<std::int32_t, std::int8_t>;
+
+/// What a run file stores per weight for model M: an int8 slot, or its weight_type.
+template <recordable_model M>
+using stored_weight_t = std::conditional_t<M::run_file_weights == weight_encoding::adapted_slot,
+                                           std::int8_t, typename M::weight_type>;
+template <recordable_model M>
+using model_field_data = basic_field_data<typename M::activation_type, stored_weight_t<M>>;
+
+/// Where a reader puts an array of a caller's type: resizes it to n values and returns
+/// their storage.
+using array_sink = std::function<void*(std::size_t n)>;
+template <class T>
+array_sink sink_into(std::vector<T>& v) {
+  return [&v](std::size_t n) -> void* {
+    v.resize(n);
+    return v.data();
+  };
+}
 
 class run_file_reader {
 public:
-  /// Throws run_file_error for a missing, foreign, truncated or newer-version file.
+  /// Throws run_file_error for a missing, foreign or truncated file, and for a format
+  /// version outside [run_file_oldest_version, run_file_format_version].
   explicit run_file_reader(const std::filesystem::path& path);
   ~run_file_reader();
   run_file_reader(const run_file_reader&) = delete;
@@ -162,12 +282,36 @@ public:
   std::string command_line() const;
   std::optional<std::string> scenario() const;
   std::vector<std::string> field_names() const;
+  /// A field in SAPF's encoding (int32 activations, adapted slots): every field wenn's
+  /// tools write, and every field of a version 1 file. Another encoding is a
+  /// run_file_error naming it.
   field_data read_field(const std::string& name) const;
+  /// A field in model M's encoding (encoding_of<M>); another is a run_file_error naming
+  /// both. meta.encoding says what was found (for dense weights, the connectivity).
+  template <recordable_model M>
+  model_field_data<M> read_field_of(const std::string& name) const {
+    model_field_data<M> d;
+    read_into(name, encoding_of<M>(0), d, sink_into(d.activation), sink_into(d.weights));
+    return d;
+  }
   /// The rows of /paths/<robot>/<kind> (K x 3, or K x 4 for `carlike`), if present.
   std::optional<std::vector<double>> read_path(const std::string& robot,
                                                const std::string& kind) const;
 
 private:
+  // Reads field `name` into d (all but its activation and weights, which go to the two
+  // sinks), refusing a field not stored as `want` (its connectivity: any when 0).
+  template <class A, class W>
+  void read_into(const std::string& name, const field_encoding& want, basic_field_data<A, W>& d,
+                 const array_sink& activation, const array_sink& weights) const {
+    read_into(name, want, d.meta, d.occupancy, activation, weights, d.wavefront_neurons,
+              d.wavefront_offsets);
+  }
+  void read_into(const std::string& name, const field_encoding& want, field_meta& meta,
+                 std::vector<std::uint8_t>& occupancy, const array_sink& activation,
+                 const array_sink& weights, std::vector<index_t>& neurons,
+                 std::vector<index_t>& offsets) const;
+
   struct impl;
   std::unique_ptr<impl> impl_;
 };

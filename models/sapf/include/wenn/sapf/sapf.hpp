@@ -88,6 +88,8 @@ struct model {
   /// A neuron next to the wavefront adapts its connection (eq. 3.10) and turns active
   /// (eq. 3.9) in the same cycle; frozen, it never changes again.
   static constexpr bool turns_active_at_once = true;
+  /// Eq. 3.10 sets one weight to 1 where all were 0, once: a slot holds it exactly.
+  static constexpr weight_encoding run_file_weights = weight_encoding::adapted_slot;
 
   static constexpr bool is_active(activation x) { return x > 0; }
   /// I(x_i + alpha_i) = gamma (eq. 3.11): the neuron is active or inhibited, and r(.)
