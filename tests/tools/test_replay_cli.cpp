@@ -2,8 +2,10 @@
 // files and names the first difference (exit 4) in copies with one activation flipped or
 // one wavefront entry moved; replay's table, --cycle, --csv and --export agree with the
 // run file read whole; damaged and foreign files get one line and exit 2.
+#include "wenn/engine/run.hpp"
 #include "wenn/engine/run_file.hpp"
 
+#include "../engine/spreading_model.hpp"
 #include "cli_harness.hpp"
 
 #include <gtest/gtest.h>
@@ -334,7 +336,7 @@ TEST_F(replay_cli, damaged_and_foreign_files_get_one_line_and_exit_2) {
     const hid_t f = H5Fopen(version.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(f, 0);
     const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
-    const std::int64_t v = 2;
+    const std::int64_t v = run_file_format_version + 1;
     ASSERT_GE(H5Awrite(a, H5T_NATIVE_INT64, &v), 0);
     H5Aclose(a);
     H5Fclose(f);
@@ -346,11 +348,12 @@ TEST_F(replay_cli, damaged_and_foreign_files_get_one_line_and_exit_2) {
     fs::path file;
     std::string expect;
   };
-  const std::vector<bad> cases = {{cut, "truncated"},
-                                  {text, "not an HDF5 file"},
-                                  {dir / "missing.h5", "no such run file"},
-                                  {version, "format version 2"},
-                                  {foreign, "not a wenn run file"}};
+  const std::vector<bad> cases = {
+      {cut, "truncated"},
+      {text, "not an HDF5 file"},
+      {dir / "missing.h5", "no such run file"},
+      {version, "format version " + std::to_string(run_file_format_version + 1)},
+      {foreign, "not a wenn run file"}};
   for (const auto& c : cases)
     for (const std::string cmd : {"verify ", "replay ", "replay --cycle 2 "}) {
       SCOPED_TRACE(cmd + c.file.string());
@@ -361,4 +364,40 @@ TEST_F(replay_cli, damaged_and_foreign_files_get_one_line_and_exit_2) {
       EXPECT_TRUE(contains(r.err, c.expect)) << r.err;
       EXPECT_TRUE(r.out.empty()) << r.out;
     }
+}
+
+// A field of a model that is not SAPF (dense weights): verify, which re-simulates SAPF,
+// refuses it naming what it holds, and so do replay's --cycle and --export, which print
+// and write SAPF's types; replay's wavefront table, which holds for any model, reads it.
+TEST_F(replay_cli, a_field_of_another_model_is_refused_where_sapf_is_assumed) {
+  const fs::path file = dir / "dense.h5";
+  {
+    const shape s({20, 15});
+    field<wenn::test::spreading_model> f(s, 1);
+    const std::vector<std::uint8_t> occ(300, 0);
+    wenn::test::spreading_inputs(f, occ, 0, 1);
+    field_meta m = make_field_meta(s, 1, "sweep", 1, 0, "x,y");
+    m.encoding = encoding_of(f);
+    run_file_writer w(file, "wenn test");
+    auto& fw = w.begin_field("map", m, occ);
+    run_options opt;
+    opt.sink = &fw;
+    run(f, execution_context(1), opt);
+    finish_field(fw, f);
+    w.commit();
+  }
+  const std::string export_to = "replay --export " + (dir / "x.h5").string() + " ";
+  for (const std::string& cmd :
+       {std::string("verify "), std::string("replay --cycle 2 "), export_to}) {
+    SCOPED_TRACE(cmd);
+    const auto r = wenn(cmd + file.string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+    EXPECT_TRUE(contains(r.err, "dense.h5")) << r.err;
+    EXPECT_TRUE(contains(r.err, "dense weights (uint8, 4 per neuron)")) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "x.h5"));
+  const auto r = wenn("replay " + file.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "34 wavefronts")) << r.out;
 }

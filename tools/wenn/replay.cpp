@@ -191,6 +191,12 @@ int replay_command(const replay_args& a, const std::string& command_line) {
     msg += std::to_string(C);
     throw input_error(msg);
   }
+  // The wavefront table holds for any model; the activations printed and the state
+  // exported are SAPF's types.
+  if ((a.cycle || !a.export_path.empty()) && log.encoding() != field_encoding{})
+    throw run_file_error(a.file + ": field '" + name + "' holds " + to_string(log.encoding()) +
+                         "; --cycle and --export read SAPF's int32 activations and adapted slots"
+                         " (without them, wenn replay prints the wavefront table of any model)");
   const index_t K = a.cycle.value_or(C);
   // Only the first K wavefronts are read: the whole log without --cycle.
   const replayed_state s = replay(log, K);

@@ -9,7 +9,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-FORMAT_VERSION = 1
+# The versions of docs/RUN_FILE.md the viewer reads: 2 stores wavefront indices as
+# uint32 and declares the weight encoding, neither of which the viewer's figures need.
+FORMAT_VERSIONS = (1, 2)
 
 
 class RunFileError(Exception):
@@ -199,9 +201,9 @@ def read(path):
             raise RunFileError("not a wenn run file (root attribute 'format' is not "
                                "'wenn run file')")
         version = f.attrs.get("format_version")
-        if version is None or int(np.asarray(version).reshape(-1)[0]) != FORMAT_VERSION:
-            raise RunFileError(f"unsupported format_version {version} "
-                               f"(this viewer reads {FORMAT_VERSION})")
+        if version is None or int(np.asarray(version).reshape(-1)[0]) not in FORMAT_VERSIONS:
+            raise RunFileError(f"unsupported format_version {version} (this viewer reads "
+                               f"{' and '.join(map(str, FORMAT_VERSIONS))})")
         rf = RunFile(path=path, attrs={k: _text(v) if isinstance(v, (bytes, str)) else v
                                        for k, v in f.attrs.items()})
         try:
