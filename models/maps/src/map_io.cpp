@@ -87,16 +87,24 @@ void check_size(const reporter& report, std::int64_t line, std::string_view widt
   }
 }
 
-// Turns blocked flags in file order (row-major) into the grid's [x][y] order.
+// Turns blocked flags in file order (row-major) into the grid's [x][y] order, in 64 x 64
+// tiles: both sides of a tile stay in cache, where a plain loop misses on every write of
+// a large map (8 % of a whole `wenn simulate` of 4096 x 4096, bench/README.md).
 occupancy_grid from_rows(std::uint64_t width, std::uint64_t height,
                          const std::vector<std::uint8_t>& rows) {
+  constexpr std::uint64_t tile = 64;
   occupancy_grid grid;
   grid.width = static_cast<std::int64_t>(width);
   grid.height = static_cast<std::int64_t>(height);
   grid.cells.resize(rows.size());
-  for (std::uint64_t y = 0; y < height; ++y) {
-    for (std::uint64_t x = 0; x < width; ++x) {
-      grid.cells[x * height + y] = rows[y * width + x];
+  std::uint8_t* out = grid.cells.data();
+  const std::uint8_t* in = rows.data();
+  for (std::uint64_t x0 = 0; x0 < width; x0 += tile) {
+    const std::uint64_t x1 = std::min(width, x0 + tile);
+    for (std::uint64_t y0 = 0; y0 < height; y0 += tile) {
+      const std::uint64_t y1 = std::min(height, y0 + tile);
+      for (std::uint64_t x = x0; x < x1; ++x)
+        for (std::uint64_t y = y0; y < y1; ++y) out[x * height + y] = in[y * width + x];
     }
   }
   return grid;

@@ -277,10 +277,14 @@ TEST(map_io, random_grids_round_trip_through_p5_and_moving_ai) {
   temp_dir dir;
   std::mt19937 rng(20240611);
   const std::vector<unsigned> maxvals = {1, 2, 3, 255, 256, 1000, 65535};
-  for (int trial = 0; trial < 60; ++trial) {
+  for (int trial = 0; trial < 66; ++trial) {
     occupancy_grid grid;
-    grid.width = std::uniform_int_distribution<std::int64_t>(1, 17)(rng);
-    grid.height = std::uniform_int_distribution<std::int64_t>(1, 13)(rng);
+    // The last trials span several of the reader's 64 x 64 transpose tiles, with partial
+    // tiles at both edges.
+    const bool large = trial >= 60;
+    grid.width = std::uniform_int_distribution<std::int64_t>(large ? 65 : 1, large ? 300 : 17)(rng);
+    grid.height =
+        std::uniform_int_distribution<std::int64_t>(large ? 65 : 1, large ? 200 : 13)(rng);
     std::bernoulli_distribution wall(std::uniform_real_distribution<double>(0.0, 1.0)(rng));
     for (std::int64_t i = 0; i < grid.width * grid.height; ++i) grid.cells.push_back(wall(rng));
 
