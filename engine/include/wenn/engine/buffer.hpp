@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <new>
+#include <type_traits>
 #include <utility>
 
 namespace wenn {
@@ -43,6 +45,43 @@ struct huge_allocator {
   }
   template <class U>
   bool operator==(const huge_allocator<U>&) const noexcept {
+    return true;
+  }
+};
+
+/// A huge_allocator for arrays of trivial T that start as zeros: allocate() returns
+/// zero-filled memory (a fresh mapping is zero already, a small block is cleared), and
+/// value-initialising an element writes nothing, so vector(n) touches no page and each
+/// page is first touched where it is first filled: a fresh page written twice, once with
+/// the zeros it already holds, was a fifth of a whole `wenn simulate` (bench/README.md).
+/// Only for arrays sized once from empty (vector(n), or resize of an empty one):
+/// growing one after shrinking it would keep the old values.
+template <class T>
+struct zeroed_allocator : huge_allocator<T> {
+  static_assert(std::is_trivial_v<T>);
+  using value_type = T;
+  template <class U>
+  struct rebind {
+    using other = zeroed_allocator<U>;
+  };
+  zeroed_allocator() = default;
+  template <class U>
+  zeroed_allocator(const zeroed_allocator<U>&) noexcept {}
+  T* allocate(std::size_t n) {
+    T* p = huge_allocator<T>::allocate(n);
+    if (n * sizeof(T) < mapped_from) std::memset(static_cast<void*>(p), 0, n * sizeof(T));
+    return p;
+  }
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U; // default-initialised: the zero is there already
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+  template <class U>
+  bool operator==(const zeroed_allocator<U>&) const noexcept {
     return true;
   }
 };

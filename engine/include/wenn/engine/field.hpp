@@ -15,9 +15,10 @@
 
 namespace wenn {
 
-/// The storage of a field's per-neuron arrays: on huge pages once they are large.
+/// The storage of a field's per-neuron arrays: on huge pages once they are large, zero
+/// from the start without a pass that writes the zeros (zeroed_allocator).
 template <class T>
-using field_array = std::vector<T, huge_allocator<T>>;
+using field_array = std::vector<T, zeroed_allocator<T>>;
 
 template <neuron_model M>
 class field {
