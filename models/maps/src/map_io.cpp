@@ -114,9 +114,20 @@ std::string read_all(const std::filesystem::path& path, const reporter& report) 
   // A directory opens as a stream on Linux and then reads as empty; reject it up front.
   std::error_code ignored;
   if (std::filesystem::is_directory(path, ignored)) report.fail("cannot open (it is a directory)");
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) report.fail("cannot open");
-  std::ostringstream content;
+  // A regular file is read in one go into a string of its size: streaming it into a
+  // string stream copies a large map three times over.
+  const std::streamoff size = in.tellg();
+  if (size > 0 && in.seekg(0)) {
+    std::string content(static_cast<std::size_t>(size), '\0');
+    in.read(content.data(), size);
+    if (in.gcount() != size) report.fail("cannot read");
+    return content;
+  }
+  in.clear();
+  in.seekg(0);
+  std::ostringstream content; // no size known (a pipe, say): as it comes
   content << in.rdbuf();
   if (in.bad()) report.fail("cannot read");
   return std::move(content).str();
