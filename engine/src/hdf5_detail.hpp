@@ -112,9 +112,22 @@ inline hid_t native(number_type t) {
   return H5T_NATIVE_INT8; // unreachable
 }
 
-/// Bytes per value of a number type.
+/// Bytes per value of a number type; no HDF5 call, so any thread may ask.
 inline std::size_t size_of(number_type t) {
-  return H5Tget_size(native(t));
+  switch (t) {
+  case number_type::int8:
+  case number_type::uint8:
+    return 1;
+  case number_type::int16:
+  case number_type::uint16:
+    return 2;
+  case number_type::int32:
+  case number_type::uint32:
+  case number_type::float32:
+    return 4;
+  default:
+    return 8;
+  }
 }
 
 /// Whether a path exists below obj, walked link by link (H5Lexists fails on a missing

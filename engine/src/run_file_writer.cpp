@@ -48,7 +48,9 @@ constexpr std::size_t pool_target = writer_thread::limits{}.pool_target;
 // batch each.
 class stream_dataset {
 public:
-  explicit stream_dataset(hid_t type) : type_(type) {}
+  // The type as a number_type: the H5T_NATIVE_* ids are HDF5 calls, made on the writer
+  // thread only.
+  explicit stream_dataset(number_type type) : type_(type) {}
   void append(hid_t parent, const char* name, const void* v, hsize_t n, hsize_t chunk, bool last) {
     if (!ds_) create(parent, name, last ? n : 0, last ? 0 : chunk);
     if (n == 0) return;
@@ -57,7 +59,7 @@ public:
     handle fs(check(H5Dget_space(ds_.get()), "space"), H5Sclose);
     check(H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, &size_, nullptr, &n, nullptr), "select");
     handle ms(check(H5Screate_simple(1, &n, nullptr), "space"), H5Sclose);
-    check(H5Dwrite(ds_.get(), type_, ms.get(), fs.get(), H5P_DEFAULT, v), "append");
+    check(H5Dwrite(ds_.get(), native(type_), ms.get(), fs.get(), H5P_DEFAULT, v), "append");
     size_ = total;
   }
   void close() { close_checked(ds_, "wavefronts"); }
@@ -76,13 +78,13 @@ private:
     } else {
       sp = handle(check(H5Screate_simple(1, &exact, nullptr), "space"), H5Sclose);
     }
-    ds_ = handle(
-        check(H5Dcreate2(parent, name, type_, sp.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
-              name),
-        H5Dclose);
+    ds_ = handle(check(H5Dcreate2(parent, name, native(type_), sp.get(), H5P_DEFAULT, dcpl.get(),
+                                  H5P_DEFAULT),
+                       name),
+                 H5Dclose);
   }
 
-  hid_t type_;
+  number_type type_;
   handle ds_;
   hsize_t size_ = 0;
   bool chunked_ = false;
@@ -106,7 +108,7 @@ struct field_state {
   bool occupancy_packed = false;    // as pack_bits packed it
   bool narrow = false;              // wavefront indices as uint32
   handle grp, wavefronts, activation, weights;
-  stream_dataset neurons{H5T_NATIVE_INT64}, offsets{H5T_NATIVE_INT64};
+  stream_dataset neurons{number_type::int64}, offsets{number_type::int64};
   bool prefilling = false; // zeros are being written ahead of finish()
 };
 
@@ -264,14 +266,13 @@ struct run_file_writer::field_writer::impl {
     const hsize_t total = st->n * per;
     const std::size_t bytes = std::min<std::size_t>(buffer_bytes, total * esz);
     field_state* f = st;
-    const hid_t type = native(t);
     for (hsize_t pos = 0; pos < total;) {
       block b = block_at(dims, buffer_bytes / esz, pos);
       byte_buffer buf = worker->acquire(bytes);
       fill(static_cast<index_t>(b.first / per), static_cast<index_t>(b.n / per), buf.data());
       pos += b.n;
-      worker->submit([f, which, what, type, b = std::move(b)](
-                         std::byte* p) { write_block((f->*which).get(), type, b, p, what); },
+      worker->submit([f, which, what, t, b = std::move(b)](
+                         std::byte* p) { write_block((f->*which).get(), native(t), b, p, what); },
                      std::move(buf));
     }
   }
@@ -480,7 +481,7 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
   }
   st->n = product(st->dims);
   st->narrow = narrow_indices(st->n);
-  if (st->narrow) st->neurons = stream_dataset(H5T_NATIVE_UINT32);
+  if (st->narrow) st->neurons = stream_dataset(number_type::uint32);
   if (occupancy.size() != st->n)
     throw logic_error("run file field '" + name + "': occupancy of " +
                       std::to_string(occupancy.size()) + " values for " + std::to_string(st->n) +
