@@ -556,6 +556,7 @@ TEST(run_file, files_with_variable_length_text_still_read) {
   EXPECT_EQ(d.meta.neighbourhood, "k<=1");
   EXPECT_EQ(d.meta.axes, "x,y");
   EXPECT_EQ(d.meta.dims, (std::vector<std::int64_t>{4, 3}));
+}
 
 namespace {
 
