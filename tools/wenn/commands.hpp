@@ -26,6 +26,14 @@ inline void add_stepper_options(CLI::App* sub, std::string& mode, int& threads) 
   sub->add_option("--threads", threads, "threads (default: all cores)")->check(CLI::PositiveNumber);
 }
 
+/// "--max-memory SIZE": bytes, or a number with K, M, G or T (powers of 1024); see
+/// tools/common/memory.hpp.
+inline void add_memory_option(CLI::App* sub, std::string& max_memory) {
+  sub->add_option("--max-memory", max_memory,
+                  "refuse a run whose field would need more memory (e.g. 8G, 512M; default: "
+                  "the available memory)");
+}
+
 /// `wenn simulate`: one field from an image map, written to a run file.
 command add_simulate(CLI::App& app, const std::string& command_line);
 

@@ -3,15 +3,10 @@
 // field and path written to the run file; for car-like robots also the Reeds-Shepp path
 // of section 4.6.2.
 #include "commands.hpp"
-#include "memory.hpp"
 #include "progress.hpp"
 
 #include "wenn/engine/run_file.hpp"
-#include "wenn/planning/carlike.hpp"
-#include "wenn/planning/holonomic.hpp"
-#include "wenn/sapf/setup.hpp"
-
-#include <spdlog/spdlog.h>
+#include "wenn/tools/plan.hpp"
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -50,32 +45,6 @@ std::string coords_text(const std::vector<index_t>& c) {
   return s;
 }
 
-field_meta meta_of(const planning::cspace& cs, const sapf::sapf_field& f, stepper_mode mode,
-                   int threads) {
-  field_meta m;
-  m.dims = cs.field_shape.dims();
-  for (int a = 0; a < cs.field_shape.rank(); ++a)
-    m.periodic.push_back(cs.field_shape.periodic(a) ? 1 : 0);
-  m.neighbourhood = f.hood().describe();
-  m.neighbourhood_order = f.hood().order();
-  m.mode = std::string(to_string(mode));
-  m.threads = threads;
-  m.goal = cs.goal.coords;
-  m.start = cs.start.coords;
-  const auto& g = cs.grid;
-  if (cs.three_d()) {
-    m.axes = "x,y,theta";
-    m.cell_size = {g.cell, g.cell, g.dtheta};
-    m.first_centre = {g.x0, g.y0, g.theta0};
-  } else {
-    m.axes = "x,y";
-    m.cell_size = {g.cell, g.cell};
-    m.first_centre = {g.x0, g.y0};
-    m.fixed_theta = g.theta0;
-  }
-  return m;
-}
-
 // Runs argv[0] with the arguments as given and waits: its exit status, or -1 when it
 // could not be started or did not exit normally.
 int run_program(const std::vector<std::string>& args) {
@@ -101,61 +70,29 @@ void print_pose(const char* what, const planning::snapped_pose& p, const scenari
   std::printf("\n");
 }
 
-kinematics::pose pose_of(const scenario::pose& p) {
-  return {Eigen::Vector2d(p.x, p.y), p.theta_degrees * std::numbers::pi / 180.0};
-}
-
-// Section 4.6.2: the holonomic path made drivable by Reeds-Shepp curves, then shortened.
-// False (after saying why) when no certified car-like path was found.
-bool plan_carlike(run_file_writer& writer, const scenario::scenario& sc, std::size_t r,
-                  const planning::cspace& cs, const std::vector<double>& rows) {
-  const std::string robot = "robot_" + std::to_string(r + 1);
-  planning::carlike_options opt;
-  opt.radius = sc.settings.turning_radius;
-  opt.step = planning::default_step(cs, opt.radius);
-  opt.shortcut_iterations = sc.settings.shortcut_iterations;
-  opt.seed = static_cast<std::uint64_t>(sc.settings.seed);
-  const auto t0 = std::chrono::steady_clock::now();
-  const planning::carlike_path car =
-      planning::to_carlike(cs, rows, pose_of(sc.starts[r]), pose_of(sc.goals[r]), opt);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+// Section 4.6.2's summary lines; false (after saying why) when no certified car-like
+// path was found.
+bool print_carlike(const tools::carlike_result& c) {
+  const auto& opt = c.options;
+  const auto& car = c.path;
   if (!car.found) {
     std::printf("  car    none (turning radius %.4g): %s\n", opt.radius, car.why.c_str());
     return false;
   }
-  const auto samples = planning::sample_rows(car, opt.step);
-  writer.write_path(robot, "carlike", samples,
-                    {{"motion", std::string(planning::carlike_motion)},
-                     {"words", car.words()},
-                     {"pieces", std::to_string(car.pieces.size())},
-                     {"turning_radius", std::to_string(opt.radius)},
-                     {"step", std::to_string(opt.step)}},
-                    4);
   std::printf("  car    turning radius %.4g, from the exact start to the exact goal; curves "
               "certified at every %.3g of arc length\n",
               opt.radius, opt.step);
   std::printf("  car    %d pieces, %.4g world units before shortcutting; after %d of %d "
               "shortcuts: %zu pieces, %.4g world units, %d reversals; %.3f s\n",
               car.pieces_before_shortcut, car.length_before_shortcut, car.shortcuts,
-              opt.shortcut_iterations, car.pieces.size(), car.length(), car.reversals(), secs);
-  std::printf("  car    words %s; %zu samples\n", car.words().c_str(), samples.size() / 4);
+              opt.shortcut_iterations, car.pieces.size(), car.length(), car.reversals(), c.seconds);
+  std::printf("  car    words %s; %zu samples\n", car.words().c_str(), c.samples.size() / 4);
   return true;
 }
 
 int plan(const plan_args& a, const std::string& command_line) {
   const scenario::scenario sc = scenario::read(a.scenario);
-  {
-    // The C-space of each robot, before anything is allocated: its cells, the field over
-    // them, and the rasteriser's two layers of scratch (the centre test's, the
-    // protective layer's shifted copies).
-    const auto& st = sc.settings;
-    const double cells = std::round((sc.xmax - sc.xmin) / st.resolution) *
-                         std::round((sc.ymax - sc.ymin) / st.resolution) * st.orientations;
-    const int rank = st.orientations > 1 ? 3 : 2;
-    check_memory(a.scenario, cells,
-                 field_bytes_per_cell(neighbourhood_slots(rank, st.neighbourhood)) + 4,
-                 a.max_memory);
-  }
+  tools::check_plan_memory(sc, a.scenario, a.max_memory);
   const execution_context ctx(a.threads);
   const stepper_mode mode = parse_stepper_mode(a.mode).value(); // CLI11 checked it
   run_file_writer writer(a.out, command_line);
@@ -164,31 +101,17 @@ int plan(const plan_args& a, const std::string& command_line) {
   int failures = 0;
   const auto t_all = std::chrono::steady_clock::now();
   for (std::size_t r = 0; r < sc.robots.size(); ++r) {
-    const std::string robot = "robot_" + std::to_string(r + 1);
-    const auto t0 = std::chrono::steady_clock::now();
-    spdlog::info("plan: {}: building the C-space", robot);
-    const planning::cspace cs = planning::build_cspace(sc, r);
-    const auto t1 = std::chrono::steady_clock::now();
-    spdlog::info("plan: {}: C-space {} cells in {:.3f} s; simulating the field", robot,
-                 cs.occupancy.size(), std::chrono::duration<double>(t1 - t0).count());
-
-    sapf::sapf_field f(cs.field_shape, cs.neighbourhood);
-    sapf::map_cspace(f, cs.occupancy, cs.goal.cell);
-    auto& fw = writer.begin_field(robot, meta_of(cs, f, mode, ctx.threads()), cs.occupancy);
-    const index_t free = free_cells(cs.occupancy);
-    run_options opt;
-    opt.mode = mode;
-    opt.sink = &fw;
-    const run_result res = run_with_progress(f, ctx, opt, free);
-    if (res.status == run_status::cancelled) {
+    const tools::robot_plan p = tools::plan_robot(sc, r, ctx, mode, &writer, run_with_progress);
+    if (p.result.status == run_status::cancelled) {
       std::fprintf(stderr, "\nwenn: interrupted; no run file written\n");
       return exit_interrupted;
     }
-    finish_field(fw, f);
-    const auto t2 = std::chrono::steady_clock::now();
-
+    const planning::cspace& cs = p.cs;
+    const sapf::sapf_field& f = *p.field;
+    const run_result& res = p.result;
+    const index_t free = p.free_neurons;
     const auto& g = cs.grid;
-    std::printf("wenn plan: %s, %s of %zu, holonomic\n", a.scenario.c_str(), robot.c_str(),
+    std::printf("wenn plan: %s, %s of %zu, holonomic\n", a.scenario.c_str(), p.name.c_str(),
                 sc.robots.size());
     if (cs.three_d())
       std::printf("  grid   %lld x %lld x %lld (cell %.4g, %.4g deg), %lld neurons, %lld free\n",
@@ -212,35 +135,16 @@ int plan(const plan_args& a, const std::string& command_line) {
     print_pose("goal", cs.goal, sc.goals[r], cs.three_d());
     std::printf("  field  %lld wavefronts, %s stepper, %d thread%s; C-space %.3f s, field %.3f s\n",
                 static_cast<long long>(res.wavefronts), std::string(to_string(mode)).c_str(),
-                ctx.threads(), ctx.threads() == 1 ? "" : "s",
-                std::chrono::duration<double>(t1 - t0).count(),
-                std::chrono::duration<double>(t2 - t1).count());
+                ctx.threads(), ctx.threads() == 1 ? "" : "s", p.cspace_seconds, p.field_seconds);
 
-    std::string why;
-    if (!cs.start_free)
-      why = "the start is in collision (inside a C-obstacle or its protective layer)";
-    else if (!cs.goal_free)
-      why = "the goal is in collision (inside a C-obstacle or its protective layer)";
-    else if (f.activation()[static_cast<std::size_t>(cs.start.cell)] <= 0)
-      why = "the wave from the goal never reached the start: they are not connected in the free "
-            "C-space";
-    if (!why.empty()) {
-      std::printf("  path   none: %s\n", why.c_str());
+    if (!p.why.empty()) {
+      std::printf("  path   none: %s\n", p.why.c_str());
       ++failures;
       continue;
     }
-    spdlog::info("plan: {}: field done, {} wavefronts; descending", robot, res.wavefronts);
-    const auto cells =
-        planning::descend(cs.field_shape, f.activation(), cs.start.cell, cs.neighbourhood);
-    const auto rows = planning::to_world(cs, cells);
-    writer.write_path(robot, "holonomic", rows,
-                      {{"motion", std::string(planning::holonomic_motion)}});
-    std::printf("  path   %zu configurations, %zu steps, %.4g world units\n", cells.size(),
-                cells.size() - 1, planning::path_length(rows));
-    if (sc.settings.kinematics == "carlike") {
-      spdlog::info("plan: {}: converting to a car-like path", robot);
-      if (!plan_carlike(writer, sc, r, cs, rows)) ++failures;
-    }
+    std::printf("  path   %zu configurations, %zu steps, %.4g world units\n", p.cells.size(),
+                p.cells.size() - 1, planning::path_length(p.rows));
+    if (p.car && !print_carlike(*p.car)) ++failures;
   }
   writer.commit();
   std::printf("  run file %s (%.3f s in all)\n", a.out.c_str(),

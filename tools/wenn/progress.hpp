@@ -3,6 +3,7 @@
 // interrupt flag that Ctrl-C sets, so a run stops between cycles and leaves no file.
 #include "wenn/engine/run.hpp"
 #include "wenn/sapf/setup.hpp"
+#include "wenn/tools/simulate.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -30,16 +31,10 @@ private:
   clock::time_point start_, last_;
 };
 
-/// Free cells of an occupancy grid (1 = obstacle): what the progress line and the
-/// summaries count against.
-inline index_t free_cells(std::span<const std::uint8_t> occupancy) {
-  index_t n = 0;
-  for (const auto o : occupancy) n += o ? 0 : 1;
-  return n;
-}
+using tools::free_cells;
 
-/// run(f, ctx, opt) with the progress line over `free_neurons`; Ctrl-C stops it between
-/// cycles with status cancelled. opt.on_cycle is replaced.
+/// A tools::field_runner: run(f, ctx, opt) with the progress line over `free_neurons`; Ctrl-C stops
+/// it between cycles with status cancelled. opt.on_cycle is replaced.
 run_result run_with_progress(sapf::sapf_field& f, const execution_context& ctx, run_options opt,
                              index_t free_neurons);
 

@@ -10,6 +10,7 @@
 #include "wenn/engine/errors.hpp"
 #include "wenn/engine/replay.hpp"
 #include "wenn/engine/run_file.hpp"
+#include "wenn/tools/replay.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -33,40 +34,6 @@ struct replay_args {
   std::string csv;
   std::string export_path;
 };
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) {
-    if (!s.empty()) s += ", ";
-    s += x;
-  }
-  return s;
-}
-
-// --field, or the file's only field.
-std::string choose_field(const std::string& file, const std::string& asked) {
-  const auto names = run_file_reader(file).field_names();
-  std::string msg = file;
-  if (!asked.empty()) {
-    if (std::find(names.begin(), names.end(), asked) != names.end()) return asked;
-    msg += ": no field '";
-    msg += asked;
-    msg += "'; the file has: ";
-    msg += names.empty() ? "none" : join(names);
-    throw input_error(msg);
-  }
-  if (names.size() == 1) return names.front();
-  if (names.empty()) {
-    msg += ": the run file holds no field";
-    throw input_error(msg);
-  }
-  msg += ": ";
-  msg += std::to_string(names.size());
-  msg += " fields (";
-  msg += join(names);
-  msg += "), choose one with --field";
-  throw input_error(msg);
-}
 
 // "x 0..57, y 3..46", or "empty".
 std::string box_text(const bounding_box& b, const std::vector<std::string>& axes) {
@@ -173,30 +140,18 @@ void export_state(const field_log_reader& log, const replayed_state& s, const st
 }
 
 int replay_command(const replay_args& a, const std::string& command_line) {
-  const std::string name = choose_field(a.file, a.field);
+  const std::string name = tools::choose_field(a.file, a.field, "--field");
   const field_log_reader log(a.file, name);
   const field_meta& m = log.meta();
   const auto axes = axis_names(m);
   const index_t C = log.cycles();
-  if (a.cycle && *a.cycle > C) {
-    std::string msg = "--cycle ";
-    msg += std::to_string(*a.cycle);
-    msg += ": field '";
-    msg += name;
-    msg += "' of ";
-    msg += a.file;
-    msg += " has ";
-    msg += std::to_string(C);
-    msg += " wavefronts, expected 0 <= K <= ";
-    msg += std::to_string(C);
-    throw input_error(msg);
-  }
+  if (a.cycle) tools::check_cycle(a.file, name, C, *a.cycle, "--cycle");
   const index_t K = a.cycle.value_or(C);
   // Only the first K wavefronts are read: the whole log without --cycle.
   const replayed_state s = replay(log, K);
 
   std::printf("wenn replay: %s, field %s: %s (%s), %s stepper, %lld wavefronts\n", a.file.c_str(),
-              name.c_str(), dims_text(m).c_str(), join(axes).c_str(), m.mode.c_str(),
+              name.c_str(), dims_text(m).c_str(), tools::join(axes).c_str(), m.mode.c_str(),
               static_cast<long long>(C));
   if (!a.cycle) {
     const table t = wavefront_table(log, s, axes);

@@ -2,15 +2,11 @@
 //  [--neighbourhood K] --out RUN.h5`: one SAPF field over an image map, every wavefront
 // logged to the run file, and a short summary.
 #include "commands.hpp"
-#include "memory.hpp"
 #include "progress.hpp"
 
-#include "wenn/engine/run.hpp"
-#include "wenn/engine/run_file.hpp"
 #include "wenn/maps/map_io.hpp"
-#include "wenn/sapf/setup.hpp"
+#include "wenn/tools/simulate.hpp"
 
-#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -30,65 +26,41 @@ struct simulate_args {
   std::string max_memory;
 };
 
-// A goal or start must be a free cell of the map.
-index_t cell_of(const maps::occupancy_grid& g, const std::vector<std::int64_t>& xy,
-                const std::string& map, const char* what) {
-  const auto x = xy[0], y = xy[1];
-  if (x < 0 || y < 0 || x >= g.width || y >= g.height)
-    throw input_error(map + ": " + what + " (" + std::to_string(x) + ", " + std::to_string(y) +
-                      ") is off the map, expected 0 <= X < " + std::to_string(g.width) +
-                      " and 0 <= Y < " + std::to_string(g.height));
-  if (g.blocked(x, y))
-    throw input_error(map + ": " + what + " (" + std::to_string(x) + ", " + std::to_string(y) +
-                      ") is on an obstacle, expected a free cell");
-  return x * g.height + y;
-}
-
 int simulate(const simulate_args& a, const std::string& command_line) {
   const maps::occupancy_grid grid = maps::read_map(a.map);
-  const index_t goal = cell_of(grid, a.goal, a.map, "goal");
-  std::optional<index_t> start;
-  if (!a.start.empty()) start = cell_of(grid, a.start, a.map, "start");
-
-  check_memory(a.map, static_cast<double>(grid.cells.size()),
-               field_bytes_per_cell(neighbourhood_slots(2, a.neighbourhood)), a.max_memory);
-  sapf::sapf_field f(shape({grid.width, grid.height}), a.neighbourhood);
-  sapf::map_cspace(f, grid.cells, goal);
-  const execution_context ctx(a.threads);
-  const stepper_mode mode = parse_stepper_mode(a.mode).value(); // CLI11 checked it
-
-  // World units are pixels, pixel (x, y) covering [x, x+1) x [y, y+1): the unit cells
-  // make_field_meta gives.
-  field_meta meta = make_field_meta(f.grid_shape(), a.neighbourhood, std::string(to_string(mode)),
-                                    ctx.threads(), goal, "x,y");
-  if (start) meta.start = a.start;
-
-  const index_t free_neurons = free_cells(grid.cells);
-
-  run_file_writer writer(a.out, command_line);
-  auto& fw = writer.begin_field("map", meta, grid.cells);
-  run_options opt;
-  opt.mode = mode;
-  opt.sink = &fw;
-
-  const auto t0 = std::chrono::steady_clock::now();
-  const run_result r = run_with_progress(f, ctx, opt, free_neurons);
-  const auto t1 = std::chrono::steady_clock::now();
+  tools::simulation_request rq;
+  // Pixel (x, y) is neuron x * height + y: the map's columns are the first axis.
+  rq.grid = shape({grid.width, grid.height});
+  rq.occupancy = grid.cells;
+  rq.goal = a.goal;
+  if (!a.start.empty()) rq.start = a.start;
+  rq.neighbourhood = a.neighbourhood;
+  rq.mode = parse_stepper_mode(a.mode).value(); // CLI11 checked it
+  rq.threads = a.threads;
+  rq.out = a.out;
+  rq.command_line = command_line;
+  rq.source = a.map;
+  rq.max_memory = a.max_memory;
+  rq.runner = run_with_progress;
+  const auto sim = tools::simulate(rq);
+  const run_result& r = sim->result;
+  const auto& f = sim->field;
+  const field_meta& meta = sim->meta;
   if (r.status == run_status::cancelled) {
     std::fprintf(stderr, "\nwenn: interrupted after %lld wavefronts; no run file written\n",
                  static_cast<long long>(r.wavefronts));
     return exit_interrupted;
   }
-  finish_field(fw, f);
-  writer.commit();
-  const auto t2 = std::chrono::steady_clock::now();
+  const index_t free_neurons = sim->free_neurons;
+  const int threads = sim->threads;
+  const auto start = sim->start;
 
-  const double field_s = std::chrono::duration<double>(t1 - t0).count();
-  const double total_s = std::chrono::duration<double>(t2 - t0).count();
+  const double field_s = sim->field_seconds;
+  const double total_s = sim->total_seconds;
   std::printf("wenn simulate: %s, %lld x %lld, neighbourhood %s, %s stepper, %d thread%s\n",
               a.map.c_str(), static_cast<long long>(grid.width),
               static_cast<long long>(grid.height), meta.neighbourhood.c_str(), meta.mode.c_str(),
-              ctx.threads(), ctx.threads() == 1 ? "" : "s");
+              threads, threads == 1 ? "" : "s");
   std::printf("  neurons      %lld (%lld free)\n", static_cast<long long>(f.size()),
               static_cast<long long>(free_neurons));
   std::printf("  cycles       %lld wavefronts; equilibrium in cycle %lld; %lld neurons active\n",

@@ -1,10 +1,9 @@
 #pragma once
-// The memory guard of `wenn simulate` and `wenn plan`: before a field or a C-space is
-// allocated, its size is estimated and a run that would not fit in the machine's
-// available memory, or under --max-memory, is refused with both figures (exit 2).
+// The memory guard of `wenn simulate`, `wenn plan` and the Python module: before a
+// field or a C-space is allocated, its size is estimated and a run that would not fit
+// in the machine's available memory, or under --max-memory, is refused with both
+// figures (input_error: exit 2, ValueError).
 #include "wenn/engine/errors.hpp"
-
-#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdint>
@@ -13,14 +12,7 @@
 #include <optional>
 #include <string>
 
-namespace wenn::cli {
-
-/// "--max-memory SIZE": bytes, or a number with K, M, G or T (powers of 1024).
-inline void add_memory_option(CLI::App* sub, std::string& max_memory) {
-  sub->add_option("--max-memory", max_memory,
-                  "refuse a run whose field would need more memory (e.g. 8G, 512M; default: "
-                  "the available memory)");
-}
+namespace wenn::tools {
 
 /// Bytes of SIZE as the option takes it; input_error when it is not one.
 inline double parse_size(const std::string& text) {
@@ -74,7 +66,7 @@ inline std::optional<double> available_memory() {
 }
 
 /// Throws input_error naming `what` (file or map) when `cells` at `bytes_per_cell` would
-/// not fit under --max-memory (when given) or the available memory.
+/// not fit under --max-memory (when given: its text) or the available memory.
 inline void check_memory(const std::string& what, double cells, double bytes_per_cell,
                          const std::string& max_memory) {
   const double need = cells * bytes_per_cell;
@@ -121,4 +113,4 @@ inline int neighbourhood_slots(int rank, int order) {
   return total;
 }
 
-} // namespace wenn::cli
+} // namespace wenn::tools

@@ -1,0 +1,7 @@
+# What the command line and the Python module both do: simulate a field over an
+# occupancy grid, verify a run file, pick a field and cycle to replay, plan a robot.
+# Each caller only parses its arguments and prints or returns the result.
+add_library(wenn_tools src/simulate.cpp src/verify.cpp src/replay.cpp src/plan.cpp)
+target_include_directories(wenn_tools PUBLIC include)
+target_link_libraries(wenn_tools PUBLIC wenn_engine wenn_sapf wenn_planning wenn_warnings
+  PRIVATE spdlog::spdlog)

@@ -1,0 +1,52 @@
+#pragma once
+// Planning one robot of a scenario, as `wenn plan` and Python's `wenn.plan` do: its
+// C-space, the SAPF field over it, steepest descent to a holonomic path (section
+// 4.6.1) and, for a car-like robot, the Reeds-Shepp path (section 4.6.2); the field and
+// the paths go to the run file when there is one. The callers print or return it.
+#include "wenn/planning/carlike.hpp"
+#include "wenn/planning/holonomic.hpp"
+#include "wenn/tools/simulate.hpp"
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace wenn::tools {
+
+/// The memory guard of planning: the largest C-space of the scenario's settings, before
+/// anything is built. input_error naming `what` (the scenario) when it does not fit.
+void check_plan_memory(const scenario::scenario& sc, const std::string& what,
+                       const std::string& max_memory);
+
+struct carlike_result {
+  planning::carlike_options options;
+  planning::carlike_path path;
+  std::vector<double> samples; ///< K x 4 (sample_rows), when found
+  double seconds = 0;
+};
+
+struct robot_plan {
+  std::string name; ///< "robot_1", ...: the run file's field and path group
+  planning::cspace cs;
+  std::unique_ptr<sapf::sapf_field> field;
+  field_meta meta; ///< as written to the run file
+  run_result result;
+  index_t free_neurons = 0;
+  double cspace_seconds = 0, field_seconds = 0;
+  /// Why there is no holonomic path; empty when there is one.
+  std::string why;
+  std::vector<index_t> cells;        ///< the path's cells
+  std::vector<double> rows;          ///< K x 3, world units and radians
+  std::optional<carlike_result> car; ///< for `kinematics carlike` with a holonomic path
+};
+
+/// Plans robot r of sc on `ctx` with stepper `mode`. With `writer`, its field (and the
+/// paths found) are written to it; `log` (if set) also receives every wavefront. When
+/// the runner's run is cancelled, result.status says so and nothing after the field
+/// was done (the field's entry in the writer stays unfinished: do not commit).
+robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const execution_context& ctx,
+                      stepper_mode mode, run_file_writer* writer, const field_runner& runner,
+                      wavefront_sink* log = nullptr);
+
+} // namespace wenn::tools

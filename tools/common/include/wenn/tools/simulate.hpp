@@ -1,0 +1,95 @@
+#pragma once
+// One SAPF field over an occupancy grid, as `wenn simulate` and Python's
+// `wenn.simulate` both run it: goal (and start) checked, memory guarded, the field
+// mapped and run, and the run file written when asked, committed only when the run was
+// not cancelled, so an interrupted run leaves no file.
+#include "wenn/engine/run.hpp"
+#include "wenn/engine/run_file.hpp"
+#include "wenn/sapf/setup.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace wenn::tools {
+
+/// How a field is run: run() with a progress line at the command line, or with Ctrl-C
+/// checks and callbacks into Python. `free_neurons` is what a progress line counts
+/// against. Every tool that runs a field takes one of these.
+using field_runner = std::function<run_result(sapf::sapf_field&, const execution_context&,
+                                              run_options, index_t free_neurons)>;
+
+/// run() as it is, for callers that need nothing around it.
+run_result plain_run(sapf::sapf_field& f, const execution_context& ctx, run_options opt,
+                     index_t free_neurons);
+
+/// Hands every wavefront to two sinks, each of which may be null: a run file's writer
+/// and a caller's log.
+class tee_sink : public wavefront_sink {
+public:
+  tee_sink(wavefront_sink* a, wavefront_sink* b) : a_(a), b_(b) {}
+  void on_wavefront(std::span<const index_t> neurons) override {
+    if (a_) a_->on_wavefront(neurons);
+    if (b_) b_->on_wavefront(neurons);
+  }
+
+private:
+  wavefront_sink* a_;
+  wavefront_sink* b_;
+};
+
+/// Free cells of an occupancy grid (non-zero = obstacle): what progress lines and
+/// summaries count against.
+index_t free_cells(std::span<const std::uint8_t> occupancy);
+
+/// The linear index of `coords` on `grid`: input_error naming `source` when it has the
+/// wrong number of coordinates, is off the grid or on an obstacle. `what` is "goal" or
+/// "start". A 2-D grid speaks of X and Y, the column and row of a map.
+index_t free_cell(const shape& grid, std::span<const std::uint8_t> occupancy,
+                  std::span<const std::int64_t> coords, const std::string& source,
+                  const char* what);
+
+/// The axes attribute of a simulated field: "x,y" in 2-D (a map's columns and rows),
+/// "a0,a1,..." otherwise.
+std::string simulated_axes(int rank);
+
+struct simulation_request {
+  shape grid = shape({1});
+  std::span<const std::uint8_t> occupancy; ///< C-order over grid, non-zero = blocked
+  std::vector<std::int64_t> goal;          ///< coordinates
+  std::optional<std::vector<std::int64_t>> start;
+  int neighbourhood = 1;
+  stepper_mode mode = stepper_mode::sweep;
+  int threads = 0;               ///< <= 0: all cores
+  index_t max_cycles = -1;       ///< < 0: until equilibrium
+  std::filesystem::path out;     ///< the run file; empty for none
+  std::string command_line;      ///< the run file's command_line attribute
+  std::string source;            ///< names the input in messages: the map file, "occupancy"
+  std::string max_memory;        ///< --max-memory text; empty: the available memory
+  wavefront_sink* log = nullptr; ///< also receives every wavefront; may be null
+  field_runner runner = plain_run;
+};
+
+struct simulation {
+  explicit simulation(sapf::sapf_field f) : field(std::move(f)) {}
+  sapf::sapf_field field;
+  field_meta meta; ///< as written to the run file, cycles = the wavefronts
+  run_result result;
+  index_t goal = 0;
+  std::optional<index_t> start;
+  index_t free_neurons = 0;
+  int threads = 1;
+  double field_seconds = 0; ///< the run alone
+  double total_seconds = 0; ///< with the run file finished and committed
+};
+
+/// Runs the request; see the file comment. When result.status is cancelled, no run file
+/// was written.
+std::unique_ptr<simulation> simulate(const simulation_request& rq);
+
+} // namespace wenn::tools

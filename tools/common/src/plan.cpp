@@ -1,0 +1,139 @@
+#include "wenn/tools/plan.hpp"
+
+#include "wenn/tools/memory.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+namespace wenn::tools {
+namespace {
+
+field_meta meta_of(const planning::cspace& cs, const sapf::sapf_field& f, stepper_mode mode,
+                   int threads) {
+  field_meta m;
+  m.dims = cs.field_shape.dims();
+  for (int a = 0; a < cs.field_shape.rank(); ++a)
+    m.periodic.push_back(cs.field_shape.periodic(a) ? 1 : 0);
+  m.neighbourhood = f.hood().describe();
+  m.neighbourhood_order = f.hood().order();
+  m.mode = std::string(to_string(mode));
+  m.threads = threads;
+  m.goal = cs.goal.coords;
+  m.start = cs.start.coords;
+  const auto& g = cs.grid;
+  if (cs.three_d()) {
+    m.axes = "x,y,theta";
+    m.cell_size = {g.cell, g.cell, g.dtheta};
+    m.first_centre = {g.x0, g.y0, g.theta0};
+  } else {
+    m.axes = "x,y";
+    m.cell_size = {g.cell, g.cell};
+    m.first_centre = {g.x0, g.y0};
+    m.fixed_theta = g.theta0;
+  }
+  return m;
+}
+
+kinematics::pose pose_of(const scenario::pose& p) {
+  return {Eigen::Vector2d(p.x, p.y), p.theta_degrees * std::numbers::pi / 180.0};
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// Section 4.6.2: the holonomic path made drivable by Reeds-Shepp curves, then shortened.
+carlike_result plan_carlike(run_file_writer* writer, const scenario::scenario& sc,
+                            const robot_plan& p, std::size_t r) {
+  carlike_result out;
+  planning::carlike_options& opt = out.options;
+  opt.radius = sc.settings.turning_radius;
+  opt.step = planning::default_step(p.cs, opt.radius);
+  opt.shortcut_iterations = sc.settings.shortcut_iterations;
+  opt.seed = static_cast<std::uint64_t>(sc.settings.seed);
+  const auto t0 = std::chrono::steady_clock::now();
+  out.path = planning::to_carlike(p.cs, p.rows, pose_of(sc.starts[r]), pose_of(sc.goals[r]), opt);
+  out.seconds = seconds_since(t0);
+  if (!out.path.found) return out;
+  out.samples = planning::sample_rows(out.path, opt.step);
+  if (writer)
+    writer->write_path(p.name, "carlike", out.samples,
+                       {{"motion", std::string(planning::carlike_motion)},
+                        {"words", out.path.words()},
+                        {"pieces", std::to_string(out.path.pieces.size())},
+                        {"turning_radius", std::to_string(opt.radius)},
+                        {"step", std::to_string(opt.step)}},
+                       4);
+  return out;
+}
+
+} // namespace
+
+void check_plan_memory(const scenario::scenario& sc, const std::string& what,
+                       const std::string& max_memory) {
+  // The C-space's cells, the field over them, and the rasteriser's two layers of
+  // scratch (the centre test's, the protective layer's shifted copies).
+  const auto& st = sc.settings;
+  const double cells = std::round((sc.xmax - sc.xmin) / st.resolution) *
+                       std::round((sc.ymax - sc.ymin) / st.resolution) * st.orientations;
+  const int rank = st.orientations > 1 ? 3 : 2;
+  check_memory(what, cells, field_bytes_per_cell(neighbourhood_slots(rank, st.neighbourhood)) + 4,
+               max_memory);
+}
+
+robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const execution_context& ctx,
+                      stepper_mode mode, run_file_writer* writer, const field_runner& runner,
+                      wavefront_sink* log) {
+  robot_plan p;
+  p.name = "robot_" + std::to_string(r + 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  spdlog::info("plan: {}: building the C-space", p.name);
+  p.cs = planning::build_cspace(sc, r);
+  p.cspace_seconds = seconds_since(t0);
+  spdlog::info("plan: {}: C-space {} cells in {:.3f} s; simulating the field", p.name,
+               p.cs.occupancy.size(), p.cspace_seconds);
+
+  const auto t1 = std::chrono::steady_clock::now();
+  p.field = std::make_unique<sapf::sapf_field>(p.cs.field_shape, p.cs.neighbourhood);
+  sapf::sapf_field& f = *p.field;
+  sapf::map_cspace(f, p.cs.occupancy, p.cs.goal.cell);
+  p.meta = meta_of(p.cs, f, mode, ctx.threads());
+  run_file_writer::field_writer* fw =
+      writer ? &writer->begin_field(p.name, p.meta, p.cs.occupancy) : nullptr;
+  p.free_neurons = free_cells(p.cs.occupancy);
+  tee_sink sink(fw, log);
+  run_options opt;
+  opt.mode = mode;
+  opt.sink = &sink;
+  p.result = runner(f, ctx, opt, p.free_neurons);
+  p.meta.cycles = p.result.wavefronts;
+  if (p.result.status == run_status::cancelled) return p;
+  if (fw) finish_field(*fw, f);
+  p.field_seconds = seconds_since(t1);
+
+  if (!p.cs.start_free)
+    p.why = "the start is in collision (inside a C-obstacle or its protective layer)";
+  else if (!p.cs.goal_free)
+    p.why = "the goal is in collision (inside a C-obstacle or its protective layer)";
+  else if (f.activation()[static_cast<std::size_t>(p.cs.start.cell)] <= 0)
+    p.why = "the wave from the goal never reached the start: they are not connected in the free "
+            "C-space";
+  if (!p.why.empty()) return p;
+  spdlog::info("plan: {}: field done, {} wavefronts; descending", p.name, p.result.wavefronts);
+  p.cells =
+      planning::descend(p.cs.field_shape, f.activation(), p.cs.start.cell, p.cs.neighbourhood);
+  p.rows = planning::to_world(p.cs, p.cells);
+  if (writer)
+    writer->write_path(p.name, "holonomic", p.rows,
+                       {{"motion", std::string(planning::holonomic_motion)}});
+  if (sc.settings.kinematics == "carlike") {
+    spdlog::info("plan: {}: converting to a car-like path", p.name);
+    p.car = plan_carlike(writer, sc, p, r);
+  }
+  return p;
+}
+
+} // namespace wenn::tools

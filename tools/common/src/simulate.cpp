@@ -1,0 +1,129 @@
+#include "wenn/tools/simulate.hpp"
+
+#include "wenn/tools/memory.hpp"
+
+#include <chrono>
+
+namespace wenn::tools {
+namespace {
+
+std::string coords_text(std::span<const std::int64_t> c) {
+  std::string s = "(";
+  for (std::size_t a = 0; a < c.size(); ++a) {
+    if (a) s += ", ";
+    s += std::to_string(c[a]);
+  }
+  s += ')';
+  return s;
+}
+
+} // namespace
+
+run_result plain_run(sapf::sapf_field& f, const execution_context& ctx, run_options opt, index_t) {
+  return run(f, ctx, opt);
+}
+
+index_t free_cells(std::span<const std::uint8_t> occupancy) {
+  index_t n = 0;
+  for (const auto o : occupancy) n += o ? 0 : 1;
+  return n;
+}
+
+index_t free_cell(const shape& grid, std::span<const std::uint8_t> occupancy,
+                  std::span<const std::int64_t> coords, const std::string& source,
+                  const char* what) {
+  const int rank = grid.rank();
+  std::string msg = source;
+  msg += ": ";
+  msg += what;
+  msg += ' ';
+  msg += coords_text(coords);
+  if (static_cast<int>(coords.size()) != rank) {
+    msg += " has " + std::to_string(coords.size()) + " coordinates, expected " +
+           std::to_string(rank) + ", one per axis";
+    throw input_error(msg);
+  }
+  if (!grid.contains(coords)) {
+    // 2-D: the words `wenn simulate` has always used for a map's column X and row Y.
+    if (rank == 2) {
+      msg += " is off the map, expected 0 <= X < " + std::to_string(grid.dim(0)) +
+             " and 0 <= Y < " + std::to_string(grid.dim(1));
+    } else {
+      msg += " is off the grid, expected";
+      for (int a = 0; a < rank; ++a) {
+        msg += a == 0 ? " " : (a + 1 == rank ? " and " : ", ");
+        msg += "0 <= i" + std::to_string(a) + " < " + std::to_string(grid.dim(a));
+      }
+    }
+    throw input_error(msg);
+  }
+  const index_t i = grid.linear(coords);
+  if (occupancy[static_cast<std::size_t>(i)]) {
+    msg += " is on an obstacle, expected a free cell";
+    throw input_error(msg);
+  }
+  return i;
+}
+
+std::string simulated_axes(int rank) {
+  if (rank == 2) return "x,y";
+  std::string s;
+  for (int a = 0; a < rank; ++a) {
+    if (a) s += ',';
+    s += 'a';
+    s += std::to_string(a);
+  }
+  return s;
+}
+
+std::unique_ptr<simulation> simulate(const simulation_request& rq) {
+  if (static_cast<index_t>(rq.occupancy.size()) != rq.grid.size())
+    throw logic_error("simulate: occupancy does not fit the grid");
+  const index_t goal = free_cell(rq.grid, rq.occupancy, rq.goal, rq.source, "goal");
+  std::optional<index_t> start;
+  if (rq.start) start = free_cell(rq.grid, rq.occupancy, *rq.start, rq.source, "start");
+  check_memory(rq.source, static_cast<double>(rq.grid.size()),
+               field_bytes_per_cell(neighbourhood_slots(rq.grid.rank(), rq.neighbourhood)),
+               rq.max_memory);
+
+  auto sim = std::make_unique<simulation>(sapf::sapf_field(rq.grid, rq.neighbourhood));
+  sapf::sapf_field& f = sim->field;
+  sapf::map_cspace(f, rq.occupancy, goal);
+  const execution_context ctx(rq.threads);
+  sim->goal = goal;
+  sim->start = start;
+  sim->threads = ctx.threads();
+  sim->free_neurons = free_cells(rq.occupancy);
+  // World units are cells, cell c covering [c, c+1) on every axis: the unit cells
+  // make_field_meta gives.
+  sim->meta = make_field_meta(f.grid_shape(), rq.neighbourhood, std::string(to_string(rq.mode)),
+                              ctx.threads(), goal, simulated_axes(rq.grid.rank()));
+  if (rq.start) sim->meta.start = *rq.start;
+
+  std::optional<run_file_writer> writer;
+  run_file_writer::field_writer* fw = nullptr;
+  if (!rq.out.empty()) {
+    writer.emplace(rq.out, rq.command_line);
+    fw = &writer->begin_field("map", sim->meta, rq.occupancy);
+  }
+  tee_sink sink(fw, rq.log);
+  run_options opt;
+  opt.mode = rq.mode;
+  opt.max_cycles = rq.max_cycles;
+  opt.sink = &sink;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  sim->result = rq.runner(f, ctx, opt, sim->free_neurons);
+  const auto t1 = std::chrono::steady_clock::now();
+  sim->meta.cycles = sim->result.wavefronts;
+  sim->field_seconds = std::chrono::duration<double>(t1 - t0).count();
+  if (sim->result.status == run_status::cancelled) return sim; // the writer deletes its file
+  if (writer) {
+    finish_field(*fw, f);
+    writer->commit();
+  }
+  sim->total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sim;
+}
+
+} // namespace wenn::tools
