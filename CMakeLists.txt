@@ -33,7 +33,11 @@ find_package(TBB REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# Debian's Python (with numpy, h5py, matplotlib), not the first python3 on PATH.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 # OMPL is an independent reference for the Reeds-Shepp curves: only test_reeds_shepp
 # and bench_reeds_shepp link it, never a library. libompl.so alone: Debian's
 # omplConfig.cmake also names the unversioned Boost libraries, whose -dev packages
@@ -48,9 +52,14 @@ endif()
 add_library(wenn_warnings INTERFACE)
 target_compile_options(wenn_warnings INTERFACE -Wall -Wextra)
 
+# The Python module is a shared object that links the static libraries: they are
+# position independent; the tests and benchmarks need not be.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_subdirectory(engine)
 add_subdirectory(models)
 add_subdirectory(tools)
+add_subdirectory(python)
+set(CMAKE_POSITION_INDEPENDENT_CODE OFF)
 
 if(WENN_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,728 @@
+// The Python module `wenn` (docs/PYTHON.md): the simulator, the run file and the
+// planner from Python and numpy. What it shares with the command line lives in
+// tools/common (wenn_tools); this file converts arguments, releases the GIL around the
+// engine, hands Ctrl-C and on_cycle through between cycles, and shows the engine's
+// arrays to numpy without copying them.
+#include "wenn/engine/errors.hpp"
+#include "wenn/engine/replay.hpp"
+#include "wenn/engine/run_file.hpp"
+#include "wenn/scenario/scenario.hpp"
+#include "wenn/tools/plan.hpp"
+#include "wenn/tools/replay.hpp"
+#include "wenn/tools/simulate.hpp"
+#include "wenn/tools/verify.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+using wenn::index_t;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------
+// Arguments
+
+[[noreturn]] void bad(const std::string& msg) {
+  throw wenn::input_error(msg);
+}
+
+// A tuple of integers (Python ints or numpy integers, not floats), named `what` in errors.
+std::vector<std::int64_t> index_tuple(py::handle obj, const char* what) {
+  std::vector<std::int64_t> out;
+  if (!py::isinstance<py::sequence>(obj) || py::isinstance<py::str>(obj))
+    bad(std::string(what) + ": expected a tuple of integers, got " +
+        std::string(py::str(py::type::of(obj).attr("__name__"))));
+  for (const py::handle item : py::reinterpret_borrow<py::sequence>(obj)) {
+    PyObject* index = PyNumber_Index(item.ptr());
+    if (!index) {
+      PyErr_Clear();
+      bad(std::string(what) + ": expected a tuple of integers, got " + std::string(py::repr(obj)));
+    }
+    out.push_back(py::reinterpret_steal<py::int_>(index).cast<std::int64_t>());
+  }
+  return out;
+}
+
+wenn::stepper_mode mode_of(const std::string& mode) {
+  const auto m = wenn::parse_stepper_mode(mode);
+  if (!m) bad("mode: expected sweep or event, got '" + mode + "'");
+  return *m;
+}
+
+int threads_of(const std::optional<int>& threads) {
+  if (threads && *threads < 1)
+    bad("threads: expected a positive number, got " + std::to_string(*threads));
+  return threads.value_or(0);
+}
+
+// The run file's command_line attribute for a file written from Python.
+std::string python_command_line(const char* function) {
+  std::string s = "wenn.";
+  s += function;
+  s += " from Python:";
+  for (const auto& a : py::module_::import("sys").attr("argv"))
+    s += " " + py::str(a).cast<std::string>();
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------
+// Ctrl-C and on_cycle between cycles
+
+// The field runner the module gives the shared code: it runs with the GIL released and
+// takes it back only between cycles: every cycle when there is a callback, otherwise
+// at most every 20 ms, to see whether Ctrl-C was pressed (PyErr_CheckSignals). A
+// Python exception stops the run (cancelled) and is raised again by rethrow().
+class python_runner {
+public:
+  explicit python_runner(py::object on_cycle)
+      : callback_(std::move(on_cycle)), has_callback_(!callback_.is_none()) {}
+
+  /// `before(free_neurons)` runs first: the module reserves its wavefront log there.
+  wenn::tools::field_runner runner(std::function<void(index_t)> before = {}) {
+    return [this, before](wenn::sapf::sapf_field& f, const wenn::execution_context& ctx,
+                          wenn::run_options opt, index_t free_neurons) {
+      if (before) before(free_neurons);
+      opt.on_cycle = [this](const wenn::cycle_report& r) { return between_cycles(r); };
+      return wenn::run(f, ctx, opt);
+    };
+  }
+
+  /// With the GIL: raises the exception that stopped the run, if one did.
+  void rethrow() {
+    if (error_) {
+      py::error_already_set e = std::move(*error_);
+      error_.reset();
+      throw e;
+    }
+  }
+
+private:
+  bool between_cycles(const wenn::cycle_report& r) {
+    if (!has_callback_) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_check_ < std::chrono::milliseconds(20)) return true;
+      last_check_ = now;
+    }
+    py::gil_scoped_acquire gil;
+    try {
+      bool go_on = true;
+      if (has_callback_) {
+        // Cycle K has just produced wavefront K - 1.
+        const py::object ret = callback_(r.wavefronts, r.wavefront_size);
+        go_on = ret.is_none() || ret.cast<bool>();
+      }
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      return go_on;
+    } catch (py::error_already_set& e) {
+      error_.emplace(std::move(e));
+      return false;
+    }
+  }
+
+  py::object callback_;
+  bool has_callback_;
+  std::chrono::steady_clock::time_point last_check_ = std::chrono::steady_clock::now();
+  std::optional<py::error_already_set> error_;
+};
+
+// ---------------------------------------------------------------------------------------
+// States: a field's arrays, shown to numpy as views
+
+// The in-memory wavefront log of a run, reserved for every free neuron once (each turns
+// active at most once), so it never reallocates during the run.
+class reserved_log : public wenn::wavefront_sink {
+public:
+  void reserve(index_t n) { neurons.reserve(static_cast<std::size_t>(n)); }
+  void on_wavefront(std::span<const index_t> wave) override {
+    neurons.insert(neurons.end(), wave.begin(), wave.end());
+    offsets.push_back(static_cast<index_t>(neurons.size()));
+  }
+  wenn::field_array<index_t> neurons;
+  std::vector<index_t> offsets{0};
+};
+
+// A field at some cycle: what State (replay) and Run (simulate, plan) show. The arrays
+// point into memory owned by `owner`; numpy arrays keep the State's Python object, and
+// so the owner, alive.
+struct state {
+  virtual ~state() = default;
+  std::shared_ptr<void> owner;
+  std::string field;
+  wenn::field_meta meta; // cycles = the wavefronts here
+  std::vector<py::ssize_t> dims;
+  int connectivity = 0;
+  const std::int32_t* activation = nullptr;
+  const std::uint8_t* weights = nullptr; // neuron-major, connectivity per neuron
+  const std::uint8_t* occupancy = nullptr;
+  const index_t* neurons = nullptr;
+  const index_t* offsets = nullptr; // cycles + 1 values
+  // The adapted slots (the run file's "weights"): given, or made on first use.
+  std::vector<std::int8_t> slots;
+  std::function<std::vector<std::int8_t>()> make_slots;
+
+  index_t cycles() const { return meta.cycles; }
+  index_t size() const {
+    index_t n = 1;
+    for (const auto d : dims) n *= d;
+    return n;
+  }
+};
+
+struct run_state : state {
+  wenn::run_result result;
+  double field_seconds = 0;
+};
+
+template <class T>
+py::array view(py::handle owner, const T* data, std::vector<py::ssize_t> shape) {
+  py::array_t<T> a(std::move(shape), data, owner);
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+template <class T>
+py::array view(py::handle owner, const T* data, py::ssize_t n) {
+  return view(owner, data, std::vector<py::ssize_t>{n});
+}
+
+py::dict attributes_of(const wenn::field_meta& m) {
+  py::dict d;
+  d["dims"] = py::tuple(py::cast(m.dims));
+  std::vector<bool> periodic;
+  for (const auto p : m.periodic) periodic.push_back(p != 0);
+  d["periodic"] = py::tuple(py::cast(periodic));
+  d["neighbourhood"] = m.neighbourhood;
+  d["neighbourhood_order"] = m.neighbourhood_order;
+  d["mode"] = m.mode;
+  d["threads"] = m.threads;
+  d["goal"] = py::tuple(py::cast(m.goal));
+  if (m.start) d["start"] = py::tuple(py::cast(*m.start));
+  d["cycles"] = m.cycles;
+  d["axes"] = m.axes;
+  d["cell_size"] = py::tuple(py::cast(m.cell_size));
+  d["first_centre"] = py::tuple(py::cast(m.first_centre));
+  if (m.fixed_theta) d["fixed_theta"] = *m.fixed_theta;
+  return d;
+}
+
+const char* status_text(wenn::run_status s) {
+  switch (s) {
+  case wenn::run_status::equilibrium:
+    return "equilibrium";
+  case wenn::run_status::cycle_budget:
+    return "cycle_budget";
+  case wenn::run_status::cancelled:
+    return "cancelled";
+  }
+  return "?";
+}
+
+// Everything a run leaves (the field, its log) owned by one object.
+template <class Owner>
+std::shared_ptr<run_state> run_state_of(std::shared_ptr<Owner> owner, wenn::sapf::sapf_field& f,
+                                        const reserved_log& log, wenn::field_meta meta,
+                                        const wenn::run_result& result, std::string name) {
+  auto s = std::make_shared<run_state>();
+  s->field = std::move(name);
+  s->meta = std::move(meta);
+  s->meta.cycles = result.wavefronts;
+  for (const auto d : f.grid_shape().dims()) s->dims.push_back(static_cast<py::ssize_t>(d));
+  s->connectivity = f.connectivity();
+  s->activation = f.activation().data();
+  s->weights = f.weights().data();
+  s->occupancy = f.inhibitory().data(); // map_cspace: unit inhibition exactly on obstacles
+  s->neurons = log.neurons.data();
+  s->offsets = log.offsets.data();
+  const wenn::sapf::sapf_field* fp = &f;
+  s->make_slots = [fp] { return wenn::adapted_slots(*fp); };
+  s->result = result;
+  s->owner = std::move(owner);
+  return s;
+}
+
+state& self_state(py::handle self) {
+  return self.cast<state&>();
+}
+
+std::vector<py::ssize_t> dims_plus(const state& s, py::ssize_t last) {
+  auto d = s.dims;
+  d.push_back(last);
+  return d;
+}
+
+// ---------------------------------------------------------------------------------------
+// wenn.simulate
+
+std::shared_ptr<run_state> simulate(py::array occupancy, py::handle goal, const std::string& mode,
+                                    std::optional<int> threads, int neighbourhood,
+                                    py::object periodic, std::optional<index_t> max_cycles,
+                                    std::optional<std::filesystem::path> out, py::object on_cycle) {
+  const py::dtype dt = occupancy.dtype();
+  if (!(dt.kind() == 'b' || (dt.kind() == 'u' && dt.itemsize() == 1)))
+    bad("occupancy: expected a numpy array of bool or uint8, got dtype " +
+        dt.attr("name").cast<std::string>());
+  // Both dtypes are one byte a cell, non-zero where blocked: read in place when the
+  // array is C-contiguous.
+  py::array occ = py::module_::import("numpy").attr("ascontiguousarray")(occupancy);
+  std::vector<index_t> dims;
+  for (py::ssize_t a = 0; a < occ.ndim(); ++a) dims.push_back(occ.shape(a));
+  std::vector<bool> wrap;
+  if (!periodic.is_none())
+    for (const py::handle p : py::reinterpret_borrow<py::iterable>(periodic))
+      wrap.push_back(py::cast<bool>(p));
+
+  struct owner_t {
+    std::unique_ptr<wenn::tools::simulation> sim;
+    reserved_log log;
+  };
+  auto owner = std::make_shared<owner_t>();
+  wenn::tools::simulation_request rq;
+  rq.grid = wenn::shape(dims, wrap);
+  rq.occupancy = {static_cast<const std::uint8_t*>(occ.data()),
+                  static_cast<std::size_t>(occ.size())};
+  rq.goal = index_tuple(goal, "goal");
+  rq.neighbourhood = neighbourhood;
+  rq.mode = mode_of(mode);
+  rq.threads = threads_of(threads);
+  if (max_cycles && *max_cycles < 0)
+    bad("max_cycles: expected a number >= 0, got " + std::to_string(*max_cycles));
+  rq.max_cycles = max_cycles.value_or(-1);
+  if (out) {
+    rq.out = *out;
+    rq.command_line = python_command_line("simulate");
+  }
+  rq.source = "occupancy";
+  rq.log = &owner->log;
+  python_runner pr(std::move(on_cycle));
+  rq.runner = pr.runner([&owner](index_t free) { owner->log.reserve(free); });
+  {
+    py::gil_scoped_release nogil;
+    owner->sim = wenn::tools::simulate(rq);
+  }
+  pr.rethrow();
+  auto& sim = *owner->sim;
+  auto s = run_state_of(owner, sim.field, owner->log, sim.meta, sim.result, "map");
+  s->field_seconds = sim.field_seconds;
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------
+// wenn.open
+
+struct run_file {
+  std::string path;
+};
+
+run_file open_run_file(const std::filesystem::path& path) {
+  (void)wenn::run_file_reader(path); // the same checks as every command's
+  return {path.string()};
+}
+
+std::string field_name(const run_file& rf, const std::optional<std::string>& field) {
+  return wenn::tools::choose_field(rf.path, field.value_or(""), "field=");
+}
+
+std::shared_ptr<state> replay_state(const run_file& rf, std::optional<index_t> cycle,
+                                    const std::optional<std::string>& field) {
+  const std::string name = field_name(rf, field);
+  struct owner_t {
+    std::vector<std::int32_t> activation;
+    std::vector<std::uint8_t> weights, occupancy;
+    wenn::replayed_state replayed;
+  };
+  auto owner = std::make_shared<owner_t>();
+  auto s = std::make_shared<state>();
+  {
+    py::gil_scoped_release nogil;
+    const wenn::field_log_reader log(rf.path, name);
+    const index_t C = log.cycles();
+    if (cycle) wenn::tools::check_cycle(rf.path, name, C, *cycle, "cycle");
+    owner->replayed = wenn::replay(log, cycle.value_or(C));
+    owner->activation = wenn::replayed_activation(log, owner->replayed);
+    s->slots = wenn::replayed_weights(log, owner->replayed);
+    owner->occupancy = log.read_occupancy();
+    s->meta = log.meta();
+    // The file keeps each neuron's adapted slot; SAPF's learning makes that one weight
+    // 1 and the others 0 (eq. 3.10), which gives the full weight vectors back.
+    std::vector<bool> wrap;
+    for (const auto p : s->meta.periodic) wrap.push_back(p != 0);
+    const wenn::shape grid(s->meta.dims, wrap);
+    s->connectivity =
+        wenn::neighbourhood(grid, static_cast<int>(s->meta.neighbourhood_order)).size();
+    owner->weights.assign(
+        static_cast<std::size_t>(grid.size()) * static_cast<std::size_t>(s->connectivity), 0);
+    for (std::size_t i = 0; i < s->slots.size(); ++i)
+      if (s->slots[i] >= 0)
+        owner->weights[i * static_cast<std::size_t>(s->connectivity) +
+                       static_cast<std::size_t>(s->slots[i])] = 1;
+  }
+  s->field = name;
+  s->meta.cycles = owner->replayed.cycle;
+  for (const auto d : s->meta.dims) s->dims.push_back(static_cast<py::ssize_t>(d));
+  s->activation = owner->activation.data();
+  s->weights = owner->weights.data();
+  s->occupancy = owner->occupancy.data();
+  s->neurons = owner->replayed.neurons.data();
+  s->offsets = owner->replayed.offsets.data();
+  s->owner = owner;
+  return s;
+}
+
+py::handle verify_error;
+
+py::list verify(const run_file& rf) {
+  std::vector<wenn::tools::field_verdict> verdicts;
+  python_runner pr(py::none{});
+  {
+    py::gil_scoped_release nogil;
+    verdicts = wenn::tools::verify_file(rf.path, pr.runner());
+  }
+  pr.rethrow();
+  py::list lines;
+  for (const auto& v : verdicts) {
+    if (v.difference) {
+      PyErr_SetString(verify_error.ptr(), v.difference->c_str());
+      throw py::error_already_set();
+    }
+    lines.append("verified: " + v.summary);
+  }
+  return lines;
+}
+
+// ---------------------------------------------------------------------------------------
+// wenn.plan
+
+struct robot {
+  std::string name;
+  std::shared_ptr<run_state> field;
+  py::object path = py::none();
+  py::object carlike = py::none();
+  std::optional<std::string> why, carlike_why;
+  std::vector<index_t> start, goal;
+};
+
+struct plan_result {
+  std::string scenario;
+  std::vector<robot> robots;
+};
+
+py::array rows_array(const std::vector<double>& rows, py::ssize_t columns) {
+  return py::array_t<double>(
+      std::vector<py::ssize_t>{static_cast<py::ssize_t>(rows.size()) / columns, columns},
+      rows.data());
+}
+
+plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> out,
+                 const std::string& mode, std::optional<int> threads) {
+  wenn::scenario::scenario sc;
+  std::string source;
+  // Text has lines; a path has none.
+  if (py::isinstance<py::str>(scenario_arg) &&
+      scenario_arg.cast<std::string>().find('\n') != std::string::npos) {
+    source = "scenario";
+    sc = wenn::scenario::parse(scenario_arg.cast<std::string>(), source);
+  } else {
+    const auto path = scenario_arg.cast<std::filesystem::path>();
+    source = path.string();
+    sc = wenn::scenario::read(path);
+  }
+  const wenn::stepper_mode m = mode_of(mode);
+  const int n_threads = threads_of(threads);
+  wenn::tools::check_plan_memory(sc, source, "");
+
+  struct owner_t {
+    wenn::tools::robot_plan plan;
+    reserved_log log;
+  };
+  std::vector<std::shared_ptr<owner_t>> owners;
+  python_runner pr(py::none{});
+  {
+    const std::string command_line = out ? python_command_line("plan") : "";
+    py::gil_scoped_release nogil;
+    const wenn::execution_context ctx(n_threads);
+    std::optional<wenn::run_file_writer> writer;
+    if (out) {
+      writer.emplace(*out, command_line);
+      writer->write_scenario(sc.text);
+    }
+    for (std::size_t r = 0; r < sc.robots.size(); ++r) {
+      auto o = std::make_shared<owner_t>();
+      reserved_log* log = &o->log;
+      o->plan =
+          wenn::tools::plan_robot(sc, r, ctx, m, writer ? &*writer : nullptr,
+                                  pr.runner([log](index_t free) { log->reserve(free); }), log);
+      owners.push_back(o);
+      if (o->plan.result.status == wenn::run_status::cancelled) break;
+    }
+    if (writer && !owners.empty() &&
+        owners.back()->plan.result.status != wenn::run_status::cancelled)
+      writer->commit();
+  }
+  pr.rethrow();
+
+  plan_result res;
+  res.scenario = sc.text;
+  for (const auto& o : owners) {
+    auto& p = o->plan;
+    robot rb;
+    rb.name = p.name;
+    rb.field = run_state_of(o, *p.field, o->log, p.meta, p.result, p.name);
+    rb.field->field_seconds = p.field_seconds;
+    rb.start = p.cs.start.coords;
+    rb.goal = p.cs.goal.coords;
+    if (!p.why.empty()) {
+      rb.why = p.why;
+    } else {
+      rb.path = rows_array(p.rows, 3);
+      if (p.car && p.car->path.found)
+        rb.carlike = rows_array(p.car->samples, 4);
+      else if (p.car)
+        rb.carlike_why = p.car->path.why;
+    }
+    res.robots.push_back(std::move(rb));
+  }
+  return res;
+}
+
+} // namespace
+
+PYBIND11_MODULE(wenn, m) {
+  m.doc() = R"(The Wave Expansion Neural Network (WENN) simulator and planner.
+
+simulate() runs a SAPF field over a numpy occupancy array; open() reads a run file
+(its fields, a replay at any cycle, verification); plan() plans the robots of a
+scenario. Arrays returned view the engine's memory (read-only, no copy) and keep it
+alive. Bad input raises ValueError with the command line's one-line message; a bug of
+ours raises RuntimeError. Ctrl-C stops a run between cycles (KeyboardInterrupt) and
+leaves no run file. See docs/PYTHON.md.)";
+  m.attr("__version__") = WENN_VERSION;
+
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const wenn::input_error& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const wenn::run_file_error& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const py::builtin_exception&) {
+      throw; // pybind11's own (cast errors and the like)
+    } catch (const std::bad_alloc&) {
+      throw; // MemoryError
+    } catch (const std::exception& e) {
+      PyErr_SetString(PyExc_RuntimeError, (std::string("internal error: ") + e.what()).c_str());
+    }
+  });
+  verify_error =
+      py::exception<wenn::tools::field_verdict>(m, "VerifyError", PyExc_Exception).release();
+  m.attr("VerifyError").attr("__doc__") =
+      "A run file differs from its re-simulation; the message names the first difference.";
+
+  py::class_<state, std::shared_ptr<state>>(m, "State", R"(A field at one cycle K.
+
+Arrays are read-only views, indexed like the run file's: activation and slots have the
+field's shape, weights one more axis of the neighbourhood's slots, neurons and
+wavefront(k) hold C-order linear indices (numpy.unravel_index gives coordinates).)")
+      .def_property_readonly(
+          "field", [](const state& s) { return s.field; }, "The field's name in its run file.")
+      .def_property_readonly(
+          "shape", [](const state& s) { return py::tuple(py::cast(s.dims)); },
+          "The field's extent per axis.")
+      .def_property_readonly(
+          "cycles", [](const state& s) { return s.cycles(); },
+          "K, the wavefronts so far: the state is that after wavefronts 0..K-1.")
+      .def_property_readonly(
+          "activation",
+          [](py::object self) {
+            const state& s = self_state(self);
+            return view(self, s.activation, s.dims);
+          },
+          "int32 per neuron: 0 at rest, the wavefront it turned active in plus 1 when active.")
+      .def_property_readonly(
+          "weights",
+          [](py::object self) {
+            const state& s = self_state(self);
+            return view(self, s.weights, dims_plus(s, s.connectivity));
+          },
+          "uint8 weight vector w_i per neuron (last axis: the neighbourhood's slots).")
+      .def_property_readonly(
+          "slots",
+          [](py::object self) {
+            state& s = self_state(self);
+            if (s.make_slots) {
+              s.slots = s.make_slots();
+              s.make_slots = nullptr;
+            }
+            return view(self, s.slots.data(), s.dims);
+          },
+          "int8 per neuron: the slot of its one adapted connection, -1 for none (the run "
+          "file's weights array).")
+      .def_property_readonly(
+          "occupancy",
+          [](py::object self) {
+            const state& s = self_state(self);
+            return view(self, s.occupancy, s.dims);
+          },
+          "uint8 per neuron: 1 where blocked.")
+      .def_property_readonly(
+          "offsets",
+          [](py::object self) {
+            const state& s = self_state(self);
+            return view(self, s.offsets, static_cast<py::ssize_t>(s.cycles() + 1));
+          },
+          "int64, cycles + 1 values: wavefront k is neurons[offsets[k]:offsets[k + 1]].")
+      .def_property_readonly(
+          "neurons",
+          [](py::object self) {
+            const state& s = self_state(self);
+            return view(self, s.neurons, static_cast<py::ssize_t>(s.offsets[s.cycles()]));
+          },
+          "int64: every wavefront's neurons, one after the other, each wavefront ascending.")
+      .def(
+          "wavefront",
+          [](py::object self, index_t k) {
+            const state& s = self_state(self);
+            if (k < 0 || k >= s.cycles())
+              throw py::index_error("wavefront " + std::to_string(k) + ": expected 0 <= k < " +
+                                    std::to_string(s.cycles()));
+            return view(self, s.neurons + s.offsets[k],
+                        static_cast<py::ssize_t>(s.offsets[k + 1] - s.offsets[k]));
+          },
+          py::arg("k"),
+          "The neurons (linear indices, ascending) that turned active in cycle k + 1.")
+      .def_property_readonly(
+          "attributes", [](const state& s) { return attributes_of(s.meta); },
+          "The field's attributes as the run file stores them (dims, periodic, goal, mode, ...).");
+
+  py::class_<run_state, state, std::shared_ptr<run_state>>(m, "Run",
+                                                           "A simulated field: a State with how "
+                                                           "its run ended.")
+      .def_property_readonly(
+          "status", [](const run_state& s) { return status_text(s.result.status); },
+          "'equilibrium', 'cycle_budget' (max_cycles reached) or 'cancelled' (on_cycle "
+          "returned False).")
+      .def_property_readonly(
+          "cycles_run", [](const run_state& s) { return s.result.cycles_run; },
+          "Cycles evaluated, the equilibrium cycle (which adds no wavefront) included.")
+      .def_property_readonly(
+          "active", [](const run_state& s) { return s.result.active; }, "Active neurons.")
+      .def_property_readonly(
+          "neuron_updates", [](const run_state& s) { return s.result.neuron_updates; },
+          "Neuron updates the stepper evaluated.")
+      .def_property_readonly(
+          "field_seconds", [](const run_state& s) { return s.field_seconds; },
+          "Wall time of the run alone, as `wenn simulate` reports it.");
+
+  m.def("simulate", &simulate, py::arg("occupancy"), py::arg("goal"), py::kw_only(),
+        py::arg("mode") = "event", py::arg("threads") = py::none(), py::arg("neighbourhood") = 1,
+        py::arg("periodic") = py::none(), py::arg("max_cycles") = py::none(),
+        py::arg("out") = py::none(), py::arg("on_cycle") = py::none(),
+        R"(Run a SAPF field over an occupancy array until equilibrium.
+
+occupancy: numpy bool or uint8 array of any rank (1-16), non-zero where a neuron is
+    blocked, indexed like the run file's arrays (a map's [x, y]).
+goal: index tuple of the goal neuron, a free cell.
+mode: 'event' (the neurons next to the wave) or 'sweep' (every neuron every cycle);
+    both give the same field.
+threads: worker threads; None for all cores.
+neighbourhood: K, every k-neighbour with k <= K (1: 2 x rank neighbours).
+periodic: one bool per axis (a wrapping axis needs at least 3 cells); None for none.
+max_cycles: stop after this many cycles (status 'cycle_budget'); None: equilibrium.
+out: also write the run file, exactly as `wenn simulate` does (field 'map').
+on_cycle: called as on_cycle(cycle, wavefront_size) after each cycle that produced a
+    wavefront; returning False stops the run (status 'cancelled', no run file).
+
+The GIL is released while the field runs. Raises ValueError for bad input and
+KeyboardInterrupt on Ctrl-C (between cycles; no run file is written).)");
+
+  py::class_<run_file>(m, "RunFile", "A run file (docs/RUN_FILE.md), from wenn.open().")
+      .def_property_readonly(
+          "path", [](const run_file& rf) { return rf.path; }, "The file's path.")
+      .def_property_readonly(
+          "fields", [](const run_file& rf) { return wenn::run_file_reader(rf.path).field_names(); },
+          "The names of its fields.")
+      .def_property_readonly(
+          "format_version",
+          [](const run_file& rf) { return wenn::run_file_reader(rf.path).format_version(); })
+      .def_property_readonly(
+          "wenn_version",
+          [](const run_file& rf) { return wenn::run_file_reader(rf.path).wenn_version(); })
+      .def_property_readonly(
+          "command_line",
+          [](const run_file& rf) { return wenn::run_file_reader(rf.path).command_line(); })
+      .def_property_readonly(
+          "scenario", [](const run_file& rf) { return wenn::run_file_reader(rf.path).scenario(); },
+          "The scenario text of a planning run, else None.")
+      .def(
+          "attributes",
+          [](const run_file& rf, const std::optional<std::string>& field) {
+            return attributes_of(wenn::field_log_reader(rf.path, field_name(rf, field)).meta());
+          },
+          py::arg("field") = py::none(),
+          "A field's attributes (the file's only field when field is None).")
+      .def(
+          "path_rows",
+          [](const run_file& rf, const std::string& robot, const std::string& kind) -> py::object {
+            const auto rows = wenn::run_file_reader(rf.path).read_path(robot, kind);
+            if (!rows) return py::none();
+            return rows_array(*rows, kind == "carlike" ? 4 : 3);
+          },
+          py::arg("robot") = "robot_1", py::arg("kind") = "holonomic",
+          "/paths/<robot>/<kind> as rows (x, y, theta[, direction]), or None.")
+      .def("replay", &replay_state, py::arg("cycle") = py::none(), py::kw_only(),
+           py::arg("field") = py::none(),
+           R"(The field at cycle K (default: the end of the log) from the file alone.
+
+Cycle K is the state after wavefronts 0..K-1: 0 the resting field. Reads only the first K
+wavefronts. Raises ValueError for a K outside [0, C] or a damaged file.)")
+      .def("verify", &verify,
+           R"(Simulate every field again from what the file stores and compare bit for bit.
+
+Returns the 'verified: ...' line of each field, as `wenn verify` prints them; raises
+VerifyError naming the first difference, ValueError for a damaged file.)")
+      .def("__repr__", [](const run_file& rf) { return "<wenn.RunFile '" + rf.path + "'>"; });
+
+  m.def("open", &open_run_file, py::arg("path"),
+        "Open a run file, with the checks of every command (ValueError for a missing, "
+        "foreign, truncated or other-version file).");
+
+  py::class_<robot>(m, "Robot", "One robot of a plan.")
+      .def_readonly("name", &robot::name, "'robot_1', ...: its field's name in the run file.")
+      .def_readonly("field", &robot::field, "The robot's C-space field at equilibrium (a Run).")
+      .def_readonly("path", &robot::path,
+                    "The holonomic path: K x 3 rows of x, y, theta (world units, radians); None "
+                    "when there is none (see why).")
+      .def_readonly("carlike", &robot::carlike,
+                    "For a car-like robot, K x 4 rows of x, y, theta, direction of travel; else "
+                    "None (see carlike_why).")
+      .def_readonly("why", &robot::why, "Why there is no holonomic path, or None.")
+      .def_readonly("carlike_why", &robot::carlike_why,
+                    "Why there is no car-like path for a car-like robot, or None.")
+      .def_property_readonly(
+          "start", [](const robot& r) { return py::tuple(py::cast(r.start)); },
+          "The start's cell (grid coordinates).")
+      .def_property_readonly(
+          "goal", [](const robot& r) { return py::tuple(py::cast(r.goal)); },
+          "The goal's cell (grid coordinates).");
+
+  py::class_<plan_result>(m, "Plan", "The plans of a scenario's robots.")
+      .def_readonly("scenario", &plan_result::scenario, "The scenario text.")
+      .def_readonly("robots", &plan_result::robots, "One Robot per robot, in order.");
+
+  m.def("plan", &plan, py::arg("scenario"), py::kw_only(), py::arg("out") = py::none(),
+        py::arg("mode") = "event", py::arg("threads") = py::none(),
+        R"(Plan every robot of a scenario (docs/SCENARIO_FORMAT.md), as `wenn plan` does.
+
+scenario: a path, or the scenario's text (a str with line breaks).
+out: also write the run file, as `wenn plan --out` does.
+A robot without a path is no error: its why says what stopped it.)");
+}
