@@ -35,16 +35,6 @@ double degrees(double rad) {
   return rad * 180.0 / std::numbers::pi;
 }
 
-std::string coords_text(const std::vector<index_t>& c) {
-  std::string s = "(";
-  for (std::size_t a = 0; a < c.size(); ++a) {
-    if (a) s += ", ";
-    s += std::to_string(c[a]);
-  }
-  s += ')';
-  return s;
-}
-
 // Runs argv[0] with the arguments as given and waits: its exit status, or -1 when it
 // could not be started or did not exit normally.
 int run_program(const std::vector<std::string>& args) {
@@ -62,7 +52,7 @@ int run_program(const std::vector<std::string>& args) {
 void print_pose(const char* what, const planning::snapped_pose& p, const scenario::pose& asked,
                 bool three_d) {
   std::printf("  %-6s (%.4g, %.4g, %.4g deg) -> cell %s at (%.4g, %.4g, %.4g deg)", what, asked.x,
-              asked.y, asked.theta_degrees, coords_text(p.coords).c_str(), p.x, p.y,
+              asked.y, asked.theta_degrees, tools::coords_text(p.coords).c_str(), p.x, p.y,
               degrees(p.theta));
   if (p.moved > 1e-12 || (three_d && p.turned_degrees != 0))
     std::printf(", moved %.3g%s", p.moved,

@@ -5,7 +5,6 @@
 #include <chrono>
 
 namespace wenn::tools {
-namespace {
 
 std::string coords_text(std::span<const std::int64_t> c) {
   std::string s = "(";
@@ -16,8 +15,6 @@ std::string coords_text(std::span<const std::int64_t> c) {
   s += ')';
   return s;
 }
-
-} // namespace
 
 run_result plain_run(sapf::sapf_field& f, const execution_context& ctx, run_options opt, index_t) {
   return run(f, ctx, opt);

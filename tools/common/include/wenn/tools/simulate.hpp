@@ -47,6 +47,9 @@ private:
 /// summaries count against.
 index_t free_cells(std::span<const std::uint8_t> occupancy);
 
+/// Grid coordinates as "(3, 4, 0)".
+std::string coords_text(std::span<const std::int64_t> coords);
+
 /// The linear index of `coords` on `grid`: input_error naming `source` when it has the
 /// wrong number of coordinates, is off the grid or on an obstacle. `what` is "goal" or
 /// "start". A 2-D grid speaks of X and Y, the column and row of a map.
