@@ -37,7 +37,18 @@ find_package(CLI11 REQUIRED)
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
 endif()
-find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+# The Python module (python/) is left out of sanitizer builds: Debian's python3 does not
+# load the sanitizer runtime first, and the code it shares with the command line is
+# sanitized through the command line's tests.
+option(WENN_BUILD_PYTHON "Build the Python module (pybind11-dev, python3-dev)" ON)
+if(WENN_SANITIZE)
+  set(WENN_BUILD_PYTHON OFF)
+endif()
+if(WENN_BUILD_PYTHON)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+else()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+endif()
 # OMPL is an independent reference for the Reeds-Shepp curves: only test_reeds_shepp
 # and bench_reeds_shepp link it, never a library. libompl.so alone: Debian's
 # omplConfig.cmake also names the unversioned Boost libraries, whose -dev packages
@@ -58,7 +69,9 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_subdirectory(engine)
 add_subdirectory(models)
 add_subdirectory(tools)
-add_subdirectory(python)
+if(WENN_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 set(CMAKE_POSITION_INDEPENDENT_CODE OFF)
 
 if(WENN_BUILD_TESTS)

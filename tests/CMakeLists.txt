@@ -54,15 +54,17 @@ wenn_test(test_carlike models/planning/test_carlike.cpp wenn_planning)
 
 add_subdirectory(fuzz)
 
-# The Python module (python/): pytest with Debian's Python, one ctest test per file so
-# that -j2 runs them side by side. They import the module from build/python and run the
-# `wenn` binary to compare with.
-foreach(part simulate run_file plan module)
-  add_test(NAME python_${part} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-    ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${part}.py)
-  set_tests_properties(python_${part} PROPERTIES ENVIRONMENT
-    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;WENN_BINARY=$<TARGET_FILE:wenn>;WENN_SOURCE_DIR=${PROJECT_SOURCE_DIR};WENN_BUILD_DIR=${CMAKE_BINARY_DIR}")
-endforeach()
-add_test(NAME example_dynamics COMMAND ${Python3_EXECUTABLE}
-  ${PROJECT_SOURCE_DIR}/examples/dynamics.py --size 64 --out ${CMAKE_CURRENT_BINARY_DIR}/dynamics.png)
-set_tests_properties(example_dynamics PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+if(TARGET wenn_python)
+  # The Python module (python/): pytest with Debian's Python, one ctest test per file so
+  # that -j2 runs them side by side. They import the module from build/python and run the
+  # `wenn` binary to compare with.
+  foreach(part simulate run_file plan module)
+    add_test(NAME python_${part} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${part}.py)
+    set_tests_properties(python_${part} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;WENN_BINARY=$<TARGET_FILE:wenn>;WENN_SOURCE_DIR=${PROJECT_SOURCE_DIR};WENN_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  endforeach()
+  add_test(NAME example_dynamics COMMAND ${Python3_EXECUTABLE}
+    ${PROJECT_SOURCE_DIR}/examples/dynamics.py --size 64 --out ${CMAKE_CURRENT_BINARY_DIR}/dynamics.png)
+  set_tests_properties(example_dynamics PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+endif()

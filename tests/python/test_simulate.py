@@ -4,6 +4,7 @@ engine's memory, the run file against the command line's, errors, interruption."
 import gc
 import os
 import signal
+import threading
 
 import h5py
 import numpy as np
@@ -195,6 +196,31 @@ def test_keyboard_interrupt_stops_the_run_and_leaves_no_file(tmp_path, rng, how)
         wenn.simulate(occ, goal, out=tmp_path / "run.h5", on_cycle=on_cycle)
     assert calls[-1] <= 4  # stopped between cycles, not at the end
     assert os.listdir(tmp_path) == []  # neither the file nor its temporary
+
+
+def test_ctrl_c_without_on_cycle_stops_the_run_and_leaves_no_file(tmp_path):
+    # A sweep over a million neurons for hundreds of cycles, with the GIL released: a
+    # second thread sends Ctrl-C once the writer's temporary file shows the run under
+    # way. Had the run finished first, the file would be there.
+    occ = np.zeros((1024, 1024), dtype=bool)
+    done = threading.Event()
+
+    def press_ctrl_c():
+        while not done.is_set():
+            if any(n.endswith(".tmp") for n in os.listdir(tmp_path)):
+                os.kill(os.getpid(), signal.SIGINT)
+                return
+            done.wait(0.001)
+
+    t = threading.Thread(target=press_ctrl_c)
+    t.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            wenn.simulate(occ, (0, 0), mode="sweep", out=tmp_path / "run.h5")
+    finally:
+        done.set()
+        t.join()
+    assert os.listdir(tmp_path) == []
 
 
 def test_other_exceptions_from_on_cycle_propagate(tmp_path, rng):
