@@ -265,3 +265,13 @@ def test_bad_input_raises_value_error_with_the_command_lines_message(tmp_path):
         assert message in str(e.value), (kwargs, str(e.value))
         assert "\n" not in str(e.value)
     assert sorted(os.listdir(tmp_path)) == ["m.map"]
+
+
+def test_a_field_over_the_available_memory_is_refused_before_it_is_allocated():
+    # 2^31 cells (calloc'd, so untouched) at about 24 bytes a neuron: far more than any
+    # machine these tests run on has free.
+    occ = np.zeros((1 << 16, 1 << 15), dtype=bool)
+    with pytest.raises(ValueError) as e:
+        wenn.simulate(occ, (0, 0))
+    assert str(e.value).startswith("occupancy: expected a field that fits in memory, got "
+                                   "2147483648 cells")
