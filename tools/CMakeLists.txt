@@ -1,7 +1,7 @@
 add_subdirectory(common)
 
 # The `wenn` command line. Built at build/wenn so the README's commands stay short.
-add_executable(wenn wenn/main.cpp wenn/logging.cpp wenn/simulate.cpp wenn/progress.cpp
+add_executable(wenn wenn/main.cpp wenn/simulate.cpp wenn/progress.cpp
   wenn/replay.cpp wenn/verify.cpp
   wenn/plan.cpp wenn/rs.cpp)
 target_compile_definitions(wenn PRIVATE WENN_VERSION="${PROJECT_VERSION}"

@@ -7,6 +7,7 @@
 #include "wenn/engine/replay.hpp"
 #include "wenn/engine/run_file.hpp"
 #include "wenn/scenario/scenario.hpp"
+#include "wenn/tools/logging.hpp"
 #include "wenn/tools/plan.hpp"
 #include "wenn/tools/replay.hpp"
 #include "wenn/tools/simulate.hpp"
@@ -19,6 +20,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <string>
@@ -509,6 +511,8 @@ alive. Bad input raises ValueError with the command line's one-line message; a b
 ours raises RuntimeError. Ctrl-C stops a run between cycles (KeyboardInterrupt) and
 leaves no run file. See docs/PYTHON.md.)";
   m.attr("__version__") = WENN_VERSION;
+  // Quiet but for warnings, as the command line without -v; WENN_LOG_LEVEL as there.
+  wenn::tools::set_up_logging(wenn::tools::log_level(std::getenv("WENN_LOG_LEVEL"), 0));
 
   py::register_exception_translator([](std::exception_ptr p) {
     try {

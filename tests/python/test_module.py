@@ -62,3 +62,16 @@ def test_docstrings():
         assert len(getattr(wenn, name).__doc__) > 80, name
     for cls in (wenn.State, wenn.Run, wenn.RunFile):
         assert cls.__doc__
+
+
+def test_logs_are_quiet_unless_wenn_log_level_asks():
+    code = f"import wenn; wenn.plan({os.path.join(SOURCE_DIR, 'scenarios', 'case1.ws')!r})"
+    env = {k: v for k, v in os.environ.items() if k != "WENN_LOG_LEVEL"}
+    quiet = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True, env=env)
+    assert quiet.returncode == 0 and quiet.stdout == "" and quiet.stderr == "", quiet.stderr
+    loud = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True,
+                          env={**env, "WENN_LOG_LEVEL": "info"})
+    assert loud.returncode == 0 and "wenn: [info] plan: robot_1: building the C-space" in loud.stderr
+    bad = subprocess.run(["/usr/bin/python3", "-c", "import wenn"], capture_output=True, text=True,
+                         env={**env, "WENN_LOG_LEVEL": "chatty"})
+    assert bad.returncode != 0 and "WENN_LOG_LEVEL is 'chatty'" in bad.stderr

@@ -1,7 +1,8 @@
 # What the command line and the Python module both do: simulate a field over an
-# occupancy grid, verify a run file, pick a field and cycle to replay, plan a robot.
+# occupancy grid, verify a run file, pick a field and cycle to replay, plan a robot,
+# set up logging.
 # Each caller only parses its arguments and prints or returns the result.
-add_library(wenn_tools src/simulate.cpp src/verify.cpp src/replay.cpp src/plan.cpp)
+add_library(wenn_tools src/simulate.cpp src/verify.cpp src/replay.cpp src/plan.cpp src/logging.cpp)
 target_include_directories(wenn_tools PUBLIC include)
 target_link_libraries(wenn_tools PUBLIC wenn_engine wenn_sapf wenn_planning wenn_warnings
-  PRIVATE spdlog::spdlog)
+  spdlog::spdlog)

@@ -1,11 +1,11 @@
 // `wenn`: the command line. Errors the user can fix print one line and exit 2; see the
 // README for every exit code.
 #include "commands.hpp"
-#include "logging.hpp"
 #include "progress.hpp"
 
 #include "wenn/engine/errors.hpp"
 #include "wenn/engine/run_file.hpp"
+#include "wenn/tools/logging.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
 
   install_interrupt_handler();
   try {
-    set_up_logging(log_level(std::getenv("WENN_LOG_LEVEL"), verbosity));
+    wenn::tools::set_up_logging(wenn::tools::log_level(std::getenv("WENN_LOG_LEVEL"), verbosity));
     spdlog::info("wenn {}: {}", WENN_VERSION, command_line);
     for (CLI::App* sub : app.get_subcommands())
       for (const auto& [name, run] : commands)

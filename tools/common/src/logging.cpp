@@ -1,4 +1,4 @@
-#include "logging.hpp"
+#include "wenn/tools/logging.hpp"
 
 #include "wenn/engine/errors.hpp"
 
@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-namespace wenn::cli {
+namespace wenn::tools {
 
 spdlog::level::level_enum log_level(const char* env, int verbosity) {
   auto level = spdlog::level::warn;
@@ -47,4 +47,4 @@ void set_up_logging(spdlog::level::level_enum level) {
   spdlog::set_default_logger(logger);
 }
 
-} // namespace wenn::cli
+} // namespace wenn::tools
