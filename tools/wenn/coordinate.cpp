@@ -2,8 +2,8 @@
 #include "coordinate.hpp"
 
 #include "commands.hpp"
-#include "memory.hpp"
 #include "progress.hpp"
+#include "wenn/tools/memory.hpp"
 
 #include "wenn/sapf/setup.hpp"
 
@@ -62,9 +62,11 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
   // the schedule's two bytes of reachability a cell.
   const double cells = coordination::diagram_cells(paths);
   try {
-    check_memory(
+    tools::check_memory(
         sc.source + ": the coordination space of " + std::to_string(k) + " robots (" + dims + ")",
-        cells, field_bytes_per_cell(neighbourhood_slots(k, coordination::field_order(k))) + 3,
+        cells,
+        tools::field_bytes_per_cell(tools::neighbourhood_slots(k, coordination::field_order(k))) +
+            3,
         max_memory);
   } catch (const input_error& e) {
     throw input_error(std::string(e.what()) +
@@ -121,7 +123,7 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
   std::printf("  field    %lld wavefronts, %s stepper, neighbourhood k<=%d (%d neighbours: up to "
               "%d robots advance in one step); diagram %.3f s, field %.3f s\n",
               static_cast<long long>(res.wavefronts), std::string(to_string(mode)).c_str(), d.order,
-              neighbourhood_slots(k, d.order), d.order, build_s, field_s);
+              tools::neighbourhood_slots(k, d.order), d.order, build_s, field_s);
   if (s.status != coordination::outcome::found) {
     std::printf("  schedule none: %s\n", s.why.c_str());
     std::fprintf(stderr, "wenn: no coordinated schedule: %s\n", s.why.c_str());
