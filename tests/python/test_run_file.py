@@ -42,7 +42,7 @@ def test_attributes(tmp_path, rng):
     assert a["axes"] == "a0,a1,a2" and a["neighbourhood"] == "k<=1"
     with h5py.File(tmp_path / "r.h5", "r") as f:
         assert a["cycles"] == f["fields/map"].attrs["cycles"]
-    assert rf.scenario is None and rf.format_version == 1
+    assert rf.scenario is None and rf.format_version == 2
     assert rf.attributes("map") == a
 
 
