@@ -50,25 +50,10 @@ std::optional<number_type> field_checks::stored_type(hid_t ds) {
   if (!t) return std::nullopt;
   const std::size_t size = H5Tget_size(t.get());
   switch (H5Tget_class(t.get())) {
-  case H5T_INTEGER: {
-    const bool s = H5Tget_sign(t.get()) == H5T_SGN_2;
-    switch (size) {
-    case 1:
-      return s ? number_type::int8 : number_type::uint8;
-    case 2:
-      return s ? number_type::int16 : number_type::uint16;
-    case 4:
-      return s ? number_type::int32 : number_type::uint32;
-    case 8:
-      return s ? number_type::int64 : number_type::uint64;
-    default:
-      return std::nullopt;
-    }
-  }
+  case H5T_INTEGER:
+    return number_type_for(false, H5Tget_sign(t.get()) == H5T_SGN_2, size);
   case H5T_FLOAT:
-    if (size == 4) return number_type::float32;
-    if (size == 8) return number_type::float64;
-    return std::nullopt;
+    return number_type_for(true, true, size);
   default:
     return std::nullopt;
   }

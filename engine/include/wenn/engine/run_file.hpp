@@ -50,23 +50,33 @@ enum class number_type {
 const char* to_string(number_type t);
 const char* to_string(weight_encoding e);
 
+/// The number type of a value `bytes` wide, floating point or integer (signed or not);
+/// nothing for a width no number type has. The one mapping both the writer (from a C++
+/// type) and the reader (from a stored HDF5 type) use.
+constexpr std::optional<number_type> number_type_for(bool floating, bool is_signed,
+                                                     std::size_t bytes) {
+  if (floating) {
+    if (bytes == 4) return number_type::float32;
+    if (bytes == 8) return number_type::float64;
+    return std::nullopt;
+  }
+  switch (bytes) {
+  case 1:
+    return is_signed ? number_type::int8 : number_type::uint8;
+  case 2:
+    return is_signed ? number_type::int16 : number_type::uint16;
+  case 4:
+    return is_signed ? number_type::int32 : number_type::uint32;
+  case 8:
+    return is_signed ? number_type::int64 : number_type::uint64;
+  default:
+    return std::nullopt;
+  }
+}
+
 template <run_file_number T>
 constexpr number_type number_type_of() {
-  if constexpr (std::is_floating_point_v<T>) {
-    return sizeof(T) == 4 ? number_type::float32 : number_type::float64;
-  } else {
-    constexpr bool s = std::is_signed_v<T>;
-    switch (sizeof(T)) {
-    case 1:
-      return s ? number_type::int8 : number_type::uint8;
-    case 2:
-      return s ? number_type::int16 : number_type::uint16;
-    case 4:
-      return s ? number_type::int32 : number_type::uint32;
-    default:
-      return s ? number_type::int64 : number_type::uint64;
-    }
-  }
+  return *number_type_for(std::is_floating_point_v<T>, std::is_signed_v<T>, sizeof(T));
 }
 
 /// How a field's activations and weights are stored: what a model declares
