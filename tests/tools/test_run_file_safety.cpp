@@ -40,6 +40,14 @@ protected:
   }
   // A number the script wrote to $D/NAME.
   int number(const std::string& name) const { return std::atoi(slurp(dir / name).c_str()); }
+  // After a SIGKILL: nothing under the name asked for, and nothing beside it but the
+  // killed run's own temporary (out_pid), which is then removed for the next round.
+  void expect_only_the_killed_temporary() const {
+    EXPECT_FALSE(fs::exists(dir / "run.h5"));
+    const std::string tmp = ".run.h5." + std::to_string(number("out_pid")) + ".tmp";
+    for (const auto& n : leftovers()) EXPECT_EQ(n, tmp);
+    fs::remove(dir / tmp);
+  }
   // Everything in the folder but the test's own files (in_*, out_*, and the harness's
   // stdout and stderr).
   std::vector<std::string> leftovers() const {
@@ -121,10 +129,7 @@ TEST_F(run_file_safety, sigkill_at_any_moment_leaves_no_file_or_a_complete_one) 
     const int status = number("out_status");
     if (status == 128 + SIGKILL) {
       ++killed;
-      EXPECT_FALSE(fs::exists(dir / "run.h5"));
-      const std::string tmp = ".run.h5." + std::to_string(number("out_pid")) + ".tmp";
-      for (const auto& n : leftovers()) EXPECT_EQ(n, tmp);
-      fs::remove(dir / tmp);
+      expect_only_the_killed_temporary();
     } else {
       EXPECT_EQ(status, 0) << slurp(dir / "out_stderr");
       const run_file_reader rd(dir / "run.h5");
@@ -156,10 +161,7 @@ TEST_F(run_file_safety, sigkill_in_each_plan_phase_leaves_no_file_or_a_complete_
     const int status = number("out_status");
     if (status == 128 + SIGKILL) {
       ++killed;
-      EXPECT_FALSE(fs::exists(dir / "run.h5"));
-      const std::string tmp = ".run.h5." + std::to_string(number("out_pid")) + ".tmp";
-      for (const auto& n : leftovers()) EXPECT_EQ(n, tmp);
-      fs::remove(dir / tmp);
+      expect_only_the_killed_temporary();
     } else {
       EXPECT_EQ(status, 0) << slurp(dir / "out_stderr");
       const run_file_reader rd(dir / "run.h5");
