@@ -91,7 +91,8 @@ TEST(neighbourhood, all_at_once_equals_slot_by_slot_on_every_neuron) {
       for (int k = 1; k <= rank; ++k) {
         if (rank == 5 && k >= 3) continue; // 130 and more neighbours: over the 127 supported
         const neighbourhood h(s, k);
-        std::vector<index_t> c(static_cast<std::size_t>(rank)), all(static_cast<std::size_t>(h.size()));
+        std::vector<index_t> c(static_cast<std::size_t>(rank)),
+            all(static_cast<std::size_t>(h.size()));
         for (index_t i = 0; i < s.size(); ++i) {
           s.coords(i, c);
           h.neighbours(s, c, i, all.data());

@@ -46,8 +46,7 @@ public:
   /// same as neighbour() for each slot, with the border tests made once per axis
   /// rather than once per slot and axis (a high-rank field, such as a coordination
   /// space, has most of its neurons on some border and up to 127 slots).
-  void neighbours(const shape& sh, std::span<const index_t> coords, index_t i,
-                  index_t* out) const;
+  void neighbours(const shape& sh, std::span<const index_t> coords, index_t i, index_t* out) const;
   /// True when every neighbour of coords is i + deltas()[s], with no border or wrap.
   bool interior(const shape& sh, std::span<const index_t> coords) const {
     for (int a = 0; a < rank_; ++a)
