@@ -11,6 +11,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(WENN_BUILD_TESTS "Build the test suite" ON)
+# Off in the sanitizer build (.ci/sanitize): the tests that drive whole plans through the
+# binary or the viewer, slow there, whose code the unit tests reach.
+option(WENN_END_TO_END_TESTS "Build the end-to-end tests (plans, coordination cases, viewer)" ON)
 # We always build where we run (setup.sh), so the sweep's kernels may use every vector
 # unit of this machine's CPU.
 option(WENN_NATIVE "Optimise for the CPU of the building machine" ON)
@@ -78,6 +81,8 @@ if(WENN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# The benchmarks are configured but not in the default build (`--target benchmarks`, or
+# one by name): the set-up and CI build only what runs and tests wenn.
 if(WENN_BUILD_BENCH)
-  add_subdirectory(bench)
+  add_subdirectory(bench EXCLUDE_FROM_ALL)
 endif()

@@ -31,3 +31,8 @@ target_compile_definitions(bench_carlike PRIVATE WENN_SOURCE_DIR="${PROJECT_SOUR
 # The coordination space against the number of robots (bench/README.md).
 add_executable(bench_coordination bench_coordination.cpp)
 target_link_libraries(bench_coordination PRIVATE wenn_coordination wenn_sapf wenn_warnings benchmark::benchmark)
+
+# All of them: cmake --build build --target benchmarks
+add_custom_target(benchmarks)
+add_dependencies(benchmarks bench_field bench_memory bench_cspace bench_reeds_shepp bench_carlike
+  bench_coordination bench_scaling wenn_floor)

@@ -38,20 +38,33 @@ endfunction()
 wenn_cli_test(test_simulate_cli tools/test_simulate_cli.cpp wenn_engine wenn_sapf wenn_maps)
 # hdf5 directly: the test writes a foreign file and one of another format version.
 wenn_cli_test(test_replay_cli tools/test_replay_cli.cpp wenn_engine hdf5::hdf5)
-wenn_cli_test(test_plan_cli tools/test_plan_cli.cpp wenn_planning)
+if(WENN_END_TO_END_TESTS)
+  wenn_cli_test(test_plan_cli tools/test_plan_cli.cpp wenn_planning)
+endif()
 wenn_cli_test(test_bad_inputs tools/test_bad_inputs.cpp)
-wenn_cli_test(test_coordinate_cli tools/test_coordinate_cli.cpp wenn_engine wenn_geometry)
+if(WENN_END_TO_END_TESTS)
+  wenn_cli_test(test_coordinate_cli tools/test_coordinate_cli.cpp wenn_engine wenn_geometry)
+endif()
 wenn_cli_test(test_run_file_safety tools/test_run_file_safety.cpp wenn_engine)
 
-# The h5py example of docs/RUN_FILE.md, run as written on a fresh run file.
-add_test(NAME run_file_doc_example
-  COMMAND sh -c "$<TARGET_FILE:wenn> simulate --map ${PROJECT_SOURCE_DIR}/scenarios/maps/default.map --goal 8 8 --out ${CMAKE_CURRENT_BINARY_DIR}/doc_example.h5 > /dev/null && ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_doc_example.py ${PROJECT_SOURCE_DIR}/docs/RUN_FILE.md ${CMAKE_CURRENT_BINARY_DIR}/doc_example.h5")
 wenn_test(test_holonomic models/planning/test_holonomic.cpp wenn_planning)
 wenn_test(test_scenario models/scenario/test_scenario.cpp wenn_scenario)
 wenn_test(test_geometry models/geometry/test_geometry.cpp wenn_geometry)
 wenn_test(test_cspace models/geometry/test_cspace.cpp wenn_geometry)
 
-add_test(NAME viewer COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_viewer.py $<TARGET_FILE:wenn> ${PROJECT_SOURCE_DIR})
+if(WENN_END_TO_END_TESTS)
+  # The h5py example of docs/RUN_FILE.md, run as written on a fresh run file.
+  add_test(NAME run_file_doc_example
+    COMMAND sh -c "$<TARGET_FILE:wenn> simulate --map ${PROJECT_SOURCE_DIR}/scenarios/maps/default.map --goal 8 8 --out ${CMAKE_CURRENT_BINARY_DIR}/doc_example.h5 > /dev/null && ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_doc_example.py ${PROJECT_SOURCE_DIR}/docs/RUN_FILE.md ${CMAKE_CURRENT_BINARY_DIR}/doc_example.h5")
+  # The viewer's tests in three shards (about a minute each), started before the rest
+  # (COST): on a fresh build ctest knows no timings and would start them last, alone.
+  foreach(shard 0 1 2)
+    add_test(NAME viewer.${shard} COMMAND ${Python3_EXECUTABLE}
+      ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_viewer.py $<TARGET_FILE:wenn> ${PROJECT_SOURCE_DIR}
+      --shard ${shard}/3)
+    set_tests_properties(viewer.${shard} PROPERTIES COST 1000)
+  endforeach()
+endif()
 
 wenn_test(test_reeds_shepp models/kinematics/test_reeds_shepp.cpp wenn_kinematics wenn_engine)
 if(WENN_WITH_OMPL)
@@ -65,9 +78,11 @@ wenn_test(test_carlike models/planning/test_carlike.cpp wenn_planning)
 
 add_subdirectory(fuzz)
 wenn_test(test_coordination models/coordination/test_coordination.cpp wenn_coordination wenn_sapf)
-# Cases 5-8 end to end (about 10 s each): left out of the sanitizer run for time.
-wenn_test(test_coordination_cases models/coordination/test_cases.cpp wenn_coordination wenn_planning)
-target_compile_definitions(test_coordination_cases PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Cases 5-8 end to end (about 10 s each).
+if(WENN_END_TO_END_TESTS)
+  wenn_test(test_coordination_cases models/coordination/test_cases.cpp wenn_coordination wenn_planning)
+  target_compile_definitions(test_coordination_cases PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 if(TARGET wenn_python)
   # The Python module (python/): pytest with Debian's Python, one ctest test per file so

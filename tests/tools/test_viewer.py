@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Tests of tools/viewer/wenn_view.py, the run-file viewer.
 
-Usage: /usr/bin/python3 test_viewer.py WENN_BINARY SOURCE_DIR [unittest options]
+Usage: /usr/bin/python3 test_viewer.py WENN_BINARY SOURCE_DIR [--shard I/N | unittest options]
 
 Two planning-like run files are made here with h5py exactly as docs/RUN_FILE.md lays
 them out (`wenn plan` does not exist yet): a 2-D one (a rectangular robot translating
@@ -819,10 +819,19 @@ class ViewerTest(unittest.TestCase):
 def main():
     global WENN, SOURCE, VIEWER
     if len(sys.argv) < 3:
-        sys.exit("usage: test_viewer.py WENN_BINARY SOURCE_DIR [unittest options]")
+        sys.exit("usage: test_viewer.py WENN_BINARY SOURCE_DIR [--shard I/N | unittest options]")
     WENN, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
     VIEWER = os.path.join(SOURCE, "tools", "viewer", "wenn_view.py")
-    unittest.main(argv=[sys.argv[0]] + sys.argv[3:], verbosity=2)
+    rest = sys.argv[3:]
+    if rest[:1] == ["--shard"] and len(rest) == 2:
+        # Every N-th test from the I-th, in name order: ctest runs the N shards side by
+        # side, and a new test lands in some shard without anyone listing it.
+        i, n = (int(v) for v in rest[1].split("/"))
+        names = sorted(unittest.TestLoader().getTestCaseNames(ViewerTest))
+        suite = unittest.TestSuite(ViewerTest(t) for t in names[i::n])
+        result = unittest.TextTestRunner(verbosity=2).run(suite)
+        sys.exit(0 if result.wasSuccessful() and result.testsRun > 0 else 1)
+    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
 
 
 if __name__ == "__main__":
