@@ -22,29 +22,57 @@ field_meta make_field_meta(const shape& s, int k, const std::string& mode, int t
   return m;
 }
 
-std::vector<std::string> axis_names(const field_meta& m) {
-  std::vector<std::string> v;
-  std::stringstream ss(m.axes);
-  for (std::string a; std::getline(ss, a, ',');) v.push_back(a);
-  if (v.size() != m.dims.size()) {
-    v.clear();
-    for (std::size_t a = 0; a < m.dims.size(); ++a) {
-      // Built with += : GCC 12 warns falsely (-Wrestrict) on "a" + std::string.
-      std::string name = "a";
-      name += std::to_string(a);
-      v.push_back(name);
-    }
+std::string axes_text(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) {
+    if (!s.empty()) s += ',';
+    s += n;
   }
+  return s;
+}
+
+std::string numbered_axes(int rank) {
+  std::string s;
+  for (int a = 0; a < rank; ++a) {
+    if (a) s += ',';
+    s += 'a';
+    s += std::to_string(a);
+  }
+  return s;
+}
+
+std::string grid_axes(int rank, bool theta) {
+  if (rank == 2) return "x,y";
+  if (rank == 3 && theta) return "x,y,theta";
+  return numbered_axes(rank);
+}
+
+namespace {
+std::vector<std::string> split_axes(const std::string& axes) {
+  std::vector<std::string> v;
+  std::stringstream ss(axes);
+  for (std::string a; std::getline(ss, a, ',');) v.push_back(a);
+  return v;
+}
+} // namespace
+
+std::vector<std::string> axis_names(const field_meta& m) {
+  std::vector<std::string> v = split_axes(m.axes);
+  if (v.size() != m.dims.size()) v = split_axes(numbered_axes(static_cast<int>(m.dims.size())));
   return v;
 }
 
-std::string dims_text(const field_meta& m) {
+std::string dims_text(std::span<const std::int64_t> dims) {
   std::string s;
-  for (const auto d : m.dims) {
+  for (const auto d : dims) {
     if (!s.empty()) s += " x ";
     s += std::to_string(d);
   }
   return s;
+}
+
+std::string dims_text(const field_meta& m) {
+  return dims_text(m.dims);
 }
 
 } // namespace wenn

@@ -65,7 +65,7 @@ sapf::sapf_field simulate(const run_case& c, index_t max_cycles, wavefront_sink*
 // Runs the case to equilibrium and writes it through run_file_writer.
 void write_case(const run_case& c) {
   const field_meta m = make_field_meta(c.geometry, c.order, std::string(to_string(c.mode)), 2,
-                                       c.goal, c.geometry.rank() == 3 ? "x,y,theta" : "x,y");
+                                       c.goal, grid_axes(c.geometry.rank(), true));
   run_file_writer w(c.file, "wenn test");
   auto& fw = w.begin_field("map", m, c.occupancy);
   const auto f = simulate(c, -1, &fw);
@@ -303,7 +303,7 @@ void dense_replay(const fs::path& dir) {
       SCOPED_TRACE(describe(c));
       {
         field_meta m = make_field_meta(c.geometry, c.order, std::string(to_string(mode)), 2, c.goal,
-                                       c.geometry.rank() == 3 ? "x,y,theta" : "x,y");
+                                       grid_axes(c.geometry.rank(), true));
         m.encoding = encoding_of<M>(neighbourhood(c.geometry, c.order).size());
         run_file_writer w(c.file, "wenn test");
         auto& fw = w.begin_field("map", m, c.occupancy);

@@ -38,7 +38,7 @@ std::ptrdiff_t files_in(const fs::path& dir) {
 }
 
 field_meta meta_for(const shape& s, const std::string& mode, index_t goal) {
-  field_meta m = make_field_meta(s, 1, mode, 2, goal, s.rank() == 3 ? "x,y,theta" : "x,y");
+  field_meta m = make_field_meta(s, 1, mode, 2, goal, grid_axes(s.rank(), true));
   m.cell_size.assign(static_cast<std::size_t>(s.rank()), 0.5);
   m.first_centre.assign(static_cast<std::size_t>(s.rank()), 0.25);
   return m;
@@ -573,7 +573,7 @@ field<M> write_spreading(const fs::path& file, const shape& s, int k, unsigned s
   occ[static_cast<std::size_t>(goal)] = 0;
   field<M> f(s, k);
   test::spreading_inputs(f, occ, goal, seed);
-  field_meta meta = make_field_meta(s, k, "event", 2, goal, s.rank() == 3 ? "x,y,theta" : "x,y");
+  field_meta meta = make_field_meta(s, k, "event", 2, goal, grid_axes(s.rank(), true));
   meta.encoding = encoding_of(f);
   run_file_writer w(file, "wenn test");
   auto& fw = w.begin_field("map", meta, occ);
@@ -765,3 +765,4 @@ TEST(run_file, reads_format_version_1) {
     EXPECT_EQ(path.size(), 35u * 3);
   }
 }
+

@@ -55,8 +55,9 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
   const auto test = sc.settings.coordination == "polygons" ? coordination::collision_test::polygons
                                                            : coordination::collision_test::circles;
   const double spacing = coordination_spacing(sc);
-  std::string dims;
-  for (const auto& p : paths) dims += (dims.empty() ? "" : " x ") + std::to_string(p.size());
+  std::vector<std::int64_t> path_samples;
+  for (const auto& p : paths) path_samples.push_back(static_cast<std::int64_t>(p.size()));
+  const std::string dims = dims_text(path_samples);
   // The dense k-dimensional field, refused before anything is allocated when it would
   // not fit: its neurons with every neighbour of the full neighbourhood, the diagram and
   // the schedule's two bytes of reachability a cell.
@@ -79,8 +80,9 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
   const double build_s = seconds_since(t0);
   const index_t goal = d.grid.size() - 1;
 
-  std::string axes;
-  for (int a = 0; a < k; ++a) axes += (a ? "," : "") + coordination::robot_name(a);
+  std::vector<std::string> names;
+  for (int a = 0; a < k; ++a) names.push_back(coordination::robot_name(a));
+  const std::string axes = axes_text(names);
   field_meta meta =
       make_field_meta(d.grid, d.order, std::string(to_string(mode)), ctx.threads(), goal, axes);
   meta.start = std::vector<std::int64_t>(static_cast<std::size_t>(k), 0);

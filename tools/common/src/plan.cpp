@@ -11,25 +11,18 @@
 namespace wenn::tools {
 namespace {
 
+// The attributes every field has, from make_field_meta; then the C-space's world units.
 field_meta meta_of(const planning::cspace& cs, const sapf::sapf_field& f, stepper_mode mode,
                    int threads) {
-  field_meta m;
-  m.dims = cs.field_shape.dims();
-  for (int a = 0; a < cs.field_shape.rank(); ++a)
-    m.periodic.push_back(cs.field_shape.periodic(a) ? 1 : 0);
-  m.neighbourhood = f.hood().describe();
-  m.neighbourhood_order = f.hood().order();
-  m.mode = std::string(to_string(mode));
-  m.threads = threads;
-  m.goal = cs.goal.coords;
+  const shape& s = f.grid_shape();
+  field_meta m = make_field_meta(s, f.hood().order(), std::string(to_string(mode)), threads,
+                                 cs.goal.cell, grid_axes(s.rank(), cs.three_d()));
   m.start = cs.start.coords;
   const auto& g = cs.grid;
   if (cs.three_d()) {
-    m.axes = "x,y,theta";
     m.cell_size = {g.cell, g.cell, g.dtheta};
     m.first_centre = {g.x0, g.y0, g.theta0};
   } else {
-    m.axes = "x,y";
     m.cell_size = {g.cell, g.cell};
     m.first_centre = {g.x0, g.y0};
     m.fixed_theta = g.theta0;

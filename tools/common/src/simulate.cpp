@@ -62,17 +62,6 @@ index_t free_cell(const shape& grid, std::span<const std::uint8_t> occupancy,
   return i;
 }
 
-std::string simulated_axes(int rank) {
-  if (rank == 2) return "x,y";
-  std::string s;
-  for (int a = 0; a < rank; ++a) {
-    if (a) s += ',';
-    s += 'a';
-    s += std::to_string(a);
-  }
-  return s;
-}
-
 std::unique_ptr<simulation> simulate(const simulation_request& rq) {
   if (static_cast<index_t>(rq.occupancy.size()) != rq.grid.size())
     throw logic_error("simulate: occupancy does not fit the grid");
@@ -94,7 +83,7 @@ std::unique_ptr<simulation> simulate(const simulation_request& rq) {
   // World units are cells, cell c covering [c, c+1) on every axis: the unit cells
   // make_field_meta gives.
   sim->meta = make_field_meta(f.grid_shape(), rq.neighbourhood, std::string(to_string(rq.mode)),
-                              ctx.threads(), goal, simulated_axes(rq.grid.rank()));
+                              ctx.threads(), goal, grid_axes(rq.grid.rank()));
   if (rq.start) sim->meta.start = *rq.start;
 
   std::optional<run_file_writer> writer;

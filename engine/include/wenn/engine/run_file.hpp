@@ -157,10 +157,23 @@ struct field_meta {
 field_meta make_field_meta(const shape& s, int k, const std::string& mode, int threads,
                            index_t goal, const std::string& axes);
 
-/// The names of m.axes, or a0, a1, ... when they do not fit the rank of m.dims.
+/// The axes attribute from one name per axis: "x,y,theta". axis_names is its inverse.
+std::string axes_text(const std::vector<std::string>& names);
+
+/// "a0,a1,...": the axes of a field whose axes have no names of their own.
+std::string numbered_axes(int rank);
+
+/// The axes of a field over a grid of `rank` axes: "x,y" in 2-D (a map's columns and
+/// rows, or a planner's fixed-orientation field), "x,y,theta" in 3-D when `theta` (a
+/// planner's C-space), numbered_axes otherwise.
+std::string grid_axes(int rank, bool theta = false);
+
+/// The names of m.axes, or numbered_axes when they do not fit the rank of m.dims.
 std::vector<std::string> axis_names(const field_meta& m);
 
-/// The dims as text, e.g. "61 x 47".
+/// The extents as text, e.g. "61 x 47".
+std::string dims_text(std::span<const std::int64_t> dims);
+/// m.dims as text.
 std::string dims_text(const field_meta& m);
 
 class run_file_writer {

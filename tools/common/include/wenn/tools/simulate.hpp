@@ -57,10 +57,6 @@ index_t free_cell(const shape& grid, std::span<const std::uint8_t> occupancy,
                   std::span<const std::int64_t> coords, const std::string& source,
                   const char* what);
 
-/// The axes attribute of a simulated field: "x,y" in 2-D (a map's columns and rows),
-/// "a0,a1,..." otherwise.
-std::string simulated_axes(int rank);
-
 struct simulation_request {
   shape grid = shape({1});
   std::span<const std::uint8_t> occupancy; ///< C-order over grid, non-zero = blocked
