@@ -67,6 +67,7 @@ def simulate(
     max_cycles: Optional[int] = None,
     out: Optional[PathLike] = None,
     on_cycle: Optional[Callable[[int, int], Optional[bool]]] = None,
+    compress: str = "none",
 ) -> Run: ...
 
 class RunFile:
@@ -113,4 +114,5 @@ def plan(
     out: Optional[PathLike] = None,
     mode: str = "event",
     threads: Optional[int] = None,
+    compress: str = "none",
 ) -> Plan: ...

@@ -73,7 +73,7 @@ if(TARGET wenn_python)
   # The Python module (python/): pytest with Debian's Python, one ctest test per file so
   # that -j2 runs them side by side. They import the module from build/python and run the
   # `wenn` binary to compare with.
-  foreach(part simulate run_file plan module)
+  foreach(part simulate run_file plan module compression)
     add_test(NAME python_${part} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
       ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${part}.py)
     set_tests_properties(python_${part} PROPERTIES ENVIRONMENT

@@ -73,6 +73,20 @@ handle field_checks::open_dataset(hid_t group, const std::string& path) const {
   if (!exists(group, path)) fail("/" + path + " is missing");
   handle ds(H5Dopen2(group, path.c_str(), H5P_DEFAULT), H5Dclose);
   if (!ds) fail("/" + path + " cannot be opened");
+  // A filter this HDF5 cannot load (a plugin not installed) would fail the first read
+  // with nothing but "cannot be read"; name it instead.
+  const handle dcpl(H5Dget_create_plist(ds.get()), H5Pclose);
+  const int filters = dcpl ? H5Pget_nfilters(dcpl.get()) : 0;
+  for (int k = 0; k < filters; ++k) {
+    unsigned flags = 0, config = 0;
+    std::size_t values = 0;
+    const H5Z_filter_t id = H5Pget_filter2(dcpl.get(), static_cast<unsigned>(k), &flags, &values,
+                                           nullptr, 0, nullptr, &config);
+    if (id >= 0 && H5Zfilter_avail(id) <= 0)
+      fail("/" + path + " is compressed with " + filter_name(id) +
+           ", which this HDF5 cannot load (install Debian's hdf5-filter-plugin, or set "
+           "HDF5_PLUGIN_PATH to the folder that holds the plugin)");
+  }
   return ds;
 }
 

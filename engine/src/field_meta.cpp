@@ -105,6 +105,16 @@ const char* to_string(number_type t) {
   return "?";
 }
 
+const char* to_string(wavefront_compression c) {
+  return c == wavefront_compression::lz4 ? "lz4" : "none";
+}
+
+std::optional<wavefront_compression> parse_wavefront_compression(const std::string& s) {
+  if (s == "none") return wavefront_compression::none;
+  if (s == "lz4") return wavefront_compression::lz4;
+  return std::nullopt;
+}
+
 const char* to_string(weight_encoding e) {
   return e == weight_encoding::dense ? "dense" : "adapted_slot";
 }

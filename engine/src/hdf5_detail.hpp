@@ -157,6 +157,23 @@ inline std::size_t size_of(number_type t) {
   }
 }
 
+/// HDF5's registered id of the LZ4 filter (a plugin: Debian's hdf5-filter-plugin).
+inline constexpr H5Z_filter_t lz4_filter = 32004;
+
+/// A filter's name for messages: the ones a reader may meet by name, others by id.
+inline std::string filter_name(H5Z_filter_t id) {
+  switch (id) {
+  case H5Z_FILTER_DEFLATE:
+    return "deflate";
+  case H5Z_FILTER_SHUFFLE:
+    return "shuffle";
+  case lz4_filter:
+    return "LZ4 (filter 32004)";
+  default:
+    return "filter " + std::to_string(id);
+  }
+}
+
 /// Whether a path exists below obj, walked link by link (H5Lexists fails on a missing
 /// intermediate group).
 inline bool exists(hid_t obj, const std::string& path) {

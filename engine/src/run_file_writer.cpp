@@ -51,14 +51,17 @@ constexpr std::size_t pool_target = writer_thread::limits{}.pool_target;
 // /fields/<name>/wavefronts/{neurons,offsets}: 1-D, of `type`, appended batch by batch.
 // Made at the first batch: a stream that ends within it gets an exact contiguous dataset
 // (a small run makes a small file), a longer one an extendible one whose chunks are one
-// batch each.
+// batch each. Compressed, every stream is chunked (filters need chunks); a batch is one
+// whole chunk, so each append is compressed and written on its own, as the run goes.
 class stream_dataset {
 public:
   // The type as a number_type: the H5T_NATIVE_* ids are HDF5 calls, made on the writer
   // thread only.
   explicit stream_dataset(number_type type) : type_(type) {}
-  void append(hid_t parent, const char* name, const void* v, hsize_t n, hsize_t chunk, bool last) {
-    if (!ds_) create(parent, name, last ? n : 0, last ? 0 : chunk);
+  void append(hid_t parent, const char* name, const void* v, hsize_t n, hsize_t chunk, bool last,
+              wavefront_compression c) {
+    const bool exact = last && c == wavefront_compression::none;
+    if (!ds_) create(parent, name, exact ? n : 0, exact ? 0 : chunk, c);
     if (n == 0) return;
     const hsize_t total = size_ + n;
     if (chunked_) check(H5Dset_extent(ds_.get(), &total), "extend");
@@ -71,7 +74,8 @@ public:
   void close() { close_checked(ds_, "wavefronts"); }
 
 private:
-  void create(hid_t parent, const char* name, hsize_t exact, hsize_t chunk) {
+  void create(hid_t parent, const char* name, hsize_t exact, hsize_t chunk,
+              wavefront_compression c) {
     handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose);
     // Every element is written exactly once: no fill values ahead of the data.
     H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER);
@@ -80,6 +84,12 @@ private:
     if (chunk > 0) {
       sp = handle(check(H5Screate_simple(1, &zero, &unlimited), "space"), H5Sclose);
       check(H5Pset_chunk(dcpl.get(), 1, &chunk), "chunk");
+      if (c == wavefront_compression::lz4) {
+        // Indices ascend within a wavefront: after the byte shuffle their high bytes are
+        // long runs, which is what LZ4 finds.
+        check(H5Pset_shuffle(dcpl.get()), "shuffle");
+        check(H5Pset_filter(dcpl.get(), lz4_filter, H5Z_FLAG_MANDATORY, 0, nullptr), "lz4");
+      }
       chunked_ = true;
     } else {
       sp = handle(check(H5Screate_simple(1, &exact, nullptr), "space"), H5Sclose);
@@ -113,6 +123,7 @@ struct field_state {
   byte_buffer occupancy;            // the caller's copy, until written
   bool occupancy_packed = false;    // as pack_bits packed it
   bool narrow = false;              // wavefront indices as uint32
+  wavefront_compression compression = wavefront_compression::none;
   handle grp, wavefronts, activation, weights;
   stream_dataset neurons{number_type::int64}, offsets{number_type::int64};
   bool prefilling = false; // zeros are being written ahead of finish()
@@ -206,6 +217,7 @@ struct run_file_writer::impl {
   std::vector<std::unique_ptr<field_state>> states;
   byte_buffer zeros;
   std::vector<std::unique_ptr<field_writer>> fields;
+  run_file_options options;
   bool committed = false;
   // Last: destroyed (joined) first, before the ids it may still use.
   writer_thread worker;
@@ -259,7 +271,7 @@ struct run_file_writer::field_writer::impl {
         [f, is_neurons, n, last](std::byte* p) {
           (is_neurons ? f->neurons : f->offsets)
               .append(f->wavefronts.get(), is_neurons ? "neurons" : "offsets", p, n,
-                      f->stream_chunk, last);
+                      f->stream_chunk, last, f->compression);
         },
         std::move(s.buf));
   }
@@ -421,9 +433,24 @@ void run_file_writer::field_writer::finish(const array_fill& activation,
   m.finished = true;
 }
 
-run_file_writer::run_file_writer(const std::filesystem::path& path, const std::string& command_line)
+bool compression_available(wavefront_compression c) {
+  if (c == wavefront_compression::none) return true;
+  h5::quiet();
+  // Loads the plugin when HDF5 has not yet: a filter found here is one H5Dcreate can use.
+  return H5Zfilter_avail(lz4_filter) > 0;
+}
+
+run_file_writer::run_file_writer(const std::filesystem::path& path, const std::string& command_line,
+                                 run_file_options options)
     : impl_(std::make_unique<impl>()) {
   h5::quiet();
+  if (!compression_available(options.compression))
+    throw input_error(path.string() + ": cannot compress the wavefront log with " +
+                      to_string(options.compression) + ": HDF5 cannot load its " +
+                      filter_name(lz4_filter) +
+                      " plugin (install Debian's hdf5-filter-plugin, or set HDF5_PLUGIN_PATH "
+                      "to the folder that holds it)");
+  impl_->options = options;
   impl_->final_path = path;
   const auto folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   // Built with += : GCC 12 warns falsely (-Wrestrict) on "." + std::string.
@@ -505,6 +532,7 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
   }
   st->n = product(st->dims);
   st->narrow = narrow_indices(st->n);
+  st->compression = impl_->options.compression;
   if (st->narrow) st->neurons = stream_dataset(number_type::uint32);
   if (occupancy.size() != st->n)
     throw logic_error("run file field '" + name + "': occupancy of " +

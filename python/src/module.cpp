@@ -61,6 +61,12 @@ wenn::stepper_mode mode_of(const std::string& mode) {
   return *m;
 }
 
+wenn::run_file_options file_options_of(const std::string& compress) {
+  const auto c = wenn::parse_wavefront_compression(compress);
+  if (!c) bad("compress: expected none or lz4, got '" + compress + "'");
+  return {*c};
+}
+
 int threads_of(const std::optional<int>& threads) {
   if (threads && *threads < 1)
     bad("threads: expected a positive number, got " + std::to_string(*threads));
@@ -271,7 +277,8 @@ std::vector<py::ssize_t> dims_plus(const state& s, py::ssize_t last) {
 std::shared_ptr<run_state> simulate(py::array occupancy, py::handle goal, const std::string& mode,
                                     std::optional<int> threads, int neighbourhood,
                                     py::object periodic, std::optional<index_t> max_cycles,
-                                    std::optional<std::filesystem::path> out, py::object on_cycle) {
+                                    std::optional<std::filesystem::path> out, py::object on_cycle,
+                                    const std::string& compress) {
   const py::dtype dt = occupancy.dtype();
   if (!(dt.kind() == 'b' || (dt.kind() == 'u' && dt.itemsize() == 1)))
     bad("occupancy: expected a numpy array of bool or uint8, got dtype " +
@@ -302,6 +309,7 @@ std::shared_ptr<run_state> simulate(py::array occupancy, py::handle goal, const 
   if (max_cycles && *max_cycles < 0)
     bad("max_cycles: expected a number >= 0, got " + std::to_string(*max_cycles));
   rq.max_cycles = max_cycles.value_or(-1);
+  rq.file_options = file_options_of(compress);
   if (out) {
     rq.out = *out;
     rq.command_line = python_command_line("simulate");
@@ -428,7 +436,7 @@ py::array rows_array(const std::vector<double>& rows, py::ssize_t columns) {
 }
 
 plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> out,
-                 const std::string& mode, std::optional<int> threads) {
+                 const std::string& mode, std::optional<int> threads, const std::string& compress) {
   wenn::scenario::scenario sc;
   std::string source;
   // Text has lines; a path has none.
@@ -443,6 +451,7 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
   }
   const wenn::stepper_mode m = mode_of(mode);
   const int n_threads = threads_of(threads);
+  const wenn::run_file_options file_options = file_options_of(compress);
   wenn::tools::check_plan_memory(sc, source, "");
 
   struct owner_t {
@@ -457,7 +466,7 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
     const wenn::execution_context ctx(n_threads);
     std::optional<wenn::run_file_writer> writer;
     if (out) {
-      writer.emplace(*out, command_line);
+      writer.emplace(*out, command_line, file_options);
       writer->write_scenario(sc.text);
     }
     for (std::size_t r = 0; r < sc.robots.size(); ++r) {
@@ -632,7 +641,7 @@ wavefront(k) hold C-order linear indices (numpy.unravel_index gives coordinates)
   m.def("simulate", &simulate, py::arg("occupancy"), py::arg("goal"), py::kw_only(),
         py::arg("mode") = "event", py::arg("threads") = py::none(), py::arg("neighbourhood") = 1,
         py::arg("periodic") = py::none(), py::arg("max_cycles") = py::none(),
-        py::arg("out") = py::none(), py::arg("on_cycle") = py::none(),
+        py::arg("out") = py::none(), py::arg("on_cycle") = py::none(), py::arg("compress") = "none",
         R"(Run a SAPF field over an occupancy array until equilibrium.
 
 occupancy: numpy bool or uint8 array of any rank (1-16), non-zero where a neuron is
@@ -647,6 +656,7 @@ max_cycles: stop after this many cycles (status 'cycle_budget'); None: equilibri
 out: also write the run file, exactly as `wenn simulate` does (field 'map').
 on_cycle: called as on_cycle(cycle, wavefront_size) after each cycle that produced a
     wavefront; returning False stops the run (status 'cancelled', no run file).
+compress: the run file's wavefront log, 'none' or 'lz4' (`wenn simulate --compress`).
 
 The GIL is released while the field runs. Raises ValueError for bad input and
 KeyboardInterrupt on Ctrl-C (between cycles; no run file is written).)");
@@ -726,10 +736,11 @@ VerifyError naming the first difference, ValueError for a damaged file.)")
       .def_readonly("robots", &plan_result::robots, "One Robot per robot, in order.");
 
   m.def("plan", &plan, py::arg("scenario"), py::kw_only(), py::arg("out") = py::none(),
-        py::arg("mode") = "event", py::arg("threads") = py::none(),
+        py::arg("mode") = "event", py::arg("threads") = py::none(), py::arg("compress") = "none",
         R"(Plan every robot of a scenario (docs/SCENARIO_FORMAT.md), as `wenn plan` does.
 
 scenario: a path, or the scenario's text (a str with line breaks).
 out: also write the run file, as `wenn plan --out` does.
+compress: the run file's wavefront log, 'none' or 'lz4' (`wenn plan --compress`).
 A robot without a path is no error: its why says what stopped it.)");
 }

@@ -766,3 +766,89 @@ TEST(run_file, reads_format_version_1) {
   }
 }
 
+namespace {
+
+// The filter ids and chunk extent of a dataset, asked of HDF5 itself.
+std::pair<std::vector<int>, std::vector<hsize_t>> stored_filters(const fs::path& file,
+                                                                 const std::string& dataset) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t d = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
+  const hid_t p = H5Dget_create_plist(d);
+  std::vector<int> ids;
+  for (int k = 0; k < H5Pget_nfilters(p); ++k) {
+    unsigned flags = 0, config = 0;
+    std::size_t n = 0;
+    ids.push_back(
+        H5Pget_filter2(p, static_cast<unsigned>(k), &flags, &n, nullptr, 0, nullptr, &config));
+  }
+  std::vector<hsize_t> chunk;
+  if (H5Pget_layout(p) == H5D_CHUNKED) {
+    chunk.resize(1);
+    H5Pget_chunk(p, 1, chunk.data());
+  }
+  H5Pclose(p);
+  H5Dclose(d);
+  H5Fclose(f);
+  return {ids, chunk};
+}
+
+} // namespace
+
+// --compress lz4: the log goes through the shuffle and LZ4 filters in chunks of one
+// writer batch, and every array reads back as from the raw file. 800 x 800 neurons, 10 %
+// blocked, log more than one batch (2^19 entries); 7 x 5 fewer, which a raw file stores contiguous.
+TEST(run_file, lz4_log_reads_back_as_the_raw_one) {
+  if (!compression_available(wavefront_compression::lz4))
+    GTEST_SKIP() << "no LZ4 plugin (hdf5-filter-plugin)";
+  const fs::path dir = temp_dir();
+  for (const auto& s : {shape({800, 800}), shape({7, 5})}) {
+    std::mt19937 rng(3);
+    std::vector<std::uint8_t> occ(static_cast<std::size_t>(s.size()));
+    for (auto& o : occ) o = std::bernoulli_distribution(0.1)(rng);
+    const index_t goal = s.size() / 2;
+    occ[static_cast<std::size_t>(goal)] = 0;
+    field_data d[2];
+    for (const auto c : {wavefront_compression::none, wavefront_compression::lz4}) {
+      sapf::sapf_field f(s, 1);
+      sapf::map_cspace(f, occ, goal);
+      const fs::path file = dir / (std::string(to_string(c)) + ".h5");
+      {
+        run_file_writer w(file, "wenn test", {c});
+        auto& fw = w.begin_field("map", meta_for(s, "event", goal), occ);
+        run_options opt;
+        opt.mode = stepper_mode::event;
+        opt.sink = &fw;
+        run(f, execution_context(2), opt);
+        finish_field(fw, f);
+        w.commit();
+      }
+      d[c == wavefront_compression::lz4] = run_file_reader(file).read_field("map");
+      for (const char* ds : {"neurons", "offsets"}) {
+        const auto [ids, chunk] = stored_filters(file, std::string("fields/map/wavefronts/") + ds);
+        if (c == wavefront_compression::none) {
+          EXPECT_TRUE(ids.empty()) << ds;
+          continue;
+        }
+        EXPECT_EQ(ids, (std::vector<int>{H5Z_FILTER_SHUFFLE, 32004})) << ds;
+        ASSERT_EQ(chunk.size(), 1u) << ds;
+        EXPECT_EQ(chunk[0],
+                  std::min<hsize_t>(hsize_t{1} << 19, std::max<hsize_t>(s.size() + 1, 16)))
+            << ds;
+      }
+    }
+    EXPECT_GT(d[0].wavefront_neurons.size(), s.size() > 1000 ? std::size_t{1} << 19 : 1);
+    EXPECT_EQ(d[0].wavefront_neurons, d[1].wavefront_neurons);
+    EXPECT_EQ(d[0].wavefront_offsets, d[1].wavefront_offsets);
+    EXPECT_EQ(d[0].activation, d[1].activation);
+    EXPECT_EQ(d[0].weights, d[1].weights);
+    EXPECT_EQ(d[0].occupancy, d[1].occupancy);
+  }
+}
+
+TEST(run_file, compression_names_parse_and_print) {
+  EXPECT_EQ(parse_wavefront_compression("lz4"), wavefront_compression::lz4);
+  EXPECT_EQ(parse_wavefront_compression("none"), wavefront_compression::none);
+  EXPECT_FALSE(parse_wavefront_compression("zstd"));
+  EXPECT_STREQ(to_string(wavefront_compression::lz4), "lz4");
+  EXPECT_TRUE(compression_available(wavefront_compression::none));
+}

@@ -35,6 +35,16 @@ inline void add_memory_option(CLI::App* sub, std::string& max_memory) {
                   "the available memory)");
 }
 
+/// "--compress none|lz4": how the run file stores the wavefront log (docs/RUN_FILE.md,
+/// "Compression"); the same on every command that writes one from a run.
+inline void add_compress_option(CLI::App* sub, std::string& compress) {
+  sub->add_option("--compress", compress,
+                  "the run file's wavefront log: none (raw) or lz4 (byte shuffle and LZ4, "
+                  "HDF5's plugin from Debian's hdf5-filter-plugin)")
+      ->check(CLI::IsMember({"none", "lz4"}))
+      ->capture_default_str();
+}
+
 /// `wenn simulate`: one field from an image map, written to a run file.
 command add_simulate(CLI::App& app, const std::string& command_line);
 

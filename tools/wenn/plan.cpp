@@ -1,4 +1,5 @@
-// `wenn plan SCENARIO --out RUN.h5 [--mode sweep|event] [--threads N] [--figures DIR]`:
+// `wenn plan SCENARIO --out RUN.h5 [--mode sweep|event] [--threads N] [--figures DIR]
+//  [--compress none|lz4]`:
 // the holonomic planner of section 4.6.1 for every robot of a scenario, each robot's
 // field and path written to the run file; for car-like robots also the Reeds-Shepp path
 // of section 4.6.2; several robots are then coordinated along their paths (section
@@ -31,6 +32,7 @@ struct plan_args {
   int threads = 0;
   std::string figures;
   std::string max_memory;
+  std::string compress = "none";
 };
 
 double degrees(double rad) {
@@ -97,7 +99,9 @@ int plan(const plan_args& a, const std::string& command_line) {
   tools::check_plan_memory(sc, a.scenario, a.max_memory);
   const execution_context ctx(a.threads);
   const stepper_mode mode = parse_stepper_mode(a.mode).value(); // CLI11 checked it
-  run_file_writer writer(a.out, command_line);
+  run_file_options file_options;
+  file_options.compression = parse_wavefront_compression(a.compress).value(); // CLI11 checked it
+  run_file_writer writer(a.out, command_line, file_options);
   writer.write_scenario(sc.text);
 
   int failures = 0;
@@ -204,6 +208,7 @@ command add_plan(CLI::App& app, const std::string& command_line) {
       "--figures", args->figures,
       "also draw the figures (PNG, and a GIF of several robots moving) into this folder");
   add_memory_option(sub, args->max_memory);
+  add_compress_option(sub, args->compress);
   return [args, command_line] { return plan(*args, command_line); };
 }
 

@@ -1,5 +1,6 @@
 // `wenn simulate --map FILE --goal X Y [--start X Y] [--mode sweep|event] [--threads N]
-//  [--neighbourhood K] --out RUN.h5`: one SAPF field over an image map, every wavefront
+//  [--neighbourhood K] [--compress none|lz4] --out RUN.h5`: one SAPF field over an image map, every
+//  wavefront
 // logged to the run file, and a short summary.
 #include "commands.hpp"
 #include "progress.hpp"
@@ -24,6 +25,7 @@ struct simulate_args {
   int neighbourhood = 1;
   std::string out;
   std::string max_memory;
+  std::string compress = "none";
 };
 
 int simulate(const simulate_args& a, const std::string& command_line) {
@@ -38,6 +40,7 @@ int simulate(const simulate_args& a, const std::string& command_line) {
   rq.mode = parse_stepper_mode(a.mode).value(); // CLI11 checked it
   rq.threads = a.threads;
   rq.out = a.out;
+  rq.file_options.compression = parse_wavefront_compression(a.compress).value(); // CLI11 checked it
   rq.command_line = command_line;
   rq.source = a.map;
   rq.max_memory = a.max_memory;
@@ -103,6 +106,7 @@ command add_simulate(CLI::App& app, const std::string& command_line) {
       ->capture_default_str();
   sub->add_option("--out", args->out, "run file to write (HDF5)")->required();
   add_memory_option(sub, args->max_memory);
+  add_compress_option(sub, args->compress);
   return [args, command_line] { return simulate(*args, command_line); };
 }
 

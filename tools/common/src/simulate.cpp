@@ -89,7 +89,7 @@ std::unique_ptr<simulation> simulate(const simulation_request& rq) {
   std::optional<run_file_writer> writer;
   run_file_writer::field_writer* fw = nullptr;
   if (!rq.out.empty()) {
-    writer.emplace(rq.out, rq.command_line);
+    writer.emplace(rq.out, rq.command_line, rq.file_options);
     fw = &writer->begin_field("map", sim->meta, rq.occupancy);
   }
   tee_sink sink(fw, rq.log);

@@ -176,11 +176,31 @@ std::string dims_text(std::span<const std::int64_t> dims);
 /// m.dims as text.
 std::string dims_text(const field_meta& m);
 
+/// How the writer stores each field's wavefront log (wavefronts/neurons and offsets):
+/// raw, or chunked through HDF5's byte shuffle and the LZ4 filter (32004), a plugin that
+/// Debian's hdf5-filter-plugin installs where libhdf5 looks by default. The datasets'
+/// own filter pipelines say what was applied, so readers need the plugin and nothing
+/// else (docs/RUN_FILE.md, "Compression").
+enum class wavefront_compression { none, lz4 };
+const char* to_string(wavefront_compression c);
+/// "none" or "lz4".
+std::optional<wavefront_compression> parse_wavefront_compression(const std::string& s);
+/// Whether this process's HDF5 can apply c, loading its plugin if need be (none: always).
+bool compression_available(wavefront_compression c);
+
+/// How a run file is written (not what it holds: a reader sees the same data).
+struct run_file_options {
+  wavefront_compression compression = wavefront_compression::none;
+};
+
 class run_file_writer {
 public:
   /// Opens <folder of path>/.<name>.<pid>.tmp for writing and records the root
-  /// attributes (format_version, wenn_version, command_line).
-  run_file_writer(const std::filesystem::path& path, const std::string& command_line);
+  /// attributes (format_version, wenn_version, command_line). A compression whose HDF5
+  /// plugin cannot be loaded is an input_error (one line, naming the package), before any
+  /// file is made.
+  run_file_writer(const std::filesystem::path& path, const std::string& command_line,
+                  run_file_options options = {});
   /// Without commit(): stops the writer thread, closes and deletes the temporary file.
   /// Never throws.
   ~run_file_writer();

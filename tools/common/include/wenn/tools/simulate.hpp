@@ -67,6 +67,7 @@ struct simulation_request {
   int threads = 0;               ///< <= 0: all cores
   index_t max_cycles = -1;       ///< < 0: until equilibrium
   std::filesystem::path out;     ///< the run file; empty for none
+  run_file_options file_options; ///< how the run file is written (its wavefront log's compression)
   std::string command_line;      ///< the run file's command_line attribute
   std::string source;            ///< names the input in messages: the map file, "occupancy"
   std::string max_memory;        ///< --max-memory text; empty: the available memory
