@@ -3,6 +3,7 @@
 
     /usr/bin/python3 bench/whole_process/run.py [--build build] [--side 4096]
         [--density 0.2] [--reps 7] [--out DIR] [--extra 'wenn simulate options']
+        [--variant NAME='more options' ...]
 
 Makes a SIDE x SIDE binary PGM with DENSITY random obstacles (numpy, seed 1; the goal is
 the centre, cleared), then runs, in rounds whose order rotates, each of:
@@ -10,6 +11,8 @@ the centre, cleared), then runs, in rounds whose order rotates, each of:
   floor-noout   the same without writing
   wenn-t1/t2    wenn simulate --mode event --threads 1 / 2 --out DIR/run.h5
   base-t1/t2    the same with --baseline's binary, if given
+  NAME-t1/t2    the same with each --variant's options added (e.g. lz4='--compress lz4'),
+                into a file of its own, so that its size is reported too
 timing each whole process (fork to exit) by the wall clock. Outputs are deleted before
 each run, outside the timing, so no run pays for freeing another's pages. Prints each
 command's median and spread, the ratios of medians against the floor, the output sizes,
@@ -54,6 +57,9 @@ def main():
     ap.add_argument("--baseline", default="",
                     help="another wenn binary (e.g. a copy of an older build), timed alongside"
                          " as base-t1 and base-t2")
+    ap.add_argument("--variant", action="append", default=[],
+                    help="NAME='options': wenn simulate with these options too, timed in the"
+                         " same rounds as NAME-t1 and NAME-t2")
     a = ap.parse_args()
 
     os.makedirs(a.out, exist_ok=True)
@@ -65,9 +71,9 @@ def main():
     h5 = os.path.join(a.out, "run.h5")
     extra = shlex.split(a.extra)
 
-    def sim(threads, binary=wenn):
+    def sim(threads, binary=wenn, out=h5, more=()):
         return [binary, "simulate", "--map", pgm, "--goal", str(gx), str(gy), "--mode", "event",
-                "--threads", str(threads), "--out", h5] + extra
+                "--threads", str(threads), "--out", out] + extra + list(more)
 
     commands = {
         "floor": ([floor, pgm, str(gx), str(gy), raw], raw),
@@ -78,6 +84,11 @@ def main():
     if a.baseline:
         commands["base-t1"] = (sim(1, a.baseline), h5)
         commands["base-t2"] = (sim(2, a.baseline), h5)
+    for v in a.variant:
+        name, _, opts = v.partition("=")
+        out = os.path.join(a.out, f"{name}.h5")
+        for t in (1, 2):
+            commands[f"{name}-t{t}"] = (sim(t, out=out, more=shlex.split(opts)), out)
     if a.only:
         commands = {k: v for k, v in commands.items() if k in a.only.split(",")}
     names = list(commands)
