@@ -57,10 +57,6 @@ index_t free_cell(const shape& grid, std::span<const std::uint8_t> occupancy,
                   std::span<const std::int64_t> coords, const std::string& source,
                   const char* what);
 
-/// The axes attribute of a simulated field: "x,y" in 2-D (a map's columns and rows),
-/// "a0,a1,..." otherwise.
-std::string simulated_axes(int rank);
-
 struct simulation_request {
   shape grid = shape({1});
   std::span<const std::uint8_t> occupancy; ///< C-order over grid, non-zero = blocked
@@ -71,6 +67,7 @@ struct simulation_request {
   int threads = 0;               ///< <= 0: all cores
   index_t max_cycles = -1;       ///< < 0: until equilibrium
   std::filesystem::path out;     ///< the run file; empty for none
+  run_file_options file_options; ///< how the run file is written (its wavefront log's compression)
   std::string command_line;      ///< the run file's command_line attribute
   std::string source;            ///< names the input in messages: the map file, "occupancy"
   std::string max_memory;        ///< --max-memory text; empty: the available memory
