@@ -17,9 +17,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <utility>
 
 namespace wenn::geometry {
@@ -97,20 +99,79 @@ struct triangulation {
 // holds no other remaining vertex (closed, so a diagonal may not graze a vertex either).
 // Clipping can leave a vertex on the straight line between its new neighbours; such a
 // vertex adds nothing to the remaining polygon and is dropped without a triangle.
+//
+// The search takes, from near the last ear on, the first vertex that is an ear. Two
+// things keep that from being quadratic on polygons of thousands of vertices without
+// changing which ear it takes: the remaining vertices are looked up in a grid of
+// buckets, so a triangle is tested only against the vertices near it; and a vertex
+// found not to be an ear remembers the vertex inside its triangle, which it still holds
+// until one of the two changes (its neighbour is clipped, or that vertex is).
 triangulation ear_clip(const polygon& p) {
   triangulation out;
-  std::vector<std::size_t> ring(p.size());
-  for (std::size_t i = 0; i < ring.size(); ++i) ring[i] = i;
+  const std::size_t total = p.size();
+  constexpr std::size_t none = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> next(total), prev(total), witness(total, none);
+  std::vector<char> alive(total, 1);
+  for (std::size_t i = 0; i < total; ++i)
+    next[i] = next_index(i, total), prev[i] = prev_index(i, total);
+
+  // Buckets of about one vertex each over the bounding box, near square.
+  const bounds box = bounds_of(p);
+  const double w = box.xmax - box.xmin, h = box.ymax - box.ymin;
+  const double side = std::max(std::sqrt(w * h / static_cast<double>(total)),
+                               std::max(w, h) / static_cast<double>(total));
+  const auto cells_along = [&](double extent) {
+    return static_cast<std::size_t>(
+        std::clamp(std::ceil(extent / side), 1.0, static_cast<double>(total)));
+  };
+  const std::size_t gx = cells_along(w), gy = cells_along(h);
+  const auto column = [&](double x) {
+    return static_cast<std::size_t>(
+        std::clamp(std::floor((x - box.xmin) / side), 0.0, static_cast<double>(gx - 1)));
+  };
+  const auto row = [&](double y) {
+    return static_cast<std::size_t>(
+        std::clamp(std::floor((y - box.ymin) / side), 0.0, static_cast<double>(gy - 1)));
+  };
+  std::vector<std::size_t> first(gx * gy + 1, 0), members(total);
+  for (const point& v : p) ++first[row(v.y()) * gx + column(v.x()) + 1];
+  for (std::size_t k = 1; k < first.size(); ++k) first[k] += first[k - 1];
+  {
+    std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+    for (std::size_t i = 0; i < total; ++i)
+      members[fill[row(p[i].y()) * gx + column(p[i].x())]++] = i;
+  }
+  // A vertex outside the triangle's box is outside the triangle; the box is widened a
+  // little so that rounding near its edges cannot make the grid skip what the full
+  // scan of every vertex would have found.
+  const double slack = 1e-9 * std::max(w, h);
+  // A remaining vertex other than a, b, c in the closed triangle a b c, or none.
+  const auto inside = [&](std::size_t a, std::size_t b, std::size_t c) {
+    const point pa = p[a], pb = p[b], pc = p[c];
+    const std::size_t x0 = column(std::min({pa.x(), pb.x(), pc.x()}) - slack),
+                      x1 = column(std::max({pa.x(), pb.x(), pc.x()}) + slack),
+                      y0 = row(std::min({pa.y(), pb.y(), pc.y()}) - slack),
+                      y1 = row(std::max({pa.y(), pb.y(), pc.y()}) + slack);
+    for (std::size_t y = y0; y <= y1; ++y)
+      for (std::size_t k = first[y * gx + x0]; k < first[y * gx + x1 + 1]; ++k) {
+        const std::size_t u = members[k];
+        if (!alive[u] || u == a || u == b || u == c) continue;
+        if (in_closed_triangle(p[u], pa, pb, pc)) return u;
+      }
+    return none;
+  };
+
+  std::size_t n = total;
   std::size_t start = 0; // resume the search near the last ear: fewer rescans
-  while (ring.size() > 3) {
-    const std::size_t n = ring.size();
-    std::size_t chosen = n;
+  while (n > 3) {
+    std::size_t chosen = none;
     bool straight = false;
     double best_turn = 0;
-    std::size_t best = n;
-    for (std::size_t step = 0; step < n && chosen == n; ++step) {
-      const std::size_t t = (start + step) % n;
-      const point a = p[ring[prev_index(t, n)]], b = p[ring[t]], c = p[ring[next_index(t, n)]];
+    std::size_t best = none;
+    std::size_t t = start;
+    for (std::size_t step = 0; step < n; ++step, t = next[t]) {
+      const std::size_t ia = prev[t], ic = next[t];
+      const point a = p[ia], b = p[t], c = p[ic];
       const double tb = turn(a, b, c);
       if (tb == 0 && dot(b - a, c - b) > 0) {
         chosen = t;
@@ -119,73 +180,102 @@ triangulation ear_clip(const polygon& p) {
       }
       if (tb <= 0) continue;
       if (tb > best_turn) best_turn = tb, best = t;
-      bool empty = true;
-      for (std::size_t u = 0; u < n && empty; ++u) {
-        if (u == t || u == prev_index(t, n) || u == next_index(t, n)) continue;
-        if (in_closed_triangle(p[ring[u]], a, b, c)) empty = false;
+      if (witness[t] != none && alive[witness[t]]) continue;
+      witness[t] = inside(ia, t, ic);
+      if (witness[t] == none) {
+        chosen = t;
+        break;
       }
-      if (empty) chosen = t;
     }
     // A simple polygon always has an ear; only rounding on a near-degenerate polygon can
     // hide all of them. Clipping the sharpest convex vertex then keeps us going.
-    if (chosen == n) chosen = best;
-    if (chosen == n) throw std::invalid_argument("convex_pieces: polygon has no convex vertex");
-    const std::size_t a = ring[prev_index(chosen, n)], b = ring[chosen],
-                      c = ring[next_index(chosen, n)];
+    if (chosen == none) chosen = best;
+    if (chosen == none) throw std::invalid_argument("convex_pieces: polygon has no convex vertex");
+    const std::size_t a = prev[chosen], c = next[chosen];
     if (!straight) {
-      out.pieces.push_back({a, b, c});
+      out.pieces.push_back({a, chosen, c});
       out.diagonals.emplace_back(a, c);
     }
-    ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(chosen));
-    start = chosen == 0 ? 0 : chosen - 1;
+    // The search goes on from the vertex before the ear, or from the one after it when
+    // the ear was the first of the remaining vertices in index order.
+    start = a > chosen ? c : a;
+    next[a] = c, prev[c] = a;
+    alive[chosen] = 0;
+    witness[a] = witness[c] = none; // their triangles change
+    --n;
   }
-  if (turn(p[ring[0]], p[ring[1]], p[ring[2]]) > 0) out.pieces.push_back(ring);
+  std::size_t lowest = start;
+  for (std::size_t k = 0, v = start; k < 3; ++k, v = next[v]) lowest = std::min(lowest, v);
+  const std::vector<std::size_t> last{lowest, next[lowest], next[next[lowest]]};
+  if (turn(p[last[0]], p[last[1]], p[last[2]]) > 0) out.pieces.push_back(last);
   return out;
 }
 
-// Position of the directed edge a -> b in piece `v`, or v.size() when absent.
-std::size_t find_edge(const std::vector<std::size_t>& v, std::size_t a, std::size_t b) {
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (v[i] == a && v[next_index(i, v.size())] == b) return i;
-  return v.size();
-}
-
 // Hertel–Mehlhorn: drop every diagonal whose removal leaves both of its ends convex.
-// The result has at most four times the minimum number of convex pieces.
+// The result has at most four times the minimum number of convex pieces. Pieces are
+// rings of corners (a vertex and the corners before and after it in its piece), so a
+// merge splices two rings in constant time, and a directed edge finds the corner it
+// starts from: a polygon of thousands of vertices merges into a large piece in linear
+// time. A merged piece starts at b, as it did when pieces were copied.
 std::vector<std::vector<std::size_t>> merge_pieces(const polygon& p, triangulation t) {
-  auto& pieces = t.pieces;
-  std::vector<bool> alive(pieces.size(), true);
-  for (const auto& [a, b] : t.diagonals) {
-    std::size_t pi = pieces.size(), qi = pieces.size(), pe = 0, qe = 0;
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
-      if (!alive[k]) continue;
-      const std::size_t e1 = find_edge(pieces[k], a, b);
-      if (e1 < pieces[k].size()) pi = k, pe = e1;
-      const std::size_t e2 = find_edge(pieces[k], b, a);
-      if (e2 < pieces[k].size()) qi = k, qe = e2;
+  struct corner {
+    std::size_t vertex, next, prev, piece;
+  };
+  std::vector<corner> corners;
+  std::vector<std::size_t> head(t.pieces.size()); // the corner each piece starts at
+  const auto key = [](std::size_t a, std::size_t b) {
+    return static_cast<std::uint64_t>(a) << 32 | static_cast<std::uint64_t>(b);
+  };
+  std::unordered_map<std::uint64_t, std::size_t> from; // directed edge -> its first corner
+  from.reserve(3 * t.pieces.size());
+  for (std::size_t k = 0; k < t.pieces.size(); ++k) {
+    const auto& v = t.pieces[k];
+    const std::size_t c0 = corners.size(), m = v.size();
+    head[k] = c0;
+    for (std::size_t i = 0; i < m; ++i) {
+      corners.push_back({v[i], c0 + next_index(i, m), c0 + prev_index(i, m), k});
+      from[key(v[i], v[next_index(i, m)])] = c0 + i;
     }
-    if (pi == pieces.size() || qi == pieces.size() || pi == qi) continue;
-    // The piece on the left of a -> b runs ... a b ..., the one on the right ... b a ...;
-    // merged: b (rest of left) a (rest of right).
-    const auto& left = pieces[pi];
-    const auto& right = pieces[qi];
-    std::vector<std::size_t> merged;
-    merged.reserve(left.size() + right.size() - 2);
-    for (std::size_t k = 0; k < left.size(); ++k)
-      merged.push_back(left[(pe + 1 + k) % left.size()]);
-    for (std::size_t k = 0; k + 2 < right.size(); ++k)
-      merged.push_back(right[(qe + 2 + k) % right.size()]);
-    const std::size_t m = merged.size(), at_a = left.size() - 1;
-    auto convex_at = [&](std::size_t i) {
-      return turn(p[merged[prev_index(i, m)]], p[merged[i]], p[merged[next_index(i, m)]]) >= 0;
-    };
-    if (!convex_at(0) || !convex_at(at_a)) continue;
-    pieces[pi] = std::move(merged);
+  }
+  // Union-find: the piece a triangle went into.
+  std::vector<std::size_t> into(t.pieces.size());
+  for (std::size_t k = 0; k < into.size(); ++k) into[k] = k;
+  const auto piece_of = [&](std::size_t k) {
+    while (into[k] != k) k = into[k] = into[into[k]];
+    return k;
+  };
+  std::vector<bool> alive(t.pieces.size(), true);
+  const auto at = [&](std::size_t c) { return p[corners[c].vertex]; };
+  for (const auto& [a, b] : t.diagonals) {
+    const auto l = from.find(key(a, b)), r = from.find(key(b, a));
+    if (l == from.end() || r == from.end()) continue;
+    // left: ... la lb ...; right: ... rb ra ... (the edges still there, not spliced away)
+    const std::size_t la = l->second, rb = r->second;
+    const std::size_t lb = corners[la].next, ra = corners[rb].next;
+    if (corners[lb].vertex != b || corners[ra].vertex != a) continue;
+    const std::size_t pi = piece_of(corners[la].piece), qi = piece_of(corners[rb].piece);
+    if (pi == qi) continue;
+    // Merged: b (rest of left) a (rest of right); convex at a and at b?
+    if (turn(at(corners[la].prev), p[a], at(corners[ra].next)) < 0 ||
+        turn(at(corners[rb].prev), p[b], at(corners[lb].next)) < 0)
+      continue;
+    const std::size_t after_a = corners[ra].next, before_b = corners[rb].prev;
+    corners[la].next = after_a, corners[after_a].prev = la;
+    corners[before_b].next = lb, corners[lb].prev = before_b;
+    head[pi] = lb;
     alive[qi] = false;
+    into[qi] = pi;
   }
   std::vector<std::vector<std::size_t>> out;
-  for (std::size_t k = 0; k < pieces.size(); ++k)
-    if (alive[k]) out.push_back(std::move(pieces[k]));
+  for (std::size_t k = 0; k < t.pieces.size(); ++k) {
+    if (!alive[k]) continue;
+    std::vector<std::size_t>& v = out.emplace_back();
+    std::size_t c = head[k];
+    do {
+      v.push_back(corners[c].vertex);
+      c = corners[c].next;
+    } while (c != head[k]);
+  }
   return out;
 }
 

@@ -384,6 +384,253 @@ TEST(geometry, convex_pieces_partition_rectilinear_polygons) {
   EXPECT_TRUE(same_polygon(same[0], square, 0));
 }
 
+// The decomposition before the bucket grid and the remembered witnesses (every
+// remaining vertex tested against every candidate ear, every piece searched for each
+// diagonal), kept as the reference that the fast one must equal piece for piece: same
+// ears, same merges, so plans do not change.
+std::vector<polygon> quadratic_convex_pieces(const polygon& input) {
+  const auto dot = [](point a, point b) { return a.x() * b.x() + a.y() * b.y(); };
+  const auto nxt = [](std::size_t i, std::size_t n) { return i + 1 == n ? 0 : i + 1; };
+  const auto prv = [](std::size_t i, std::size_t n) { return i == 0 ? n - 1 : i - 1; };
+  const auto without_straight = [&](polygon p) {
+    std::size_t i = 0, unchanged = 0;
+    while (p.size() >= 3 && unchanged < p.size()) {
+      const std::size_t n = p.size();
+      i %= n;
+      const point a = p[prv(i, n)], b = p[i], c = p[nxt(i, n)];
+      if (turn(a, b, c) == 0 && dot(b - a, c - b) >= 0) {
+        p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));
+        unchanged = 0;
+      } else {
+        ++i;
+        ++unchanged;
+      }
+    }
+    return p;
+  };
+  if (geo::is_convex(input)) return {geo::signed_area(input) < 0 ? reversed(input) : input};
+  polygon q;
+  for (const point& v : input)
+    if (q.empty() || !(q.back() == v)) q.push_back(v);
+  while (q.size() > 1 && q.front() == q.back()) q.pop_back();
+  if (geo::signed_area(q) < 0) q = reversed(q);
+  q = without_straight(q);
+  // Ear clipping: the first ear from near the last one.
+  std::vector<std::vector<std::size_t>> pieces;
+  std::vector<std::pair<std::size_t, std::size_t>> diagonals;
+  std::vector<std::size_t> ring(q.size());
+  for (std::size_t i = 0; i < ring.size(); ++i) ring[i] = i;
+  std::size_t start = 0;
+  while (ring.size() > 3) {
+    const std::size_t n = ring.size();
+    std::size_t chosen = n, best = n;
+    bool straight = false;
+    double best_turn = 0;
+    for (std::size_t step = 0; step < n && chosen == n; ++step) {
+      const std::size_t t = (start + step) % n;
+      const point a = q[ring[prv(t, n)]], b = q[ring[t]], c = q[ring[nxt(t, n)]];
+      const double tb = turn(a, b, c);
+      if (tb == 0 && dot(b - a, c - b) > 0) {
+        chosen = t;
+        straight = true;
+        break;
+      }
+      if (tb <= 0) continue;
+      if (tb > best_turn) best_turn = tb, best = t;
+      bool empty = true;
+      for (std::size_t u = 0; u < n && empty; ++u) {
+        if (u == t || u == prv(t, n) || u == nxt(t, n)) continue;
+        const point v = q[ring[u]];
+        if (turn(a, b, v) >= 0 && turn(b, c, v) >= 0 && turn(c, a, v) >= 0) empty = false;
+      }
+      if (empty) chosen = t;
+    }
+    if (chosen == n) chosen = best;
+    if (chosen == n) throw std::invalid_argument("no convex vertex");
+    const std::size_t a = ring[prv(chosen, n)], b = ring[chosen], c = ring[nxt(chosen, n)];
+    if (!straight) {
+      pieces.push_back({a, b, c});
+      diagonals.emplace_back(a, c);
+    }
+    ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(chosen));
+    start = chosen == 0 ? 0 : chosen - 1;
+  }
+  if (turn(q[ring[0]], q[ring[1]], q[ring[2]]) > 0) pieces.push_back(ring);
+  // Hertel-Mehlhorn, searching every piece for each diagonal.
+  const auto find_edge = [&](const std::vector<std::size_t>& v, std::size_t a, std::size_t b) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (v[i] == a && v[nxt(i, v.size())] == b) return i;
+    return v.size();
+  };
+  std::vector<bool> alive(pieces.size(), true);
+  for (const auto& [a, b] : diagonals) {
+    std::size_t pi = pieces.size(), qi = pieces.size(), pe = 0, qe = 0;
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      if (!alive[k]) continue;
+      if (const std::size_t e = find_edge(pieces[k], a, b); e < pieces[k].size()) pi = k, pe = e;
+      if (const std::size_t e = find_edge(pieces[k], b, a); e < pieces[k].size()) qi = k, qe = e;
+    }
+    if (pi == pieces.size() || qi == pieces.size() || pi == qi) continue;
+    const auto& left = pieces[pi];
+    const auto& right = pieces[qi];
+    std::vector<std::size_t> merged;
+    for (std::size_t k = 0; k < left.size(); ++k)
+      merged.push_back(left[(pe + 1 + k) % left.size()]);
+    for (std::size_t k = 0; k + 2 < right.size(); ++k)
+      merged.push_back(right[(qe + 2 + k) % right.size()]);
+    const std::size_t m = merged.size(), at_a = left.size() - 1;
+    auto convex_at = [&](std::size_t i) {
+      return turn(q[merged[prv(i, m)]], q[merged[i]], q[merged[nxt(i, m)]]) >= 0;
+    };
+    if (!convex_at(0) || !convex_at(at_a)) continue;
+    pieces[pi] = std::move(merged);
+    alive[qi] = false;
+  }
+  std::vector<polygon> out;
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    if (!alive[k]) continue;
+    polygon v;
+    for (std::size_t i : pieces[k]) v.push_back(q[i]);
+    out.push_back(without_straight(v));
+  }
+  return out;
+}
+
+// A comb of `teeth` teeth along x in [x0, x1], from y0 up to ytop with gaps down to ygap
+// (2 + 4 teeth - 2 vertices), as the scenario files of tests/bad_inputs/ have.
+polygon comb(double x0, double x1, double y0, double ytop, double ygap, int teeth) {
+  const double w = (x1 - x0) / (2 * teeth);
+  polygon v{{x0, y0}, {x1, y0}};
+  double x = x1;
+  for (int t = 0; t < teeth; ++t) {
+    v.push_back({x, ytop});
+    v.push_back({x - w, ytop});
+    if (t + 1 < teeth) v.push_back({x - w, ygap}), v.push_back({x - 2 * w, ygap});
+    x -= 2 * w;
+  }
+  return v;
+}
+
+// Bars of random whole heights on unit widths: many collinear vertices and vertices
+// exactly on diagonals, where the closed ear test decides.
+polygon histogram(std::mt19937_64& rng, int bars) {
+  polygon v{{0, 0}, {static_cast<double>(bars), 0}};
+  for (int b = bars - 1; b >= 0; --b) {
+    const double h = uniform_int(rng, 1, 6);
+    v.push_back({b + 1.0, h});
+    v.push_back({static_cast<double>(b), h});
+  }
+  return v;
+}
+
+polygon turned(const polygon& p, double angle) {
+  polygon out;
+  for (const point& v : p)
+    out.push_back({std::cos(angle) * v.x() - std::sin(angle) * v.y(),
+                   std::sin(angle) * v.x() + std::cos(angle) * v.y()});
+  return out;
+}
+
+// Where every turn is computed exactly (stars in general position; axis-aligned bars and
+// combs, whose collinear vertices share a coordinate), the grid and the remembered
+// witnesses change nothing: the same pieces, vertex for vertex. (Turned, such polygons
+// are collinear only up to rounding, where the quadratic search may call a vertex
+// outside a flat triangle inside it, which the grid does not look at; and where both
+// can give overlapping pieces: docs/RELIABILITY.md.)
+TEST(geometry, convex_pieces_equal_the_quadratic_search) {
+  std::mt19937_64 rng(4206);
+  std::vector<polygon> exact;
+  for (int n = 0; n < 300; ++n) {
+    const polygon star = random_star(rng, uniform(rng, -3, 3), uniform(rng, -3, 3), 0.2, 5,
+                                     uniform_int(rng, 4, n < 250 ? 40 : 300));
+    if (geo::polygon_problem(star).empty()) exact.push_back(any_orientation(rng, star));
+  }
+  for (int n = 0; n < 100; ++n) {
+    const polygon h = histogram(rng, uniform_int(rng, 2, n < 80 ? 20 : 200));
+    exact.push_back(any_orientation(rng, h));
+  }
+  for (int teeth = 1; teeth <= 120; teeth += 7) {
+    const polygon c = comb(1, 9, 1, 1.1, 1.02, teeth);
+    exact.push_back(any_orientation(rng, c));
+    polygon quarter; // turned by 90 degrees exactly
+    for (const point& v : c) quarter.push_back({-v.y(), v.x()});
+    exact.push_back(any_orientation(rng, quarter));
+  }
+  std::size_t split = 0;
+  for (std::size_t k = 0; k < exact.size(); ++k) {
+    ASSERT_EQ(geo::polygon_problem(exact[k]), "") << "case " << k;
+    const std::vector<polygon> fast = geo::convex_pieces(exact[k]),
+                               reference = quadratic_convex_pieces(exact[k]);
+    ASSERT_EQ(fast.size(), reference.size()) << "case " << k;
+    for (std::size_t i = 0; i < fast.size(); ++i)
+      ASSERT_TRUE(fast[i] == reference[i]) << "case " << k << ", piece " << i;
+    split += fast.size() > 1;
+  }
+  EXPECT_GT(split, exact.size() * 9 / 10);
+}
+
+// The 10000-vertex comb of a scenario file's largest polygon: every piece convex, with
+// the polygon's vertices, and a point inside the comb exactly when inside a piece; the
+// areas add up to the comb's, so no two pieces overlap (testing every pair, as
+// check_partition does, would take longer than the decomposition by far).
+TEST(geometry, convex_pieces_partition_a_10000_vertex_comb) {
+  std::mt19937_64 rng(4207);
+  for (const polygon& p : {comb(1, 9, 1, 1.1, 1.02, 2500),
+                           any_orientation(rng, turned(comb(-0.4, 0.4, -0.005, 0.005, -0.003, 2500),
+                                                       uniform(rng, 0, 2 * pi)))}) {
+    ASSERT_EQ(p.size(), 10000u);
+    ASSERT_EQ(geo::polygon_problem(p), "");
+    const std::vector<polygon> pieces = geo::convex_pieces(p);
+    const auto by_xy = [](point a, point b) {
+      return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+    };
+    polygon sorted = p;
+    std::sort(sorted.begin(), sorted.end(), by_xy);
+    // 2499 gaps, each splitting the base once more: at least a piece per tooth.
+    EXPECT_GE(pieces.size(), 2500u);
+    EXPECT_LE(pieces.size(), 2 * 4998u + 1);
+    std::vector<std::pair<point, point>> boxes;
+    double area = 0;
+    for (const polygon& piece : pieces) {
+      ASSERT_TRUE(geo::is_convex(piece));
+      ASSERT_GT(geo::signed_area(piece), 0);
+      area += geo::signed_area(piece);
+      point lo = piece[0], hi = piece[0];
+      for (const point& v : piece) {
+        lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+        ASSERT_TRUE(std::binary_search(sorted.begin(), sorted.end(), v, by_xy))
+            << "pieces use the polygon's vertices";
+      }
+      boxes.emplace_back(lo, hi);
+    }
+    const double whole = std::abs(geo::signed_area(p));
+    EXPECT_NEAR(area, whole, 1e-9 * whole);
+    point plo = p[0], phi = p[0];
+    for (const point& v : p) plo = plo.cwiseMin(v), phi = phi.cwiseMax(v);
+    const double scale = (phi - plo).norm();
+    int in = 0;
+    for (int m = 0; m < 300; ++m) {
+      // Half of them about a random piece: a thin turned comb fills little of its box.
+      point lo = plo, hi = phi;
+      if (m % 2) {
+        const auto& [blo, bhi] = boxes[static_cast<std::size_t>(
+            uniform_int(rng, 0, static_cast<int>(pieces.size()) - 1))];
+        lo = blo - (bhi - blo), hi = bhi + (bhi - blo);
+      }
+      const point q{uniform(rng, lo.x(), hi.x()), uniform(rng, lo.y(), hi.y())};
+      if (boundary_distance(p, q) < 1e-9 * scale) continue;
+      bool in_some = false;
+      for (std::size_t k = 0; k < pieces.size() && !in_some; ++k)
+        in_some = boxes[k].first.x() <= q.x() && q.x() <= boxes[k].second.x() &&
+                  boxes[k].first.y() <= q.y() && q.y() <= boxes[k].second.y() &&
+                  geo::contains(pieces[k], q);
+      ASSERT_EQ(geo::contains(p, q), in_some) << q.transpose();
+      in += in_some;
+    }
+    EXPECT_GT(in, 30);
+  }
+}
+
 // ---- Rasterisation against the exact checker --------------------------------------------
 
 struct scene {
