@@ -29,7 +29,24 @@ endif()
 # libFuzzer targets for the readers (tests/fuzz/); clang only.
 option(WENN_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
-find_package(TBB REQUIRED)
+# The steppers' parallel blocks (engine/src/execution.cpp): TBB in production; "std", a
+# small pool of std::threads, for ThreadSanitizer, which cannot see into Debian's
+# uninstrumented libtbb (.ci/tsan). A thread-sanitized build takes "std" unless told.
+if(WENN_SANITIZE MATCHES "thread")
+  set(wenn_default_backend std)
+else()
+  set(wenn_default_backend tbb)
+endif()
+set(WENN_PARALLEL_BACKEND ${wenn_default_backend} CACHE STRING "Parallel backend: tbb or std")
+set_property(CACHE WENN_PARALLEL_BACKEND PROPERTY STRINGS tbb std)
+if(NOT WENN_PARALLEL_BACKEND MATCHES "^(tbb|std)$")
+  message(FATAL_ERROR "WENN_PARALLEL_BACKEND must be tbb or std, got '${WENN_PARALLEL_BACKEND}'")
+endif()
+if(WENN_PARALLEL_BACKEND STREQUAL "tbb")
+  find_package(TBB REQUIRED)
+else()
+  find_package(Threads REQUIRED)
+endif()
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)

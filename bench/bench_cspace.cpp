@@ -1,7 +1,8 @@
 // C-space build time (section 4.6.1): the thesis's centre test against the sound box
 // test (cspace.hpp), on case 3 (56 x 56 x 18) and on a 400 x 400 x 36 scenario with 24
 // obstacles, convex and not. Also the whole build_cspace of a plan (box test, the centre
-// test's count for the summary, the protective layer).
+// test's count for the summary, the protective layer), and the convex decomposition of a
+// 10000-vertex comb, the largest polygon a scenario may hold.
 #include "wenn/geometry/cspace.hpp"
 #include "wenn/planning/holonomic.hpp"
 #include "wenn/scenario/scenario.hpp"
@@ -52,6 +53,22 @@ const scenario::scenario& scenario_of(int which) {
   return which == 0 ? case3 : large;
 }
 
+// The comb of tests/bad_inputs/comb_robot_and_obstacle.ws, with 2500 teeth: 10000 vertices.
+void BM_convex_pieces_comb(benchmark::State& state) {
+  const int teeth = static_cast<int>(state.range(0));
+  const double w = 8.0 / (2 * teeth);
+  geometry::polygon comb{{1, 1}, {9, 1}};
+  double x = 9;
+  for (int t = 0; t < teeth; ++t) {
+    comb.push_back({x, 1.1});
+    comb.push_back({x - w, 1.1});
+    if (t + 1 < teeth) comb.push_back({x - w, 1.02}), comb.push_back({x - 2 * w, 1.02});
+    x -= 2 * w;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(geometry::convex_pieces(comb));
+  state.counters["vertices"] = static_cast<double>(comb.size());
+}
+
 void rasterise_only(benchmark::State& state, geometry::cell_test test) {
   const auto& sc = scenario_of(static_cast<int>(state.range(0)));
   // The grid, workspace and robot exactly as the planner builds them.
@@ -94,6 +111,7 @@ BENCHMARK(BM_rasterise_centre)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_rasterise_box)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_protective_layer)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_build_cspace)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_convex_pieces_comb)->Arg(250)->Arg(2500)->Unit(benchmark::kMillisecond);
 
 } // namespace
 

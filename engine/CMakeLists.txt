@@ -19,5 +19,11 @@ target_include_directories(wenn_engine PUBLIC include)
 # the public headers, as TBB and HDF5 do.
 target_link_libraries(wenn_engine
   PUBLIC wenn_warnings
-  PRIVATE TBB::tbb hdf5::hdf5 spdlog::spdlog)
+  PRIVATE hdf5::hdf5 spdlog::spdlog)
+if(WENN_PARALLEL_BACKEND STREQUAL "std")
+  target_link_libraries(wenn_engine PRIVATE Threads::Threads)
+  target_compile_definitions(wenn_engine PRIVATE WENN_PARALLEL_STD=1)
+else()
+  target_link_libraries(wenn_engine PRIVATE TBB::tbb)
+endif()
 target_compile_definitions(wenn_engine PRIVATE WENN_VERSION="${PROJECT_VERSION}")

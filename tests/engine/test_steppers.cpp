@@ -138,6 +138,12 @@ struct outcome {
   run_result result;
 };
 
+struct parallel_case {
+  std::vector<index_t> dims;
+  std::vector<bool> periodic;
+  int k;
+};
+
 outcome simulate(const random_case& c, stepper_mode mode, int threads, index_t max_cycles = -1,
                  kernel_choice kernel = kernel_choice::automatic,
                  const std::function<void(sapf::sapf_field&)>& prepare = {}) {
@@ -179,10 +185,13 @@ void expect_equals_bfs(const random_case& c, const outcome& o) {
   ASSERT_EQ(o.result.status, run_status::equilibrium);
   ASSERT_EQ(o.result.wavefronts, max_d + 1);
   ASSERT_EQ(o.offsets.size(), static_cast<std::size_t>(max_d + 2));
+  // Each wavefront's neurons, ascending, from one pass over the distances.
+  std::vector<std::vector<index_t>> at_distance(static_cast<std::size_t>(max_d + 1));
+  for (std::size_t i = 0; i < dist.size(); ++i)
+    if (dist[i] >= 0)
+      at_distance[static_cast<std::size_t>(dist[i])].push_back(static_cast<index_t>(i));
   for (index_t k = 0; k <= max_d; ++k) {
-    std::vector<index_t> want;
-    for (std::size_t i = 0; i < dist.size(); ++i)
-      if (dist[i] == k) want.push_back(static_cast<index_t>(i));
+    const std::vector<index_t>& want = at_distance[static_cast<std::size_t>(k)];
     const std::vector<index_t> got(o.neurons.begin() + o.offsets[static_cast<std::size_t>(k)],
                                    o.neurons.begin() + o.offsets[static_cast<std::size_t>(k) + 1]);
     ASSERT_EQ(got, want) << "wavefront " << k;
@@ -269,21 +278,10 @@ TEST(steppers, large_field_parallel_paths_agree) {
     }
 }
 
-// Wavefronts long enough (>= 2048 neurons) that the event stepper searches them in
-// parallel blocks with serial seams: 2 and 3 threads against 1 and the BFS, in 2-D
-// (K = 1, 2; with and without a periodic axis) and 3-D with a periodic theta.
-TEST(steppers, event_parallel_search_equals_serial_and_bfs) {
-  std::mt19937_64 rng(2024);
-  struct shape_case {
-    std::vector<index_t> dims;
-    std::vector<bool> periodic;
-    int k;
-  };
-  const std::vector<shape_case> cases = {{{1600, 1500}, {false, false}, 1},
-                                         {{1000, 1100}, {false, false}, 2},
-                                         {{1500, 1501}, {true, false}, 1},
-                                         {{150, 160, 18}, {false, false, true}, 1},
-                                         {{80, 90, 18}, {false, false, true}, 2}};
+// The event stepper's parallel search with serial seams, on 2 and 3 threads against 1
+// and the BFS: the longest wavefront must reach `longest` neurons.
+static void check_parallel_search(std::mt19937_64& rng, const std::vector<parallel_case>& cases,
+                                  std::size_t longest_at_least) {
   for (const auto& sc : cases) {
     index_t n = 1;
     for (auto d : sc.dims) n *= d;
@@ -298,13 +296,40 @@ TEST(steppers, event_parallel_search_equals_serial_and_bfs) {
     for (std::size_t q = 0; q + 1 < ref.offsets.size(); ++q)
       longest = std::max<std::size_t>(
           longest, static_cast<std::size_t>(ref.offsets[q + 1] - ref.offsets[q]));
-    ASSERT_GE(longest, 2048u) << "the case does not reach the parallel search";
+    ASSERT_GE(longest, longest_at_least) << "the case does not reach the parallel search";
     for (const int threads : {2, 3}) {
       const outcome o = simulate(c, stepper_mode::event, threads);
       ASSERT_NO_FATAL_FAILURE(assert_same_run(o, ref));
       ASSERT_EQ(o.result.neuron_updates, ref.result.neuron_updates);
     }
   }
+}
+
+// Wavefronts long enough (>= 2048 neurons) that the event stepper searches them in
+// parallel blocks with serial seams: 2 and 3 threads against 1 and the BFS, in 2-D
+// (K = 1, 2; with and without a periodic axis) and 3-D with a periodic theta.
+TEST(steppers, event_parallel_search_equals_serial_and_bfs) {
+  std::mt19937_64 rng(2024);
+  check_parallel_search(rng,
+                        {{{1600, 1500}, {false, false}, 1},
+                         {{1000, 1100}, {false, false}, 2},
+                         {{1500, 1501}, {true, false}, 1},
+                         {{150, 160, 18}, {false, false, true}, 1},
+                         {{80, 90, 18}, {false, false, true}, 2}},
+                        2048);
+}
+
+// The same on fields a tenth the size, whose longest wavefronts still split into three
+// blocks on three threads (>= 1152 neurons: 384 a block): what the ThreadSanitizer stage
+// runs (.ci/tsan), where the large ones would take minutes.
+TEST(steppers, event_parallel_search_on_small_fields) {
+  std::mt19937_64 rng(2025);
+  check_parallel_search(rng,
+                        {{{800, 780}, {false, false}, 1},
+                         {{460, 480}, {false, false}, 2},
+                         {{760, 761}, {true, false}, 1},
+                         {{80, 84, 18}, {false, false, true}, 1}},
+                        1152);
 }
 
 // Long rows: the run kernel's chunks (256 neurons) and tails, rows shorter than a chunk,
