@@ -13,7 +13,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iomanip>
 #include <numbers>
+#include <sstream>
 
 using namespace wenn;
 namespace fs = std::filesystem;
@@ -288,6 +290,39 @@ TEST_F(plan_cli, bad_inputs_found_by_trying_get_clear_errors) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir / "o.h5"));
+  }
+  // The largest polygons a scenario may hold, a 10000-vertex comb robot among a
+  // 10000-vertex comb obstacle: decomposed (2501 pieces each) and refused before
+  // rasterising, naming the robot's type line.
+  {
+    auto comb = [](double x0, double x1, double y0, double ytop, double ygap) {
+      const int teeth = 2500;
+      const double w = (x1 - x0) / (2 * teeth);
+      std::ostringstream s;
+      s << std::fixed << std::setprecision(6) << "Polygon 10000\n"
+        << x0 << " " << y0 << "\n"
+        << x1 << " " << y0 << "\n";
+      double x = x1;
+      for (int t = 0; t < teeth; ++t) {
+        s << x << " " << ytop << "\n" << x - w << " " << ytop << "\n";
+        if (t + 1 < teeth) s << x - w << " " << ygap << "\n" << x - 2 * w << " " << ygap << "\n";
+        x -= 2 * w;
+      }
+      return s.str();
+    };
+    write("in_combs.ws", "Workspace:\n0 11\n0 20\nObstacles:\n1\n" + comb(1, 9, 1, 1.1, 1.02) +
+                             "Robot:\n1\n" + comb(-0.4, 0.4, -0.005, 0.005, -0.003) +
+                             "Start:\n1.4 15 0\nGoal:\n2.4 15 0\nSettings:\nresolution "
+                             "0.5\norientations 18\n");
+    const auto r =
+        wenn("plan " + (dir / "in_combs.ws").string() + " --out " + (dir / "c.h5").string());
+    EXPECT_EQ(r.code, 2) << r.out << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("in_combs.ws:10009: expected at most 2e+06 C-obstacles to draw"),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("got 2501 x 2501 x 18 x 4"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "c.h5"));
   }
   // A protective layer far beyond the grid ends as soon as a pass blocks nothing more:
   // here everything is blocked after a few passes, so there is no path (exit 3).
