@@ -115,7 +115,8 @@ struct field_state {
   bool narrow = false;              // wavefront indices as uint32
   handle grp, wavefronts, activation, weights;
   stream_dataset neurons{number_type::int64}, offsets{number_type::int64};
-  bool prefilling = false; // zeros are being written ahead of finish()
+  std::vector<std::uint32_t> narrowed; // the writer thread's: in-place batches as uint32
+  bool prefilling = false;             // zeros are being written ahead of finish()
 };
 
 // The occupancy bytes [first, first + n), unpacked into `scratch` if need be.
@@ -250,6 +251,28 @@ struct run_file_writer::field_writer::impl {
   std::int64_t written = 0;
   std::int64_t cycles = 0;
   bool finished = false;
+  // In-place wavefronts (on_wavefront_in_place) not yet handed over: one stretch of the
+  // caller's memory.
+  const std::int64_t* kept = nullptr;
+  std::size_t kept_size = 0;
+
+  // The first n kept entries to the writer thread, which narrows them itself when the
+  // file stores uint32: the caller's thread only notes where they are.
+  void hand_over_kept(std::size_t n, bool last) {
+    const std::int64_t* p = kept;
+    kept += n;
+    kept_size -= n;
+    field_state* f = st;
+    worker->submit([f, p, n, last](std::byte*) {
+      const void* v = p;
+      if (f->narrow) {
+        f->narrowed.resize(std::max(f->narrowed.size(), n));
+        for (std::size_t q = 0; q < n; ++q) f->narrowed[q] = static_cast<std::uint32_t>(p[q]);
+        v = f->narrowed.data();
+      }
+      f->neurons.append(f->wavefronts.get(), "neurons", v, n, f->stream_chunk, last);
+    });
+  }
 
   void hand_over(stream_buffer& s, bool is_neurons, bool last) {
     const hsize_t n = s.size;
@@ -363,7 +386,26 @@ void run_file_writer::field_writer::on_wavefront(std::span<const index_t> neuron
   auto& m = *impl_;
   m.owner->rethrow_if_failed();
   if (m.finished) throw logic_error("wavefront for a finished run file field");
+  if (m.kept_size > 0) m.hand_over_kept(m.kept_size, false); // in order
   m.push(m.neurons, true, neurons.data(), neurons.size());
+  m.written += static_cast<std::int64_t>(neurons.size());
+  m.push(m.offsets, false, &m.written, 1);
+  ++m.cycles;
+}
+
+void run_file_writer::field_writer::on_wavefront_in_place(std::span<const index_t> neurons) {
+  auto& m = *impl_;
+  m.owner->rethrow_if_failed();
+  if (m.finished) throw logic_error("wavefront for a finished run file field");
+  if (!neurons.empty()) {
+    if (m.neurons.size > 0) m.hand_over(m.neurons, true, false); // in order
+    if (m.kept_size > 0 && m.kept + m.kept_size != neurons.data())
+      m.hand_over_kept(m.kept_size, false);
+    if (m.kept_size == 0) m.kept = neurons.data();
+    m.kept_size += neurons.size();
+    // Batches of cap entries, as the copying path hands them over.
+    while (m.kept_size >= m.cap) m.hand_over_kept(m.cap, false);
+  }
   m.written += static_cast<std::int64_t>(neurons.size());
   m.push(m.offsets, false, &m.written, 1);
   ++m.cycles;
@@ -402,6 +444,8 @@ void run_file_writer::field_writer::finish(const array_fill& activation,
   field_state* f = m.st;
   // Ahead of the data in the queue: no zeros may land after it.
   m.worker->submit([f](std::byte*) { f->prefilling = false; });
+  // At most one of the two holds entries; the other's empty batch appends nothing.
+  if (m.kept_size > 0) m.hand_over_kept(m.kept_size, true);
   m.hand_over(m.neurons, true, true);
   m.hand_over(m.offsets, false, true);
   m.write_array(activation, f->meta.encoding.activation, f->dims, 1, &field_state::activation,

@@ -238,6 +238,79 @@ TEST(run_file, many_wavefronts_over_several_buffers_read_back_identically) {
   EXPECT_TRUE(d.weights == wts) << "weights differ";
 }
 
+// How a dataset is laid out, asked of HDF5 itself: "contiguous", or "chunked" and the
+// chunk's extent.
+std::string stored_layout(const fs::path& file, const std::string& dataset) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t d = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
+  const hid_t pl = H5Dget_create_plist(d);
+  std::string s = H5Pget_layout(pl) == H5D_CHUNKED ? "chunked" : "contiguous";
+  if (s == "chunked") {
+    hsize_t chunk = 0;
+    H5Pget_chunk(pl, 1, &chunk);
+    s += " " + std::to_string(chunk);
+  }
+  H5Pclose(pl);
+  H5Dclose(d);
+  H5Fclose(f);
+  return s;
+}
+
+// Wavefronts handed over in place (read by the writer thread from the caller's memory)
+// make the same field as copied ones: the same entries, types and batches (chunks), for
+// a stream over several buffers, one within the first, and the two ways mixed.
+TEST(run_file, wavefronts_in_place_make_the_same_field_as_copied_ones) {
+  const fs::path dir = temp_dir();
+  for (const shape& s : {shape({1601, 1403}), shape({30, 20})}) {
+    const auto n = static_cast<std::size_t>(s.size());
+    std::mt19937 rng(11);
+    std::vector<index_t> order(n);
+    std::iota(order.begin(), order.end(), index_t{0});
+    std::shuffle(order.begin(), order.end(), rng);
+    std::vector<index_t> offsets{0};
+    while (offsets.back() < static_cast<index_t>(n))
+      offsets.push_back(std::min<index_t>(
+          offsets.back() + std::uniform_int_distribution<>(1, 9)(rng), static_cast<index_t>(n)));
+    for (std::size_t k = 0; k + 1 < offsets.size(); ++k)
+      std::sort(order.begin() + offsets[k], order.begin() + offsets[k + 1]);
+    const std::vector<std::uint8_t> occ(n, 0);
+    const std::vector<std::int32_t> act(n, 3);
+    const std::vector<std::int8_t> wts(n, 1);
+    const fs::path file = dir / ("run" + std::to_string(n) + ".h5");
+    {
+      run_file_writer w(file, "wenn test");
+      for (const std::string name : {"copied", "in_place", "mixed"}) {
+        auto& fw = w.begin_field(name, meta_for(s, "event", 0), occ);
+        for (std::size_t k = 0; k + 1 < offsets.size(); ++k) {
+          const auto wave = std::span<const index_t>(order).subspan(
+              static_cast<std::size_t>(offsets[k]),
+              static_cast<std::size_t>(offsets[k + 1] - offsets[k]));
+          // Mixed: in place for stretches of 1000 wavefronts, then copied.
+          if (name == "in_place" || (name == "mixed" && k / 1000 % 2 == 0))
+            fw.on_wavefront_in_place(wave);
+          else
+            fw.on_wavefront(wave);
+        }
+        fw.finish(act, wts);
+      }
+      w.commit();
+    }
+    const run_file_reader r(file);
+    for (const std::string name : {"copied", "in_place", "mixed"}) {
+      const field_data d = r.read_field(name);
+      EXPECT_TRUE(d.wavefront_neurons == order) << name << ": wavefront neurons differ";
+      EXPECT_TRUE(d.wavefront_offsets == offsets) << name << ": wavefront offsets differ";
+      const std::string neurons = "fields/" + name + "/wavefronts/neurons";
+      EXPECT_EQ(stored_type(file, neurons), "uint32") << name;
+      EXPECT_EQ(stored_layout(file, neurons),
+                stored_layout(file, "fields/copied/wavefronts/neurons"))
+          << name;
+    }
+    EXPECT_EQ(stored_layout(file, "fields/copied/wavefronts/neurons"),
+              n > (std::size_t{1} << 19) ? "chunked 524288" : "contiguous");
+  }
+}
+
 // Rows longer than one of the writer's buffers (the equilibrium arrays go in blocks
 // along the last axis), an occupancy that is not all 0/1 (copied as bytes), and a large
 // field without wavefronts (empty neurons dataset).

@@ -7,7 +7,8 @@
 //
 // Threads: a run_file_writer owns one thread that makes all its HDF5 calls (compression
 // and disk writes included) once the file is open. The calls below copy what they are
-// given and queue it, so nothing handed over needs to outlive the call; an HDF5 or disk
+// given and queue it, so nothing handed over needs to outlive the call (but for
+// on_wavefront_in_place, which says what it needs); an HDF5 or disk
 // failure on that thread is thrown by the caller's next on_wavefront, finish, begin_field,
 // write_scenario, write_path or commit. A writer and its field writers are used from one
 // thread at a time.
@@ -184,6 +185,12 @@ public:
     /// Copies the wavefront into a buffer; full buffers (4 MiB) go to the writer thread.
     /// Waits only when that thread is far behind (32 to 64 MiB queued for it).
     void on_wavefront(std::span<const index_t> neurons) override;
+    /// The same without the copy, for a caller that keeps the run's wavefronts in memory
+    /// anyway (a log of its own): the writer thread reads `neurons` where they are, so
+    /// they must stay valid and unchanged until commit() or the writer's destruction.
+    /// Wavefronts adjacent in memory are written in batches of the same size as copied
+    /// ones, so the file is the same.
+    void on_wavefront_in_place(std::span<const index_t> neurons);
     /// The equilibrium arrays and the cycles attribute; meta.cycles is taken from the
     /// number of wavefronts received. Each array is made block by block into the writer's
     /// buffers: fill(first, n, out) writes the values of neurons [first, first + n) to
