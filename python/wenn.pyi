@@ -67,6 +67,7 @@ def simulate(
     max_cycles: Optional[int] = None,
     out: Optional[PathLike] = None,
     on_cycle: Optional[Callable[[int, int], Optional[bool]]] = None,
+    max_memory: Union[int, str, None] = None,
 ) -> Run: ...
 
 class RunFile:
@@ -103,9 +104,29 @@ class Robot:
     @property
     def goal(self) -> tuple[int, ...]: ...
 
+class Coordination:
+    """Several robots along their paths (section 4.6.3): the schedule, or why none."""
+
+    outcome: str
+    """'found', 'start_collides', 'goal_collides', 'blocked' or 'must_back_up'."""
+    field: Run
+    paths: list[npt.NDArray[np.float64]]
+    """Per robot, n_a x 3 samples (x, y, theta): /paths/robot_N/coordination."""
+    schedule: Optional[npt.NDArray[np.float64]]
+    """T x R x 3 poses: /schedule."""
+    samples: Optional[npt.NDArray[np.int64]]
+    """T x R sample indices into paths[r]: /schedule_samples."""
+    makespan: Optional[int]
+    why: Optional[str]
+    @property
+    def robots(self) -> tuple[str, ...]:
+        """The robots a failure names."""
+    spacing: float
+
 class Plan:
     scenario: str
     robots: list[Robot]
+    coordination: Optional[Coordination]
 
 def plan(
     scenario: PathLike,
@@ -113,4 +134,5 @@ def plan(
     out: Optional[PathLike] = None,
     mode: str = "event",
     threads: Optional[int] = None,
+    max_memory: Union[int, str, None] = None,
 ) -> Plan: ...

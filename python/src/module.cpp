@@ -7,6 +7,7 @@
 #include "wenn/engine/replay.hpp"
 #include "wenn/engine/run_file.hpp"
 #include "wenn/scenario/scenario.hpp"
+#include "wenn/tools/coordinate.hpp"
 #include "wenn/tools/logging.hpp"
 #include "wenn/tools/plan.hpp"
 #include "wenn/tools/replay.hpp"
@@ -22,6 +23,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
+#include <new>
 #include <optional>
 #include <string>
 #include <vector>
@@ -61,6 +63,17 @@ wenn::stepper_mode mode_of(const std::string& mode) {
   return *m;
 }
 
+// max_memory: None (the available memory), bytes as an int, or the command line's text
+// ("8G"); checked where the command line checks --max-memory, with its message.
+std::string max_memory_of(py::handle max_memory) {
+  if (max_memory.is_none()) return "";
+  if (py::isinstance<py::str>(max_memory)) return max_memory.cast<std::string>();
+  if (py::isinstance<py::int_>(max_memory) && !py::isinstance<py::bool_>(max_memory))
+    return py::str(max_memory).cast<std::string>();
+  bad("max_memory: expected a size in bytes (an int) or a str such as '8G', got " +
+      std::string(py::str(py::type::of(max_memory).attr("__name__"))));
+}
+
 int threads_of(const std::optional<int>& threads) {
   if (threads && *threads < 1)
     bad("threads: expected a positive number, got " + std::to_string(*threads));
@@ -92,11 +105,9 @@ public:
   explicit python_runner(py::object on_cycle)
       : callback_(std::move(on_cycle)), has_callback_(!callback_.is_none()) {}
 
-  /// `before(free_neurons)` runs first: the module reserves its wavefront log there.
-  wenn::tools::field_runner runner(std::function<void(index_t)> before = {}) {
-    return [this, before](wenn::sapf::sapf_field& f, const wenn::execution_context& ctx,
-                          wenn::run_options opt, index_t free_neurons) {
-      if (before) before(free_neurons);
+  wenn::tools::field_runner runner() {
+    return [this](wenn::sapf::sapf_field& f, const wenn::execution_context& ctx,
+                  wenn::run_options opt, index_t) {
       opt.on_cycle = [this](const wenn::cycle_report& r) { return between_cycles(r); };
       return wenn::run(f, ctx, opt);
     };
@@ -143,18 +154,7 @@ private:
 // ---------------------------------------------------------------------------------------
 // States: a field's arrays, shown to numpy as views
 
-// The in-memory wavefront log of a run, reserved for every free neuron once (each turns
-// active at most once), so it never reallocates during the run.
-class reserved_log : public wenn::wavefront_sink {
-public:
-  void reserve(index_t n) { neurons.reserve(static_cast<std::size_t>(n)); }
-  void on_wavefront(std::span<const index_t> wave) override {
-    neurons.insert(neurons.end(), wave.begin(), wave.end());
-    offsets.push_back(static_cast<index_t>(neurons.size()));
-  }
-  wenn::field_array<index_t> neurons;
-  std::vector<index_t> offsets{0};
-};
+using wenn::tools::reserved_log;
 
 // A field at some cycle: what State (replay) and Run (simulate, plan) show. The arrays
 // point into memory owned by `owner`; numpy arrays keep the State's Python object, and
@@ -271,7 +271,8 @@ std::vector<py::ssize_t> dims_plus(const state& s, py::ssize_t last) {
 std::shared_ptr<run_state> simulate(py::array occupancy, py::handle goal, const std::string& mode,
                                     std::optional<int> threads, int neighbourhood,
                                     py::object periodic, std::optional<index_t> max_cycles,
-                                    std::optional<std::filesystem::path> out, py::object on_cycle) {
+                                    std::optional<std::filesystem::path> out, py::object on_cycle,
+                                    py::object max_memory) {
   const py::dtype dt = occupancy.dtype();
   if (!(dt.kind() == 'b' || (dt.kind() == 'u' && dt.itemsize() == 1)))
     bad("occupancy: expected a numpy array of bool or uint8, got dtype " +
@@ -307,9 +308,11 @@ std::shared_ptr<run_state> simulate(py::array occupancy, py::handle goal, const 
     rq.command_line = python_command_line("simulate");
   }
   rq.source = "occupancy";
+  rq.max_memory = max_memory_of(max_memory);
+  rq.max_memory_option = "max_memory";
   rq.log = &owner->log;
   python_runner pr(std::move(on_cycle));
-  rq.runner = pr.runner([&owner](index_t free) { owner->log.reserve(free); });
+  rq.runner = pr.runner();
   {
     py::gil_scoped_release nogil;
     owner->sim = wenn::tools::simulate(rq);
@@ -416,10 +419,40 @@ struct robot {
   std::vector<index_t> start, goal;
 };
 
+// The coordination of several robots: what `wenn plan` prints and writes of it.
+struct coordination_result {
+  std::string outcome;
+  std::shared_ptr<run_state> field;
+  std::vector<py::object> paths; // per robot, n_a x 3 samples
+  py::object schedule = py::none(), samples = py::none();
+  std::optional<index_t> makespan;
+  std::optional<std::string> why;
+  std::vector<std::string> robots; // a failure's
+  double spacing = 0;
+};
+
 struct plan_result {
   std::string scenario;
   std::vector<robot> robots;
+  std::optional<coordination_result> coordination;
 };
+
+const char* outcome_text(wenn::coordination::outcome o) {
+  using wenn::coordination::outcome;
+  switch (o) {
+  case outcome::found:
+    return "found";
+  case outcome::start_collides:
+    return "start_collides";
+  case outcome::goal_collides:
+    return "goal_collides";
+  case outcome::blocked:
+    return "blocked";
+  case outcome::must_back_up:
+    return "must_back_up";
+  }
+  return "?";
+}
 
 py::array rows_array(const std::vector<double>& rows, py::ssize_t columns) {
   return py::array_t<double>(
@@ -428,7 +461,7 @@ py::array rows_array(const std::vector<double>& rows, py::ssize_t columns) {
 }
 
 plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> out,
-                 const std::string& mode, std::optional<int> threads) {
+                 const std::string& mode, std::optional<int> threads, py::object max_memory_arg) {
   wenn::scenario::scenario sc;
   std::string source;
   // Text has lines; a path has none.
@@ -443,13 +476,19 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
   }
   const wenn::stepper_mode m = mode_of(mode);
   const int n_threads = threads_of(threads);
-  wenn::tools::check_plan_memory(sc, source, "");
+  const std::string max_memory = max_memory_of(max_memory_arg);
+  wenn::tools::check_plan_memory(sc, source, max_memory, "max_memory");
 
   struct owner_t {
     wenn::tools::robot_plan plan;
     reserved_log log;
   };
+  struct coordination_owner_t {
+    wenn::tools::coordination_plan plan;
+    reserved_log log;
+  };
   std::vector<std::shared_ptr<owner_t>> owners;
+  std::shared_ptr<coordination_owner_t> co;
   python_runner pr(py::none{});
   {
     const std::string command_line = out ? python_command_line("plan") : "";
@@ -462,16 +501,28 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
     }
     for (std::size_t r = 0; r < sc.robots.size(); ++r) {
       auto o = std::make_shared<owner_t>();
-      reserved_log* log = &o->log;
       o->plan =
-          wenn::tools::plan_robot(sc, r, ctx, m, writer ? &*writer : nullptr,
-                                  pr.runner([log](index_t free) { log->reserve(free); }), log);
+          wenn::tools::plan_robot(sc, r, ctx, m, writer ? &*writer : nullptr, pr.runner(), &o->log);
       owners.push_back(o);
       if (o->plan.result.status == wenn::run_status::cancelled) break;
     }
-    if (writer && !owners.empty() &&
-        owners.back()->plan.result.status != wenn::run_status::cancelled)
-      writer->commit();
+    bool cancelled = owners.back()->plan.result.status == wenn::run_status::cancelled;
+    // As `wenn plan`: several robots are coordinated along their paths when every one
+    // has one.
+    bool all_paths = true;
+    for (const auto& o : owners)
+      all_paths = all_paths && o->plan.why.empty() && (!o->plan.car || o->plan.car->path.found);
+    if (!cancelled && all_paths && wenn::tools::coordinated(sc)) {
+      const double spacing = wenn::tools::coordination_spacing(sc);
+      std::vector<wenn::coordination::robot_path> paths;
+      for (std::size_t r = 0; r < owners.size(); ++r)
+        paths.push_back(wenn::tools::coordination_path(sc, r, owners[r]->plan, spacing));
+      co = std::make_shared<coordination_owner_t>();
+      co->plan = wenn::tools::coordinate(sc, std::move(paths), m, ctx, writer ? &*writer : nullptr,
+                                         pr.runner(), &co->log, max_memory, "max_memory");
+      cancelled = co->plan.result.status == wenn::run_status::cancelled;
+    }
+    if (writer && !cancelled) writer->commit();
   }
   pr.rethrow();
 
@@ -495,6 +546,26 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
         rb.carlike_why = p.car->path.why;
     }
     res.robots.push_back(std::move(rb));
+  }
+  if (co) {
+    const auto& c = co->plan;
+    coordination_result cr;
+    cr.outcome = outcome_text(c.schedule.status);
+    cr.field = run_state_of(co, *c.field, co->log, c.meta, c.result, "coordination");
+    cr.field->field_seconds = c.field_seconds;
+    for (const auto& rows : c.path_rows) cr.paths.push_back(rows_array(rows, 3));
+    cr.spacing = c.spacing;
+    const auto k = static_cast<py::ssize_t>(c.paths.size());
+    if (c.schedule.status == wenn::coordination::outcome::found) {
+      const py::ssize_t T = c.schedule.length();
+      cr.schedule = py::array_t<double>(std::vector<py::ssize_t>{T, k, 3}, c.poses.data());
+      cr.samples = py::array_t<index_t>(std::vector<py::ssize_t>{T, k}, c.schedule.steps.data());
+      cr.makespan = T - 1;
+    } else {
+      cr.why = c.schedule.why;
+      for (const int r : c.schedule.robots) cr.robots.push_back(wenn::coordination::robot_name(r));
+    }
+    res.coordination = std::move(cr);
   }
   return res;
 }
@@ -633,6 +704,7 @@ wavefront(k) hold C-order linear indices (numpy.unravel_index gives coordinates)
         py::arg("mode") = "event", py::arg("threads") = py::none(), py::arg("neighbourhood") = 1,
         py::arg("periodic") = py::none(), py::arg("max_cycles") = py::none(),
         py::arg("out") = py::none(), py::arg("on_cycle") = py::none(),
+        py::arg("max_memory") = py::none(),
         R"(Run a SAPF field over an occupancy array until equilibrium.
 
 occupancy: numpy bool or uint8 array of any rank (1-16), non-zero where a neuron is
@@ -647,6 +719,9 @@ max_cycles: stop after this many cycles (status 'cycle_budget'); None: equilibri
 out: also write the run file, exactly as `wenn simulate` does (field 'map').
 on_cycle: called as on_cycle(cycle, wavefront_size) after each cycle that produced a
     wavefront; returning False stops the run (status 'cancelled', no run file).
+max_memory: refuse (ValueError, before allocating) a field that would need more: bytes
+    as an int, or a str as `wenn simulate --max-memory` takes it ('8G', '512M'); None:
+    the available memory.
 
 The GIL is released while the field runs. Raises ValueError for bad input and
 KeyboardInterrupt on Ctrl-C (between cycles; no run file is written).)");
@@ -721,15 +796,72 @@ VerifyError naming the first difference, ValueError for a damaged file.)")
           "goal", [](const robot& r) { return py::tuple(py::cast(r.goal)); },
           "The goal's cell (grid coordinates).");
 
+  py::class_<coordination_result>(m, "Coordination",
+                                  R"(Several robots coordinated along their paths (section 4.6.3).
+
+outcome 'found' gives the schedule; otherwise why and robots say what failed, as
+`wenn plan` prints it (exit 3 there).)")
+      .def_readonly("outcome", &coordination_result::outcome,
+                    "'found', 'start_collides', 'goal_collides', 'blocked' (the paths block "
+                    "each other for good) or 'must_back_up' (only a schedule moving a robot back "
+                    "exists).")
+      .def_readonly("field", &coordination_result::field,
+                    "The coordination space's field (a Run): one axis per robot, its sample "
+                    "index along its path.")
+      .def_readonly("paths", &coordination_result::paths,
+                    "Per robot, its path's samples as n_a x 3 rows of x, y, theta (the run "
+                    "file's /paths/robot_N/coordination).")
+      .def_readonly("schedule", &coordination_result::schedule,
+                    "T x R x 3 float64: every robot's pose (x, y, theta) at each step, the run "
+                    "file's /schedule; None when there is none.")
+      .def_readonly("samples", &coordination_result::samples,
+                    "T x R int64: every robot's sample index (into paths[r]) at each step, the "
+                    "run file's /schedule_samples; None when there is none.")
+      .def_readonly("makespan", &coordination_result::makespan,
+                    "T - 1, the steps of the schedule; None when there is none.")
+      .def_readonly("why", &coordination_result::why,
+                    "Why there is no schedule (the command line's message), or None.")
+      .def_property_readonly(
+          "robots", [](const coordination_result& c) { return py::tuple(py::cast(c.robots)); },
+          "The robots a failure names ('robot_1', ...); empty when found.")
+      .def_readonly("spacing", &coordination_result::spacing,
+                    "World units of travel between a path's samples, at most.");
+
   py::class_<plan_result>(m, "Plan", "The plans of a scenario's robots.")
       .def_readonly("scenario", &plan_result::scenario, "The scenario text.")
-      .def_readonly("robots", &plan_result::robots, "One Robot per robot, in order.");
+      .def_readonly("robots", &plan_result::robots, "One Robot per robot, in order.")
+      .def_readonly("coordination", &plan_result::coordination,
+                    "For two or more robots that all have a path (and coordination not off): "
+                    "their Coordination; else None.");
 
   m.def("plan", &plan, py::arg("scenario"), py::kw_only(), py::arg("out") = py::none(),
         py::arg("mode") = "event", py::arg("threads") = py::none(),
+        py::arg("max_memory") = py::none(),
         R"(Plan every robot of a scenario (docs/SCENARIO_FORMAT.md), as `wenn plan` does.
 
 scenario: a path, or the scenario's text (a str with line breaks).
 out: also write the run file, as `wenn plan --out` does.
-A robot without a path is no error: its why says what stopped it.)");
+max_memory: refuse (ValueError) a C-space or coordination space that would need more,
+    as `wenn plan --max-memory` does: bytes as an int, or a str such as '8G'.
+A robot without a path is no error: its why says what stopped it. Two or more robots
+are then coordinated along their paths: the result's coordination holds the schedule,
+or why there is none.)");
+
+  // For the tests: the translation above is reached only by errors that should not
+  // happen, so this throws each kind on demand through the same path.
+  m.def(
+      "_throw",
+      [](const std::string& kind, const std::string& message) {
+        if (kind == "logic_error") throw wenn::logic_error(message);
+        if (kind == "input_error") throw wenn::input_error(message);
+        if (kind == "run_file_error") throw wenn::run_file_error(message);
+        if (kind == "runtime_error") throw std::runtime_error(message);
+        if (kind == "bad_alloc") throw std::bad_alloc();
+        bad("_throw: expected logic_error, input_error, run_file_error, runtime_error or "
+            "bad_alloc, got '" +
+            kind + "'");
+      },
+      py::arg("kind"), py::arg("message"),
+      "Private, for the tests: throws the C++ error `kind` (logic_error, input_error, "
+      "run_file_error, runtime_error, bad_alloc) with `message`, to see what Python gets.");
 }

@@ -79,3 +79,12 @@ def cli(*args):
 @pytest.fixture
 def rng():
     return np.random.default_rng(20261216)
+
+
+def memory_message_at_the_command_line(message, source, cli_source):
+    """A memory-guard message of the module as the command line words it: the input
+    named as there (a file for "occupancy") and --max-memory for max_memory."""
+    if message.startswith("max_memory "):
+        return "--max-memory " + message[len("max_memory "):]
+    assert message.startswith(source), message
+    return cli_source + message[len(source):].replace("over max_memory (", "over --max-memory (")

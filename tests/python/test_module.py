@@ -7,6 +7,8 @@ import subprocess
 import sys
 import sysconfig
 
+import pytest
+
 import wenn
 
 from conftest import BUILD_DIR, SOURCE_DIR
@@ -75,3 +77,20 @@ def test_logs_are_quiet_unless_wenn_log_level_asks():
     bad = subprocess.run(["/usr/bin/python3", "-c", "import wenn"], capture_output=True, text=True,
                          env={**env, "WENN_LOG_LEVEL": "chatty"})
     assert bad.returncode != 0 and "WENN_LOG_LEVEL is 'chatty'" in bad.stderr
+
+
+@pytest.mark.parametrize("kind,exception,message", [
+    ("logic_error", RuntimeError, "internal error: an invariant broke"),
+    ("runtime_error", RuntimeError, "internal error: an invariant broke"),
+    ("input_error", ValueError, "an invariant broke"),
+    ("run_file_error", ValueError, "an invariant broke"),
+    ("bad_alloc", MemoryError, None),
+])
+def test_errors_map_to_their_python_exceptions(kind, exception, message):
+    # wenn._throw raises the C++ error through the module's one translator: our bugs
+    # (logic_error, any other std::exception) are RuntimeError, the user's ValueError.
+    with pytest.raises(Exception) as e:
+        wenn._throw(kind, "an invariant broke")
+    assert type(e.value) is exception
+    if message is not None:
+        assert str(e.value) == message

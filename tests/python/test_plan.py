@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import wenn
 
-from conftest import SOURCE_DIR, cli
+from conftest import SOURCE_DIR, cli, memory_message_at_the_command_line
 from test_simulate import assert_same_files
 
 CASE1 = os.path.join(SOURCE_DIR, "scenarios", "case1.ws")
@@ -74,3 +74,118 @@ def test_bad_scenarios_raise_the_command_lines_message(tmp_path):
                 wenn.plan(text)
             assert str(t.value) == "scenario" + str(e.value)[len(path):]
     assert os.listdir(tmp_path) == []
+
+
+# Two unit squares crossing at right angles through the middle of an open room (the
+# command line's coordination test has the same), and the two swapping places in a
+# corridor, which no schedule can do.
+TWO_SQUARES = ("Robots:\n2\n"
+               "Rectangle\n.5 -.5\n.5 .5\n-.5 .5\n-.5 -.5\n"
+               "Rectangle\n.5 -.5\n.5 .5\n-.5 .5\n-.5 -.5\n")
+CROSSING = ("Workspace:\n0 12\n0 12\nObstacles:\n0\n" + TWO_SQUARES +
+            "Start:\n2 6 0\n6 2 0\nGoal:\n10 6 0\n6 10 0\n"
+            "Settings:\nresolution 0.5\nprotective_layer 0\ncoordination polygons\n")
+SWAP = ("Workspace:\n0 20\n0 1.6\nObstacles:\n0\n" + TWO_SQUARES +
+        "Start:\n2 0.8 0\n18 0.8 0\nGoal:\n18 0.8 0\n2 0.8 0\n"
+        "Settings:\nresolution 0.2\nprotective_layer 0\n")
+
+
+def check_schedule(c):
+    """The schedule against its own parts: every pose is its robot's path sample at that
+    step, and every robot goes from its first sample to its last, at most one a step."""
+    T, R, _ = c.schedule.shape
+    assert c.samples.shape == (T, R) and c.makespan == T - 1 and len(c.paths) == R
+    for r in range(R):
+        s = c.samples[:, r]
+        assert s[0] == 0 and s[-1] == len(c.paths[r]) - 1
+        assert set(np.diff(s)) <= {0, 1}
+        np.testing.assert_array_equal(c.schedule[:, r], c.paths[r][s])
+
+
+def test_several_robots_are_coordinated_as_the_command_line(tmp_path):
+    with open(tmp_path / "crossing.ws", "w") as f:
+        f.write(CROSSING)
+    code, out, err = cli("plan", tmp_path / "crossing.ws", "--mode", "event", "--out",
+                         tmp_path / "cli.h5")
+    assert code == 0, err
+    p = wenn.plan(tmp_path / "crossing.ws", mode="event", out=tmp_path / "py.h5")
+    assert_same_files(tmp_path / "cli.h5", tmp_path / "py.h5")
+    c = p.coordination
+    assert c.outcome == "found" and c.why is None and c.robots == ()
+    for name in ("cli.h5", "py.h5"):
+        with h5py.File(tmp_path / name, "r") as f:
+            np.testing.assert_array_equal(c.schedule, f["schedule"][()])
+            np.testing.assert_array_equal(c.samples, f["schedule_samples"][()])
+            for r, path in enumerate(c.paths):
+                np.testing.assert_array_equal(path, f[f"paths/robot_{r + 1}/coordination"][()])
+            np.testing.assert_array_equal(c.field.activation,
+                                          f["fields/coordination/activation"][()])
+    assert f"makespan {c.makespan} steps" in out
+    assert c.field.status == "equilibrium" and c.field.field == "coordination"
+    check_schedule(c)
+    # Without a file, the same schedule.
+    np.testing.assert_array_equal(wenn.plan(CROSSING, mode="event").coordination.schedule,
+                                  c.schedule)
+
+
+def test_one_robot_or_coordination_off_has_no_coordination():
+    assert wenn.plan(CASE1).coordination is None
+    off = wenn.plan(CROSSING.replace("coordination polygons", "coordination off"))
+    assert off.coordination is None and all(r.path is not None for r in off.robots)
+
+
+@pytest.mark.parametrize("name,text,outcome,robots", [
+    ("swap", SWAP, "blocked", ("robot_1", "robot_2")),
+    # Both squares start on the same spot (each path alone is fine).
+    ("same_start", CROSSING.replace("Start:\n2 6 0\n6 2 0", "Start:\n6 2 0\n6 2 0"),
+     "start_collides", ("robot_1", "robot_2")),
+])
+def test_a_failed_coordination_says_why_as_the_command_line(tmp_path, name, text, outcome, robots):
+    with open(tmp_path / f"{name}.ws", "w") as f:
+        f.write(text)
+    code, out, err = cli("plan", tmp_path / f"{name}.ws", "--mode", "event", "--out",
+                         tmp_path / "cli.h5")
+    assert code == 3, err
+    p = wenn.plan(tmp_path / f"{name}.ws", mode="event", out=tmp_path / "py.h5")
+    assert_same_files(tmp_path / "cli.h5", tmp_path / "py.h5")
+    c = p.coordination
+    assert c.outcome == outcome and c.robots == robots
+    assert err == f"wenn: no coordinated schedule: {c.why}\n"
+    assert c.schedule is None and c.samples is None and c.makespan is None
+    with h5py.File(tmp_path / "py.h5", "r") as f:
+        assert "schedule" not in f and "coordination" in f["fields"]
+
+
+def test_case5_three_carlike_robots_as_the_command_line(tmp_path):
+    # The one real case here (about 10 s each way): car-like paths resampled along their
+    # Reeds-Shepp curves, a 3-D coordination space.
+    case5 = os.path.join(SOURCE_DIR, "scenarios", "case5.ws")
+    code, _, err = cli("plan", case5, "--mode", "event", "--out", tmp_path / "cli.h5")
+    assert code == 0, err
+    p = wenn.plan(case5, mode="event", out=tmp_path / "py.h5")
+    assert_same_files(tmp_path / "cli.h5", tmp_path / "py.h5")
+    assert p.coordination.outcome == "found" and len(p.coordination.paths) == 3
+    check_schedule(p.coordination)
+
+
+def test_max_memory_refuses_as_the_command_line(tmp_path):
+    with open(tmp_path / "crossing.ws", "w") as f:
+        f.write(CROSSING)
+    ws = str(tmp_path / "crossing.ws")
+    # 1K: the C-space already; 100K: the C-space fits (576 cells), the coordination
+    # space of the two paths does not; then a size that is no size.
+    for limit, part in (("1K", "expected a field that fits in memory"),
+                        ("100K", "the coordination space of 2 robots"),
+                        ("8X", "expected a size in bytes")):
+        with pytest.raises(ValueError) as e:
+            wenn.plan(ws, max_memory=limit, out=tmp_path / "py.h5")
+        assert part in str(e.value) and "max_memory" in str(e.value)
+        code, _, err = cli("plan", ws, "--max-memory", limit, "--out", tmp_path / "cli.h5")
+        assert code == 2 and err == f"wenn: {memory_message_at_the_command_line(str(e.value), ws, ws)}\n"
+    assert sorted(os.listdir(tmp_path)) == ["crossing.ws"]
+    # Bytes as an int; enough of them is no refusal.
+    with pytest.raises(ValueError, match="over max_memory"):
+        wenn.plan(ws, max_memory=100 << 10)
+    assert wenn.plan(ws, max_memory=1 << 30).coordination.outcome == "found"
+    with pytest.raises(ValueError, match="max_memory: expected a size in bytes"):
+        wenn.plan(ws, max_memory=1.5)

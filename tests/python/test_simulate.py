@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 import wenn
 
-from conftest import bfs, cli, random_field, slot_offsets, write_map
+from conftest import (bfs, cli, memory_message_at_the_command_line, random_field, slot_offsets,
+                      write_map)
 
 
 def check_weights(run, k, periodic=None):
@@ -275,3 +276,26 @@ def test_a_field_over_the_available_memory_is_refused_before_it_is_allocated():
         wenn.simulate(occ, (0, 0))
     assert str(e.value).startswith("occupancy: expected a field that fits in memory, got "
                                    "2147483648 cells")
+
+
+def test_max_memory_refuses_as_the_command_line(tmp_path):
+    occ = np.zeros((64, 48), dtype=bool)
+    write_map(tmp_path / "m.map", occ)
+    for limit in ("16K", "0", "8X"):
+        with pytest.raises(ValueError) as e:
+            wenn.simulate(occ, (3, 4), max_memory=limit, out=tmp_path / "py.h5")
+        assert "max_memory" in str(e.value)
+        code, _, err = cli("simulate", "--map", tmp_path / "m.map", "--goal", 3, 4,
+                           "--max-memory", limit, "--out", tmp_path / "cli.h5")
+        # The same line, but for what names the input and the limit.
+        expected = memory_message_at_the_command_line(str(e.value), "occupancy",
+                                                      str(tmp_path / "m.map"))
+        assert code == 2 and err == f"wenn: {expected}\n"
+    assert sorted(os.listdir(tmp_path)) == ["m.map"]
+    # 3072 cells at about 24 bytes: refused under 64K as bytes, run under 1 MiB.
+    with pytest.raises(ValueError, match=r"over max_memory \("):
+        wenn.simulate(occ, (3, 4), max_memory=64 << 10)
+    assert wenn.simulate(occ, (3, 4), max_memory="1M").status == "equilibrium"
+    assert wenn.simulate(occ, (3, 4), max_memory=1 << 20).status == "equilibrium"
+    with pytest.raises(ValueError, match="max_memory: expected a size in bytes"):
+        wenn.simulate(occ, (3, 4), max_memory=True)

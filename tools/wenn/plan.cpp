@@ -81,10 +81,6 @@ bool print_carlike(const tools::carlike_result& c) {
   return true;
 }
 
-kinematics::pose pose_of(const scenario::pose& p) {
-  return {Eigen::Vector2d(p.x, p.y), p.theta_degrees * std::numbers::pi / 180.0};
-}
-
 // Ctrl-C: the writer, unwound, removes its temporary file.
 int interrupted_exit() {
   std::fflush(stdout);
@@ -102,8 +98,8 @@ int plan(const plan_args& a, const std::string& command_line) {
 
   int failures = 0;
   // Several robots are coordinated (section 4.6.3) along the paths planned here alone.
-  const bool coordinated = sc.robots.size() > 1 && sc.settings.coordination != "off";
-  const double spacing = coordinated ? coordination_spacing(sc) : 0;
+  const bool coordinated = tools::coordinated(sc);
+  const double spacing = coordinated ? tools::coordination_spacing(sc) : 0;
   std::vector<coordination::robot_path> paths;
   bool coordination_failed = false; // said so on stderr already
   const auto t_all = std::chrono::steady_clock::now();
@@ -150,15 +146,12 @@ int plan(const plan_args& a, const std::string& command_line) {
                 p.cells.size() - 1, planning::path_length(p.rows));
     if (p.car && !print_carlike(*p.car))
       ++failures;
-    else if (coordinated && p.car)
-      paths.push_back(coordination::robot_path::from_curves(
-          p.car->path.pieces, pose_of(sc.goals[r]), cs.robot, spacing));
     else if (coordinated)
-      paths.push_back(coordination::robot_path::from_rows(p.rows, cs.robot, spacing));
+      paths.push_back(tools::coordination_path(sc, r, p, spacing));
   }
   if (coordinated && failures == 0) {
-    const int st = coordinate(writer, sc, paths, mode, ctx, a.max_memory);
-    if (st == exit_interrupted) return st;
+    const int st = coordinate(writer, sc, std::move(paths), mode, ctx, a.max_memory);
+    if (st == exit_interrupted) return interrupted_exit();
     if (st != exit_ok) coordination_failed = true;
   } else if (coordinated) {
     std::printf("wenn plan: %s, no coordination: not every robot has a path\n", a.scenario.c_str());

@@ -51,23 +51,4 @@ run_result run_with_progress(sapf::sapf_field& f, const execution_context& ctx, 
   return run(f, ctx, opt);
 }
 
-std::optional<run_result> run_into_file(sapf::sapf_field& f, run_file_writer& writer,
-                                        const std::string& name, const field_meta& meta,
-                                        std::span<const std::uint8_t> occupancy, index_t goal,
-                                        stepper_mode mode, const execution_context& ctx) {
-  sapf::map_cspace(f, occupancy, goal);
-  auto& fw = writer.begin_field(name, meta, occupancy);
-  run_options opt;
-  opt.mode = mode;
-  opt.sink = &fw;
-  const run_result res = run_with_progress(f, ctx, opt, free_cells(occupancy));
-  if (res.status == run_status::cancelled) {
-    std::fflush(stdout); // the summary so far, then the reason
-    std::fprintf(stderr, "\nwenn: interrupted; no run file written\n");
-    return std::nullopt;
-  }
-  finish_field(fw, f);
-  return res;
-}
-
 } // namespace wenn::cli

@@ -41,13 +41,4 @@ using tools::free_cells;
 run_result run_with_progress(sapf::sapf_field& f, const execution_context& ctx, run_options opt,
                              index_t free_neurons);
 
-/// A planning field into the run file: maps `occupancy` (obstacles inhibited) and the
-/// goal neuron (excited) onto f, runs it by `mode` with the progress line, streaming its
-/// wavefronts to /fields/<name>, and finishes that entry. Nothing, after saying so on
-/// stderr, when Ctrl-C stopped the run: the caller exits without committing the file.
-std::optional<run_result> run_into_file(sapf::sapf_field& f, run_file_writer& writer,
-                                        const std::string& name, const field_meta& meta,
-                                        std::span<const std::uint8_t> occupancy, index_t goal,
-                                        stepper_mode mode, const execution_context& ctx);
-
 } // namespace wenn::cli

@@ -73,7 +73,7 @@ carlike_result plan_carlike(run_file_writer* writer, const scenario::scenario& s
 } // namespace
 
 void check_plan_memory(const scenario::scenario& sc, const std::string& what,
-                       const std::string& max_memory) {
+                       const std::string& max_memory, const char* option) {
   // The C-space's cells, the field over them, and the rasteriser's two layers of
   // scratch (the centre test's, the protective layer's shifted copies).
   const auto& st = sc.settings;
@@ -81,12 +81,12 @@ void check_plan_memory(const scenario::scenario& sc, const std::string& what,
                        std::round((sc.ymax - sc.ymin) / st.resolution) * st.orientations;
   const int rank = st.orientations > 1 ? 3 : 2;
   check_memory(what, cells, field_bytes_per_cell(neighbourhood_slots(rank, st.neighbourhood)) + 4,
-               max_memory);
+               max_memory, option);
 }
 
 robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const execution_context& ctx,
                       stepper_mode mode, run_file_writer* writer, const field_runner& runner,
-                      wavefront_sink* log) {
+                      reserved_log* log) {
   robot_plan p;
   p.name = "robot_" + std::to_string(r + 1);
   const auto t0 = std::chrono::steady_clock::now();
@@ -104,7 +104,8 @@ robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const executi
   run_file_writer::field_writer* fw =
       writer ? &writer->begin_field(p.name, p.meta, p.cs.occupancy) : nullptr;
   p.free_neurons = free_cells(p.cs.occupancy);
-  tee_sink sink(fw, log);
+  if (log) log->reserve(p.free_neurons);
+  run_sink sink(fw, log);
   run_options opt;
   opt.mode = mode;
   opt.sink = &sink;

@@ -16,6 +16,14 @@ std::string coords_text(std::span<const std::int64_t> c) {
   return s;
 }
 
+void reserved_log::on_wavefront(std::span<const index_t> wave) {
+  if (neurons.size() + wave.size() > neurons.capacity())
+    throw logic_error("wavefront log: more wavefront entries than the neurons it was reserved "
+                      "for");
+  neurons.insert(neurons.end(), wave.begin(), wave.end());
+  offsets.push_back(static_cast<index_t>(neurons.size()));
+}
+
 run_result plain_run(sapf::sapf_field& f, const execution_context& ctx, run_options opt, index_t) {
   return run(f, ctx, opt);
 }
@@ -81,7 +89,7 @@ std::unique_ptr<simulation> simulate(const simulation_request& rq) {
   if (rq.start) start = free_cell(rq.grid, rq.occupancy, *rq.start, rq.source, "start");
   check_memory(rq.source, static_cast<double>(rq.grid.size()),
                field_bytes_per_cell(neighbourhood_slots(rq.grid.rank(), rq.neighbourhood)),
-               rq.max_memory);
+               rq.max_memory, rq.max_memory_option);
 
   auto sim = std::make_unique<simulation>(sapf::sapf_field(rq.grid, rq.neighbourhood));
   sapf::sapf_field& f = sim->field;
@@ -103,7 +111,8 @@ std::unique_ptr<simulation> simulate(const simulation_request& rq) {
     writer.emplace(rq.out, rq.command_line);
     fw = &writer->begin_field("map", sim->meta, rq.occupancy);
   }
-  tee_sink sink(fw, rq.log);
+  if (rq.log) rq.log->reserve(sim->free_neurons);
+  run_sink sink(fw, rq.log);
   run_options opt;
   opt.mode = rq.mode;
   opt.max_cycles = rq.max_cycles;

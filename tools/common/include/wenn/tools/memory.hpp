@@ -14,8 +14,9 @@
 
 namespace wenn::tools {
 
-/// Bytes of SIZE as the option takes it; input_error when it is not one.
-inline double parse_size(const std::string& text) {
+/// Bytes of SIZE as the option takes it; input_error naming `option` (the command
+/// line's --max-memory, the module's max_memory) when it is not one.
+inline double parse_size(const std::string& text, const char* option = "--max-memory") {
   std::size_t used = 0;
   double v = 0;
   try {
@@ -48,7 +49,7 @@ inline double parse_size(const std::string& text) {
     if (used != 0) ++used;
   }
   if (used == 0 || used != text.size() || !std::isfinite(v) || !(v > 0))
-    throw input_error("--max-memory " + text +
+    throw input_error(option + (" " + text) +
                       ": expected a size in bytes, or with K, M, G or T (such as 8G)");
   return v * scale;
 }
@@ -66,15 +67,16 @@ inline std::optional<double> available_memory() {
 }
 
 /// Throws input_error naming `what` (file or map) when `cells` at `bytes_per_cell` would
-/// not fit under --max-memory (when given: its text) or the available memory.
+/// not fit under --max-memory (when given: its text; `option` names it) or the available
+/// memory.
 inline void check_memory(const std::string& what, double cells, double bytes_per_cell,
-                         const std::string& max_memory) {
+                         const std::string& max_memory, const char* option = "--max-memory") {
   const double need = cells * bytes_per_cell;
   std::optional<double> limit = available_memory();
   const char* source = "the available memory";
   if (!max_memory.empty()) {
-    limit = parse_size(max_memory);
-    source = "--max-memory";
+    limit = parse_size(max_memory, option);
+    source = option;
   }
   if (!limit || need <= *limit) return;
   auto size = [](double bytes) {

@@ -15,9 +15,10 @@
 namespace wenn::tools {
 
 /// The memory guard of planning: the largest C-space of the scenario's settings, before
-/// anything is built. input_error naming `what` (the scenario) when it does not fit.
+/// anything is built. input_error naming `what` (the scenario) when it does not fit;
+/// `max_memory` and `option` as for check_memory.
 void check_plan_memory(const scenario::scenario& sc, const std::string& what,
-                       const std::string& max_memory);
+                       const std::string& max_memory, const char* option = "--max-memory");
 
 struct carlike_result {
   planning::carlike_options options;
@@ -42,11 +43,12 @@ struct robot_plan {
 };
 
 /// Plans robot r of sc on `ctx` with stepper `mode`. With `writer`, its field (and the
-/// paths found) are written to it; `log` (if set) also receives every wavefront. When
-/// the runner's run is cancelled, result.status says so and nothing after the field
-/// was done (the field's entry in the writer stays unfinished: do not commit).
+/// paths found) are written to it; `log` (if set) also receives every wavefront, and
+/// the writer reads them from it. When the runner's run is cancelled, result.status says so and
+/// nothing after the field was done (the field's entry in the writer stays unfinished: do not
+/// commit).
 robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const execution_context& ctx,
                       stepper_mode mode, run_file_writer* writer, const field_runner& runner,
-                      wavefront_sink* log = nullptr);
+                      reserved_log* log = nullptr);
 
 } // namespace wenn::tools

@@ -28,19 +28,42 @@ using field_runner = std::function<run_result(sapf::sapf_field&, const execution
 run_result plain_run(sapf::sapf_field& f, const execution_context& ctx, run_options opt,
                      index_t free_neurons);
 
-/// Hands every wavefront to two sinks, each of which may be null: a run file's writer
-/// and a caller's log.
-class tee_sink : public wavefront_sink {
+/// A run's wavefront log in memory, in the run file's layout (neurons, offsets),
+/// reserved before the run for every free neuron (each turns active at most once), so
+/// that it never moves: the run file's writer reads the wavefronts where the log keeps
+/// them (on_wavefront_in_place) instead of copying each a second time.
+class reserved_log : public wavefront_sink {
 public:
-  tee_sink(wavefront_sink* a, wavefront_sink* b) : a_(a), b_(b) {}
+  void reserve(index_t n) { neurons.reserve(static_cast<std::size_t>(n)); }
+  /// logic_error if the wavefronts outgrow what was reserved (the writer may be reading
+  /// them).
+  void on_wavefront(std::span<const index_t> wave) override;
+  /// Where the last wavefront is kept.
+  std::span<const index_t> last() const {
+    const auto b = static_cast<std::size_t>(offsets[offsets.size() - 2]);
+    return std::span<const index_t>(neurons).subspan(b);
+  }
+  field_array<index_t> neurons;
+  std::vector<index_t> offsets{0};
+};
+
+/// Where a run's wavefronts go: a run file's field, a caller's log, both or neither;
+/// with both, the file takes them from the log.
+class run_sink : public wavefront_sink {
+public:
+  run_sink(run_file_writer::field_writer* file, reserved_log* log) : file_(file), log_(log) {}
   void on_wavefront(std::span<const index_t> neurons) override {
-    if (a_) a_->on_wavefront(neurons);
-    if (b_) b_->on_wavefront(neurons);
+    if (!log_) {
+      if (file_) file_->on_wavefront(neurons);
+      return;
+    }
+    log_->on_wavefront(neurons);
+    if (file_) file_->on_wavefront_in_place(log_->last());
   }
 
 private:
-  wavefront_sink* a_;
-  wavefront_sink* b_;
+  run_file_writer::field_writer* file_;
+  reserved_log* log_;
 };
 
 /// Free cells of an occupancy grid (non-zero = obstacle): what progress lines and
@@ -68,13 +91,14 @@ struct simulation_request {
   std::optional<std::vector<std::int64_t>> start;
   int neighbourhood = 1;
   stepper_mode mode = stepper_mode::sweep;
-  int threads = 0;               ///< <= 0: all cores
-  index_t max_cycles = -1;       ///< < 0: until equilibrium
-  std::filesystem::path out;     ///< the run file; empty for none
-  std::string command_line;      ///< the run file's command_line attribute
-  std::string source;            ///< names the input in messages: the map file, "occupancy"
-  std::string max_memory;        ///< --max-memory text; empty: the available memory
-  wavefront_sink* log = nullptr; ///< also receives every wavefront; may be null
+  int threads = 0;           ///< <= 0: all cores
+  index_t max_cycles = -1;   ///< < 0: until equilibrium
+  std::filesystem::path out; ///< the run file; empty for none
+  std::string command_line;  ///< the run file's command_line attribute
+  std::string source;        ///< names the input in messages: the map file, "occupancy"
+  std::string max_memory;    ///< --max-memory text; empty: the available memory
+  const char* max_memory_option = "--max-memory"; ///< what messages call it
+  reserved_log* log = nullptr; ///< also receives every wavefront (reserved here); may be null
   field_runner runner = plain_run;
 };
 
