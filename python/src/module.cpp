@@ -506,7 +506,8 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
       owners.push_back(o);
       if (o->plan.result.status == wenn::run_status::cancelled) break;
     }
-    bool cancelled = owners.back()->plan.result.status == wenn::run_status::cancelled;
+    bool cancelled =
+        !owners.empty() && owners.back()->plan.result.status == wenn::run_status::cancelled;
     // As `wenn plan`: several robots are coordinated along their paths when every one
     // has one.
     bool all_paths = true;
