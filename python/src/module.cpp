@@ -593,6 +593,9 @@ leaves no run file. See docs/PYTHON.md.)";
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const wenn::run_file_error& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const wenn::run_file_write_error& e) {
+      // The system refused a write (a full disk): exit 5 at the command line, no bug.
+      PyErr_SetString(PyExc_OSError, e.what());
     } catch (const py::builtin_exception&) {
       throw; // pybind11's own (cast errors and the like)
     } catch (const std::bad_alloc&) {
@@ -856,13 +859,15 @@ or why there is none.)");
         if (kind == "logic_error") throw wenn::logic_error(message);
         if (kind == "input_error") throw wenn::input_error(message);
         if (kind == "run_file_error") throw wenn::run_file_error(message);
+        if (kind == "run_file_write_error") throw wenn::run_file_write_error(message);
         if (kind == "runtime_error") throw std::runtime_error(message);
         if (kind == "bad_alloc") throw std::bad_alloc();
-        bad("_throw: expected logic_error, input_error, run_file_error, runtime_error or "
-            "bad_alloc, got '" +
+        bad("_throw: expected logic_error, input_error, run_file_error, run_file_write_error, "
+            "runtime_error or bad_alloc, got '" +
             kind + "'");
       },
       py::arg("kind"), py::arg("message"),
       "Private, for the tests: throws the C++ error `kind` (logic_error, input_error, "
-      "run_file_error, runtime_error, bad_alloc) with `message`, to see what Python gets.");
+      "run_file_error, run_file_write_error, runtime_error, bad_alloc) with `message`, to "
+      "see what Python gets.");
 }

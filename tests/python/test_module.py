@@ -84,11 +84,13 @@ def test_logs_are_quiet_unless_wenn_log_level_asks():
     ("runtime_error", RuntimeError, "internal error: an invariant broke"),
     ("input_error", ValueError, "an invariant broke"),
     ("run_file_error", ValueError, "an invariant broke"),
+    ("run_file_write_error", OSError, "an invariant broke"),
     ("bad_alloc", MemoryError, None),
 ])
 def test_errors_map_to_their_python_exceptions(kind, exception, message):
     # wenn._throw raises the C++ error through the module's one translator: our bugs
-    # (logic_error, any other std::exception) are RuntimeError, the user's ValueError.
+    # (logic_error, any other std::exception) are RuntimeError, the user's ValueError, a
+    # write the system refused (a full disk, exit 5 at the command line) OSError.
     with pytest.raises(Exception) as e:
         wenn._throw(kind, "an invariant broke")
     assert type(e.value) is exception
