@@ -67,6 +67,7 @@ def simulate(
     max_cycles: Optional[int] = None,
     out: Optional[PathLike] = None,
     on_cycle: Optional[Callable[[int, int], Optional[bool]]] = None,
+    compress: str = "none",
     max_memory: Union[int, str, None] = None,
 ) -> Run: ...
 
@@ -134,5 +135,6 @@ def plan(
     out: Optional[PathLike] = None,
     mode: str = "event",
     threads: Optional[int] = None,
+    compress: str = "none",
     max_memory: Union[int, str, None] = None,
 ) -> Plan: ...
