@@ -107,18 +107,13 @@ coordination_plan coordinate(const scenario::scenario& sc,
   c.field = std::make_unique<sapf::sapf_field>(d.grid, d.order); // d.order robots at once
   sapf::sapf_field& f = *c.field;
   sapf::map_cspace(f, d.occupancy, goal);
-  run_file_writer::field_writer* fw =
-      writer ? &writer->begin_field("coordination", c.meta, d.occupancy) : nullptr;
   c.free_neurons = free_cells(d.occupancy);
-  if (log) log->reserve(c.free_neurons);
-  run_sink sink(fw, log);
   run_options opt;
   opt.mode = mode;
-  opt.sink = &sink;
-  c.result = runner(f, ctx, opt, c.free_neurons);
-  c.meta.cycles = c.result.wavefronts;
+  c.result = run_field(f, ctx, opt, runner, c.free_neurons, writer, "coordination", c.meta,
+                       d.occupancy, log)
+                 .result;
   if (c.result.status == run_status::cancelled) return c;
-  if (fw) finish_field(*fw, f);
   c.field_seconds = seconds_since(t1);
   c.schedule = coordination::schedule(d, f.activation());
 

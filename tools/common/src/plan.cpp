@@ -94,18 +94,13 @@ robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const executi
   sapf::sapf_field& f = *p.field;
   sapf::map_cspace(f, p.cs.occupancy, p.cs.goal.cell);
   p.meta = meta_of(p.cs, f, mode, ctx.threads());
-  run_file_writer::field_writer* fw =
-      writer ? &writer->begin_field(p.name, p.meta, p.cs.occupancy) : nullptr;
   p.free_neurons = free_cells(p.cs.occupancy);
-  if (log) log->reserve(p.free_neurons);
-  run_sink sink(fw, log);
   run_options opt;
   opt.mode = mode;
-  opt.sink = &sink;
-  p.result = runner(f, ctx, opt, p.free_neurons);
-  p.meta.cycles = p.result.wavefronts;
+  p.result =
+      run_field(f, ctx, opt, runner, p.free_neurons, writer, p.name, p.meta, p.cs.occupancy, log)
+          .result;
   if (p.result.status == run_status::cancelled) return p;
-  if (fw) finish_field(*fw, f);
   p.field_seconds = seconds_since(t1);
 
   if (!p.cs.start_free)

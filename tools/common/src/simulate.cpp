@@ -95,30 +95,39 @@ std::unique_ptr<simulation> simulate(const simulation_request& rq) {
   if (rq.start) sim->meta.start = *rq.start;
 
   std::optional<run_file_writer> writer;
-  run_file_writer::field_writer* fw = nullptr;
-  if (!rq.out.empty()) {
-    writer.emplace(rq.out, rq.command_line, rq.file_options);
-    fw = &writer->begin_field("map", sim->meta, rq.occupancy);
-  }
-  if (rq.log) rq.log->reserve(sim->free_neurons);
-  run_sink sink(fw, rq.log);
+  if (!rq.out.empty()) writer.emplace(rq.out, rq.command_line, rq.file_options);
   run_options opt;
   opt.mode = rq.mode;
   opt.max_cycles = rq.max_cycles;
-  opt.sink = &sink;
 
   const auto t0 = std::chrono::steady_clock::now();
-  sim->result = rq.runner(f, ctx, opt, sim->free_neurons);
-  const auto t1 = std::chrono::steady_clock::now();
-  sim->meta.cycles = sim->result.wavefronts;
-  sim->field_seconds = std::chrono::duration<double>(t1 - t0).count();
+  const field_run fr =
+      run_field(f, ctx, opt, rq.runner, sim->free_neurons, writer ? &*writer : nullptr, "map",
+                sim->meta, rq.occupancy, rq.log);
+  sim->result = fr.result;
+  sim->field_seconds = fr.run_seconds;
   if (sim->result.status == run_status::cancelled) return sim; // the writer deletes its file
-  if (writer) {
-    finish_field(*fw, f);
-    writer->commit();
-  }
+  if (writer) writer->commit();
   sim->total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sim;
+}
+
+field_run run_field(sapf::sapf_field& f, const execution_context& ctx, run_options opt,
+                    const field_runner& runner, index_t free_neurons, run_file_writer* writer,
+                    const std::string& name, field_meta& meta,
+                    std::span<const std::uint8_t> occupancy, reserved_log* log) {
+  run_file_writer::field_writer* fw =
+      writer ? &writer->begin_field(name, meta, occupancy) : nullptr;
+  if (log) log->reserve(free_neurons);
+  run_sink sink(fw, log);
+  opt.sink = &sink;
+  field_run out;
+  const auto t0 = std::chrono::steady_clock::now();
+  out.result = runner(f, ctx, opt, free_neurons);
+  out.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  meta.cycles = out.result.wavefronts;
+  if (fw && out.result.status != run_status::cancelled) finish_field(*fw, f);
+  return out;
 }
 
 } // namespace wenn::tools

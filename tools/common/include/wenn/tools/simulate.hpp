@@ -66,6 +66,19 @@ private:
   reserved_log* log_;
 };
 
+/// One field's run as every tool does it: its wavefronts into the run file's field `name`
+/// (when there is a writer; begun here with `meta` and `occupancy`) and into `log` (when
+/// given; reserved here for `free_neurons`), meta.cycles set, and the file's field
+/// finished unless the run was cancelled. `run_seconds` is the run alone.
+struct field_run {
+  run_result result;
+  double run_seconds = 0;
+};
+field_run run_field(sapf::sapf_field& f, const execution_context& ctx, run_options opt,
+                    const field_runner& runner, index_t free_neurons, run_file_writer* writer,
+                    const std::string& name, field_meta& meta,
+                    std::span<const std::uint8_t> occupancy, reserved_log* log);
+
 /// Free cells of an occupancy grid (non-zero = obstacle): what progress lines and
 /// summaries count against.
 index_t free_cells(std::span<const std::uint8_t> occupancy);
