@@ -72,6 +72,17 @@ std::vector<hsize_t> stored_extent(const fs::path& file, const std::string& data
   return v;
 }
 
+// Every wavefront to two sinks: a log to compare with and the writer under test.
+struct tee : wavefront_sink {
+  tee(wavefront_sink& first, wavefront_sink& second) : a(first), b(second) {}
+  void on_wavefront(std::span<const index_t> n) override {
+    a.on_wavefront(n);
+    b.on_wavefront(n);
+  }
+  wavefront_sink& a;
+  wavefront_sink& b;
+};
+
 } // namespace
 
 TEST(run_file, field_reads_back_identically) {
@@ -92,17 +103,7 @@ TEST(run_file, field_reads_back_identically) {
     run_file_writer w(dir / "run.h5", "wenn test");
     w.write_scenario("Workspace:\n0 28\n0 28\n");
     auto& fw = w.begin_field("robot_1", meta, occ);
-    // Tee: the log for comparison and the writer under test.
-    struct tee : wavefront_sink {
-      wavefront_sink* a;
-      wavefront_sink* b;
-      void on_wavefront(std::span<const index_t> n) override {
-        a->on_wavefront(n);
-        b->on_wavefront(n);
-      }
-    } t;
-    t.a = &log;
-    t.b = &fw;
+    tee t(log, fw);
     run_options opt;
     opt.mode = stepper_mode::event;
     opt.sink = &t;
@@ -650,16 +651,7 @@ field<M> write_spreading(const fs::path& file, const shape& s, int k, unsigned s
   meta.encoding = encoding_of(f);
   run_file_writer w(file, "wenn test");
   auto& fw = w.begin_field("map", meta, occ);
-  struct tee : wavefront_sink {
-    wavefront_sink* a;
-    wavefront_sink* b;
-    void on_wavefront(std::span<const index_t> n) override {
-      a->on_wavefront(n);
-      b->on_wavefront(n);
-    }
-  } t;
-  t.a = &log;
-  t.b = &fw;
+  tee t(log, fw);
   run_options opt;
   opt.mode = stepper_mode::event;
   opt.sink = &t;
