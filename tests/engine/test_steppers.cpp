@@ -438,6 +438,32 @@ TEST(steppers, adapted_slots_equals_adapted_slot) {
     EXPECT_NO_THROW(adapted_slots(f)) << "n " << n;
     f.weights_of(j)[0] = 1;
     EXPECT_THROW(adapted_slots(f), logic_error) << "two weights, n " << n;
+    // Any byte in any slot (n = 4 and 8 read a neuron's weights as one word): a slot
+    // exactly where adapted_slot gives one, a throw exactly where adapted_slot throws.
+    std::uniform_int_distribution<int> byte(0, 255);
+    for (int t = 0; t < 200; ++t) {
+      const index_t i = static_cast<index_t>(rng() % static_cast<std::uint64_t>(f.size()));
+      std::fill_n(f.weights_of(i), n, sapf::weight{0});
+      const int s = pick(rng);
+      if (s >= 0) f.weights_of(i)[s] = static_cast<sapf::weight>(t % 2 ? 1 : byte(rng));
+      if (t % 5 == 0) f.weights_of(i)[(s + 1 + n) % n] = static_cast<sapf::weight>(byte(rng));
+      bool throws = false;
+      for (index_t q = 0; q < f.size() && !throws; ++q) {
+        try {
+          (void)f.adapted_slot(q);
+        } catch (const logic_error&) {
+          throws = true;
+        }
+      }
+      if (throws) {
+        ASSERT_THROW(adapted_slots(f), logic_error) << "n " << n << " case " << t;
+        std::fill_n(f.weights_of(i), n, sapf::weight{0}); // back to one-hot
+      } else {
+        const auto again = adapted_slots(f);
+        ASSERT_EQ(again[static_cast<std::size_t>(i)], f.adapted_slot(i))
+            << "n " << n << " case " << t;
+      }
+    }
   }
 }
 

@@ -8,7 +8,9 @@
 #include "wenn/engine/neuron_model.hpp"
 #include "wenn/engine/shape.hpp"
 
+#include <bit>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -141,16 +143,45 @@ void adapted_slots(const field<M>& f, index_t first, index_t count, std::int8_t*
     }
     return other ? 2 : most;
   };
+  // Byte weights, n = 4 or 8: a neuron's weights are one machine word, and its slot and
+  // count come from the word's non-zero bytes without a loop over slots.
+  auto scan_words = [&](auto word_tag) {
+    using word = decltype(word_tag);
+    constexpr word low7 = ~word{0} / 0xff * 0x7f, high = ~word{0} / 0xff * 0x80;
+    constexpr word ones = ~word{0} / 0xff;
+    int most = 0;
+    word other = 0; // bits above bit 0 in some weight: a weight other than 0 and 1
+    for (index_t q = 0; q < count; ++q) {
+      word v;
+      std::memcpy(&v, w + (first + q) * static_cast<index_t>(sizeof(word)), sizeof(word));
+      // The top bit of each byte of nz is set where v's byte is not 0.
+      const word nz = (((v & low7) + low7) | v) & high;
+      // The last non-zero slot, or -1 where there is none (bit_width 0).
+      out[q] = static_cast<std::int8_t>((static_cast<int>(std::bit_width(nz)) - 1) >> 3);
+      const int seen = std::popcount(nz);
+      most = seen > most ? seen : most;
+      other |= v & ~ones;
+    }
+    return other ? 2 : most;
+  };
+  constexpr bool byte_words = std::is_same_v<typename M::weight_type, std::uint8_t> &&
+                              std::endian::native == std::endian::little;
   int most = 0;
   switch (n) {
   case 4:
-    most = scan(std::integral_constant<int, 4>{});
+    if constexpr (byte_words)
+      most = scan_words(std::uint32_t{});
+    else
+      most = scan(std::integral_constant<int, 4>{});
     break;
   case 6:
     most = scan(std::integral_constant<int, 6>{});
     break;
   case 8:
-    most = scan(std::integral_constant<int, 8>{});
+    if constexpr (byte_words)
+      most = scan_words(std::uint64_t{});
+    else
+      most = scan(std::integral_constant<int, 8>{});
     break;
   default:
     most = scan(std::integral_constant<int, 0>{});
