@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <random>
+#include <span>
 #include <vector>
 
 using namespace wenn;
@@ -23,6 +25,28 @@ TEST(buffer, zeroed_arrays_start_at_zero) {
       grown.resize(n);
       EXPECT_TRUE(std::all_of(grown.begin(), grown.end(), [](std::int32_t x) { return x == 0; }));
       std::fill(grown.begin(), grown.end(), 7);
+    }
+  }
+}
+
+// clear_nonzero_blocks leaves every value zero whatever was there: single values at block
+// edges and in the middle, whole blocks, a short tail, and nothing at all (fixed seed).
+TEST(buffer, clear_nonzero_blocks_zeroes_everything) {
+  std::mt19937_64 rng(5);
+  for (const std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{16383},
+                              std::size_t{16384}, std::size_t{16385}, std::size_t{100000}}) {
+    SCOPED_TRACE(n);
+    for (int round = 0; round < 20; ++round) {
+      std::vector<std::uint8_t, zeroed_allocator<std::uint8_t>> v(n);
+      if (n > 0) {
+        const int marks = round % 4 == 0 ? 0 : 1 + static_cast<int>(rng() % 5);
+        for (int k = 0; k < marks; ++k)
+          v[static_cast<std::size_t>(rng() % n)] = static_cast<std::uint8_t>(1 + rng() % 255);
+        if (round == 1) v[n - 1] = 9;
+        if (round == 2) std::fill(v.begin(), v.end(), 3);
+      }
+      clear_nonzero_blocks(std::span<std::uint8_t>(v));
+      EXPECT_TRUE(std::all_of(v.begin(), v.end(), [](std::uint8_t x) { return x == 0; }));
     }
   }
 }

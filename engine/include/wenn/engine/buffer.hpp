@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <new>
+#include <span>
 #include <type_traits>
 #include <utility>
 
@@ -126,5 +127,21 @@ private:
   std::byte* p_ = nullptr;
   std::size_t size_ = 0;
 };
+
+/// Sets every value of v to T{}, writing only blocks that hold a non-zero one: a page
+/// never written since it was mapped (zeroed_allocator) is only read, and the kernel
+/// backs it with its shared zero page instead of allocating and zeroing one for it.
+template <class T>
+void clear_nonzero_blocks(std::span<T> v) {
+  constexpr std::size_t block = std::size_t{1} << 14;
+  for (std::size_t b = 0; b < v.size(); b += block) {
+    const std::size_t e = std::min(v.size(), b + block);
+    bool any = false;
+    for (std::size_t i = b; i < e; ++i) any |= v[i] != T{}; // no early exit: it vectorises
+    if (any)
+      std::fill(v.begin() + static_cast<std::ptrdiff_t>(b),
+                v.begin() + static_cast<std::ptrdiff_t>(e), T{});
+  }
+}
 
 } // namespace wenn

@@ -72,8 +72,8 @@ public:
 
   /// Back to rest: activations and weights zero, external inputs kept.
   void reset_state() {
-    std::fill(x_.begin(), x_.end(), activation_type{});
-    std::fill(w_.begin(), w_.end(), weight_type{});
+    clear_nonzero_blocks(std::span<activation_type>(x_));
+    clear_nonzero_blocks(std::span<weight_type>(w_));
   }
 
   /// The slot of neuron i's one adapted (non-zero) connection, -1 for none; the run

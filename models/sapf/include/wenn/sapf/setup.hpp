@@ -19,10 +19,9 @@ inline void map_cspace(sapf_field& f, std::span<const std::uint8_t> occupancy, i
   f.reset_state();
   auto alpha = f.inhibitory();
   auto beta = f.excitatory();
-  for (std::size_t i = 0; i < occupancy.size(); ++i) {
-    alpha[i] = occupancy[i] ? 1 : 0;
-    beta[i] = 0;
-  }
+  for (std::size_t i = 0; i < occupancy.size(); ++i) alpha[i] = occupancy[i] ? 1 : 0;
+  // A fresh field's excitatory input stays on the kernel's zero page but for the goal's.
+  clear_nonzero_blocks(beta);
   beta[static_cast<std::size_t>(goal)] = 1;
 }
 
