@@ -12,6 +12,7 @@ add_library(wenn_engine
   src/run_file_writer.cpp
   src/run_file_reader.cpp
   src/vlen_text.cpp
+  src/run_file_check.cpp
   src/replay.cpp
 )
 target_include_directories(wenn_engine PUBLIC include)

@@ -125,6 +125,7 @@ field_log_reader::field_log_reader(const std::filesystem::path& path, const std:
       throw run_file_error(m.file_name + ": no field '" + field + "'");
     m.check.emplace(m.file_name, field, check.format_version());
   }
+  // Its metadata was checked by run_file_reader above (run_file_check.hpp).
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw run_file_error(m.file_name + ": cannot open as HDF5 (truncated?)");
   m.file = handle(f, H5Fclose);

@@ -4,6 +4,7 @@
 
 #include "field_checks.hpp"
 #include "hdf5_detail.hpp"
+#include "run_file_check.hpp"
 
 #include <hdf5.h>
 
@@ -62,6 +63,9 @@ run_file_reader::run_file_reader(const std::filesystem::path& path)
   impl_->name = path.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) impl_->fail("no such run file");
+  // Before libhdf5 decodes any of it: its 1.10 decoders trust the sizes a damaged file
+  // states (run_file_check.hpp).
+  h5::check_run_file(path, impl_->name);
   if (H5Fis_hdf5(path.c_str()) <= 0) impl_->fail("not an HDF5 file (or truncated)");
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) impl_->fail("cannot open as HDF5 (truncated?)");
