@@ -1,5 +1,6 @@
 // The run file writer and reader: a written field reads back to the same arrays, a run
 // that is abandoned leaves no file, and foreign or damaged files are refused clearly.
+#include "wenn/engine/errors.hpp"
 #include "wenn/engine/run.hpp"
 #include "wenn/engine/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
@@ -15,6 +16,7 @@
 #include <fstream>
 #include <iterator>
 #include <numeric>
+#include <optional>
 #include <random>
 
 #include <sys/resource.h>
@@ -916,4 +918,171 @@ TEST(run_file, compression_names_parse_and_print) {
   EXPECT_FALSE(parse_wavefront_compression("zstd"));
   EXPECT_STREQ(to_string(wavefront_compression::lz4), "lz4");
   EXPECT_TRUE(compression_available(wavefront_compression::none));
+}
+
+// --- the metadata check before libhdf5 (run_file_check.hpp) ----------------------------
+
+namespace {
+
+// A small event run over random obstacles, its log compressed or not.
+void write_small_run(const fs::path& file, wavefront_compression c) {
+  const shape s({40, 30});
+  std::mt19937 rng(5);
+  std::vector<std::uint8_t> occ(static_cast<std::size_t>(s.size()));
+  for (auto& o : occ) o = std::bernoulli_distribution(0.1)(rng);
+  const index_t goal = s.size() / 2;
+  occ[static_cast<std::size_t>(goal)] = 0;
+  sapf::sapf_field f(s, 1);
+  sapf::map_cspace(f, occ, goal);
+  run_file_writer w(file, "wenn test", {c});
+  auto& fw = w.begin_field("map", meta_for(s, "event", goal), occ);
+  run_options opt;
+  opt.mode = stepper_mode::event;
+  opt.sink = &fw;
+  run(f, execution_context(1), opt);
+  finish_field(fw, f);
+  w.commit();
+}
+
+// The files of every kind this test can reach: the fuzz corpus (fixed- and
+// variable-length text, a planning run), the format 1 fixtures, and runs written now.
+std::vector<fs::path> files_wenn_writes(const fs::path& dir) {
+  const fs::path src(WENN_SOURCE_DIR);
+  std::vector<fs::path> v;
+  for (const char* f :
+       {"tests/fuzz/corpus/run_file/tiny.h5", "tests/fuzz/corpus/run_file/tiny_vlen.h5",
+        "tests/fuzz/corpus/run_file/plan_case1.h5", "tests/engine/fixtures/format_v1_simulate.h5",
+        "tests/engine/fixtures/format_v1_plan_3d.h5"})
+    v.push_back(src / f);
+  write_small_run(dir / "none.h5", wavefront_compression::none);
+  v.push_back(dir / "none.h5");
+  if (compression_available(wavefront_compression::lz4)) {
+    write_small_run(dir / "lz4.h5", wavefront_compression::lz4);
+    v.push_back(dir / "lz4.h5");
+  }
+  return v;
+}
+
+// What the reader offers, each read tried on its own (as the fuzz target does): throws
+// nothing but run_file_error and input_error, which are counted.
+int read_all(const fs::path& file) {
+  int refused = 0;
+  auto attempt = [&](auto&& f) {
+    try {
+      f();
+    } catch (const run_file_error&) {
+      ++refused;
+    } catch (const input_error&) {
+      ++refused;
+    }
+  };
+  std::optional<run_file_reader> rd;
+  attempt([&] { rd.emplace(file); });
+  if (!rd) return refused;
+  attempt([&] { (void)rd->format_version(); });
+  attempt([&] { (void)rd->wenn_version(); });
+  attempt([&] { (void)rd->command_line(); });
+  attempt([&] { (void)rd->scenario(); });
+  attempt([&] {
+    for (const auto& n : rd->field_names()) {
+      attempt([&] { (void)rd->read_field(n); });
+      attempt([&] { (void)rd->read_path(n, "holonomic"); });
+    }
+  });
+  return refused;
+}
+
+// The [offset, offset + size) of every contiguous dataset's data: the bytes that are not
+// HDF5 metadata.
+herr_t note_raw(hid_t obj, const char* name, const H5O_info_t* info, void* out) {
+  if (info->type != H5O_TYPE_DATASET) return 0;
+  const hid_t ds = H5Dopen2(obj, name, H5P_DEFAULT);
+  const haddr_t at = H5Dget_offset(ds);
+  if (at != HADDR_UNDEF)
+    static_cast<std::vector<std::pair<std::uint64_t, std::uint64_t>>*>(out)->emplace_back(
+        at, at + H5Dget_storage_size(ds));
+  H5Dclose(ds);
+  return 0;
+}
+
+std::vector<std::size_t> metadata_bytes(const fs::path& file, std::size_t size) {
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> raw;
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_GE(H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_INC, note_raw, &raw, H5O_INFO_BASIC), 0);
+  H5Fclose(f);
+  std::vector<std::size_t> v;
+  for (std::size_t i = 0; i < size; ++i)
+    if (std::none_of(raw.begin(), raw.end(), [&](auto r) { return r.first <= i && i < r.second; }))
+      v.push_back(i);
+  return v;
+}
+
+} // namespace
+
+TEST(run_file_check, every_kind_of_file_wenn_writes_passes) {
+  const fs::path dir = temp_dir();
+  for (const auto& f : files_wenn_writes(dir)) {
+    SCOPED_TRACE(f.string());
+    const run_file_reader rd(f);
+    EXPECT_FALSE(rd.field_names().empty());
+  }
+}
+
+// The input the run-file fuzzer found (tests/fuzz/regressions/run_file): the attribute
+// format_version of the root group states a dataspace of 45320 bytes in its 56-byte
+// message, and libhdf5 1.10.8 copies the attribute's data from 45 KB past its buffer.
+TEST(run_file_check, attribute_sizes_past_their_message_are_refused) {
+  const fs::path f =
+      fs::path(WENN_SOURCE_DIR) / "tests/fuzz/regressions/run_file/hdf5_attr_exists_overflow.h5";
+  try {
+    run_file_reader rd(f);
+    FAIL() << "read";
+  } catch (const run_file_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              f.string() + ": damaged HDF5 metadata: attribute message at 0x340 states a "
+                           "dataspace of 45320 bytes in a 56-byte message");
+  }
+}
+
+// Random damage to the metadata of real run files, with fixed seeds: each damaged file
+// is read or refused with run_file_error (or input_error), never anything else; under
+// the sanitizers, never a memory error. Without the check, libhdf5 itself overflows
+// here (docs/RELIABILITY.md).
+TEST(run_file_check, damaged_metadata_is_read_or_refused) {
+  const fs::path dir = temp_dir();
+  const int per_file = 300;
+  std::uint32_t seed = 1;
+  int refused_opening = 0, total = 0;
+  for (const auto& file : files_wenn_writes(dir)) {
+    std::ifstream in(file, std::ios::binary);
+    const std::vector<char> good((std::istreambuf_iterator<char>(in)), {});
+    const auto where = metadata_bytes(file, good.size());
+    ASSERT_FALSE(where.empty());
+    std::mt19937 rng(seed++);
+    for (int k = 0; k < per_file; ++k) {
+      std::vector<char> bad = good;
+      // One to four bytes changed: a flipped bit, or a byte set at random.
+      const int n = std::uniform_int_distribution<int>(1, 4)(rng);
+      for (int j = 0; j < n; ++j) {
+        const auto at = where[std::uniform_int_distribution<std::size_t>(0, where.size() - 1)(rng)];
+        if (rng() % 2)
+          bad[at] = static_cast<char>(bad[at] ^ (1 << (rng() % 8)));
+        else
+          bad[at] = static_cast<char>(rng());
+      }
+      const fs::path p = dir / "damaged.h5";
+      std::ofstream(p, std::ios::binary | std::ios::trunc)
+          .write(bad.data(), static_cast<std::streamsize>(bad.size()));
+      SCOPED_TRACE(file.filename().string() + " damage " + std::to_string(k));
+      try {
+        run_file_reader{p};
+      } catch (const run_file_error&) {
+        ++refused_opening;
+      }
+      EXPECT_NO_THROW(read_all(p));
+      ++total;
+    }
+  }
+  // Most damage to metadata is seen by the check itself.
+  EXPECT_GT(refused_opening, total / 4) << refused_opening << " of " << total;
 }
