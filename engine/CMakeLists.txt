@@ -28,3 +28,9 @@ else()
   target_link_libraries(wenn_engine PRIVATE TBB::tbb)
 endif()
 target_compile_definitions(wenn_engine PRIVATE WENN_VERSION="${PROJECT_VERSION}")
+# In the fuzz build the engine's own edges guide libFuzzer (the run-file fuzzer's inputs
+# are mostly refused inside run_file_check); the sanitizer runtime stubs the hooks in
+# the other binaries.
+if(WENN_FUZZ)
+  target_compile_options(wenn_engine PRIVATE -fsanitize=fuzzer-no-link)
+endif()
