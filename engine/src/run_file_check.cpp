@@ -433,6 +433,7 @@ private:
     if (fill) fill_value(*fill, esize);
     if (old_fill && (old_fill->size < 4 || le(old_fill->data(), 4) > old_fill->size - 4))
       damaged("old fill value message at " + hex(old_fill->at) + " overruns its message");
+    lz4_last_ = false;
     const unsigned filters = pline ? filter_pipeline(*pline, esize) : 0;
     data_layout(*layout, s, esize, *bytes_total, filters);
   }
@@ -593,7 +594,7 @@ private:
   }
 
   // The filters wenn writes: deflate (1), shuffle (2), LZ4 (32004). Returns their count.
-  unsigned filter_pipeline(const message& m, u64 esize) const {
+  unsigned filter_pipeline(const message& m, u64 esize) {
     const std::uint8_t* p = m.data();
     const u64 n = m.size;
     if (n < 2) damaged("filter pipeline at " + hex(m.at) + " too short");
@@ -619,6 +620,9 @@ private:
       q += 4;
       if (id != 1 && id != 2 && id != 32004)
         foreign("filter " + std::to_string(id) + " in the pipeline at " + hex(m.at));
+      if (id == 32004 && k + 1 != count)
+        foreign("LZ4 before another filter in the pipeline at " + hex(m.at));
+      lz4_last_ = id == 32004;
       if (flags & ~1u) damaged("filter " + std::to_string(id) + " with flags " + hex(flags));
       const u64 name_span = version == 1 ? (name_len + 7) / 8 * 8 : name_len;
       need(name_span);
@@ -767,12 +771,51 @@ private:
         if (!inside(child, stored))
           damaged("chunk of " + std::to_string(stored) + " bytes at " + hex(child) +
                   " lies outside the file");
+        if (lz4_last_ && !(mask >> (filters - 1) & 1)) lz4_chunk(child, stored, chunk_bytes);
         count_node();
       }
     }
     return chunks.size();
   }
 
+  // The framing of an LZ4 chunk (filter 32004, big-endian): the original size (8
+  // bytes), the block size (4), then each block's compressed size (4) and bytes. The
+  // plugin trusts it (it reads every block's size and bytes without comparing them with
+  // the chunk's size), so each block is checked to lie inside the chunk. The compressed
+  // bytes themselves are not: see docs/RELIABILITY.md.
+  void lz4_chunk(u64 addr, u64 stored, u64 chunk_bytes) {
+    if (stored < 12)
+      damaged("LZ4 chunk at " + hex(addr) + " of " + std::to_string(stored) + " bytes");
+    const bytes h = read(addr, 12, "LZ4 chunk");
+    const u64 size = be(&h[0], 8);
+    u64 block = be(&h[8], 4);
+    if (size != chunk_bytes || block == 0)
+      damaged("LZ4 chunk at " + hex(addr) + " states " + std::to_string(size) +
+              " bytes in blocks of " + std::to_string(block) + ", its chunks hold " +
+              std::to_string(chunk_bytes));
+    if (block > size) block = size;
+    u64 at = 12, done = 0;
+    for (std::size_t k = 0; done < size; ++k) {
+      if (k >= 4096) damaged("LZ4 chunk at " + hex(addr) + " of more than 4096 blocks");
+      const u64 want = std::min(block, size - done);
+      if (stored - at < 4) damaged("LZ4 chunk at " + hex(addr) + " ends inside a block's size");
+      const u64 packed = be(read(addr + at, 4, "LZ4 chunk").data(), 4);
+      at += 4;
+      if (packed > stored - at || packed > want)
+        damaged("LZ4 chunk at " + hex(addr) + " has a block of " + std::to_string(packed) +
+                " bytes, " + std::to_string(stored - at) + " left");
+      at += packed;
+      done += want;
+    }
+  }
+
+  static u64 be(const std::uint8_t* p, std::size_t k) {
+    u64 v = 0;
+    for (std::size_t i = 0; i < k; ++i) v = v << 8 | p[i];
+    return v;
+  }
+
+  bool lz4_last_ = false; // the dataset being checked ends its pipeline with LZ4
   std::string name_;
   int fd_ = -1;
   u64 size_ = 0, eof_ = 0;

@@ -1086,3 +1086,42 @@ TEST(run_file_check, damaged_metadata_is_read_or_refused) {
   // Most damage to metadata is seen by the check itself.
   EXPECT_GT(refused_opening, total / 4) << refused_opening << " of " << total;
 }
+
+// The LZ4 plugin reads each block's stated size and bytes without comparing them with
+// the chunk's: a chunk whose first block claims more bytes than the chunk has is refused
+// before libhdf5 hands it to the plugin.
+TEST(run_file_check, lz4_blocks_past_their_chunk_are_refused) {
+  if (!compression_available(wavefront_compression::lz4))
+    GTEST_SKIP() << "no LZ4 plugin (hdf5-filter-plugin)";
+  const fs::path dir = temp_dir();
+  const fs::path file = dir / "lz4.h5";
+  write_small_run(file, wavefront_compression::lz4);
+  haddr_t at = HADDR_UNDEF;
+  hsize_t size = 0;
+  {
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t ds = H5Dopen2(f, "fields/map/wavefronts/neurons", H5P_DEFAULT);
+    const hid_t sp = H5Dget_space(ds);
+    hsize_t offset = 0;
+    unsigned mask = 0;
+    ASSERT_GE(H5Dget_chunk_info(ds, sp, 0, &offset, &mask, &at, &size), 0);
+    H5Sclose(sp);
+    H5Dclose(ds);
+    H5Fclose(f);
+  }
+  ASSERT_GT(size, 16u);
+  {
+    std::fstream io(file, std::ios::binary | std::ios::in | std::ios::out);
+    io.seekp(static_cast<std::streamoff>(at + 12)); // the first block's compressed size
+    const char big[4] = {0x7f, 0, 0, 0};
+    io.write(big, 4);
+  }
+  try {
+    run_file_reader rd(file);
+    FAIL() << "read";
+  } catch (const run_file_error& e) {
+    EXPECT_NE(std::string(e.what()).find(": damaged HDF5 metadata: LZ4 chunk at "),
+              std::string::npos)
+        << e.what();
+  }
+}
