@@ -992,15 +992,27 @@ int read_all(const fs::path& file) {
   return refused;
 }
 
-// The [offset, offset + size) of every contiguous dataset's data: the bytes that are not
-// HDF5 metadata.
+// The [offset, offset + size) of every dataset's data, contiguous or chunk by chunk: the
+// bytes that are not HDF5 metadata. (Damage inside an LZ4 chunk's compressed bytes
+// overflows the plugin's decoder, which trusts them: docs/RELIABILITY.md.)
 herr_t note_raw(hid_t obj, const char* name, const H5O_info_t* info, void* out) {
   if (info->type != H5O_TYPE_DATASET) return 0;
+  auto& raw = *static_cast<std::vector<std::pair<std::uint64_t, std::uint64_t>>*>(out);
   const hid_t ds = H5Dopen2(obj, name, H5P_DEFAULT);
   const haddr_t at = H5Dget_offset(ds);
-  if (at != HADDR_UNDEF)
-    static_cast<std::vector<std::pair<std::uint64_t, std::uint64_t>>*>(out)->emplace_back(
-        at, at + H5Dget_storage_size(ds));
+  if (at != HADDR_UNDEF) raw.emplace_back(at, at + H5Dget_storage_size(ds));
+  const hid_t sp = H5Dget_space(ds);
+  hsize_t chunks = 0;
+  if (at == HADDR_UNDEF && H5Dget_num_chunks(ds, sp, &chunks) >= 0)
+    for (hsize_t k = 0; k < chunks; ++k) {
+      std::vector<hsize_t> offset(32);
+      unsigned mask = 0;
+      haddr_t addr = HADDR_UNDEF;
+      hsize_t size = 0;
+      if (H5Dget_chunk_info(ds, sp, k, offset.data(), &mask, &addr, &size) >= 0)
+        raw.emplace_back(addr, addr + size);
+    }
+  H5Sclose(sp);
   H5Dclose(ds);
   return 0;
 }
