@@ -130,7 +130,9 @@ private:
 
 /// Sets every value of v to T{}, writing only blocks that hold a non-zero one: a page
 /// never written since it was mapped (zeroed_allocator) is only read, and the kernel
-/// backs it with its shared zero page instead of allocating and zeroing one for it.
+/// backs it with its shared zero page instead of allocating and zeroing one for it. For
+/// arrays that are then only read: a later write to such a page gets ordinary pages, not
+/// a huge one.
 template <class T>
 void clear_nonzero_blocks(std::span<T> v) {
   constexpr std::size_t block = std::size_t{1} << 14;

@@ -72,8 +72,11 @@ public:
 
   /// Back to rest: activations and weights zero, external inputs kept.
   void reset_state() {
-    clear_nonzero_blocks(std::span<activation_type>(x_));
-    clear_nonzero_blocks(std::span<weight_type>(w_));
+    // Written, not cleared block by block (clear_nonzero_blocks): a page first read maps
+    // the kernel's zero page, and the run's first write to it then gets ordinary pages
+    // instead of a huge one, which the stepper's scattered reads of x pay for.
+    std::fill(x_.begin(), x_.end(), activation_type{});
+    std::fill(w_.begin(), w_.end(), weight_type{});
   }
 
   /// The slot of neuron i's one adapted (non-zero) connection, -1 for none; the run
