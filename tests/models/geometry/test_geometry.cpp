@@ -3,6 +3,7 @@
 // decomposition, rasterisation against the exact checker (section 4.6.1) and the
 // protective layer. Random cases use fixed seeds.
 #include "wenn/geometry/cspace.hpp"
+#include "wenn/geometry/orientation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -172,6 +173,99 @@ TEST(geometry, invalid_polygons_are_reported) {
   EXPECT_THROW(geo::convex_pieces({{0, 0}, {1, 1}, {1, 0}, {0, 1}}), std::invalid_argument);
   EXPECT_THROW(geo::c_obstacle({{0, 0}, {2, 0}, {1, 0.5}, {2, 2}, {0, 2}}, 0, rectangle(1, 1)),
                std::invalid_argument);
+}
+
+// The sign of (b - a) x (c - a) in integers, the coordinates taken as whole multiples of
+// the least significant bit of the smallest; false when they are too far apart in
+// magnitude for 128 bits.
+bool integer_orientation(point a, point b, point c, int& sign) {
+  int k = -2000; // scaled by 2^k, every coordinate is a whole number
+  for (double v : {a.x(), a.y(), b.x(), b.y(), c.x(), c.y()}) {
+    int e = 0;
+    std::frexp(v, &e);
+    if (v != 0) k = std::max(k, 53 - e);
+  }
+  __int128 w[6];
+  int i = 0;
+  for (double v : {a.x(), a.y(), b.x(), b.y(), c.x(), c.y()}) {
+    const double scaled = std::ldexp(v, k);
+    if (!(std::abs(scaled) < 0x1p62)) return false; // products might not fit
+    EXPECT_EQ(scaled, std::trunc(scaled));
+    w[i++] = static_cast<__int128>(scaled);
+  }
+  const __int128 det = (w[2] - w[0]) * (w[5] - w[1]) - (w[3] - w[1]) * (w[4] - w[0]);
+  sign = (det > 0) - (det < 0);
+  return true;
+}
+
+// Nearly and exactly collinear triples, tiny and huge and far from the origin, where the
+// rounded cross product often has the wrong sign, against integer arithmetic.
+TEST(geometry, orientation_is_exact) {
+  std::mt19937_64 rng(4208);
+  int checked = 0, rounded_wrong = 0, collinear = 0;
+  const auto check = [&](point a, point b, point c) {
+    int expected = 0;
+    if (!integer_orientation(a, b, c, expected)) return;
+    ++checked;
+    ASSERT_EQ(geo::orientation(a, b, c), expected)
+        << a.transpose() << ", " << b.transpose() << ", " << c.transpose();
+    ASSERT_EQ(geo::orientation(b, c, a), expected);
+    ASSERT_EQ(geo::orientation(c, a, b), expected);
+    ASSERT_EQ(geo::orientation(b, a, c), -expected);
+    ASSERT_EQ(geo::orientation(c, b, a), -expected);
+    const double rounded = turn(a, b, c);
+    rounded_wrong += ((rounded > 0) - (rounded < 0)) != expected;
+    collinear += expected == 0;
+  };
+  for (int n = 0; n < 50000; ++n) {
+    // About an offset up to 1e7, within a fraction of it; then c near the line through
+    // a and b (rounded onto it, then moved by a few ulps or not at all), and all of it
+    // scaled by a power of two.
+    const double magnitude = std::pow(10, uniform(rng, 0, 7));
+    const auto coordinate = [&](double offset, double spread) {
+      return offset + uniform(rng, -spread, spread);
+    };
+    const double ox = magnitude * uniform(rng, -1, 1), oy = magnitude * uniform(rng, -1, 1);
+    const double spread = std::pow(10, uniform(rng, -3, 0)) * magnitude;
+    const point a{coordinate(ox, spread), coordinate(oy, spread)};
+    const point b{coordinate(ox, spread), coordinate(oy, spread)};
+    const double t = uniform(rng, -2, 3);
+    point c = a + t * (b - a);
+    for (int m = uniform_int(rng, 0, 3) * uniform_int(rng, 0, 1); m > 0; --m) {
+      const int axis = uniform_int(rng, 0, 1);
+      c[axis] = std::nextafter(c[axis], uniform_int(rng, 0, 1) ? 1e300 : -1e300);
+    }
+    const int k = uniform_int(rng, -200, 200);
+    const auto scaled = [k](point p) { return point(std::ldexp(p.x(), k), std::ldexp(p.y(), k)); };
+    check(scaled(a), scaled(b), scaled(c));
+    // Whole numbers of up to 50 bits: exactly collinear triples too.
+    const auto whole = [&](std::int64_t range) {
+      return static_cast<double>(std::uniform_int_distribution<std::int64_t>(-range, range)(rng));
+    };
+    const std::int64_t s = std::int64_t{1} << uniform_int(rng, 1, 40);
+    const double o = whole(std::int64_t{1} << 49);
+    const point ia{o + whole(s), o + whole(s)}, ib{o + whole(s), o + whole(s)};
+    const point ic{std::round(ia.x() + t * (ib.x() - ia.x())) + whole(2) * uniform_int(rng, 0, 1),
+                   std::round(ia.y() + t * (ib.y() - ia.y())) + whole(2) * uniform_int(rng, 0, 1)};
+    check(scaled(ia), scaled(ib), scaled(ic));
+    // Three points of a grid line (or next to it) turned as a polygon is turned: collinear
+    // only up to rounding.
+    const double angle = uniform(rng, 0, 2 * pi), cs = std::cos(angle), sn = std::sin(angle);
+    const auto turned_point = [&](double x, double y) {
+      return point(cs * x - sn * y, sn * x + cs * y);
+    };
+    const double y = uniform_int(rng, -20, 20), off = uniform_int(rng, 0, 1) * uniform(rng, 0, 2);
+    check(turned_point(uniform_int(rng, -20, 20), y), turned_point(uniform_int(rng, -20, 20), y),
+          turned_point(uniform_int(rng, -20, 20), y + off * 1e-15));
+  }
+  EXPECT_GT(checked, 140000);     // the rest too far apart in magnitude for the reference
+  EXPECT_GT(rounded_wrong, 3000); // the cases are hard ones
+  EXPECT_GT(collinear, 3000);
+  // Shewchuk's example: a point moved by ulps about 0.5 against the line y = x through
+  // (12, 12) and (24, 24), which the rounded cross product gets wrong in patches.
+  const double ulp = 0x1p-53;
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j) check({0.5 + i * ulp, 0.5 + j * ulp}, {12, 12}, {24, 24});
 }
 
 // ---- C-obstacles ----------------------------------------------------------------------
