@@ -12,7 +12,10 @@
 #include <cstdint>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -723,6 +726,176 @@ TEST(geometry, convex_pieces_partition_a_10000_vertex_comb) {
     }
     EXPECT_GT(in, 30);
   }
+}
+
+// A staircase of `steps` steps of random whole widths and heights, from (0, 0) right,
+// then up and left step by step.
+polygon staircase(std::mt19937_64& rng, int steps) {
+  std::vector<double> widths, heights;
+  double w = 0;
+  for (int k = 0; k < steps; ++k) {
+    widths.push_back(uniform_int(rng, 1, 3));
+    heights.push_back(uniform_int(rng, 1, 3));
+    w += widths.back();
+  }
+  polygon v{{0, 0}, {w, 0}};
+  double x = w, y = 0;
+  for (int k = 0; k < steps; ++k) {
+    y += heights[static_cast<std::size_t>(k)];
+    v.push_back({x, y});
+    x -= widths[static_cast<std::size_t>(k)];
+    if (x > 0) v.push_back({x, y});
+  }
+  v.push_back({0, y});
+  return v;
+}
+
+// A comb on the base y in [0, 1] with teeth and gaps of random whole widths, teeth of
+// random heights and gaps of random depths.
+polygon random_comb(std::mt19937_64& rng, int teeth) {
+  std::vector<point> top; // right to left
+  double x = 0;
+  for (int t = 0; t < teeth; ++t) {
+    const double tooth = uniform_int(rng, 1, 2), top_y = uniform_int(rng, 3, 8);
+    top.push_back({x, top_y});
+    top.push_back({x + tooth, top_y});
+    x += tooth;
+    if (t + 1 < teeth) {
+      const double gap_y = uniform_int(rng, 1, 2);
+      top.push_back({x, gap_y});
+      x += uniform_int(rng, 1, 2);
+      top.push_back({x, gap_y});
+    }
+  }
+  polygon v{{0, 0}, {x, 0}};
+  v.insert(v.end(), top.rbegin(), top.rend());
+  return v;
+}
+
+std::vector<point> bounding_box(const polygon& p) {
+  point lo = p[0], hi = p[0];
+  for (const point& v : p) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  return {lo, hi};
+}
+
+// Convex pieces, both counter-clockwise: their interiors are disjoint exactly when an
+// edge line of one has the whole other piece on its closed outer side (for convex
+// polygons a separating line can always be one of their edge lines).
+bool exactly_disjoint_interiors(const polygon& a, const polygon& b) {
+  const auto separates = [](const polygon& p, const polygon& q) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (std::all_of(q.begin(), q.end(), [&](point v) {
+            return geo::orientation(p[i], p[(i + 1) % p.size()], v) <= 0;
+          }))
+        return true;
+    return false;
+  };
+  return separates(a, b) || separates(b, a);
+}
+
+// check_partition with the exact predicate: every piece convex by exact turns, with the
+// polygon's vertices, pairwise disjoint interiors by the exact separating-edge test, the
+// areas adding up, and a sampled point (not on a boundary) in exactly one piece iff in
+// the polygon. Returns false (with failures added) when the partition is wrong.
+bool check_exact_partition(std::mt19937_64& rng, const polygon& p, const std::string& what) {
+  std::vector<polygon> pieces;
+  try {
+    pieces = geo::convex_pieces(p);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << what << ": " << e.what();
+    return false;
+  }
+  bool good = !pieces.empty();
+  const auto fail = [&](const std::string& why) {
+    if (good) ADD_FAILURE() << what << ": " << why; // the first problem only
+    good = false;
+  };
+  const double orientation = geo::signed_area(p) > 0 ? 1 : -1;
+  std::size_t reflex = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    reflex += orientation *
+                  geo::orientation(p[(i + p.size() - 1) % p.size()], p[i], p[(i + 1) % p.size()]) <
+              0;
+  if (pieces.size() > 2 * reflex + 1) fail("more than 2 r + 1 pieces");
+  double area = 0;
+  std::vector<std::vector<point>> boxes;
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const polygon& piece = pieces[k];
+    if (piece.size() < 3 || !geo::is_convex(piece) || !(geo::signed_area(piece) > 0))
+      fail("piece " + std::to_string(k) + " is not convex counter-clockwise");
+    for (std::size_t i = 0; i < piece.size(); ++i) {
+      if (geo::orientation(piece[(i + piece.size() - 1) % piece.size()], piece[i],
+                           piece[(i + 1) % piece.size()]) < 0)
+        fail("piece " + std::to_string(k) + " turns right at vertex " + std::to_string(i));
+      if (std::none_of(p.begin(), p.end(), [&](point v) { return v == piece[i]; }))
+        fail("piece " + std::to_string(k) + " has a vertex not of the polygon");
+    }
+    area += geo::signed_area(piece);
+    boxes.push_back(bounding_box(piece));
+  }
+  const double whole = std::abs(geo::signed_area(p));
+  if (!(std::abs(area - whole) <= 1e-9 * whole))
+    fail("pieces' areas add up to " + std::to_string(area) + ", not " + std::to_string(whole));
+  for (std::size_t a = 0; a < pieces.size(); ++a)
+    for (std::size_t b = a + 1; b < pieces.size(); ++b) {
+      if (boxes[a][1].x() <= boxes[b][0].x() || boxes[b][1].x() <= boxes[a][0].x() ||
+          boxes[a][1].y() <= boxes[b][0].y() || boxes[b][1].y() <= boxes[a][0].y())
+        continue;
+      if (!exactly_disjoint_interiors(pieces[a], pieces[b]))
+        fail("pieces " + std::to_string(a) + " and " + std::to_string(b) + " overlap");
+    }
+  const std::vector<point> box = bounding_box(p);
+  const double extent = (box[1] - box[0]).norm(),
+               near = 1e-9 * extent + 1e-12 * box[0].cwiseAbs().cwiseMax(box[1].cwiseAbs()).norm();
+  for (int m = 0; m < 100; ++m) {
+    const point q{uniform(rng, box[0].x(), box[1].x()), uniform(rng, box[0].y(), box[1].y())};
+    if (boundary_distance(p, q) < near) continue;
+    int in = 0;
+    bool on_a_piece = false;
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      if (q.x() < boxes[k][0].x() || q.x() > boxes[k][1].x() || q.y() < boxes[k][0].y() ||
+          q.y() > boxes[k][1].y())
+        continue;
+      on_a_piece = on_a_piece || boundary_distance(pieces[k], q) < near;
+      in += geo::contains(pieces[k], q);
+    }
+    if (!on_a_piece && in != (geo::contains(p, q) ? 1 : 0))
+      fail("a point in " + std::to_string(in) + " pieces");
+  }
+  return good;
+}
+
+// Rectilinear polygons turned by angles that are not multiples of 90 degrees (and by
+// 1e-9), near the origin and 1e6 away: their collinear vertices are collinear only up to
+// rounding, where a rounded cross product gives answers that do not fit together.
+TEST(geometry, convex_pieces_partition_turned_rectilinear_polygons) {
+  std::mt19937_64 rng(4209);
+  std::vector<std::pair<std::string, polygon>> shapes;
+  for (int n = 0; n < 8; ++n) {
+    shapes.emplace_back("bars " + std::to_string(n), histogram(rng, uniform_int(rng, 3, 24)));
+    shapes.emplace_back("comb " + std::to_string(n), random_comb(rng, uniform_int(rng, 2, 12)));
+    shapes.emplace_back("stairs " + std::to_string(n), staircase(rng, uniform_int(rng, 2, 16)));
+  }
+  std::vector<double> angles{pi / 6, pi / 4, pi / 3, 2 * pi / 3, 1e-9, -1e-9, pi / 2 + 1e-9,
+                             0.1,    1,      2,      3,          4,    5,     6};
+  for (int n = 0; n < 6; ++n) angles.push_back(uniform(rng, 0, 2 * pi));
+  int cases = 0, failed = 0;
+  for (const auto& [name, shape] : shapes) {
+    ASSERT_EQ(geo::polygon_problem(shape), "") << name;
+    for (double angle : angles)
+      for (const point& offset : {point(0, 0), point(1e6, -1e6), point(-3.3e6, 1.7e5)}) {
+        polygon p = turned(shape, angle);
+        for (point& v : p) v += offset;
+        if (!geo::polygon_problem(p).empty()) continue; // not simple once rounded
+        ++cases;
+        std::ostringstream what;
+        what << name << " turned by " << angle << " about (" << offset.x() << ", " << offset.y()
+             << ")";
+        failed += !check_exact_partition(rng, any_orientation(rng, p), what.str());
+      }
+  }
+  EXPECT_EQ(failed, 0) << "of " << cases;
+  EXPECT_GT(cases, 1400);
 }
 
 // ---- Rasterisation against the exact checker --------------------------------------------
