@@ -6,13 +6,16 @@
 // polygons of either orientation reverse a copy when needed.
 //
 // Convex decomposition is an ear-clipping triangulation followed by the Hertel–Mehlhorn
-// merge of triangles across diagonals. We chose that over CGAL's partitions because our
-// polygons are small (tens of vertices), the C-obstacle of a union is exact whatever the
-// pieces are (so optimality buys nothing but a few c_obstacle calls), and it keeps the
+// merge of triangles across diagonals. Every turn it decides by is the exact
+// orientation() (orientation.hpp), so its decisions fit together also where vertices
+// are collinear only up to rounding, as on a turned rectilinear polygon. We chose that over CGAL's
+// partitions because our polygons are small (tens of vertices), the C-obstacle of a union is exact
+// whatever the pieces are (so optimality buys nothing but a few c_obstacle calls), and it keeps the
 // library to Boost headers: no GMP/MPFR and no CGAL compile times on a shared machine.
 #include "wenn/geometry/geometry.hpp"
 
 #include "detail.hpp"
+#include "wenn/geometry/orientation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -59,15 +62,28 @@ polygon without_duplicates(const polygon& p) {
   return out;
 }
 
+// The boundary goes straight on at b (or b repeats a or c), by the rounded turn: for
+// the C-obstacle walk, whose results are only ever grown by a slack.
+bool straight_when_rounded(point a, point b, point c) {
+  return turn(a, b, c) == 0 && dot(b - a, c - b) >= 0;
+}
+// The same exactly, for the decomposition. Once a, b, c are exactly collinear, b - a and
+// c - b are parallel and their rounded coordinates keep their signs, so the sign of the
+// rounded dot product is exact too.
+bool exactly_straight(point a, point b, point c) {
+  return orientation(a, b, c) == 0 && dot(b - a, c - b) >= 0;
+}
+
 // Vertices where the boundary goes straight on removed (the shape is unchanged);
 // repeated until none is left, since removing one can straighten its neighbour.
-polygon without_straight_vertices(polygon p) {
+template <class Straight>
+polygon without_straight_vertices(polygon p, Straight straight) {
   std::size_t i = 0, unchanged = 0;
   while (p.size() >= 3 && unchanged < p.size()) {
     const std::size_t n = p.size();
     i %= n;
     const point a = p[prev_index(i, n)], b = p[i], c = p[next_index(i, n)];
-    if (turn(a, b, c) == 0 && dot(b - a, c - b) >= 0) {
+    if (straight(a, b, c)) {
       p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));
       unchanged = 0; // slot i now holds the next vertex; the previous one is seen again
     } else {
@@ -78,27 +94,77 @@ polygon without_straight_vertices(polygon p) {
   return p;
 }
 
+polygon without_straight_vertices(polygon p) {
+  return without_straight_vertices(std::move(p), straight_when_rounded);
+}
+polygon without_exactly_straight_vertices(polygon p) {
+  return without_straight_vertices(std::move(p), exactly_straight);
+}
+
 // Counter-clockwise, no duplicates, no straight vertices: what the algorithms below
-// assume.
+// assume (the decomposition: none exactly straight).
 polygon normalised(const polygon& p) {
   return without_straight_vertices(counter_clockwise(without_duplicates(p)));
 }
 
 // ---- Convex decomposition -------------------------------------------------------------
 
-bool in_closed_triangle(point q, point a, point b, point c) {
-  return turn(a, b, q) >= 0 && turn(b, c, q) >= 0 && turn(c, a, q) >= 0;
-}
+// The closed triangle a b c (counter-clockwise), for testing many points of its
+// bounding box. The same answers as orientation(a, b, q) >= 0 && orientation(b, c, q) >=
+// 0 && orientation(c, a, q) >= 0, but each edge's rounded turn is held against one error
+// bound that covers every point of the box (worked out as in orientation.hpp, with
+// |q - corner| at most the box's extent), computed once: the ear search makes tens of
+// millions of these tests on a 10000-vertex comb.
+class closed_triangle {
+public:
+  closed_triangle(point a, point b, point c)
+      : corner_{a, b, c}, lo_(a.cwiseMin(b).cwiseMin(c)), hi_(a.cwiseMax(b).cwiseMax(c)) {
+    const point extent = hi_ - lo_;
+    for (int i = 0; i < 3; ++i) {
+      edge_[i] = corner_[(i + 1) % 3] - corner_[i];
+      bound_[i] =
+          0x1p-50 * (std::abs(edge_[i].x()) * extent.y() + std::abs(edge_[i].y()) * extent.x());
+      if (!(bound_[i] >= 0x1p-900)) bound_[i] = INFINITY; // underflow: always exactly
+    }
+  }
+  const point& lo() const { return lo_; }
+  const point& hi() const { return hi_; }
+  bool in_box(point q) const {
+    return lo_.x() <= q.x() && q.x() <= hi_.x() && lo_.y() <= q.y() && q.y() <= hi_.y();
+  }
+  // q must be in the box. The exact turns only once no edge has q clearly outside: a
+  // vertex in line with one edge of a turned comb's triangle is most often well outside
+  // another.
+  bool holds(point q) const {
+    bool doubt[3];
+    for (int i = 0; i < 3; ++i) {
+      const point d = q - corner_[i];
+      const double det = edge_[i].x() * d.y() - edge_[i].y() * d.x();
+      if (det < -bound_[i]) return false;
+      doubt[i] = !(det > bound_[i]);
+    }
+    for (int i = 0; i < 3; ++i)
+      if (doubt[i] && orientation(corner_[i], corner_[(i + 1) % 3], q) < 0) return false;
+    return true;
+  }
+
+private:
+  point corner_[3], lo_, hi_, edge_[3];
+  double bound_[3];
+};
 
 struct triangulation {
   std::vector<std::vector<std::size_t>> pieces; // vertex indices, counter-clockwise
   std::vector<std::pair<std::size_t, std::size_t>> diagonals;
 };
 
-// Ear clipping of a normalised simple polygon. An ear is a convex vertex whose triangle
-// holds no other remaining vertex (closed, so a diagonal may not graze a vertex either).
-// Clipping can leave a vertex on the straight line between its new neighbours; such a
-// vertex adds nothing to the remaining polygon and is dropped without a triangle.
+// Ear clipping of a simple polygon without exactly straight vertices, counter-clockwise.
+// An ear is a strictly convex vertex whose triangle holds no other remaining vertex
+// (closed, so a diagonal may not graze a vertex either). Clipping can leave a vertex on
+// the straight line between its new neighbours; such a vertex adds nothing to the
+// remaining polygon and is dropped without a triangle. With exact turns, the remaining
+// polygon stays simple and always has an ear (a leaf triangle of any triangulation
+// passes the closed test).
 //
 // The search takes, from near the last ear on, the first vertex that is an ear. Two
 // things keep that from being quadratic on polygons of thousands of vertices without
@@ -141,22 +207,19 @@ triangulation ear_clip(const polygon& p) {
     for (std::size_t i = 0; i < total; ++i)
       members[fill[row(p[i].y()) * gx + column(p[i].x())]++] = i;
   }
-  // A vertex outside the triangle's box is outside the triangle; the box is widened a
-  // little so that rounding near its edges cannot make the grid skip what the full
-  // scan of every vertex would have found.
-  const double slack = 1e-9 * std::max(w, h);
+  // A vertex in the closed triangle lies in the triangle's box, and column and row are
+  // monotone (each rounded step is), so it is in a bucket between those of the box's
+  // corners: the grid sees every vertex the full scan would find.
   // A remaining vertex other than a, b, c in the closed triangle a b c, or none.
   const auto inside = [&](std::size_t a, std::size_t b, std::size_t c) {
-    const point pa = p[a], pb = p[b], pc = p[c];
-    const std::size_t x0 = column(std::min({pa.x(), pb.x(), pc.x()}) - slack),
-                      x1 = column(std::max({pa.x(), pb.x(), pc.x()}) + slack),
-                      y0 = row(std::min({pa.y(), pb.y(), pc.y()}) - slack),
-                      y1 = row(std::max({pa.y(), pb.y(), pc.y()}) + slack);
+    const closed_triangle triangle(p[a], p[b], p[c]);
+    const std::size_t x0 = column(triangle.lo().x()), x1 = column(triangle.hi().x()),
+                      y0 = row(triangle.lo().y()), y1 = row(triangle.hi().y());
     for (std::size_t y = y0; y <= y1; ++y)
       for (std::size_t k = first[y * gx + x0]; k < first[y * gx + x1 + 1]; ++k) {
         const std::size_t u = members[k];
-        if (!alive[u] || u == a || u == b || u == c) continue;
-        if (in_closed_triangle(p[u], pa, pb, pc)) return u;
+        if (!alive[u] || u == a || u == b || u == c || !triangle.in_box(p[u])) continue;
+        if (triangle.holds(p[u])) return u;
       }
     return none;
   };
@@ -166,20 +229,19 @@ triangulation ear_clip(const polygon& p) {
   while (n > 3) {
     std::size_t chosen = none;
     bool straight = false;
-    double best_turn = 0;
-    std::size_t best = none;
+    std::size_t first_convex = none;
     std::size_t t = start;
     for (std::size_t step = 0; step < n; ++step, t = next[t]) {
       const std::size_t ia = prev[t], ic = next[t];
       const point a = p[ia], b = p[t], c = p[ic];
-      const double tb = turn(a, b, c);
+      const int tb = orientation(a, b, c);
       if (tb == 0 && dot(b - a, c - b) > 0) {
         chosen = t;
         straight = true;
         break;
       }
       if (tb <= 0) continue;
-      if (tb > best_turn) best_turn = tb, best = t;
+      if (first_convex == none) first_convex = t;
       if (witness[t] != none && alive[witness[t]]) continue;
       witness[t] = inside(ia, t, ic);
       if (witness[t] == none) {
@@ -187,9 +249,10 @@ triangulation ear_clip(const polygon& p) {
         break;
       }
     }
-    // A simple polygon always has an ear; only rounding on a near-degenerate polygon can
-    // hide all of them. Clipping the sharpest convex vertex then keeps us going.
-    if (chosen == none) chosen = best;
+    // Not on a polygon that is simple in exact arithmetic. Boost's validity check has
+    // tolerances of its own, so an input may pass it and still touch itself by a
+    // rounding error; clipping a convex vertex then keeps us going.
+    if (chosen == none) chosen = first_convex;
     if (chosen == none) throw std::invalid_argument("convex_pieces: polygon has no convex vertex");
     const std::size_t a = prev[chosen], c = next[chosen];
     if (!straight) {
@@ -207,7 +270,7 @@ triangulation ear_clip(const polygon& p) {
   std::size_t lowest = start;
   for (std::size_t k = 0, v = start; k < 3; ++k, v = next[v]) lowest = std::min(lowest, v);
   const std::vector<std::size_t> last{lowest, next[lowest], next[next[lowest]]};
-  if (turn(p[last[0]], p[last[1]], p[last[2]]) > 0) out.pieces.push_back(last);
+  if (orientation(p[last[0]], p[last[1]], p[last[2]]) > 0) out.pieces.push_back(last);
   return out;
 }
 
@@ -256,8 +319,8 @@ std::vector<std::vector<std::size_t>> merge_pieces(const polygon& p, triangulati
     const std::size_t pi = piece_of(corners[la].piece), qi = piece_of(corners[rb].piece);
     if (pi == qi) continue;
     // Merged: b (rest of left) a (rest of right); convex at a and at b?
-    if (turn(at(corners[la].prev), p[a], at(corners[ra].next)) < 0 ||
-        turn(at(corners[rb].prev), p[b], at(corners[lb].next)) < 0)
+    if (orientation(at(corners[la].prev), p[a], at(corners[ra].next)) < 0 ||
+        orientation(at(corners[rb].prev), p[b], at(corners[lb].next)) < 0)
       continue;
     const std::size_t after_a = corners[ra].next, before_b = corners[rb].prev;
     corners[la].next = after_a, corners[after_a].prev = la;
@@ -331,7 +394,9 @@ double signed_area(const polygon& p) {
 }
 
 // Convex: every turn goes the same way (straight vertices allowed, reversals not) and the
-// boundary winds around once, which rules out stars such as the pentagram.
+// boundary winds around once, which rules out stars such as the pentagram. The turns are
+// exact (convex_pieces returns a polygon that passes as it is); the winding only needs
+// to tell one whole turn from none or two.
 bool is_convex(const polygon& p) {
   const polygon q = without_duplicates(p);
   const std::size_t n = q.size();
@@ -340,14 +405,16 @@ bool is_convex(const polygon& p) {
   double winding = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const point e1 = q[i] - q[prev_index(i, n)], e2 = q[next_index(i, n)] - q[i];
-    const double t = cross(e1, e2);
-    if (t == 0 && dot(e1, e2) < 0) return false;
-    const int s = (t > 0) - (t < 0);
+    const int s = orientation(q[prev_index(i, n)], q[i], q[next_index(i, n)]);
+    if (s == 0 && dot(e1, e2) < 0) return false; // exactly collinear: the sign is exact
     if (s != 0) {
       if (sign != 0 && s != sign) return false;
       sign = s;
     }
-    winding += std::atan2(t, dot(e1, e2));
+    // The turn's size from the rounded vectors, its side from the exact sign: at the
+    // sharp ends of a sliver, a rounded cross product of the wrong sign would count
+    // -pi where the turn is +pi.
+    winding += s * std::atan2(std::abs(cross(e1, e2)), dot(e1, e2));
   }
   // The winding is a multiple of 2 pi; anything but +-1 turns is a star or degenerate.
   return sign != 0 && std::abs(std::abs(winding) - 2 * std::numbers::pi) < 1.0;
@@ -388,13 +455,13 @@ std::string polygon_problem(const polygon& p) {
 std::vector<polygon> convex_pieces(const polygon& p) {
   require_valid(p, "convex_pieces");
   if (is_convex(p)) return {counter_clockwise(p)};
-  const polygon q = normalised(p);
+  const polygon q = without_exactly_straight_vertices(counter_clockwise(without_duplicates(p)));
   std::vector<polygon> out;
   for (const auto& piece : merge_pieces(q, ear_clip(q))) {
     polygon v;
     v.reserve(piece.size());
     for (std::size_t i : piece) v.push_back(q[i]);
-    out.push_back(without_straight_vertices(std::move(v)));
+    out.push_back(without_exactly_straight_vertices(std::move(v)));
   }
   return out;
 }
