@@ -998,6 +998,27 @@ TEST(geometry, rasterise_matches_the_exact_checker_for_a_non_convex_robot) {
   expect_matches_checker(s);
 }
 
+// Turned rectilinear obstacles and robot (collinear only up to rounding): their convex
+// pieces' C-obstacles must still give exactly the checker's answers.
+TEST(geometry, rasterise_matches_the_exact_checker_for_turned_rectilinear_shapes) {
+  std::mt19937_64 rng(4210);
+  scene s = random_scene(rng, 6);
+  const auto placed = [](polygon p, double scale, double angle, point at) {
+    for (point& v : p) v *= scale;
+    p = turned(p, angle);
+    for (point& v : p) v += at;
+    return p;
+  };
+  const point middle{(s.ws.xmin + s.ws.xmax) / 2, (s.ws.ymin + s.ws.ymax) / 2};
+  s.ws.obstacles = {placed(histogram(rng, 10), 0.3, pi / 6, middle + point(-3, -3)),
+                    placed(staircase(rng, 8), 0.2, 1e-9, middle + point(1, -3)),
+                    placed(random_comb(rng, 6), 0.25, 2, middle + point(0, 2))};
+  s.robot = any_orientation(rng, placed(random_comb(rng, 3), 0.15, pi / 3, point(-0.4, -0.2)));
+  for (const polygon& o : s.ws.obstacles) ASSERT_EQ(geo::polygon_problem(o), "");
+  ASSERT_GT(geo::convex_pieces(s.robot).size(), 2u);
+  expect_matches_checker(s);
+}
+
 TEST(geometry, rasterise_counts_touching_on_an_aligned_grid) {
   // Everything on multiples of 0.5, so cell centres fall exactly on C-obstacle edges and
   // on the shrunk border: touching must block in both, as in the checker.
