@@ -6,12 +6,13 @@
 // polygons of either orientation reverse a copy when needed.
 //
 // Convex decomposition is an ear-clipping triangulation followed by the Hertel–Mehlhorn
-// merge of triangles across diagonals. Every turn it decides by is the exact
-// orientation() (orientation.hpp), so its decisions fit together also where vertices
-// are collinear only up to rounding, as on a turned rectilinear polygon. We chose that over CGAL's
-// partitions because our polygons are small (tens of vertices), the C-obstacle of a union is exact
-// whatever the pieces are (so optimality buys nothing but a few c_obstacle calls), and it keeps the
+// merge of triangles across diagonals. We chose that over CGAL's partitions because our
+// polygons are small (tens of vertices), the C-obstacle of a union is exact whatever the
+// pieces are (so optimality buys nothing but a few c_obstacle calls), and it keeps the
 // library to Boost headers: no GMP/MPFR and no CGAL compile times on a shared machine.
+// Every turn it decides by is the exact orientation() (orientation.hpp), so that its
+// decisions fit together also where vertices are collinear only up to rounding, as on a
+// turned rectilinear polygon.
 #include "wenn/geometry/geometry.hpp"
 
 #include "detail.hpp"
@@ -101,8 +102,8 @@ polygon without_exactly_straight_vertices(polygon p) {
   return without_straight_vertices(std::move(p), exactly_straight);
 }
 
-// Counter-clockwise, no duplicates, no straight vertices: what the algorithms below
-// assume (the decomposition: none exactly straight).
+// Counter-clockwise, no duplicates, no straight vertices: what the C-obstacle walk
+// assumes (the decomposition removes the exactly straight ones instead).
 polygon normalised(const polygon& p) {
   return without_straight_vertices(counter_clockwise(without_duplicates(p)));
 }
