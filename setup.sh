@@ -8,6 +8,7 @@ packages=(
   build-essential cmake pkg-config
   libtbb-dev libeigen3-dev libhdf5-dev hdf5-tools hdf5-filter-plugin libspdlog-dev libfmt-dev
   libcli11-dev
+  liblz4-dev # tests only: the LZ4 block check is tested against liblz4
   nlohmann-json3-dev libboost-dev libgtest-dev libgmock-dev libbenchmark-dev libompl-dev
   python3-h5py python3-numpy python3-matplotlib python3-dev pybind11-dev python3-pytest
 )

@@ -13,6 +13,7 @@ add_library(wenn_engine
   src/run_file_reader.cpp
   src/vlen_text.cpp
   src/run_file_check.cpp
+  src/lz4_block_check.cpp
   src/replay.cpp
 )
 target_include_directories(wenn_engine PUBLIC include)

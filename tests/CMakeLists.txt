@@ -17,6 +17,15 @@ wenn_test(test_steppers engine/test_steppers.cpp wenn_engine wenn_sapf)
 wenn_test(test_run_file engine/test_run_file.cpp wenn_engine wenn_sapf hdf5::hdf5)
 target_compile_definitions(test_run_file PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 wenn_test(test_replay engine/test_replay.cpp wenn_engine wenn_sapf)
+# The LZ4 block check against liblz4 itself, where its headers are installed (setup.sh
+# installs liblz4-dev): liblz4 is the test's reference, never linked into wenn.
+find_path(WENN_LZ4_INCLUDE lz4.h)
+find_library(WENN_LZ4_LIBRARY lz4)
+if(WENN_LZ4_INCLUDE AND WENN_LZ4_LIBRARY)
+  wenn_test(test_lz4_block_check engine/test_lz4_block_check.cpp wenn_engine ${WENN_LZ4_LIBRARY})
+  target_include_directories(test_lz4_block_check PRIVATE
+    ${PROJECT_SOURCE_DIR}/engine/src ${WENN_LZ4_INCLUDE})
+endif()
 # Run files of format version 1, kept to prove the readers still read them.
 foreach(t test_run_file test_replay)
   target_compile_definitions(${t} PRIVATE WENN_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/engine/fixtures")

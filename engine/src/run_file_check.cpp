@@ -3,6 +3,8 @@
 // object headers and B-trees); only what wenn's writer produces is accepted.
 #include "run_file_check.hpp"
 
+#include "lz4_block_check.hpp"
+
 #include "wenn/engine/run_file.hpp"
 
 #include <fcntl.h>
@@ -106,10 +108,16 @@ private:
 
   // n bytes at addr, which must lie inside the file as its superblock states it.
   bytes read(u64 addr, u64 n, const char* what) const {
+    bytes b;
+    read_into(b, addr, n, what);
+    return b;
+  }
+  // n bytes at addr into b, its room reused (one LZ4 chunk after another).
+  void read_into(bytes& b, u64 addr, u64 n, const char* what) const {
     if (addr == undefined || addr > eof_ || n > eof_ - addr)
       damaged(std::string(what) + " at " + hex(addr) + " of " + std::to_string(n) +
               " bytes lies outside the file's " + std::to_string(eof_) + " bytes");
-    bytes b(static_cast<std::size_t>(n));
+    b.resize(static_cast<std::size_t>(n));
     std::size_t got = 0;
     while (got < b.size()) {
       const ssize_t r =
@@ -117,7 +125,6 @@ private:
       if (r <= 0) damaged(std::string("cannot read ") + what + " at " + hex(addr));
       got += static_cast<std::size_t>(r);
     }
-    return b;
   }
   bool inside(u64 addr, u64 n) const {
     return addr != undefined && addr <= eof_ && n <= eof_ - addr;
@@ -778,17 +785,23 @@ private:
     return chunks.size();
   }
 
-  // The framing of an LZ4 chunk (filter 32004, big-endian): the original size (8
-  // bytes), the block size (4), then each block's compressed size (4) and bytes. The
-  // plugin trusts it (it reads every block's size and bytes without comparing them with
-  // the chunk's size), so each block is checked to lie inside the chunk. The compressed
-  // bytes themselves are not: see docs/RELIABILITY.md.
+  // An LZ4 chunk (filter 32004, big-endian framing): the original size (8 bytes), the
+  // block size (4), then each block's compressed size (4) and bytes, stored raw when
+  // that size equals the block's. The plugin trusts all of it: it reads every block's
+  // size and bytes without comparing them with the chunk's, and decodes with
+  // LZ4_decompress_fast, which trusts the compressed stream. So the framing is checked
+  // against the chunk, and every compressed block by lz4_block_fault. One read a chunk.
   void lz4_chunk(u64 addr, u64 stored, u64 chunk_bytes) {
     if (stored < 12)
       damaged("LZ4 chunk at " + hex(addr) + " of " + std::to_string(stored) + " bytes");
-    const bytes h = read(addr, 12, "LZ4 chunk");
-    const u64 size = be(&h[0], 8);
-    u64 block = be(&h[8], 4);
+    // At most 4096 blocks, none larger than stored raw: a bound before the read.
+    if (stored > 12 + 4 * u64{4096} + chunk_bytes)
+      damaged("LZ4 chunk at " + hex(addr) + " of " + std::to_string(stored) +
+              " bytes for chunks of " + std::to_string(chunk_bytes));
+    read_into(chunk_, addr, stored, "LZ4 chunk");
+    const std::uint8_t* c = chunk_.data();
+    const u64 size = be(&c[0], 8);
+    u64 block = be(&c[8], 4);
     if (size != chunk_bytes || block == 0)
       damaged("LZ4 chunk at " + hex(addr) + " states " + std::to_string(size) +
               " bytes in blocks of " + std::to_string(block) + ", its chunks hold " +
@@ -799,11 +812,15 @@ private:
       if (k >= 4096) damaged("LZ4 chunk at " + hex(addr) + " of more than 4096 blocks");
       const u64 want = std::min(block, size - done);
       if (stored - at < 4) damaged("LZ4 chunk at " + hex(addr) + " ends inside a block's size");
-      const u64 packed = be(read(addr + at, 4, "LZ4 chunk").data(), 4);
+      const u64 packed = be(&c[at], 4);
       at += 4;
       if (packed > stored - at || packed > want)
         damaged("LZ4 chunk at " + hex(addr) + " has a block of " + std::to_string(packed) +
                 " bytes, " + std::to_string(stored - at) + " left");
+      if (packed != want)
+        if (const char* why = lz4_block_fault(&c[at], packed, want))
+          throw run_file_error(name_ + ": damaged LZ4 data: block " + std::to_string(k) +
+                               " of the chunk at " + hex(addr) + " " + why);
       at += packed;
       done += want;
     }
@@ -815,6 +832,7 @@ private:
     return v;
   }
 
+  bytes chunk_;           // the LZ4 chunk being checked, its room kept for the next
   bool lz4_last_ = false; // the dataset being checked ends its pipeline with LZ4
   std::string name_;
   int fd_ = -1;
