@@ -1137,3 +1137,75 @@ TEST(run_file_check, lz4_blocks_past_their_chunk_are_refused) {
         << e.what();
   }
 }
+
+namespace {
+
+// Every byte of the chunks of the LZ4-compressed wavefront log: framing and compressed
+// data, as the file holds them.
+std::vector<std::size_t> lz4_chunk_bytes(const fs::path& file) {
+  std::vector<std::size_t> v;
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  for (const char* name : {"fields/map/wavefronts/neurons", "fields/map/wavefronts/offsets"}) {
+    const hid_t ds = H5Dopen2(f, name, H5P_DEFAULT);
+    const hid_t sp = H5Dget_space(ds);
+    hsize_t chunks = 0;
+    EXPECT_GE(H5Dget_num_chunks(ds, sp, &chunks), 0);
+    for (hsize_t k = 0; k < chunks; ++k) {
+      hsize_t offset = 0, size = 0;
+      unsigned mask = 0;
+      haddr_t at = HADDR_UNDEF;
+      EXPECT_GE(H5Dget_chunk_info(ds, sp, k, &offset, &mask, &at, &size), 0);
+      for (hsize_t i = 0; i < size; ++i) v.push_back(static_cast<std::size_t>(at + i));
+    }
+    H5Sclose(sp);
+    H5Dclose(ds);
+  }
+  H5Fclose(f);
+  return v;
+}
+
+} // namespace
+
+// Random damage inside the LZ4 chunks of a real run file, fixed seeds: each damaged
+// file is read (a changed literal is still a sound block) or refused with
+// run_file_error, never a crash; under the sanitizers, never a memory error. Without
+// lz4_block_fault the plugin's LZ4_decompress_fast overflows here.
+TEST(run_file_check, damaged_lz4_chunks_are_read_or_refused) {
+  if (!compression_available(wavefront_compression::lz4))
+    GTEST_SKIP() << "no LZ4 plugin (hdf5-filter-plugin)";
+  const fs::path dir = temp_dir();
+  const fs::path file = dir / "lz4.h5";
+  write_small_run(file, wavefront_compression::lz4);
+  std::ifstream in(file, std::ios::binary);
+  const std::vector<char> good((std::istreambuf_iterator<char>(in)), {});
+  const auto where = lz4_chunk_bytes(file);
+  ASSERT_GT(where.size(), 100u);
+  int refused = 0, total = 0;
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    std::mt19937 rng(seed);
+    for (int k = 0; k < 200; ++k) {
+      std::vector<char> bad = good;
+      const int n = std::uniform_int_distribution<int>(1, 4)(rng);
+      for (int j = 0; j < n; ++j) {
+        const auto at = where[std::uniform_int_distribution<std::size_t>(0, where.size() - 1)(rng)];
+        if (rng() % 2)
+          bad[at] = static_cast<char>(bad[at] ^ (1 << (rng() % 8)));
+        else
+          bad[at] = static_cast<char>(rng());
+      }
+      const fs::path p = dir / "damaged.h5";
+      std::ofstream(p, std::ios::binary | std::ios::trunc)
+          .write(bad.data(), static_cast<std::streamsize>(bad.size()));
+      SCOPED_TRACE("seed " + std::to_string(seed) + " damage " + std::to_string(k));
+      try {
+        run_file_reader{p};
+      } catch (const run_file_error&) {
+        ++refused;
+      }
+      EXPECT_NO_THROW(read_all(p));
+      ++total;
+    }
+  }
+  // Most damage to compressed bytes breaks the stream, and the check sees it.
+  EXPECT_GT(refused, total / 4) << refused << " of " << total;
+}
