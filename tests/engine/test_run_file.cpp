@@ -5,6 +5,7 @@
 #include "wenn/engine/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 
+#include "../fuzz/read_run_file.hpp"
 #include "spreading_model.hpp"
 
 #include <gtest/gtest.h>
@@ -963,33 +964,10 @@ std::vector<fs::path> files_wenn_writes(const fs::path& dir) {
   return v;
 }
 
-// What the reader offers, each read tried on its own (as the fuzz target does): throws
-// nothing but run_file_error and input_error, which are counted.
+// What the reader offers, each read tried on its own, as the fuzz target reads it:
+// throws nothing but run_file_error and input_error, which are counted.
 int read_all(const fs::path& file) {
-  int refused = 0;
-  auto attempt = [&](auto&& f) {
-    try {
-      f();
-    } catch (const run_file_error&) {
-      ++refused;
-    } catch (const input_error&) {
-      ++refused;
-    }
-  };
-  std::optional<run_file_reader> rd;
-  attempt([&] { rd.emplace(file); });
-  if (!rd) return refused;
-  attempt([&] { (void)rd->format_version(); });
-  attempt([&] { (void)rd->wenn_version(); });
-  attempt([&] { (void)rd->command_line(); });
-  attempt([&] { (void)rd->scenario(); });
-  attempt([&] {
-    for (const auto& n : rd->field_names()) {
-      attempt([&] { (void)rd->read_field(n); });
-      attempt([&] { (void)rd->read_path(n, "holonomic"); });
-    }
-  });
-  return refused;
+  return wenn::fuzz::read_run_file(file);
 }
 
 // The [offset, offset + size) of every dataset's data, contiguous or chunk by chunk: the
@@ -1029,6 +1007,28 @@ std::vector<std::size_t> metadata_bytes(const fs::path& file, std::size_t size) 
   return v;
 }
 
+std::vector<char> file_bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::vector<char>((std::istreambuf_iterator<char>(in)), {});
+}
+
+// `good` with one to four of its bytes at positions `where` changed (a flipped bit, or a
+// byte set at random), written to p: the damage both damage tests deal.
+void write_damaged(const std::vector<char>& good, const std::vector<std::size_t>& where,
+                   std::mt19937& rng, const fs::path& p) {
+  std::vector<char> bad = good;
+  const int n = std::uniform_int_distribution<int>(1, 4)(rng);
+  for (int j = 0; j < n; ++j) {
+    const auto at = where[std::uniform_int_distribution<std::size_t>(0, where.size() - 1)(rng)];
+    if (rng() % 2)
+      bad[at] = static_cast<char>(bad[at] ^ (1 << (rng() % 8)));
+    else
+      bad[at] = static_cast<char>(rng());
+  }
+  std::ofstream(p, std::ios::binary | std::ios::trunc)
+      .write(bad.data(), static_cast<std::streamsize>(bad.size()));
+}
+
 } // namespace
 
 TEST(run_file_check, every_kind_of_file_wenn_writes_passes) {
@@ -1066,25 +1066,13 @@ TEST(run_file_check, damaged_metadata_is_read_or_refused) {
   std::uint32_t seed = 1;
   int refused_opening = 0, total = 0;
   for (const auto& file : files_wenn_writes(dir)) {
-    std::ifstream in(file, std::ios::binary);
-    const std::vector<char> good((std::istreambuf_iterator<char>(in)), {});
+    const std::vector<char> good = file_bytes(file);
     const auto where = metadata_bytes(file, good.size());
     ASSERT_FALSE(where.empty());
     std::mt19937 rng(seed++);
     for (int k = 0; k < per_file; ++k) {
-      std::vector<char> bad = good;
-      // One to four bytes changed: a flipped bit, or a byte set at random.
-      const int n = std::uniform_int_distribution<int>(1, 4)(rng);
-      for (int j = 0; j < n; ++j) {
-        const auto at = where[std::uniform_int_distribution<std::size_t>(0, where.size() - 1)(rng)];
-        if (rng() % 2)
-          bad[at] = static_cast<char>(bad[at] ^ (1 << (rng() % 8)));
-        else
-          bad[at] = static_cast<char>(rng());
-      }
       const fs::path p = dir / "damaged.h5";
-      std::ofstream(p, std::ios::binary | std::ios::trunc)
-          .write(bad.data(), static_cast<std::streamsize>(bad.size()));
+      write_damaged(good, where, rng, p);
       SCOPED_TRACE(file.filename().string() + " damage " + std::to_string(k));
       try {
         run_file_reader{p};
@@ -1176,26 +1164,15 @@ TEST(run_file_check, damaged_lz4_chunks_are_read_or_refused) {
   const fs::path dir = temp_dir();
   const fs::path file = dir / "lz4.h5";
   write_small_run(file, wavefront_compression::lz4);
-  std::ifstream in(file, std::ios::binary);
-  const std::vector<char> good((std::istreambuf_iterator<char>(in)), {});
+  const std::vector<char> good = file_bytes(file);
   const auto where = lz4_chunk_bytes(file);
   ASSERT_GT(where.size(), 100u);
   int refused = 0, total = 0;
   for (std::uint32_t seed = 1; seed <= 3; ++seed) {
     std::mt19937 rng(seed);
     for (int k = 0; k < 200; ++k) {
-      std::vector<char> bad = good;
-      const int n = std::uniform_int_distribution<int>(1, 4)(rng);
-      for (int j = 0; j < n; ++j) {
-        const auto at = where[std::uniform_int_distribution<std::size_t>(0, where.size() - 1)(rng)];
-        if (rng() % 2)
-          bad[at] = static_cast<char>(bad[at] ^ (1 << (rng() % 8)));
-        else
-          bad[at] = static_cast<char>(rng());
-      }
       const fs::path p = dir / "damaged.h5";
-      std::ofstream(p, std::ios::binary | std::ios::trunc)
-          .write(bad.data(), static_cast<std::streamsize>(bad.size()));
+      write_damaged(good, where, rng, p);
       SCOPED_TRACE("seed " + std::to_string(seed) + " damage " + std::to_string(k));
       try {
         run_file_reader{p};
