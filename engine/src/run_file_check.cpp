@@ -252,27 +252,13 @@ private:
 
   // The group B-tree (type 0) rooted at addr, its names in heap h.
   void group_tree(u64 root, const local_heap& h, int depth) {
-    struct pending {
-      u64 addr;
-      int level; // -1 for the root, whose level is what it says
-    };
-    std::vector<pending> todo{{root, -1}};
+    std::vector<tree_pending> todo{{root, -1}};
     std::set<u64> nodes;
     const u64 keys = 2 * group_k_ + 1, node_size = 8 + 2 * O + 2 * group_k_ * O + keys * L;
     while (!todo.empty()) {
-      const pending n = todo.back();
+      const tree_pending n = todo.back();
       todo.pop_back();
-      count_node();
-      if (!nodes.insert(n.addr).second) damaged("B-tree node at " + hex(n.addr) + " reached twice");
-      const bytes b = read(n.addr, node_size, "group B-tree node");
-      if (std::memcmp(b.data(), "TREE", 4) != 0 || b[4] != 0)
-        damaged("no group B-tree node at " + hex(n.addr));
-      const int level = b[5];
-      const u64 used = le(&b[6], 2);
-      if ((n.level >= 0 && level != n.level) || level > max_depth || used > 2 * group_k_)
-        damaged("group B-tree node at " + hex(n.addr) + " of level " + std::to_string(level) +
-                " with " + std::to_string(used) + " entries");
-      siblings(b, n.addr);
+      const auto [b, level, used] = tree_node(n, 0, "group", node_size, group_k_, nodes);
       const std::uint8_t* p = &b[8 + 2 * O];
       for (u64 k = 0; k <= used; ++k, p += L + O) {
         heap_name(h, le(p, L), n.addr, "group B-tree key");
@@ -286,10 +272,39 @@ private:
     }
   }
 
-  void siblings(const bytes& b, u64 at) const {
+  // A version-1 B-tree node to visit, and the level its parent gives it (-1 for the
+  // root, whose level is what it says).
+  struct tree_pending {
+    u64 addr;
+    int level;
+  };
+  struct tree_node_read {
+    bytes b;
+    int level;
+    u64 used;
+  };
+
+  // The node n of a version-1 B-tree of `type` (0 groups, 1 chunks; `what` names it):
+  // reached once, its signature and type, the level its parent expects, at most 2 k
+  // entries, its siblings inside the file.
+  tree_node_read tree_node(const tree_pending& n, unsigned type, const std::string& what,
+                           u64 node_size, u64 k, std::set<u64>& nodes) {
+    count_node();
+    if (!nodes.insert(n.addr).second) damaged("B-tree node at " + hex(n.addr) + " reached twice");
+    tree_node_read t{read(n.addr, node_size, (what + " B-tree node").c_str()), 0, 0};
+    const bytes& b = t.b;
+    if (std::memcmp(b.data(), "TREE", 4) != 0 || b[4] != type)
+      damaged("no " + what + " B-tree node at " + hex(n.addr));
+    t.level = b[5];
+    t.used = le(&b[6], 2);
+    if ((n.level >= 0 && t.level != n.level) || t.level > max_depth || t.used > 2 * k)
+      damaged(what + " B-tree node at " + hex(n.addr) + " of level " + std::to_string(t.level) +
+              " with " + std::to_string(t.used) + " entries");
     for (u64 s : {le(&b[8], O), le(&b[8 + O], O)})
       if (s != undefined && !inside(s, 8))
-        damaged("B-tree node at " + hex(at) + " has a sibling at " + hex(s) + ", outside the file");
+        damaged("B-tree node at " + hex(n.addr) + " has a sibling at " + hex(s) +
+                ", outside the file");
+    return t;
   }
 
   void symbol_node(u64 addr, const local_heap& h, int depth) {
@@ -720,30 +735,16 @@ private:
   // the extent, none twice. Returns the number of chunks.
   u64 chunk_tree(u64 root, const space& s, const std::array<u64, max_rank + 1>& chunk,
                  u64 chunk_bytes, unsigned filters) {
-    struct pending {
-      u64 addr;
-      int level;
-    };
-    std::vector<pending> todo{{root, -1}};
+    std::vector<tree_pending> todo{{root, -1}};
     std::set<u64> nodes;
     std::set<std::vector<u64>> chunks;
     const unsigned dims = s.rank + 1;
     const u64 key = 8 + 8 * u64{dims}, keys = 2 * chunk_k_ + 1;
     const u64 node_size = 8 + 2 * O + 2 * chunk_k_ * O + keys * key;
     while (!todo.empty()) {
-      const pending n = todo.back();
+      const tree_pending n = todo.back();
       todo.pop_back();
-      count_node();
-      if (!nodes.insert(n.addr).second) damaged("B-tree node at " + hex(n.addr) + " reached twice");
-      const bytes b = read(n.addr, node_size, "chunk B-tree node");
-      if (std::memcmp(b.data(), "TREE", 4) != 0 || b[4] != 1)
-        damaged("no chunk B-tree node at " + hex(n.addr));
-      const int level = b[5];
-      const u64 used = le(&b[6], 2);
-      if ((n.level >= 0 && level != n.level) || level > max_depth || used > 2 * chunk_k_)
-        damaged("chunk B-tree node at " + hex(n.addr) + " of level " + std::to_string(level) +
-                " with " + std::to_string(used) + " entries");
-      siblings(b, n.addr);
+      const auto [b, level, used] = tree_node(n, 1, "chunk", node_size, chunk_k_, nodes);
       const std::uint8_t* p = &b[8 + 2 * O];
       for (u64 k = 0; k <= used; ++k, p += key + O) {
         const u64 stored = le(p, 4), mask = le(p + 4, 4);
