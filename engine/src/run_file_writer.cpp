@@ -140,8 +140,8 @@ const std::uint8_t* occupancy_bytes(const field_state& st, hsize_t first, hsize_
   return scratch.data();
 }
 
-// Writes the occupancy chunk by chunk as idle work, so that wavefront batches never wait
-// long behind its compression. compressed_chunk() splits one axis at most, leading axes
+// Writes the occupancy a block at a time (a chunk's worth, where it is compressed) as
+// idle work, so that wavefront batches never wait long behind it. compressed_chunk() splits one axis at most, leading axes
 // in chunks of 1 and trailing ones whole: every chunk is a run of consecutive elements.
 struct occupancy_steps {
   field_state* st;
@@ -370,10 +370,17 @@ void run_file_writer::impl::create_field(field_state& st) {
   }
 
   if (st.n > compress_above) {
+    // Written in blocks as idle work, raw (contiguous) unless the wavefronts are
+    // compressed: deflate, even at level 1, took about 0.3 s of a core for a 4096^2 map,
+    // the core a 2-thread run's stepper wanted (bench/README.md); LZ4 takes a tenth.
     const auto chunk = compressed_chunk(st.dims, 1);
     handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose);
-    check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), "chunk");
-    check(H5Pset_deflate(dcpl.get(), 1), "deflate");
+    if (st.compression == wavefront_compression::lz4) {
+      check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), "chunk");
+      check(H5Pset_filter(dcpl.get(), lz4_filter, H5Z_FLAG_MANDATORY, 0, nullptr), "lz4");
+    } else {
+      H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER); // every element is written
+    }
     handle ds = create_dataset(g, "occupancy", H5T_NATIVE_UINT8, st.dims, dcpl.get());
     // Held by a shared_ptr: std::function wants a copyable target, handles are not.
     auto steps = std::make_shared<occupancy_steps>(

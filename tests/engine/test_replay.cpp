@@ -346,11 +346,13 @@ TEST(replay, a_model_with_dense_weights_replays) {
   dense_replay<test::basic_spreading_model<std::int64_t>>(dir);
 }
 
-// The run files of format version 1 replay: at every K, the state equals SAPF run
-// again now with a budget of K cycles on the file's occupancy and goal.
+// The run files of format version 1, and one of version 2 with a deflated occupancy,
+// replay: at every K, the state equals SAPF run again now with a budget of K cycles on
+// the file's occupancy and goal.
 TEST(replay, format_version_1_replays) {
   for (const auto& [file, name] :
-       {std::pair{"format_v1_simulate.h5", "map"}, std::pair{"format_v1_plan_3d.h5", "robot_1"}}) {
+       {std::pair{"format_v1_simulate.h5", "map"}, std::pair{"format_v1_plan_3d.h5", "robot_1"},
+        std::pair{"format_v2_deflated_occupancy.h5", "map"}}) {
     SCOPED_TRACE(file);
     const field_log_reader log(fs::path(WENN_FIXTURES) / file, name);
     const field_meta& m = log.meta();

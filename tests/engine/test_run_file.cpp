@@ -400,8 +400,8 @@ TEST(run_file, small_run_makes_a_small_file) {
     fw.finish(big_act, big_wts);
     w.commit();
   }
-  // activation and weights raw (5 bytes a neuron), the rest small.
-  EXPECT_LT(fs::file_size(dir / "big.h5"), n * 5 + (64u << 10));
+  // activation, weights and occupancy raw (6 bytes a neuron), the rest small.
+  EXPECT_LT(fs::file_size(dir / "big.h5"), n * 6 + (64u << 10));
   EXPECT_EQ(run_file_reader(dir / "big.h5").read_field("map").wavefront_neurons.size(), 9u);
 }
 
@@ -903,6 +903,14 @@ TEST(run_file, lz4_log_reads_back_as_the_raw_one) {
                   std::min<hsize_t>(hsize_t{1} << 19, std::max<hsize_t>(s.size() + 1, 16)))
             << ds;
       }
+      // The occupancy: raw, or through LZ4 alone (its bytes need no shuffle); a field of
+      // at most 4096 neurons writes it at once, raw either way.
+      const auto [ids, chunk] = stored_filters(file, "fields/map/occupancy");
+      if (c == wavefront_compression::lz4 && s.size() > 4096)
+        EXPECT_EQ(ids, std::vector<int>{32004});
+      else
+        EXPECT_TRUE(ids.empty());
+      EXPECT_EQ(chunk.empty(), ids.empty());
     }
     EXPECT_GT(d[0].wavefront_neurons.size(), s.size() > 1000 ? std::size_t{1} << 19 : 1);
     EXPECT_EQ(d[0].wavefront_neurons, d[1].wavefront_neurons);
@@ -911,6 +919,28 @@ TEST(run_file, lz4_log_reads_back_as_the_raw_one) {
     EXPECT_EQ(d[0].weights, d[1].weights);
     EXPECT_EQ(d[0].occupancy, d[1].occupancy);
   }
+}
+
+// A file of format 2 written before the occupancy went raw (tests/engine/fixtures) holds
+// it deflated, and reads: the occupancy is the one its run saw (no active neuron on an
+// obstacle here; replay's format test runs SAPF on it again and meets the stored log).
+TEST(run_file, reads_a_deflated_occupancy) {
+  const fs::path file = fs::path(WENN_FIXTURES) / "format_v2_deflated_occupancy.h5";
+  EXPECT_EQ(stored_filters(file, "fields/map/occupancy").first,
+            std::vector<int>{H5Z_FILTER_DEFLATE});
+  const run_file_reader r(file);
+  EXPECT_EQ(r.format_version(), 2);
+  const field_data d = r.read_field("map");
+  EXPECT_EQ(d.meta.dims, (std::vector<std::int64_t>{128, 96}));
+  ASSERT_EQ(d.occupancy.size(), d.activation.size());
+  std::size_t blocked = 0, active = 0;
+  for (std::size_t i = 0; i < d.occupancy.size(); ++i) {
+    blocked += d.occupancy[i] != 0;
+    active += d.activation[i] > 0;
+    EXPECT_FALSE(d.occupancy[i] != 0 && d.activation[i] > 0) << i;
+  }
+  EXPECT_GT(blocked, 0u);
+  EXPECT_EQ(active, d.wavefront_neurons.size());
 }
 
 TEST(run_file, compression_names_parse_and_print) {
@@ -946,14 +976,16 @@ void write_small_run(const fs::path& file, wavefront_compression c) {
 }
 
 // The files of every kind this test can reach: the fuzz corpus (fixed- and
-// variable-length text, a planning run), the format 1 fixtures, and runs written now.
+// variable-length text, a planning run), the fixtures of older wenn (format 1, a deflated
+// occupancy), and runs written now.
 std::vector<fs::path> files_wenn_writes(const fs::path& dir) {
   const fs::path src(WENN_SOURCE_DIR);
   std::vector<fs::path> v;
   for (const char* f :
        {"tests/fuzz/corpus/run_file/tiny.h5", "tests/fuzz/corpus/run_file/tiny_vlen.h5",
         "tests/fuzz/corpus/run_file/plan_case1.h5", "tests/engine/fixtures/format_v1_simulate.h5",
-        "tests/engine/fixtures/format_v1_plan_3d.h5"})
+        "tests/engine/fixtures/format_v1_plan_3d.h5",
+        "tests/engine/fixtures/format_v2_deflated_occupancy.h5"})
     v.push_back(src / f);
   write_small_run(dir / "none.h5", wavefront_compression::none);
   v.push_back(dir / "none.h5");

@@ -95,6 +95,18 @@ def test_the_log_is_chunked_through_shuffle_and_lz4_and_streamed_in_whole_chunks
     assert os.path.getsize(runs["lz4"]) < os.path.getsize(runs["none"])
 
 
+def test_the_occupancy_is_raw_in_a_raw_file_and_lz4_in_a_compressed_one(pair):
+    _, occ, _, runs = pair
+    for c, want in (("none", ()), ("lz4", (LZ4,))):
+        with h5py.File(runs[c], "r") as f:
+            ds = f["fields/map/occupancy"]
+            dcpl = ds.id.get_create_plist()
+            ids = tuple(dcpl.get_filter(i)[0] for i in range(dcpl.get_nfilters()))
+            assert ids == want, c
+            assert (ds.chunks is None) == (c == "none"), c
+            np.testing.assert_array_equal(ds[...] != 0, occ, err_msg=c)
+
+
 def test_verify_and_replay_read_it_as_the_raw_file(pair):
     d, _, _, runs = pair
     code, out, err = cli("verify", runs["lz4"])
@@ -166,7 +178,8 @@ def test_without_the_plugin_reading_names_the_filter(pair, tmp_path):
         r = subprocess.run([WENN_BINARY, *map(str, args)], capture_output=True, text=True, env=env)
         assert r.returncode == 2, r.stderr
         assert r.stderr.count("\n") == 1, r.stderr
-        assert "/wavefronts/neurons is compressed with LZ4 (filter 32004)" in r.stderr
+        # The first compressed dataset the reader meets: the occupancy.
+        assert "/fields/map/occupancy is compressed with LZ4 (filter 32004)" in r.stderr
     # The raw file needs no plugin.
     r = subprocess.run([WENN_BINARY, "verify", str(runs["none"])], capture_output=True,
                        text=True, env=env)
