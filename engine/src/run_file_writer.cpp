@@ -141,8 +141,9 @@ const std::uint8_t* occupancy_bytes(const field_state& st, hsize_t first, hsize_
 }
 
 // Writes the occupancy a block at a time (a chunk's worth, where it is compressed) as
-// idle work, so that wavefront batches never wait long behind it. compressed_chunk() splits one axis at most, leading axes
-// in chunks of 1 and trailing ones whole: every chunk is a run of consecutive elements.
+// idle work, so that wavefront batches never wait long behind it. compressed_chunk() splits one
+// axis at most, leading axes in chunks of 1 and trailing ones whole: every chunk is a run of
+// consecutive elements.
 struct occupancy_steps {
   field_state* st;
   handle ds;
