@@ -87,27 +87,32 @@ void check_size(const reporter& report, std::int64_t line, std::string_view widt
   }
 }
 
-// Turns blocked flags in file order (row-major) into the grid's [x][y] order, in 64 x 64
-// tiles: both sides of a tile stay in cache, where a plain loop misses on every write of
-// a large map (8 % of a whole `wenn simulate` of 4096 x 4096, bench/README.md).
-occupancy_grid from_rows(std::uint64_t width, std::uint64_t height,
-                         const std::vector<std::uint8_t>& rows) {
+// Turns values in file order (row-major) into blocked flags, f(value), in the grid's
+// [x][y] order, in 64 x 64 tiles: both sides of a tile stay in cache, where a plain loop
+// misses on every write of a large map (8 % of a whole `wenn simulate` of 4096 x 4096,
+// bench/README.md).
+template <class T, class F>
+occupancy_grid from_rows(std::uint64_t width, std::uint64_t height, const T* in, F f) {
   constexpr std::uint64_t tile = 64;
   occupancy_grid grid;
   grid.width = static_cast<std::int64_t>(width);
   grid.height = static_cast<std::int64_t>(height);
-  grid.cells.resize(rows.size());
+  grid.cells.resize(width * height);
   std::uint8_t* out = grid.cells.data();
-  const std::uint8_t* in = rows.data();
   for (std::uint64_t x0 = 0; x0 < width; x0 += tile) {
     const std::uint64_t x1 = std::min(width, x0 + tile);
     for (std::uint64_t y0 = 0; y0 < height; y0 += tile) {
       const std::uint64_t y1 = std::min(height, y0 + tile);
       for (std::uint64_t x = x0; x < x1; ++x)
-        for (std::uint64_t y = y0; y < y1; ++y) out[x * height + y] = in[y * width + x];
+        for (std::uint64_t y = y0; y < y1; ++y) out[x * height + y] = f(in[y * width + x]);
     }
   }
   return grid;
+}
+
+occupancy_grid from_rows(std::uint64_t width, std::uint64_t height,
+                         const std::vector<std::uint8_t>& rows) {
+  return from_rows(width, height, rows.data(), [](std::uint8_t b) { return b; });
 }
 
 std::string read_all(const std::filesystem::path& path, const reporter& report) {
@@ -221,16 +226,26 @@ occupancy_grid read_pgm(std::string_view data, const reporter& report) {
       report.fail("P5 pixel data: expected " + std::to_string(count * bytes_per_pixel) +
                   " bytes, got " + std::to_string(raster.size()));
     }
+    auto fail_at = [&](std::uint64_t i, std::uint64_t value) {
+      report.fail("P5 pixel data: expected values " + range + ", got " + std::to_string(value) +
+                  " at x " + std::to_string(i % width.value) + ", y " +
+                  std::to_string(i / width.value));
+    };
+    if (bytes_per_pixel == 1) {
+      // 8-bit pixels straight from the file's bytes into the grid: no row-major copy of
+      // the map between them (16 MB at 4096 x 4096, and a pass over it).
+      const auto* px = reinterpret_cast<const unsigned char*>(raster.data());
+      if (maxval < 255)
+        for (std::uint64_t i = 0; i < count; ++i)
+          if (px[i] > maxval) fail_at(i, px[i]);
+      return from_rows(width.value, height.value, px, [&](unsigned char v) { return blocked(v); });
+    }
     rows.resize(count);
     for (std::uint64_t i = 0; i < count; ++i) {
       auto byte = [&](std::uint64_t k) { return static_cast<unsigned char>(raster[k]); };
       const std::uint64_t value =
           bytes_per_pixel == 1 ? byte(i) : (std::uint64_t{byte(2 * i)} << 8) | byte(2 * i + 1);
-      if (value > maxval) {
-        report.fail("P5 pixel data: expected values " + range + ", got " + std::to_string(value) +
-                    " at x " + std::to_string(i % width.value) + ", y " +
-                    std::to_string(i / width.value));
-      }
+      if (value > maxval) fail_at(i, value);
       rows[i] = blocked(value);
     }
   } else {
