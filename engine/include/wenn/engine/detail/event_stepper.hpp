@@ -110,9 +110,9 @@ public:
         }
       });
     }
-    auto& first = parts_[0].list[0];
-    for (const auto& e : first_lists) first.insert(first.end(), e.begin(), e.end());
-    parts_[0].value[0].resize(first.size());
+    auto& first = parts_[0].found[0];
+    for (const auto& e : first_lists)
+      for (const index_t i : e) first.push_back({i, A{}});
     parts_[0].count[0] = first.size();
     seeded_ = true;
     for (const index_t d : f.hood().deltas()) reach_ = std::max(reach_, d < 0 ? -d : d);
@@ -172,18 +172,21 @@ private:
   // a few microseconds, about a thousand neurons' worth.
   static constexpr std::size_t parallel_from = 768;
 
+  // A neuron the search found, and its new activation.
+  struct entry {
+    index_t j;
+    A x;
+  };
+
   // What one block of the search found: per slot, the neurons and their new values,
   // ascending; and the neighbours it left to the serial pass.
   struct part {
-    std::vector<std::vector<index_t>> list;
-    std::vector<std::vector<A>> value;
+    std::vector<std::vector<entry>> found;
     std::array<std::size_t, max_neighbours> count{};
     std::vector<index_t> left;
-    std::vector<index_t> merged, spare; ///< its neurons that turned active, ascending
-    void resize(int n) {
-      list.resize(static_cast<std::size_t>(n));
-      value.resize(static_cast<std::size_t>(n));
-    }
+    std::vector<entry> sorted, spare; ///< the slots' entries merged, ascending, and scratch
+    std::vector<index_t> merged;      ///< its neurons that turned active, ascending
+    void resize(int n) { found.resize(static_cast<std::size_t>(n)); }
   };
 
   // One cycle in three passes:
@@ -319,9 +322,9 @@ private:
     const A* x = f_.activation().data();
     std::uint8_t* cl = cells_;
     for (std::size_t r = 0; r < pt.count[0]; ++r) {
-      const index_t i = pt.list[0][r];
-      cl[i] |= cell::seen;
-      pt.value[0][r] = evaluate_one<NN>(i, x, cl, c);
+      entry& e = pt.found[0][r];
+      cl[e.j] |= cell::seen;
+      e.x = evaluate_one<NN>(e.j, x, cl, c);
     }
   }
 
@@ -387,16 +390,11 @@ private:
     const bool pf = prefetch_;
     part& pt = parts_[b];
     pt.left.clear();
-    std::array<index_t*, slots> out{};
-    std::array<A*, slots> val{};
+    std::array<entry*, slots> out{};
     for (int s = 0; s < n; ++s) {
       const auto us = static_cast<std::size_t>(s);
-      if (pt.list[us].size() < r1 - r0) {
-        pt.list[us].resize(r1 - r0);
-        pt.value[us].resize(r1 - r0);
-      }
-      out[us] = pt.list[us].data();
-      val[us] = pt.value[us].data();
+      if (pt.found[us].size() < r1 - r0) pt.found[us].resize(r1 - r0);
+      out[us] = pt.found[us].data();
     }
     auto take = [&](index_t j, int s) {
       const auto us = static_cast<std::size_t>(s);
@@ -407,8 +405,7 @@ private:
       const unsigned mj = cl[j];
       if (mj & (cell::frozen | cell::seen)) return;
       cl[j] = static_cast<std::uint8_t>(mj | cell::seen);
-      *val[us]++ = evaluate_one<NN>(j, x, cl, c);
-      *out[us]++ = j;
+      *out[us]++ = {j, evaluate_one<NN>(j, x, cl, c)};
     };
     for (std::size_t r = r0; r < r1; ++r) {
       if (pf && r + ahead < r1) {
@@ -433,7 +430,7 @@ private:
     }
     for (int s = 0; s < n; ++s) {
       const auto us = static_cast<std::size_t>(s);
-      pt.count[us] = static_cast<std::size_t>(out[us] - pt.list[us].data());
+      pt.count[us] = static_cast<std::size_t>(out[us] - pt.found[us].data());
     }
   }
 
@@ -447,32 +444,37 @@ private:
     return !M::is_active(xo) && M::is_active(xn);
   }
 
-  // Part pt's new activations into x and the marks, and the neurons that turned active
-  // merged, ascending, into pt.merged. After a parallel search each block does this to
-  // its own stretch of the field, still in the cache of the core that searched it when
-  // TBB gives the block the same thread (most often); blocks touch disjoint neurons, and
-  // their lists and their merge are their own.
+  // Part pt's new activations into x and the marks, and the neurons that turned active,
+  // ascending, into pt.merged. The slots' entries are merged first, each with its value,
+  // and applied in one ascending pass: fewer instructions than applying slot by slot and
+  // merging the neurons that turned active after (bench/README.md). After a parallel
+  // search each block does this to its own stretch of the field, still in the cache of
+  // the core that searched it when TBB gives the block the same thread (most often);
+  // blocks touch disjoint neurons, and their lists and their merge are their own.
   void settle(part& pt, int n) {
-    std::array<const index_t*, max_neighbours> lo{}, hi{};
+    std::array<const entry*, max_neighbours> lo{}, hi{};
     for (int s = 0; s < n; ++s) {
       const auto us = static_cast<std::size_t>(s);
-      index_t* list = pt.list[us].data();
-      const A* xv = pt.value[us].data();
-      // Kept in place, without a branch: "turned active" is unpredictable.
-      std::size_t k = 0;
-      for (std::size_t r = 0; r < pt.count[us]; ++r) {
-        const index_t j = list[r];
-        const bool turned = apply_one(j, xv[r]);
-        list[k] = j;
-        k += turned ? 1 : 0;
-      }
+      entry* list = pt.found[us].data();
       // Within a slot the neighbour of i is i + delta (or absent at a border), ascending
       // in i like the wavefront, unless a periodic axis wraps.
-      if (wraps_ && !std::is_sorted(list, list + k)) std::sort(list, list + k);
+      const auto by_index = [](const entry& a, const entry& b) { return a.j < b.j; };
+      if (wraps_ && !std::is_sorted(list, list + pt.count[us], by_index))
+        std::sort(list, list + pt.count[us], by_index);
       lo[us] = list;
-      hi[us] = list + k;
+      hi[us] = list + pt.count[us];
     }
-    merge_lists(lo, hi, n, pt.merged, pt.spare);
+    merge_lists(lo, hi, n, pt.sorted, pt.spare, [](const entry& e) { return e.j; });
+    // Kept in place, without a branch: "turned active" is unpredictable.
+    pt.merged.resize(pt.sorted.size());
+    index_t* out = pt.merged.data();
+    std::size_t k = 0;
+    for (const entry& e : pt.sorted) {
+      const bool turned = apply_one(e.j, e.x);
+      out[k] = e.j;
+      k += turned ? 1 : 0;
+    }
+    pt.merged.resize(k);
   }
 
   field<M>& f_;
