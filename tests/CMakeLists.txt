@@ -16,6 +16,10 @@ wenn_test(test_steppers engine/test_steppers.cpp wenn_engine wenn_sapf)
 # hdf5 directly: the test writes text as older wenn did, and damages it.
 wenn_test(test_run_file engine/test_run_file.cpp wenn_engine wenn_sapf hdf5::hdf5)
 target_compile_definitions(test_run_file PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The metadata check before libhdf5 (run_file_check.hpp). hdf5 directly: the test finds
+# where each dataset's data lies, to damage the metadata around it.
+wenn_test(test_run_file_check engine/test_run_file_check.cpp wenn_engine wenn_sapf hdf5::hdf5)
+target_compile_definitions(test_run_file_check PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 wenn_test(test_replay engine/test_replay.cpp wenn_engine wenn_sapf)
 # The LZ4 block check against liblz4 itself, where its headers are installed (setup.sh
 # installs liblz4-dev): liblz4 is the test's reference, never linked into wenn.

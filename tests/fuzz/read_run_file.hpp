@@ -2,7 +2,7 @@
 // Everything the run-file reader offers, read once: the attributes, the scenario, every
 // field and every path. Each read is tried on its own, so that one refused early (such
 // as a text attribute) does not hide the others. The fuzz target and the damage tests of
-// test_run_file share it: what they read must be the same.
+// test_run_file_check share it: what they read must be the same.
 #include "wenn/engine/errors.hpp"
 #include "wenn/engine/run_file.hpp"
 
