@@ -265,10 +265,30 @@ state& self_state(py::handle self) {
   return self.cast<state&>();
 }
 
-std::vector<py::ssize_t> dims_plus(const state& s, py::ssize_t last) {
+// The shapes of State's arrays.
+std::vector<py::ssize_t> field_shape(const state& s) {
+  return s.dims;
+}
+std::vector<py::ssize_t> weights_shape(const state& s) {
   auto d = s.dims;
-  d.push_back(last);
+  d.push_back(s.connectivity);
   return d;
+}
+py::ssize_t offsets_size(const state& s) {
+  return static_cast<py::ssize_t>(s.cycles() + 1);
+}
+py::ssize_t neurons_size(const state& s) {
+  return static_cast<py::ssize_t>(s.offsets[s.cycles()]);
+}
+
+// The getter of a State property: the array at s.*data, of shape shape(s), as a
+// read-only view that keeps the State alive.
+template <class T, class Shape>
+auto array_property(const T* state::*data, Shape shape) {
+  return [data, shape](py::object self) {
+    const state& s = self_state(self);
+    return view(self, s.*data, shape(s));
+  };
 }
 
 // ---------------------------------------------------------------------------------------
@@ -632,18 +652,10 @@ wavefront(k) hold C-order linear indices (numpy.unravel_index gives coordinates)
           "cycles", [](const state& s) { return s.cycles(); },
           "K, the wavefronts so far: the state is that after wavefronts 0..K-1.")
       .def_property_readonly(
-          "activation",
-          [](py::object self) {
-            const state& s = self_state(self);
-            return view(self, s.activation, s.dims);
-          },
+          "activation", array_property(&state::activation, field_shape),
           "int32 per neuron: 0 at rest, the wavefront it turned active in plus 1 when active.")
       .def_property_readonly(
-          "weights",
-          [](py::object self) {
-            const state& s = self_state(self);
-            return view(self, s.weights, dims_plus(s, s.connectivity));
-          },
+          "weights", array_property(&state::weights, weights_shape),
           "uint8 weight vector w_i per neuron (last axis: the neighbourhood's slots).")
       .def_property_readonly(
           "slots",
@@ -657,26 +669,13 @@ wavefront(k) hold C-order linear indices (numpy.unravel_index gives coordinates)
           },
           "int8 per neuron: the slot of its one adapted connection, -1 for none (the run "
           "file's weights array).")
+      .def_property_readonly("occupancy", array_property(&state::occupancy, field_shape),
+                             "uint8 per neuron: 1 where blocked.")
       .def_property_readonly(
-          "occupancy",
-          [](py::object self) {
-            const state& s = self_state(self);
-            return view(self, s.occupancy, s.dims);
-          },
-          "uint8 per neuron: 1 where blocked.")
-      .def_property_readonly(
-          "offsets",
-          [](py::object self) {
-            const state& s = self_state(self);
-            return view(self, s.offsets, static_cast<py::ssize_t>(s.cycles() + 1));
-          },
+          "offsets", array_property(&state::offsets, offsets_size),
           "int64, cycles + 1 values: wavefront k is neurons[offsets[k]:offsets[k + 1]].")
       .def_property_readonly(
-          "neurons",
-          [](py::object self) {
-            const state& s = self_state(self);
-            return view(self, s.neurons, static_cast<py::ssize_t>(s.offsets[s.cycles()]));
-          },
+          "neurons", array_property(&state::neurons, neurons_size),
           "int64: every wavefront's neurons, one after the other, each wavefront ascending.")
       .def(
           "wavefront",
