@@ -863,19 +863,8 @@ TEST(run_file, lz4_log_reads_back_as_the_raw_one) {
     occ[static_cast<std::size_t>(goal)] = 0;
     field_data d[2];
     for (const auto c : {wavefront_compression::none, wavefront_compression::lz4}) {
-      sapf::sapf_field f(s, 1);
-      sapf::map_cspace(f, occ, goal);
       const fs::path file = dir / (std::string(to_string(c)) + ".h5");
-      {
-        run_file_writer w(file, "wenn test", {c});
-        auto& fw = w.begin_field("map", meta_for(s, "event", goal), occ);
-        run_options opt;
-        opt.mode = stepper_mode::event;
-        opt.sink = &fw;
-        run(f, execution_context(2), opt);
-        finish_field(fw, f);
-        w.commit();
-      }
+      wenn::test::write_event_run(file, s, occ, goal, c, 2);
       d[c == wavefront_compression::lz4] = run_file_reader(file).read_field("map");
       for (const char* ds : {"neurons", "offsets"}) {
         const auto [ids, chunk] = stored_filters(file, std::string("fields/map/wavefronts/") + ds);

@@ -36,16 +36,7 @@ void write_small_run(const fs::path& file, wavefront_compression c) {
   for (auto& o : occ) o = std::bernoulli_distribution(0.1)(rng);
   const index_t goal = s.size() / 2;
   occ[static_cast<std::size_t>(goal)] = 0;
-  sapf::sapf_field f(s, 1);
-  sapf::map_cspace(f, occ, goal);
-  run_file_writer w(file, "wenn test", {c});
-  auto& fw = w.begin_field("map", meta_for(s, "event", goal), occ);
-  run_options opt;
-  opt.mode = stepper_mode::event;
-  opt.sink = &fw;
-  run(f, execution_context(1), opt);
-  finish_field(fw, f);
-  w.commit();
+  wenn::test::write_event_run(file, s, occ, goal, c, 1);
 }
 
 // The files of every kind this test can reach: the fuzz corpus (fixed- and
@@ -161,6 +152,31 @@ TEST(run_file_check, attribute_sizes_past_their_message_are_refused) {
   }
 }
 
+namespace {
+
+// `copies` damaged copies of good (write_damaged, with rng): each must be read or refused
+// with run_file_error (read_all), never anything else. Returns how many the reader's
+// constructor refused.
+int damaged_copies_refused(const std::vector<char>& good, const std::vector<std::size_t>& where,
+                           std::mt19937& rng, const fs::path& dir, int copies,
+                           const std::string& label) {
+  int refused = 0;
+  for (int k = 0; k < copies; ++k) {
+    const fs::path p = dir / "damaged.h5";
+    write_damaged(good, where, rng, p);
+    SCOPED_TRACE(label + " damage " + std::to_string(k));
+    try {
+      run_file_reader{p};
+    } catch (const run_file_error&) {
+      ++refused;
+    }
+    EXPECT_NO_THROW(read_all(p));
+  }
+  return refused;
+}
+
+} // namespace
+
 // Random damage to the metadata of real run files, with fixed seeds: each damaged file
 // is read or refused with run_file_error (or input_error), never anything else; under
 // the sanitizers, never a memory error. Without the check, libhdf5 itself overflows
@@ -175,18 +191,8 @@ TEST(run_file_check, damaged_metadata_is_read_or_refused) {
     const auto where = metadata_bytes(file, good.size());
     ASSERT_FALSE(where.empty());
     std::mt19937 rng(seed++);
-    for (int k = 0; k < per_file; ++k) {
-      const fs::path p = dir / "damaged.h5";
-      write_damaged(good, where, rng, p);
-      SCOPED_TRACE(file.filename().string() + " damage " + std::to_string(k));
-      try {
-        run_file_reader{p};
-      } catch (const run_file_error&) {
-        ++refused_opening;
-      }
-      EXPECT_NO_THROW(read_all(p));
-      ++total;
-    }
+    refused_opening += damaged_copies_refused(good, where, rng, dir, per_file, file.filename());
+    total += per_file;
   }
   // Most damage to metadata is seen by the check itself.
   EXPECT_GT(refused_opening, total / 4) << refused_opening << " of " << total;
@@ -275,18 +281,8 @@ TEST(run_file_check, damaged_lz4_chunks_are_read_or_refused) {
   int refused = 0, total = 0;
   for (std::uint32_t seed = 1; seed <= 3; ++seed) {
     std::mt19937 rng(seed);
-    for (int k = 0; k < 200; ++k) {
-      const fs::path p = dir / "damaged.h5";
-      write_damaged(good, where, rng, p);
-      SCOPED_TRACE("seed " + std::to_string(seed) + " damage " + std::to_string(k));
-      try {
-        run_file_reader{p};
-      } catch (const run_file_error&) {
-        ++refused;
-      }
-      EXPECT_NO_THROW(read_all(p));
-      ++total;
-    }
+    refused += damaged_copies_refused(good, where, rng, dir, 200, "seed " + std::to_string(seed));
+    total += 200;
   }
   // Most damage to compressed bytes breaks the stream, and the check sees it.
   EXPECT_GT(refused, total / 4) << refused << " of " << total;
