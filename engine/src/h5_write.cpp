@@ -22,6 +22,9 @@ herr_t find_errno(unsigned, const H5E_error2_t* e, void* found) {
 [[noreturn]] void fail(const std::string& what) {
   int err = 0;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, find_errno, &err);
+  // Read, the stack is emptied: its entries are heap strings that no later call may
+  // clear (a failed write is often the writer thread's last HDF5 call but for closes).
+  H5Eclear2(H5E_DEFAULT);
   if (err != 0) throw system_failure(what, err);
   throw std::runtime_error("HDF5: " + what);
 }
