@@ -141,9 +141,9 @@ const std::uint8_t* occupancy_bytes(const field_state& st, hsize_t first, hsize_
 }
 
 // Writes the occupancy a block at a time (a chunk's worth, where it is compressed) as
-// idle work, so that wavefront batches never wait long behind it. compressed_chunk() splits one
-// axis at most, leading axes in chunks of 1 and trailing ones whole: every chunk is a run of
-// consecutive elements.
+// idle work, so that wavefront batches never wait long behind it. compressed_chunk()
+// splits one axis at most, leading axes in chunks of 1 and trailing ones whole: every
+// chunk is a run of consecutive elements.
 struct occupancy_steps {
   field_state* st;
   handle ds;
@@ -373,7 +373,7 @@ void run_file_writer::impl::create_field(field_state& st) {
   if (st.n > compress_above) {
     // Written in blocks as idle work, raw (contiguous) unless the wavefronts are
     // compressed: deflate, even at level 1, took about 0.3 s of a core for a 4096^2 map,
-    // the core a 2-thread run's stepper wanted (bench/README.md); LZ4 takes a tenth.
+    // the core a 2-thread run's stepper wanted (bench/README.md).
     const auto chunk = compressed_chunk(st.dims, 1);
     handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose);
     if (st.compression == wavefront_compression::lz4) {

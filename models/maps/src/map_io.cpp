@@ -240,11 +240,11 @@ occupancy_grid read_pgm(std::string_view data, const reporter& report) {
           if (px[i] > maxval) fail_at(i, px[i]);
       return from_rows(width.value, height.value, px, [&](unsigned char v) { return blocked(v); });
     }
+    // 16-bit pixels, big-endian.
     rows.resize(count);
     for (std::uint64_t i = 0; i < count; ++i) {
       auto byte = [&](std::uint64_t k) { return static_cast<unsigned char>(raster[k]); };
-      const std::uint64_t value =
-          bytes_per_pixel == 1 ? byte(i) : (std::uint64_t{byte(2 * i)} << 8) | byte(2 * i + 1);
+      const std::uint64_t value = (std::uint64_t{byte(2 * i)} << 8) | byte(2 * i + 1);
       if (value > maxval) fail_at(i, value);
       rows[i] = blocked(value);
     }
