@@ -13,7 +13,8 @@ wenn_test(test_neighbourhood engine/test_neighbourhood.cpp wenn_engine)
 wenn_test(test_execution engine/test_execution.cpp wenn_engine)
 wenn_test(test_buffer engine/test_buffer.cpp wenn_engine)
 wenn_test(test_steppers engine/test_steppers.cpp wenn_engine wenn_sapf)
-# hdf5 directly: the test writes text as older wenn did, and damages it.
+# hdf5 directly: the test writes text as older wenn did, damages files, and looks at the
+# types the writer stored, as h5py and h5dump see them.
 wenn_test(test_run_file engine/test_run_file.cpp wenn_engine wenn_sapf hdf5::hdf5)
 target_compile_definitions(test_run_file PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The metadata check before libhdf5 (run_file_check.hpp). hdf5 directly: the test finds
@@ -30,12 +31,11 @@ if(WENN_LZ4_INCLUDE AND WENN_LZ4_LIBRARY)
   target_include_directories(test_lz4_block_check PRIVATE
     ${PROJECT_SOURCE_DIR}/engine/src ${WENN_LZ4_INCLUDE})
 endif()
-# Run files of format version 1, kept to prove the readers still read them.
+# Run files of older formats (version 1, and 2 with a deflated occupancy), kept to prove
+# the readers still read them.
 foreach(t test_run_file test_replay)
   target_compile_definitions(${t} PRIVATE WENN_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/engine/fixtures")
 endforeach()
-# hdf5 directly: the test looks at the types the writer stored, as h5py and h5dump see them.
-target_link_libraries(test_run_file PRIVATE hdf5::hdf5)
 # The writer thread is private to the engine: the test reaches into engine/src for it.
 wenn_test(test_writer_thread engine/test_writer_thread.cpp wenn_engine)
 target_include_directories(test_writer_thread PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)

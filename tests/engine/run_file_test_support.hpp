@@ -1,10 +1,13 @@
 #pragma once
 // What the run-file tests (test_run_file, test_run_file_check) share: a fresh directory
-// per test, the metadata of a small field, and an SAPF event run written to a file.
+// per test (test_temp_dir.hpp), the metadata of a small field, and an SAPF event run
+// written to a file.
 #include "wenn/engine/run.hpp"
 #include "wenn/engine/run_file.hpp"
 #include "wenn/engine/shape.hpp"
 #include "wenn/sapf/setup.hpp"
+
+#include "../test_temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,16 +17,6 @@
 #include <vector>
 
 namespace wenn::test {
-
-// An empty directory named after the running test.
-inline std::filesystem::path temp_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path p =
-      std::filesystem::temp_directory_path() / ("wenn_test_run_file_" + std::string(info->name()));
-  std::filesystem::remove_all(p);
-  std::filesystem::create_directories(p);
-  return p;
-}
 
 inline field_meta meta_for(const shape& s, const std::string& mode, index_t goal) {
   field_meta m = make_field_meta(s, 1, mode, 2, goal, grid_axes(s.rank(), true));

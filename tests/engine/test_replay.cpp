@@ -7,6 +7,7 @@
 #include "wenn/engine/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 
+#include "../test_temp_dir.hpp"
 #include "spreading_model.hpp"
 
 #include <gtest/gtest.h>
@@ -16,18 +17,9 @@
 
 using namespace wenn;
 namespace fs = std::filesystem;
+using wenn::test::temp_dir;
 
 namespace {
-
-fs::path temp_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = "wenn_test_replay_";
-  name += info->name();
-  const fs::path p = fs::temp_directory_path() / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
 
 // One random case: a field over random obstacles and where its run file went.
 struct run_case {

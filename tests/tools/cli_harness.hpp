@@ -1,6 +1,8 @@
 #pragma once
 // What the command-line tests share: a fresh folder per test, running the `wenn`
 // binary with its output captured, and random maps with a fixed seed.
+#include "../test_temp_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -42,15 +44,7 @@ inline std::string random_map(int w, int h, unsigned seed) {
 /// A test with its own empty folder under the temporary directory.
 class cli_test : public ::testing::Test {
 protected:
-  void SetUp() override {
-    std::string name = "wenn_test_";
-    name += ::testing::UnitTest::GetInstance()->current_test_info()->test_suite_name();
-    name += '_';
-    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir = std::filesystem::temp_directory_path() / name;
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-  }
+  void SetUp() override { dir = wenn::test::temp_dir(); }
   /// Runs `wenn ARGS` with no input (or `input` as stdin); stdout and stderr captured.
   result wenn(const std::string& args, const std::filesystem::path& input = "/dev/null") const {
     std::string cmd = WENN_BINARY;
