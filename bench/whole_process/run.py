@@ -17,6 +17,9 @@ timing each whole process (fork to exit) by the wall clock. Outputs are deleted 
 each run, outside the timing, so no run pays for freeing another's pages. Prints each
 command's median and spread, the ratios of medians against the floor, the output sizes,
 and the 2-thread compute ceiling measured before and after; also writes DIR/times.csv.
+For each wenn command it also reports the median of its own "wall time ... s field" (the
+engine's run(), from its summary) against the floor's whole process: what is left for
+everything around run() if wenn is to stay within a ratio of the floor.
 """
 import argparse
 import os
@@ -93,6 +96,7 @@ def main():
         commands = {k: v for k, v in commands.items() if k in a.only.split(",")}
     names = list(commands)
     times = {k: [] for k in names}
+    field = {k: [] for k in names if not k.startswith("floor")}
     sizes = {}
 
     c0, c0_text = ceiling(floor)
@@ -104,8 +108,12 @@ def main():
             if out and os.path.exists(out):
                 os.remove(out)
             t0 = time.perf_counter()
-            subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+            done = subprocess.run(cmd, check=True, stdout=subprocess.PIPE, text=True)
             times[k].append(time.perf_counter() - t0)
+            if k in field:
+                # "  wall time    X s field, Y s with the run file"
+                line = next(l for l in done.stdout.splitlines() if "wall time" in l)
+                field[k].append(float(line.split()[2]))
             if out:
                 sizes[k] = os.path.getsize(out)
         print(f"round {r + 1}/{a.reps}: " +
@@ -131,6 +139,10 @@ def main():
         for k in names:
             if not k.startswith("floor"):
                 print(f"  {k} / floor = {med[k] / med['floor']:.2f}x")
+        for k in field:
+            f = statistics.median(field[k])
+            print(f"  {k} run() alone median {f:.3f} s = {f / med['floor']:.2f}x the floor's "
+                  f"whole process")
     return 0
 
 
