@@ -1,10 +1,14 @@
 #pragma once
-// The subcommands of `wenn`. Each registers its options on the CLI11 app and returns
-// the function that runs it; that function returns the process exit code.
-#include <CLI/CLI.hpp>
+// The subcommands of `wenn`: each one's arguments and the function that runs it, which
+// returns the process exit code. Their options are declared in main.cpp, the one file
+// that includes CLI11: it is header-only here (Debian's 2.1) and costs about 9 s of
+// compiling to every file that includes it.
+#include "wenn/engine/shape.hpp"
 
-#include <functional>
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace wenn::cli {
 
@@ -17,47 +21,54 @@ inline constexpr int exit_mismatch = 4;     ///< `wenn verify`: the file differs
 inline constexpr int exit_write_failed = 5; ///< the run file could not be written (disk full)
 inline constexpr int exit_interrupted = 130;
 
-using command = std::function<int()>;
-
-/// --mode sweep|event and --threads N, the same on every command that runs a field.
-inline void add_stepper_options(CLI::App* sub, std::string& mode, int& threads) {
-  sub->add_option("--mode", mode, "stepper: sweep (every neuron, every cycle) or event")
-      ->check(CLI::IsMember({"sweep", "event"}))
-      ->capture_default_str();
-  sub->add_option("--threads", threads, "threads (default: all cores)")->check(CLI::PositiveNumber);
-}
-
-/// "--max-memory SIZE": bytes, or a number with K, M, G or T (powers of 1024); see
-/// tools/common/memory.hpp.
-inline void add_memory_option(CLI::App* sub, std::string& max_memory) {
-  sub->add_option("--max-memory", max_memory,
-                  "refuse a run whose field would need more memory (e.g. 8G, 512M; default: "
-                  "the available memory)");
-}
-
-/// "--compress none|lz4": how the run file stores the wavefront log (docs/RUN_FILE.md,
-/// "Compression"); the same on every command that writes one from a run.
-inline void add_compress_option(CLI::App* sub, std::string& compress) {
-  sub->add_option("--compress", compress,
-                  "the run file's wavefront log: none (raw) or lz4 (byte shuffle and LZ4, "
-                  "HDF5's plugin from Debian's hdf5-filter-plugin)")
-      ->check(CLI::IsMember({"none", "lz4"}))
-      ->capture_default_str();
-}
-
 /// `wenn simulate`: one field from an image map, written to a run file.
-command add_simulate(CLI::App& app, const std::string& command_line);
+struct simulate_args {
+  std::string map;
+  std::vector<std::int64_t> goal;
+  std::vector<std::int64_t> start;
+  std::string mode = "sweep";
+  int threads = 0;
+  int neighbourhood = 1;
+  std::string out;
+  std::string max_memory;
+  std::string compress = "none";
+};
+int simulate(const simulate_args& a, const std::string& command_line);
 
 /// `wenn replay`: a field's run rebuilt from its run file, without simulating.
-command add_replay(CLI::App& app, const std::string& command_line);
+struct replay_args {
+  std::string file;
+  std::string field;
+  std::optional<index_t> cycle;
+  std::string csv;
+  std::string export_path;
+};
+int replay_command(const replay_args& a, const std::string& command_line);
 
 /// `wenn verify`: every field of a run file simulated again and compared bit for bit.
-command add_verify(CLI::App& app, const std::string& command_line);
+struct verify_args {
+  std::string file;
+};
+int verify(const verify_args& a);
 
 /// `wenn plan`: holonomic paths for the robots of a scenario file.
-command add_plan(CLI::App& app, const std::string& command_line);
+struct plan_args {
+  std::string scenario;
+  std::string out;
+  std::string mode = "sweep";
+  int threads = 0;
+  std::string figures;
+  std::string max_memory;
+  std::string compress = "none";
+};
+int plan(const plan_args& a, const std::string& command_line);
 
 /// `wenn rs`: the shortest Reeds-Shepp curve between two poses, or one per stdin line.
-command add_rs(CLI::App& app, const std::string& command_line);
+struct rs_args {
+  std::vector<std::string> values; ///< the six numbers, or none: read standard input
+  std::string radius;
+  bool json = false;
+};
+int run_rs(const rs_args& a);
 
 } // namespace wenn::cli

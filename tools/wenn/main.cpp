@@ -1,5 +1,6 @@
 // `wenn`: the command line. Errors the user can fix print one line and exit 2; see the
-// README for every exit code.
+// README for every exit code. Every subcommand's options are declared here, so that CLI11
+// is compiled once (commands.hpp).
 #include "commands.hpp"
 #include "progress.hpp"
 
@@ -7,15 +8,133 @@
 #include "wenn/engine/run_file.hpp"
 #include "wenn/tools/logging.hpp"
 
+#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
+
+namespace wenn::cli {
+namespace {
+
+using command = std::function<int()>;
+
+/// --mode sweep|event and --threads N, the same on every command that runs a field.
+void add_stepper_options(CLI::App* sub, std::string& mode, int& threads) {
+  sub->add_option("--mode", mode, "stepper: sweep (every neuron, every cycle) or event")
+      ->check(CLI::IsMember({"sweep", "event"}))
+      ->capture_default_str();
+  sub->add_option("--threads", threads, "threads (default: all cores)")->check(CLI::PositiveNumber);
+}
+
+/// "--max-memory SIZE": bytes, or a number with K, M, G or T (powers of 1024); see
+/// tools/common/memory.hpp.
+void add_memory_option(CLI::App* sub, std::string& max_memory) {
+  sub->add_option("--max-memory", max_memory,
+                  "refuse a run whose field would need more memory (e.g. 8G, 512M; default: "
+                  "the available memory)");
+}
+
+/// "--compress none|lz4": how the run file stores the wavefront log (docs/RUN_FILE.md,
+/// "Compression"); the same on every command that writes one from a run.
+void add_compress_option(CLI::App* sub, std::string& compress) {
+  sub->add_option("--compress", compress,
+                  "the run file's wavefront log: none (raw) or lz4 (byte shuffle and LZ4, "
+                  "HDF5's plugin from Debian's hdf5-filter-plugin)")
+      ->check(CLI::IsMember({"none", "lz4"}))
+      ->capture_default_str();
+}
+
+command add_simulate(CLI::App& app, const std::string& command_line) {
+  auto args = std::make_shared<simulate_args>();
+  CLI::App* sub = app.add_subcommand(
+      "simulate", "Run one WENN field over an image map and log every wavefront");
+  sub->add_option("--map", args->map, "PGM (P2/P5) or Moving AI .map file")->required();
+  sub->add_option("--goal", args->goal, "goal cell: X (column) Y (row from the top), from 0")
+      ->required()
+      ->expected(2);
+  sub->add_option("--start", args->start,
+                  "start cell X Y: the summary says whether the wave reached it")
+      ->expected(2);
+  add_stepper_options(sub, args->mode, args->threads);
+  sub->add_option("--neighbourhood", args->neighbourhood,
+                  "K: every k-neighbour with k <= K (1 or 2)")
+      ->check(CLI::Range(1, 2))
+      ->capture_default_str();
+  sub->add_option("--out", args->out, "run file to write (HDF5)")->required();
+  add_memory_option(sub, args->max_memory);
+  add_compress_option(sub, args->compress);
+  return [args, command_line] { return simulate(*args, command_line); };
+}
+
+command add_replay(CLI::App& app, const std::string& command_line) {
+  auto args = std::make_shared<replay_args>();
+  CLI::App* sub = app.add_subcommand(
+      "replay", "Rebuild a field from its run file, per wavefront or at one cycle");
+  sub->add_option("RUN.h5", args->file, "run file to read")->required();
+  sub->add_option("--field", args->field, "field to replay (default: the file's only field)");
+  sub->add_option("--cycle", args->cycle,
+                  "print the state at cycle K, after wavefronts 0..K-1 (0 = rest, C = equilibrium)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--csv", args->csv, "write the per-wavefront table to FILE (every row)");
+  sub->add_option("--export", args->export_path,
+                  "write the state at cycle K (default: C) as a one-field run file");
+  return [args, command_line] { return replay_command(*args, command_line); };
+}
+
+command add_verify(CLI::App& app, const std::string&) {
+  auto args = std::make_shared<verify_args>();
+  CLI::App* sub = app.add_subcommand(
+      "verify", "Simulate every field of a run file again and compare it bit for bit");
+  sub->add_option("RUN.h5", args->file, "run file to verify")->required();
+  return [args] { return verify(*args); };
+}
+
+command add_plan(CLI::App& app, const std::string& command_line) {
+  auto args = std::make_shared<plan_args>();
+  CLI::App* sub = app.add_subcommand("plan", "Plan a holonomic (and, for car-like robots, a "
+                                             "Reeds-Shepp) path for every robot of a scenario");
+  sub->add_option("scenario", args->scenario, "scenario file (docs/SCENARIO_FORMAT.md)")
+      ->required();
+  sub->add_option("--out", args->out, "run file to write (HDF5)")->required();
+  add_stepper_options(sub, args->mode, args->threads);
+  sub->add_option(
+      "--figures", args->figures,
+      "also draw the figures (PNG, and a GIF of several robots moving) into this folder");
+  add_memory_option(sub, args->max_memory);
+  add_compress_option(sub, args->compress);
+  return [args, command_line] { return plan(*args, command_line); };
+}
+
+command add_rs(CLI::App& app, const std::string&) {
+  auto args = std::make_shared<rs_args>();
+  CLI::App* sub = app.add_subcommand(
+      "rs", "The shortest Reeds-Shepp curve between two poses (angles in degrees)");
+  // The six numbers are taken as extras, not a positional option: CLI11 reads "-.5" as
+  // an unknown option, not as a positional value.
+  sub->allow_extras();
+  // Extras stay here rather than falling through to `wenn`, which would refuse them
+  // (so -v goes before `rs`: `wenn -v rs ...`).
+  sub->fallthrough(false);
+  sub->footer("Positionals: X0 Y0 TH0 X1 Y1 TH1 (degrees); none: one query per line of "
+              "standard input.");
+  sub->add_option("--radius", args->radius, "turning radius, > 0")->required();
+  sub->add_flag("--json", args->json, "one JSON object per result");
+  return [args, sub] {
+    args->values = sub->remaining();
+    return run_rs(*args);
+  };
+}
+
+} // namespace
+} // namespace wenn::cli
 
 int main(int argc, char** argv) {
   using namespace wenn::cli;

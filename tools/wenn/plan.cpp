@@ -25,16 +25,6 @@ extern char** environ;
 namespace wenn::cli {
 namespace {
 
-struct plan_args {
-  std::string scenario;
-  std::string out;
-  std::string mode = "sweep";
-  int threads = 0;
-  std::string figures;
-  std::string max_memory;
-  std::string compress = "none";
-};
-
 double degrees(double rad) {
   return rad * 180.0 / std::numbers::pi;
 }
@@ -89,6 +79,8 @@ int interrupted_exit() {
   std::fprintf(stderr, "\nwenn: interrupted; no run file written\n");
   return exit_interrupted;
 }
+
+} // namespace
 
 int plan(const plan_args& a, const std::string& command_line) {
   const scenario::scenario sc = scenario::read(a.scenario);
@@ -185,24 +177,6 @@ int plan(const plan_args& a, const std::string& command_line) {
     return exit_no_path;
   }
   return coordination_failed ? exit_no_path : exit_ok;
-}
-
-} // namespace
-
-command add_plan(CLI::App& app, const std::string& command_line) {
-  auto args = std::make_shared<plan_args>();
-  CLI::App* sub = app.add_subcommand("plan", "Plan a holonomic (and, for car-like robots, a "
-                                             "Reeds-Shepp) path for every robot of a scenario");
-  sub->add_option("scenario", args->scenario, "scenario file (docs/SCENARIO_FORMAT.md)")
-      ->required();
-  sub->add_option("--out", args->out, "run file to write (HDF5)")->required();
-  add_stepper_options(sub, args->mode, args->threads);
-  sub->add_option(
-      "--figures", args->figures,
-      "also draw the figures (PNG, and a GIF of several robots moving) into this folder");
-  add_memory_option(sub, args->max_memory);
-  add_compress_option(sub, args->compress);
-  return [args, command_line] { return plan(*args, command_line); };
 }
 
 } // namespace wenn::cli

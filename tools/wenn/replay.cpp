@@ -15,7 +15,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
-#include <memory>
 #include <optional>
 #include <vector>
 
@@ -26,14 +25,6 @@ namespace {
 // `table_edge` rows (and --csv has every row).
 constexpr index_t table_whole = 40;
 constexpr index_t table_edge = 10;
-
-struct replay_args {
-  std::string file;
-  std::string field;
-  std::optional<index_t> cycle;
-  std::string csv;
-  std::string export_path;
-};
 
 // "x 0..57, y 3..46", or "empty".
 std::string box_text(const bounding_box& b, const std::vector<std::string>& axes) {
@@ -139,6 +130,8 @@ void export_state(const field_log_reader& log, const replayed_state& s, const st
   w.commit();
 }
 
+} // namespace
+
 int replay_command(const replay_args& a, const std::string& command_line) {
   const std::string name = tools::choose_field(a.file, a.field, "--field");
   const field_log_reader log(a.file, name);
@@ -201,23 +194,6 @@ int replay_command(const replay_args& a, const std::string& command_line) {
                 static_cast<long long>(K));
   }
   return exit_ok;
-}
-
-} // namespace
-
-command add_replay(CLI::App& app, const std::string& command_line) {
-  auto args = std::make_shared<replay_args>();
-  CLI::App* sub = app.add_subcommand(
-      "replay", "Rebuild a field from its run file, per wavefront or at one cycle");
-  sub->add_option("RUN.h5", args->file, "run file to read")->required();
-  sub->add_option("--field", args->field, "field to replay (default: the file's only field)");
-  sub->add_option("--cycle", args->cycle,
-                  "print the state at cycle K, after wavefronts 0..K-1 (0 = rest, C = equilibrium)")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--csv", args->csv, "write the per-wavefront table to FILE (every row)");
-  sub->add_option("--export", args->export_path,
-                  "write the state at cycle K (default: C) as a one-field run file");
-  return [args, command_line] { return replay_command(*args, command_line); };
 }
 
 } // namespace wenn::cli

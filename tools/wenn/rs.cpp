@@ -14,7 +14,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <memory>
 #include <numbers>
 #include <string>
 #include <string_view>
@@ -24,12 +23,6 @@ namespace wenn::cli {
 namespace {
 
 namespace rs = wenn::kinematics;
-
-struct rs_args {
-  std::vector<std::string> values;
-  std::string radius;
-  bool json = false;
-};
 
 constexpr std::array<const char*, 6> names = {"X0", "Y0", "TH0", "X1", "Y1", "TH1"};
 
@@ -203,6 +196,8 @@ void batch(double radius, bool json) {
   flush(out);
 }
 
+} // namespace
+
 int run_rs(const rs_args& a) {
   double radius = 0;
   if (!parse_number(a.radius, radius) || !(radius > 0))
@@ -229,28 +224,6 @@ int run_rs(const rs_args& a) {
   a.json ? put_json(out, c) : put_text(out, c);
   flush(out);
   return exit_ok;
-}
-
-} // namespace
-
-command add_rs(CLI::App& app, const std::string&) {
-  auto args = std::make_shared<rs_args>();
-  CLI::App* sub = app.add_subcommand(
-      "rs", "The shortest Reeds-Shepp curve between two poses (angles in degrees)");
-  // The six numbers are taken as extras, not a positional option: CLI11 reads "-.5" as
-  // an unknown option, not as a positional value.
-  sub->allow_extras();
-  // Extras stay here rather than falling through to `wenn`, which would refuse them
-  // (so -v goes before `rs`: `wenn -v rs ...`).
-  sub->fallthrough(false);
-  sub->footer("Positionals: X0 Y0 TH0 X1 Y1 TH1 (degrees); none: one query per line of "
-              "standard input.");
-  sub->add_option("--radius", args->radius, "turning radius, > 0")->required();
-  sub->add_flag("--json", args->json, "one JSON object per result");
-  return [args, sub] {
-    args->values = sub->remaining();
-    return run_rs(*args);
-  };
 }
 
 } // namespace wenn::cli

@@ -1,7 +1,6 @@
 // `wenn simulate --map FILE --goal X Y [--start X Y] [--mode sweep|event] [--threads N]
-//  [--neighbourhood K] [--compress none|lz4] --out RUN.h5`: one SAPF field over an image map, every
-//  wavefront
-// logged to the run file, and a short summary.
+//  [--neighbourhood K] [--compress none|lz4] --out RUN.h5`: one SAPF field over an image
+// map, every wavefront logged to the run file, and a short summary.
 #include "commands.hpp"
 #include "progress.hpp"
 
@@ -9,24 +8,11 @@
 #include "wenn/tools/simulate.hpp"
 
 #include <cstdio>
-#include <memory>
 #include <optional>
 #include <vector>
 
 namespace wenn::cli {
-namespace {
-
-struct simulate_args {
-  std::string map;
-  std::vector<std::int64_t> goal;
-  std::vector<std::int64_t> start;
-  std::string mode = "sweep";
-  int threads = 0;
-  int neighbourhood = 1;
-  std::string out;
-  std::string max_memory;
-  std::string compress = "none";
-};
+namespace {} // namespace
 
 int simulate(const simulate_args& a, const std::string& command_line) {
   const maps::occupancy_grid grid = maps::read_map(a.map);
@@ -84,30 +70,6 @@ int simulate(const simulate_args& a, const std::string& command_line) {
               field_s > 0 ? static_cast<double>(r.neuron_updates) / field_s : 0.0);
   std::printf("  run file     %s\n", a.out.c_str());
   return exit_ok;
-}
-
-} // namespace
-
-command add_simulate(CLI::App& app, const std::string& command_line) {
-  auto args = std::make_shared<simulate_args>();
-  CLI::App* sub = app.add_subcommand(
-      "simulate", "Run one WENN field over an image map and log every wavefront");
-  sub->add_option("--map", args->map, "PGM (P2/P5) or Moving AI .map file")->required();
-  sub->add_option("--goal", args->goal, "goal cell: X (column) Y (row from the top), from 0")
-      ->required()
-      ->expected(2);
-  sub->add_option("--start", args->start,
-                  "start cell X Y: the summary says whether the wave reached it")
-      ->expected(2);
-  add_stepper_options(sub, args->mode, args->threads);
-  sub->add_option("--neighbourhood", args->neighbourhood,
-                  "K: every k-neighbour with k <= K (1 or 2)")
-      ->check(CLI::Range(1, 2))
-      ->capture_default_str();
-  sub->add_option("--out", args->out, "run file to write (HDF5)")->required();
-  add_memory_option(sub, args->max_memory);
-  add_compress_option(sub, args->compress);
-  return [args, command_line] { return simulate(*args, command_line); };
 }
 
 } // namespace wenn::cli

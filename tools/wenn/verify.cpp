@@ -7,14 +7,9 @@
 #include "wenn/tools/verify.hpp"
 
 #include <cstdio>
-#include <memory>
 
 namespace wenn::cli {
-namespace {
-
-struct verify_args {
-  std::string file;
-};
+namespace {} // namespace
 
 int verify(const verify_args& a) {
   int code = exit_ok;
@@ -31,16 +26,6 @@ int verify(const verify_args& a) {
     }
   });
   return code;
-}
-
-} // namespace
-
-command add_verify(CLI::App& app, const std::string&) {
-  auto args = std::make_shared<verify_args>();
-  CLI::App* sub = app.add_subcommand(
-      "verify", "Simulate every field of a run file again and compare it bit for bit");
-  sub->add_option("RUN.h5", args->file, "run file to verify")->required();
-  return [args] { return verify(*args); };
 }
 
 } // namespace wenn::cli
