@@ -21,17 +21,22 @@ inline constexpr int exit_mismatch = 4;     ///< `wenn verify`: the file differs
 inline constexpr int exit_write_failed = 5; ///< the run file could not be written (disk full)
 inline constexpr int exit_interrupted = 130;
 
+/// What every command that runs a field into a run file takes, with the same defaults:
+/// --mode, --threads, --max-memory and --compress (main.cpp's add_*_option helpers).
+struct field_run_args {
+  std::string mode = "sweep";
+  int threads = 0;
+  std::string max_memory;
+  std::string compress = "none";
+};
+
 /// `wenn simulate`: one field from an image map, written to a run file.
-struct simulate_args {
+struct simulate_args : field_run_args {
   std::string map;
   std::vector<std::int64_t> goal;
   std::vector<std::int64_t> start;
-  std::string mode = "sweep";
-  int threads = 0;
   int neighbourhood = 1;
   std::string out;
-  std::string max_memory;
-  std::string compress = "none";
 };
 int simulate(const simulate_args& a, const std::string& command_line);
 
@@ -52,14 +57,10 @@ struct verify_args {
 int verify(const verify_args& a);
 
 /// `wenn plan`: holonomic paths for the robots of a scenario file.
-struct plan_args {
+struct plan_args : field_run_args {
   std::string scenario;
   std::string out;
-  std::string mode = "sweep";
-  int threads = 0;
   std::string figures;
-  std::string max_memory;
-  std::string compress = "none";
 };
 int plan(const plan_args& a, const std::string& command_line);
 
