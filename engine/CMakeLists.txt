@@ -15,6 +15,7 @@ add_library(wenn_engine
   src/run_file_check.cpp
   src/lz4_block_check.cpp
   src/replay.cpp
+  src/stop_point.cpp
 )
 target_include_directories(wenn_engine PUBLIC include)
 # spdlog for the writer thread's start, stall and finish (debug level); it stays out of

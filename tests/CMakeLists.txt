@@ -101,9 +101,18 @@ if(TARGET wenn_python)
   # The Python module (python/): pytest with Debian's Python, one ctest test per file so
   # that -j2 runs them side by side. They import the module from build/python and run the
   # `wenn` binary to compare with.
-  foreach(part simulate run_file plan module compression)
+  # python_interrupts holds test_simulate.py's Ctrl-C tests alone, so that .ci/races can
+  # repeat them without the rest of the file.
+  set(python_simulate_args -k "not keyboard_interrupt and not ctrl_c")
+  set(python_interrupts_args -k "keyboard_interrupt or ctrl_c")
+  set(python_interrupts_file simulate)
+  foreach(part simulate interrupts run_file plan module compression)
+    set(file ${part})
+    if(DEFINED python_${part}_file)
+      set(file ${python_${part}_file})
+    endif()
     add_test(NAME python_${part} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${part}.py)
+      ${python_${part}_args} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${file}.py)
     set_tests_properties(python_${part} PROPERTIES ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;WENN_BINARY=$<TARGET_FILE:wenn>;WENN_SOURCE_DIR=${PROJECT_SOURCE_DIR};WENN_BUILD_DIR=${CMAKE_BINARY_DIR}")
   endforeach()

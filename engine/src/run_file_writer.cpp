@@ -4,6 +4,7 @@
 
 #include "wenn/engine/buffer.hpp"
 #include "wenn/engine/errors.hpp"
+#include "wenn/engine/stop_point.hpp"
 
 #include "bit_pack.hpp"
 #include "h5_write.hpp"
@@ -484,6 +485,7 @@ void run_file_writer::field_writer::finish(const array_fill& activation,
     f->grp.reset();
   });
   m.finished = true;
+  stop_point("field_finished");
 }
 
 bool compression_available(wavefront_compression c) {
@@ -531,6 +533,7 @@ run_file_writer::run_file_writer(const std::filesystem::path& path, const std::s
     impl_->remove_temporary();
     throw;
   }
+  stop_point("run_file_created");
 }
 
 run_file_writer::~run_file_writer() {
@@ -620,6 +623,7 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
   const std::int64_t zero = 0;
   p->push(p->offsets, false, &zero, 1);
   impl_->fields.push_back(std::unique_ptr<field_writer>(new field_writer(std::move(p))));
+  stop_point("field_begun");
   return *impl_->fields.back();
 }
 
@@ -673,12 +677,14 @@ void run_file_writer::commit() {
   });
   impl_->rethrow_if_failed();
   impl_->fields.clear();
+  stop_point("run_file_closed"); // complete, under its temporary name
   std::error_code ec;
   std::filesystem::rename(impl_->tmp_path, impl_->final_path, ec);
   if (ec)
     throw input_error(impl_->final_path.string() + ": cannot write the run file (" + ec.message() +
                       ")");
   impl_->committed = true;
+  stop_point("run_file_committed");
 }
 
 } // namespace wenn

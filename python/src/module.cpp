@@ -6,6 +6,7 @@
 #include "wenn/engine/errors.hpp"
 #include "wenn/engine/replay.hpp"
 #include "wenn/engine/run_file.hpp"
+#include "wenn/engine/stop_point.hpp"
 #include "wenn/scenario/scenario.hpp"
 #include "wenn/tools/coordinate.hpp"
 #include "wenn/tools/logging.hpp"
@@ -104,8 +105,9 @@ std::string python_command_line(const char* function) {
 
 // The field runner the module gives the shared code: it runs with the GIL released and
 // takes it back only between cycles: every cycle when there is a callback, otherwise
-// at most every 20 ms, to see whether Ctrl-C was pressed (PyErr_CheckSignals). A
-// Python exception stops the run (cancelled) and is raised again by rethrow().
+// after the first cycle and then at most every 20 ms, to see whether Ctrl-C was pressed
+// (PyErr_CheckSignals). A Python exception stops the run (cancelled) and is raised
+// again by rethrow().
 class python_runner {
 public:
   explicit python_runner(py::object on_cycle)
@@ -130,6 +132,7 @@ public:
 
 private:
   bool between_cycles(const wenn::cycle_report& r) {
+    wenn::stop_point("wavefront", r.wavefronts); // a test's moment (stop_point.hpp)
     if (!has_callback_) {
       const auto now = std::chrono::steady_clock::now();
       if (now - last_check_ < std::chrono::milliseconds(20)) return true;
@@ -153,7 +156,7 @@ private:
 
   py::object callback_;
   bool has_callback_;
-  std::chrono::steady_clock::time_point last_check_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_check_{}; // long ago: the first cycle checks
   std::optional<py::error_already_set> error_;
 };
 

@@ -4,7 +4,8 @@ engine's memory, the run file against the command line's, errors, interruption."
 import gc
 import os
 import signal
-import threading
+import subprocess
+import sys
 
 import h5py
 import numpy as np
@@ -200,27 +201,28 @@ def test_keyboard_interrupt_stops_the_run_and_leaves_no_file(tmp_path, rng, how)
 
 
 def test_ctrl_c_without_on_cycle_stops_the_run_and_leaves_no_file(tmp_path):
-    # A sweep over a million neurons for hundreds of cycles, with the GIL released: a
-    # second thread sends Ctrl-C once the writer's temporary file shows the run under
-    # way. Had the run finished first, the file would be there.
-    occ = np.zeros((1024, 1024), dtype=bool)
-    done = threading.Event()
-
-    def press_ctrl_c():
-        while not done.is_set():
-            if any(n.endswith(".tmp") for n in os.listdir(tmp_path)):
-                os.kill(os.getpid(), signal.SIGINT)
-                return
-            done.wait(0.001)
-
-    t = threading.Thread(target=press_ctrl_c)
-    t.start()
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            wenn.simulate(occ, (0, 0), mode="sweep", out=tmp_path / "run.h5")
-    finally:
-        done.set()
-        t.join()
+    # Ctrl-C with the GIL released and no callback, in a Python process of its own: it
+    # stops itself after the run's first wavefront (WENN_STOP_AT), the SIGINT is sent
+    # there and delivered as it goes on, so it lands in the run for certain. Had the run
+    # finished first, the file would be there.
+    script = (
+        "import os, sys, numpy as np, wenn\n"
+        "try:\n"
+        "    wenn.simulate(np.zeros((300, 300), dtype=bool), (0, 0), mode='sweep',\n"
+        "                  out=sys.argv[1] + '/run.h5')\n"
+        "    print('finished')\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', sorted(os.listdir(sys.argv[1])))\n")
+    env = dict(os.environ, WENN_STOP_AT="wavefront=1")
+    child = subprocess.Popen([sys.executable, "-c", script, str(tmp_path)], env=env,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    _, status = os.waitpid(child.pid, os.WUNTRACED)
+    assert os.WIFSTOPPED(status), "the run ended before its first wavefront"
+    os.kill(child.pid, signal.SIGINT)
+    os.kill(child.pid, signal.SIGCONT)
+    out, err = child.communicate(timeout=600)
+    assert child.returncode == 0, err
+    assert out == "interrupted []\n"
     assert os.listdir(tmp_path) == []
 
 

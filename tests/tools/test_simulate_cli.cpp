@@ -166,22 +166,25 @@ TEST_F(simulate_cli, bad_input_gets_one_line_exit_2_and_no_file) {
 }
 
 // Ctrl-C between cycles: exit 130 and nothing under the name asked for, no temporary
-// file left either. The signal goes once the temporary run file exists, which the
-// writer makes before the first cycle; the field (1200 x 1200, sweep on one thread)
-// takes seconds to run, so the signal lands in its cycles.
+// file left either. The run stops itself after its first wavefront (WENN_STOP_AT), the
+// SIGINT is sent there and delivered as it goes on, so it lands in the cycles for certain.
 TEST_F(simulate_cli, interrupted_run_leaves_no_file) {
-  write("in_big.map", random_map(1200, 1200, 11));
-  const std::string tmp = (dir / ".run.h5.").string() + "$pid.tmp";
-  const std::string cmd =
-      std::string(WENN_BINARY) + " simulate --map " + (dir / "in_big.map").string() +
-      " --goal 1 1 --mode sweep --threads 1 --out " + (dir / "run.h5").string() +
-      " > /dev/null 2> " + (dir / "stderr").string() + " & pid=$!; while kill -0 $pid && [ ! -e " +
-      tmp + " ]; do sleep 0.01; done; kill -INT $pid; wait $pid";
-  const int st = std::system(("sh -c '" + cmd + "'").c_str());
-  ASSERT_TRUE(WIFEXITED(st));
-  EXPECT_EQ(WEXITSTATUS(st), 130) << wenn::testing::slurp(dir / "stderr");
-  EXPECT_NE(wenn::testing::slurp(dir / "stderr").find("interrupted"), std::string::npos);
-  EXPECT_TRUE(leftovers().empty()) << leftovers().front();
+  write("in_open.map", wenn::testing::open_map(200, 200));
+  for (const char* mode : {"sweep", "event"}) {
+    SCOPED_TRACE(mode);
+    wenn::testing::wenn_process p({"simulate", "--map", (dir / "in_open.map").string(), "--goal",
+                                   "1", "1", "--mode", mode, "--threads", "1", "--out",
+                                   (dir / "run.h5").string()},
+                                  "wavefront=1", dir / "stderr");
+    ASSERT_TRUE(p.wait_stopped()) << wenn::testing::slurp(dir / "stderr");
+    p.signal(SIGINT);
+    p.resume();
+    EXPECT_EQ(p.wait_exit(), 130) << wenn::testing::slurp(dir / "stderr");
+    EXPECT_NE(wenn::testing::slurp(dir / "stderr").find("interrupted after 1 wavefronts"),
+              std::string::npos)
+        << wenn::testing::slurp(dir / "stderr");
+    EXPECT_TRUE(leftovers().empty()) << leftovers().front();
+  }
 }
 
 // Logging: nothing on stderr by default and the summary as it was; -v adds info lines on

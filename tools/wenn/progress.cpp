@@ -1,5 +1,7 @@
 #include "progress.hpp"
 
+#include "wenn/engine/stop_point.hpp"
+
 #include <csignal>
 #include <cstdio>
 #include <unistd.h>
@@ -28,6 +30,7 @@ progress_line::~progress_line() {
 }
 
 bool progress_line::update(std::int64_t wavefronts, std::int64_t active) {
+  stop_point("wavefront", wavefronts); // before the check, so a Ctrl-C sent there stops here
   if (interrupted.load()) return false;
   if (!tty_) return true;
   const auto now = clock::now();

@@ -1,5 +1,6 @@
 #include "wenn/tools/coordinate.hpp"
 
+#include "wenn/engine/stop_point.hpp"
 #include "wenn/tools/memory.hpp"
 
 #include "wenn/sapf/setup.hpp"
@@ -103,6 +104,7 @@ coordination_plan coordinate(const scenario::scenario& sc,
   c.meta.first_centre.assign(static_cast<std::size_t>(k), 0.0); // an axis counts samples
 
   spdlog::info("plan: coordination: simulating the field");
+  stop_point("coordination_field");
   const auto t1 = clock::now();
   c.field = std::make_unique<sapf::sapf_field>(d.grid, d.order); // d.order robots at once
   sapf::sapf_field& f = *c.field;

@@ -1,5 +1,6 @@
 #include "wenn/tools/plan.hpp"
 
+#include "wenn/engine/stop_point.hpp"
 #include "wenn/tools/memory.hpp"
 
 #include <spdlog/spdlog.h>
@@ -84,10 +85,12 @@ robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const executi
   p.name = "robot_" + std::to_string(r + 1);
   const auto t0 = std::chrono::steady_clock::now();
   spdlog::info("plan: {}: building the C-space", p.name);
+  stop_point("plan_cspace");
   p.cs = planning::build_cspace(sc, r);
   p.cspace_seconds = seconds_since(t0);
   spdlog::info("plan: {}: C-space {} cells in {:.3f} s; simulating the field", p.name,
                p.cs.occupancy.size(), p.cspace_seconds);
+  stop_point("plan_field");
 
   const auto t1 = std::chrono::steady_clock::now();
   p.field = std::make_unique<sapf::sapf_field>(p.cs.field_shape, p.cs.neighbourhood);
@@ -112,6 +115,7 @@ robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const executi
             "C-space";
   if (!p.why.empty()) return p;
   spdlog::info("plan: {}: field done, {} wavefronts; descending", p.name, p.result.wavefronts);
+  stop_point("plan_descent");
   p.cells =
       planning::descend(p.cs.field_shape, f.activation(), p.cs.start.cell, p.cs.neighbourhood);
   p.rows = planning::to_world(p.cs, p.cells);
