@@ -10,6 +10,7 @@
 #include "wenn/scenario/scenario.hpp"
 #include "wenn/tools/coordinate.hpp"
 #include "wenn/tools/logging.hpp"
+#include "wenn/tools/outputs.hpp"
 #include "wenn/tools/plan.hpp"
 #include "wenn/tools/replay.hpp"
 #include "wenn/tools/simulate.hpp"
@@ -549,7 +550,8 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
       const double spacing = wenn::tools::coordination_spacing(sc);
       std::vector<wenn::coordination::robot_path> paths;
       for (std::size_t r = 0; r < owners.size(); ++r)
-        paths.push_back(wenn::tools::coordination_path(sc, r, owners[r]->plan, spacing));
+        paths.push_back(wenn::tools::coordination_path(sc, r, owners[r]->plan, spacing, max_memory,
+                                                       "max_memory"));
       co = std::make_shared<coordination_owner_t>();
       co->plan = wenn::tools::coordinate(sc, std::move(paths), m, ctx, writer ? &*writer : nullptr,
                                          pr.runner(), &co->log, max_memory, "max_memory");

@@ -653,6 +653,30 @@ class ViewerTest(unittest.TestCase):
                     self.assert_one_line_error(p, bad)
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "bad.gif")))
 
+    def test_no_command_writes_over_its_run_file(self):
+        # The output named as the input (or a link to it), or a figures folder holding
+        # the input under a figure's name: one line, exit 2, the input as it was.
+        folder = os.path.join(self.tmp, "over")
+        os.makedirs(folder, exist_ok=True)
+        run = os.path.join(folder, "path.png")  # a run file under a figure's name
+        shutil.copy(self.sim, run)
+        link = os.path.join(folder, "link.gif")
+        os.symlink(run, link)
+        with open(run, "rb") as f:
+            before = f.read()
+        for cmd in (["figures", run, "--out", folder],
+                    ["figures", run, "--out", run],
+                    ["animate", run, "--out", run],
+                    ["animate", run, "--out", link],
+                    ["dynamics", self.sim, run, "--out", link]):
+            with self.subTest(cmd=cmd):
+                p = run_viewer(*cmd)
+                self.assert_one_line_error(p, cmd[-1])
+                self.assertIn("the input is left as it was", p.stderr)
+                with open(run, "rb") as f:
+                    self.assertEqual(f.read(), before)
+                self.assertEqual(sorted(os.listdir(folder)), ["link.gif", "path.png"])
+
     def test_unknown_field(self):
         p = run_viewer("figures", self.sim, "--out", os.path.join(self.tmp, "nf"),
                           "--field", "nope")

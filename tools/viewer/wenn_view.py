@@ -71,7 +71,25 @@ def select(run, name, robot=None):
         raise Failure(run.path, str(e))
 
 
-def out_dir(path):
+def same_file(a, b):
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # either is missing: they cannot be one file
+        return False
+
+
+def out_dir(path, inputs=()):
+    # No command writes over a file it reads: the folder is no input, and no input lies in
+    # it under a picture's name, which a figure would replace.
+    for i in inputs:
+        if same_file(path, i):
+            raise Failure(path, f"expected --out to name a folder, not the run file it reads "
+                                f"({i}); the input is left as it was")
+        if os.path.splitext(i)[1] in (".png", ".gif") and \
+                same_file(os.path.dirname(os.path.abspath(i)), path):
+            raise Failure(path, f"expected --out to name a folder that holds none of the files "
+                                f"it reads, got the one holding {i}, which a figure could "
+                                f"replace; the input is left as it was")
     try:
         os.makedirs(path, exist_ok=True)
     except OSError as e:
@@ -81,7 +99,11 @@ def out_dir(path):
     return path
 
 
-def out_file(path):
+def out_file(path, inputs=()):
+    for i in inputs:
+        if same_file(path, i):
+            raise Failure(path, f"expected --out to name a file other than the run file it "
+                                f"reads ({i}), got the same file; the input is left as it was")
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
         raise Failure(path, f"no folder {folder} to write into")
@@ -99,7 +121,7 @@ def cmd_figures(a):
             raise Failure(run.path, f"no robot '{robot}' (no field, path or scenario entry)")
     a.robot = robot
     field = select(run, a.field, a.robot)
-    folder = out_dir(a.out)
+    folder = out_dir(a.out, [a.run])
     from wennview import figures  # matplotlib is loaded only from here on
     view = figures.View(run, field, sc, a.robot)
     written = []
@@ -170,7 +192,7 @@ def cmd_animate(a):
     field = select(run, a.field, a.robot)
     if a.every is not None and a.every < 1:
         raise Failure(a.out, "--every must be 1 or more")
-    out_file(a.out)
+    out_file(a.out, [a.run])
     from wennview import animation
     try:
         out, nframes, n = animation.animate(run, field, a.robot, a.out, every=a.every,
@@ -192,7 +214,7 @@ def cmd_motion(a):
     if a.max_frames < 1:
         raise Failure(a.out, "--max-frames must be 1 or more")
     sc = parse_scenario(run)
-    out_file(a.out)
+    out_file(a.out, [a.run])
     from wennview import coordination
     try:
         out, frames, n = coordination.motion_gif(coordination.Motion(run, sc), a.out,
@@ -209,7 +231,7 @@ def cmd_dynamics(a):
     if labels and len(labels) != len(a.runs):
         raise Failure("--labels", f"{len(labels)} labels for {len(a.runs)} files")
     runs = [load(p) for p in a.runs]
-    out_file(a.out)
+    out_file(a.out, a.runs)
     from wennview import dynamics
     entries = []
     for i, run in enumerate(runs):

@@ -9,6 +9,7 @@
 #include "progress.hpp"
 
 #include "wenn/engine/run_file.hpp"
+#include "wenn/tools/outputs.hpp"
 #include "wenn/tools/plan.hpp"
 
 #include <spawn.h>
@@ -83,6 +84,9 @@ int interrupted_exit() {
 } // namespace
 
 int plan(const plan_args& a, const std::string& command_line) {
+  tools::refuse_writing_over({"--out", a.out}, {{"scenario", a.scenario}});
+  tools::refuse_figures_over({"--figures", a.figures},
+                             {{"scenario", a.scenario}, {"--out", a.out}});
   const scenario::scenario sc = scenario::read(a.scenario);
   tools::check_plan_memory(sc, a.scenario, a.max_memory);
   const execution_context ctx(a.threads);

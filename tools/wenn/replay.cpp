@@ -10,6 +10,7 @@
 #include "wenn/engine/errors.hpp"
 #include "wenn/engine/replay.hpp"
 #include "wenn/engine/run_file.hpp"
+#include "wenn/tools/outputs.hpp"
 #include "wenn/tools/replay.hpp"
 
 #include <algorithm>
@@ -133,6 +134,8 @@ void export_state(const field_log_reader& log, const replayed_state& s, const st
 } // namespace
 
 int replay_command(const replay_args& a, const std::string& command_line) {
+  tools::refuse_writing_over({"--csv", a.csv}, {{"RUN.h5", a.file}});
+  tools::refuse_writing_over({"--export", a.export_path}, {{"RUN.h5", a.file}});
   const std::string name = tools::choose_field(a.file, a.field, "--field");
   const field_log_reader log(a.file, name);
   const field_meta& m = log.meta();

@@ -5,6 +5,7 @@
 #include "progress.hpp"
 
 #include "wenn/maps/map_io.hpp"
+#include "wenn/tools/outputs.hpp"
 #include "wenn/tools/simulate.hpp"
 
 #include <cstdio>
@@ -15,6 +16,7 @@ namespace wenn::cli {
 namespace {} // namespace
 
 int simulate(const simulate_args& a, const std::string& command_line) {
+  tools::refuse_writing_over({"--out", a.out}, {{"--map", a.map}});
   const maps::occupancy_grid grid = maps::read_map(a.map);
   tools::simulation_request rq;
   // Pixel (x, y) is neuron x * height + y: the map's columns are the first axis.
