@@ -504,6 +504,7 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
   } else {
     const auto path = scenario_arg.cast<std::filesystem::path>();
     source = path.string();
+    if (out) wenn::tools::refuse_writing_over({"out", out->string()}, {{"scenario", source}});
     sc = wenn::scenario::read(path);
   }
   const wenn::stepper_mode m = mode_of(mode);

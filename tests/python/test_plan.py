@@ -60,7 +60,7 @@ def test_no_path_is_said_not_raised(tmp_path):
 
 def test_bad_scenarios_raise_the_command_lines_message(tmp_path):
     bad = os.path.join(SOURCE_DIR, "tests", "bad_inputs")
-    for name in ("truncated.ws", "nan_vertex.ws", "no_goal.ws"):
+    for name in ("truncated.ws", "nan_vertex.ws", "no_goal.ws", "turning_radius_tiny.ws"):
         path = os.path.join(bad, name)
         with pytest.raises(ValueError) as e:
             wenn.plan(path, out=tmp_path / "o.h5")
@@ -74,6 +74,27 @@ def test_bad_scenarios_raise_the_command_lines_message(tmp_path):
                 wenn.plan(text)
             assert str(t.value) == "scenario" + str(e.value)[len(path):]
     assert os.listdir(tmp_path) == []
+
+
+def test_a_spacing_too_fine_for_memory_is_refused_before_allocating(tmp_path):
+    path = os.path.join(SOURCE_DIR, "tests", "bad_inputs", "coordination_spacing_tiny.ws")
+    with pytest.raises(ValueError, match="a larger coordination_spacing gives fewer samples"):
+        wenn.plan(path, out=tmp_path / "o.h5")
+    assert os.listdir(tmp_path) == []
+
+
+def test_out_is_never_the_scenario_it_reads(tmp_path):
+    scenario = tmp_path / "s.ws"
+    with open(CASE1, "rb") as f:
+        text = f.read()
+    scenario.write_bytes(text)
+    os.link(scenario, tmp_path / "hard.h5")
+    for out in (scenario, tmp_path / "hard.h5"):
+        with pytest.raises(ValueError, match="expected out to name a file other than the "
+                                             "scenario it reads"):
+            wenn.plan(scenario, out=out)
+        assert scenario.read_bytes() == text
+    assert sorted(os.listdir(tmp_path)) == ["hard.h5", "s.ws"]
 
 
 # Two unit squares crossing at right angles through the middle of an open room (the

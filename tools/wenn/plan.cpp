@@ -147,7 +147,7 @@ int plan(const plan_args& a, const std::string& command_line) {
     if (p.car && !print_carlike(*p.car))
       ++failures;
     else if (coordinated)
-      paths.push_back(tools::coordination_path(sc, r, p, spacing));
+      paths.push_back(tools::coordination_path(sc, r, p, spacing, a.max_memory));
   }
   if (coordinated && failures == 0) {
     const int st = coordinate(writer, sc, std::move(paths), mode, ctx, a.max_memory);

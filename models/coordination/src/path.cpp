@@ -11,6 +11,11 @@
 namespace wenn::coordination {
 
 void robot_path::add_leg(leg l, double reference_length, double point_length, double spacing) {
+  if (count_only_) {
+    // The first leg's first sample, then one a sub-step (in double: may exceed an index).
+    counted_ += (counted_ == 0 ? 1 : 0) + std::max(1.0, std::ceil(point_length / spacing));
+    return;
+  }
   // Enough sub-steps that no point of the robot travels more than `spacing` in one.
   l.steps = std::max<index_t>(1, static_cast<index_t>(std::ceil(point_length / spacing)));
   l.first = samples_.empty() ? 0 : size() - 1;
@@ -35,9 +40,31 @@ kinematics::pose robot_path::leg_at(const leg& l, double u) const {
 robot_path robot_path::from_curves(std::vector<kinematics::curve> curves,
                                    const kinematics::pose& goal, const geometry::polygon& robot,
                                    double spacing) {
+  return curves_path(std::move(curves), goal, robot, spacing, false);
+}
+
+double robot_path::count_curves(std::vector<kinematics::curve> curves,
+                                const geometry::polygon& robot, double spacing) {
+  return std::max(1.0, curves_path(std::move(curves), {}, robot, spacing, true).counted_);
+}
+
+robot_path robot_path::from_rows(std::span<const double> rows, const geometry::polygon& robot,
+                                 double spacing) {
+  return rows_path(rows, robot, spacing, false);
+}
+
+double robot_path::count_rows(std::span<const double> rows, const geometry::polygon& robot,
+                              double spacing) {
+  return std::max(1.0, rows_path(rows, robot, spacing, true).counted_);
+}
+
+robot_path robot_path::curves_path(std::vector<kinematics::curve> curves,
+                                   const kinematics::pose& goal, const geometry::polygon& robot,
+                                   double spacing, bool count_only) {
   if (!(spacing > 0)) throw logic_error("coordination: spacing must be > 0");
   robot_path p;
   p.robot_ = robot;
+  p.count_only_ = count_only;
   const double reach = geometry::reach(robot);
   for (auto& c : curves) {
     if (c.length() <= 0) continue;
@@ -54,13 +81,14 @@ robot_path robot_path::from_curves(std::vector<kinematics::curve> curves,
   return p;
 }
 
-robot_path robot_path::from_rows(std::span<const double> rows, const geometry::polygon& robot,
-                                 double spacing) {
+robot_path robot_path::rows_path(std::span<const double> rows, const geometry::polygon& robot,
+                                 double spacing, bool count_only) {
   if (!(spacing > 0)) throw logic_error("coordination: spacing must be > 0");
   if (rows.size() < 3 || rows.size() % 3 != 0)
     throw logic_error("coordination: a holonomic path needs K x 3 rows, K >= 1");
   robot_path p;
   p.robot_ = robot;
+  p.count_only_ = count_only;
   const double reach = geometry::reach(robot);
   auto row = [&](std::size_t k) {
     return kinematics::pose{Eigen::Vector2d(rows[3 * k], rows[3 * k + 1]), rows[3 * k + 2]};

@@ -221,6 +221,41 @@ TEST(RobotPath, CarlikeSamplesFollowTheCurvesAndEndAtTheExactGoal) {
   }
 }
 
+// The memory guard counts a path's samples before they are made: the count is the
+// number made, on random holonomic and car-like paths (fixed seed), spacings from coarse
+// to fine, and a path that stays where it is.
+TEST(RobotPath, CountedSamplesAreTheSamplesMade) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> at(0.0, 20.0), angle(-std::numbers::pi, std::numbers::pi),
+      side(0.3, 3.0);
+  for (int trial = 0; trial < 60; ++trial) {
+    const auto robot = rect(side(rng), side(rng));
+    const double spacing = std::pow(10.0, std::uniform_real_distribution<double>(-2, 1)(rng));
+    std::vector<double> rows;
+    const int k = 1 + trial % 6;
+    for (int i = 0; i < k; ++i) {
+      rows.push_back(at(rng));
+      rows.push_back(at(rng));
+      rows.push_back(angle(rng));
+    }
+    if (trial % 10 == 0) rows.insert(rows.end(), rows.end() - 3, rows.end()); // stays put
+    SCOPED_TRACE(trial);
+    EXPECT_EQ(robot_path::count_rows(rows, robot, spacing),
+              static_cast<double>(robot_path::from_rows(rows, robot, spacing).size()));
+    std::vector<kinematics::curve> curves;
+    for (std::size_t i = 0; i + 1 < rows.size() / 3; ++i)
+      curves.push_back(kinematics::shortest({{rows[3 * i], rows[3 * i + 1]}, rows[3 * i + 2]},
+                                            {{rows[3 * i + 3], rows[3 * i + 4]}, rows[3 * i + 5]},
+                                            side(rng)));
+    const pose goal{{rows[rows.size() - 3], rows[rows.size() - 2]}, rows.back()};
+    EXPECT_EQ(robot_path::count_curves(curves, robot, spacing),
+              static_cast<double>(robot_path::from_curves(curves, goal, robot, spacing).size()));
+  }
+  // Too fine to make: counted all the same, past what an index holds.
+  const double rows[6] = {0, 0, 0, 100, 0, 0};
+  EXPECT_GT(robot_path::count_rows(rows, rect(1, 1), 1e-300), 1e300);
+}
+
 TEST(PairTable, FreeCellsKeepTheRobotsApartOverTheirWholeBoxes) {
   std::mt19937_64 rng(7);
   for (const auto test : {collision_test::circles, collision_test::polygons}) {

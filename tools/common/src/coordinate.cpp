@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace wenn::tools {
@@ -53,8 +54,27 @@ double coordination_spacing(const scenario::scenario& sc) {
 }
 
 coordination::robot_path coordination_path(const scenario::scenario& sc, std::size_t r,
-                                           const robot_plan& p, double spacing) {
-  if (p.car && p.car->path.found)
+                                           const robot_plan& p, double spacing,
+                                           const std::string& max_memory, const char* option) {
+  const bool car = p.car && p.car->path.found;
+  const double samples =
+      car ? coordination::robot_path::count_curves(p.car->path.pieces, p.cs.robot, spacing)
+          : coordination::robot_path::count_rows(p.rows, p.cs.robot, spacing);
+  const int k = static_cast<int>(sc.robots.size());
+  char what[200];
+  std::snprintf(what, sizeof what,
+                ": the coordination space of %d robots (%s's path alone has %.4g samples at "
+                "coordination_spacing %.4g)",
+                k, p.name.c_str(), samples, spacing);
+  try {
+    check_memory(sc.source + what, samples,
+                 field_bytes_per_cell(neighbourhood_slots(k, coordination::field_order(k))) + 3,
+                 max_memory, option);
+  } catch (const input_error& e) {
+    throw input_error(std::string(e.what()) +
+                      "; a larger coordination_spacing gives fewer samples a path");
+  }
+  if (car)
     return coordination::robot_path::from_curves(p.car->path.pieces, pose_of(sc.goals[r]),
                                                  p.cs.robot, spacing);
   return coordination::robot_path::from_rows(p.rows, p.cs.robot, spacing);

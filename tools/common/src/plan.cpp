@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace wenn::tools {
@@ -49,10 +50,22 @@ carlike_result plan_carlike(run_file_writer* writer, const scenario::scenario& s
   opt.shortcut_iterations = sc.settings.shortcut_iterations;
   opt.seed = static_cast<std::uint64_t>(sc.settings.seed);
   const auto t0 = std::chrono::steady_clock::now();
-  out.path = planning::to_carlike(p.cs, p.rows, pose_of(sc.starts[r]), pose_of(sc.goals[r]), opt);
-  out.seconds = seconds_since(t0);
-  if (!out.path.found) return out;
-  out.samples = planning::sample_rows(out.path, opt.step);
+  try {
+    out.path = planning::to_carlike(p.cs, p.rows, pose_of(sc.starts[r]), pose_of(sc.goals[r]), opt);
+    out.seconds = seconds_since(t0);
+    if (!out.path.found) return out;
+    out.samples = planning::sample_rows(out.path, opt.step);
+  } catch (const input_error& e) {
+    // The sampler refuses a step too fine for memory before allocating; the step comes
+    // from the scenario's turning_radius and resolution, so the message names them.
+    char what[160];
+    std::snprintf(what, sizeof what,
+                  ": %s's car-like path at turning_radius %.4g, certified every %.4g of arc "
+                  "length: ",
+                  p.name.c_str(), opt.radius, opt.step);
+    throw input_error(sc.source + what + e.what() +
+                      "; a larger turning_radius or resolution gives a coarser step");
+  }
   if (writer)
     writer->write_path(p.name, "carlike", out.samples,
                        {{"motion", std::string(planning::carlike_motion)},

@@ -39,6 +39,13 @@ public:
   /// sub-steps in which no point of the robot travels more than `spacing`.
   static robot_path from_rows(std::span<const double> rows, const geometry::polygon& robot,
                               double spacing);
+  /// How many samples from_curves and from_rows would make, counted without making them
+  /// (a double: it may not fit an index), so that a spacing too fine for memory is
+  /// refused before the samples are allocated.
+  static double count_curves(std::vector<kinematics::curve> pieces, const geometry::polygon& robot,
+                             double spacing);
+  static double count_rows(std::span<const double> rows, const geometry::polygon& robot,
+                           double spacing);
 
   index_t size() const { return static_cast<index_t>(samples_.size()); }
   const kinematics::pose& sample(index_t i) const { return samples_[static_cast<std::size_t>(i)]; }
@@ -64,6 +71,13 @@ private:
   };
   void add_leg(leg l, double reference_length, double point_length, double spacing);
   kinematics::pose leg_at(const leg& l, double u) const;
+  static robot_path curves_path(std::vector<kinematics::curve> pieces, const kinematics::pose& goal,
+                                const geometry::polygon& robot, double spacing, bool count_only);
+  static robot_path rows_path(std::span<const double> rows, const geometry::polygon& robot,
+                              double spacing, bool count_only);
+
+  bool count_only_ = false; // add_leg counts samples into counted_ and makes none
+  double counted_ = 0;
 
   std::vector<leg> legs_;
   std::vector<kinematics::pose> samples_;

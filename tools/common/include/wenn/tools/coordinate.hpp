@@ -23,9 +23,14 @@ bool coordinated(const scenario::scenario& sc);
 double coordination_spacing(const scenario::scenario& sc);
 
 /// Robot r's path as the coordination space samples it: its car-like path when it has
-/// one (a car-like robot), else its holonomic rows. p must have a path.
+/// one (a car-like robot), else its holonomic rows. p must have a path. Its samples are
+/// counted first: when they alone make a coordination space (the other robots at one
+/// sample each) that would not fit under max_memory or the available memory, input_error
+/// names coordination_spacing before they are allocated.
 coordination::robot_path coordination_path(const scenario::scenario& sc, std::size_t r,
-                                           const robot_plan& p, double spacing);
+                                           const robot_plan& p, double spacing,
+                                           const std::string& max_memory,
+                                           const char* option = "--max-memory");
 
 struct coordination_plan {
   std::vector<coordination::robot_path> paths; ///< one per robot, robot order

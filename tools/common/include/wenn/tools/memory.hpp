@@ -88,10 +88,14 @@ inline void check_memory(const std::string& what, double cells, double bytes_per
     return std::string(b);
   };
   char buf[160];
-  std::snprintf(
-      buf, sizeof buf,
-      ": expected a field that fits in memory, got %.0f cells at about %.0f bytes each = ", cells,
-      bytes_per_cell);
+  // Whole counts while they are exact in a double; past that, a figure's digits.
+  std::snprintf(buf, sizeof buf,
+                cells < 1e15
+                    ? ": expected a field that fits in memory, got %.0f cells at about %.0f bytes "
+                      "each = "
+                    : ": expected a field that fits in memory, got %.4g cells at about %.0f bytes "
+                      "each = ",
+                cells, bytes_per_cell);
   throw input_error(what + buf + size(need) + ", over " + source + " (" + size(*limit) + ")");
 }
 
