@@ -88,6 +88,7 @@ endif()
 find_package(nlohmann_json REQUIRED)
 wenn_cli_test(test_rs_cli tools/test_rs_cli.cpp wenn_kinematics nlohmann_json::nlohmann_json)
 wenn_test(test_carlike models/planning/test_carlike.cpp wenn_planning)
+target_compile_definitions(test_carlike PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_subdirectory(fuzz)
 wenn_test(test_coordination models/coordination/test_coordination.cpp wenn_coordination wenn_sapf)

@@ -3,8 +3,10 @@
 #include "wenn/engine/errors.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <random>
@@ -57,19 +59,223 @@ double unit(std::mt19937_64& rng) {
   return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
 
-// The shortest certified curve of the 48 words' candidates: the shortest Reeds-Shepp
-// curve when that one is free, else the next shortest that is.
-std::optional<kinematics::curve> shortest_certified(const cell_certifier& cert,
+// What a path costs (carlike_options): forward arc length, reverse arc length at
+// `reverse` each, and `reversal` a change of direction.
+struct costs {
+  double reverse = 1, reversal = 0;
+  // A lower bound on the cost of any path between points this far apart.
+  double floor(double distance) const { return std::min(1.0, reverse) * distance; }
+  bool plain() const { return reverse == 1 && reversal == 0; }
+};
+
+// A curve's own cost: its segments and the cusps between them.
+double curve_cost(const kinematics::curve& c, const costs& k) {
+  double forward = 0, reverse = 0;
+  int cusps = 0, last = 0;
+  for (const auto& sg : c.segments()) {
+    (sg.direction > 0 ? forward : reverse) += sg.length;
+    if (last != 0 && sg.direction != last) ++cusps;
+    last = sg.direction;
+  }
+  return forward + k.reverse * reverse + k.reversal * cusps;
+}
+
+int first_direction(const kinematics::curve& c) {
+  return c.segments().empty() ? 0 : c.segments().front().direction;
+}
+
+int last_direction(const kinematics::curve& c) {
+  return c.segments().empty() ? 0 : c.segments().back().direction;
+}
+
+// The 48 words' candidates with their costs, cheapest first; of equal costs, fewer
+// segments first (a word degenerating to a shorter one), then the words' order.
+std::vector<std::pair<double, kinematics::curve>>
+by_cost(const kinematics::pose& from, const kinematics::pose& to, double radius, const costs& k) {
+  std::vector<std::pair<double, kinematics::curve>> all;
+  for (auto& c : kinematics::candidates(from, to, radius)) {
+    const double v = curve_cost(c, k);
+    all.emplace_back(v, std::move(c));
+  }
+  std::stable_sort(all.begin(), all.end(), [](const auto& x, const auto& y) {
+    const double tie = 1e-14 * (1 + std::abs(x.first));
+    if (std::abs(x.first - y.first) > tie) return x.first < y.first;
+    return x.second.segments().size() < y.second.segments().size();
+  });
+  return all;
+}
+
+// The cheapest certified curve of the 48 words' candidates.
+std::optional<kinematics::curve> cheapest_certified(const cell_certifier& cert,
                                                     const kinematics::pose& from,
-                                                    const kinematics::pose& to) {
-  const kinematics::curve best = kinematics::shortest(from, to, cert.radius());
-  if (cert.certified(best)) return best;
-  auto all = kinematics::candidates(from, to, cert.radius());
-  std::stable_sort(all.begin(), all.end(),
-                   [](const auto& x, const auto& y) { return x.length() < y.length(); });
-  for (const auto& c : all)
-    if (cert.certified(c)) return c;
+                                                    const kinematics::pose& to, const costs& k) {
+  for (auto& [v, c] : by_cost(from, to, cert.radius(), k))
+    if (cert.certified(c)) return std::move(c);
   return std::nullopt;
+}
+
+// Configurations for a chain: at[i] holds the poses that stop i may take (the first and
+// the last stop one pose each: the exact start and goal).
+using stops = std::vector<std::vector<kinematics::pose>>;
+
+// Adds `p` to `stop` when it is certified and not already there.
+void add_pose(const cell_certifier& cert, std::vector<kinematics::pose>& stop,
+              const kinematics::pose& p) {
+  for (const auto& o : stop)
+    if ((o.position - p.position).norm() < 1e-12 &&
+        std::abs(std::remainder(o.theta - p.theta, two_pi)) < 1e-9)
+      return;
+  if (cert.certified(p)) stop.push_back(p);
+}
+
+// The cheapest chain of certified curves through the stops in their order, one pose of
+// each, costing less than `bound` (the path's so far, so the search only looks where it
+// can win); empty when there is none. A shortest path over a DAG: stops in order, each
+// node's cost final once every earlier one is processed. A node keeps one cost per
+// direction of arrival, so a reversal at a joint is charged. Pruned by straight-line
+// lower bounds (to the node and on to the goal) and by taking candidates cheapest first.
+// `reach`: a curve joins stops at most this many apart; `first_only`: of each pair of
+// poses only the cheapest candidate is tried (for the refinement of a path that is
+// nearly the cheapest already), else every candidate, cheapest first.
+std::vector<kinematics::curve> cheapest_chain(const cell_certifier& cert, const stops& at,
+                                              const costs& k, double bound,
+                                              std::size_t reach = SIZE_MAX,
+                                              bool first_only = false) {
+  const std::size_t K = at.size();
+  std::vector<kinematics::pose> q;
+  for (const auto& s : at) q.push_back(s.front());
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  struct slot {
+    double cost = inf;
+    std::size_t from_i = 0, from_h = 0;
+    int from_dir = 0;
+    std::size_t curve = 0; // into `curves`
+  };
+  // best[i][h][d]: arrived at heading h of configuration i driving forwards (d = 0) or
+  // in reverse (d = 1).
+  std::vector<std::vector<std::array<slot, 2>>> best(K);
+  for (std::size_t i = 0; i < K; ++i) best[i].resize(at[i].size());
+  best[0][0][0].cost = best[0][0][1].cost = 0; // the start: no arrival to reverse from
+  std::vector<kinematics::curve> curves;
+  std::vector<double> to_goal(K);
+  for (std::size_t i = 0; i < K; ++i)
+    to_goal[i] = k.floor((q.back().position - q[i].position).norm());
+  const double eps = 1e-9 * std::max(1.0, bound);
+
+  for (std::size_t i = 0; i + 1 < K; ++i)
+    for (std::size_t h = 0; h < at[i].size(); ++h) {
+      const auto& here = best[i][h];
+      const double lowest = std::min(here[0].cost, here[1].cost);
+      if (!(lowest + to_goal[i] < bound - eps)) continue;
+      for (std::size_t j = i + 1; j < K && j - i <= reach; ++j) {
+        const double floor = lowest + k.floor((q[j].position - q[i].position).norm());
+        if (!(floor + to_goal[j] < bound - eps)) continue;
+        for (std::size_t g = 0; g < at[j].size(); ++g) {
+          auto& there = best[j][g];
+          if (!(floor < std::max(there[0].cost, there[1].cost) - eps)) continue;
+          // The shortest curve first (kinematics::shortest prunes its words by the best
+          // so far, where the candidates solve all 48): no candidate costs less than
+          // min(1, reverse_cost) times its length, and with the plain length it is the
+          // cheapest, so when it is free no other is tried.
+          const kinematics::curve sh = kinematics::shortest(at[i][h], at[j][g], cert.radius());
+          if (!(lowest + k.floor(sh.length()) + to_goal[j] < bound - eps)) continue;
+          std::vector<std::pair<double, kinematics::curve>> cands;
+          if (k.plain()) {
+            cands.emplace_back(sh.length(), sh);
+          } else {
+            cands = by_cost(at[i][h], at[j][g], cert.radius(), k);
+            if (first_only && cands.size() > 1) cands.resize(1);
+          }
+          // With the plain length, a second pass over every candidate when the shortest
+          // is blocked.
+          bool blocked = false;
+          for (int pass = 0; pass < 2; ++pass) {
+            if (pass == 1) {
+              if (!(k.plain() && blocked && !first_only)) break;
+              cands = by_cost(at[i][h], at[j][g], cert.radius(), k);
+            }
+            for (auto& [v, c] : cands) {
+              if (!(lowest + v + to_goal[j] < bound - eps)) break; // the rest cost more
+              const int d = last_direction(c) < 0 ? 1 : 0;
+              // The cheaper way in, with a reversal at the joint charged.
+              int via = -1;
+              double total = inf;
+              for (int a = 0; a < 2; ++a) {
+                const int dir = a == 0 ? 1 : -1;
+                const double t =
+                    here[static_cast<std::size_t>(a)].cost + v +
+                    (i > 0 && first_direction(c) != dir && first_direction(c) != 0 ? k.reversal
+                                                                                   : 0.0);
+                if (t < total) {
+                  total = t;
+                  via = a;
+                }
+              }
+              if (!(total < there[static_cast<std::size_t>(d)].cost - eps)) {
+                if (k.plain()) break; // the others are no shorter
+                continue;
+              }
+              if (!cert.certified(c)) {
+                blocked = true;
+                continue;
+              }
+              curves.push_back(std::move(c));
+              there[static_cast<std::size_t>(d)] = {total, i, h, via, curves.size() - 1};
+              blocked = false;
+              if (k.plain()) break; // no other is shorter
+            }
+          }
+        }
+      }
+    }
+  const auto& goal = best[K - 1][0];
+  int d = goal[0].cost <= goal[1].cost ? 0 : 1;
+  if (!(goal[static_cast<std::size_t>(d)].cost < bound - eps)) return {};
+  std::vector<kinematics::curve> chain;
+  std::size_t i = K - 1, h = 0;
+  while (i > 0) {
+    const slot& s = best[i][h][static_cast<std::size_t>(d)];
+    chain.push_back(curves[s.curve]);
+    i = s.from_i;
+    h = s.from_h;
+    d = s.from_dir;
+  }
+  std::reverse(chain.begin(), chain.end());
+  return chain;
+}
+
+// Rounds of the chain search over the car path itself: stops every `spacing` of arc
+// length along it, each at the path's heading there and turned a little either way, so
+// the chain can straighten what the shortcuts left; a round that gains nothing ends it.
+void refine(const cell_certifier& cert, carlike_path& path, const costs& k, int rounds) {
+  const double spacing = 4 * cert.radius() * 0.125; // half a turning radius
+  for (int r = 0; r < rounds; ++r) {
+    const double total = path.length();
+    const int n = std::max(2, static_cast<int>(std::ceil(total / spacing)) + 1);
+    stops at(static_cast<std::size_t>(n));
+    double base = 0;
+    std::size_t piece = 0;
+    for (int i = 0; i < n; ++i) {
+      const double s = total * i / (n - 1);
+      while (piece + 1 < path.pieces.size() && s > base + path.pieces[piece].length()) {
+        base += path.pieces[piece].length();
+        ++piece;
+      }
+      const auto& c = path.pieces[piece];
+      const kinematics::pose p =
+          i == 0 ? path.pieces.front().start()
+                 : (i + 1 == n ? path.pieces.back().goal() : c.at(std::min(s - base, c.length())));
+      auto& stop = at[static_cast<std::size_t>(i)];
+      stop.push_back(p);
+      if (i == 0 || i + 1 == n) continue;
+      for (const double turn : {0.08, -0.08}) add_pose(cert, stop, {p.position, p.theta + turn});
+    }
+    const double before = path.cost(k.reverse, k.reversal);
+    auto chain = cheapest_chain(cert, at, k, before, 24, true);
+    if (chain.empty()) return;
+    path.pieces = std::move(chain);
+    if (!(path.cost(k.reverse, k.reversal) < before - 1e-6 * std::max(1.0, before))) return;
+  }
 }
 
 } // namespace
@@ -109,10 +315,45 @@ bool cell_certifier::certified(const kinematics::pose& q) const {
 }
 
 bool cell_certifier::certified(const kinematics::curve& c) const {
-  // sample() cuts every segment into pieces of at most ds: each point of the curve is
-  // within ds / 2 of arc length of a sample, hence inside that sample's box.
-  for (const auto& p : kinematics::sample(c, step_))
-    if (!certified(p.q)) return false;
+  // The samples of kinematics::sample(c, ds), which cuts every segment into pieces of at
+  // most ds: each point of the curve is within ds / 2 of arc length of a sample, hence
+  // inside that sample's box. Each is computed as sample() computes it, but only when
+  // tested, and coarse to fine (every 32nd, then every 16th between, ...): a curve
+  // through an obstacle fails after a few samples wherever the obstacle lies, without
+  // the rest being computed. Every sample is tested once.
+  const auto segs = c.segments();
+  if (segs.empty()) return certified(c.start()) && certified(c.goal());
+  std::array<kinematics::pose, 8> knot;
+  std::array<double, 8> pieces{};
+  std::array<std::size_t, 9> first{};
+  double s0 = 0;
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    knot[i] = c.at(s0);
+    pieces[i] = std::max(1.0, std::ceil(segs[i].length / step_));
+    if (pieces[i] > 1e8) throw input_error("expected at most 1e8 samples, got a finer step");
+    first[i + 1] = first[i] + static_cast<std::size_t>(pieces[i]);
+    s0 += segs[i].length;
+  }
+  const std::size_t n = first[segs.size()] + 1; // sample 0 is the start
+  std::size_t seg = 0;
+  auto pose_of = [&](std::size_t m) -> kinematics::pose {
+    if (m == 0) return c.start();
+    if (m + 1 == n) {
+      // The goal as asked for, its theta continuing the samples' (as sample()).
+      const auto q = kinematics::advance(knot[segs.size() - 1], segs.back().type,
+                                         segs.back().direction * segs.back().length, c.radius());
+      return {c.goal().position,
+              c.goal().theta + std::round((q.theta - c.goal().theta) / two_pi) * two_pi};
+    }
+    seg = 0;
+    while (m > first[seg + 1]) ++seg;
+    const double k = static_cast<double>(m - first[seg]);
+    const double d = k == pieces[seg] ? segs[seg].length : segs[seg].length * k / pieces[seg];
+    return kinematics::advance(knot[seg], segs[seg].type, segs[seg].direction * d, c.radius());
+  };
+  for (std::size_t stride = 32; stride >= 1; stride /= 2)
+    for (std::size_t m = 0; m < n; m += stride)
+      if ((stride == 32 || m % (2 * stride) != 0) && !certified(pose_of(m))) return false;
   return true;
 }
 
@@ -125,6 +366,19 @@ double carlike_path::length() const {
   double l = 0;
   for (const auto& c : pieces) l += c.length();
   return l;
+}
+
+double carlike_path::reverse_length() const {
+  double r = 0;
+  for (const auto& c : pieces)
+    for (const auto& sg : c.segments())
+      if (sg.direction < 0) r += sg.length;
+  return r;
+}
+
+double carlike_path::cost(double reverse_cost, double reversal_cost) const {
+  const double r = reverse_length();
+  return (length() - r) + reverse_cost * r + reversal_cost * reversals();
 }
 
 int carlike_path::reversals() const {
@@ -179,10 +433,11 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
     cum[i] = cum[i - 1] + (q[i].position - q[i - 1].position).norm() +
              R * std::abs(std::remainder(q[i].theta - q[i - 1].theta, two_pi));
 
+  const costs k{options.reverse_cost, options.reversal_cost};
   // Section 4.6.2: the whole path as one curve; a curve that collides is split into two
   // halves of equal length at a configuration, each treated the same way.
   auto join = [&](auto& self, std::size_t a, std::size_t b) -> bool {
-    if (auto c = shortest_certified(cert, q[a], q[b])) {
+    if (auto c = cheapest_certified(cert, q[a], q[b], k)) {
       out.pieces.push_back(*c);
       return true;
     }
@@ -203,14 +458,32 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
     return out;
   }
   out.found = true;
+  out.length_of_splitting = out.length();
+  if (options.chain_search) {
+    // The holonomic path's configurations, each inner one also headed along the path
+    // either way.
+    stops at(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      at[i].push_back(q[i]);
+      if (i == 0 || i + 1 == q.size()) continue;
+      const Eigen::Vector2d d = q[i + 1].position - q[i - 1].position;
+      if (d.norm() == 0) continue;
+      const double t = std::atan2(d.y(), d.x());
+      add_pose(cert, at[i], {q[i].position, t});
+      add_pose(cert, at[i], {q[i].position, t + std::numbers::pi});
+    }
+    auto chain = cheapest_chain(cert, at, k, out.cost(k.reverse, k.reversal));
+    if (!chain.empty()) out.pieces = std::move(chain);
+  }
   out.length_before_shortcut = out.length();
   out.pieces_before_shortcut = static_cast<int>(out.pieces.size());
 
   // The optimisation of section 4.6.2: two random configurations along the path, joined
-  // by the shortest curve when it is certified and shorter than the path between them.
+  // by the cheapest curve when it is certified and the whole path costs less with it.
   std::mt19937_64 rng(options.seed);
   for (int it = 0; it < options.shortcut_iterations; ++it) {
     const double total = out.length();
+    const double total_cost = out.cost(k.reverse, k.reversal);
     double s1 = unit(rng) * total, s2 = unit(rng) * total;
     if (s1 > s2) std::swap(s1, s2);
     if (s2 - s1 <= 1e-9 * std::max(1.0, total)) continue;
@@ -235,9 +508,13 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
     lb = std::min(lb, pb.length());
     const kinematics::pose q1 = la <= 0 ? pa.start() : pa.at(la);
     const kinematics::pose q2 = lb >= pb.length() ? pb.goal() : pb.at(lb);
-    const kinematics::curve c = kinematics::shortest(q1, q2, R);
-    if (!(c.length() < (s2 - s1) - 1e-9 * std::max(1.0, total))) continue;
-    if (!cert.certified(c)) continue;
+    const auto cands = by_cost(q1, q2, R, k);
+    if (cands.empty()) continue;
+    const kinematics::curve& c = cands.front().second;
+    // With the plain length for cost, no longer than the section it replaces: the
+    // quick refusal before anything is certified (the whole path is costed below).
+    const bool plain = k.reverse == 1 && k.reversal == 0;
+    if (plain && !(c.length() < (s2 - s1) - 1e-9 * std::max(1.0, total))) continue;
     // The parts kept of pieces a and b are certified again as curves of their own.
     std::vector<kinematics::curve> next(out.pieces.begin(),
                                         out.pieces.begin() + static_cast<std::ptrdiff_t>(a));
@@ -254,9 +531,15 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
     if (!ok) continue;
     next.insert(next.end(), out.pieces.begin() + static_cast<std::ptrdiff_t>(b) + 1,
                 out.pieces.end());
-    out.pieces = std::move(next);
+    carlike_path trial;
+    trial.pieces = std::move(next);
+    if (!(trial.cost(k.reverse, k.reversal) < total_cost - 1e-9 * std::max(1.0, total_cost)))
+      continue;
+    if (!cert.certified(c)) continue;
+    out.pieces = std::move(trial.pieces);
     ++out.shortcuts;
   }
+  if (options.chain_search) refine(cert, out, k, options.refine_rounds);
   return out;
 }
 

@@ -588,6 +588,16 @@ private:
       whole(st.protective_layer, 0);
     } else if (key == "shortcut_iterations") {
       whole(st.shortcut_iterations, 0);
+    } else if (key == "reverse_cost") {
+      positive(st.reverse_cost, "the cost of a unit of arc length driven in reverse");
+    } else if (key == "reversal_cost") {
+      const auto v = one_value ? parse_number(value) : std::nullopt;
+      if (!v || !(*v >= 0) || *v > 1e9) {
+        fail(l.number, cat("expected 'reversal_cost' followed by a number >= 0 (the cost of a "
+                           "change of direction, in world units), ",
+                           got(&l)));
+      }
+      st.reversal_cost = *v;
     } else if (key == "seed") {
       int seed = 0;
       whole(seed, 0);
@@ -617,9 +627,9 @@ private:
   }
 
   static constexpr const char* known_keys[] = {
-      "resolution",     "orientations",        "neighbourhood",       "protective_layer",
-      "turning_radius", "kinematics",          "shortcut_iterations", "seed",
-      "coordination",   "coordination_spacing"};
+      "resolution",     "orientations",         "neighbourhood",       "protective_layer",
+      "turning_radius", "kinematics",           "shortcut_iterations", "seed",
+      "coordination",   "coordination_spacing", "reverse_cost",        "reversal_cost"};
 
   // The known key within an edit distance of 2 (or a third of the key's length, if
   // larger) of `key`, the closest first; empty when none is that close.

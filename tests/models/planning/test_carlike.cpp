@@ -34,7 +34,8 @@ std::vector<double> holonomic_rows(const planning::cspace& cs) {
   sapf::map_cspace(f, cs.occupancy, cs.goal.cell);
   const execution_context ctx(1);
   run(f, ctx, run_options{});
-  const auto cells = planning::descend(cs.field_shape, f.activation(), cs.start.cell, 2);
+  const auto cells =
+      planning::descend(cs.field_shape, f.activation(), cs.start.cell, cs.neighbourhood);
   return planning::to_world(cs, cells);
 }
 
@@ -45,22 +46,32 @@ struct converted {
   planning::carlike_options opt;
 };
 
-converted convert(const scenario::scenario& sc, int iterations, std::uint64_t seed) {
-  converted c{planning::build_cspace(sc, 0), {}, {}, {}};
+// Robot r's holonomic path made car-like.
+converted convert_robot(const scenario::scenario& sc, std::size_t r, int iterations,
+                        std::uint64_t seed, bool chain_search = true) {
+  converted c{planning::build_cspace(sc, r), {}, {}, {}};
   c.holonomic = holonomic_rows(c.cs);
   c.opt.radius = sc.settings.turning_radius;
   c.opt.step = planning::default_step(c.cs, c.opt.radius);
   c.opt.shortcut_iterations = iterations;
   c.opt.seed = seed;
+  c.opt.chain_search = chain_search;
+  c.opt.reverse_cost = sc.settings.reverse_cost;
+  c.opt.reversal_cost = sc.settings.reversal_cost;
   if (!c.holonomic.empty())
     c.car =
-        planning::to_carlike(c.cs, c.holonomic, pose_of(sc.starts[0]), pose_of(sc.goals[0]), c.opt);
+        planning::to_carlike(c.cs, c.holonomic, pose_of(sc.starts[r]), pose_of(sc.goals[r]), c.opt);
   return c;
+}
+
+converted convert(const scenario::scenario& sc, int iterations, std::uint64_t seed,
+                  bool chain_search = true) {
+  return convert_robot(sc, 0, iterations, seed, chain_search);
 }
 
 // What must hold along a car-like path, from its sampled rows (K x 4) and its curves,
 // checked without the cells.
-void check_car(const converted& c, const scenario::scenario& sc) {
+void check_car(const converted& c, const scenario::scenario& sc, std::size_t r = 0) {
   const auto& car = c.car;
   ASSERT_TRUE(car.found) << car.why;
   const double R = c.opt.radius;
@@ -69,7 +80,7 @@ void check_car(const converted& c, const scenario::scenario& sc) {
   const std::size_t K = rows.size() / 4;
   ASSERT_GE(K, 2u);
   // Exact start and goal.
-  const auto s = pose_of(sc.starts[0]), g = pose_of(sc.goals[0]);
+  const auto s = pose_of(sc.starts[r]), g = pose_of(sc.goals[r]);
   EXPECT_EQ(rows[0], s.position.x());
   EXPECT_EQ(rows[1], s.position.y());
   EXPECT_NEAR(std::remainder(rows[2] - s.theta, 2 * pi), 0, 1e-12);
@@ -150,7 +161,7 @@ std::string random_scenario(std::mt19937_64& rng) {
 
 TEST(carlike, random_scenarios_give_drivable_free_paths) {
   std::mt19937_64 rng(20261216);
-  int found = 0, shortened = 0;
+  int found = 0, chained = 0, shortened = 0;
   for (int t = 0; t < 16; ++t) {
     const auto text = random_scenario(rng);
     SCOPED_TRACE(text);
@@ -159,17 +170,31 @@ TEST(carlike, random_scenarios_give_drivable_free_paths) {
     if (c.holonomic.empty() || !c.car.found) continue;
     ++found;
     check_car(c, sc);
+    // The chain is never longer than the splitting it starts from, and the path after
+    // the shortcuts and the refinement never longer than the chain.
+    EXPECT_LE(c.car.length_before_shortcut, c.car.length_of_splitting + 1e-9);
+    chained += c.car.length_before_shortcut < c.car.length_of_splitting - 1e-9;
     shortened += c.car.length() < c.car.length_before_shortcut - 1e-9;
-    // The same seed, the same path; shortcutting off leaves the splitting's path.
+    // The same seed, the same path.
     const auto again = convert(sc, 100, 7);
     EXPECT_EQ(planning::sample_rows(again.car, c.opt.step),
               planning::sample_rows(c.car, c.opt.step));
+    // Without the chain search and the shortcuts, the thesis's splitting alone.
+    const auto thesis = convert(sc, 0, 7, false);
+    ASSERT_TRUE(thesis.car.found);
+    EXPECT_EQ(thesis.car.length(), c.car.length_of_splitting);
+    EXPECT_EQ(thesis.car.length_before_shortcut, thesis.car.length_of_splitting);
+    EXPECT_EQ(thesis.car.shortcuts, 0);
+    // The chain search on its own, no shortcuts: no longer than the chain.
     const auto none = convert(sc, 0, 7);
-    EXPECT_EQ(none.car.length(), c.car.length_before_shortcut);
     EXPECT_EQ(none.car.shortcuts, 0);
+    EXPECT_EQ(none.car.length_before_shortcut, c.car.length_before_shortcut);
+    EXPECT_LE(none.car.length(), none.car.length_before_shortcut + 1e-9);
   }
-  // Most of these open scenarios must convert, or the checks above tested nothing.
+  // Most of these open scenarios must convert, or the checks above tested nothing; the
+  // chain must beat the splitting somewhere, and the rest shorten the chain somewhere.
   EXPECT_GE(found, 8);
+  EXPECT_GE(chained, 1);
   EXPECT_GE(shortened, 1);
 }
 
@@ -230,6 +255,55 @@ TEST(carlike, the_certifier_needs_every_cell_its_box_meets) {
   // A straight curve over the blocked cell is refused, one beside it accepted.
   EXPECT_FALSE(cert.certified(kinematics::shortest(q(3, 5.3, 0), q(7, 5.3, 0), 1)));
   EXPECT_TRUE(cert.certified(kinematics::shortest(q(3, 4.6, 0), q(7, 4.6, 0), 1)));
+}
+
+// The certifier computes a curve's samples only as it tests them, coarse to fine: its
+// verdict is that of testing every sample of kinematics::sample, on random curves
+// (fixed seed) through a random field of blocked cells, blocked and free ones alike.
+TEST(carlike, a_curve_is_certified_exactly_when_every_sample_is) {
+  const auto sc = scenario::parse(room(5, 5, 0, 6, 6, 0), "room.ws");
+  auto cs = planning::build_cspace(sc, 0);
+  std::mt19937_64 rng(4711);
+  std::bernoulli_distribution blocked(0.002);
+  for (auto& o : cs.occupancy) o = blocked(rng) ? 1 : 0;
+  std::uniform_real_distribution<double> at(0.5, 9.5), angle(-pi, pi), radius(0.3, 2.0);
+  int free = 0, refused = 0;
+  for (int t = 0; t < 400; ++t) {
+    const double R = radius(rng), ds = 0.02 + 0.1 * (t % 5);
+    const planning::cell_certifier cert(cs, cs.occupancy, R, ds);
+    const kinematics::pose a{{at(rng), at(rng)}, angle(rng)}, b{{at(rng), at(rng)}, angle(rng)};
+    for (const auto& c : kinematics::candidates(a, b, R)) {
+      bool every = true;
+      for (const auto& s : kinematics::sample(c, ds)) every = every && cert.certified(s.q);
+      EXPECT_EQ(cert.certified(c), every) << c.word() << " R " << R << " ds " << ds;
+      (every ? free : refused) += 1;
+    }
+  }
+  EXPECT_GT(free, 100);
+  EXPECT_GT(refused, 100);
+}
+
+// Driving forwards: in cases 5-8 robots 2 and 3 drive their whole way in reverse by the
+// plain length; with reverse driving and reversals given a cost they drive forwards
+// for all but a few units, their paths still sound, and no dearer than the plain
+// length's paths under the same costs. Cases 5 (no obstacle) and 8 (three), robots 2 and
+// 3 (robot 1 drives forwards either way).
+TEST(carlike, a_reverse_cost_makes_the_cars_of_cases_5_to_8_drive_forwards) {
+  for (int n : {5, 8}) {
+    const auto file = std::string(WENN_SOURCE_DIR) + "/scenarios/case" + std::to_string(n) + ".ws";
+    const auto plain = scenario::read(file);
+    const auto costly = scenario::parse(plain.text + "reverse_cost 3\nreversal_cost 5\n", file);
+    for (std::size_t r = 1; r < plain.robots.size(); ++r) {
+      SCOPED_TRACE(file + " robot " + std::to_string(r + 1));
+      auto by_length = convert_robot(plain, r, 200, 1);
+      auto forwards = convert_robot(costly, r, 200, 1);
+      ASSERT_TRUE(by_length.car.found && forwards.car.found);
+      check_car(forwards, costly, r);
+      EXPECT_LE(forwards.car.reverse_length(), 0.05 * forwards.car.length());
+      EXPECT_LE(forwards.car.cost(3, 5), by_length.car.cost(3, 5) + 1e-9);
+      EXPECT_GT(by_length.car.reverse_length(), 0.5 * by_length.car.length());
+    }
+  }
 }
 
 // A corridor two robots wide, turning at a right angle: the robot can turn

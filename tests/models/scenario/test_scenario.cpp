@@ -292,6 +292,11 @@ TEST(scenario, car_like_settings_are_read) {
   EXPECT_EQ(sc.settings.shortcut_iterations, 0);
   EXPECT_EQ(sc.settings.seed, 2147483647);
   EXPECT_EQ(sc.settings.lines.at("seed"), 41);
+  EXPECT_EQ(sc.settings.reverse_cost, 1);
+  EXPECT_EQ(sc.settings.reversal_cost, 0);
+  const scenario costly = parse(append("reverse_cost 2.5\nreversal_cost 0\n"), "c.scn");
+  EXPECT_EQ(costly.settings.reverse_cost, 2.5);
+  EXPECT_EQ(costly.settings.reversal_cost, 0);
 }
 
 TEST(scenario, unknown_settings_are_errors_naming_the_nearest_key) {
@@ -534,6 +539,10 @@ TEST(scenario, malformed_files_fail_at_their_line) {
        "got the default 'orientations 1'"},
       {"negative shortcut iterations", append("shortcut_iterations -1\n"), 40,
        "'shortcut_iterations' followed by a whole number >= 0"},
+      {"zero reverse cost", append("reverse_cost 0\n"), 40,
+       "'reverse_cost' followed by a number > 0"},
+      {"negative reversal cost", append("reversal_cost -1\n"), 40,
+       "'reversal_cost' followed by a number >= 0"},
       {"fractional seed", append("seed 1.5\n"), 40, "'seed' followed by a whole number >= 0"},
       {"capitalised key", replace(34, "Resolution 0.5"), 34, "lowercase letters"},
       {"duplicate key", append("resolution 0.25\n"), 40,

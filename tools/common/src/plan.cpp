@@ -48,6 +48,8 @@ carlike_result plan_carlike(run_file_writer* writer, const scenario::scenario& s
   opt.radius = sc.settings.turning_radius;
   opt.step = planning::default_step(p.cs, opt.radius);
   opt.shortcut_iterations = sc.settings.shortcut_iterations;
+  opt.reverse_cost = sc.settings.reverse_cost;
+  opt.reversal_cost = sc.settings.reversal_cost;
   opt.seed = static_cast<std::uint64_t>(sc.settings.seed);
   const auto t0 = std::chrono::steady_clock::now();
   try {

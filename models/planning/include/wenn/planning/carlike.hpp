@@ -1,9 +1,12 @@
 #pragma once
 // The non-holonomic converter of section 4.6.2: a holonomic path (section 4.6.1) made
 // drivable by a car of minimum turning radius R, from Reeds-Shepp curves (section
-// 4.4.2), with the WENN field's cells as the collision checker. Then the thesis's
-// optimisation: random pairs of path configurations joined by the shortest curve when
-// it is free and shorter (section 4.6.2, Figure 5.7).
+// 4.4.2), with the WENN field's cells as the collision checker: the thesis's splitting
+// first, then the cheapest chain of certified curves through the path's configurations
+// (a shortest path over them, the headings at the inner ones free among a few), then
+// the thesis's optimisation: random pairs of path configurations joined by the
+// cheapest curve when it is free and cheaper (section 4.6.2, Figure 5.7). "Cheapest"
+// is the length unless reverse driving or changes of direction are given a cost.
 //
 // Soundness (docs/PLANNING.md, "Car-like paths"): a curve is accepted only when every
 // sample, taken at most ds apart in arc length, is certified: every cell whose closed box
@@ -55,6 +58,16 @@ struct carlike_options {
   double step = 0;               ///< ds; 0 = default_step
   int shortcut_iterations = 200; ///< random shortcut attempts
   std::uint64_t seed = 1;        ///< of the shortcut's generator (std::mt19937_64)
+  /// The cost of a path: forward arc length + reverse_cost x reverse arc length +
+  /// reversal_cost x changes of direction. 1 and 0: the plain length, as the thesis.
+  double reverse_cost = 1;
+  double reversal_cost = 0;
+  /// Search the cheapest chain of certified curves through the configurations after
+  /// the splitting (off: the thesis's splitting alone, then the shortcuts).
+  bool chain_search = true;
+  /// With chain_search, rounds of the chain search over the car path itself after the
+  /// shortcuts (stops along it every half turning radius, headings turned a little).
+  int refine_rounds = 4;
   /// Certify on cs.occupancy (the protective layer counted as obstacle) rather than on
   /// cs.box_occupancy. Off by default: the holonomic path runs along the edge of the
   /// grown free space, and a curve through its configurations needs room beyond that
@@ -66,11 +79,16 @@ struct carlike_path {
   bool found = false;
   std::string why;                       ///< when not found: what could not be made feasible
   std::vector<kinematics::curve> pieces; ///< successive, each starting where the last ended
-  double length_before_shortcut = 0;     ///< after the splitting, before the optimisation
+  double length_of_splitting = 0;        ///< the thesis's splitting alone
+  double length_before_shortcut = 0;     ///< after the chain search, before the shortcuts
   int pieces_before_shortcut = 0;
   int shortcuts = 0; ///< accepted shortcuts
 
   double length() const;
+  /// Arc length driven in reverse.
+  double reverse_length() const;
+  /// forward + reverse_cost x reverse arc length + reversal_cost x reversals.
+  double cost(double reverse_cost, double reversal_cost) const;
   /// Changes of the direction of travel along the whole path (cusps inside pieces and
   /// at the joints between them).
   int reversals() const;
@@ -80,9 +98,11 @@ struct carlike_path {
 
 /// The car-like path from the exact `start` to the exact `goal` along the holonomic path
 /// `rows` (K x 3, as to_world; its first and last rows are replaced by start and goal):
-/// the whole path as one shortest curve (or, when that one is not certified, the shortest
-/// certified candidate of the 48 words), split at the configuration halving its length
-/// while a piece has none; then `shortcut_iterations` random shortcuts.
+/// the whole path as one cheapest certified curve of the 48 words' candidates, split at
+/// the configuration halving its length while a piece has none (the thesis); then, with
+/// chain_search, the cheapest chain of certified curves through the configurations
+/// (never dearer than the splitting's, which bounds the search); then
+/// `shortcut_iterations` random shortcuts. Deterministic for given options.
 /// Not found (with `why`) when start or goal is not certified, or a single holonomic step
 /// has no certified curve.
 carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
