@@ -1,6 +1,7 @@
-// The car-like converter (section 4.6.2) on case 4: the splitting into certified
-// Reeds-Shepp pieces and the 200 shortcut attempts, from the holonomic path over the
-// field (computed once, outside the timing), as `wenn plan` runs it.
+// The car-like converter (section 4.6.2) on case 4, from the holonomic path over the
+// field (computed once, outside the timing): the thesis's splitting and shortcuts
+// alone (steps 0), with the cheapest chain (1), and with the chain and the refinement
+// as `wenn plan` runs it (2); 0 or 200 shortcut attempts.
 #include "wenn/planning/carlike.hpp"
 #include "wenn/sapf/setup.hpp"
 
@@ -35,6 +36,10 @@ void convert(benchmark::State& state) {
   planning::carlike_options opt;
   opt.radius = c.sc.settings.turning_radius;
   opt.shortcut_iterations = static_cast<int>(state.range(0));
+  // steps: 0 the thesis's, 1 with the chain, 2 with the chain and the refinement, 3
+  // with the refinement alone.
+  opt.chain_search = state.range(1) == 1 || state.range(1) == 2;
+  opt.refine_rounds = state.range(1) >= 2 ? opt.refine_rounds : 0;
   opt.seed = static_cast<std::uint64_t>(c.sc.settings.seed);
   double length = 0;
   for (auto _ : state) {
@@ -46,7 +51,10 @@ void convert(benchmark::State& state) {
   }
   state.counters["length"] = length;
 }
-BENCHMARK(convert)->Arg(0)->Arg(200)->ArgName("shortcuts")->Unit(benchmark::kMillisecond);
+BENCHMARK(convert)
+    ->ArgsProduct({{0, 200}, {0, 1, 2, 3}})
+    ->ArgNames({"shortcuts", "steps"})
+    ->Unit(benchmark::kMillisecond);
 
 } // namespace
 

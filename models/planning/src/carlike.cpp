@@ -472,7 +472,9 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
       add_pose(cert, at[i], {q[i].position, t});
       add_pose(cert, at[i], {q[i].position, t + std::numbers::pi});
     }
-    auto chain = cheapest_chain(cert, at, k, out.cost(k.reverse, k.reversal));
+    // Of each pair, the cheapest candidate alone: trying them all found the same chain
+    // on case 4 in three times the time (bench_carlike).
+    auto chain = cheapest_chain(cert, at, k, out.cost(k.reverse, k.reversal), SIZE_MAX, true);
     if (!chain.empty()) out.pieces = std::move(chain);
   }
   out.length_before_shortcut = out.length();
@@ -539,7 +541,7 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
     out.pieces = std::move(trial.pieces);
     ++out.shortcuts;
   }
-  if (options.chain_search) refine(cert, out, k, options.refine_rounds);
+  refine(cert, out, k, options.refine_rounds);
   return out;
 }
 

@@ -56,6 +56,7 @@ converted convert_robot(const scenario::scenario& sc, std::size_t r, int iterati
   c.opt.shortcut_iterations = iterations;
   c.opt.seed = seed;
   c.opt.chain_search = chain_search;
+  if (!chain_search) c.opt.refine_rounds = 0; // the thesis's converter alone
   c.opt.reverse_cost = sc.settings.reverse_cost;
   c.opt.reversal_cost = sc.settings.reversal_cost;
   if (!c.holonomic.empty())

@@ -65,8 +65,8 @@ struct carlike_options {
   /// Search the cheapest chain of certified curves through the configurations after
   /// the splitting (off: the thesis's splitting alone, then the shortcuts).
   bool chain_search = true;
-  /// With chain_search, rounds of the chain search over the car path itself after the
-  /// shortcuts (stops along it every half turning radius, headings turned a little).
+  /// Rounds of the chain search over the car path itself after the shortcuts (stops
+  /// along it every half turning radius, headings turned a little); 0: none.
   int refine_rounds = 4;
   /// Certify on cs.occupancy (the protective layer counted as obstacle) rather than on
   /// cs.box_occupancy. Off by default: the holonomic path runs along the edge of the
