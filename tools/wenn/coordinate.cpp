@@ -28,11 +28,13 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
               c.test == coordination::collision_test::polygons ? "exact polygons"
                                                                : "bounding circles",
               static_cast<long long>(c.free_neurons), c.cells);
-  std::printf("  field    %lld wavefronts, %s stepper, neighbourhood k<=%d (%d neighbours: up to "
-              "%d robots advance in one step); diagram %.3f s, field %.3f s\n",
+  std::printf("  field    %lld wavefronts, %s stepper, neighbourhood k<=%d (%d neighbours: %s "
+              "in one step); diagram %.3f s, field %.3f s\n",
               static_cast<long long>(c.result.wavefronts), std::string(to_string(mode)).c_str(),
-              c.order, tools::neighbourhood_slots(k, c.order), c.order, c.build_seconds,
-              c.field_seconds);
+              c.order, tools::neighbourhood_slots(k, c.order),
+              c.order == 1 ? "one robot advances"
+                           : ("up to " + std::to_string(c.order) + " robots advance").c_str(),
+              c.build_seconds, c.field_seconds);
   const coordination::schedule_result& s = c.schedule;
   if (s.status != coordination::outcome::found) {
     std::printf("  schedule none: %s\n", s.why.c_str());

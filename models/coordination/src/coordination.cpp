@@ -115,14 +115,14 @@ double diagram_cells(std::span<const robot_path> paths) {
   return n;
 }
 
-diagram build_diagram(std::span<const robot_path> paths, collision_test test) {
+diagram build_diagram(std::span<const robot_path> paths, collision_test test, int order) {
   const int k = static_cast<int>(paths.size());
   if (k < 2) throw logic_error("coordination: needs at least two robots");
   std::vector<index_t> dims;
   for (const auto& p : paths) dims.push_back(p.size());
   diagram d;
   d.grid = shape(dims);
-  d.order = field_order(k);
+  d.order = order > 0 ? std::min(order, field_order(k)) : field_order(k);
   for (int a = 0; a < k; ++a)
     for (int b = a + 1; b < k; ++b) {
       d.pairs.push_back(
@@ -245,8 +245,11 @@ schedule_result schedule(const diagram& d, std::span<const std::int32_t> activat
         " cannot pass each other with every robot moving forward along its path: one would "
         "have to move back out of another's way, which path coordination does not do");
 
-  // The descent: the smallest activation among the live successors.
+  // The descent: the smallest activation among the live successors; of equals, the one
+  // advancing more robots, then the robots that advanced last (a robot under way keeps
+  // going rather than the schedule switching between equal ways), then the lower offset.
   index_t i = 0;
+  int last = 0;
   std::fill(c.begin(), c.end(), 0);
   r.steps.insert(r.steps.end(), c.begin(), c.end());
   while (i != goal) {
@@ -261,10 +264,13 @@ schedule_result schedule(const diagram& d, std::span<const std::int32_t> activat
         continue;
       }
       const std::int32_t aj = activation[u(j)], ab = activation[u(i + off[u(best)])];
-      if (aj < ab || (aj == ab && std::popcount(static_cast<unsigned>(m)) >
-                                      std::popcount(static_cast<unsigned>(best))))
+      const int pm = std::popcount(static_cast<unsigned>(m)),
+                pb = std::popcount(static_cast<unsigned>(best));
+      if (aj < ab ||
+          (aj == ab && (pm > pb || (pm == pb && best != last && (m == last || m > best)))))
         best = m;
     }
+    last = best;
     if (best == 0) throw logic_error("coordination: a live cell without a live successor");
     i += off[u(best)];
     for (int a = 0; a < k; ++a)

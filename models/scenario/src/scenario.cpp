@@ -604,6 +604,13 @@ private:
       st.seed = seed;
     } else if (key == "coordination_spacing") {
       positive(st.coordination_spacing, "world units of travel between samples");
+    } else if (key == "coordination_moves") {
+      if (!one_value || (value != "together" && value != "single")) {
+        fail(l.number, cat("expected 'coordination_moves' followed by 'together' (any robots "
+                           "advance in one step) or 'single' (one robot a step), ",
+                           got(&l)));
+      }
+      st.coordination_moves = std::string(value);
     } else if (key == "coordination") {
       if (!one_value || (value != "circles" && value != "polygons" && value != "off")) {
         fail(l.number,
@@ -627,9 +634,10 @@ private:
   }
 
   static constexpr const char* known_keys[] = {
-      "resolution",     "orientations",         "neighbourhood",       "protective_layer",
-      "turning_radius", "kinematics",           "shortcut_iterations", "seed",
-      "coordination",   "coordination_spacing", "reverse_cost",        "reversal_cost"};
+      "resolution",        "orientations",         "neighbourhood",       "protective_layer",
+      "turning_radius",    "kinematics",           "shortcut_iterations", "seed",
+      "coordination",      "coordination_spacing", "reverse_cost",        "reversal_cost",
+      "coordination_moves"};
 
   // The known key within an edit distance of 2 (or a third of the key's length, if
   // larger) of `key`, the closest first; empty when none is that close.

@@ -61,15 +61,19 @@ planned plan_scenario(const scenario::scenario& sc, const std::string& file, dou
     co.step = planning::default_step(cs, co.radius);
     co.shortcut_iterations = sc.settings.shortcut_iterations;
     co.seed = static_cast<std::uint64_t>(sc.settings.seed);
+    co.reverse_cost = sc.settings.reverse_cost;
+    co.reversal_cost = sc.settings.reversal_cost;
     const auto car =
         planning::to_carlike(cs, rows, pose_of(sc.starts[r]), pose_of(sc.goals[r]), co);
     EXPECT_TRUE(car.found) << file << " robot " << r << ": " << car.why;
     p.paths.push_back(
         coordination::robot_path::from_curves(car.pieces, pose_of(sc.goals[r]), cs.robot, spacing));
   }
-  const auto d = coordination::build_diagram(p.paths, sc.settings.coordination == "polygons"
-                                                          ? coordination::collision_test::polygons
-                                                          : coordination::collision_test::circles);
+  const auto d = coordination::build_diagram(p.paths,
+                                             sc.settings.coordination == "polygons"
+                                                 ? coordination::collision_test::polygons
+                                                 : coordination::collision_test::circles,
+                                             sc.settings.coordination_moves == "single" ? 1 : 0);
   sapf::sapf_field f(d.grid, d.order);
   sapf::map_cspace(f, d.occupancy, d.grid.size() - 1);
   run(f, ctx, opt);
@@ -158,6 +162,70 @@ TEST_P(ThesisCase, ScheduleKeepsEveryRobotApartAndOffTheObstaclesAllTheWay) {
     EXPECT_EQ(end.position, goal.position);
     EXPECT_EQ(end.theta, goal.theta);
   }
+}
+
+// One robot at a time (`coordination_moves single`), cases 5-8 tell the story of
+// section 5.3.2: robot 3 moves from its start and stops a few steps before its goal
+// (robot 1's start) while robots 1 and 2 stand; then robot 2 drives from its start to
+// its goal (robot 3's start, now empty); then robot 1 from its start to its goal (robot
+// 2's start); then robot 3 finishes, once robot 1 has left its goal. Each step moves
+// exactly one robot, and the schedule is sound all the way.
+TEST_P(ThesisCase, OneRobotAtATimeTellsTheStoryOfSection532) {
+  const std::string file = std::string(WENN_SOURCE_DIR) + "/scenarios/" + GetParam();
+  const auto plain = scenario::read(file);
+  const auto sc = scenario::parse(plain.text + "coordination_moves single\n", file);
+  const planned p = plan_scenario(sc, file);
+  const auto& s = p.schedule;
+  ASSERT_EQ(s.status, coordination::outcome::found) << s.why;
+  const int k = static_cast<int>(p.paths.size());
+  ASSERT_EQ(k, 3);
+  EXPECT_GT(check_all_the_way(p, false), 3 * 4 * 100);
+  // The runs of steps moving the same robot: (robot, its sample after the run).
+  std::vector<std::pair<int, index_t>> runs;
+  for (index_t t = 1; t < s.length(); ++t) {
+    int movers = 0, who = -1;
+    for (int a = 0; a < k; ++a)
+      if (s.steps[static_cast<std::size_t>(t * k + a)] !=
+          s.steps[static_cast<std::size_t>((t - 1) * k + a)]) {
+        ++movers;
+        who = a;
+      }
+    ASSERT_EQ(movers, 1) << "step " << t;
+    const index_t at = s.steps[static_cast<std::size_t>(t * k + who)];
+    if (runs.empty() || runs.back().first != who)
+      runs.emplace_back(who, at);
+    else
+      runs.back().second = at;
+  }
+  auto last = [&](int a) { return p.paths[static_cast<std::size_t>(a)].size() - 1; };
+  ASSERT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs[0].first, 2);                    // robot 3 first,
+  EXPECT_LT(runs[0].second, last(2));             // short of its goal,
+  EXPECT_GT(runs[0].second, last(2) / 2);         // most of its way
+  EXPECT_EQ(runs[1], std::make_pair(1, last(1))); // robot 2, start to goal
+  EXPECT_EQ(runs[2], std::make_pair(0, last(0))); // robot 1, start to goal
+  EXPECT_EQ(runs[3], std::make_pair(2, last(2))); // robot 3 finishes
+}
+
+// scenarios/crossing.ws: two robots reaching the crossing of their paths at once; the
+// default schedule, robots advancing together where they can, makes one wait for the
+// other, and is sound all the way.
+TEST(Crossing, TheDefaultScheduleMakesOneRobotWait) {
+  const planned p = plan_case("crossing.ws");
+  const auto& s = p.schedule;
+  ASSERT_EQ(s.status, coordination::outcome::found) << s.why;
+  EXPECT_GT(check_all_the_way(p, true), 100);
+  const index_t T = s.length();
+  std::vector<index_t> waits(2, 0);
+  for (index_t t = 1; t < T; ++t)
+    for (int a = 0; a < 2; ++a) {
+      const index_t now = s.steps[static_cast<std::size_t>(t * 2 + a)],
+                    before = s.steps[static_cast<std::size_t>((t - 1) * 2 + a)];
+      if (now == before && now < p.paths[static_cast<std::size_t>(a)].size() - 1) ++waits[a];
+    }
+  // Exactly one of them waits, and for a while: long enough for the other to pass.
+  EXPECT_EQ(std::min(waits[0], waits[1]), 0);
+  EXPECT_GT(std::max(waits[0], waits[1]), 10);
 }
 
 // k robots (rectangles at fixed, random orientations) from the left of a 14 x 14 room

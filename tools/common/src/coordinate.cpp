@@ -108,7 +108,8 @@ coordination_plan coordinate(const scenario::scenario& sc,
 
   spdlog::info("plan: coordination: building the diagram of {} robots ({})", k, c.dims);
   const auto t0 = clock::now();
-  const coordination::diagram d = coordination::build_diagram(c.paths, c.test);
+  const coordination::diagram d = coordination::build_diagram(
+      c.paths, c.test, sc.settings.coordination_moves == "single" ? 1 : 0);
   c.build_seconds = seconds_since(t0);
   c.order = d.order;
   const index_t goal = d.grid.size() - 1;

@@ -117,7 +117,9 @@ double diagram_cells(std::span<const robot_path> paths);
 
 /// The whole diagram (pair tables, then every cell). Allocates diagram_cells bytes
 /// and more: check memory first.
-diagram build_diagram(std::span<const robot_path> paths, collision_test test);
+/// `order`: how many robots may advance in one step, 1 to field_order(k) (0: that, the
+/// default; 1: one robot at a time, the thesis's sequences of section 5.3).
+diagram build_diagram(std::span<const robot_path> paths, collision_test test, int order = 0);
 
 enum class outcome {
   found,
@@ -145,9 +147,9 @@ struct schedule_result {
 /// first index of every path, each step goes to the neighbour with the smallest non-zero
 /// activation among those that advance at most d.order robots by one sample and leave
 /// the others waiting, and from which the goal can still be reached so (ties: more robots
-/// advancing, then the lower offset). A robot never moves back along its path (section 4.6.3's
-/// coordination is monotone); when only a schedule that does exists, or none, the
-/// result says so and names the robots whose pair causes it.
+/// advancing, then the robots that advanced in the step before, then the lower offset). A robot
+/// never moves back along its path (section 4.6.3's coordination is monotone); when only a schedule
+/// that does exists, or none, the result says so and names the robots whose pair causes it.
 schedule_result schedule(const diagram& d, std::span<const std::int32_t> activation);
 
 /// The default sample spacing: a tenth of the smallest robot's smaller side (of its

@@ -40,7 +40,8 @@ struct settings {
   int shortcut_iterations = 200;        ///< car-like: random shortcut attempts (section 4.6.2)
   double reverse_cost = 1;  ///< car-like: the cost of a unit of arc length driven in reverse
   double reversal_cost = 0; ///< car-like: the cost of a change of direction
-  std::int64_t seed = 1;    ///< car-like: seed of the shortcut's generator
+  std::string coordination_moves = "together"; ///< several robots: "together" or "single"
+  std::int64_t seed = 1;                       ///< car-like: seed of the shortcut's generator
   /// Several robots: how the coordination space (section 4.6.3) tests two robots for
   /// collision: "circles" (bounding circles, the thesis's), "polygons" (exact, less
   /// conservative) or "off" (each robot planned alone, as if the others were absent).
