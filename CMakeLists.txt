@@ -86,6 +86,7 @@ target_compile_options(wenn_warnings INTERFACE -Wall -Wextra)
 # The Python module is a shared object that links the static libraries: they are
 # position independent; the tests and benchmarks need not be.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(cmake/wenn_library.cmake)
 add_subdirectory(engine)
 add_subdirectory(models)
 add_subdirectory(tools)
@@ -103,3 +104,7 @@ endif()
 if(WENN_BUILD_BENCH)
   add_subdirectory(bench EXCLUDE_FROM_ALL)
 endif()
+
+# `cmake --install` and `cpack -G DEB`: the command, the viewer, the libraries and the
+# CMake package.
+include(cmake/packaging.cmake)

@@ -4,7 +4,21 @@ add_subdirectory(common)
 add_executable(wenn wenn/main.cpp wenn/simulate.cpp wenn/progress.cpp
   wenn/replay.cpp wenn/verify.cpp
   wenn/plan.cpp wenn/coordinate.cpp wenn/rs.cpp)
+# The binary finds the viewer beside itself (plan.cpp, viewer_script): in the build tree
+# through the link build/viewer, once installed in DATADIR/wenn/viewer.
+set(wenn_viewer_dir ${CMAKE_INSTALL_DATADIR}/wenn/viewer)
+file(RELATIVE_PATH wenn_viewer_from_bin /prefix/${CMAKE_INSTALL_BINDIR} /prefix/${wenn_viewer_dir})
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/viewer ${CMAKE_BINARY_DIR}/viewer SYMBOLIC)
 target_compile_definitions(wenn PRIVATE WENN_VERSION="${PROJECT_VERSION}"
-  WENN_VIEWER="${PROJECT_SOURCE_DIR}/tools/viewer/wenn_view.py")
+  WENN_VIEWER_FROM_BIN="${wenn_viewer_from_bin}")
 target_link_libraries(wenn PRIVATE wenn_tools wenn_engine wenn_sapf wenn_maps wenn_planning wenn_coordination wenn_kinematics wenn_warnings CLI11::CLI11 spdlog::spdlog)
 set_target_properties(wenn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+install(TARGETS wenn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(DIRECTORY viewer/ DESTINATION ${wenn_viewer_dir} COMPONENT runtime USE_SOURCE_PERMISSIONS
+  PATTERN __pycache__ EXCLUDE)
+# `wenn-view`, the viewer as a command: a relative link, so the tree can move.
+file(RELATIVE_PATH wenn_view_link /prefix/${CMAKE_INSTALL_BINDIR} /prefix/${wenn_viewer_dir}/wenn_view.py)
+file(CREATE_LINK ${wenn_view_link} ${CMAKE_CURRENT_BINARY_DIR}/wenn-view SYMBOLIC)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wenn-view DESTINATION ${CMAKE_INSTALL_BINDIR}
+  COMPONENT runtime)

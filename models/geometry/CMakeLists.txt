@@ -4,5 +4,5 @@
 find_package(Boost REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_library(wenn_geometry src/geometry.cpp src/cspace.cpp src/orientation.cpp)
-target_include_directories(wenn_geometry PUBLIC include)
-target_link_libraries(wenn_geometry PUBLIC wenn_warnings Eigen3::Eigen PRIVATE Boost::headers)
+wenn_install_library(wenn_geometry geometry)
+target_link_libraries(wenn_geometry PUBLIC $<BUILD_INTERFACE:wenn_warnings> Eigen3::Eigen PRIVATE Boost::headers)

@@ -2,5 +2,5 @@
 # the engine only for its error types.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_library(wenn_kinematics src/reeds_shepp.cpp)
-target_include_directories(wenn_kinematics PUBLIC include)
-target_link_libraries(wenn_kinematics PUBLIC Eigen3::Eigen wenn_warnings PRIVATE wenn_engine)
+wenn_install_library(wenn_kinematics kinematics)
+target_link_libraries(wenn_kinematics PUBLIC Eigen3::Eigen $<BUILD_INTERFACE:wenn_warnings> PRIVATE wenn_engine)

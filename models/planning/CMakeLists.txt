@@ -1,5 +1,5 @@
 # Planning on the simulated field: C-space to WENN, steepest descent, paths; car-like
 # paths from Reeds-Shepp curves (section 4.6.2).
 add_library(wenn_planning src/holonomic.cpp src/carlike.cpp)
-target_include_directories(wenn_planning PUBLIC include)
-target_link_libraries(wenn_planning PUBLIC wenn_engine wenn_sapf wenn_geometry wenn_scenario wenn_kinematics wenn_warnings)
+wenn_install_library(wenn_planning planning)
+target_link_libraries(wenn_planning PUBLIC wenn_engine wenn_sapf wenn_geometry wenn_scenario wenn_kinematics $<BUILD_INTERFACE:wenn_warnings>)

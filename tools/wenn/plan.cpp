@@ -19,7 +19,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
+#include <system_error>
 
 extern char** environ;
 
@@ -42,6 +44,21 @@ int run_program(const std::vector<std::string>& args) {
   while (waitpid(pid, &status, 0) < 0)
     if (errno != EINTR) return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The viewer, found beside this binary rather than at a path fixed when it was built, so
+// that an installed tree (or a Debian package unpacked anywhere) finds its own copy:
+// BIN/viewer in the build tree (a link to tools/viewer, made by CMake), or
+// BIN/../share/wenn/viewer where `cmake --install` puts it. Empty when neither exists.
+std::string viewer_script() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  const std::filesystem::path bin = exe.parent_path();
+  for (const auto& p :
+       {bin / "viewer" / "wenn_view.py", bin / WENN_VIEWER_FROM_BIN / "wenn_view.py"})
+    if (std::filesystem::is_regular_file(p, ec)) return p.lexically_normal().string();
+  return {};
 }
 
 void print_pose(const char* what, const planning::snapped_pose& p, const scenario::pose& asked,
@@ -166,11 +183,17 @@ int plan(const plan_args& a, const std::string& command_line) {
   if (!a.figures.empty()) {
     std::fflush(stdout); // our summary first, then the viewer's lines
     // An argument vector, no shell: a folder named "a'b $(touch x)" is just a name.
-    const std::vector<std::string> argv = {
-        "/usr/bin/python3", WENN_VIEWER, "figures", a.out, "--out", a.figures};
+    const std::string viewer = viewer_script();
+    if (viewer.empty()) {
+      std::fprintf(stderr, "wenn: the figures could not be drawn: the viewer is not beside the"
+                           " wenn binary (viewer/ or " WENN_VIEWER_FROM_BIN "/)\n");
+      return exit_internal;
+    }
+    const std::vector<std::string> argv = {"/usr/bin/python3", viewer, "figures", a.out, "--out",
+                                           a.figures};
     if (const int st = run_program(argv); st != 0) {
       std::fprintf(stderr, "wenn: the figures could not be drawn (%s figures exited with %d)\n",
-                   WENN_VIEWER, st);
+                   viewer.c_str(), st);
       return exit_internal;
     }
   }
