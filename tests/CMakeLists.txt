@@ -77,6 +77,16 @@ if(WENN_END_TO_END_TESTS)
       --shard ${shard}/3)
     set_tests_properties(viewer.${shard} PROPERTIES COST 1000)
   endforeach()
+  # What is installed (tests/tools/test_install.py): `cmake --install` into a fresh
+  # temporary prefix, examples/own_model built against it with find_package(wenn) and
+  # run; and `cpack -G DEB`, the packages unpacked with dpkg -x and run from there. Each
+  # works in a temporary folder of its own; about 20 s and 12 s.
+  add_test(NAME install_own_model COMMAND ${Python3_EXECUTABLE}
+    ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_install.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+    ${CMAKE_COMMAND})
+  add_test(NAME debian_package COMMAND ${Python3_EXECUTABLE}
+    ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_debian_package.py ${CMAKE_BINARY_DIR}
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CPACK_COMMAND})
 endif()
 
 wenn_test(test_reeds_shepp models/kinematics/test_reeds_shepp.cpp wenn_kinematics wenn_engine)
