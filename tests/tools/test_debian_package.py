@@ -74,6 +74,8 @@ class DebianPackage(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="wenn_deb_")
+        # Removed even when the set-up fails part way.
+        cls.addClassCleanup(shutil.rmtree, cls.tmp, True)
         out = os.path.join(cls.tmp, "packages")
         checked([CPACK, "-G", "DEB", "--config", os.path.join(BUILD, "CPackConfig.cmake"),
                  "-B", out], cwd=cls.tmp)
@@ -82,10 +84,6 @@ class DebianPackage(unittest.TestCase):
         cls.root = os.path.join(cls.tmp, "root")
         for deb in cls.runtime + cls.dev:
             checked(["dpkg", "-x", deb, cls.root])
-
-    @classmethod
-    def tearDownClass(cls):
-        shutil.rmtree(cls.tmp, ignore_errors=True)
 
     def test_two_packages_named_and_versioned(self):
         self.assertEqual(len(self.runtime), 1, self.runtime)

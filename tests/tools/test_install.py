@@ -49,6 +49,8 @@ class Installed(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="wenn_install_")
+        # Removed even when the set-up fails part way.
+        cls.addClassCleanup(shutil.rmtree, cls.tmp, True)
         cls.prefix = os.path.join(cls.tmp, "prefix")
         checked([CMAKE, "--install", BUILD, "--prefix", cls.prefix])
         # A clean environment: nothing but the prefix can lead CMake to wenn.
@@ -64,10 +66,6 @@ class Installed(unittest.TestCase):
         cls.run_file = os.path.join(cls.tmp, "leaky.h5")
         cls.example = run([os.path.join(cls.example_build, "own_model"), cls.run_file])
         cls.wenn = os.path.join(cls.prefix, "bin", "wenn")
-
-    @classmethod
-    def tearDownClass(cls):
-        shutil.rmtree(cls.tmp, ignore_errors=True)
 
     # --- what is installed -------------------------------------------------------------
 
