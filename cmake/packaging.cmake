@@ -1,6 +1,7 @@
 # What `cmake --install` and `cpack -G DEB` ship (docs/ARCHITECTURE.md, "Installing"):
-#   runtime      bin/wenn, bin/wenn-view and the viewer (share/wenn/viewer), the Python
-#                module: the Debian package `wenn`
+#   runtime      bin/wenn, bin/wenn-view and the viewer (share/wenn/viewer): the Debian
+#                package `wenn`
+#   python       the Python module and its stub: `python3-wenn`
 #   development  the libraries, their public headers and the CMake package wennConfig.cmake
 #                (find_package(wenn) gives wenn::engine, wenn::sapf, ...): `wenn-dev`
 # The libraries are the static ones every front end links; the command line's own code
@@ -38,15 +39,27 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_COMPONENTS_ALL runtime development)
+if(WENN_BUILD_PYTHON)
+  list(APPEND CPACK_COMPONENTS_ALL python)
+endif()
 
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME wenn)
 set(CPACK_COMPONENT_RUNTIME_DESCRIPTION
-  "Wave Expansion Neural Network simulator and motion planner\nThe wenn command (simulate, plan, replay, verify, rs), the run-file viewer\nwenn-view and the Python module wenn.${wenn_portability}")
+  "Wave Expansion Neural Network simulator and motion planner\nThe wenn command (simulate, plan, replay, verify, rs) and the run-file\nviewer wenn-view.${wenn_portability}")
 # Depends from the ELF files themselves (dpkg-shlibdeps, in dpkg-dev): libtbb12,
 # libhdf5-103-1, libspdlog1.10, ... as Debian names the libraries they load.
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
-# The viewer and the Python module; the wenn command runs without them.
+# The viewer's (wenn plan --figures); the wenn command runs without them.
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "python3-numpy, python3-h5py, python3-matplotlib")
+
+# The module is built for one Python (wenn.cpython-3XY-...so), and hands out numpy arrays.
+math(EXPR wenn_next_python_minor "${Python3_VERSION_MINOR} + 1")
+set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME python3-wenn)
+set(CPACK_COMPONENT_PYTHON_DESCRIPTION
+  "Wave Expansion Neural Network simulator: Python module\nimport wenn: simulate on numpy arrays, read run files, plan scenarios.${wenn_portability}")
+set(CPACK_DEBIAN_PYTHON_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS
+  "python3 (>= 3.${Python3_VERSION_MINOR}), python3 (<< 3.${wenn_next_python_minor}), python3-numpy")
 
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_NAME wenn-dev)
 set(CPACK_COMPONENT_DEVELOPMENT_DESCRIPTION

@@ -16,5 +16,5 @@ configure_file(wenn.pyi ${CMAKE_BINARY_DIR}/python/wenn.pyi COPYONLY)
 
 set(WENN_PYTHON_INSTALL_DIR "lib/python3.${Python3_VERSION_MINOR}/dist-packages" CACHE STRING
   "Where `cmake --install` puts the Python module, relative to the prefix")
-install(TARGETS wenn_python LIBRARY DESTINATION ${WENN_PYTHON_INSTALL_DIR} COMPONENT runtime)
-install(FILES wenn.pyi DESTINATION ${WENN_PYTHON_INSTALL_DIR} COMPONENT runtime)
+install(TARGETS wenn_python LIBRARY DESTINATION ${WENN_PYTHON_INSTALL_DIR} COMPONENT python)
+install(FILES wenn.pyi DESTINATION ${WENN_PYTHON_INSTALL_DIR} COMPONENT python)

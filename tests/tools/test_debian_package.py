@@ -3,11 +3,12 @@
 
 Usage: /usr/bin/python3 test_debian_package.py BUILD_DIR SOURCE_DIR CPACK [unittest options]
 
-Makes the Debian packages (wenn and wenn-dev) into a temporary folder, checks that the
-runtime package's Depends name the Debian package of every shared library its ELF files
-load (found here with readelf, ldconfig and dpkg -S, not with dpkg-shlibdeps, which made
-the field), unpacks both with `dpkg -x` into a scratch root and runs `wenn --help`, a simulation and
-a plan with figures from there: the unpacked binary finds its own viewer.
+Makes the Debian packages (wenn, python3-wenn and wenn-dev) into a temporary folder,
+checks that the Depends of wenn and python3-wenn name the Debian package of every shared
+library their ELF files load (found here with readelf, ldconfig and dpkg -S, not with dpkg-shlibdeps, which made
+the field), unpacks them with `dpkg -x` into a scratch root and runs `wenn --help`, a simulation and
+a plan with figures from there (the unpacked binary finds its own viewer), and imports
+the unpacked Python module.
 """
 import glob
 import os
@@ -80,34 +81,42 @@ class DebianPackage(unittest.TestCase):
         checked([CPACK, "-G", "DEB", "--config", os.path.join(BUILD, "CPackConfig.cmake"),
                  "-B", out], cwd=cls.tmp)
         cls.runtime = glob.glob(os.path.join(out, "wenn_*.deb"))
+        cls.python = glob.glob(os.path.join(out, "python3-wenn_*.deb"))
         cls.dev = glob.glob(os.path.join(out, "wenn-dev_*.deb"))
         cls.root = os.path.join(cls.tmp, "root")
-        for deb in cls.runtime + cls.dev:
+        for deb in cls.runtime + cls.python + cls.dev:
             checked(["dpkg", "-x", deb, cls.root])
+        cls.module = glob.glob(
+            os.path.join(cls.root, "usr", "lib", "python3*", "dist-packages", "wenn*.so"))
 
-    def test_two_packages_named_and_versioned(self):
-        self.assertEqual(len(self.runtime), 1, self.runtime)
-        self.assertEqual(len(self.dev), 1, self.dev)
-        self.assertEqual(control(self.runtime[0], "Package"), "wenn")
-        self.assertEqual(control(self.dev[0], "Package"), "wenn-dev")
+    def test_three_packages_named_and_versioned(self):
+        for debs, name in [(self.runtime, "wenn"), (self.python, "python3-wenn"),
+                           (self.dev, "wenn-dev")]:
+            self.assertEqual(len(debs), 1, debs)
+            self.assertEqual(control(debs[0], "Package"), name)
         with open(os.path.join(SOURCE, "CMakeLists.txt")) as f:
             version = re.search(r"project\(wenn VERSION (\S+)", f.read()).group(1)
-        for deb in self.runtime + self.dev:
+        for deb in self.runtime + self.python + self.dev:
             self.assertRegex(control(deb, "Version"), "^" + re.escape(version) + r"(\+native)?$")
 
     def test_depends_name_every_library_the_binaries_load(self):
-        depends = package_names(control(self.runtime[0], "Depends"))
-        elves = [os.path.join(self.root, "usr", "bin", "wenn")] + glob.glob(
-            os.path.join(self.root, "usr", "lib", "python3*", "dist-packages", "wenn*.so"))
-        self.assertEqual(len(elves), 2, elves)
-        needed = set()
-        for elf in elves:
-            needed |= set(re.findall(r"\(NEEDED\)\s+Shared library: \[(.+?)\]",
-                                     checked(["readelf", "-d", elf]).stdout))
-        self.assertIn("libtbb.so.12", needed)
-        for soname in sorted(needed):
-            self.assertTrue(names_of(package_of(soname)) & depends,
-                            f"{soname} ({package_of(soname)}): Depends is {depends}")
+        self.assertEqual(len(self.module), 1, self.module)
+        for deb, elf in [(self.runtime[0], os.path.join(self.root, "usr", "bin", "wenn")),
+                         (self.python[0], self.module[0])]:
+            depends = package_names(control(deb, "Depends"))
+            needed = set(re.findall(r"\(NEEDED\)\s+Shared library: \[(.+?)\]",
+                                    checked(["readelf", "-d", elf]).stdout))
+            self.assertIn("libtbb.so.12", needed)
+            for soname in sorted(needed):
+                self.assertTrue(names_of(package_of(soname)) & depends,
+                                f"{elf}: {soname} ({package_of(soname)}): Depends is {depends}")
+        # The module loads into one Python only, and hands out numpy arrays.
+        depends = control(self.python[0], "Depends")
+        minor = sys.version_info.minor
+        self.assertIn(f"cpython-3{minor}", os.path.basename(self.module[0]))
+        self.assertIn(f"python3 (>= 3.{minor})", depends)
+        self.assertIn(f"python3 (<< 3.{minor + 1})", depends)
+        self.assertIn("python3-numpy", package_names(depends))
 
     def test_the_dev_package_depends_on_what_its_config_finds(self):
         depends = package_names(control(self.dev[0], "Depends"))
@@ -122,9 +131,7 @@ class DebianPackage(unittest.TestCase):
         # The package ships no shared library of its own: the system's are the ones in
         # Depends, so the binary runs without LD_LIBRARY_PATH.
         self.assertEqual(glob.glob(os.path.join(self.root, "usr", "lib", "**", "*.so*"),
-                                   recursive=True),
-                         glob.glob(os.path.join(self.root, "usr", "lib", "python3*",
-                                                "dist-packages", "wenn*.so")))
+                                   recursive=True), self.module)
         p = checked([wenn, "--help"])
         for command in ["simulate", "plan", "replay", "verify", "rs"]:
             self.assertIn(command, p.stdout)
@@ -138,6 +145,12 @@ class DebianPackage(unittest.TestCase):
         checked([wenn, "plan", os.path.join(SOURCE, "scenarios", "case1.ws"),
                  "--out", os.path.join(self.tmp, "case1.h5"), "--figures", figures])
         self.assertGreater(os.path.getsize(os.path.join(figures, "path.png")), 0)
+
+    def test_the_module_imports_from_the_unpacked_root(self):
+        where = os.path.dirname(self.module[0])
+        p = checked(["/usr/bin/python3", "-c", "import wenn; print(wenn.__file__)"],
+                    env={**os.environ, "PYTHONPATH": where})
+        self.assertEqual(p.stdout.strip(), self.module[0])
 
 
 if __name__ == "__main__":
