@@ -36,3 +36,13 @@ target_link_libraries(bench_coordination PRIVATE wenn_coordination wenn_sapf wen
 add_custom_target(benchmarks)
 add_dependencies(benchmarks bench_field bench_memory bench_cspace bench_reeds_shepp bench_carlike
   bench_coordination bench_scaling wenn_floor)
+
+# OMPL's sampling planners on car-like scenarios, the reference of wenn's car-like
+# converter (carlike_vs_ompl/README.md); libompl.so alone, as above.
+if(WENN_WITH_OMPL)
+  add_executable(bench_carlike_ompl carlike_vs_ompl/ompl_carlike.cpp)
+  target_link_libraries(bench_carlike_ompl PRIVATE wenn_scenario wenn_geometry wenn_warnings
+    ${WENN_OMPL_LIBRARY})
+  target_include_directories(bench_carlike_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  add_dependencies(benchmarks bench_carlike_ompl)
+endif()
