@@ -159,11 +159,11 @@ def stats(runs):
             "first": med([r["first_solution_s"] for r in ok])}
 
 
-def tables(cache, wenn):
+def tables(cache, wenn, only=None):
     by = {}
     for r in cache["runs"]:
         by.setdefault((r["scenario_name"], r["planner"], r["budget"]), []).append(r)
-    names = [name(s) for s in scenarios()]
+    names = [name(s) for s in scenarios() if not only or name(s) in only]
     rand = [n for n in names if n != "case4"]
     lines = []
     bad = [r for r in cache["runs"] if r["solved"] and (r["colliding_samples"] or not r["exact_ends"])]
@@ -208,8 +208,17 @@ def tables(cache, wenn):
     lines.append(f"| **wenn** (`plan --mode event`) | - | {fmt(med(wl))} | - | "
                  f"conversion {fmt(med(wt), 3)} s, process {fmt(med(wp), 3)} s | "
                  f"{len(wl)} of {len(rand)} |")
+    both = [n for n in rand if n in w and w[n]["found"]]
+    if both:
+        lines.append("")
+        lines.append(f"The same over the {len(both)} random scenarios where wenn has a certified "
+                     "path:")
+        lines.append("")
+        lines += rows(both, med)
+        lines.append(f"| **wenn** (`plan --mode event`) | - | {fmt(med(wl))} | - | "
+                     f"conversion {fmt(med(wt), 3)} s | {len(wl)} of {len(both)} |")
     lines.append("")
-    lines.append("### Per scenario: wenn against the best OMPL 5-s run")
+    lines.append("### Per scenario: wenn against the best OMPL 5-s run (any planner, any seed)")
     lines.append("")
     lines.append("| scenario | wenn length | conversion | best 5-s OMPL (planner) | 5-s runs solved "
                  "| wenn / best | wenn certified where a 5-s OMPL run solved |")
@@ -243,6 +252,10 @@ def run_wenn(args):
     exe = os.path.join(args.build, "wenn")
     if not os.access(exe, os.X_OK):
         sys.exit(f"run.py: expected the wenn program in {args.build} (cmake --build {args.build} --target wenn)")
+    if args.save and os.path.realpath(args.save) == os.path.realpath(CACHE):
+        sys.stderr.write(f"run.py: expected --save to name a file other than the OMPL cache it "
+                         f"reads, got {args.save}\n")
+        sys.exit(2)
     if not os.path.exists(CACHE):
         sys.exit(f"run.py: expected the OMPL cache {CACHE} (run.py ompl)")
     with open(CACHE) as f:
@@ -260,7 +273,7 @@ def run_wenn(args):
     if args.save:
         write_json(args.save, {"date": datetime.datetime.now(datetime.timezone.utc)
                                .isoformat(timespec="seconds"), "runs": wenn})
-    print(tables(cache, wenn))
+    print(tables(cache, wenn, args.only))
 
 
 def main():
