@@ -454,19 +454,20 @@ TEST_F(plan_cli, case4_drives_the_car_from_start_to_goal) {
 
 TEST_F(plan_cli, a_car_that_cannot_turn_in_the_pocket_exits_3) {
   // A corridor two robots wide turning at a right angle: the robot turns there on the
-  // spot, a car of turning radius 3 cannot.
+  // spot, a car of turning radius 20 cannot (one of radius 3 cuts the corner, one of 8
+  // makes a six-point turn there: test_carlike).
   const std::string pocket = "Workspace:\n0 10\n0 10\nObstacles:\n2\n"
                              "Rectangle\n0 2.5\n7.5 2.5\n7.5 10\n0 10\n"
                              "Rectangle\n9.5 0\n10 0\n10 10\n9.5 10\n"
                              "Robot:\n1\nRectangle\n.4 -.2\n.4 .2\n-.4 .2\n-.4 -.2\n"
                              "Start:\n1.5 1.25 0\nGoal:\n8.5 8.5 90\n"
                              "Settings:\nresolution 0.25\norientations 18\nprotective_layer 1\n"
-                             "kinematics carlike\nturning_radius 3\n";
+                             "kinematics carlike\nturning_radius 20\n";
   write("in_pocket.ws", pocket);
   const auto r =
       wenn("plan " + (dir / "in_pocket.ws").string() + " --out " + (dir / "pocket.h5").string());
   EXPECT_EQ(r.code, 3) << r.out << r.err;
-  EXPECT_NE(r.out.find("car    none (turning radius 3): no Reeds-Shepp curve"), std::string::npos)
+  EXPECT_NE(r.out.find("car    none (turning radius 20): no Reeds-Shepp curve"), std::string::npos)
       << r.out;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   const run_file_reader rd(dir / "pocket.h5");
@@ -474,7 +475,7 @@ TEST_F(plan_cli, a_car_that_cannot_turn_in_the_pocket_exits_3) {
   EXPECT_FALSE(rd.read_path("robot_1", "carlike").has_value());
   // The same pocket with a car that turns tightly enough.
   std::string tight = pocket;
-  tight.replace(tight.find("turning_radius 3"), 16, "turning_radius 0.3");
+  tight.replace(tight.find("turning_radius 20"), 17, "turning_radius 0.3");
   write("in_tight.ws", tight);
   const auto t =
       wenn("plan " + (dir / "in_tight.ws").string() + " --out " + (dir / "tight.h5").string());

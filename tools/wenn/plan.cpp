@@ -87,9 +87,12 @@ bool print_carlike(const tools::carlike_result& c) {
               "shortcuts: %zu pieces, %.4g world units, %d reversals; %.3f s\n",
               car.pieces_before_shortcut, car.length_before_shortcut, car.shortcuts,
               opt.shortcut_iterations, car.pieces.size(), car.length(), car.reversals(), c.seconds);
-  std::printf("  car    %.4g world units in reverse; the thesis's splitting alone: %.4g world "
-              "units",
-              car.reverse_length(), car.length_of_splitting);
+  std::printf("  car    %.4g world units in reverse; the thesis's splitting alone: ",
+              car.reverse_length());
+  if (car.length_of_splitting > 0)
+    std::printf("%.4g world units", car.length_of_splitting);
+  else
+    std::printf("none (a holonomic step that no certified curve joins; the chain skips it)");
   if (opt.reverse_cost != 1 || opt.reversal_cost != 0)
     std::printf("; cost %.4g (reverse_cost %.4g, reversal_cost %.4g)",
                 car.cost(opt.reverse_cost, opt.reversal_cost), opt.reverse_cost, opt.reversal_cost);

@@ -160,7 +160,7 @@ std::vector<kinematics::curve> cheapest_chain(const cell_certifier& cert, const 
   std::vector<double> to_goal(K);
   for (std::size_t i = 0; i < K; ++i)
     to_goal[i] = k.floor((q.back().position - q[i].position).norm());
-  const double eps = 1e-9 * std::max(1.0, bound);
+  const double eps = 1e-9 * std::max(1.0, std::isfinite(bound) ? bound : 1.0);
 
   for (std::size_t i = 0; i + 1 < K; ++i)
     for (std::size_t h = 0; h < at[i].size(); ++h) {
@@ -453,12 +453,12 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
       if (std::abs(cum[k] - half) < std::abs(cum[m] - half)) m = k;
     return self(self, a, m) && self(self, m, b);
   };
-  if (!join(join, 0, q.size() - 1)) {
+  const bool split = join(join, 0, q.size() - 1);
+  if (!split && !options.chain_search) {
     out.pieces.clear();
     return out;
   }
-  out.found = true;
-  out.length_of_splitting = out.length();
+  out.length_of_splitting = split ? out.length() : 0;
   if (options.chain_search) {
     // The holonomic path's configurations, each inner one also headed along the path
     // either way.
@@ -474,9 +474,21 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
     }
     // Of each pair, the cheapest candidate alone: trying them all found the same chain
     // on case 4 in three times the time (bench_carlike).
-    auto chain = cheapest_chain(cert, at, k, out.cost(k.reverse, k.reversal), SIZE_MAX, true);
-    if (!chain.empty()) out.pieces = std::move(chain);
+    // When the splitting failed (a holonomic step, such as a turn on the spot in a narrow
+    // gap, that no certified curve joins), any chain will do: the configurations may
+    // skip that step, every candidate of a pair is tried, and nothing bounds the cost.
+    auto chain = split
+                     ? cheapest_chain(cert, at, k, out.cost(k.reverse, k.reversal), SIZE_MAX, true)
+                     : cheapest_chain(cert, at, k, std::numeric_limits<double>::infinity());
+    if (!chain.empty()) {
+      out.pieces = std::move(chain);
+      out.why.clear();
+    } else if (!split) {
+      out.pieces.clear();
+      return out; // with the splitting's why
+    }
   }
+  out.found = true;
   out.length_before_shortcut = out.length();
   out.pieces_before_shortcut = static_cast<int>(out.pieces.size());
 

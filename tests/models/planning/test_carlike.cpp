@@ -171,21 +171,23 @@ TEST(carlike, random_scenarios_give_drivable_free_paths) {
     if (c.holonomic.empty() || !c.car.found) continue;
     ++found;
     check_car(c, sc);
-    // The chain is never longer than the splitting it starts from, and the path after
-    // the shortcuts and the refinement never longer than the chain.
-    EXPECT_LE(c.car.length_before_shortcut, c.car.length_of_splitting + 1e-9);
-    chained += c.car.length_before_shortcut < c.car.length_of_splitting - 1e-9;
     shortened += c.car.length() < c.car.length_before_shortcut - 1e-9;
     // The same seed, the same path.
     const auto again = convert(sc, 100, 7);
     EXPECT_EQ(planning::sample_rows(again.car, c.opt.step),
               planning::sample_rows(c.car, c.opt.step));
-    // Without the chain search and the shortcuts, the thesis's splitting alone.
+    // Without the chain search and the shortcuts, the thesis's splitting alone: found
+    // exactly where the splitting found a path (length_of_splitting 0: it did not, and
+    // the chain found one where the thesis's converter has none).
     const auto thesis = convert(sc, 0, 7, false);
-    ASSERT_TRUE(thesis.car.found);
+    EXPECT_EQ(thesis.car.found, c.car.length_of_splitting > 0);
+    if (!thesis.car.found) continue;
     EXPECT_EQ(thesis.car.length(), c.car.length_of_splitting);
     EXPECT_EQ(thesis.car.length_before_shortcut, thesis.car.length_of_splitting);
     EXPECT_EQ(thesis.car.shortcuts, 0);
+    // The chain is never longer than the splitting it starts from.
+    EXPECT_LE(c.car.length_before_shortcut, c.car.length_of_splitting + 1e-9);
+    chained += c.car.length_before_shortcut < c.car.length_of_splitting - 1e-9;
     // The chain search on its own, no shortcuts: no longer than the chain.
     const auto none = convert(sc, 0, 7);
     EXPECT_EQ(none.car.shortcuts, 0);
@@ -309,16 +311,18 @@ TEST(carlike, a_reverse_cost_makes_the_cars_of_cases_5_to_8_drive_forwards) {
 
 // A corridor two robots wide, turning at a right angle: the robot can turn
 // there on the spot, a car of turning radius 3 cannot.
-std::string pocket() {
+std::string pocket(const std::string& radius = "20") {
   return "Workspace:\n0 10\n0 10\nObstacles:\n2\n"
          "Rectangle\n0 2.5\n7.5 2.5\n7.5 10\n0 10\n"
          "Rectangle\n9.5 0\n10 0\n10 10\n9.5 10\n"
          "Robot:\n1\nRectangle\n.4 -.2\n.4 .2\n-.4 .2\n-.4 -.2\n"
          "Start:\n1.5 1.25 0\nGoal:\n8.5 8.5 90\n"
          "Settings:\nresolution 0.25\norientations 18\nprotective_layer 1\n"
-         "kinematics carlike\nturning_radius 3\n";
+         "kinematics carlike\nturning_radius " +
+         radius + "\n";
 }
 
+// A pocket whose corner a car of radius 20 cannot turn.
 TEST(carlike, a_turn_tighter_than_the_radius_has_no_car_path) {
   const auto sc = scenario::parse(pocket(), "pocket.ws");
   const auto c = convert(sc, 10, 1);
@@ -326,11 +330,18 @@ TEST(carlike, a_turn_tighter_than_the_radius_has_no_car_path) {
   EXPECT_FALSE(c.car.found);
   EXPECT_TRUE(c.car.pieces.empty());
   EXPECT_NE(c.car.why.find("no Reeds-Shepp curve"), std::string::npos) << c.car.why;
-  // A car that turns tightly enough gets through.
-  auto tight_text = pocket();
-  tight_text.replace(tight_text.find("turning_radius 3"), 16, "turning_radius 0.3");
-  const auto tight_sc = scenario::parse(tight_text, "tight.ws");
-  check_car(convert(tight_sc, 10, 1), tight_sc);
+  // A car that turns tightly enough gets through; so does one of radius 3, cutting the
+  // corner (the thesis's converter alone, bound to the holonomic steps, does not), and one
+  // of radius 8, with reversals: a chain that skips the holonomic turns on the spot.
+  for (const char* r : {"0.3", "3", "8"}) {
+    SCOPED_TRACE(r);
+    const auto other = scenario::parse(pocket(r), "pocket.ws");
+    const auto car = convert(other, 10, 1);
+    check_car(car, other);
+    if (std::string(r) != "0.3") {
+      EXPECT_FALSE(convert(other, 10, 1, false).car.found);
+    }
+  }
   // Nor when the protective layer is counted as obstacle, the stricter test.
   auto strict = c.opt;
   strict.certify_protective_layer = true;
