@@ -14,23 +14,16 @@ import glob
 import os
 import re
 import shutil
-import subprocess
 import sys
 import tempfile
 import unittest
 
+sys.dont_write_bytecode = True  # importing processes writes no __pycache__ here
+from processes import checked, run  # noqa: E402
+
 BUILD = SOURCE = CPACK = None
 
 
-def run(args, **kw):
-    return subprocess.run(args, capture_output=True, text=True, **kw)
-
-
-def checked(args, **kw):
-    p = run(args, **kw)
-    if p.returncode != 0:
-        raise AssertionError(f"{' '.join(args)} exited {p.returncode}:\n{p.stdout}\n{p.stderr}")
-    return p
 
 
 def control(deb, field):

@@ -15,12 +15,13 @@ The installed `wenn plan --figures` draws with the installed viewer.
 """
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import unittest
 
-sys.dont_write_bytecode = True
+sys.dont_write_bytecode = True  # importing processes writes no __pycache__ here
+from processes import checked, run  # noqa: E402
+
 
 import h5py
 import numpy as np
@@ -33,16 +34,6 @@ LIBRARY_DIRS = ["engine"] + [
 ]
 
 
-def run(args, **kw):
-    """Runs args, returns the CompletedProcess (text output)."""
-    return subprocess.run(args, capture_output=True, text=True, **kw)
-
-
-def checked(args, **kw):
-    p = run(args, **kw)
-    if p.returncode != 0:
-        raise AssertionError(f"{' '.join(args)} exited {p.returncode}:\n{p.stdout}\n{p.stderr}")
-    return p
 
 
 class Installed(unittest.TestCase):
