@@ -471,6 +471,12 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
       const double t = std::atan2(d.y(), d.x());
       add_pose(cert, at[i], {q[i].position, t});
       add_pose(cert, at[i], {q[i].position, t + std::numbers::pi});
+      // Where the splitting failed, headings half a layer either side too: a car may
+      // pass a gap at a heading between the path's and its direction.
+      if (!split)
+        for (const double h : {q[i].theta, t, t + std::numbers::pi})
+          for (const double turn : {-0.5, 0.5})
+            add_pose(cert, at[i], {q[i].position, h + turn * cs.grid.dtheta});
     }
     // Of each pair, the cheapest candidate alone: trying them all found the same chain
     // on case 4 in three times the time (bench_carlike).
