@@ -27,6 +27,9 @@
       all robots of a coordinated run moving, one frame per step (or per N steps)
   wenn_view.py dynamics RUN.h5 [RUN2.h5 ...] --out FILE.png [--labels a,b]
       wavefront size against cycle, one line per run
+  wenn_view.py serve [RUN.h5 [RUN2.h5]] [--port P]
+      the replay page (tools/viewer/web/) on http://127.0.0.1:P (P free when omitted),
+      opening the files side by side; prints the page's URL and serves until Ctrl-C
 
 A missing or unreadable file, or one that is not a run file, is reported on one line
 of stderr ("wenn_view: FILE: ...") with exit status 2.
@@ -219,6 +222,34 @@ def cmd_dynamics(a):
     return 0
 
 
+def check_header(path):
+    """A quick look before serving: the file is there and says it is a run file (the page
+    reads the rest, and says what it refuses)."""
+    if not os.path.isfile(path):
+        raise Failure(path, "no such file" if not os.path.exists(path) else "not a file")
+    import h5py
+    try:
+        with h5py.File(path, "r") as f:
+            fmt = f.attrs.get("format")
+    except OSError:
+        raise Failure(path, "not an HDF5 file (or unreadable)")
+    if fmt is None or runfile._text(fmt) != "wenn run file":
+        raise Failure(path, "not a wenn run file (root attribute 'format' is not "
+                            "'wenn run file')")
+
+
+def cmd_serve(a):
+    if len(a.runs) > 2:
+        raise Failure("serve", f"{len(a.runs)} files: the page shows one or two side by side")
+    for p in a.runs:
+        check_header(p)
+    from wennview import serve
+    try:
+        return serve.serve(a.runs, a.port)
+    except serve.ServeError as e:
+        raise Failure("serve", str(e))
+
+
 class Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, exit 2 (as argparse does, minus the usage)
         sys.stderr.write(f"{PROG}: {message} (see --help)\n")
@@ -262,6 +293,12 @@ def main(argv=None):
     d.add_argument("--labels", metavar="a,b", help="legend labels, one per file")
     d.add_argument("--field", metavar="NAME")
     d.set_defaults(fn=cmd_dynamics)
+
+    sv = sub.add_parser("serve", help="the replay page in a browser, on 127.0.0.1")
+    sv.add_argument("runs", nargs="*", metavar="RUN.h5")
+    sv.add_argument("--port", type=int, default=0, metavar="P",
+                    help="port to listen on (default: any free one)")
+    sv.set_defaults(fn=cmd_serve)
 
     a = p.parse_args(argv)
     try:

@@ -1,0 +1,409 @@
+// The replay page (tools/viewer/web/) in Debian's chromium, headless, driven through the
+// DevTools protocol by puppeteer-core (which downloads no browser). Fixture run files
+// come from the real `wenn simulate` and `wenn plan`; what the canvas shows at a cycle
+// is compared pixel by pixel (one pixel a neuron) with `wenn replay --cycle K --export`
+// read by h5py (tests/tools/replay_page_reference.py), the counts with its --csv table,
+// and the schedule's poses with /schedule. Every wait is for a state the page sets
+// (data-cycle once a cycle is drawn, data-step once the plans are), never a sleep.
+// A screenshot of each case lands in OUTDIR.
+//
+// Usage: node test_replay_page.mjs WENN_BINARY SOURCE_DIR OUTDIR
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { execFileSync, spawn } from "node:child_process";
+import { createRequire } from "node:module";
+import fs from "node:fs";
+import path from "node:path";
+
+const [WENN, SOURCE, OUT] = process.argv.slice(2).map((p) => path.resolve(p));
+if (!OUT) {
+  console.error("usage: node test_replay_page.mjs WENN_BINARY SOURCE_DIR OUTDIR");
+  process.exit(2);
+}
+const WEB = path.join(SOURCE, "tools/viewer/web");
+const PYTHON = "/usr/bin/python3";
+const REFERENCE = path.join(SOURCE, "tests/tools/replay_page_reference.py");
+const CHROMIUM = "/usr/bin/chromium";
+const puppeteer = createRequire(path.join(WEB, "package.json"))("puppeteer-core");
+
+fs.rmSync(OUT, { recursive: true, force: true });
+fs.mkdirSync(OUT, { recursive: true });
+const WORK = path.join(OUT, "work");
+fs.mkdirSync(WORK);
+
+// Two robots crossing in a small room (tests/tools/test_viewer.py's SCENARIO_TWO): a
+// coordinated plan with /schedule in a fraction of a second, where case 8 takes 30 s.
+const TWO_ROBOTS = `# two robots crossing in a small room
+Workspace:
+0.0 24.0
+0.0 24.0
+Obstacles:
+1
+Rectangle
+16 16
+18 16
+18 18
+16 18
+Robot:
+2
+Rectangle
+1 -1
+1 1
+-1 1
+-1 -1
+Triangle
+1.2 0
+-1 1
+-1 -1
+Start:
+4.5 12.5 0
+12.5 19.5 0
+Goal:
+19.5 12.5 0
+12.5 4.5 0
+Settings:
+resolution 1
+orientations 8
+neighbourhood 2
+protective_layer 1
+coordination circles
+`;
+
+const files = {};
+let browser, server, base;
+
+function wenn(...args) {
+  return execFileSync(WENN, args, { encoding: "utf8" });
+}
+
+function reference(...args) {
+  return JSON.parse(execFileSync(PYTHON, [REFERENCE, ...args.map(String)], { encoding: "utf8" }));
+}
+
+before(async () => {
+  files.map = path.join(WORK, "map.h5");
+  wenn("simulate", "--map", path.join(SOURCE, "scenarios/maps/default.map"), "--goal", "8", "8",
+    "--start", "120", "88", "--out", files.map);
+  files.case3 = path.join(WORK, "case3.h5");
+  wenn("plan", path.join(SOURCE, "scenarios/case3.ws"), "--out", files.case3);
+  files.case4 = path.join(WORK, "case4.h5");
+  wenn("plan", path.join(SOURCE, "scenarios/case4.ws"), "--out", files.case4);
+  fs.writeFileSync(path.join(WORK, "two.ws"), TWO_ROBOTS);
+  files.two = path.join(WORK, "two.h5");
+  wenn("plan", path.join(WORK, "two.ws"), "--mode", "event", "--out", files.two);
+  files.text = path.join(WORK, "notes.h5");
+  fs.writeFileSync(files.text, "not HDF5 at all\n");
+  files.foreign = path.join(WORK, "foreign.h5");
+  execFileSync(PYTHON, ["-c", "import h5py,sys; f=h5py.File(sys.argv[1],'w'); f['x']=[1,2,3]; f.close()", files.foreign]);
+
+  // The server of `wenn_view.py serve`, on a free port: it prints the URL when it listens.
+  server = spawn(PYTHON, [path.join(SOURCE, "tools/viewer/wenn_view.py"), "serve", files.map, files.case3],
+    { stdio: ["ignore", "pipe", "inherit"] });
+  base = await new Promise((resolve, reject) => {
+    let text = "";
+    server.stdout.on("data", (d) => {
+      text += d;
+      const nl = text.indexOf("\n");
+      if (nl >= 0) resolve(text.slice(0, nl).trim());
+    });
+    server.on("exit", (code) => reject(new Error(`wenn_view.py serve exited with ${code}`)));
+  });
+  assert.match(base, /^http:\/\/127\.0\.0\.1:\d+\/index\.html\?file=\/files\/map\.h5&file=\/files\/case3\.h5$/);
+  browser = await puppeteer.launch({
+    executablePath: CHROMIUM, headless: true, userDataDir: path.join(OUT, "chromium-profile"),
+    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+      "--disable-component-update", "--disable-sync", "--disable-dev-shm-usage"],
+  });
+});
+
+after(async () => {
+  if (browser) await browser.close();
+  if (server) server.kill();
+});
+
+async function openPage(query) {
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1400, height: 1000 });
+  const errors = [];
+  page.on("pageerror", (e) => errors.push(e.message));
+  page.errors = errors;
+  await page.goto(`${base.split("?")[0]}${query}`);
+  return page;
+}
+
+// The server serves the files named on its command line; others go through the picker.
+function served(name) {
+  return `/files/${name}`;
+}
+
+async function waitDrawn(page, pane, K) {
+  await page.waitForFunction((pane, K) => {
+    const el = document.getElementById(pane);
+    return el && el.dataset.status === "drawn" && el.querySelector(".field-canvas").dataset.cycle === String(K);
+  }, { timeout: 60000 }, pane, K);
+}
+
+// The slider, as a person moves it: its value and an input event.
+async function slide(page, selector, value) {
+  await page.evaluate((selector, value) => {
+    const el = document.querySelector(selector);
+    el.value = String(value);
+    el.dispatchEvent(new Event("input", { bubbles: true }));
+  }, selector, value);
+}
+
+async function canvasClasses(page, pane) {
+  return page.evaluate((pane) => {
+    const c = document.querySelector(`#${pane} .field-canvas`);
+    const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    let s = "";
+    for (let i = 0; i < d.length; i += 4) {
+      const [r, g, b] = [d[i], d[i + 1], d[i + 2]];
+      s += r === 0 && g === 0 && b === 0 ? "o" : r === 255 && g === 255 && b === 255 ? "f" :
+        r === 158 && g === 158 && b === 158 ? "r" : "a";
+    }
+    return { W: c.width, H: c.height, classes: s, ...c.dataset,
+      info: { ...document.querySelector(`#${pane} .info`).dataset } };
+  }, pane);
+}
+
+function diff(expected, got, W) {
+  const bad = [];
+  for (let p = 0; p < expected.length && bad.length < 5; ++p) {
+    if (expected[p] !== got[p]) bad.push(`(${p % W}, ${Math.floor(p / W)}): ${got[p]} for ${expected[p]}`);
+  }
+  return bad.join("; ");
+}
+
+// The canvas of a pane at cycle K against `wenn replay --cycle K`.
+async function checkCycle(page, pane, run, K) {
+  const got = await canvasClasses(page, pane);
+  const fixed = JSON.parse(got.slice);
+  const want = reference("state", WENN, run, got.field, K, got.h, got.v, got.flip, JSON.stringify(fixed), WORK);
+  assert.equal(got.W, want.W);
+  assert.equal(got.H, want.H);
+  assert.ok(got.classes === want.classes,
+    `${path.basename(run)} ${got.field} cycle ${K} slice ${got.slice}: pixels differ from wenn replay: ${diff(want.classes, got.classes, want.W)}`);
+  assert.equal(Number(got.info.active), want.active, "active neurons against the --csv table");
+  assert.equal(Number(got.info.front), want.front, "the last wavefront's size against the --csv table");
+  return want;
+}
+
+test("a 2-D map: cycles forward, back and to the end match wenn replay", async () => {
+  const page = await openPage(`?file=${served("map.h5")}&cycle=0`);
+  await waitDrawn(page, "pane-a", 0);
+  const C = Number(await page.$eval("#cycle", (e) => e.max));
+  assert.equal(C, Number(wenn("replay", files.map, "--cycle", "0").match(/(\d+) wavefronts/)[1]));
+  for (const K of [0, 1, 7, Math.floor(C / 2), C, Math.floor(C / 3), 2]) {
+    await slide(page, "#cycle", K);
+    await waitDrawn(page, "pane-a", K);
+    await checkCycle(page, "pane-a", files.map, K);
+  }
+  // Step forward and back with the buttons.
+  await page.click("#step-forward");
+  await waitDrawn(page, "pane-a", 3);
+  await checkCycle(page, "pane-a", files.map, 3);
+  await page.click("#step-back");
+  await page.click("#step-back");
+  await waitDrawn(page, "pane-a", 1);
+  await checkCycle(page, "pane-a", files.map, 1);
+  await slide(page, "#cycle", 60);
+  await waitDrawn(page, "pane-a", 60);
+  await page.screenshot({ path: path.join(OUT, "map-cycle-60.png") });
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test("play runs the wave to the equilibrium and stops", async () => {
+  const page = await openPage(`?file=${served("map.h5")}&cycle=0`);
+  await waitDrawn(page, "pane-a", 0);
+  const C = Number(await page.$eval("#cycle", (e) => e.max));
+  await page.select("#speed", "2000");
+  await page.click("#play");
+  await page.waitForFunction(() => document.getElementById("play").textContent === "Play" &&
+    document.querySelector("#pane-a .field-canvas").dataset.cycle === document.getElementById("cycle").max, { timeout: 60000 });
+  await waitDrawn(page, "pane-a", C);
+  await checkCycle(page, "pane-a", files.map, C);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test("hover names the neuron: coordinates, activation, adapted slot, cycle it turned active", async () => {
+  const page = await openPage(`?file=${served("map.h5")}&cycle=40`);
+  await waitDrawn(page, "pane-a", 40);
+  const want = reference("state", WENN, files.map, "map", 40, 0, 1, 0, "[]", WORK);
+  const box = await (await page.$("#pane-a .field-canvas")).boundingBox();
+  const W = want.W, H = want.H;
+  // One active neuron, one at rest and one obstacle.
+  const picks = ["a", "r", "o"].map((c) => want.classes.indexOf(c));
+  for (const p of picks) {
+    const x = p % W, y = Math.floor(p / W);
+    await page.mouse.move(box.x + ((x + 0.5) * box.width) / W, box.y + ((y + 0.5) * box.height) / H);
+    await page.waitForFunction((n) => document.querySelector("#pane-a .hover").dataset.neuron === n, { timeout: 20000 }, `${x},${y}`);
+    const hovered = await page.$eval("#pane-a .hover", (e) => ({ ...e.dataset, text: e.textContent }));
+    const n = reference("neuron", want.export, "map", `${x},${y}`);
+    assert.equal(Number(hovered.activation), n.activation, hovered.text);
+    assert.equal(Number(hovered.slot), n.slot, hovered.text);
+    // SAPF: a neuron of wavefront k holds activation k + 1.
+    assert.equal(Number(hovered.wave), n.activation > 0 ? n.activation - 1 : -1, hovered.text);
+    assert.ok(hovered.text.startsWith(`(${x}, ${y}): activation ${n.activation}`), hovered.text);
+  }
+  await page.close();
+});
+
+test("case 3's C-space: theta slices and other axes match wenn replay", async () => {
+  const page = await openPage(`?file=${served("case3.h5")}&cycle=25`);
+  await waitDrawn(page, "pane-a", 25);
+  await checkCycle(page, "pane-a", files.case3, 25);
+  for (const theta of [0, 5, 17]) {
+    await slide(page, "#pane-a .slice-2", theta);
+    await page.waitForFunction((t) => {
+      const c = document.querySelector("#pane-a .field-canvas");
+      return c.dataset.cycle === "25" && JSON.parse(c.dataset.slice)[2] === t;
+    }, { timeout: 20000 }, theta);
+    await checkCycle(page, "pane-a", files.case3, 25);
+  }
+  await page.screenshot({ path: path.join(OUT, "case3-theta-17-cycle-25.png") });
+  // x across, theta up, at y = 30.
+  await page.select("#pane-a .axis-v", "2");
+  await page.waitForSelector("#pane-a .slice-1");
+  await slide(page, "#pane-a .slice-1", 30);
+  await page.waitForFunction(() => {
+    const c = document.querySelector("#pane-a .field-canvas");
+    return c.dataset.v === "2" && JSON.parse(c.dataset.slice)[1] === 30 && c.dataset.cycle === "25";
+  }, { timeout: 20000 });
+  await checkCycle(page, "pane-a", files.case3, 25);
+  for (const K of [71, 3]) {
+    await slide(page, "#cycle", K);
+    await waitDrawn(page, "pane-a", K);
+    await checkCycle(page, "pane-a", files.case3, K);
+  }
+  await page.screenshot({ path: path.join(OUT, "case3-x-theta-y-30.png") });
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test("two files side by side on one cycle slider", async () => {
+  const page = await openPage(`?file=${served("map.h5")}&file=${served("case3.h5")}&cycle=0`);
+  await waitDrawn(page, "pane-a", 0);
+  await waitDrawn(page, "pane-b", 0);
+  const Cmap = Number(wenn("replay", files.map, "--cycle", "0").match(/(\d+) wavefronts/)[1]);
+  const C3 = Number(wenn("replay", files.case3, "--cycle", "0").match(/(\d+) wavefronts/)[1]);
+  assert.equal(Number(await page.$eval("#cycle", (e) => e.max)), Math.max(Cmap, C3));
+  for (const K of [30, Math.max(Cmap, C3)]) {
+    await slide(page, "#cycle", K);
+    await waitDrawn(page, "pane-a", Math.min(K, Cmap));
+    await waitDrawn(page, "pane-b", Math.min(K, C3));
+    await checkCycle(page, "pane-a", files.map, Math.min(K, Cmap));
+    await checkCycle(page, "pane-b", files.case3, Math.min(K, C3));
+  }
+  await slide(page, "#cycle", 30);
+  await waitDrawn(page, "pane-a", 30);
+  await waitDrawn(page, "pane-b", 30);
+  await page.screenshot({ path: path.join(OUT, "side-by-side-cycle-30.png") });
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test("the file picker and drag and drop open files; the schedule's poses match /schedule", async () => {
+  const page = await openPage("");
+  const input = await page.$("#open-a");
+  await input.uploadFile(files.two);
+  await waitDrawn(page, "pane-a", 0);
+  // The coordination field, then robot_1's, through the field menu.
+  assert.equal(await page.$eval("#pane-a .field-canvas", (c) => c.dataset.field), "coordination");
+  const C = Number(await page.$eval("#cycle", (e) => e.max));
+  await slide(page, "#cycle", C);
+  await waitDrawn(page, "pane-a", C);
+  await checkCycle(page, "pane-a", files.two, C);
+  const sched0 = reference("schedule", files.two, 0);
+  assert.equal(Number(await page.$eval("#step", (e) => e.max)), sched0.steps - 1);
+  for (const t of [0, Math.floor(sched0.steps / 2), sched0.steps - 1]) {
+    await slide(page, "#step", t);
+    await page.waitForFunction((t) => document.querySelector("#pane-a .overlay").dataset.step === String(t), { timeout: 20000 }, t);
+    const poses = JSON.parse(await page.$eval("#pane-a .overlay", (o) => o.dataset.poses));
+    const want = reference("schedule", files.two, t);
+    assert.deepEqual(poses[0].samples, want.samples, `step ${t}: the schedule's samples`);
+  }
+  await page.screenshot({ path: path.join(OUT, "two-robots-coordination.png") });
+
+  // The second file by drag and drop onto the page: the robots' poses on robot_1's field.
+  await page.evaluate(async (url) => {
+    const blob = await (await fetch(url)).blob();
+    const dt = new DataTransfer();
+    dt.items.add(new File([blob], "case4.h5"));
+    document.getElementById("panes").dispatchEvent(new DragEvent("drop", { dataTransfer: dt, bubbles: true }));
+  }, "data:application/octet-stream;base64," + fs.readFileSync(files.case4).toString("base64"));
+  await page.waitForFunction(() => document.querySelector("#pane-a .title").textContent === "case4.h5" &&
+    document.querySelector("#pane-a").dataset.status === "drawn", { timeout: 20000 });
+  assert.equal(await page.$eval("#pane-a .field-canvas", (c) => c.dataset.field), "robot_1");
+  const K = Number(await page.$eval("#pane-a .field-canvas", (c) => c.dataset.cycle));
+  await checkCycle(page, "pane-a", files.case4, K);
+  const reversals = await page.$eval("#pane-a .overlay", (o) => Number(o.dataset.reversals));
+  const dirs = JSON.parse(execFileSync(PYTHON, ["-c",
+    "import h5py,sys,json; print(json.dumps(h5py.File(sys.argv[1])['paths/robot_1/carlike'][:,3].tolist()))", files.case4],
+  { encoding: "utf8" }));
+  assert.equal(reversals, dirs.slice(1, -1).filter((d, i) => d !== dirs[i]).length, "reversals marked");
+
+  // Back to the two robots, on robot_1's field: every robot's pose at each step.
+  await (await page.$("#open-b")).uploadFile(files.two);
+  await waitDrawn(page, "pane-b", Math.min(Number(await page.$eval("#cycle", (e) => e.value)), C));
+  await page.select("#pane-b .field", "robot_1");
+  await page.waitForFunction(() => document.querySelector("#pane-b .field-canvas").dataset.field === "robot_1" &&
+    document.querySelector("#pane-b").dataset.status === "drawn", { timeout: 20000 });
+  for (const t of [0, Math.floor(sched0.steps / 3), sched0.steps - 1]) {
+    await slide(page, "#step", t);
+    await page.waitForFunction((t) => document.querySelector("#pane-b .overlay").dataset.step === String(t), { timeout: 20000 }, t);
+    const poses = JSON.parse(await page.$eval("#pane-b .overlay", (o) => o.dataset.poses));
+    const want = reference("schedule", files.two, t);
+    assert.equal(poses.length, want.robots.length);
+    const g = want.fields.robot_1;
+    const size = await page.$eval("#pane-b .overlay", (o) => ({ w: o.clientWidth, h: o.clientHeight, dpr: window.devicePixelRatio }));
+    for (let r = 0; r < want.robots.length; ++r) {
+      assert.equal(poses[r].robot, want.robots[r]);
+      assert.deepEqual([poses[r].x, poses[r].y, poses[r].theta], want.poses[r], `step ${t}, ${want.robots[r]}`);
+      // Where the pose is drawn: its cell on the field, from the file's geometry.
+      const cx = (want.poses[r][0] - g.first_centre[0]) / g.cell_size[0] + 0.5;
+      const cy = (want.poses[r][1] - g.first_centre[1]) / g.cell_size[1] + 0.5;
+      const px = (cx * size.w) / g.dims[0], py = ((g.dims[1] - cy) * size.h) / g.dims[1];
+      const alpha = await page.evaluate((px, py) => {
+        const o = document.querySelector("#pane-b .overlay");
+        const d = o.getContext("2d").getImageData(Math.floor(px * devicePixelRatio), Math.floor(py * devicePixelRatio), 1, 1).data;
+        return d[3];
+      }, px, py);
+      assert.equal(alpha, 255, `step ${t}: ${want.robots[r]} drawn at its pose`);
+    }
+  }
+  await page.screenshot({ path: path.join(OUT, "case4-and-two-robots.png") });
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test("a file that is not a run file gets one clear line", async () => {
+  const page = await openPage("");
+  for (const [file, line] of [
+    [files.text, "notes.h5: not an HDF5 file (or unreadable)"],
+    [files.foreign, "foreign.h5: not a wenn run file (root attribute 'format' is not 'wenn run file')"],
+  ]) {
+    await (await page.$("#open-a")).uploadFile(file);
+    await page.waitForFunction(() => document.querySelector("#pane-a") && document.querySelector("#pane-a").dataset.status === "error",
+      { timeout: 20000 });
+    assert.equal(await page.$eval("#message", (e) => e.textContent), line);
+    assert.equal(await page.$eval("#pane-a .pane-message", (e) => e.textContent), line);
+    await page.screenshot({ path: path.join(OUT, `refused-${path.basename(file)}.png`) });
+    await page.evaluate(() => { document.querySelector("#pane-a").dataset.status = "checked"; });
+  }
+  // And the command line refuses it before serving, on one line, exit 2.
+  let failure;
+  try {
+    execFileSync(PYTHON, [path.join(SOURCE, "tools/viewer/wenn_view.py"), "serve", files.foreign], { encoding: "utf8", stdio: "pipe" });
+  } catch (e) {
+    failure = e;
+  }
+  assert.ok(failure, "serve accepted a foreign file");
+  assert.equal(failure.status, 2);
+  assert.equal(failure.stderr, `wenn_view: ${files.foreign}: not a wenn run file (root attribute 'format' is not 'wenn run file')\n`);
+  assert.equal(failure.stdout, "");
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});

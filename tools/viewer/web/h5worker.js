@@ -1,0 +1,210 @@
+// The page's HDF5 reader: h5wasm in a module worker, each run file mounted through
+// Emscripten's WORKERFS, which reads a File or Blob where it lies, piece by piece, as
+// libhdf5 asks. So opening a file reads its metadata only, and a slice reads only its
+// hyperslab: the page never copies a whole run file into wasm memory.
+import h5wasm from "./node_modules/h5wasm/dist/esm/hdf5_hl.js";
+
+const FORMAT_VERSIONS = [1, 2];
+const open = new Map(); // key -> {file, dir}
+let ready = null;
+
+class RunFileError extends Error {}
+
+function num(v) {
+  if (typeof v === "bigint") return Number(v);
+  if (ArrayBuffer.isView(v) && v.length === 1) return num(v[0]);
+  if (Array.isArray(v) && v.length === 1) return num(v[0]);
+  return v;
+}
+
+function vec(v) {
+  if (v === null || v === undefined) return null;
+  if (typeof v === "number" || typeof v === "bigint") return [Number(v)];
+  return Array.from(v, Number);
+}
+
+function attr(obj, name) {
+  const a = obj.attrs[name];
+  return a === undefined ? undefined : a.value;
+}
+
+function text(v) {
+  if (v === undefined || v === null) return undefined;
+  if (Array.isArray(v)) return text(v[0]);
+  return String(v);
+}
+
+// Typed arrays the page can use as they are: 64-bit integers become doubles (exact up to
+// 2^53, far beyond any field wenn can hold in memory).
+function plain(a) {
+  if (a instanceof BigInt64Array || a instanceof BigUint64Array) return Float64Array.from(a, Number);
+  return a;
+}
+
+function filterNote(ds, where) {
+  // h5wasm reads deflate and shuffle itself; LZ4 (32004) is a plugin it does not carry.
+  for (const f of ds.filters || []) {
+    if (f.id !== 1 && f.id !== 2) {
+      throw new RunFileError(`${where} is stored through HDF5 filter ${f.id}` +
+        (f.id === 32004 ? " (LZ4, wenn --compress lz4)" : "") +
+        ", which this page cannot decode; rewrite the file uncompressed (h5repack -f NONE IN OUT) to open it here");
+    }
+  }
+}
+
+function readField(f, name) {
+  const where = `/fields/${name}`;
+  const g = f.get(where);
+  if (!g || g.type !== "Group") throw new RunFileError(`${where}: expected a group`);
+  const keys = g.keys();
+  for (const k of ["occupancy", "activation", "wavefronts"]) {
+    if (!keys.includes(k)) throw new RunFileError(`${where}: no '${k}' in the field`);
+  }
+  const dims = vec(attr(g, "dims"));
+  if (!dims || dims.length < 1) throw new RunFileError(`${where}: no 'dims' attribute`);
+  const d = dims.length;
+  const occ = g.get("occupancy"), act = g.get("activation");
+  const neurons = g.get("wavefronts/neurons"), offsetsDs = g.get("wavefronts/offsets");
+  if (!neurons || !offsetsDs) throw new RunFileError(`${where}/wavefronts: expected neurons and offsets`);
+  for (const [ds, n] of [[occ, "occupancy"], [act, "activation"]]) {
+    const s = ds.shape || [];
+    if (s.length !== d || s.some((v, i) => Number(v) !== dims[i])) {
+      throw new RunFileError(`${where}/${n}: shape [${s.join(", ")}] differs from dims [${dims.join(", ")}]`);
+    }
+  }
+  filterNote(neurons, `${where}/wavefronts/neurons`);
+  filterNote(offsetsDs, `${where}/wavefronts/offsets`);
+  filterNote(occ, `${where}/occupancy`);
+  const offsets = plain(offsetsDs.value);
+  const M = Number((neurons.shape || [0])[0]);
+  if (offsets.length < 1 || offsets[0] !== 0 || offsets[offsets.length - 1] !== M) {
+    throw new RunFileError(`${where}/wavefronts/offsets: inconsistent with neurons (${M} entries)`);
+  }
+  for (let k = 1; k < offsets.length; ++k) {
+    if (offsets[k] < offsets[k - 1]) throw new RunFileError(`${where}/wavefronts/offsets: decreasing at ${k}`);
+  }
+  const axesText = text(attr(g, "axes"));
+  const axes = axesText ? axesText.split(",").map((s) => s.trim()) : ["x", "y", "theta"].slice(0, d);
+  const weights = keys.includes("weights") ? g.get("weights") : null;
+  const orDefault = (v, def) => (v && v.length === d ? v : def);
+  return {
+    name, dims, axes,
+    periodic: orDefault(vec(attr(g, "periodic")), new Array(d).fill(0)),
+    cellSize: orDefault(vec(attr(g, "cell_size")), new Array(d).fill(1)),
+    firstCentre: orDefault(vec(attr(g, "first_centre")), new Array(d).fill(0.5)),
+    goal: vec(attr(g, "goal")), start: vec(attr(g, "start")),
+    cycles: offsets.length - 1,
+    mode: text(attr(g, "mode")) || "", neighbourhood: text(attr(g, "neighbourhood")) || "",
+    fixedTheta: attr(g, "fixed_theta") === undefined ? null : Number(num(attr(g, "fixed_theta"))),
+    weightEncoding: text(attr(g, "weight_encoding")) || "adapted_slot",
+    weightsRank: weights ? (weights.shape || []).length : 0,
+    activationType: act.dtype, neuronType: neurons.dtype, offsets,
+  };
+}
+
+function readRun(f) {
+  const fmt = text(attr(f, "format"));
+  if (fmt !== "wenn run file") {
+    throw new RunFileError("not a wenn run file (root attribute 'format' is not 'wenn run file')");
+  }
+  const version = num(attr(f, "format_version"));
+  if (!FORMAT_VERSIONS.includes(Number(version))) {
+    throw new RunFileError(`unsupported format_version ${version} (this page reads ${FORMAT_VERSIONS.join(" and ")})`);
+  }
+  const root = f.keys();
+  if (!root.includes("fields") || f.get("fields").keys().length === 0) throw new RunFileError("no fields in /fields");
+  const run = { version: Number(version), wennVersion: text(attr(f, "wenn_version")) || "",
+    commandLine: text(attr(f, "command_line")) || "", fields: [], scenario: null, paths: {},
+    schedule: null };
+  for (const name of f.get("fields").keys()) run.fields.push(readField(f, name));
+  if (root.includes("scenario")) run.scenario = text(f.get("scenario").value);
+  if (root.includes("paths")) {
+    for (const robot of f.get("paths").keys()) {
+      run.paths[robot] = {};
+      for (const kind of f.get(`paths/${robot}`).keys()) {
+        const ds = f.get(`paths/${robot}/${kind}`);
+        const shape = (ds.shape || []).map(Number);
+        if (shape.length !== 2 || shape[1] < 2) throw new RunFileError(`/paths/${robot}/${kind}: expected K x 3 rows`);
+        const attrs = {};
+        for (const k of Object.keys(ds.attrs)) attrs[k] = text(ds.attrs[k].value);
+        run.paths[robot][kind] = { rows: shape[0], cols: shape[1], data: Float64Array.from(ds.value), attrs };
+      }
+    }
+  }
+  if (root.includes("schedule")) {
+    const ds = f.get("schedule");
+    const shape = (ds.shape || []).map(Number);
+    if (shape.length !== 3 || shape[2] !== 3) throw new RunFileError(`/schedule: expected T x R x 3 values, found [${shape}]`);
+    const robots = text(attr(ds, "robots"));
+    run.schedule = { steps: shape[0], robots: robots ? robots.split(",").map((s) => s.trim()) :
+      Array.from({ length: shape[1] }, (_, i) => `robot_${i + 1}`), poses: Float64Array.from(ds.value) };
+    if (root.includes("schedule_samples")) run.schedule.samples = Float64Array.from(f.get("schedule_samples").value);
+  }
+  return run;
+}
+
+// libhdf5 looks for its signature at 0, 512, 1024, 2048, ...; h5wasm would "open" any
+// bytes and fail later, on the first attribute, with a message naming nothing.
+const SIGNATURE = [0x89, 0x48, 0x44, 0x46, 0x0d, 0x0a, 0x1a, 0x0a];
+function isHdf5(blob) {
+  const reader = new FileReaderSync();
+  for (let at = 0; at + 8 <= blob.size; at = at ? at * 2 : 512) {
+    const b = new Uint8Array(reader.readAsArrayBuffer(blob.slice(at, at + 8)));
+    if (SIGNATURE.every((v, i) => b[i] === v)) return true;
+  }
+  return false;
+}
+
+async function handle(msg) {
+  const { FS } = await ready;
+  if (msg.op === "open") {
+    if (!isHdf5(msg.blob)) throw new RunFileError("not an HDF5 file (or unreadable)");
+    const dir = `/f${msg.key}`;
+    FS.mkdir(dir);
+    FS.mount(FS.filesystems.WORKERFS, { blobs: [{ name: "run.h5", data: msg.blob }] }, dir);
+    let f;
+    try {
+      f = new h5wasm.File(`${dir}/run.h5`, "r");
+    } catch (e) {
+      FS.unmount(dir);
+      throw new RunFileError("not an HDF5 file (or unreadable)");
+    }
+    try {
+      const run = readRun(f);
+      open.set(msg.key, { file: f, dir });
+      return run;
+    } catch (e) {
+      f.close();
+      FS.unmount(dir);
+      if (e instanceof RunFileError) throw e;
+      throw new RunFileError(`damaged run file (${e.message || e})`);
+    }
+  }
+  const entry = open.get(msg.key);
+  if (!entry) throw new Error(`file ${msg.key} is not open`);
+  if (msg.op === "slice") {
+    const ds = entry.file.get(msg.path);
+    if (!ds) throw new RunFileError(`no dataset ${msg.path}`);
+    return plain(ds.slice(msg.ranges));
+  }
+  if (msg.op === "close") {
+    entry.file.close();
+    FS.unmount(entry.dir);
+    open.delete(msg.key);
+    return null;
+  }
+  throw new Error(`unknown request ${msg.op}`);
+}
+
+ready = h5wasm.ready;
+self.onmessage = async (e) => {
+  const msg = e.data;
+  try {
+    const result = await handle(msg);
+    const transfer = result && ArrayBuffer.isView(result) ? [result.buffer] : [];
+    self.postMessage({ id: msg.id, ok: true, result }, transfer);
+  } catch (err) {
+    self.postMessage({ id: msg.id, ok: false, error: err instanceof RunFileError ? err.message :
+      `internal error: ${err && err.message ? err.message : err}` });
+  }
+};

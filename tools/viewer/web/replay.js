@@ -1,0 +1,800 @@
+// wenn replay: a run file's fields, cycle by cycle (docs/RUN_FILE.md, "Replay"). The
+// state at cycle K is the field after wavefronts 0..K-1; the page reads wavefronts by
+// hyperslab as the slider asks for them, each once, and paints only the neurons whose
+// state changed between the cycle drawn and the one asked for.
+//
+// For tests and scripts, each pane's field canvas says what it shows: data-cycle (the
+// cycle drawn, set once drawing is done), data-field, data-h and data-v (the axes drawn
+// across and up), data-flip ("1" when the v axis grows upwards: planning fields and the
+// coordination space; an image map keeps its rows from the top), data-slice (the fixed
+// coordinates of the other axes). The canvas holds one pixel per neuron; the overlay
+// above it holds the plans.
+import { parseScenario } from "./scenario.js";
+
+const REST = [158, 158, 158];
+const OBSTACLE = [0, 0, 0];
+const FRONT = [255, 255, 255];
+const PATH_COLOUR = "#ff2fd0";
+const CARLIKE_COLOUR = "#ff8c00";
+const REVERSAL_COLOUR = "#00e5ff";
+const ROBOT_COLOURS = ["#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4", "#42d4f4", "#f032e6", "#bfef45"];
+
+// ---------------------------------------------------------------------------------
+// The worker that reads the files (h5worker.js).
+
+const worker = new Worker(new URL("./h5worker.js", import.meta.url), { type: "module" });
+const waiting = new Map();
+let nextId = 1;
+worker.onmessage = (e) => {
+  const { id, ok, result, error } = e.data;
+  const w = waiting.get(id);
+  waiting.delete(id);
+  if (ok) w.resolve(result); else w.reject(new Error(error));
+};
+worker.onerror = (e) => showMessage(`the file reader failed to start: ${e.message || "see the console"}`);
+
+function ask(msg) {
+  return new Promise((resolve, reject) => {
+    const id = nextId++;
+    waiting.set(id, { resolve, reject });
+    worker.postMessage({ ...msg, id });
+  });
+}
+
+// ---------------------------------------------------------------------------------
+// Colours: a map of activation from dark blue to dark red through our own anchors,
+// none of them grey, black or white, so a test can tell active from resting pixels.
+
+const ANCHORS = [[48, 18, 59], [50, 100, 230], [30, 190, 210], [70, 215, 90],
+  [235, 220, 40], [245, 120, 30], [150, 20, 10]];
+const LUT = (() => {
+  const lut = new Uint32Array(256);
+  for (let i = 0; i < 256; ++i) {
+    const t = (i / 255) * (ANCHORS.length - 1);
+    const k = Math.min(Math.floor(t), ANCHORS.length - 2);
+    const f = t - k;
+    const c = ANCHORS[k].map((v, j) => Math.round(v + (ANCHORS[k + 1][j] - v) * f));
+    lut[i] = rgba(c);
+  }
+  return lut;
+})();
+
+function rgba([r, g, b]) { // little-endian: ImageData's bytes r, g, b, a as one word
+  return ((255 << 24) | (b << 16) | (g << 8) | r) >>> 0;
+}
+const REST_PX = rgba(REST), OBSTACLE_PX = rgba(OBSTACLE), FRONT_PX = rgba(FRONT);
+
+// ---------------------------------------------------------------------------------
+// Neighbourhood slots in the run file's order (docs/RUN_FILE.md): offsets with 1..K
+// non-zero entries, by how many, then lexicographically, axis 0 first, -1 before +1.
+
+function slotOffsets(d, order) {
+  const all = [];
+  const rec = (prefix) => {
+    if (prefix.length === d) {
+      const nz = prefix.filter((v) => v !== 0).length;
+      if (nz >= 1 && nz <= order) all.push(prefix);
+      return;
+    }
+    for (const v of [-1, 0, 1]) rec([...prefix, v]);
+  };
+  rec([]);
+  return all.sort((a, b) => {
+    const na = a.filter((v) => v).length, nb = b.filter((v) => v).length;
+    if (na !== nb) return na - nb;
+    for (let i = 0; i < d; ++i) if (a[i] !== b[i]) return a[i] - b[i];
+    return 0;
+  });
+}
+
+// ---------------------------------------------------------------------------------
+// Page state: one or two panes, one cycle for all.
+
+const panes = [];
+const ui = {
+  cycle: document.getElementById("cycle"),
+  number: document.getElementById("cycle-number"),
+  of: document.getElementById("cycle-of"),
+  play: document.getElementById("play"),
+  speed: document.getElementById("speed"),
+  step: document.getElementById("step"),
+  stepOf: document.getElementById("step-of"),
+};
+let cycle = 0;
+let step = 0;
+let playing = false;
+
+function showMessage(text) {
+  document.getElementById("message").textContent = text;
+  document.body.dataset.message = text;
+}
+
+function maxCycles() {
+  return Math.max(0, ...panes.filter((p) => p.field).map((p) => p.field.cycles));
+}
+
+function maxSteps() {
+  return Math.max(0, ...panes.filter((p) => p.run && p.run.schedule).map((p) => p.run.schedule.steps));
+}
+
+function updateControls() {
+  const C = maxCycles();
+  document.getElementById("controls").hidden = !panes.some((p) => p.field);
+  ui.cycle.max = ui.number.max = String(C);
+  if (cycle > C) cycle = C;
+  ui.cycle.value = ui.number.value = String(cycle);
+  ui.of.textContent = `of ${C}`;
+  const T = maxSteps();
+  document.getElementById("schedule-controls").hidden = T === 0;
+  ui.step.max = String(Math.max(0, T - 1));
+  if (step > T - 1) step = Math.max(0, T - 1);
+  ui.step.value = String(step);
+  ui.stepOf.textContent = T ? `${step} of ${T - 1}` : "";
+}
+
+function setCycle(k) {
+  cycle = Math.max(0, Math.min(maxCycles(), Math.round(k)));
+  ui.cycle.value = ui.number.value = String(cycle);
+  for (const p of panes) if (p.field) requestDraw(p);
+}
+
+function setStep(t) {
+  step = Math.max(0, Math.min(maxSteps() - 1, Math.round(t)));
+  ui.step.value = String(step);
+  ui.stepOf.textContent = `${step} of ${maxSteps() - 1}`;
+  for (const p of panes) if (p.field) drawOverlay(p);
+}
+
+// ---------------------------------------------------------------------------------
+// Opening files.
+
+let nextKey = 1;
+
+function makePane(index) {
+  while (panes.length <= index) {
+    const el = document.getElementById("pane-template").content.firstElementChild.cloneNode(true);
+    el.id = `pane-${panes.length === 0 ? "a" : "b"}`;
+    document.getElementById("panes").appendChild(el);
+    const pane = { el, index: panes.length, key: 0, run: null, field: null, view: null,
+      busy: false, again: false, draws: 0,
+      canvas: el.querySelector(".field-canvas"), overlay: el.querySelector(".overlay") };
+    pane.ctx = pane.canvas.getContext("2d");
+    el.querySelector(".field").addEventListener("change", (e) => chooseField(pane, e.target.value));
+    el.querySelector(".axis-h").addEventListener("change", () => chooseView(pane, viewFromControls(pane)));
+    el.querySelector(".axis-v").addEventListener("change", () => chooseView(pane, viewFromControls(pane)));
+    pane.canvas.addEventListener("mousemove", (e) => hover(pane, e));
+    panes.push(pane);
+    relayout();
+  }
+  return panes[index];
+}
+
+function paneMessage(pane, text) {
+  const m = pane.el.querySelector(".pane-message");
+  m.textContent = text;
+  pane.el.dataset.message = text;
+}
+
+async function openBlob(index, blob, name) {
+  const pane = makePane(index);
+  pane.el.dataset.status = "loading";
+  pane.el.querySelector(".title").textContent = name;
+  paneMessage(pane, "");
+  showMessage("");
+  const t0 = performance.now();
+  if (pane.key) {
+    const old = pane.key;
+    pane.key = 0;
+    ask({ op: "close", key: old }).catch(() => {});
+  }
+  pane.run = pane.field = pane.view = null;
+  const key = nextKey++;
+  let run;
+  try {
+    run = await ask({ op: "open", key, blob });
+  } catch (e) {
+    // One line, on the pane and at the top: the file's name and what is wrong with it.
+    const line = `${name}: ${e.message}`;
+    paneMessage(pane, line);
+    showMessage(line);
+    pane.el.dataset.status = "error";
+    pane.el.querySelector(".view-controls").hidden = true;
+    pane.el.querySelector(".stack").hidden = true;
+    updateControls();
+    document.body.dataset.state = "ready";
+    return;
+  }
+  pane.key = key;
+  pane.run = run;
+  pane.name = name;
+  pane.scenario = null;
+  if (run.scenario) {
+    try { pane.scenario = parseScenario(run.scenario); } catch (e) { pane.scenarioError = e.message; }
+  }
+  pane.el.querySelector(".view-controls").hidden = false;
+  pane.el.querySelector(".stack").hidden = false;
+  const select = pane.el.querySelector(".field");
+  select.replaceChildren(...run.fields.map((f) => new Option(
+    `${f.name} (${f.dims.join(" x ")}, ${f.axes.join(",")})`, f.name)));
+  await chooseField(pane, run.fields[0].name);
+  pane.openMs = performance.now() - t0;
+  pane.el.dataset.openMs = pane.openMs.toFixed(1);
+  document.body.dataset.state = "ready";
+}
+
+async function openUrl(index, url) {
+  const name = decodeURIComponent(url.split("/").pop());
+  let blob;
+  try {
+    const r = await fetch(url);
+    if (!r.ok) throw new Error(`HTTP ${r.status}`);
+    blob = await r.blob();
+  } catch (e) {
+    const pane = makePane(index);
+    pane.el.dataset.status = "error";
+    paneMessage(pane, `${name}: cannot be fetched (${e.message})`);
+    showMessage(`${name}: cannot be fetched (${e.message})`);
+    document.body.dataset.state = "ready";
+    return;
+  }
+  await openBlob(index, blob, name);
+}
+
+// ---------------------------------------------------------------------------------
+// Fields and views.
+
+function defaultView(field) {
+  const d = field.dims.length;
+  const fixed = new Array(d).fill(0);
+  // 3-D planning fields: start on the goal's theta layer, where the wave begins.
+  if (d > 2 && field.goal) for (let a = 2; a < d; ++a) fixed[a] = field.goal[a];
+  return { h: 0, v: d > 1 ? 1 : 0, fixed };
+}
+
+async function chooseField(pane, name) {
+  const field = pane.run.fields.find((f) => f.name === name);
+  pane.field = field;
+  pane.el.querySelector(".field").value = name;
+  const N = field.dims.reduce((a, b) => a * b, 1);
+  const M = field.offsets[field.cycles];
+  // The wavefront log as read so far: neurons[0 : offsets[readK]].
+  field.log = N < 2 ** 32 ? new Uint32Array(M) : new Float64Array(M);
+  field.readK = 0;
+  field.strides = field.dims.map((_, a) => field.dims.slice(a + 1).reduce((x, y) => x * y, 1));
+  field.slots = field.weightEncoding === "adapted_slot" ?
+    slotOffsets(field.dims.length, Number((field.neighbourhood.match(/<=\s*(\d+)/) || [0, 1])[1])) : null;
+  const axisOptions = () => field.axes.map((a, i) => new Option(`${a} (${field.dims[i]})`, String(i)));
+  pane.el.querySelector(".axis-h").replaceChildren(...axisOptions());
+  pane.el.querySelector(".axis-v").replaceChildren(...axisOptions());
+  pane.el.querySelectorAll(".axis-h, .axis-v").forEach((s) => { s.disabled = field.dims.length < 2; });
+  updateControls();
+  await chooseView(pane, defaultView(field));
+}
+
+function viewFromControls(pane) {
+  const d = pane.field.dims.length;
+  let h = Number(pane.el.querySelector(".axis-h").value);
+  let v = Number(pane.el.querySelector(".axis-v").value);
+  if (h === v && d > 1) v = pane.view && pane.view.h !== h ? pane.view.h : (h + 1) % d;
+  const fixed = pane.view ? pane.view.fixed.slice() : new Array(d).fill(0);
+  return { h, v, fixed };
+}
+
+function sliceControls(pane) {
+  const { field, view } = pane;
+  const holder = pane.el.querySelector(".slices");
+  holder.replaceChildren();
+  field.axes.forEach((name, a) => {
+    if (a === view.h || a === view.v) return;
+    const label = document.createElement("label");
+    const input = document.createElement("input");
+    Object.assign(input, { type: "range", min: 0, max: field.dims[a] - 1, step: 1, value: view.fixed[a] });
+    input.className = `slice-${a}`;
+    input.dataset.axis = String(a);
+    const out = document.createElement("span");
+    const describe = () => {
+      const c = view.fixed[a];
+      out.textContent = name === "theta" ?
+        ` ${c} (${(((field.firstCentre[a] + c * field.cellSize[a]) * 180) / Math.PI).toFixed(0)}°)` : ` ${c}`;
+    };
+    describe();
+    input.addEventListener("input", () => {
+      const fixed = view.fixed.slice();
+      fixed[a] = Number(input.value);
+      chooseView(pane, { h: view.h, v: view.v, fixed });
+    });
+    label.append(`${name} `, input, out);
+    holder.append(label);
+  });
+}
+
+// The v axis grows upwards for planning fields (world y) and the coordination space, as
+// the figures draw them; an image map run by `wenn simulate` keeps its rows from the top.
+function flipOf(pane) {
+  return pane.run.scenario !== null || pane.field.name === "coordination";
+}
+
+async function chooseView(pane, view) {
+  const { field } = pane;
+  const d = field.dims.length;
+  pane.view = view;
+  pane.el.dataset.status = "loading";
+  pane.el.querySelector(".axis-h").value = String(view.h);
+  pane.el.querySelector(".axis-v").value = String(view.v);
+  sliceControls(pane);
+  const W = field.dims[view.h], H = d > 1 ? field.dims[view.v] : 1;
+  view.W = W;
+  view.H = H;
+  view.flip = d > 1 && flipOf(pane);
+  // The occupancy and activations of the slice shown, by hyperslab: one row of the
+  // field's axes, the two drawn whole, the others at their fixed coordinate.
+  const ranges = field.dims.map((n, a) => (a === view.h || a === view.v ? [] : [view.fixed[a], view.fixed[a] + 1]));
+  const token = (pane.viewToken = (pane.viewToken || 0) + 1);
+  const [occ, act] = await Promise.all([
+    ask({ op: "slice", key: pane.key, path: `fields/${field.name}/occupancy`, ranges }),
+    ask({ op: "slice", key: pane.key, path: `fields/${field.name}/activation`, ranges }),
+  ]);
+  if (token !== pane.viewToken) return; // a later view was asked for meanwhile
+  // To pixel order (p = row * W + column), whatever the order of the two axes.
+  const n = W * H;
+  view.occ = new Uint8Array(n);
+  view.act = new Float64Array(n);
+  const first = Math.min(view.h, view.v), second = Math.max(view.h, view.v);
+  const inner = d > 1 ? field.dims[second] : 1;
+  for (let i = 0; i < n; ++i) {
+    const c1 = d > 1 ? Math.floor(i / inner) : i, c2 = d > 1 ? i - c1 * inner : 0;
+    const hc = d < 2 || first === view.h ? c1 : c2, vc = d < 2 ? 0 : first === view.h ? c2 : c1;
+    const p = (view.flip ? H - 1 - vc : vc) * W + hc;
+    view.occ[p] = occ[i];
+    view.act[p] = Number(act[i]);
+  }
+  let lo = Infinity, hi = -Infinity;
+  for (let i = 0; i < n; ++i) {
+    const a = view.act[i];
+    if (a > 0) { if (a < lo) lo = a; if (a > hi) hi = a; }
+  }
+  view.actLo = lo === Infinity ? 1 : lo;
+  view.actScale = hi > view.actLo ? 255 / (hi - view.actLo) : 0;
+  view.wave = new Int32Array(n).fill(-1);
+  view.pixelOf = pixelMapper(field, view);
+  // The wavefronts already read, onto this slice.
+  markWaves(field, view, 0, field.readK);
+  pane.canvas.width = W;
+  pane.canvas.height = H;
+  layout(pane);
+  pane.image = pane.ctx.createImageData(W, H);
+  pane.pixels = new Uint32Array(pane.image.data.buffer);
+  pane.drawn = -1; // nothing on the canvas yet: the next draw paints every pixel
+  Object.assign(pane.canvas.dataset, { field: field.name, h: String(view.h), v: String(view.v),
+    flip: view.flip ? "1" : "0", slice: JSON.stringify(view.fixed) });
+  delete pane.canvas.dataset.cycle;
+  drawOverlay(pane);
+  requestDraw(pane);
+}
+
+// The canvas's size on the page: one pane as wide as the window allows, two side by
+// side. The canvas keeps one pixel a neuron; CSS scales it, without smoothing.
+function layout(pane) {
+  const { view } = pane;
+  const wide = panes.length > 1 ? Math.min(620, Math.floor((window.innerWidth - 100) / 2)) :
+    Math.min(820, window.innerWidth - 60);
+  const scale = Math.min(wide / view.W, (window.innerHeight * 0.75) / view.H);
+  pane.cssW = Math.max(1, Math.round(view.W * scale));
+  pane.cssH = Math.max(1, Math.round(view.H * scale));
+  pane.canvas.style.width = `${pane.cssW}px`;
+  pane.canvas.style.height = `${pane.cssH}px`;
+  const dpr = window.devicePixelRatio || 1;
+  pane.overlay.width = Math.round(pane.cssW * dpr);
+  pane.overlay.height = Math.round(pane.cssH * dpr);
+  pane.overlay.style.width = `${pane.cssW}px`;
+  pane.overlay.style.height = `${pane.cssH}px`;
+  pane.el.style.width = `${Math.max(pane.cssW, 300)}px`;
+}
+
+function relayout() {
+  for (const p of panes) {
+    if (p.view && p.view.W) {
+      layout(p);
+      drawOverlay(p);
+    }
+  }
+}
+window.addEventListener("resize", relayout);
+
+// Neuron index -> pixel of the view, or -1 when the neuron is off the slice.
+function pixelMapper(field, view) {
+  const { dims, strides } = field;
+  const d = dims.length, { h, v, W, H, flip, fixed } = view;
+  if (d === 2 && h === 0 && v === 1) {
+    const Y = dims[1];
+    return (i) => {
+      const x = Math.floor(i / Y), y = i - x * Y;
+      return (flip ? H - 1 - y : y) * W + x;
+    };
+  }
+  return (i) => {
+    let rem = i, hc = 0, vc = 0;
+    for (let a = 0; a < d; ++a) {
+      const c = Math.floor(rem / strides[a]);
+      rem -= c * strides[a];
+      if (a === h) hc = c;
+      else if (a === v) vc = c;
+      else if (c !== fixed[a]) return -1;
+    }
+    return (flip ? H - 1 - vc : vc) * W + hc;
+  };
+}
+
+function markWaves(field, view, k0, k1) {
+  const { log, offsets } = field;
+  const { wave, pixelOf } = view;
+  for (let k = k0; k < k1; ++k) {
+    for (let j = offsets[k], end = offsets[k + 1]; j < end; ++j) {
+      const p = pixelOf(log[j]);
+      if (p >= 0) wave[p] = k;
+    }
+  }
+}
+
+// Reads wavefronts readK..K-1 in one hyperslab, the first time the slider passes them.
+async function readTo(pane, K) {
+  const { field } = pane;
+  if (K <= field.readK) return;
+  const a = field.offsets[field.readK], b = field.offsets[K];
+  if (b > a) {
+    const data = await ask({ op: "slice", key: pane.key, path: `fields/${field.name}/wavefronts/neurons`, ranges: [[a, b]] });
+    if (pane.field !== field) return;
+    field.log.set(data, a);
+  }
+  const k0 = field.readK;
+  field.readK = K;
+  markWaves(field, pane.view, k0, K);
+}
+
+function pixelColour(view, p, K) {
+  if (view.occ[p]) return OBSTACLE_PX;
+  const w = view.wave[p];
+  if (w < 0 || w >= K) return REST_PX;
+  if (w === K - 1) return FRONT_PX;
+  const i = Math.round((view.act[p] - view.actLo) * view.actScale);
+  return LUT[i < 0 ? 0 : i > 255 ? 255 : i];
+}
+
+function paint(pane, K) {
+  const { field, view, pixels } = pane;
+  const { W, H } = view;
+  const from = pane.drawn;
+  // Only the neurons of wavefronts between the two cycles change, and the last
+  // wavefront of each (it was, or becomes, the highlighted one).
+  const lo = Math.max(0, Math.min(from, K) - 1), hi = Math.max(from, K);
+  const changed = from < 0 ? Infinity : field.offsets[hi] - field.offsets[lo];
+  if (changed > (W * H) / 4) {
+    for (let p = 0, n = W * H; p < n; ++p) pixels[p] = pixelColour(view, p, K);
+    pane.ctx.putImageData(pane.image, 0, 0);
+  } else if (changed > 0) {
+    let x0 = W, x1 = -1, y0 = H, y1 = -1;
+    const { log } = field;
+    for (let j = field.offsets[lo], end = field.offsets[hi]; j < end; ++j) {
+      const p = view.pixelOf(log[j]);
+      if (p < 0) continue;
+      pixels[p] = pixelColour(view, p, K);
+      const y = Math.floor(p / W), x = p - y * W;
+      if (x < x0) x0 = x;
+      if (x > x1) x1 = x;
+      if (y < y0) y0 = y;
+      if (y > y1) y1 = y;
+    }
+    if (x1 >= 0) pane.ctx.putImageData(pane.image, 0, 0, x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+  }
+  pane.drawn = K;
+}
+
+// Draws the pane at the page's cycle; a request while one runs is folded into one more
+// draw at whatever the cycle is by then.
+async function requestDraw(pane) {
+  if (pane.busy) { pane.again = true; return; }
+  pane.busy = true;
+  pane.el.dataset.status = "drawing";
+  try {
+    do {
+      pane.again = false;
+      const view = pane.view;
+      const K = Math.min(cycle, pane.field.cycles);
+      const t0 = performance.now();
+      await readTo(pane, K);
+      if (view !== pane.view || !view.occ) continue;
+      paint(pane, K);
+      const ms = performance.now() - t0;
+      info(pane, K);
+      pane.draws += 1;
+      pane.canvas.dataset.drawMs = ms.toFixed(1);
+      pane.canvas.dataset.draws = String(pane.draws);
+      if (!pane.again) {
+        pane.canvas.dataset.cycle = String(K);
+        pane.el.dataset.status = "drawn";
+      }
+    } while (pane.again);
+  } catch (e) {
+    paneMessage(pane, `${pane.name}: ${e.message}`);
+    pane.el.dataset.status = "error";
+  } finally {
+    pane.busy = false;
+  }
+}
+
+function info(pane, K) {
+  const { field } = pane;
+  const C = field.cycles;
+  const active = field.offsets[K];
+  const front = K > 0 ? `wavefront ${K - 1}: ${field.offsets[K] - field.offsets[K - 1]} neurons, ` : "the resting field, ";
+  const el = pane.el.querySelector(".info");
+  el.textContent = `${field.name}: cycle ${K} of ${C}${K === C ? " (equilibrium)" : ""} — ${front}${active} active in the field` +
+    ` · ${field.mode} stepper, ${field.neighbourhood}`;
+  el.dataset.active = String(active);
+  el.dataset.front = String(K > 0 ? field.offsets[K] - field.offsets[K - 1] : 0);
+}
+
+// ---------------------------------------------------------------------------------
+// Hover: the neuron under the pointer.
+
+async function hover(pane, e) {
+  const { field, view } = pane;
+  if (!view || !view.occ) return;
+  const px = Math.floor((e.offsetX / pane.cssW) * view.W), py = Math.floor((e.offsetY / pane.cssH) * view.H);
+  if (px < 0 || py < 0 || px >= view.W || py >= view.H) return;
+  const p = py * view.W + px;
+  const coords = view.fixed.slice();
+  coords[view.h] = px;
+  if (field.dims.length > 1) coords[view.v] = view.flip ? view.H - 1 - py : py;
+  const token = (pane.hoverToken = (pane.hoverToken || 0) + 1);
+  const K = pane.drawn;
+  const ranges = coords.map((c) => [c, c + 1]);
+  let slotText = "";
+  let slot = null;
+  if (field.weightsRank === field.dims.length) {
+    slot = Number((await ask({ op: "slice", key: pane.key, path: `fields/${field.name}/weights`, ranges }))[0]);
+    if (token !== pane.hoverToken) return;
+  } else if (field.weightsRank) {
+    const w = await ask({ op: "slice", key: pane.key, path: `fields/${field.name}/weights`,
+      ranges: [...ranges, []] });
+    if (token !== pane.hoverToken) return;
+    slotText = `weights [${Array.from(w).join(", ")}]`;
+  }
+  const w = view.wave[p];
+  const activeAtK = w >= 0 && w < K;
+  const eqAct = view.act[p];
+  const world = field.axes.map((a, i) => field.firstCentre[i] + coords[i] * field.cellSize[i]);
+  const worldText = pane.run.scenario ? ` = (${world.map((v, i) => (field.axes[i] === "theta" ?
+    `${((v * 180) / Math.PI).toFixed(0)}°` : v.toFixed(2))).join(", ")})` : "";
+  const offset = slot !== null && slot >= 0 && field.slots ? ` → (${field.slots[slot].map((v) => (v > 0 ? `+${v}` : v)).join(",")})` : "";
+  if (slot !== null) {
+    slotText = activeAtK ? `adapted slot ${slot}${offset}` : `adapted slot -1 (at rest; ${slot} at equilibrium)`;
+  }
+  const el = pane.el.querySelector(".hover");
+  const status = view.occ[p] ? "obstacle" : activeAtK ? `active since cycle ${w + 1} (wavefront ${w})` :
+    w >= K ? `at rest at cycle ${K}; turns active in cycle ${w + 1}` :
+    eqAct > 0 ? `at rest at cycle ${K}; active at equilibrium` : "never active";
+  el.textContent = `(${coords.join(", ")})${worldText}: activation ${activeAtK ? eqAct : 0}` +
+    (activeAtK ? "" : ` (${eqAct} at equilibrium)`) + `, ${slotText}, ${status}`;
+  Object.assign(el.dataset, { neuron: coords.join(","), activation: String(activeAtK ? eqAct : 0),
+    equilibrium: String(eqAct), slot: String(slot === null ? "" : activeAtK ? slot : -1),
+    wave: String(activeAtK ? w : -1), cycle: String(K) });
+}
+
+// ---------------------------------------------------------------------------------
+// Plans over the field: the scenario's obstacles, the paths, the schedule's poses.
+
+function toOverlay(pane, axisValues) {
+  // World (or sample) coordinates on the h and v axes -> overlay pixels.
+  const { field, view } = pane;
+  const sx = pane.overlay.width / view.W, sy = pane.overlay.height / view.H;
+  const ch = (axisValues[0] - field.firstCentre[view.h]) / field.cellSize[view.h] + 0.5;
+  const cv = (axisValues[1] - field.firstCentre[view.v]) / field.cellSize[view.v] + 0.5;
+  return [ch * sx, (view.flip ? view.H - cv : cv) * sy];
+}
+
+function placed(poly, x, y, th) {
+  const c = Math.cos(th), s = Math.sin(th);
+  return poly.map(([px, py]) => [x + c * px - s * py, y + s * px + c * py]);
+}
+
+function drawOverlay(pane) {
+  const { field, view, run } = pane;
+  const ctx = pane.overlay.getContext("2d");
+  ctx.clearRect(0, 0, pane.overlay.width, pane.overlay.height);
+  if (!view || !view.W) return;
+  const dpr = window.devicePixelRatio || 1;
+  const legend = [];
+  const drawn = { poses: [] };
+  const markerAt = (coords, colour, shape) => {
+    const inSlice = coords.every((c, a) => a === view.h || a === view.v || c === view.fixed[a]);
+    if (!inSlice) return;
+    const world = [view.h, view.v].map((a) => field.firstCentre[a] + coords[a] * field.cellSize[a]);
+    const [x, y] = toOverlay(pane, world);
+    ctx.fillStyle = colour;
+    ctx.strokeStyle = "#fff";
+    ctx.lineWidth = 1.5 * dpr;
+    ctx.beginPath();
+    if (shape === "star") {
+      for (let i = 0; i < 10; ++i) {
+        const r = (i % 2 ? 3 : 8) * dpr, a = (i * Math.PI) / 5 - Math.PI / 2;
+        ctx.lineTo(x + r * Math.cos(a), y + r * Math.sin(a));
+      }
+      ctx.closePath();
+    } else {
+      ctx.arc(x, y, 5 * dpr, 0, 2 * Math.PI);
+    }
+    ctx.fill();
+    ctx.stroke();
+  };
+  const line = (pts, colour, width) => {
+    ctx.strokeStyle = colour;
+    ctx.lineWidth = width * dpr;
+    ctx.beginPath();
+    pts.forEach((p, i) => (i ? ctx.lineTo(...p) : ctx.moveTo(...p)));
+    ctx.stroke();
+  };
+  const spatial = field.axes[view.h] === "x" && field.axes[view.v] === "y";
+  const robot = field.name.startsWith("robot_") ? field.name : null;
+  const sc = pane.scenario;
+  if (spatial && sc) {
+    for (const ob of sc.obstacles) {
+      const pts = ob.map((v) => toOverlay(pane, v));
+      line([...pts, pts[0]], "#ffd400", 1.5);
+    }
+    if (sc.obstacles.length) legend.push("yellow outlines: the scenario's obstacles");
+  }
+  if (spatial && robot && run.paths[robot]) {
+    const hol = run.paths[robot].holonomic;
+    if (hol) {
+      const pts = [];
+      for (let r = 0; r < hol.rows; ++r) pts.push(toOverlay(pane, [hol.data[r * hol.cols], hol.data[r * hol.cols + 1]]));
+      line(pts, "#000", 3.5);
+      line(pts, PATH_COLOUR, 2);
+      legend.push("magenta: the holonomic path");
+    }
+    const car = run.paths[robot].carlike;
+    if (car) {
+      const pts = [];
+      let reversals = 0;
+      for (let r = 0; r < car.rows; ++r) pts.push(toOverlay(pane, [car.data[r * car.cols], car.data[r * car.cols + 1]]));
+      line(pts, "#000", 3.5);
+      line(pts, CARLIKE_COLOUR, 2);
+      for (let r = 1; r < car.rows - 1; ++r) {
+        if (car.cols > 3 && car.data[r * car.cols + 3] !== car.data[(r - 1) * car.cols + 3]) {
+          reversals += 1;
+          const [x, y] = pts[r];
+          ctx.fillStyle = REVERSAL_COLOUR;
+          ctx.strokeStyle = "#000";
+          ctx.beginPath();
+          ctx.arc(x, y, 4 * dpr, 0, 2 * Math.PI);
+          ctx.fill();
+          ctx.stroke();
+        }
+      }
+      pane.overlay.dataset.reversals = String(reversals);
+      legend.push(`orange: the car-like path (${reversals} reversal${reversals === 1 ? "" : "s"}, cyan)`);
+    }
+  }
+  if (field.goal) markerAt(field.goal, "#ffe600", "star");
+  if (field.start) markerAt(field.start, "#00c853", "dot");
+  // The schedule: each robot's pose at the step, on the robots' fields; the point of the
+  // schedule on the coordination space.
+  const sched = run.schedule;
+  if (sched && sched.steps) {
+    const t = Math.min(step, sched.steps - 1);
+    const R = sched.robots.length;
+    if (spatial) {
+      for (let r = 0; r < R; ++r) {
+        const [x, y, th] = [0, 1, 2].map((j) => sched.poses[(t * R + r) * 3 + j]);
+        const colour = ROBOT_COLOURS[r % ROBOT_COLOURS.length];
+        const shape = sc && sc.robots[r] ? placed(sc.robots[r], x, y, th) : null;
+        if (shape) {
+          const pts = shape.map((v) => toOverlay(pane, v));
+          ctx.fillStyle = `${colour}99`;
+          ctx.strokeStyle = colour;
+          ctx.lineWidth = 2 * dpr;
+          ctx.beginPath();
+          pts.forEach((p, i) => (i ? ctx.lineTo(...p) : ctx.moveTo(...p)));
+          ctx.closePath();
+          ctx.fill();
+          ctx.stroke();
+        }
+        const [px, py] = toOverlay(pane, [x, y]);
+        ctx.fillStyle = colour;
+        ctx.strokeStyle = "#000";
+        ctx.lineWidth = 1 * dpr;
+        ctx.beginPath();
+        ctx.arc(px, py, 3 * dpr, 0, 2 * Math.PI);
+        ctx.fill();
+        ctx.stroke();
+        drawn.poses.push({ robot: sched.robots[r], x, y, theta: th, px: px / dpr, py: py / dpr, colour });
+      }
+      legend.push(`filled shapes: every robot at schedule step ${t}`);
+    } else if (field.name === "coordination" && sched.samples) {
+      const pts = [];
+      for (let s = 0; s < sched.steps; ++s) pts.push(toOverlay(pane, [sched.samples[s * R + view.h], sched.samples[s * R + view.v]]));
+      line(pts, "#000", 3.5);
+      line(pts, "#ff7f00", 2);
+      const cur = [sched.samples[t * R + view.h], sched.samples[t * R + view.v]];
+      const [px, py] = toOverlay(pane, cur);
+      ctx.fillStyle = "#ff7f00";
+      ctx.strokeStyle = "#fff";
+      ctx.beginPath();
+      ctx.arc(px, py, 5 * dpr, 0, 2 * Math.PI);
+      ctx.fill();
+      ctx.stroke();
+      drawn.poses.push({ samples: Array.from({ length: R }, (_, r) => sched.samples[t * R + r]), px: px / dpr, py: py / dpr });
+      legend.push(`orange: the schedule, the dot at step ${t}`);
+    }
+  }
+  pane.overlay.dataset.step = String(step);
+  pane.overlay.dataset.poses = JSON.stringify(drawn.poses);
+  pane.el.querySelector(".legend-plans").textContent = legend.join(" · ");
+}
+
+// ---------------------------------------------------------------------------------
+// Controls.
+
+ui.cycle.addEventListener("input", () => setCycle(Number(ui.cycle.value)));
+ui.number.addEventListener("change", () => setCycle(Number(ui.number.value)));
+ui.step.addEventListener("input", () => setStep(Number(ui.step.value)));
+document.getElementById("step-back").addEventListener("click", () => { pause(); setCycle(cycle - 1); });
+document.getElementById("step-forward").addEventListener("click", () => { pause(); setCycle(cycle + 1); });
+ui.play.addEventListener("click", () => (playing ? pause() : play()));
+
+function pause() {
+  playing = false;
+  ui.play.textContent = "Play";
+}
+
+function play() {
+  if (cycle >= maxCycles()) setCycle(0);
+  playing = true;
+  ui.play.textContent = "Pause";
+  let last = performance.now(), carry = 0;
+  const tick = (now) => {
+    if (!playing) return;
+    carry += ((now - last) / 1000) * Number(ui.speed.value);
+    last = now;
+    const advance = Math.floor(carry);
+    if (advance > 0 && !panes.some((p) => p.busy)) {
+      carry -= advance;
+      setCycle(cycle + advance);
+      if (cycle >= maxCycles()) { pause(); return; }
+    }
+    requestAnimationFrame(tick);
+  };
+  requestAnimationFrame(tick);
+}
+
+document.getElementById("open-a").addEventListener("change", (e) => {
+  if (e.target.files[0]) openBlob(0, e.target.files[0], e.target.files[0].name);
+});
+document.getElementById("open-b").addEventListener("change", (e) => {
+  if (e.target.files[0]) openBlob(panes.length ? 1 : 0, e.target.files[0], e.target.files[0].name);
+});
+document.addEventListener("dragover", (e) => { e.preventDefault(); document.body.classList.add("dragging"); });
+document.addEventListener("dragleave", () => document.body.classList.remove("dragging"));
+document.addEventListener("drop", (e) => {
+  e.preventDefault();
+  document.body.classList.remove("dragging");
+  const files = Array.from(e.dataTransfer.files).slice(0, 2);
+  // Two files fill both panes; one goes to the pane it was dropped on (the first else).
+  const target = e.target.closest && e.target.closest(".pane");
+  const at = files.length > 1 ? 0 : target ? panes.findIndex((p) => p.el === target) : 0;
+  files.forEach((f, i) => openBlob(Math.max(0, at) + i, f, f.name));
+});
+
+(async () => {
+  const urls = new URLSearchParams(location.search).getAll("file").slice(0, 2);
+  document.body.dataset.state = urls.length ? "loading" : "ready";
+  await Promise.all(urls.map((u, i) => openUrl(i, u)));
+  updateControls();
+  const k = new URLSearchParams(location.search).get("cycle");
+  setCycle(k === null ? maxCycles() : Number(k));
+  document.body.dataset.state = "ready";
+})();
+
+// For scripts and tests: the page's own entry points, the same the controls use.
+window.wennReplay = { setCycle, setStep, panes, openBlob, get cycle() { return cycle; }, get step() { return step; } };
