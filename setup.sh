@@ -11,7 +11,13 @@ packages=(
   liblz4-dev # tests only: the LZ4 block check is tested against liblz4
   nlohmann-json3-dev libboost-dev libgtest-dev libgmock-dev libbenchmark-dev libompl-dev
   python3-h5py python3-numpy python3-matplotlib python3-dev pybind11-dev python3-pytest
+  chromium # tests only: the replay page's tests drive Debian's browser, headless
 )
+# node and npm for the replay page's packages (h5wasm; puppeteer-core for its tests):
+# Debian's, unless a node is there already (one from elsewhere brings its own npm).
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -24,6 +30,15 @@ if [ ${#missing[@]} -gt 0 ]; then
   export DEBIAN_FRONTEND=noninteractive
   "${sudo_cmd[@]}" apt-get update -qq
   "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The replay page's npm packages, exactly as package-lock.json pins them, again only when
+# the lock file changed. No install scripts run, and puppeteer-core fetches no browser:
+# the tests use /usr/bin/chromium.
+web=tools/viewer/web
+if [ ! -f "$web/node_modules/.package-lock.json" ] || [ "$web/package-lock.json" -nt "$web/node_modules/.package-lock.json" ]; then
+  echo "setup: npm ci in $web"
+  (cd "$web" && PUPPETEER_SKIP_DOWNLOAD=1 npm ci --ignore-scripts --no-audit --no-fund --loglevel=error)
 fi
 
 build_type=${WENN_BUILD_TYPE:-Release}

@@ -77,6 +77,15 @@ if(WENN_END_TO_END_TESTS)
       --shard ${shard}/3)
     set_tests_properties(viewer.${shard} PROPERTIES COST 1000)
   endforeach()
+  # The replay page (tools/viewer/web) in Debian's chromium, headless, through
+  # puppeteer-core: node, chromium and the page's npm packages come from setup.sh.
+  find_program(WENN_NODE node)
+  if(NOT WENN_NODE)
+    set(WENN_NODE node) # fails when run, naming what is missing: setup.sh installs it
+  endif()
+  add_test(NAME replay_page COMMAND ${WENN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_replay_page.mjs
+    $<TARGET_FILE:wenn> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/replay_page)
+  set_tests_properties(replay_page PROPERTIES COST 900)
 endif()
 
 wenn_test(test_reeds_shepp models/kinematics/test_reeds_shepp.cpp wenn_kinematics wenn_engine)
