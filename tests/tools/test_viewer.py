@@ -29,7 +29,7 @@ import numpy as np
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.image as mpimg  # noqa: E402
-from PIL import Image  # noqa: E402
+from PIL import Image, ImageSequence  # noqa: E402
 
 WENN = SOURCE = None
 VIEWER = None
@@ -603,6 +603,67 @@ class ViewerTest(unittest.TestCase):
         # frames at 0, 10, 20, ... and the last cycle
         self.assertEqual(self.assert_gif(out), len(range(0, cycles, 10)) +
                          (0 if (cycles - 1) % 10 == 0 else 1))
+
+    def test_animate_frames_at_picture_size_match_replay(self):
+        """A 1024 x 512 map in a 512-pixel panel: one frame pixel per 2 x 2 neurons. Each
+        frame against `wenn replay --cycle K --export` at that scale: white where a block
+        holds a neuron of the frame's wavefront, coloured where it holds an active one,
+        black where most of it is obstacle, grey elsewhere."""
+        rng = np.random.default_rng(7)
+        img = np.where(rng.random((512, 1024)) < 0.25, 0, 255).astype(np.uint8)
+        img[250:262, 500:524] = 255
+        pgm = os.path.join(self.tmp, "wide.pgm")
+        with open(pgm, "wb") as f:
+            f.write(b"P5\n1024 512\n255\n" + img.tobytes())
+        run = os.path.join(self.tmp, "wide.h5")
+        subprocess.run([WENN, "simulate", "--map", pgm, "--goal", "512", "256", "--mode",
+                        "event", "--out", run], check=True, capture_output=True, timeout=120)
+        with h5py.File(run, "r") as f:
+            cycles = int(f["fields/map"].attrs["cycles"])
+            occ = f["fields/map/occupancy"][...] > 0
+        gif = os.path.join(self.tmp, "wide.gif")
+        every = 97
+        self.assert_ok(run_viewer("animate", run, "--out", gif, "--every", str(every)))
+        with Image.open(gif) as im:
+            frames = [np.asarray(fr.convert("RGB")).astype(int)
+                      for fr in ImageSequence.Iterator(im)]
+        shown = list(range(0, cycles, every)) + ([cycles - 1] if (cycles - 1) % every else [])
+        self.assertEqual(len(frames), len(shown))
+
+        def blocks(mask):  # [x][y] neurons -> [row][column] of 2 x 2 blocks
+            return mask.reshape(512, 2, 256, 2).any(axis=(1, 3)).T
+
+        majority = (occ.reshape(512, 2, 256, 2).sum(axis=(1, 3)) > 2).T
+        for i in (1, len(shown) // 2, len(shown) - 1):
+            K = shown[i] + 1  # the frame of wavefront c shows the state after it
+
+            def active_at(k):
+                out = os.path.join(self.tmp, f"wide-{k}.h5")
+                subprocess.run([WENN, "replay", run, "--cycle", str(k), "--export", out],
+                               check=True, capture_output=True, timeout=120)
+                with h5py.File(out, "r") as f:
+                    return f["fields/map/activation"][...] > 0
+
+            now, before = active_at(K), active_at(K - 1)
+            want = np.full((256, 512), "r")
+            want[majority] = "o"
+            want[blocks(now)] = "a"
+            want[blocks(now & ~before)] = "f"
+            # The panel: 60 pixels in from the left and the top (0.75 in at 80 dpi), y
+            # from the top as in the image; its outermost pixels carry the axes' frame.
+            panel = frames[i][60:60 + 256, 60:60 + 512]
+            got = np.full((256, 512), "a")
+            got[(panel > 240).all(axis=-1)] = "f"
+            got[(panel < 20).all(axis=-1)] = "o"
+            got[(np.abs(panel - 158) < 6).all(axis=-1)] = "r"
+            inner = np.zeros((256, 512), bool)
+            inner[2:-2, 2:-2] = True
+            inner[128 - 12:128 + 12, 256 - 12:256 + 12] = False  # the goal's star
+            bad = np.argwhere(inner & (got != want))
+            self.assertEqual(len(bad), 0, f"frame {i} (cycle {K}): {len(bad)} pixels differ, "
+                             f"first at row, column {bad[:3].tolist()}: got "
+                             f"{[got[tuple(b)] for b in bad[:3]]}, want "
+                             f"{[want[tuple(b)] for b in bad[:3]]}")
 
     # --- dynamics --------------------------------------------------------------------
 

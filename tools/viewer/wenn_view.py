@@ -51,9 +51,9 @@ class Failure(Exception):
         super().__init__(f"{where}: {message}")
 
 
-def load(path):
+def load(path, arrays=True):
     try:
-        return runfile.read(path)
+        return runfile.read(path, arrays)
     except runfile.RunFileError as e:
         raise Failure(path, str(e))
 
@@ -169,7 +169,7 @@ def coordination_figures(run, sc, folder):
 
 
 def cmd_animate(a):
-    run = load(a.run)
+    run = load(a.run, arrays=False)  # the animation streams the wavefront log itself
     field = select(run, a.field, a.robot)
     if a.every is not None and a.every < 1:
         raise Failure(a.out, "--every must be 1 or more")

@@ -1,5 +1,16 @@
-"""The wavefront expanding, as a GIF: one frame per cycle or per N cycles."""
+"""The wavefront expanding, as a GIF: one frame per cycle or per N cycles.
+
+Frames are drawn at the size of the picture, not of the field: each picture pixel is a
+block of s x s neurons (s = 1 while the field fits the panel), and the wavefront log is
+read once, in order, by hyperslab, each frame accumulated from the last. A block shows,
+in this order: white when one of its neurons is in the frame's wavefront; the colour of
+the activation of the last of its neurons to turn active (the highest, for SAPF) when
+one is active; black when most of its neurons are obstacles; grey. At s = 1 this is the
+state of `wenn replay --cycle K` neuron by neuron.
+"""
 import math
+
+import h5py
 
 import numpy as np
 from matplotlib.colors import Normalize
@@ -39,13 +50,11 @@ def animate(run, field, robot, out, every=None, max_frames=200, scenario=None):
     if f.ndim not in (2, 3):
         raise ValueError(f"field '{f.name}' has {f.ndim} axes ({f.axes_text()}): animate "
                          "draws fields of 2 or 3 axes")
-    wave = f.wave_index()
-    occ = f.occupancy > 0
-    act = f.activation
+    log = _Log(run.path, f)
+    act = log.activation
     cmap = plt.get_cmap("turbo")
-    vmax = max(int(act.max()), 2)
+    vmax = max(int(act.max()), 2) if act.size else 2
     norm = Normalize(vmin=1, vmax=vmax)
-    act_rgb = np.asarray(cmap(norm(np.maximum(act, 1))))[..., :3]
 
     if f.ndim == 3:
         nt = f.dims[2]
@@ -68,6 +77,8 @@ def animate(run, field, robot, out, every=None, max_frames=200, scenario=None):
     axes = [fig.add_axes(((ml + n * (panel_w + gap)) / fig_w, mb / fig_h,
                           panel_w / fig_w, panel_h / fig_h)) for n in range(ns)]
     cax = fig.add_axes(((fig_w - mr + 0.2) / fig_w, mb / fig_h, 0.16 / fig_w, panel_h / fig_h))
+    block = max(1, math.ceil(max(f.dims[0] / (panel_w * dpi), f.dims[1] / (panel_h * dpi))))
+    panels = [_Panel(f, log.occupancy, s, block) for s in slices]
     images = []
     dynamic = []  # what changes from frame to frame, redrawn over a saved background
     # A coordination field's axes are sample indices along the robots' paths, not the
@@ -79,11 +90,8 @@ def animate(run, field, robot, out, every=None, max_frames=200, scenario=None):
              else None)
     no_scenario = run.scenario_text is None and not coord
 
-    def take(a, s):
-        return a if s is None else a[:, :, s]
-
     for ax, s in zip(axes, slices):
-        im = ax.imshow(np.zeros((take(occ, s).shape[1], take(occ, s).shape[0], 3)),
+        im = ax.imshow(np.zeros((panels[0].by, panels[0].bx, 3)),
                        origin="lower", extent=(left, right, bottom, top),
                        interpolation="nearest", animated=True)
         images.append(im)
@@ -154,16 +162,18 @@ def animate(run, field, robot, out, every=None, max_frames=200, scenario=None):
     sizes = f.wavefront_sizes()
     cum = np.cumsum(sizes)
     pictures = []
-    base = np.empty(act_rgb.shape)
-    base[...] = NOT_YET
-    base[occ] = OBSTACLE
+    done = 0  # wavefronts 0..done-1 are in the panels
     for c in frames:
-        active = (wave >= 0) & (wave <= c)
-        rgb = np.where(active[..., None], act_rgb, base)
-        rgb[wave == c] = FRONT
+        for p in panels:
+            p.front[:] = False
+        neurons = log.read(int(f.offsets[done]), int(f.offsets[c + 1]))
+        front_from = int(f.offsets[c] - f.offsets[done])
+        for p in panels:
+            p.add(neurons, act, front_from)
+        done = c + 1
         fig.canvas.restore_region(background)
-        for (im, over), ax, s in zip(dynamic, axes, slices):
-            im.set_data(np.transpose(take(rgb, s), (1, 0, 2)))
+        for (im, over), ax, p in zip(dynamic, axes, panels):
+            im.set_data(p.rgb(cmap, norm))
             ax.draw_artist(im)
             for a in over:
                 ax.draw_artist(a)
@@ -171,10 +181,88 @@ def animate(run, field, robot, out, every=None, max_frames=200, scenario=None):
                        f"{int(sizes[c])} neurons, {int(cum[c])} active")
         fig.draw_artist(title)
         buf = np.asarray(fig.canvas.buffer_rgba())[..., :3]
-        pictures.append(Image.fromarray(buf.copy()))
+        # Palette now, as the GIF writer would at the end: a byte a pixel kept, not three.
+        pictures.append(Image.fromarray(buf).convert("P", palette=Image.Palette.ADAPTIVE))
+    log.close()
     plt.close(fig)
     durations = [int(1000 / FPS)] * len(pictures)
     durations[-1] = 1500  # rest on the equilibrium
     pictures[0].save(out, save_all=True, append_images=pictures[1:], duration=durations,
                      loop=0, optimize=False)
     return out, len(frames), n
+
+
+class _Log:
+    """A field's arrays as the animation reads them: occupancy and activation whole (one
+    byte and one activation a neuron), the wavefront log by hyperslab, in order."""
+
+    def __init__(self, path, field):
+        try:
+            self.file = h5py.File(path, "r")
+            g = self.file[f"fields/{field.name}"]
+            self.occupancy = g["occupancy"][...].reshape(-1)
+            self.activation = g["activation"][...].reshape(-1)
+        except (OSError, KeyError) as e:
+            raise ValueError(f"/fields/{field.name}: cannot be read ({e})")
+        self.neurons = g["wavefronts/neurons"]
+        self.size = int(np.prod(field.dims))
+
+    def read(self, a, b):
+        n = self.neurons[a:b].astype(np.int64)
+        if len(n) and (n.min() < 0 or n.max() >= self.size):
+            raise ValueError("wavefronts/neurons out of range")
+        return n
+
+    def close(self):
+        self.file.close()
+
+
+class _Panel:
+    """One panel's picture: the blocks of s x s neurons of a 2-D field, or of one layer of
+    a 3-D one, with what the wavefronts read so far made of them."""
+
+    def __init__(self, f, occupancy, layer, s):
+        self.dims, self.layer, self.s = f.dims, layer, s
+        X, Y = f.dims[0], f.dims[1]
+        self.bx, self.by = -(-X // s), -(-Y // s)
+        occ = occupancy.reshape(f.dims)
+        occ = occ if layer is None else occ[:, :, layer]
+        # Most of the block's neurons obstacles (cells past the border count as free).
+        pad = np.zeros((self.bx * s, self.by * s), dtype=np.uint16 if s < 256 else np.int64)
+        pad[:X, :Y] = occ > 0
+        counts = pad.reshape(self.bx, s, self.by, s).sum(axis=(1, 3))
+        self.obstacle = counts * 2 > s * s
+        self.active = np.zeros((self.bx, self.by), dtype=bool)
+        self.value = np.zeros((self.bx, self.by), dtype=float)
+        self.front = np.zeros((self.bx, self.by), dtype=bool)
+
+    def add(self, neurons, activation, front_from):
+        """Marks the neurons (in log order) active; those from front_from on are the
+        frame's wavefront."""
+        values = activation[neurons]
+        if len(self.dims) == 3:
+            nt = self.dims[2]
+            keep = neurons % nt == self.layer
+            idx = np.nonzero(keep)[0]
+            cells = neurons[idx] // nt
+            values = values[idx]
+            is_front = idx >= front_from
+        else:
+            cells = neurons
+            is_front = np.arange(len(neurons)) >= front_from
+        Y = self.dims[1]
+        b = (cells // Y // self.s) * self.by + (cells % Y) // self.s
+        self.active.reshape(-1)[b] = True
+        # Fancy assignment keeps the last write: the log's order, the latest neuron.
+        self.value.reshape(-1)[b] = values
+        self.front.reshape(-1)[b[is_front]] = True
+
+    def rgb(self, cmap, norm):
+        """The picture, rows up (imshow origin lower): [y][x][rgb]."""
+        img = np.empty((self.bx, self.by, 3))
+        img[...] = NOT_YET
+        img[self.obstacle] = OBSTACLE
+        a = self.active
+        img[a] = np.asarray(cmap(norm(np.maximum(self.value[a], 1))))[:, :3]
+        img[self.front] = FRONT
+        return np.transpose(img, (1, 0, 2))

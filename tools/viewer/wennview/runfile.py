@@ -39,9 +39,9 @@ class Field:
     cycles: int
     goal: tuple
     start: tuple            # None when the run had no start
-    occupancy: np.ndarray   # uint8[dims]
-    activation: np.ndarray  # int32[dims]
-    neurons: np.ndarray     # int64[M]
+    occupancy: np.ndarray   # uint8[dims] (None when read without arrays)
+    activation: np.ndarray  # int32[dims] (None when read without arrays)
+    neurons: np.ndarray     # int64[M] (None when read without arrays)
     offsets: np.ndarray     # int64[C+1]
     fixed_theta: float = None  # radians: the one orientation of a 2-D planning field
 
@@ -173,7 +173,7 @@ def _attr(group, name, where, required=True):
     return group.attrs[name]
 
 
-def _read_field(name, g):
+def _read_field(name, g, arrays=True):
     where = f"/fields/{name}"
     dims = tuple(int(d) for d in np.atleast_1d(_attr(g, "dims", where)))
     for ds in ("occupancy", "activation", "wavefronts/neurons", "wavefronts/offsets"):
@@ -197,16 +197,17 @@ def _read_field(name, g):
     first_centre = vec("first_centre", [0.5] * d)
     periodic = np.asarray(_attr(g, "periodic", where, required=False)
                           if "periodic" in g.attrs else [0] * d).reshape(-1)
-    occupancy = g["occupancy"][...]
-    activation = g["activation"][...]
-    if occupancy.shape != dims or activation.shape != dims:
+    if g["occupancy"].shape != dims or g["activation"].shape != dims:
         raise RunFileError(f"{where}: occupancy/activation shape differs from dims {dims}")
-    neurons = g["wavefronts/neurons"][...].astype(np.int64)
+    occupancy = g["occupancy"][...] if arrays else None
+    activation = g["activation"][...] if arrays else None
+    neurons = g["wavefronts/neurons"][...].astype(np.int64) if arrays else None
     offsets = g["wavefronts/offsets"][...].astype(np.int64)
-    if len(offsets) < 1 or offsets[0] != 0 or offsets[-1] != len(neurons) \
+    log_length = g["wavefronts/neurons"].shape[0] if g["wavefronts/neurons"].ndim == 1 else -1
+    if len(offsets) < 1 or offsets[0] != 0 or offsets[-1] != log_length \
             or (np.diff(offsets) < 0).any():
         raise RunFileError(f"{where}: wavefronts/offsets inconsistent with neurons")
-    if len(neurons) and (neurons.min() < 0 or neurons.max() >= int(np.prod(dims))):
+    if arrays and len(neurons) and (neurons.min() < 0 or neurons.max() >= int(np.prod(dims))):
         raise RunFileError(f"{where}: wavefronts/neurons out of range")
     goal = _attr(g, "goal", where, required=False)
     start = _attr(g, "start", where, required=False)
@@ -220,14 +221,17 @@ def _read_field(name, g):
         cycles=int(cycles) if cycles is not None else len(offsets) - 1,
         goal=tuple(int(v) for v in np.atleast_1d(goal)) if goal is not None else None,
         start=tuple(int(v) for v in np.atleast_1d(start)) if start is not None else None,
-        occupancy=occupancy.astype(np.uint8), activation=activation.astype(np.int32),
+        occupancy=occupancy.astype(np.uint8) if arrays else None,
+        activation=activation.astype(np.int32) if arrays else None,
         neurons=neurons, offsets=offsets,
         fixed_theta=(float(np.asarray(g.attrs["fixed_theta"]).reshape(-1)[0])
                      if "fixed_theta" in g.attrs else None))
 
 
-def read(path):
-    """Reads and validates a run file; raises RunFileError."""
+def read(path, arrays=True):
+    """Reads and validates a run file; raises RunFileError. With arrays=False the fields'
+    occupancy, activation and wavefront neurons stay in the file (None here), for a
+    reader that streams them (animation.py): a 4096 x 4096 run holds 240 MB of them."""
     if not os.path.exists(path):
         raise RunFileError("no such file")
     if os.path.isdir(path):
@@ -254,7 +258,7 @@ def read(path):
             if "fields" not in f or not len(f["fields"]):
                 raise RunFileError("no fields in /fields")
             for name in f["fields"]:
-                rf.fields[name] = _read_field(name, f["fields"][name])
+                rf.fields[name] = _read_field(name, f["fields"][name], arrays)
             if "scenario" in f:
                 rf.scenario_text = _text(f["scenario"][()])
             if "paths" in f:
