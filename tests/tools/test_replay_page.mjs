@@ -86,8 +86,13 @@ before(async () => {
     "--start", "120", "88", "--out", files.map);
   files.case3 = path.join(WORK, "case3.h5");
   wenn("plan", path.join(SOURCE, "scenarios/case3.ws"), "--out", files.case3);
-  files.case4 = path.join(WORK, "case4.h5");
-  wenn("plan", path.join(SOURCE, "scenarios/case4.ws"), "--out", files.case4);
+  // A car shifting sideways in an open room: its path needs reversals
+  // (tests/tools/test_viewer.py's test_figures_mark_the_reversals).
+  fs.writeFileSync(path.join(WORK, "shift.ws"), "Workspace:\n0 10\n0 10\nObstacles:\n0\nRobot:\n1\nRectangle\n" +
+    ".6 -.3\n.6 .3\n-.3 .3\n-.3 -.3\nStart:\n5 5 0\nGoal:\n5 6.5 0\n" +
+    "Settings:\nresolution 0.5\norientations 18\nkinematics carlike\n");
+  files.shift = path.join(WORK, "shift.h5");
+  wenn("plan", path.join(WORK, "shift.ws"), "--out", files.shift);
   fs.writeFileSync(path.join(WORK, "two.ws"), TWO_ROBOTS);
   files.two = path.join(WORK, "two.h5");
   wenn("plan", path.join(WORK, "two.ws"), "--mode", "event", "--out", files.two);
@@ -331,19 +336,22 @@ test("the file picker and drag and drop open files; the schedule's poses match /
   await page.evaluate(async (url) => {
     const blob = await (await fetch(url)).blob();
     const dt = new DataTransfer();
-    dt.items.add(new File([blob], "case4.h5"));
+    dt.items.add(new File([blob], "shift.h5"));
     document.getElementById("panes").dispatchEvent(new DragEvent("drop", { dataTransfer: dt, bubbles: true }));
-  }, "data:application/octet-stream;base64," + fs.readFileSync(files.case4).toString("base64"));
-  await page.waitForFunction(() => document.querySelector("#pane-a .title").textContent === "case4.h5" &&
+  }, "data:application/octet-stream;base64," + fs.readFileSync(files.shift).toString("base64"));
+  await page.waitForFunction(() => document.querySelector("#pane-a .title").textContent === "shift.h5" &&
     document.querySelector("#pane-a").dataset.status === "drawn", { timeout: 20000 });
   assert.equal(await page.$eval("#pane-a .field-canvas", (c) => c.dataset.field), "robot_1");
   const K = Number(await page.$eval("#pane-a .field-canvas", (c) => c.dataset.cycle));
-  await checkCycle(page, "pane-a", files.case4, K);
+  await checkCycle(page, "pane-a", files.shift, K);
   const reversals = await page.$eval("#pane-a .overlay", (o) => Number(o.dataset.reversals));
   const dirs = JSON.parse(execFileSync(PYTHON, ["-c",
-    "import h5py,sys,json; print(json.dumps(h5py.File(sys.argv[1])['paths/robot_1/carlike'][:,3].tolist()))", files.case4],
+    "import h5py,sys,json; print(json.dumps(h5py.File(sys.argv[1])['paths/robot_1/carlike'][:,3].tolist()))", files.shift],
   { encoding: "utf8" }));
-  assert.equal(reversals, dirs.slice(1, -1).filter((d, i) => d !== dirs[i]).length, "reversals marked");
+  const cusps = dirs.slice(1).filter((d, i) => d !== dirs[i]).length;
+  assert.ok(cusps >= 1, "the fixture's car path has reversals");
+  assert.equal(reversals, cusps, "reversals marked");
+  await page.screenshot({ path: path.join(OUT, "shift-carlike-reversals.png") });
 
   // Back to the two robots, on robot_1's field: every robot's pose at each step.
   await (await page.$("#open-b")).uploadFile(files.two);
@@ -374,7 +382,7 @@ test("the file picker and drag and drop open files; the schedule's poses match /
       assert.equal(alpha, 255, `step ${t}: ${want.robots[r]} drawn at its pose`);
     }
   }
-  await page.screenshot({ path: path.join(OUT, "case4-and-two-robots.png") });
+  await page.screenshot({ path: path.join(OUT, "shift-and-two-robots.png") });
   assert.deepEqual(page.errors, []);
   await page.close();
 });

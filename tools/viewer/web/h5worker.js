@@ -1,7 +1,9 @@
-// The page's HDF5 reader: h5wasm in a module worker, each run file mounted through
-// Emscripten's WORKERFS, which reads a File or Blob where it lies, piece by piece, as
-// libhdf5 asks. So opening a file reads its metadata only, and a slice reads only its
-// hyperslab: the page never copies a whole run file into wasm memory.
+// The page's HDF5 reader: h5wasm in a module worker. A run file's bytes come in as an
+// ArrayBuffer, which Emscripten's MEMFS keeps as it is (no copy into wasm memory), and
+// libhdf5 reads from it only the hyperslabs the page asks for. A file too large for one
+// ArrayBuffer is mounted through WORKERFS instead, read where it lies, piece by piece:
+// slower (each read goes through the browser's blob store; about 100 MB/s and 40 ms a
+// request here), but without holding the file.
 import h5wasm from "./node_modules/h5wasm/dist/esm/hdf5_hl.js";
 
 const FORMAT_VERSIONS = [1, 2];
@@ -146,10 +148,12 @@ function readRun(f) {
 // libhdf5 looks for its signature at 0, 512, 1024, 2048, ...; h5wasm would "open" any
 // bytes and fail later, on the first attribute, with a message naming nothing.
 const SIGNATURE = [0x89, 0x48, 0x44, 0x46, 0x0d, 0x0a, 0x1a, 0x0a];
-function isHdf5(blob) {
-  const reader = new FileReaderSync();
-  for (let at = 0; at + 8 <= blob.size; at = at ? at * 2 : 512) {
-    const b = new Uint8Array(reader.readAsArrayBuffer(blob.slice(at, at + 8)));
+function isHdf5(msg) {
+  const size = msg.buffer ? msg.buffer.byteLength : msg.blob.size;
+  const reader = msg.buffer ? null : new FileReaderSync();
+  for (let at = 0; at + 8 <= size; at = at ? at * 2 : 512) {
+    const b = msg.buffer ? new Uint8Array(msg.buffer, at, 8) :
+      new Uint8Array(reader.readAsArrayBuffer(msg.blob.slice(at, at + 8)));
     if (SIGNATURE.every((v, i) => b[i] === v)) return true;
   }
   return false;
@@ -158,24 +162,32 @@ function isHdf5(blob) {
 async function handle(msg) {
   const { FS } = await ready;
   if (msg.op === "open") {
-    if (!isHdf5(msg.blob)) throw new RunFileError("not an HDF5 file (or unreadable)");
+    if (!isHdf5(msg)) throw new RunFileError("not an HDF5 file (or unreadable)");
     const dir = `/f${msg.key}`;
     FS.mkdir(dir);
-    FS.mount(FS.filesystems.WORKERFS, { blobs: [{ name: "run.h5", data: msg.blob }] }, dir);
+    if (msg.buffer) {
+      FS.writeFile(`${dir}/run.h5`, new Uint8Array(msg.buffer), { canOwn: true });
+    } else {
+      FS.mount(FS.filesystems.WORKERFS, { blobs: [{ name: "run.h5", data: msg.blob }] }, dir);
+    }
+    const release = () => {
+      if (msg.buffer) FS.unlink(`${dir}/run.h5`); else FS.unmount(dir);
+      FS.rmdir(dir);
+    };
     let f;
     try {
       f = new h5wasm.File(`${dir}/run.h5`, "r");
     } catch (e) {
-      FS.unmount(dir);
+      release();
       throw new RunFileError("not an HDF5 file (or unreadable)");
     }
     try {
       const run = readRun(f);
-      open.set(msg.key, { file: f, dir });
+      open.set(msg.key, { file: f, release });
       return run;
     } catch (e) {
       f.close();
-      FS.unmount(dir);
+      release();
       if (e instanceof RunFileError) throw e;
       throw new RunFileError(`damaged run file (${e.message || e})`);
     }
@@ -189,7 +201,7 @@ async function handle(msg) {
   }
   if (msg.op === "close") {
     entry.file.close();
-    FS.unmount(entry.dir);
+    entry.release();
     open.delete(msg.key);
     return null;
   }

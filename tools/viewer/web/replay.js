@@ -33,11 +33,11 @@ worker.onmessage = (e) => {
 };
 worker.onerror = (e) => showMessage(`the file reader failed to start: ${e.message || "see the console"}`);
 
-function ask(msg) {
+function ask(msg, transfer = []) {
   return new Promise((resolve, reject) => {
     const id = nextId++;
     waiting.set(id, { resolve, reject });
-    worker.postMessage({ ...msg, id });
+    worker.postMessage({ ...msg, id }, transfer);
   });
 }
 
@@ -175,6 +175,10 @@ function paneMessage(pane, text) {
   pane.el.dataset.message = text;
 }
 
+// Files up to this size are read into memory whole (fast reads); larger ones stay
+// where they are and are read piece by piece (h5worker.js).
+const IN_MEMORY = 2 ** 31 - 1;
+
 async function openBlob(index, blob, name) {
   const pane = makePane(index);
   pane.el.dataset.status = "loading";
@@ -191,7 +195,8 @@ async function openBlob(index, blob, name) {
   const key = nextKey++;
   let run;
   try {
-    run = await ask({ op: "open", key, blob });
+    const bytes = blob instanceof ArrayBuffer ? blob : blob.size <= IN_MEMORY ? await blob.arrayBuffer() : null;
+    run = await ask(bytes ? { op: "open", key, buffer: bytes } : { op: "open", key, blob }, bytes ? [bytes] : []);
   } catch (e) {
     // One line, on the pane and at the top: the file's name and what is wrong with it.
     const line = `${name}: ${e.message}`;
@@ -224,11 +229,11 @@ async function openBlob(index, blob, name) {
 
 async function openUrl(index, url) {
   const name = decodeURIComponent(url.split("/").pop());
-  let blob;
+  let blob; // an ArrayBuffer: openBlob takes either
   try {
     const r = await fetch(url);
     if (!r.ok) throw new Error(`HTTP ${r.status}`);
-    blob = await r.blob();
+    blob = await r.arrayBuffer();
   } catch (e) {
     const pane = makePane(index);
     pane.el.dataset.status = "error";
@@ -338,7 +343,7 @@ async function chooseView(pane, view) {
   // To pixel order (p = row * W + column), whatever the order of the two axes.
   const n = W * H;
   view.occ = new Uint8Array(n);
-  view.act = new Float64Array(n);
+  view.act = new act.constructor(n); // the file's activation type (64-bit ints as doubles)
   const first = Math.min(view.h, view.v), second = Math.max(view.h, view.v);
   const inner = d > 1 ? field.dims[second] : 1;
   for (let i = 0; i < n; ++i) {
@@ -346,7 +351,7 @@ async function chooseView(pane, view) {
     const hc = d < 2 || first === view.h ? c1 : c2, vc = d < 2 ? 0 : first === view.h ? c2 : c1;
     const p = (view.flip ? H - 1 - vc : vc) * W + hc;
     view.occ[p] = occ[i];
-    view.act[p] = Number(act[i]);
+    view.act[p] = act[i];
   }
   let lo = Infinity, hi = -Infinity;
   for (let i = 0; i < n; ++i) {
@@ -355,6 +360,14 @@ async function chooseView(pane, view) {
   }
   view.actLo = lo === Infinity ? 1 : lo;
   view.actScale = hi > view.actLo ? 255 / (hi - view.actLo) : 0;
+  // Each pixel's colour at rest and when active, once per view.
+  view.base = new Uint32Array(n);
+  view.colour = new Uint32Array(n);
+  for (let p = 0; p < n; ++p) {
+    view.base[p] = view.occ[p] ? OBSTACLE_PX : REST_PX;
+    const i = Math.round((view.act[p] - view.actLo) * view.actScale);
+    view.colour[p] = LUT[i < 0 ? 0 : i > 255 ? 255 : i];
+  }
   view.wave = new Int32Array(n).fill(-1);
   view.pixelOf = pixelMapper(field, view);
   // The wavefronts already read, onto this slice.
@@ -452,12 +465,9 @@ async function readTo(pane, K) {
 }
 
 function pixelColour(view, p, K) {
-  if (view.occ[p]) return OBSTACLE_PX;
   const w = view.wave[p];
-  if (w < 0 || w >= K) return REST_PX;
-  if (w === K - 1) return FRONT_PX;
-  const i = Math.round((view.act[p] - view.actLo) * view.actScale);
-  return LUT[i < 0 ? 0 : i > 255 ? 255 : i];
+  // Unsigned: -1 (never read as active) compares above every K.
+  return (w >>> 0) >= K ? view.base[p] : w === K - 1 ? FRONT_PX : view.colour[p];
 }
 
 function paint(pane, K) {
@@ -469,7 +479,11 @@ function paint(pane, K) {
   const lo = Math.max(0, Math.min(from, K) - 1), hi = Math.max(from, K);
   const changed = from < 0 ? Infinity : field.offsets[hi] - field.offsets[lo];
   if (changed > (W * H) / 4) {
-    for (let p = 0, n = W * H; p < n; ++p) pixels[p] = pixelColour(view, p, K);
+    const { wave, base, colour } = view;
+    for (let p = 0, n = W * H; p < n; ++p) {
+      const w = wave[p];
+      pixels[p] = (w >>> 0) >= K ? base[p] : w === K - 1 ? FRONT_PX : colour[p];
+    }
     pane.ctx.putImageData(pane.image, 0, 0);
   } else if (changed > 0) {
     let x0 = W, x1 = -1, y0 = H, y1 = -1;
@@ -660,7 +674,7 @@ function drawOverlay(pane) {
       for (let r = 0; r < car.rows; ++r) pts.push(toOverlay(pane, [car.data[r * car.cols], car.data[r * car.cols + 1]]));
       line(pts, "#000", 3.5);
       line(pts, CARLIKE_COLOUR, 2);
-      for (let r = 1; r < car.rows - 1; ++r) {
+      for (let r = 1; r < car.rows; ++r) {
         if (car.cols > 3 && car.data[r * car.cols + 3] !== car.data[(r - 1) * car.cols + 3]) {
           reversals += 1;
           const [x, y] = pts[r];
