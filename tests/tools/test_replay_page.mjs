@@ -96,6 +96,8 @@ before(async () => {
   fs.writeFileSync(path.join(WORK, "two.ws"), TWO_ROBOTS);
   files.two = path.join(WORK, "two.h5");
   wenn("plan", path.join(WORK, "two.ws"), "--mode", "event", "--out", files.two);
+  files.case8 = path.join(WORK, "case8.h5");
+  wenn("plan", path.join(SOURCE, "scenarios/case8.ws"), "--mode", "event", "--out", files.case8);
   files.text = path.join(WORK, "notes.h5");
   fs.writeFileSync(files.text, "not HDF5 at all\n");
   files.foreign = path.join(WORK, "foreign.h5");
@@ -366,23 +368,71 @@ test("the file picker and drag and drop open files; the schedule's poses match /
     const want = reference("schedule", files.two, t);
     assert.equal(poses.length, want.robots.length);
     const g = want.fields.robot_1;
-    const size = await page.$eval("#pane-b .overlay", (o) => ({ w: o.clientWidth, h: o.clientHeight, dpr: window.devicePixelRatio }));
     for (let r = 0; r < want.robots.length; ++r) {
       assert.equal(poses[r].robot, want.robots[r]);
       assert.deepEqual([poses[r].x, poses[r].y, poses[r].theta], want.poses[r], `step ${t}, ${want.robots[r]}`);
-      // Where the pose is drawn: its cell on the field, from the file's geometry.
-      const cx = (want.poses[r][0] - g.first_centre[0]) / g.cell_size[0] + 0.5;
-      const cy = (want.poses[r][1] - g.first_centre[1]) / g.cell_size[1] + 0.5;
-      const px = (cx * size.w) / g.dims[0], py = ((g.dims[1] - cy) * size.h) / g.dims[1];
-      const alpha = await page.evaluate((px, py) => {
-        const o = document.querySelector("#pane-b .overlay");
-        const d = o.getContext("2d").getImageData(Math.floor(px * devicePixelRatio), Math.floor(py * devicePixelRatio), 1, 1).data;
-        return d[3];
-      }, px, py);
+      const alpha = await poseDrawn(page, "pane-b", g, want.poses[r][0], want.poses[r][1]);
       assert.equal(alpha, 255, `step ${t}: ${want.robots[r]} drawn at its pose`);
     }
   }
   await page.screenshot({ path: path.join(OUT, "shift-and-two-robots.png") });
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+// Where the overlay holds a pose: alpha at its cell on the field, from the file's geometry.
+async function poseDrawn(page, pane, g, x, y) {
+  const size = await page.$eval(`#${pane} .overlay`, (o) => ({ w: o.clientWidth, h: o.clientHeight }));
+  const cx = (x - g.first_centre[0]) / g.cell_size[0] + 0.5;
+  const cy = (y - g.first_centre[1]) / g.cell_size[1] + 0.5;
+  const px = (cx * size.w) / g.dims[0], py = ((g.dims[1] - cy) * size.h) / g.dims[1];
+  return page.evaluate((pane, px, py) => {
+    const o = document.querySelector(`#${pane} .overlay`);
+    return o.getContext("2d").getImageData(Math.floor(px * devicePixelRatio), Math.floor(py * devicePixelRatio), 1, 1).data[3];
+  }, pane, px, py);
+}
+
+test("case 8: the 3-D coordination field by slices, three robots' poses against /schedule", async () => {
+  const page = await openPage("");
+  await (await page.$("#open-a")).uploadFile(files.case8);
+  await waitDrawn(page, "pane-a", 0);
+  assert.equal(await page.$eval("#pane-a .field-canvas", (c) => c.dataset.field), "coordination");
+  await slide(page, "#cycle", 100);
+  await waitDrawn(page, "pane-a", 100);
+  await checkCycle(page, "pane-a", files.case8, 100);
+  await slide(page, "#pane-a .slice-2", 60);
+  await page.waitForFunction(() => {
+    const c = document.querySelector("#pane-a .field-canvas");
+    return c.dataset.cycle === "100" && JSON.parse(c.dataset.slice)[2] === 60;
+  }, { timeout: 60000 });
+  await checkCycle(page, "pane-a", files.case8, 100);
+  const first = reference("schedule", files.case8, 0);
+  assert.equal(first.robots.length, 3);
+  for (const t of [0, Math.floor(first.steps / 2), first.steps - 1]) {
+    await slide(page, "#step", t);
+    await page.waitForFunction((t) => document.querySelector("#pane-a .overlay").dataset.step === String(t), { timeout: 20000 }, t);
+    const poses = JSON.parse(await page.$eval("#pane-a .overlay", (o) => o.dataset.poses));
+    assert.deepEqual(poses[0].samples, reference("schedule", files.case8, t).samples, `step ${t}: the schedule's samples`);
+  }
+  await page.screenshot({ path: path.join(OUT, "case8-coordination.png") });
+  await page.select("#pane-a .field", "robot_2");
+  await page.waitForFunction(() => document.querySelector("#pane-a .field-canvas").dataset.field === "robot_2" &&
+    document.querySelector("#pane-a").dataset.status === "drawn", { timeout: 20000 });
+  const K = Number(await page.$eval("#pane-a .field-canvas", (c) => c.dataset.cycle));
+  await checkCycle(page, "pane-a", files.case8, K);
+  for (const t of [0, 70, first.steps - 1]) {
+    await slide(page, "#step", t);
+    await page.waitForFunction((t) => document.querySelector("#pane-a .overlay").dataset.step === String(t), { timeout: 20000 }, t);
+    const poses = JSON.parse(await page.$eval("#pane-a .overlay", (o) => o.dataset.poses));
+    const want = reference("schedule", files.case8, t);
+    assert.deepEqual(poses.map((p) => p.robot), want.robots);
+    for (let r = 0; r < 3; ++r) {
+      assert.deepEqual([poses[r].x, poses[r].y, poses[r].theta], want.poses[r], `step ${t}, ${want.robots[r]}`);
+      assert.equal(await poseDrawn(page, "pane-a", want.fields.robot_2, want.poses[r][0], want.poses[r][1]), 255,
+        `step ${t}: ${want.robots[r]} drawn at its pose`);
+    }
+    await page.screenshot({ path: path.join(OUT, `case8-robot_2-step-${t}.png`) });
+  }
   assert.deepEqual(page.errors, []);
   await page.close();
 });
