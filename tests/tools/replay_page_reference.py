@@ -13,7 +13,8 @@ tests/tools/test_replay_page.mjs, which compares it with the page in a browser.
   replay_page_reference.py schedule RUN.h5 T
       every robot's pose at schedule step T, the step's samples, and the geometry of
       each field (first_centre, cell_size, dims)
-Prints one JSON object.
+Prints one JSON object. With `serve`, reads such commands as JSON lists from stdin, one
+a line, and answers each with one JSON line: one Python for a whole test run.
 """
 import csv
 import json
@@ -87,6 +88,21 @@ def schedule(run, t):
 
 
 def main(argv):
+    if argv == ["serve"]:
+        for line in sys.stdin:
+            try:
+                answer = command(json.loads(line))
+            except Exception as e:  # the test prints it as the failure
+                answer = {"error": f"{type(e).__name__}: {e}"}
+            print(json.dumps(answer), flush=True)
+        return
+    r = command(argv)
+    if r is None:
+        sys.exit(__doc__)
+    print(json.dumps(r))
+
+
+def command(argv):
     if argv[:1] == ["state"] and len(argv) == 10:
         wenn, run, field, k, h, v, flip, fixed, outdir = argv[1:]
         r = state(wenn, run, field, int(k), int(h), int(v), flip == "1", json.loads(fixed), outdir)
@@ -95,8 +111,8 @@ def main(argv):
     elif argv[:1] == ["schedule"] and len(argv) == 3:
         r = schedule(argv[1], int(argv[2]))
     else:
-        sys.exit(__doc__)
-    print(json.dumps(r))
+        return None
+    return r
 
 
 if __name__ == "__main__":

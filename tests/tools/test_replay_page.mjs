@@ -14,6 +14,7 @@ import { execFileSync, spawn } from "node:child_process";
 import { createRequire } from "node:module";
 import fs from "node:fs";
 import path from "node:path";
+import readline from "node:readline";
 
 const [WENN, SOURCE, OUT] = process.argv.slice(2).map((p) => path.resolve(p));
 if (!OUT) {
@@ -76,8 +77,20 @@ function wenn(...args) {
   return execFileSync(WENN, args, { encoding: "utf8" });
 }
 
-function reference(...args) {
-  return JSON.parse(execFileSync(PYTHON, [REFERENCE, ...args.map(String)], { encoding: "utf8" }));
+// tests/tools/replay_page_reference.py, one process for the whole run: a JSON line a
+// question, a JSON line an answer.
+let referenceProcess, referenceLines;
+async function reference(...args) {
+  if (!referenceProcess) {
+    referenceProcess = spawn(PYTHON, [REFERENCE, "serve"], { stdio: ["pipe", "pipe", "inherit"] });
+    referenceLines = readline.createInterface({ input: referenceProcess.stdout })[Symbol.asyncIterator]();
+  }
+  referenceProcess.stdin.write(`${JSON.stringify(args.map(String))}\n`);
+  const { value, done } = await referenceLines.next();
+  if (done) throw new Error("replay_page_reference.py ended");
+  const answer = JSON.parse(value);
+  if (answer && answer.error) throw new Error(`replay_page_reference.py ${args[0]}: ${answer.error}`);
+  return answer;
 }
 
 before(async () => {
@@ -126,6 +139,7 @@ before(async () => {
 after(async () => {
   if (browser) await browser.close();
   if (server) server.kill();
+  if (referenceProcess) referenceProcess.stdin.end();
 });
 
 async function openPage(query) {
@@ -186,7 +200,7 @@ function diff(expected, got, W) {
 async function checkCycle(page, pane, run, K) {
   const got = await canvasClasses(page, pane);
   const fixed = JSON.parse(got.slice);
-  const want = reference("state", WENN, run, got.field, K, got.h, got.v, got.flip, JSON.stringify(fixed), WORK);
+  const want = await reference("state", WENN, run, got.field, K, got.h, got.v, got.flip, JSON.stringify(fixed), WORK);
   assert.equal(got.W, want.W);
   assert.equal(got.H, want.H);
   assert.ok(got.classes === want.classes,
@@ -238,7 +252,7 @@ test("play runs the wave to the equilibrium and stops", async () => {
 test("hover names the neuron: coordinates, activation, adapted slot, cycle it turned active", async () => {
   const page = await openPage(`?file=${served("map.h5")}&cycle=40`);
   await waitDrawn(page, "pane-a", 40);
-  const want = reference("state", WENN, files.map, "map", 40, 0, 1, 0, "[]", WORK);
+  const want = await reference("state", WENN, files.map, "map", 40, 0, 1, 0, "[]", WORK);
   const box = await (await page.$("#pane-a .field-canvas")).boundingBox();
   const W = want.W, H = want.H;
   // One active neuron, one at rest and one obstacle.
@@ -248,7 +262,7 @@ test("hover names the neuron: coordinates, activation, adapted slot, cycle it tu
     await page.mouse.move(box.x + ((x + 0.5) * box.width) / W, box.y + ((y + 0.5) * box.height) / H);
     await page.waitForFunction((n) => document.querySelector("#pane-a .hover").dataset.neuron === n, { timeout: 20000 }, `${x},${y}`);
     const hovered = await page.$eval("#pane-a .hover", (e) => ({ ...e.dataset, text: e.textContent }));
-    const n = reference("neuron", want.export, "map", `${x},${y}`);
+    const n = await reference("neuron", want.export, "map", `${x},${y}`);
     assert.equal(Number(hovered.activation), n.activation, hovered.text);
     assert.equal(Number(hovered.slot), n.slot, hovered.text);
     // SAPF: a neuron of wavefront k holds activation k + 1.
@@ -323,13 +337,13 @@ test("the file picker and drag and drop open files; the schedule's poses match /
   await slide(page, "#cycle", C);
   await waitDrawn(page, "pane-a", C);
   await checkCycle(page, "pane-a", files.two, C);
-  const sched0 = reference("schedule", files.two, 0);
+  const sched0 = await reference("schedule", files.two, 0);
   assert.equal(Number(await page.$eval("#step", (e) => e.max)), sched0.steps - 1);
   for (const t of [0, Math.floor(sched0.steps / 2), sched0.steps - 1]) {
     await slide(page, "#step", t);
     await page.waitForFunction((t) => document.querySelector("#pane-a .overlay").dataset.step === String(t), { timeout: 20000 }, t);
     const poses = JSON.parse(await page.$eval("#pane-a .overlay", (o) => o.dataset.poses));
-    const want = reference("schedule", files.two, t);
+    const want = await reference("schedule", files.two, t);
     assert.deepEqual(poses[0].samples, want.samples, `step ${t}: the schedule's samples`);
   }
   await page.screenshot({ path: path.join(OUT, "two-robots-coordination.png") });
@@ -365,7 +379,7 @@ test("the file picker and drag and drop open files; the schedule's poses match /
     await slide(page, "#step", t);
     await page.waitForFunction((t) => document.querySelector("#pane-b .overlay").dataset.step === String(t), { timeout: 20000 }, t);
     const poses = JSON.parse(await page.$eval("#pane-b .overlay", (o) => o.dataset.poses));
-    const want = reference("schedule", files.two, t);
+    const want = await reference("schedule", files.two, t);
     assert.equal(poses.length, want.robots.length);
     const g = want.fields.robot_1;
     for (let r = 0; r < want.robots.length; ++r) {
@@ -406,13 +420,13 @@ test("case 8: the 3-D coordination field by slices, three robots' poses against 
     return c.dataset.cycle === "100" && JSON.parse(c.dataset.slice)[2] === 60;
   }, { timeout: 60000 });
   await checkCycle(page, "pane-a", files.case8, 100);
-  const first = reference("schedule", files.case8, 0);
+  const first = await reference("schedule", files.case8, 0);
   assert.equal(first.robots.length, 3);
   for (const t of [0, Math.floor(first.steps / 2), first.steps - 1]) {
     await slide(page, "#step", t);
     await page.waitForFunction((t) => document.querySelector("#pane-a .overlay").dataset.step === String(t), { timeout: 20000 }, t);
     const poses = JSON.parse(await page.$eval("#pane-a .overlay", (o) => o.dataset.poses));
-    assert.deepEqual(poses[0].samples, reference("schedule", files.case8, t).samples, `step ${t}: the schedule's samples`);
+    assert.deepEqual(poses[0].samples, (await reference("schedule", files.case8, t)).samples, `step ${t}: the schedule's samples`);
   }
   await page.screenshot({ path: path.join(OUT, "case8-coordination.png") });
   await page.select("#pane-a .field", "robot_2");
@@ -424,7 +438,7 @@ test("case 8: the 3-D coordination field by slices, three robots' poses against 
     await slide(page, "#step", t);
     await page.waitForFunction((t) => document.querySelector("#pane-a .overlay").dataset.step === String(t), { timeout: 20000 }, t);
     const poses = JSON.parse(await page.$eval("#pane-a .overlay", (o) => o.dataset.poses));
-    const want = reference("schedule", files.case8, t);
+    const want = await reference("schedule", files.case8, t);
     assert.deepEqual(poses.map((p) => p.robot), want.robots);
     for (let r = 0; r < 3; ++r) {
       assert.deepEqual([poses[r].x, poses[r].y, poses[r].theta], want.poses[r], `step ${t}, ${want.robots[r]}`);
