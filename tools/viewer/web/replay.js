@@ -219,8 +219,7 @@ async function openBlob(index, blob, name) {
   pane.el.querySelector(".view-controls").hidden = false;
   pane.el.querySelector(".stack").hidden = false;
   const select = pane.el.querySelector(".field");
-  select.replaceChildren(...run.fields.map((f) => new Option(
-    `${f.name} (${f.dims.join(" x ")}, ${f.axes.join(",")})`, f.name)));
+  select.replaceChildren(...run.fields.map((f) => new Option(`${f.name} (${f.dims.join(" x ")})`, f.name)));
   await chooseField(pane, run.fields[0].name);
   pane.openMs = performance.now() - t0;
   pane.el.dataset.openMs = pane.openMs.toFixed(1);
@@ -739,7 +738,9 @@ function drawOverlay(pane) {
       ctx.fill();
       ctx.stroke();
       drawn.poses.push({ samples: Array.from({ length: R }, (_, r) => sched.samples[t * R + r]), px: px / dpr, py: py / dpr });
-      legend.push(`orange: the schedule, the dot at step ${t}`);
+      const off = field.dims.length > 2 && [...Array(R).keys()].some((a) => a !== view.h && a !== view.v &&
+        sched.samples[t * R + a] !== view.fixed[a]);
+      legend.push(`orange: the schedule, the dot at step ${t}${off ? " (projected: that step is on another slice)" : ""}`);
     }
   }
   pane.overlay.dataset.step = String(step);
