@@ -115,6 +115,10 @@ before(async () => {
   fs.writeFileSync(files.text, "not HDF5 at all\n");
   files.foreign = path.join(WORK, "foreign.h5");
   execFileSync(PYTHON, ["-c", "import h5py,sys; f=h5py.File(sys.argv[1],'w'); f['x']=[1,2,3]; f.close()", files.foreign]);
+  // A run file from a later wenn: format_version 3.
+  files.future = path.join(WORK, "future.h5");
+  fs.copyFileSync(files.map, files.future);
+  execFileSync(PYTHON, ["-c", "import h5py,sys; f=h5py.File(sys.argv[1],'r+'); f.attrs['format_version']=3; f.close()", files.future]);
 
   // The server of `wenn_view.py serve`, on a free port: it prints the URL when it listens.
   server = spawn(PYTHON, [path.join(SOURCE, "tools/viewer/wenn_view.py"), "serve", files.map, files.case3],
@@ -451,11 +455,30 @@ test("case 8: the 3-D coordination field by slices, three robots' poses against 
   await page.close();
 });
 
+test("files of older versions open: version 1, and 2 with a deflated occupancy", async () => {
+  const page = await openPage("");
+  for (const name of ["format_v1_simulate.h5", "format_v1_plan_3d.h5", "format_v2_deflated_occupancy.h5"]) {
+    const file = path.join(SOURCE, "tests/engine/fixtures", name);
+    await (await page.$("#open-a")).uploadFile(file);
+    await page.waitForFunction((name) => document.querySelector("#pane-a .title")?.textContent === name &&
+      document.querySelector("#pane-a").dataset.status === "drawn", { timeout: 20000 }, name);
+    const C = Number(await page.$eval("#cycle", (e) => e.max));
+    for (const K of [Math.floor(C / 2), C]) {
+      await slide(page, "#cycle", K);
+      await waitDrawn(page, "pane-a", K);
+      await checkCycle(page, "pane-a", file, K);
+    }
+  }
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
 test("a file that is not a run file gets one clear line", async () => {
   const page = await openPage("");
   for (const [file, line] of [
     [files.text, "notes.h5: not an HDF5 file (or unreadable)"],
     [files.foreign, "foreign.h5: not a wenn run file (root attribute 'format' is not 'wenn run file')"],
+    [files.future, "future.h5: unsupported format_version 3 (this page reads 1 and 2)"],
   ]) {
     await (await page.$("#open-a")).uploadFile(file);
     await page.waitForFunction(() => document.querySelector("#pane-a") && document.querySelector("#pane-a").dataset.status === "error",
