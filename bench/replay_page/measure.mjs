@@ -35,6 +35,7 @@ const browser = await puppeteer.launch({ executablePath: "/usr/bin/chromium", he
 const median = (a) => a.slice().sort((x, y) => x - y)[Math.floor(a.length / 2)];
 
 const opens = [];
+const phases = [];
 const redraws = {};
 for (let r = 0; r < rounds; ++r) {
   const page = await browser.newPage();
@@ -44,6 +45,7 @@ for (let r = 0; r < rounds; ++r) {
   await page.waitForFunction(() => document.querySelector("#pane-a .field-canvas")?.dataset.cycle === "0",
     { timeout: 300000, polling: 20 });
   opens.push(Date.now() - t0);
+  phases.push(await page.$eval("#pane-a", (p) => p.dataset.phases));
   const C = Number(await page.$eval("#cycle", (e) => e.max));
   // Each move: from the input event to the drawn cycle, timed in the page.
   const moves = [["step +1 from 0", 1], ["jump to C/2", Math.floor(C / 2)], ["step +1", Math.floor(C / 2) + 1],
@@ -70,6 +72,7 @@ for (let r = 0; r < rounds; ++r) {
   await page.close();
 }
 console.log(`${path.basename(run)}: open (navigation to first drawn cycle) ms: ${opens.join(", ")} (median ${median(opens)})`);
+console.log(`  of which (ms): ${phases.join(" ")}`);
 for (const [name, list] of Object.entries(redraws)) {
   console.log(`  redraw ${name}: ${list.map((v) => v.toFixed(0)).join(", ")} ms (median ${median(list).toFixed(0)})`);
 }

@@ -197,6 +197,7 @@ async function openBlob(index, blob, name) {
   try {
     const bytes = blob instanceof ArrayBuffer ? blob : blob.size <= IN_MEMORY ? await blob.arrayBuffer() : null;
     run = await ask(bytes ? { op: "open", key, buffer: bytes } : { op: "open", key, blob }, bytes ? [bytes] : []);
+    pane.phases = { fetch: pane.fetchMs || 0, open: performance.now() - t0 };
   } catch (e) {
     // One line, on the pane and at the top: the file's name and what is wrong with it.
     const line = `${name}: ${e.message}`;
@@ -221,18 +222,19 @@ async function openBlob(index, blob, name) {
   const select = pane.el.querySelector(".field");
   select.replaceChildren(...run.fields.map((f) => new Option(`${f.name} (${f.dims.join(" x ")})`, f.name)));
   await chooseField(pane, run.fields[0].name);
-  pane.openMs = performance.now() - t0;
-  pane.el.dataset.openMs = pane.openMs.toFixed(1);
+
   document.body.dataset.state = "ready";
 }
 
 async function openUrl(index, url) {
   const name = decodeURIComponent(url.split("/").pop());
   let blob; // an ArrayBuffer: openBlob takes either
+  const t0 = performance.now();
   try {
     const r = await fetch(url);
     if (!r.ok) throw new Error(`HTTP ${r.status}`);
     blob = await r.arrayBuffer();
+    makePane(index).fetchMs = performance.now() - t0;
   } catch (e) {
     const pane = makePane(index);
     pane.el.dataset.status = "error";
@@ -334,40 +336,53 @@ async function chooseView(pane, view) {
   // field's axes, the two drawn whole, the others at their fixed coordinate.
   const ranges = field.dims.map((n, a) => (a === view.h || a === view.v ? [] : [view.fixed[a], view.fixed[a] + 1]));
   const token = (pane.viewToken = (pane.viewToken || 0) + 1);
+  const tView = performance.now();
   const [occ, act] = await Promise.all([
     ask({ op: "slice", key: pane.key, path: `fields/${field.name}/occupancy`, ranges }),
     ask({ op: "slice", key: pane.key, path: `fields/${field.name}/activation`, ranges }),
   ]);
   if (token !== pane.viewToken) return; // a later view was asked for meanwhile
-  // To pixel order (p = row * W + column), whatever the order of the two axes.
+  const tSlices = performance.now();
+  // The activations' range on the slice, for the colours.
   const n = W * H;
-  view.occ = new Uint8Array(n);
-  view.act = new act.constructor(n); // the file's activation type (64-bit ints as doubles)
-  const first = Math.min(view.h, view.v), second = Math.max(view.h, view.v);
-  const inner = d > 1 ? field.dims[second] : 1;
-  for (let i = 0; i < n; ++i) {
-    const c1 = d > 1 ? Math.floor(i / inner) : i, c2 = d > 1 ? i - c1 * inner : 0;
-    const hc = d < 2 || first === view.h ? c1 : c2, vc = d < 2 ? 0 : first === view.h ? c2 : c1;
-    const p = (view.flip ? H - 1 - vc : vc) * W + hc;
-    view.occ[p] = occ[i];
-    view.act[p] = act[i];
-  }
   let lo = Infinity, hi = -Infinity;
   for (let i = 0; i < n; ++i) {
-    const a = view.act[i];
+    const a = act[i];
     if (a > 0) { if (a < lo) lo = a; if (a > hi) hi = a; }
   }
-  view.actLo = lo === Infinity ? 1 : lo;
-  view.actScale = hi > view.actLo ? 255 / (hi - view.actLo) : 0;
-  // Each pixel's colour at rest and when active, once per view.
-  view.base = new Uint32Array(n);
+  const actLo = lo === Infinity ? 1 : lo, actScale = hi > actLo ? 255 / (hi - actLo) : 0;
+  // To pixel order (p = row * W + column), whatever the order of the two axes: the
+  // occupancy, and the colour each neuron takes when active (the activations themselves
+  // are not kept: hover reads its neuron's from the file).
+  view.occ = new Uint8Array(n);
   view.colour = new Uint32Array(n);
-  for (let p = 0; p < n; ++p) {
-    view.base[p] = view.occ[p] ? OBSTACLE_PX : REST_PX;
-    const i = Math.round((view.act[p] - view.actLo) * view.actScale);
-    view.colour[p] = LUT[i < 0 ? 0 : i > 255 ? 255 : i];
+  const first = Math.min(view.h, view.v), second = Math.max(view.h, view.v);
+  const inner = d > 1 ? field.dims[second] : 1;
+  // The slice is [first][second]; walked in tiles so that both sides stay in cache.
+  const n1 = d > 1 ? field.dims[first] : n, n2 = inner, T = 64;
+  const hFirst = d < 2 || first === view.h;
+  const { occ: vOcc, colour } = view;
+  for (let a0 = 0; a0 < n1; a0 += T) {
+    for (let b0 = 0; b0 < n2; b0 += T) {
+      const a1 = Math.min(a0 + T, n1), b1 = Math.min(b0 + T, n2);
+      for (let c1 = a0; c1 < a1; ++c1) {
+        for (let c2 = b0; c2 < b1; ++c2) {
+          const i = c1 * n2 + c2;
+          const hc = hFirst ? c1 : c2, vc = d < 2 ? 0 : hFirst ? c2 : c1;
+          const p = (view.flip ? H - 1 - vc : vc) * W + hc;
+          vOcc[p] = occ[i];
+          const k = ((act[i] - actLo) * actScale + 0.5) | 0;
+          colour[p] = LUT[k < 0 ? 0 : k > 255 ? 255 : k];
+        }
+      }
+    }
   }
-  view.wave = new Int32Array(n).fill(-1);
+  // The wavefront each neuron turned active in, plus one; 0: not among those read.
+  view.wave = new Int32Array(n);
+  if (pane.phases) {
+    pane.phases.slices = tSlices - tView;
+    pane.phases.arrange = performance.now() - tSlices;
+  }
   view.pixelOf = pixelMapper(field, view);
   // The wavefronts already read, onto this slice.
   markWaves(field, view, 0, field.readK);
@@ -443,7 +458,7 @@ function markWaves(field, view, k0, k1) {
   for (let k = k0; k < k1; ++k) {
     for (let j = offsets[k], end = offsets[k + 1]; j < end; ++j) {
       const p = pixelOf(log[j]);
-      if (p >= 0) wave[p] = k;
+      if (p >= 0) wave[p] = k + 1;
     }
   }
 }
@@ -464,9 +479,9 @@ async function readTo(pane, K) {
 }
 
 function pixelColour(view, p, K) {
-  const w = view.wave[p];
-  // Unsigned: -1 (never read as active) compares above every K.
-  return (w >>> 0) >= K ? view.base[p] : w === K - 1 ? FRONT_PX : view.colour[p];
+  const w = view.wave[p] - 1;
+  // Unsigned: -1 (not read as active) compares above every K.
+  return (w >>> 0) >= K ? (view.occ[p] ? OBSTACLE_PX : REST_PX) : w === K - 1 ? FRONT_PX : view.colour[p];
 }
 
 function paint(pane, K) {
@@ -478,10 +493,10 @@ function paint(pane, K) {
   const lo = Math.max(0, Math.min(from, K) - 1), hi = Math.max(from, K);
   const changed = from < 0 ? Infinity : field.offsets[hi] - field.offsets[lo];
   if (changed > (W * H) / 4) {
-    const { wave, base, colour } = view;
+    const { wave, occ, colour } = view;
     for (let p = 0, n = W * H; p < n; ++p) {
-      const w = wave[p];
-      pixels[p] = (w >>> 0) >= K ? base[p] : w === K - 1 ? FRONT_PX : colour[p];
+      const w = wave[p] - 1;
+      pixels[p] = (w >>> 0) >= K ? (occ[p] ? OBSTACLE_PX : REST_PX) : w === K - 1 ? FRONT_PX : colour[p];
     }
     pane.ctx.putImageData(pane.image, 0, 0);
   } else if (changed > 0) {
@@ -521,6 +536,12 @@ async function requestDraw(pane) {
       info(pane, K);
       pane.draws += 1;
       pane.canvas.dataset.drawMs = ms.toFixed(1);
+      if (pane.phases && pane.phases.firstDraw === undefined) {
+        // Where the time of opening went, in ms, for bench/replay_page/measure.mjs.
+        pane.phases.firstDraw = ms;
+        pane.el.dataset.phases = JSON.stringify(Object.fromEntries(
+          Object.entries(pane.phases).map(([k, v]) => [k, Math.round(v)])));
+      }
       pane.canvas.dataset.draws = String(pane.draws);
       if (!pane.again) {
         pane.canvas.dataset.cycle = String(K);
@@ -564,6 +585,8 @@ async function hover(pane, e) {
   const ranges = coords.map((c) => [c, c + 1]);
   let slotText = "";
   let slot = null;
+  const eqAct = Number((await ask({ op: "slice", key: pane.key, path: `fields/${field.name}/activation`, ranges }))[0]);
+  if (token !== pane.hoverToken) return;
   if (field.weightsRank === field.dims.length) {
     slot = Number((await ask({ op: "slice", key: pane.key, path: `fields/${field.name}/weights`, ranges }))[0]);
     if (token !== pane.hoverToken) return;
@@ -573,9 +596,8 @@ async function hover(pane, e) {
     if (token !== pane.hoverToken) return;
     slotText = `weights [${Array.from(w).join(", ")}]`;
   }
-  const w = view.wave[p];
+  const w = view.wave[p] - 1;
   const activeAtK = w >= 0 && w < K;
-  const eqAct = view.act[p];
   const world = field.axes.map((a, i) => field.firstCentre[i] + coords[i] * field.cellSize[i]);
   const worldText = pane.run.scenario ? ` = (${world.map((v, i) => (field.axes[i] === "theta" ?
     `${((v * 180) / Math.PI).toFixed(0)}°` : v.toFixed(2))).join(", ")})` : "";
@@ -782,6 +804,20 @@ function play() {
   };
   requestAnimationFrame(tick);
 }
+
+// Keys: arrows step a cycle (with Shift, ten), space plays and pauses; not while typing.
+document.addEventListener("keydown", (e) => {
+  if (e.target.matches && e.target.matches("input[type=number], select")) return;
+  if (!panes.some((p) => p.field)) return;
+  if (e.key === "ArrowRight" || e.key === "ArrowLeft") {
+    e.preventDefault();
+    pause();
+    setCycle(cycle + (e.key === "ArrowRight" ? 1 : -1) * (e.shiftKey ? 10 : 1));
+  } else if (e.key === " ") {
+    e.preventDefault();
+    if (playing) pause(); else play();
+  }
+});
 
 document.getElementById("open-a").addEventListener("change", (e) => {
   if (e.target.files[0]) openBlob(0, e.target.files[0], e.target.files[0].name);
