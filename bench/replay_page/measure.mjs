@@ -3,7 +3,9 @@
 // how long the slider takes to redraw (from the input event until the page has drawn
 // the cycle: the wavefronts read, the changed pixels painted, the canvas updated).
 //
-// Usage: node bench/replay_page/measure.mjs RUN.h5 [ROUNDS]
+// Usage: node bench/replay_page/measure.mjs RUN.h5 [ROUNDS] [--picker]
+//   --picker: the file opened through the page's file picker (read piece by piece from
+//   disk) instead of the URL `wenn_view.py serve` prints (fetched whole).
 import { createRequire } from "node:module";
 import { spawn } from "node:child_process";
 import path from "node:path";
@@ -12,7 +14,8 @@ import os from "node:os";
 
 const here = path.dirname(new URL(import.meta.url).pathname);
 const source = path.resolve(here, "../..");
-const [run, roundsArg] = process.argv.slice(2);
+const picker = process.argv.includes("--picker");
+const [run, roundsArg] = process.argv.slice(2).filter((a) => a !== "--picker");
 if (!run) {
   console.error("usage: node bench/replay_page/measure.mjs RUN.h5 [ROUNDS]");
   process.exit(2);
@@ -41,11 +44,18 @@ for (let r = 0; r < rounds; ++r) {
   const page = await browser.newPage();
   await page.setViewport({ width: 1400, height: 1000 });
   const t0 = Date.now();
-  await page.goto(`${url}&cycle=0`);
+  if (picker) {
+    await page.goto(url.split("?")[0]);
+    await (await page.$("#open-a")).uploadFile(path.resolve(run));
+  } else {
+    await page.goto(`${url}&cycle=0`);
+  }
   await page.waitForFunction(() => document.querySelector("#pane-a .field-canvas")?.dataset.cycle === "0",
     { timeout: 300000, polling: 20 });
   opens.push(Date.now() - t0);
   phases.push(await page.$eval("#pane-a", (p) => p.dataset.phases));
+  const st = await page.evaluate(() => window.wennReplay.stats());
+  phases.push(`(read ${(st.bytes / 1e6).toFixed(1)} MB in ${st.requests} requests at cycle 0)`);
   const C = Number(await page.$eval("#cycle", (e) => e.max));
   // Each move: from the input event to the drawn cycle, timed in the page.
   const moves = [["step +1 from 0", 1], ["jump to C/2", Math.floor(C / 2)], ["step +1", Math.floor(C / 2) + 1],
@@ -69,9 +79,11 @@ for (let r = 0; r < rounds; ++r) {
     }), K);
     (redraws[name] ||= []).push(ms);
   }
+  const end = await page.evaluate(() => window.wennReplay.stats());
+  phases.push(`(${(end.bytes / 1e6).toFixed(1)} MB after the moves)`);
   await page.close();
 }
-console.log(`${path.basename(run)}: open (navigation to first drawn cycle) ms: ${opens.join(", ")} (median ${median(opens)})`);
+console.log(`${path.basename(run)}${picker ? " through the picker" : ""}: open (navigation to first drawn cycle) ms: ${opens.join(", ")} (median ${median(opens)})`);
 console.log(`  of which (ms): ${phases.join(" ")}`);
 for (const [name, list] of Object.entries(redraws)) {
   console.log(`  redraw ${name}: ${list.map((v) => v.toFixed(0)).join(", ")} ms (median ${median(list).toFixed(0)})`);

@@ -1,9 +1,11 @@
-// The page's HDF5 reader: h5wasm in a module worker. A run file's bytes come in as an
-// ArrayBuffer, which Emscripten's MEMFS keeps as it is (no copy into wasm memory), and
-// libhdf5 reads from it only the hyperslabs the page asks for. A file too large for one
-// ArrayBuffer is mounted through WORKERFS instead, read where it lies, piece by piece:
-// slower (each read goes through the browser's blob store; about 100 MB/s and 40 ms a
-// request here), but without holding the file.
+// The page's HDF5 reader: h5wasm in a module worker, each run file a file of Emscripten's
+// MEMFS that libhdf5 reads only the hyperslabs of that the page asks for. A file the
+// server serves comes as one ArrayBuffer, which MEMFS keeps as it is (no copy): here one
+// whole fetch is the fastest way in, about 60-100 MB/s, where range requests managed
+// 20-25 MB/s. A picked or dropped File stays on disk: its 4 MiB chunks are read when
+// libhdf5 first reads from them (FileReaderSync; a worker may), so opening reads the
+// metadata, and a hyperslab the chunks it lies in. A File over 4 GiB, too large for
+// one typed array, is mounted through WORKERFS instead (about 40 ms a read here).
 import h5wasm from "./node_modules/h5wasm/dist/esm/hdf5_hl.js";
 
 const FORMAT_VERSIONS = [1, 2];
@@ -145,15 +147,48 @@ function readRun(f) {
   return run;
 }
 
+const CHUNK = 4 << 20;
+const stats = { requests: 0, bytes: 0 };
+
+// A MEMFS file whose chunks are read on first use.
+function lazyFile(FS, path, size, read) {
+  const data = new Uint8Array(size); // untouched pages cost nothing
+  const have = new Uint8Array(Math.ceil(size / CHUNK));
+  const ensure = (a, b) => {
+    for (let c = Math.floor(a / CHUNK), last = Math.floor((b - 1) / CHUNK); c <= last;) {
+      if (have[c]) { ++c; continue; }
+      let e = c;
+      while (e < last && !have[e + 1]) ++e; // the missing run, in one request
+      const from = c * CHUNK, to = Math.min(size, (e + 1) * CHUNK);
+      data.set(read(from, to), from);
+      have.fill(1, c, e + 1);
+      stats.requests += 1;
+      stats.bytes += to - from;
+      c = e + 1;
+    }
+  };
+  FS.writeFile(path, new Uint8Array(0));
+  const node = FS.lookupPath(path).node;
+  node.contents = data;
+  node.usedBytes = size;
+  node.stream_ops = { ...node.stream_ops,
+    read(stream, buffer, offset, length, position) {
+      if (position >= size) return 0;
+      const n = Math.min(size - position, length);
+      ensure(position, position + n);
+      buffer.set(data.subarray(position, position + n), offset);
+      return n;
+    },
+  };
+  return { peek: (at, n) => { ensure(at, at + n); return data.subarray(at, at + n); } };
+}
+
 // libhdf5 looks for its signature at 0, 512, 1024, 2048, ...; h5wasm would "open" any
 // bytes and fail later, on the first attribute, with a message naming nothing.
 const SIGNATURE = [0x89, 0x48, 0x44, 0x46, 0x0d, 0x0a, 0x1a, 0x0a];
-function isHdf5(msg) {
-  const size = msg.buffer ? msg.buffer.byteLength : msg.blob.size;
-  const reader = msg.buffer ? null : new FileReaderSync();
+function isHdf5(peek, size) {
   for (let at = 0; at + 8 <= size; at = at ? at * 2 : 512) {
-    const b = msg.buffer ? new Uint8Array(msg.buffer, at, 8) :
-      new Uint8Array(reader.readAsArrayBuffer(msg.blob.slice(at, at + 8)));
+    const b = peek(at, 8);
     if (SIGNATURE.every((v, i) => b[i] === v)) return true;
   }
   return false;
@@ -162,18 +197,38 @@ function isHdf5(msg) {
 async function handle(msg) {
   const { FS } = await ready;
   if (msg.op === "open") {
-    if (!isHdf5(msg)) throw new RunFileError("not an HDF5 file (or unreadable)");
+    const size = msg.buffer ? msg.buffer.byteLength : msg.blob.size;
     const dir = `/f${msg.key}`;
     FS.mkdir(dir);
-    if (msg.buffer) {
-      FS.writeFile(`${dir}/run.h5`, new Uint8Array(msg.buffer), { canOwn: true });
-    } else {
+    let peek, mounted = false;
+    try {
+      if (msg.buffer) {
+        const bytes = new Uint8Array(msg.buffer);
+        FS.writeFile(`${dir}/run.h5`, bytes, { canOwn: true });
+        peek = (at, n) => bytes.subarray(at, at + n);
+      } else {
+        const reader = new FileReaderSync();
+        peek = lazyFile(FS, `${dir}/run.h5`, size,
+          (from, to) => new Uint8Array(reader.readAsArrayBuffer(msg.blob.slice(from, to)))).peek;
+      }
+    } catch (e) {
+      if (!(e instanceof RangeError) || !msg.blob) {
+        FS.rmdir(dir);
+        throw e instanceof RangeError ? new RunFileError(`${size} bytes: too large for the page`) : e;
+      }
       FS.mount(FS.filesystems.WORKERFS, { blobs: [{ name: "run.h5", data: msg.blob }] }, dir);
+      mounted = true;
+      const reader = new FileReaderSync();
+      peek = (at, n) => new Uint8Array(reader.readAsArrayBuffer(msg.blob.slice(at, at + n)));
     }
     const release = () => {
-      if (msg.buffer) FS.unlink(`${dir}/run.h5`); else FS.unmount(dir);
+      if (mounted) FS.unmount(dir); else FS.unlink(`${dir}/run.h5`);
       FS.rmdir(dir);
     };
+    if (!isHdf5(peek, size)) {
+      release();
+      throw new RunFileError("not an HDF5 file (or unreadable)");
+    }
     let f;
     try {
       f = new h5wasm.File(`${dir}/run.h5`, "r");
@@ -192,6 +247,7 @@ async function handle(msg) {
       throw new RunFileError(`damaged run file (${e.message || e})`);
     }
   }
+  if (msg.op === "stats") return { ...stats };
   const entry = open.get(msg.key);
   if (!entry) throw new Error(`file ${msg.key} is not open`);
   if (msg.op === "slice") {

@@ -175,11 +175,9 @@ function paneMessage(pane, text) {
   pane.el.dataset.message = text;
 }
 
-// Files up to this size are read into memory whole (fast reads); larger ones stay
-// where they are and are read piece by piece (h5worker.js).
-const IN_MEMORY = 2 ** 31 - 1;
-
-async function openBlob(index, blob, name) {
+// source: { buffer } (a file the server served, fetched whole) or { blob } (a File picked
+// or dropped, read piece by piece); h5worker.js says why.
+async function openSource(index, source, name, fetchMs = 0) {
   const pane = makePane(index);
   pane.el.dataset.status = "loading";
   pane.el.querySelector(".title").textContent = name;
@@ -195,9 +193,8 @@ async function openBlob(index, blob, name) {
   const key = nextKey++;
   let run;
   try {
-    const bytes = blob instanceof ArrayBuffer ? blob : blob.size <= IN_MEMORY ? await blob.arrayBuffer() : null;
-    run = await ask(bytes ? { op: "open", key, buffer: bytes } : { op: "open", key, blob }, bytes ? [bytes] : []);
-    pane.phases = { fetch: pane.fetchMs || 0, open: performance.now() - t0 };
+    run = await ask({ op: "open", key, ...source }, source.buffer ? [source.buffer] : []);
+    pane.phases = { fetch: fetchMs, open: performance.now() - t0 };
   } catch (e) {
     // One line, on the pane and at the top: the file's name and what is wrong with it.
     const line = `${name}: ${e.message}`;
@@ -228,22 +225,20 @@ async function openBlob(index, blob, name) {
 
 async function openUrl(index, url) {
   const name = decodeURIComponent(url.split("/").pop());
-  let blob; // an ArrayBuffer: openBlob takes either
   const t0 = performance.now();
+  let buffer;
   try {
     const r = await fetch(url);
     if (!r.ok) throw new Error(`HTTP ${r.status}`);
-    blob = await r.arrayBuffer();
-    makePane(index).fetchMs = performance.now() - t0;
+    buffer = await r.arrayBuffer();
   } catch (e) {
     const pane = makePane(index);
     pane.el.dataset.status = "error";
     paneMessage(pane, `${name}: cannot be fetched (${e.message})`);
     showMessage(`${name}: cannot be fetched (${e.message})`);
-    document.body.dataset.state = "ready";
     return;
   }
-  await openBlob(index, blob, name);
+  await openSource(index, { buffer }, name, performance.now() - t0);
 }
 
 // ---------------------------------------------------------------------------------
@@ -820,10 +815,10 @@ document.addEventListener("keydown", (e) => {
 });
 
 document.getElementById("open-a").addEventListener("change", (e) => {
-  if (e.target.files[0]) openBlob(0, e.target.files[0], e.target.files[0].name);
+  if (e.target.files[0]) openSource(0, { blob: e.target.files[0] }, e.target.files[0].name);
 });
 document.getElementById("open-b").addEventListener("change", (e) => {
-  if (e.target.files[0]) openBlob(panes.length ? 1 : 0, e.target.files[0], e.target.files[0].name);
+  if (e.target.files[0]) openSource(panes.length ? 1 : 0, { blob: e.target.files[0] }, e.target.files[0].name);
 });
 document.addEventListener("dragover", (e) => { e.preventDefault(); document.body.classList.add("dragging"); });
 document.addEventListener("dragleave", () => document.body.classList.remove("dragging"));
@@ -834,7 +829,7 @@ document.addEventListener("drop", (e) => {
   // Two files fill both panes; one goes to the pane it was dropped on (the first else).
   const target = e.target.closest && e.target.closest(".pane");
   const at = files.length > 1 ? 0 : target ? panes.findIndex((p) => p.el === target) : 0;
-  files.forEach((f, i) => openBlob(Math.max(0, at) + i, f, f.name));
+  files.forEach((f, i) => openSource(Math.max(0, at) + i, { blob: f }, f.name));
 });
 
 (async () => {
@@ -848,4 +843,4 @@ document.addEventListener("drop", (e) => {
 })();
 
 // For scripts and tests: the page's own entry points, the same the controls use.
-window.wennReplay = { setCycle, setStep, panes, openBlob, get cycle() { return cycle; }, get step() { return step; } };
+window.wennReplay = { setCycle, setStep, panes, openSource, stats: () => ask({ op: "stats" }), get cycle() { return cycle; }, get step() { return step; } };
