@@ -214,6 +214,29 @@ async function checkCycle(page, pane, run, K) {
   return want;
 }
 
+test("the page's scenario reader agrees with the Python viewer's on every bundled scenario", async () => {
+  const { parseScenario } = await import(path.join(WEB, "scenario.js"));
+  const dir = path.join(SOURCE, "scenarios");
+  const names = fs.readdirSync(dir).filter((n) => n.endsWith(".ws"));
+  assert.ok(names.length >= 8);
+  const python = JSON.parse(execFileSync(PYTHON, ["-c", `
+import json, sys
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, sys.argv[1])
+from wennview import scenario
+out = {}
+for p in sys.argv[2:]:
+    s = scenario.parse(open(p).read())
+    out[p] = {"workspace": list(s.workspace) if s.workspace else None,
+              "obstacles": [[list(v) for v in o.vertices] for o in s.obstacles],
+              "robots": [[list(v) for v in r.vertices] for r in s.robots]}
+print(json.dumps(out))`, path.join(SOURCE, "tools/viewer"), ...names.map((n) => path.join(dir, n))], { encoding: "utf8" }));
+  for (const n of names) {
+    const p = path.join(dir, n);
+    assert.deepEqual(parseScenario(fs.readFileSync(p, "utf8")), python[p], n);
+  }
+});
+
 test("a 2-D map: cycles forward, back and to the end match wenn replay", async () => {
   const page = await openPage(`?file=${served("map.h5")}&cycle=0`);
   await waitDrawn(page, "pane-a", 0);

@@ -211,6 +211,7 @@ async function openSource(index, source, name, fetchMs = 0) {
   pane.run = run;
   pane.name = name;
   pane.scenario = null;
+  pane.scenarioError = null;
   if (run.scenario) {
     try { pane.scenario = parseScenario(run.scenario); } catch (e) { pane.scenarioError = e.message; }
   }
@@ -219,7 +220,6 @@ async function openSource(index, source, name, fetchMs = 0) {
   const select = pane.el.querySelector(".field");
   select.replaceChildren(...run.fields.map((f) => new Option(`${f.name} (${f.dims.join(" x ")})`, f.name)));
   await chooseField(pane, run.fields[0].name);
-
   document.body.dataset.state = "ready";
 }
 
@@ -594,7 +594,7 @@ async function hover(pane, e) {
   const w = view.wave[p] - 1;
   const activeAtK = w >= 0 && w < K;
   const world = field.axes.map((a, i) => field.firstCentre[i] + coords[i] * field.cellSize[i]);
-  const worldText = pane.run.scenario ? ` = (${world.map((v, i) => (field.axes[i] === "theta" ?
+  const worldText = pane.run.scenario && field.name !== "coordination" ? ` = (${world.map((v, i) => (field.axes[i] === "theta" ?
     `${((v * 180) / Math.PI).toFixed(0)}°` : v.toFixed(2))).join(", ")})` : "";
   const offset = slot !== null && slot >= 0 && field.slots ? ` → (${field.slots[slot].map((v) => (v > 0 ? `+${v}` : v)).join(",")})` : "";
   if (slot !== null) {
@@ -667,6 +667,7 @@ function drawOverlay(pane) {
   const spatial = field.axes[view.h] === "x" && field.axes[view.v] === "y";
   const robot = field.name.startsWith("robot_") ? field.name : null;
   const sc = pane.scenario;
+  if (spatial && pane.scenarioError) legend.push(`the scenario's obstacles are not drawn: ${pane.scenarioError}`);
   if (spatial && sc) {
     for (const ob of sc.obstacles) {
       const pts = ob.map((v) => toOverlay(pane, v));
