@@ -115,6 +115,9 @@ before(async () => {
   fs.writeFileSync(files.text, "not HDF5 at all\n");
   files.foreign = path.join(WORK, "foreign.h5");
   execFileSync(PYTHON, ["-c", "import h5py,sys; f=h5py.File(sys.argv[1],'w'); f['x']=[1,2,3]; f.close()", files.foreign]);
+  files.lz4 = path.join(WORK, "lz4.h5");
+  wenn("simulate", "--map", path.join(SOURCE, "scenarios/maps/default.map"), "--goal", "8", "8",
+    "--compress", "lz4", "--out", files.lz4);
   // A run file from a later wenn: format_version 3.
   files.future = path.join(WORK, "future.h5");
   fs.copyFileSync(files.map, files.future);
@@ -502,6 +505,8 @@ test("a file that is not a run file gets one clear line", async () => {
     [files.text, "notes.h5: not an HDF5 file (or unreadable)"],
     [files.foreign, "foreign.h5: not a wenn run file (root attribute 'format' is not 'wenn run file')"],
     [files.future, "future.h5: unsupported format_version 3 (this page reads 1 and 2)"],
+    [files.lz4, "lz4.h5: /fields/map/wavefronts/neurons is stored through HDF5 filter 32004 (LZ4, wenn --compress lz4), " +
+      "which this page cannot decode; rewrite the file uncompressed (h5repack -f NONE IN OUT) to open it here"],
   ]) {
     await (await page.$("#open-a")).uploadFile(file);
     await page.waitForFunction(() => document.querySelector("#pane-a") && document.querySelector("#pane-a").dataset.status === "error",
