@@ -77,6 +77,16 @@ if(WENN_END_TO_END_TESTS)
       --shard ${shard}/3)
     set_tests_properties(viewer.${shard} PROPERTIES COST 1000)
   endforeach()
+  # What is installed (tests/tools/test_install.py): `cmake --install` into a fresh
+  # temporary prefix, examples/own_model built against it with find_package(wenn) and
+  # run; and `cpack -G DEB`, the packages unpacked with dpkg -x and run from there. Each
+  # works in a temporary folder of its own; about 20 s and 12 s.
+  add_test(NAME install_own_model COMMAND ${Python3_EXECUTABLE}
+    ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_install.py ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+    ${CMAKE_COMMAND})
+  add_test(NAME debian_package COMMAND ${Python3_EXECUTABLE}
+    ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_debian_package.py ${CMAKE_BINARY_DIR}
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CPACK_COMMAND})
   # The replay page (tools/viewer/web) in Debian's chromium, headless, through
   # puppeteer-core: node, chromium and the page's npm packages come from setup.sh.
   find_program(WENN_NODE node)
@@ -97,6 +107,7 @@ endif()
 find_package(nlohmann_json REQUIRED)
 wenn_cli_test(test_rs_cli tools/test_rs_cli.cpp wenn_kinematics nlohmann_json::nlohmann_json)
 wenn_test(test_carlike models/planning/test_carlike.cpp wenn_planning)
+target_compile_definitions(test_carlike PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_subdirectory(fuzz)
 wenn_test(test_coordination models/coordination/test_coordination.cpp wenn_coordination wenn_sapf)
@@ -110,9 +121,18 @@ if(TARGET wenn_python)
   # The Python module (python/): pytest with Debian's Python, one ctest test per file so
   # that -j2 runs them side by side. They import the module from build/python and run the
   # `wenn` binary to compare with.
-  foreach(part simulate run_file plan module compression)
+  # python_interrupts holds test_simulate.py's Ctrl-C tests alone, so that .ci/races can
+  # repeat them without the rest of the file.
+  set(python_simulate_args -k "not keyboard_interrupt and not ctrl_c")
+  set(python_interrupts_args -k "keyboard_interrupt or ctrl_c")
+  set(python_interrupts_file simulate)
+  foreach(part simulate interrupts run_file plan module compression)
+    set(file ${part})
+    if(DEFINED python_${part}_file)
+      set(file ${python_${part}_file})
+    endif()
     add_test(NAME python_${part} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
-      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${part}.py)
+      ${python_${part}_args} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${file}.py)
     set_tests_properties(python_${part} PROPERTIES ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;WENN_BINARY=$<TARGET_FILE:wenn>;WENN_SOURCE_DIR=${PROJECT_SOURCE_DIR};WENN_BUILD_DIR=${CMAKE_BINARY_DIR}")
   endforeach()

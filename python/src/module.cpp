@@ -6,9 +6,11 @@
 #include "wenn/engine/errors.hpp"
 #include "wenn/engine/replay.hpp"
 #include "wenn/engine/run_file.hpp"
+#include "wenn/engine/stop_point.hpp"
 #include "wenn/scenario/scenario.hpp"
 #include "wenn/tools/coordinate.hpp"
 #include "wenn/tools/logging.hpp"
+#include "wenn/tools/outputs.hpp"
 #include "wenn/tools/plan.hpp"
 #include "wenn/tools/replay.hpp"
 #include "wenn/tools/simulate.hpp"
@@ -104,8 +106,9 @@ std::string python_command_line(const char* function) {
 
 // The field runner the module gives the shared code: it runs with the GIL released and
 // takes it back only between cycles: every cycle when there is a callback, otherwise
-// at most every 20 ms, to see whether Ctrl-C was pressed (PyErr_CheckSignals). A
-// Python exception stops the run (cancelled) and is raised again by rethrow().
+// after the first cycle and then at most every 20 ms, to see whether Ctrl-C was pressed
+// (PyErr_CheckSignals). A Python exception stops the run (cancelled) and is raised
+// again by rethrow().
 class python_runner {
 public:
   explicit python_runner(py::object on_cycle)
@@ -130,6 +133,7 @@ public:
 
 private:
   bool between_cycles(const wenn::cycle_report& r) {
+    wenn::stop_point("wavefront", r.wavefronts); // a test's moment (stop_point.hpp)
     if (!has_callback_) {
       const auto now = std::chrono::steady_clock::now();
       if (now - last_check_ < std::chrono::milliseconds(20)) return true;
@@ -153,7 +157,7 @@ private:
 
   py::object callback_;
   bool has_callback_;
-  std::chrono::steady_clock::time_point last_check_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_check_{}; // long ago: the first cycle checks
   std::optional<py::error_already_set> error_;
 };
 
@@ -500,6 +504,7 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
   } else {
     const auto path = scenario_arg.cast<std::filesystem::path>();
     source = path.string();
+    if (out) wenn::tools::refuse_writing_over({"out", out->string()}, {{"scenario", source}});
     sc = wenn::scenario::read(path);
   }
   const wenn::stepper_mode m = mode_of(mode);
@@ -546,7 +551,8 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
       const double spacing = wenn::tools::coordination_spacing(sc);
       std::vector<wenn::coordination::robot_path> paths;
       for (std::size_t r = 0; r < owners.size(); ++r)
-        paths.push_back(wenn::tools::coordination_path(sc, r, owners[r]->plan, spacing));
+        paths.push_back(wenn::tools::coordination_path(sc, r, owners[r]->plan, spacing, max_memory,
+                                                       "max_memory"));
       co = std::make_shared<coordination_owner_t>();
       co->plan = wenn::tools::coordinate(sc, std::move(paths), m, ctx, writer ? &*writer : nullptr,
                                          pr.runner(), &co->log, max_memory, "max_memory");

@@ -9,6 +9,7 @@
 #include "progress.hpp"
 
 #include "wenn/engine/run_file.hpp"
+#include "wenn/tools/outputs.hpp"
 #include "wenn/tools/plan.hpp"
 
 #include <spawn.h>
@@ -18,7 +19,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
+#include <system_error>
 
 extern char** environ;
 
@@ -41,6 +44,21 @@ int run_program(const std::vector<std::string>& args) {
   while (waitpid(pid, &status, 0) < 0)
     if (errno != EINTR) return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The viewer, found beside this binary rather than at a path fixed when it was built, so
+// that an installed tree (or a Debian package unpacked anywhere) finds its own copy:
+// BIN/viewer in the build tree (a link to tools/viewer, made by CMake), or
+// BIN/../share/wenn/viewer where `cmake --install` puts it. Empty when neither exists.
+std::string viewer_script() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  const std::filesystem::path bin = exe.parent_path();
+  for (const auto& p :
+       {bin / "viewer" / "wenn_view.py", bin / WENN_VIEWER_FROM_BIN / "wenn_view.py"})
+    if (std::filesystem::is_regular_file(p, ec)) return p.lexically_normal().string();
+  return {};
 }
 
 void print_pose(const char* what, const planning::snapped_pose& p, const scenario::pose& asked,
@@ -69,6 +87,13 @@ bool print_carlike(const tools::carlike_result& c) {
               "shortcuts: %zu pieces, %.4g world units, %d reversals; %.3f s\n",
               car.pieces_before_shortcut, car.length_before_shortcut, car.shortcuts,
               opt.shortcut_iterations, car.pieces.size(), car.length(), car.reversals(), c.seconds);
+  std::printf("  car    %.4g world units in reverse; the thesis's splitting alone: %.4g world "
+              "units",
+              car.reverse_length(), car.length_of_splitting);
+  if (opt.reverse_cost != 1 || opt.reversal_cost != 0)
+    std::printf("; cost %.4g (reverse_cost %.4g, reversal_cost %.4g)",
+                car.cost(opt.reverse_cost, opt.reversal_cost), opt.reverse_cost, opt.reversal_cost);
+  std::printf("\n");
   std::printf("  car    words %s; %zu samples\n", car.words().c_str(), c.samples.size() / 4);
   return true;
 }
@@ -83,6 +108,9 @@ int interrupted_exit() {
 } // namespace
 
 int plan(const plan_args& a, const std::string& command_line) {
+  tools::refuse_writing_over({"--out", a.out}, {{"scenario", a.scenario}});
+  tools::refuse_figures_over({"--figures", a.figures},
+                             {{"scenario", a.scenario}, {"--out", a.out}});
   const scenario::scenario sc = scenario::read(a.scenario);
   tools::check_plan_memory(sc, a.scenario, a.max_memory);
   const execution_context ctx(a.threads);
@@ -143,7 +171,7 @@ int plan(const plan_args& a, const std::string& command_line) {
     if (p.car && !print_carlike(*p.car))
       ++failures;
     else if (coordinated)
-      paths.push_back(tools::coordination_path(sc, r, p, spacing));
+      paths.push_back(tools::coordination_path(sc, r, p, spacing, a.max_memory));
   }
   if (coordinated && failures == 0) {
     const int st = coordinate(writer, sc, std::move(paths), mode, ctx, a.max_memory);
@@ -162,11 +190,17 @@ int plan(const plan_args& a, const std::string& command_line) {
   if (!a.figures.empty()) {
     std::fflush(stdout); // our summary first, then the viewer's lines
     // An argument vector, no shell: a folder named "a'b $(touch x)" is just a name.
-    const std::vector<std::string> argv = {
-        "/usr/bin/python3", WENN_VIEWER, "figures", a.out, "--out", a.figures};
+    const std::string viewer = viewer_script();
+    if (viewer.empty()) {
+      std::fprintf(stderr, "wenn: the figures could not be drawn: the viewer is not beside the"
+                           " wenn binary (viewer/ or " WENN_VIEWER_FROM_BIN "/)\n");
+      return exit_internal;
+    }
+    const std::vector<std::string> argv = {"/usr/bin/python3", viewer, "figures", a.out, "--out",
+                                           a.figures};
     if (const int st = run_program(argv); st != 0) {
       std::fprintf(stderr, "wenn: the figures could not be drawn (%s figures exited with %d)\n",
-                   WENN_VIEWER, st);
+                   viewer.c_str(), st);
       return exit_internal;
     }
   }

@@ -1,5 +1,6 @@
 #include "wenn/tools/coordinate.hpp"
 
+#include "wenn/engine/stop_point.hpp"
 #include "wenn/tools/memory.hpp"
 
 #include "wenn/sapf/setup.hpp"
@@ -8,6 +9,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace wenn::tools {
@@ -52,8 +54,27 @@ double coordination_spacing(const scenario::scenario& sc) {
 }
 
 coordination::robot_path coordination_path(const scenario::scenario& sc, std::size_t r,
-                                           const robot_plan& p, double spacing) {
-  if (p.car && p.car->path.found)
+                                           const robot_plan& p, double spacing,
+                                           const std::string& max_memory, const char* option) {
+  const bool car = p.car && p.car->path.found;
+  const double samples =
+      car ? coordination::robot_path::count_curves(p.car->path.pieces, p.cs.robot, spacing)
+          : coordination::robot_path::count_rows(p.rows, p.cs.robot, spacing);
+  const int k = static_cast<int>(sc.robots.size());
+  char what[200];
+  std::snprintf(what, sizeof what,
+                ": the coordination space of %d robots (%s's path alone has %.4g samples at "
+                "coordination_spacing %.4g)",
+                k, p.name.c_str(), samples, spacing);
+  try {
+    check_memory(sc.source + what, samples,
+                 field_bytes_per_cell(neighbourhood_slots(k, coordination::field_order(k))) + 3,
+                 max_memory, option);
+  } catch (const input_error& e) {
+    throw input_error(std::string(e.what()) +
+                      "; a larger coordination_spacing gives fewer samples a path");
+  }
+  if (car)
     return coordination::robot_path::from_curves(p.car->path.pieces, pose_of(sc.goals[r]),
                                                  p.cs.robot, spacing);
   return coordination::robot_path::from_rows(p.rows, p.cs.robot, spacing);
@@ -87,7 +108,8 @@ coordination_plan coordinate(const scenario::scenario& sc,
 
   spdlog::info("plan: coordination: building the diagram of {} robots ({})", k, c.dims);
   const auto t0 = clock::now();
-  const coordination::diagram d = coordination::build_diagram(c.paths, c.test);
+  const coordination::diagram d = coordination::build_diagram(
+      c.paths, c.test, sc.settings.coordination_moves == "single" ? 1 : 0);
   c.build_seconds = seconds_since(t0);
   c.order = d.order;
   const index_t goal = d.grid.size() - 1;
@@ -103,6 +125,7 @@ coordination_plan coordinate(const scenario::scenario& sc,
   c.meta.first_centre.assign(static_cast<std::size_t>(k), 0.0); // an axis counts samples
 
   spdlog::info("plan: coordination: simulating the field");
+  stop_point("coordination_field");
   const auto t1 = clock::now();
   c.field = std::make_unique<sapf::sapf_field>(d.grid, d.order); // d.order robots at once
   sapf::sapf_field& f = *c.field;

@@ -1,11 +1,13 @@
 #include "wenn/tools/plan.hpp"
 
+#include "wenn/engine/stop_point.hpp"
 #include "wenn/tools/memory.hpp"
 
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace wenn::tools {
@@ -46,12 +48,26 @@ carlike_result plan_carlike(run_file_writer* writer, const scenario::scenario& s
   opt.radius = sc.settings.turning_radius;
   opt.step = planning::default_step(p.cs, opt.radius);
   opt.shortcut_iterations = sc.settings.shortcut_iterations;
+  opt.reverse_cost = sc.settings.reverse_cost;
+  opt.reversal_cost = sc.settings.reversal_cost;
   opt.seed = static_cast<std::uint64_t>(sc.settings.seed);
   const auto t0 = std::chrono::steady_clock::now();
-  out.path = planning::to_carlike(p.cs, p.rows, pose_of(sc.starts[r]), pose_of(sc.goals[r]), opt);
-  out.seconds = seconds_since(t0);
-  if (!out.path.found) return out;
-  out.samples = planning::sample_rows(out.path, opt.step);
+  try {
+    out.path = planning::to_carlike(p.cs, p.rows, pose_of(sc.starts[r]), pose_of(sc.goals[r]), opt);
+    out.seconds = seconds_since(t0);
+    if (!out.path.found) return out;
+    out.samples = planning::sample_rows(out.path, opt.step);
+  } catch (const input_error& e) {
+    // The sampler refuses a step too fine for memory before allocating; the step comes
+    // from the scenario's turning_radius and resolution, so the message names them.
+    char what[160];
+    std::snprintf(what, sizeof what,
+                  ": %s's car-like path at turning_radius %.4g, certified every %.4g of arc "
+                  "length: ",
+                  p.name.c_str(), opt.radius, opt.step);
+    throw input_error(sc.source + what + e.what() +
+                      "; a larger turning_radius or resolution gives a coarser step");
+  }
   if (writer)
     writer->write_path(p.name, "carlike", out.samples,
                        {{"motion", std::string(planning::carlike_motion)},
@@ -84,10 +100,12 @@ robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const executi
   p.name = "robot_" + std::to_string(r + 1);
   const auto t0 = std::chrono::steady_clock::now();
   spdlog::info("plan: {}: building the C-space", p.name);
+  stop_point("plan_cspace");
   p.cs = planning::build_cspace(sc, r);
   p.cspace_seconds = seconds_since(t0);
   spdlog::info("plan: {}: C-space {} cells in {:.3f} s; simulating the field", p.name,
                p.cs.occupancy.size(), p.cspace_seconds);
+  stop_point("plan_field");
 
   const auto t1 = std::chrono::steady_clock::now();
   p.field = std::make_unique<sapf::sapf_field>(p.cs.field_shape, p.cs.neighbourhood);
@@ -112,6 +130,7 @@ robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const executi
             "C-space";
   if (!p.why.empty()) return p;
   spdlog::info("plan: {}: field done, {} wavefronts; descending", p.name, p.result.wavefronts);
+  stop_point("plan_descent");
   p.cells =
       planning::descend(p.cs.field_shape, f.activation(), p.cs.start.cell, p.cs.neighbourhood);
   p.rows = planning::to_world(p.cs, p.cells);

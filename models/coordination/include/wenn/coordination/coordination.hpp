@@ -39,6 +39,13 @@ public:
   /// sub-steps in which no point of the robot travels more than `spacing`.
   static robot_path from_rows(std::span<const double> rows, const geometry::polygon& robot,
                               double spacing);
+  /// How many samples from_curves and from_rows would make, counted without making them
+  /// (a double: it may not fit an index), so that a spacing too fine for memory is
+  /// refused before the samples are allocated.
+  static double count_curves(std::vector<kinematics::curve> pieces, const geometry::polygon& robot,
+                             double spacing);
+  static double count_rows(std::span<const double> rows, const geometry::polygon& robot,
+                           double spacing);
 
   index_t size() const { return static_cast<index_t>(samples_.size()); }
   const kinematics::pose& sample(index_t i) const { return samples_[static_cast<std::size_t>(i)]; }
@@ -64,6 +71,13 @@ private:
   };
   void add_leg(leg l, double reference_length, double point_length, double spacing);
   kinematics::pose leg_at(const leg& l, double u) const;
+  static robot_path curves_path(std::vector<kinematics::curve> pieces, const kinematics::pose& goal,
+                                const geometry::polygon& robot, double spacing, bool count_only);
+  static robot_path rows_path(std::span<const double> rows, const geometry::polygon& robot,
+                              double spacing, bool count_only);
+
+  bool count_only_ = false; // add_leg counts samples into counted_ and makes none
+  double counted_ = 0;
 
   std::vector<leg> legs_;
   std::vector<kinematics::pose> samples_;
@@ -103,7 +117,9 @@ double diagram_cells(std::span<const robot_path> paths);
 
 /// The whole diagram (pair tables, then every cell). Allocates diagram_cells bytes
 /// and more: check memory first.
-diagram build_diagram(std::span<const robot_path> paths, collision_test test);
+/// `order`: how many robots may advance in one step, 1 to field_order(k) (0: that, the
+/// default; 1: one robot at a time, the thesis's sequences of section 5.3).
+diagram build_diagram(std::span<const robot_path> paths, collision_test test, int order = 0);
 
 enum class outcome {
   found,
@@ -131,9 +147,9 @@ struct schedule_result {
 /// first index of every path, each step goes to the neighbour with the smallest non-zero
 /// activation among those that advance at most d.order robots by one sample and leave
 /// the others waiting, and from which the goal can still be reached so (ties: more robots
-/// advancing, then the lower offset). A robot never moves back along its path (section 4.6.3's
-/// coordination is monotone); when only a schedule that does exists, or none, the
-/// result says so and names the robots whose pair causes it.
+/// advancing, then the robots that advanced in the step before, then the lower offset). A robot
+/// never moves back along its path (section 4.6.3's coordination is monotone); when only a schedule
+/// that does exists, or none, the result says so and names the robots whose pair causes it.
 schedule_result schedule(const diagram& d, std::span<const std::int32_t> activation);
 
 /// The default sample spacing: a tenth of the smallest robot's smaller side (of its
