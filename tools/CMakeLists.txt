@@ -16,7 +16,13 @@ set_target_properties(wenn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DI
 
 install(TARGETS wenn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 install(DIRECTORY viewer/ DESTINATION ${wenn_viewer_dir} COMPONENT runtime USE_SOURCE_PERMISSIONS
-  PATTERN __pycache__ EXCLUDE)
+  PATTERN __pycache__ EXCLUDE PATTERN node_modules EXCLUDE)
+# Of the replay page's npm packages (viewer/web, `npm ci` by setup.sh) only what the page
+# loads: h5wasm's ES module build (4 MB) with its licence; puppeteer-core is for tests.
+install(DIRECTORY viewer/web/node_modules/h5wasm/dist/esm
+  DESTINATION ${wenn_viewer_dir}/web/node_modules/h5wasm/dist COMPONENT runtime OPTIONAL)
+install(FILES viewer/web/node_modules/h5wasm/LICENSE.txt viewer/web/node_modules/h5wasm/package.json
+  DESTINATION ${wenn_viewer_dir}/web/node_modules/h5wasm COMPONENT runtime OPTIONAL)
 # `wenn-view`, the viewer as a command: a relative link, so the tree can move.
 file(RELATIVE_PATH wenn_view_link /prefix/${CMAKE_INSTALL_BINDIR} /prefix/${wenn_viewer_dir}/wenn_view.py)
 file(CREATE_LINK ${wenn_view_link} ${CMAKE_CURRENT_BINARY_DIR}/wenn-view SYMBOLIC)

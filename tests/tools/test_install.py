@@ -75,6 +75,13 @@ class Installed(unittest.TestCase):
                     "lib/cmake/wenn/wennTargets.cmake", "lib/libwenn_engine.a",
                     "include/wenn/engine/neuron_model.hpp", "include/wenn/sapf/sapf.hpp"]:
             self.assertTrue(os.path.exists(os.path.join(self.prefix, rel)), rel)
+        # The replay page with the one npm package it loads, none of the tests' ones.
+        for rel in ["share/wenn/viewer/web/index.html", "share/wenn/viewer/web/replay.js",
+                    "share/wenn/viewer/web/node_modules/h5wasm/dist/esm/hdf5_hl.js",
+                    "share/wenn/viewer/wennview/serve.py"]:
+            self.assertTrue(os.path.exists(os.path.join(self.prefix, rel)), rel)
+        self.assertEqual(os.listdir(os.path.join(self.prefix, "share/wenn/viewer/web/node_modules")),
+                         ["h5wasm"])
         help_text = checked([self.wenn, "--help"]).stdout
         self.assertIn("simulate", help_text)
         self.assertIn("usage: wenn_view",
