@@ -1,0 +1,278 @@
+// The page's HDF5 reader: h5wasm in a module worker, each run file a file of Emscripten's
+// MEMFS that libhdf5 reads only the hyperslabs of that the page asks for. A file the
+// server serves comes as one ArrayBuffer, which MEMFS keeps as it is (no copy): here one
+// whole fetch is the fastest way in, about 60-100 MB/s, where range requests managed
+// 20-25 MB/s. A picked or dropped File stays on disk: its 4 MiB chunks are read when
+// libhdf5 first reads from them (FileReaderSync; a worker may), so opening reads the
+// metadata, and a hyperslab the chunks it lies in. A File over 4 GiB, too large for
+// one typed array, is mounted through WORKERFS instead (about 40 ms a read here).
+import h5wasm from "./node_modules/h5wasm/dist/esm/hdf5_hl.js";
+
+const FORMAT_VERSIONS = [1, 2];
+const open = new Map(); // key -> {file, dir}
+let ready = null;
+
+class RunFileError extends Error {}
+
+function num(v) {
+  if (typeof v === "bigint") return Number(v);
+  if (ArrayBuffer.isView(v) && v.length === 1) return num(v[0]);
+  if (Array.isArray(v) && v.length === 1) return num(v[0]);
+  return v;
+}
+
+function vec(v) {
+  if (v === null || v === undefined) return null;
+  if (typeof v === "number" || typeof v === "bigint") return [Number(v)];
+  return Array.from(v, Number);
+}
+
+function attr(obj, name) {
+  const a = obj.attrs[name];
+  return a === undefined ? undefined : a.value;
+}
+
+function text(v) {
+  if (v === undefined || v === null) return undefined;
+  if (Array.isArray(v)) return text(v[0]);
+  return String(v);
+}
+
+// Typed arrays the page can use as they are: 64-bit integers become doubles (exact up to
+// 2^53, far beyond any field wenn can hold in memory).
+function plain(a) {
+  if (a instanceof BigInt64Array || a instanceof BigUint64Array) return Float64Array.from(a, Number);
+  return a;
+}
+
+function filterNote(ds, where) {
+  // h5wasm reads deflate and shuffle itself; LZ4 (32004) is a plugin it does not carry.
+  for (const f of ds.filters || []) {
+    if (f.id !== 1 && f.id !== 2) {
+      throw new RunFileError(`${where} is stored through HDF5 filter ${f.id}` +
+        (f.id === 32004 ? " (LZ4, wenn --compress lz4)" : "") +
+        ", which this page cannot decode; rewrite the file uncompressed (h5repack -f NONE IN OUT) to open it here");
+    }
+  }
+}
+
+function readField(f, name) {
+  const where = `/fields/${name}`;
+  const g = f.get(where);
+  if (!g || g.type !== "Group") throw new RunFileError(`${where}: expected a group`);
+  const keys = g.keys();
+  for (const k of ["occupancy", "activation", "wavefronts"]) {
+    if (!keys.includes(k)) throw new RunFileError(`${where}: no '${k}' in the field`);
+  }
+  const dims = vec(attr(g, "dims"));
+  if (!dims || dims.length < 1) throw new RunFileError(`${where}: no 'dims' attribute`);
+  const d = dims.length;
+  const occ = g.get("occupancy"), act = g.get("activation");
+  const neurons = g.get("wavefronts/neurons"), offsetsDs = g.get("wavefronts/offsets");
+  if (!neurons || !offsetsDs) throw new RunFileError(`${where}/wavefronts: expected neurons and offsets`);
+  for (const [ds, n] of [[occ, "occupancy"], [act, "activation"]]) {
+    const s = ds.shape || [];
+    if (s.length !== d || s.some((v, i) => Number(v) !== dims[i])) {
+      throw new RunFileError(`${where}/${n}: shape [${s.join(", ")}] differs from dims [${dims.join(", ")}]`);
+    }
+  }
+  filterNote(neurons, `${where}/wavefronts/neurons`);
+  filterNote(offsetsDs, `${where}/wavefronts/offsets`);
+  filterNote(occ, `${where}/occupancy`);
+  const offsets = plain(offsetsDs.value);
+  const M = Number((neurons.shape || [0])[0]);
+  if (offsets.length < 1 || offsets[0] !== 0 || offsets[offsets.length - 1] !== M) {
+    throw new RunFileError(`${where}/wavefronts/offsets: inconsistent with neurons (${M} entries)`);
+  }
+  for (let k = 1; k < offsets.length; ++k) {
+    if (offsets[k] < offsets[k - 1]) throw new RunFileError(`${where}/wavefronts/offsets: decreasing at ${k}`);
+  }
+  const axesText = text(attr(g, "axes"));
+  const axes = axesText ? axesText.split(",").map((s) => s.trim()) : ["x", "y", "theta"].slice(0, d);
+  const weights = keys.includes("weights") ? g.get("weights") : null;
+  const orDefault = (v, def) => (v && v.length === d ? v : def);
+  return {
+    name, dims, axes,
+    periodic: orDefault(vec(attr(g, "periodic")), new Array(d).fill(0)),
+    cellSize: orDefault(vec(attr(g, "cell_size")), new Array(d).fill(1)),
+    firstCentre: orDefault(vec(attr(g, "first_centre")), new Array(d).fill(0.5)),
+    goal: vec(attr(g, "goal")), start: vec(attr(g, "start")),
+    cycles: offsets.length - 1,
+    mode: text(attr(g, "mode")) || "", neighbourhood: text(attr(g, "neighbourhood")) || "",
+    fixedTheta: attr(g, "fixed_theta") === undefined ? null : Number(num(attr(g, "fixed_theta"))),
+    weightEncoding: text(attr(g, "weight_encoding")) || "adapted_slot",
+    weightsRank: weights ? (weights.shape || []).length : 0,
+    activationType: act.dtype, neuronType: neurons.dtype, offsets,
+  };
+}
+
+function readRun(f) {
+  const fmt = text(attr(f, "format"));
+  if (fmt !== "wenn run file") {
+    throw new RunFileError("not a wenn run file (root attribute 'format' is not 'wenn run file')");
+  }
+  const version = num(attr(f, "format_version"));
+  if (!FORMAT_VERSIONS.includes(Number(version))) {
+    throw new RunFileError(`unsupported format_version ${version} (this page reads ${FORMAT_VERSIONS.join(" and ")})`);
+  }
+  const root = f.keys();
+  if (!root.includes("fields") || f.get("fields").keys().length === 0) throw new RunFileError("no fields in /fields");
+  const run = { version: Number(version), wennVersion: text(attr(f, "wenn_version")) || "",
+    commandLine: text(attr(f, "command_line")) || "", fields: [], scenario: null, paths: {},
+    schedule: null };
+  for (const name of f.get("fields").keys()) run.fields.push(readField(f, name));
+  if (root.includes("scenario")) run.scenario = text(f.get("scenario").value);
+  if (root.includes("paths")) {
+    for (const robot of f.get("paths").keys()) {
+      run.paths[robot] = {};
+      for (const kind of f.get(`paths/${robot}`).keys()) {
+        const ds = f.get(`paths/${robot}/${kind}`);
+        const shape = (ds.shape || []).map(Number);
+        if (shape.length !== 2 || shape[1] < 2) throw new RunFileError(`/paths/${robot}/${kind}: expected K x 3 rows`);
+        const attrs = {};
+        for (const k of Object.keys(ds.attrs)) attrs[k] = text(ds.attrs[k].value);
+        run.paths[robot][kind] = { rows: shape[0], cols: shape[1], data: Float64Array.from(ds.value), attrs };
+      }
+    }
+  }
+  if (root.includes("schedule")) {
+    const ds = f.get("schedule");
+    const shape = (ds.shape || []).map(Number);
+    if (shape.length !== 3 || shape[2] !== 3) throw new RunFileError(`/schedule: expected T x R x 3 values, found [${shape}]`);
+    const robots = text(attr(ds, "robots"));
+    run.schedule = { steps: shape[0], robots: robots ? robots.split(",").map((s) => s.trim()) :
+      Array.from({ length: shape[1] }, (_, i) => `robot_${i + 1}`), poses: Float64Array.from(ds.value) };
+    if (root.includes("schedule_samples")) run.schedule.samples = Float64Array.from(f.get("schedule_samples").value);
+  }
+  return run;
+}
+
+const CHUNK = 4 << 20;
+const stats = { requests: 0, bytes: 0 };
+
+// A MEMFS file whose chunks are read on first use.
+function lazyFile(FS, path, size, read) {
+  const data = new Uint8Array(size); // untouched pages cost nothing
+  const have = new Uint8Array(Math.ceil(size / CHUNK));
+  const ensure = (a, b) => {
+    for (let c = Math.floor(a / CHUNK), last = Math.floor((b - 1) / CHUNK); c <= last;) {
+      if (have[c]) { ++c; continue; }
+      let e = c;
+      while (e < last && !have[e + 1]) ++e; // the missing run, in one request
+      const from = c * CHUNK, to = Math.min(size, (e + 1) * CHUNK);
+      data.set(read(from, to), from);
+      have.fill(1, c, e + 1);
+      stats.requests += 1;
+      stats.bytes += to - from;
+      c = e + 1;
+    }
+  };
+  FS.writeFile(path, new Uint8Array(0));
+  const node = FS.lookupPath(path).node;
+  node.contents = data;
+  node.usedBytes = size;
+  node.stream_ops = { ...node.stream_ops,
+    read(stream, buffer, offset, length, position) {
+      if (position >= size) return 0;
+      const n = Math.min(size - position, length);
+      ensure(position, position + n);
+      buffer.set(data.subarray(position, position + n), offset);
+      return n;
+    },
+  };
+  return { peek: (at, n) => { ensure(at, at + n); return data.subarray(at, at + n); } };
+}
+
+// libhdf5 looks for its signature at 0, 512, 1024, 2048, ...; h5wasm would "open" any
+// bytes and fail later, on the first attribute, with a message naming nothing.
+const SIGNATURE = [0x89, 0x48, 0x44, 0x46, 0x0d, 0x0a, 0x1a, 0x0a];
+function isHdf5(peek, size) {
+  for (let at = 0; at + 8 <= size; at = at ? at * 2 : 512) {
+    const b = peek(at, 8);
+    if (SIGNATURE.every((v, i) => b[i] === v)) return true;
+  }
+  return false;
+}
+
+async function handle(msg) {
+  const { FS } = await ready;
+  if (msg.op === "open") {
+    const size = msg.buffer ? msg.buffer.byteLength : msg.blob.size;
+    const dir = `/f${msg.key}`;
+    FS.mkdir(dir);
+    let peek, mounted = false;
+    try {
+      if (msg.buffer) {
+        const bytes = new Uint8Array(msg.buffer);
+        FS.writeFile(`${dir}/run.h5`, bytes, { canOwn: true });
+        peek = (at, n) => bytes.subarray(at, at + n);
+      } else {
+        const reader = new FileReaderSync();
+        peek = lazyFile(FS, `${dir}/run.h5`, size,
+          (from, to) => new Uint8Array(reader.readAsArrayBuffer(msg.blob.slice(from, to)))).peek;
+      }
+    } catch (e) {
+      if (!(e instanceof RangeError) || !msg.blob) {
+        FS.rmdir(dir);
+        throw e instanceof RangeError ? new RunFileError(`${size} bytes: too large for the page`) : e;
+      }
+      FS.mount(FS.filesystems.WORKERFS, { blobs: [{ name: "run.h5", data: msg.blob }] }, dir);
+      mounted = true;
+      const reader = new FileReaderSync();
+      peek = (at, n) => new Uint8Array(reader.readAsArrayBuffer(msg.blob.slice(at, at + n)));
+    }
+    const release = () => {
+      if (mounted) FS.unmount(dir); else FS.unlink(`${dir}/run.h5`);
+      FS.rmdir(dir);
+    };
+    if (!isHdf5(peek, size)) {
+      release();
+      throw new RunFileError("not an HDF5 file (or unreadable)");
+    }
+    let f;
+    try {
+      f = new h5wasm.File(`${dir}/run.h5`, "r");
+    } catch (e) {
+      release();
+      throw new RunFileError("not an HDF5 file (or unreadable)");
+    }
+    try {
+      const run = readRun(f);
+      open.set(msg.key, { file: f, release });
+      return run;
+    } catch (e) {
+      f.close();
+      release();
+      if (e instanceof RunFileError) throw e;
+      throw new RunFileError(`damaged run file (${e.message || e})`);
+    }
+  }
+  if (msg.op === "stats") return { ...stats };
+  const entry = open.get(msg.key);
+  if (!entry) throw new Error(`file ${msg.key} is not open`);
+  if (msg.op === "slice") {
+    const ds = entry.file.get(msg.path);
+    if (!ds) throw new RunFileError(`no dataset ${msg.path}`);
+    return plain(ds.slice(msg.ranges));
+  }
+  if (msg.op === "close") {
+    entry.file.close();
+    entry.release();
+    open.delete(msg.key);
+    return null;
+  }
+  throw new Error(`unknown request ${msg.op}`);
+}
+
+ready = h5wasm.ready;
+self.onmessage = async (e) => {
+  const msg = e.data;
+  try {
+    const result = await handle(msg);
+    const transfer = result && ArrayBuffer.isView(result) ? [result.buffer] : [];
+    self.postMessage({ id: msg.id, ok: true, result }, transfer);
+  } catch (err) {
+    self.postMessage({ id: msg.id, ok: false, error: err instanceof RunFileError ? err.message :
+      `internal error: ${err && err.message ? err.message : err}` });
+  }
+};
