@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -108,6 +109,12 @@ public:
     return false;
   }
   void signal(int sig) const { ::kill(pid_, sig); }
+  /// Sends `sig` to the child's main thread (tgkill): a signal sent to the process goes
+  /// to whichever of its threads (the steppers', the writer's) takes it first, whose
+  /// handler may then run after the main thread has passed the check the test aims at.
+  /// Sent while the child is stopped, it is handled on the main thread as it goes on,
+  /// before the code after its moment runs.
+  void signal_main_thread(int sig) const { ::syscall(SYS_tgkill, pid_, pid_, sig); }
   /// Continues a stopped child; a signal sent before is delivered first.
   void resume() const { ::kill(pid_, SIGCONT); }
   /// Waits for the child to end: its exit code, or 128 + the signal that ended it.

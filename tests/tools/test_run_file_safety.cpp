@@ -210,7 +210,7 @@ TEST_F(run_file_safety, ctrl_c_stops_plan_with_exit_130_and_no_file) {
                                    (dir / "run.h5").string()},
                                   moment, dir / "out_stderr");
     ASSERT_TRUE(p.wait_stopped()) << slurp(dir / "out_stderr");
-    p.signal(SIGINT);
+    p.signal_main_thread(SIGINT);
     p.resume();
     EXPECT_EQ(p.wait_exit(), 130) << slurp(dir / "out_stderr");
     EXPECT_NE(slurp(dir / "out_stderr").find("wenn: interrupted; no run file written"),

@@ -177,7 +177,7 @@ TEST_F(simulate_cli, interrupted_run_leaves_no_file) {
                                    (dir / "run.h5").string()},
                                   "wavefront=1", dir / "stderr");
     ASSERT_TRUE(p.wait_stopped()) << wenn::testing::slurp(dir / "stderr");
-    p.signal(SIGINT);
+    p.signal_main_thread(SIGINT);
     p.resume();
     EXPECT_EQ(p.wait_exit(), 130) << wenn::testing::slurp(dir / "stderr");
     EXPECT_NE(wenn::testing::slurp(dir / "stderr").find("interrupted after 1 wavefronts"),
