@@ -32,43 +32,10 @@ fs.mkdirSync(OUT, { recursive: true });
 const WORK = path.join(OUT, "work");
 fs.mkdirSync(WORK);
 
-// Two robots crossing in a small room (tests/tools/test_viewer.py's SCENARIO_TWO): a
-// coordinated plan with /schedule in a fraction of a second, where case 8 takes 30 s.
-const TWO_ROBOTS = `# two robots crossing in a small room
-Workspace:
-0.0 24.0
-0.0 24.0
-Obstacles:
-1
-Rectangle
-16 16
-18 16
-18 18
-16 18
-Robot:
-2
-Rectangle
-1 -1
-1 1
--1 1
--1 -1
-Triangle
-1.2 0
--1 1
--1 -1
-Start:
-4.5 12.5 0
-12.5 19.5 0
-Goal:
-19.5 12.5 0
-12.5 4.5 0
-Settings:
-resolution 1
-orientations 8
-neighbourhood 2
-protective_layer 1
-coordination circles
-`;
+// Two robots crossing in a small room (tests/tools/fixtures/two_robots.ws, as
+// test_viewer.py plans it): a coordinated plan with /schedule in a fraction of a second,
+// where case 8 takes 30 s.
+const TWO_ROBOTS = fs.readFileSync(path.join(SOURCE, "tests/tools/fixtures/two_robots.ws"), "utf8");
 
 const files = {};
 let browser, server, base;

@@ -276,45 +276,13 @@ def make_planning_file(path, three_d, mode):
 
 # --- coordination fixtures --------------------------------------------------------------
 
-# Two robots crossing in a small room: `wenn plan` coordinates them in a 2-D coordination
+# Two robots crossing in a small room (tests/tools/fixtures/two_robots.ws, which the
+# replay page's tests plan too): `wenn plan` coordinates them in a 2-D coordination
 # space in well under a second (76 x 76 samples). Robot 2 is a triangle, so that the two
 # footprints differ.
-SCENARIO_TWO = """\
-# two robots crossing in a small room
-Workspace:
-0.0 24.0
-0.0 24.0
-Obstacles:
-1
-Rectangle
-16 16
-18 16
-18 18
-16 18
-Robot:
-2
-Rectangle
-1 -1
-1 1
--1 1
--1 -1
-Triangle
-1.2 0
--1 1
--1 -1
-Start:
-4.5 12.5 0
-12.5 19.5 0
-Goal:
-19.5 12.5 0
-12.5 4.5 0
-Settings:
-resolution 1
-orientations 8
-neighbourhood 2
-protective_layer 1
-coordination circles
-"""
+def scenario_two():
+    with open(os.path.join(SOURCE, "tests", "tools", "fixtures", "two_robots.ws")) as f:
+        return f.read()
 
 # Two robots swapping places in a corridor too narrow to pass: no schedule exists, and
 # the run file has /fields/coordination but no /schedule.
@@ -427,7 +395,7 @@ class ViewerTest(unittest.TestCase):
         cls.sim_event = cls.simulate("sim_event.h5", "--mode", "event")
         cls.plan2 = make_planning_file(os.path.join(cls.tmp, "plan2d.h5"), False, "sweep")
         cls.plan3 = make_planning_file(os.path.join(cls.tmp, "plan3d.h5"), True, "event")
-        cls.coord2 = cls.plan_scenario("coord2", SCENARIO_TWO, 0)
+        cls.coord2 = cls.plan_scenario("coord2", scenario_two(), 0)
         cls.swap = cls.plan_scenario("swap", SCENARIO_SWAP, 3)
         cls.coord4, cls.coord4_steps = make_four_robot_file(os.path.join(cls.tmp, "coord4.h5"))
 
