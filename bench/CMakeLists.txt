@@ -32,10 +32,15 @@ target_compile_definitions(bench_carlike PRIVATE WENN_SOURCE_DIR="${PROJECT_SOUR
 add_executable(bench_coordination bench_coordination.cpp)
 target_link_libraries(bench_coordination PRIVATE wenn_coordination wenn_sapf wenn_warnings benchmark::benchmark)
 
+# The event stepper at rank 3 and 4 against a k-D BFS floor, and the sweep's update
+# rate at rank 2 and 3 (bench/README.md, "The engine at high rank").
+add_executable(bench_high_rank high_rank.cpp)
+target_link_libraries(bench_high_rank PRIVATE wenn_engine wenn_sapf wenn_warnings)
+
 # All of them: cmake --build build --target benchmarks
 add_custom_target(benchmarks)
 add_dependencies(benchmarks bench_field bench_memory bench_cspace bench_reeds_shepp bench_carlike
-  bench_coordination bench_scaling wenn_floor)
+  bench_coordination bench_scaling wenn_floor bench_high_rank)
 
 # OMPL's sampling planners on car-like scenarios, the reference of wenn's car-like
 # converter (carlike_vs_ompl/README.md); libompl.so alone, as above.
