@@ -461,31 +461,37 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
   out.length_of_splitting = split ? out.length() : 0;
   if (options.chain_search) {
     // The holonomic path's configurations, each inner one also headed along the path
-    // either way.
-    stops at(q.size());
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      at[i].push_back(q[i]);
-      if (i == 0 || i + 1 == q.size()) continue;
-      const Eigen::Vector2d d = q[i + 1].position - q[i - 1].position;
-      if (d.norm() == 0) continue;
-      const double t = std::atan2(d.y(), d.x());
-      add_pose(cert, at[i], {q[i].position, t});
-      add_pose(cert, at[i], {q[i].position, t + std::numbers::pi});
-      // Where the splitting failed, headings half a layer either side too: a car may
-      // pass a gap at a heading between the path's and its direction.
-      if (!split)
-        for (const double h : {q[i].theta, t, t + std::numbers::pi})
-          for (const double turn : {-0.5, 0.5})
-            add_pose(cert, at[i], {q[i].position, h + turn * cs.grid.dtheta});
-    }
+    // either way; with `wide`, also half an orientation layer either side of each of
+    // those three (a car may pass a gap at a heading between the path's and its
+    // direction).
+    auto stops_of = [&](bool wide) {
+      stops at(q.size());
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        at[i].push_back(q[i]);
+        if (i == 0 || i + 1 == q.size()) continue;
+        const Eigen::Vector2d d = q[i + 1].position - q[i - 1].position;
+        if (d.norm() == 0) continue;
+        const double t = std::atan2(d.y(), d.x());
+        add_pose(cert, at[i], {q[i].position, t});
+        add_pose(cert, at[i], {q[i].position, t + std::numbers::pi});
+        if (wide)
+          for (const double h : {q[i].theta, t, t + std::numbers::pi})
+            for (const double turn : {-0.5, 0.5})
+              add_pose(cert, at[i], {q[i].position, h + turn * cs.grid.dtheta});
+      }
+      return at;
+    };
     // Of each pair, the cheapest candidate alone: trying them all found the same chain
-    // on case 4 in three times the time (bench_carlike).
-    // When the splitting failed (a holonomic step, such as a turn on the spot in a narrow
-    // gap, that no certified curve joins), any chain will do: the configurations may
-    // skip that step, every candidate of a pair is tried, and nothing bounds the cost.
-    auto chain = split
-                     ? cheapest_chain(cert, at, k, out.cost(k.reverse, k.reversal), SIZE_MAX, true)
-                     : cheapest_chain(cert, at, k, std::numeric_limits<double>::infinity());
+    // on case 4 in three times the time (bench_carlike). When the splitting failed (a
+    // holonomic step, such as a turn on the spot in a narrow gap, that no certified curve
+    // joins), any chain will do: the configurations may skip that step, every candidate
+    // of a pair is tried, nothing bounds the cost, and when the three headings give no
+    // chain the wide stops are tried (three times the nodes, so only then).
+    constexpr double unbounded = std::numeric_limits<double>::infinity();
+    auto chain = split ? cheapest_chain(cert, stops_of(false), k, out.cost(k.reverse, k.reversal),
+                                        SIZE_MAX, true)
+                       : cheapest_chain(cert, stops_of(false), k, unbounded);
+    if (chain.empty() && !split) chain = cheapest_chain(cert, stops_of(true), k, unbounded);
     if (!chain.empty()) {
       out.pieces = std::move(chain);
       out.why.clear();
