@@ -36,6 +36,22 @@ constexpr const char* coordination_motion =
     "each robot along its own path (the motion of its holonomic or carlike path), from its "
     "sample at one step to its sample at the next at a uniform rate; all robots at once";
 
+// The memory guard of a coordination space of k robots and `cells` cells (the whole
+// space, or what one path's samples alone make of it): its neurons with every neighbour
+// of the field's neighbourhood, the diagram and the schedule's two bytes of
+// reachability a cell; the refusal names the setting that sizes it.
+void check_coordination_space(const std::string& what, double cells, int k,
+                              const std::string& max_memory, const char* option) {
+  try {
+    check_memory(what, cells,
+                 field_bytes_per_cell(neighbourhood_slots(k, coordination::field_order(k))) + 3,
+                 max_memory, option);
+  } catch (const input_error& e) {
+    throw input_error(std::string(e.what()) +
+                      "; a larger coordination_spacing gives fewer samples a path");
+  }
+}
+
 } // namespace
 
 bool coordinated(const scenario::scenario& sc) {
@@ -66,14 +82,7 @@ coordination::robot_path coordination_path(const scenario::scenario& sc, std::si
                 ": the coordination space of %d robots (%s's path alone has %.4g samples at "
                 "coordination_spacing %.4g)",
                 k, p.name.c_str(), samples, spacing);
-  try {
-    check_memory(sc.source + what, samples,
-                 field_bytes_per_cell(neighbourhood_slots(k, coordination::field_order(k))) + 3,
-                 max_memory, option);
-  } catch (const input_error& e) {
-    throw input_error(std::string(e.what()) +
-                      "; a larger coordination_spacing gives fewer samples a path");
-  }
+  check_coordination_space(sc.source + what, samples, k, max_memory, option);
   if (car)
     return coordination::robot_path::from_curves(p.car->path.pieces, pose_of(sc.goals[r]),
                                                  p.cs.robot, spacing);
@@ -96,15 +105,9 @@ coordination_plan coordinate(const scenario::scenario& sc,
   // not fit: its neurons with every neighbour of the full neighbourhood, the diagram and
   // the schedule's two bytes of reachability a cell.
   c.cells = coordination::diagram_cells(c.paths);
-  try {
-    check_memory(
-        sc.source + ": the coordination space of " + std::to_string(k) + " robots (" + c.dims + ")",
-        c.cells, field_bytes_per_cell(neighbourhood_slots(k, coordination::field_order(k))) + 3,
-        max_memory, option);
-  } catch (const input_error& e) {
-    throw input_error(std::string(e.what()) +
-                      "; a larger coordination_spacing gives fewer samples a path");
-  }
+  check_coordination_space(sc.source + ": the coordination space of " + std::to_string(k) +
+                               " robots (" + c.dims + ")",
+                           c.cells, k, max_memory, option);
 
   spdlog::info("plan: coordination: building the diagram of {} robots ({})", k, c.dims);
   const auto t0 = clock::now();
