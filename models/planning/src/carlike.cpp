@@ -248,7 +248,7 @@ std::vector<kinematics::curve> cheapest_chain(const cell_certifier& cert, const 
 // length along it, each at the path's heading there and turned a little either way, so
 // the chain can straighten what the shortcuts left; a round that gains nothing ends it.
 void refine(const cell_certifier& cert, carlike_path& path, const costs& k, int rounds) {
-  const double spacing = 4 * cert.radius() * 0.125; // half a turning radius
+  const double spacing = 0.5 * cert.radius();
   for (int r = 0; r < rounds; ++r) {
     const double total = path.length();
     const int n = std::max(2, static_cast<int>(std::ceil(total / spacing)) + 1);
@@ -335,7 +335,6 @@ bool cell_certifier::certified(const kinematics::curve& c) const {
     s0 += segs[i].length;
   }
   const std::size_t n = first[segs.size()] + 1; // sample 0 is the start
-  std::size_t seg = 0;
   auto pose_of = [&](std::size_t m) -> kinematics::pose {
     if (m == 0) return c.start();
     if (m + 1 == n) {
@@ -345,7 +344,7 @@ bool cell_certifier::certified(const kinematics::curve& c) const {
       return {c.goal().position,
               c.goal().theta + std::round((q.theta - c.goal().theta) / two_pi) * two_pi};
     }
-    seg = 0;
+    std::size_t seg = 0;
     while (m > first[seg + 1]) ++seg;
     const double k = static_cast<double>(m - first[seg]);
     const double d = k == pieces[seg] ? segs[seg].length : segs[seg].length * k / pieces[seg];
@@ -539,30 +538,27 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
     const kinematics::curve& c = cands.front().second;
     // With the plain length for cost, no longer than the section it replaces: the
     // quick refusal before anything is certified (the whole path is costed below).
-    const bool plain = k.reverse == 1 && k.reversal == 0;
-    if (plain && !(c.length() < (s2 - s1) - 1e-9 * std::max(1.0, total))) continue;
-    // The parts kept of pieces a and b are certified again as curves of their own.
-    std::vector<kinematics::curve> next(out.pieces.begin(),
-                                        out.pieces.begin() + static_cast<std::ptrdiff_t>(a));
-    bool ok = true;
-    if (la > 1e-12 * R) {
-      next.push_back(part(pa, 0, la));
-      ok = cert.certified(next.back());
-    }
+    if (k.plain() && !(c.length() < (s2 - s1) - 1e-9 * std::max(1.0, total))) continue;
+    // The path with the shortcut: pieces before a, the part kept of a, the shortcut, the
+    // part kept of b, pieces after b. Its cost first, then the new curves' certification
+    // (the shortcut, likeliest to be blocked, before the parts, which are certified again
+    // as curves of their own).
+    carlike_path trial;
+    auto& next = trial.pieces;
+    next.assign(out.pieces.begin(), out.pieces.begin() + static_cast<std::ptrdiff_t>(a));
+    const bool part_a = la > 1e-12 * R, part_b = pb.length() - lb > 1e-12 * R;
+    if (part_a) next.push_back(part(pa, 0, la));
+    const std::size_t at_c = next.size();
     next.push_back(c);
-    if (ok && pb.length() - lb > 1e-12 * R) {
-      next.push_back(part(pb, lb, pb.length()));
-      ok = cert.certified(next.back());
-    }
-    if (!ok) continue;
+    if (part_b) next.push_back(part(pb, lb, pb.length()));
     next.insert(next.end(), out.pieces.begin() + static_cast<std::ptrdiff_t>(b) + 1,
                 out.pieces.end());
-    carlike_path trial;
-    trial.pieces = std::move(next);
     if (!(trial.cost(k.reverse, k.reversal) < total_cost - 1e-9 * std::max(1.0, total_cost)))
       continue;
     if (!cert.certified(c)) continue;
-    out.pieces = std::move(trial.pieces);
+    if (part_a && !cert.certified(next[at_c - 1])) continue;
+    if (part_b && !cert.certified(next[at_c + 1])) continue;
+    out.pieces = std::move(next);
     ++out.shortcuts;
   }
   refine(cert, out, k, options.refine_rounds);
