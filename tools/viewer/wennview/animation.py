@@ -17,7 +17,7 @@ from matplotlib.colors import Normalize
 from matplotlib.cm import ScalarMappable
 from PIL import Image
 
-from . import draw
+from . import draw, runfile
 from .draw import plt
 
 NOT_YET = np.array([0.62, 0.62, 0.62])
@@ -209,7 +209,7 @@ class _Log:
 
     def read(self, a, b):
         n = self.neurons[a:b].astype(np.int64)
-        if len(n) and (n.min() < 0 or n.max() >= self.size):
+        if not runfile.neurons_in_range(n, self.size):
             raise ValueError("wavefronts/neurons out of range")
         return n
 

@@ -173,6 +173,12 @@ def _attr(group, name, where, required=True):
     return group.attrs[name]
 
 
+def neurons_in_range(neurons, size):
+    """Whether every neuron index of a piece of the wavefront log names one of the field's
+    `size` neurons (the whole log here, a hyperslab of it in animation.py)."""
+    return not len(neurons) or (neurons.min() >= 0 and neurons.max() < size)
+
+
 def _read_field(name, g, arrays=True):
     where = f"/fields/{name}"
     dims = tuple(int(d) for d in np.atleast_1d(_attr(g, "dims", where)))
@@ -207,7 +213,7 @@ def _read_field(name, g, arrays=True):
     if len(offsets) < 1 or offsets[0] != 0 or offsets[-1] != log_length \
             or (np.diff(offsets) < 0).any():
         raise RunFileError(f"{where}: wavefronts/offsets inconsistent with neurons")
-    if arrays and len(neurons) and (neurons.min() < 0 or neurons.max() >= int(np.prod(dims))):
+    if arrays and not neurons_in_range(neurons, int(np.prod(dims))):
         raise RunFileError(f"{where}: wavefronts/neurons out of range")
     goal = _attr(g, "goal", where, required=False)
     start = _attr(g, "start", where, required=False)
