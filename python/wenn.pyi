@@ -29,8 +29,12 @@ class State:
     def weights(self) -> npt.NDArray[np.uint8]:
         """shape + (neighbourhood slots,)"""
     @property
-    def slots(self) -> npt.NDArray[np.int8]:
-        """The adapted slot per neuron, -1 for none (the run file's weights)."""
+    def connections(self) -> npt.NDArray[np.uint8 | np.uint16]:
+        """The adapted connection per neuron: 0 for none, k for neighbour i_k (slot k - 1);
+        the run file's weights (uint16 when the neighbourhood has 255 slots or more)."""
+    @property
+    def slots(self) -> npt.NDArray[np.int16]:
+        """The adapted slot per neuron, -1 for none (connections minus 1)."""
     @property
     def occupancy(self) -> npt.NDArray[np.uint8]: ...
     @property

@@ -1,6 +1,9 @@
 #include "field_checks.hpp"
 
+#include "wenn/engine/neighbourhood.hpp"
+
 #include <algorithm>
+#include <exception>
 
 namespace wenn::h5 {
 
@@ -29,7 +32,16 @@ field_meta field_checks::read_meta(hid_t group) const {
   if (!wt) fail("/weights: not a number type a run file holds");
   e.activation = *at;
   e.weight = *wt;
-  if (e.weights == weight_encoding::dense) {
+  if (e.weights == weight_encoding::adapted_slot) {
+    // int8 slots (-1 for none) up to version 2, unsigned connections since 3.
+    const bool ok = version_ <= 2
+                        ? e.weight == number_type::int8
+                        : e.weight == number_type::uint8 || e.weight == number_type::uint16;
+    if (!ok)
+      fail(std::string("/weights: adapted slots stored as ") + to_string(e.weight) + ", expected " +
+           (version_ <= 2 ? "int8" : "uint8 or uint16") + " in a version " +
+           std::to_string(version_) + " file");
+  } else {
     const auto x = extent(wts.get());
     if (x.empty() || x.back() < 1 || x.back() > 4096)
       fail("/weights: dense weights need a last axis of 1 to 4096 weights per neuron");
@@ -39,8 +51,9 @@ field_meta field_checks::read_meta(hid_t group) const {
 }
 
 void field_checks::check_encoding(const field_encoding& want, const field_encoding& got) const {
+  // An adapted-slot field's connections are read in any width and version.
   if (want.weights != got.weights || want.activation != got.activation ||
-      want.weight != got.weight ||
+      (want.weights == weight_encoding::dense && want.weight != got.weight) ||
       (want.connectivity != 0 && want.connectivity != got.connectivity))
     fail(" holds " + to_string(got) + ", expected " + to_string(want));
 }
@@ -144,6 +157,50 @@ void field_checks::check_neurons(std::span<const index_t> v, index_t size) const
   for (const index_t i : v)
     if (i < 0 || i >= size)
       fail("/wavefronts/neurons: index " + std::to_string(i) + " outside the field");
+}
+
+int field_checks::connectivity_of(const field_meta& m) const {
+  std::vector<bool> wrap;
+  for (const auto p : m.periodic) wrap.push_back(p != 0);
+  if (wrap.size() != m.dims.size()) fail(": attribute 'periodic' does not match 'dims'");
+  if (m.neighbourhood_order < 1) fail(": attribute 'neighbourhood_order' is out of range");
+  try {
+    return neighbourhood(shape(m.dims, wrap), static_cast<int>(m.neighbourhood_order)).size();
+  } catch (const std::exception& e) {
+    fail(std::string(": attributes 'dims' and 'neighbourhood_order': ") + e.what());
+  }
+}
+
+void field_checks::to_connections(number_type stored, const void* in, std::size_t count,
+                                  std::uint16_t* out, int connectivity) const {
+  auto bad = [&](long long v, std::size_t q) {
+    fail("/weights: " + std::string(version_ <= 2 ? "slot " : "connection ") + std::to_string(v) +
+         " at neuron " + std::to_string(q) + ", expected " +
+         (version_ <= 2 ? "-1 to " + std::to_string(connectivity - 1)
+                        : "0 to " + std::to_string(connectivity)));
+  };
+  const auto n = static_cast<long long>(connectivity);
+  if (stored == number_type::int8) {
+    const auto* v = static_cast<const std::int8_t*>(in);
+    for (std::size_t q = 0; q < count; ++q) {
+      if (v[q] < -1 || v[q] >= n) bad(v[q], q);
+      out[q] = static_cast<std::uint16_t>(v[q] + 1);
+    }
+  } else if (stored == number_type::uint8) {
+    const auto* v = static_cast<const std::uint8_t*>(in);
+    for (std::size_t q = 0; q < count; ++q) {
+      if (v[q] > n) bad(v[q], q);
+      out[q] = v[q];
+    }
+  } else if (stored == number_type::uint16) {
+    const auto* v = static_cast<const std::uint16_t*>(in);
+    for (std::size_t q = 0; q < count; ++q) {
+      if (v[q] > n) bad(v[q], q);
+      out[q] = v[q];
+    }
+  } else {
+    fail(std::string("/weights: adapted slots stored as ") + to_string(stored));
+  }
 }
 
 } // namespace wenn::h5

@@ -70,6 +70,16 @@ public:
   /// Every logged neuron in [0, size).
   void check_neurons(std::span<const index_t> v, index_t size) const;
 
+  /// n, the weights per neuron of the field m describes (its dims, periodic axes and
+  /// neighbourhood order), each attribute checked.
+  int connectivity_of(const field_meta& m) const;
+
+  /// An adapted-slot field's weights as stored (int8 slots in version 1 and 2,
+  /// uint8/uint16 connections since 3), count values at in, as connections into out (0
+  /// for none, k for i_k), each checked against the connectivity.
+  void to_connections(number_type stored, const void* in, std::size_t count, std::uint16_t* out,
+                      int connectivity) const;
+
 private:
   std::string file_, where_;
   std::int64_t version_;

@@ -10,8 +10,11 @@ field_meta make_field_meta(const shape& s, int k, const std::string& mode, int t
   field_meta m;
   m.dims = s.dims();
   for (int a = 0; a < s.rank(); ++a) m.periodic.push_back(s.periodic(a) ? 1 : 0);
-  m.neighbourhood = neighbourhood(s, k).describe();
+  const neighbourhood hood(s, k);
+  m.neighbourhood = hood.describe();
   m.neighbourhood_order = k;
+  // SAPF's encoding, its connections as wide as the neighbourhood needs.
+  m.encoding.weight = connection_bytes(hood.size()) == 1 ? number_type::uint8 : number_type::uint16;
   m.mode = mode;
   m.threads = threads;
   m.goal.resize(static_cast<std::size_t>(s.rank()));

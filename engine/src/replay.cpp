@@ -190,6 +190,21 @@ void field_log_reader::read_at(const char* what, number_type t, std::span<const 
   impl_->at(what, t, dense, per, neurons, sink);
 }
 
+std::vector<std::uint16_t>
+field_log_reader::read_connections_at(std::span<const index_t> neurons) const {
+  const number_type t = impl_->meta.encoding.weight;
+  std::vector<std::byte> raw;
+  const std::size_t width = h5::size_of(t);
+  impl_->at("weights", t, false, 1, neurons, [&raw, width](std::size_t n) -> void* {
+    raw.resize(n * width);
+    return raw.data();
+  });
+  std::vector<std::uint16_t> out(neurons.size());
+  impl_->check->to_connections(t, raw.data(), out.size(), out.data(),
+                               impl_->check->connectivity_of(impl_->meta));
+  return out;
+}
+
 // --- replay ----------------------------------------------------------------------------
 
 std::span<const index_t> replayed_state::wavefront(index_t k) const {

@@ -162,7 +162,20 @@ void run_file_reader::read_into(const std::string& name, const field_encoding& w
   };
   array("occupancy", number_type::uint8, sink_into(occupancy));
   array("activation", meta.encoding.activation, activation);
-  array("weights", meta.encoding.weight, weights);
+  if (meta.encoding.weights == weight_encoding::dense) {
+    array("weights", meta.encoding.weight, weights);
+  } else {
+    // As stored, then as connections into the caller's uint16 values.
+    std::vector<std::byte> raw;
+    const auto width = h5::size_of(meta.encoding.weight);
+    array("weights", meta.encoding.weight, [&raw, width](std::size_t count) -> void* {
+      raw.resize(count * width);
+      return raw.data();
+    });
+    const std::size_t count = raw.size() / width;
+    check.to_connections(meta.encoding.weight, raw.data(), count,
+                         static_cast<std::uint16_t*>(weights(count)), check.connectivity_of(meta));
+  }
   const handle nds = check.open_dataset(gg, "wavefronts/neurons");
   const handle ods = check.open_dataset(gg, "wavefronts/offsets");
   const index_t logged = check.check_log_extents(nds.get(), ods.get(), meta);

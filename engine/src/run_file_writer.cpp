@@ -4,6 +4,7 @@
 
 #include "wenn/engine/buffer.hpp"
 #include "wenn/engine/errors.hpp"
+#include "wenn/engine/neighbourhood.hpp"
 #include "wenn/engine/stop_point.hpp"
 
 #include "bit_pack.hpp"
@@ -227,10 +228,9 @@ struct run_file_writer::impl {
 
   const std::byte* zero_buffer() {
     static_assert(buffer_bytes >= mapped_from, "mapped, hence zero from the start");
-    if (!zeros) {
-      zeros = byte_buffer(buffer_bytes);
-      zeros.fault_in();
-    }
+    // Only ever read: its pages stay the kernel's zero page, not 4 MiB of the run's
+    // memory.
+    if (!zeros) zeros = byte_buffer(buffer_bytes);
     return zeros.data();
   }
   void create_field(field_state& st);
@@ -438,23 +438,38 @@ const field_encoding& run_file_writer::field_writer::encoding() const {
 }
 
 void run_file_writer::field_writer::finish(std::span<const std::int32_t> activation,
-                                           std::span<const std::int8_t> weights) {
+                                           std::span<const std::uint16_t> connections) {
   const field_state& st = *impl_->st;
-  if (st.meta.encoding != field_encoding{})
+  const field_encoding& e = st.meta.encoding;
+  if (e.weights != weight_encoding::adapted_slot || e.activation != number_type::int32 ||
+      (e.weight != number_type::uint8 && e.weight != number_type::uint16))
     throw logic_error("run file field '" + st.name +
-                      "': int32 activations and adapted slots for a field of another encoding");
+                      "': int32 activations and connections for a field of another encoding");
   for (const auto& [size, what] :
-       {std::pair{activation.size(), "an activation"}, std::pair{weights.size(), "a weights"}})
+       {std::pair{activation.size(), "an activation"}, std::pair{connections.size(), "a weights"}})
     if (size != st.n)
       throw logic_error("run file field '" + st.name + "': " + what + " array of " +
                         std::to_string(size) + " values for " + std::to_string(st.n) + " neurons");
+  const bool narrow = e.weight == number_type::uint8;
+  if (narrow)
+    for (const auto k : connections)
+      if (k > 255)
+        throw logic_error("run file field '" + st.name + "': connection " + std::to_string(k) +
+                          " does not fit its uint8 connections");
   finish(
       [activation](index_t first, index_t n, void* out) {
         std::memcpy(out, activation.data() + first,
                     static_cast<std::size_t>(n) * sizeof(std::int32_t));
       },
-      [weights](index_t first, index_t n, void* out) {
-        std::memcpy(out, weights.data() + first, static_cast<std::size_t>(n));
+      [connections, narrow](index_t first, index_t n, void* out) {
+        if (!narrow) {
+          std::memcpy(out, connections.data() + first,
+                      static_cast<std::size_t>(n) * sizeof(std::uint16_t));
+          return;
+        }
+        auto* o = static_cast<std::uint8_t*>(out);
+        for (index_t q = 0; q < n; ++q)
+          o[q] = static_cast<std::uint8_t>(connections[static_cast<std::size_t>(first + q)]);
       });
 }
 
@@ -572,11 +587,23 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
   for (const auto& s : impl_->states)
     if (s->name == name) throw std::runtime_error("HDF5: create group fields/" + name);
   const field_encoding& e = meta.encoding;
-  if (e.weights == weight_encoding::dense ? e.connectivity < 1
-                                          : e.connectivity != 0 || e.weight != number_type::int8)
+  if (e.weights == weight_encoding::dense
+          ? e.connectivity < 1
+          : e.connectivity != 0 ||
+                (e.weight != number_type::uint8 && e.weight != number_type::uint16))
     throw logic_error("run file field '" + name + "': an encoding of " + to_string(e.weights) +
                       " weights with connectivity " + std::to_string(e.connectivity) + " and " +
                       to_string(e.weight) + " values");
+  if (e.weights == weight_encoding::adapted_slot && e.weight == number_type::uint8) {
+    std::vector<bool> wrap;
+    for (const auto p : meta.periodic) wrap.push_back(p != 0);
+    if (wrap.size() == meta.dims.size() && meta.neighbourhood_order >= 1 &&
+        connection_bytes(
+            neighbourhood(shape(meta.dims, wrap), static_cast<int>(meta.neighbourhood_order))
+                .size()) != 1)
+      throw logic_error("run file field '" + name +
+                        "': uint8 connections for a neighbourhood that needs uint16");
+  }
   auto st = std::make_unique<field_state>();
   st->name = name;
   st->meta = meta;
@@ -608,7 +635,12 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
   impl* w = impl_.get();
   field_state* f = st.get();
   if (cap == buffer_entries) {
-    const std::size_t k = std::min<std::size_t>(pool_target, 1 + st->n / buffer_entries);
+    // The buffers in circulation hold at most about a quarter of a byte a neuron (two at
+    // least, so that the run fills one while the writer thread writes the other): a
+    // field's own state is 7 to 8 bytes a neuron, and eight 4 MiB buffers were 3 more
+    // at 1e7 neurons (bench/README.md, "Bytes per neuron").
+    const std::size_t k = std::clamp<std::size_t>(st->n / (4 * buffer_bytes), 2, pool_target);
+    w->worker.set_pool_target(k);
     w->worker.submit([w, k](std::byte*) { w->worker.warm(k); });
   }
   impl_->states.push_back(std::move(st));

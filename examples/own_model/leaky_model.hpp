@@ -37,7 +37,7 @@ struct leaky_model {
   // and active or inhibited neurons never change: what the event stepper needs.
   static constexpr bool wavefront_local = true;
   // Graded weights: the run file stores each neuron's whole weight vector, as float32.
-  static constexpr wenn::weight_encoding run_file_weights = wenn::weight_encoding::dense;
+  static constexpr wenn::weight_encoding weight_layout = wenn::weight_encoding::dense;
 
   static constexpr bool is_active(float x) { return x > 0.0f; }
   static constexpr bool frozen(float x, std::uint8_t alpha) { return x > 0.0f || alpha != 0; }

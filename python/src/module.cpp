@@ -177,13 +177,23 @@ struct state {
   std::vector<py::ssize_t> dims;
   int connectivity = 0;
   const std::int32_t* activation = nullptr;
-  const std::uint8_t* weights = nullptr; // neuron-major, connectivity per neuron
+  // The connections, as the field or the file holds them: one per neuron, 0 for none, k
+  // for the connection from neighbour i_k; uint8 (conn_width 1) or uint16 (2).
+  const void* conn = nullptr;
+  int conn_width = 1;
   const std::uint8_t* occupancy = nullptr;
   const index_t* neurons = nullptr;
   const index_t* offsets = nullptr; // cycles + 1 values
-  // The adapted slots (the run file's "weights"): given, or made on first use.
-  std::vector<std::int8_t> slots;
-  std::function<std::vector<std::int8_t>()> make_slots;
+  // Made from the connections on first use only (a whole weight vector a neuron is n
+  // times the field's own weights): the dense w_i, and the slots.
+  std::vector<std::uint8_t> dense;
+  std::vector<std::int16_t> slots;
+  bool dense_made = false, slots_made = false;
+
+  std::uint16_t connection(std::size_t i) const {
+    if (conn_width == 1) return static_cast<const std::uint8_t*>(conn)[i];
+    return static_cast<const std::uint16_t*>(conn)[i];
+  }
 
   index_t cycles() const { return meta.cycles; }
   index_t size() const {
@@ -254,12 +264,11 @@ std::shared_ptr<run_state> run_state_of(std::shared_ptr<Owner> owner, wenn::sapf
   for (const auto d : f.grid_shape().dims()) s->dims.push_back(static_cast<py::ssize_t>(d));
   s->connectivity = f.connectivity();
   s->activation = f.activation().data();
-  s->weights = f.weights().data();
+  s->conn = f.weight_bytes().data();
+  s->conn_width = f.connection_width();
   s->occupancy = f.inhibitory().data(); // map_cspace: unit inhibition exactly on obstacles
   s->neurons = log.neurons.data();
   s->offsets = log.offsets.data();
-  const wenn::sapf::sapf_field* fp = &f;
-  s->make_slots = [fp] { return wenn::adapted_slots(*fp); };
   s->result = result;
   s->owner = std::move(owner);
   return s;
@@ -376,7 +385,8 @@ std::shared_ptr<state> replay_state(const run_file& rf, std::optional<index_t> c
   const std::string name = field_name(rf, field);
   struct owner_t {
     std::vector<std::int32_t> activation;
-    std::vector<std::uint8_t> weights, occupancy;
+    std::vector<std::uint8_t> occupancy;
+    std::vector<std::uint16_t> connections;
     wenn::replayed_state replayed;
   };
   auto owner = std::make_shared<owner_t>();
@@ -388,28 +398,23 @@ std::shared_ptr<state> replay_state(const run_file& rf, std::optional<index_t> c
     if (cycle) wenn::tools::check_cycle(rf.path, name, C, *cycle, "cycle");
     owner->replayed = wenn::replay(log, cycle.value_or(C));
     owner->activation = wenn::replayed_activation(log, owner->replayed);
-    s->slots = wenn::replayed_weights(log, owner->replayed);
+    owner->connections = wenn::replayed_weights(log, owner->replayed);
     owner->occupancy = log.read_occupancy();
     s->meta = log.meta();
-    // The file keeps each neuron's adapted slot; SAPF's learning makes that one weight
-    // 1 and the others 0 (eq. 3.10), which gives the full weight vectors back.
+    // The file keeps each neuron's connection; SAPF's learning makes that one weight 1 and
+    // the others 0 (eq. 3.10), which gives the full weight vectors back when asked.
     std::vector<bool> wrap;
     for (const auto p : s->meta.periodic) wrap.push_back(p != 0);
     const wenn::shape grid(s->meta.dims, wrap);
     s->connectivity =
         wenn::neighbourhood(grid, static_cast<int>(s->meta.neighbourhood_order)).size();
-    owner->weights.assign(
-        static_cast<std::size_t>(grid.size()) * static_cast<std::size_t>(s->connectivity), 0);
-    for (std::size_t i = 0; i < s->slots.size(); ++i)
-      if (s->slots[i] >= 0)
-        owner->weights[i * static_cast<std::size_t>(s->connectivity) +
-                       static_cast<std::size_t>(s->slots[i])] = 1;
   }
   s->field = name;
   s->meta.cycles = owner->replayed.cycle;
   for (const auto d : s->meta.dims) s->dims.push_back(static_cast<py::ssize_t>(d));
   s->activation = owner->activation.data();
-  s->weights = owner->weights.data();
+  s->conn = owner->connections.data();
+  s->conn_width = 2;
   s->occupancy = owner->occupancy.data();
   s->neurons = owner->replayed.neurons.data();
   s->offsets = owner->replayed.offsets.data();
@@ -534,10 +539,12 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
       writer->write_scenario(sc.text);
     }
     for (std::size_t r = 0; r < sc.robots.size(); ++r) {
+      // Kept before it is filled: the writer's thread reads the log's wavefronts in
+      // place until the writer is gone, also when plan_robot throws after the run.
       auto o = std::make_shared<owner_t>();
+      owners.push_back(o);
       o->plan =
           wenn::tools::plan_robot(sc, r, ctx, m, writer ? &*writer : nullptr, pr.runner(), &o->log);
-      owners.push_back(o);
       if (o->plan.result.status == wenn::run_status::cancelled) break;
     }
     bool cancelled =
@@ -661,20 +668,45 @@ wavefront(k) hold C-order linear indices (numpy.unravel_index gives coordinates)
           "activation", array_property(&state::activation, field_shape),
           "int32 per neuron: 0 at rest, the wavefront it turned active in plus 1 when active.")
       .def_property_readonly(
-          "weights", array_property(&state::weights, weights_shape),
-          "uint8 weight vector w_i per neuron (last axis: the neighbourhood's slots).")
+          "weights",
+          [](py::object self) {
+            state& s = self_state(self);
+            if (!s.dense_made) {
+              const auto n = static_cast<std::size_t>(s.connectivity);
+              s.dense.assign(static_cast<std::size_t>(s.size()) * n, 0);
+              for (std::size_t i = 0; i < static_cast<std::size_t>(s.size()); ++i)
+                if (const auto k = s.connection(i); k > 0) s.dense[i * n + k - 1] = 1;
+              s.dense_made = true;
+            }
+            return view(self, s.dense.data(), weights_shape(s));
+          },
+          "uint8 weight vector w_i per neuron (last axis: the neighbourhood's slots), made "
+          "from the connections on first use.")
+      .def_property_readonly(
+          "connections",
+          [](py::object self) {
+            const state& s = self_state(self);
+            if (s.conn_width == 1)
+              return view(self, static_cast<const std::uint8_t*>(s.conn), s.dims);
+            return view(self, static_cast<const std::uint16_t*>(s.conn), s.dims);
+          },
+          "uint8 per neuron (uint16 when the neighbourhood has 255 slots or more): 0 for "
+          "none, k for the one adapted connection, from neighbour i_k (slot k - 1); the "
+          "field's own storage.")
       .def_property_readonly(
           "slots",
           [](py::object self) {
             state& s = self_state(self);
-            if (s.make_slots) {
-              s.slots = s.make_slots();
-              s.make_slots = nullptr;
+            if (!s.slots_made) {
+              s.slots.resize(static_cast<std::size_t>(s.size()));
+              for (std::size_t i = 0; i < s.slots.size(); ++i)
+                s.slots[i] = static_cast<std::int16_t>(s.connection(i)) - 1;
+              s.slots_made = true;
             }
             return view(self, s.slots.data(), s.dims);
           },
-          "int8 per neuron: the slot of its one adapted connection, -1 for none (the run "
-          "file's weights array).")
+          "int16 per neuron: the slot of its one adapted connection, -1 for none (connections "
+          "minus 1).")
       .def_property_readonly("occupancy", array_property(&state::occupancy, field_shape),
                              "uint8 per neuron: 1 where blocked.")
       .def_property_readonly(

@@ -18,8 +18,8 @@
 
 namespace wenn::test {
 
-inline field_meta meta_for(const shape& s, const std::string& mode, index_t goal) {
-  field_meta m = make_field_meta(s, 1, mode, 2, goal, grid_axes(s.rank(), true));
+inline field_meta meta_for(const shape& s, const std::string& mode, index_t goal, int order = 1) {
+  field_meta m = make_field_meta(s, order, mode, 2, goal, grid_axes(s.rank(), true));
   m.cell_size.assign(static_cast<std::size_t>(s.rank()), 0.5);
   m.first_centre.assign(static_cast<std::size_t>(s.rank()), 0.25);
   return m;

@@ -25,7 +25,7 @@ struct basic_spreading_model {
   using input_type = std::uint8_t;
   static constexpr bool wavefront_local = true;
   static constexpr bool turns_active_at_once = true; // best + alpha > 0 next to the wave
-  static constexpr weight_encoding run_file_weights = weight_encoding::dense;
+  static constexpr weight_encoding weight_layout = weight_encoding::dense;
   static constexpr bool is_active(A x) { return x > 0; }
   static constexpr bool frozen(A x, std::uint8_t alpha) { return x > 0 || alpha >= 200; }
   static A update(A x, std::uint8_t* w, std::span<const A> X, std::uint8_t alpha,

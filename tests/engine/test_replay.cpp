@@ -61,7 +61,7 @@ void write_case(const run_case& c) {
   run_file_writer w(c.file, "wenn test");
   auto& fw = w.begin_field("map", m, c.occupancy);
   const auto f = simulate(c, -1, &fw);
-  fw.finish(f.activation(), adapted_slots(f));
+  fw.finish(f.activation(), adapted_connections(f));
   w.commit();
 }
 
@@ -106,7 +106,7 @@ TEST(replay, last_cycle_rebuilds_the_equilibrium) {
     const auto f = simulate(c, -1, nullptr);
     const auto x = f.activation();
     EXPECT_EQ(replayed_activation(log, s), std::vector<std::int32_t>(x.begin(), x.end()));
-    EXPECT_EQ(replayed_weights(log, s), adapted_slots(f));
+    EXPECT_EQ(replayed_weights(log, s), adapted_connections(f));
   }
 }
 
@@ -129,7 +129,7 @@ TEST(replay, every_cycle_equals_a_run_with_that_budget) {
       for (std::size_t i = 0; i < turned.size(); ++i)
         ASSERT_EQ(turned[i] >= 0, x[i] > 0) << "neuron " << i;
       EXPECT_EQ(replayed_activation(log, s), std::vector<std::int32_t>(x.begin(), x.end()));
-      EXPECT_EQ(replayed_weights(log, s), adapted_slots(f));
+      EXPECT_EQ(replayed_weights(log, s), adapted_connections(f));
     }
   }
 }
@@ -174,7 +174,7 @@ TEST(replay, slices_read_what_the_whole_arrays_hold) {
       for (auto& i : at) i = std::uniform_int_distribution<index_t>(0, log.size() - 1)(rng);
       at.push_back(at.front());
       std::vector<std::int32_t> want_x;
-      std::vector<std::int8_t> want_w;
+      std::vector<std::uint16_t> want_w;
       for (const auto i : at) {
         want_x.push_back(d.activation[static_cast<std::size_t>(i)]);
         want_w.push_back(d.weights[static_cast<std::size_t>(i)]);
@@ -218,7 +218,7 @@ TEST(replay, reads_the_log_only_up_to_k) {
     const std::vector<std::vector<index_t>> waves = {{0}, {1, 5}, {2, 6, 13}, {30}};
     for (const auto& wave : waves) fw.on_wavefront(wave);
     std::vector<std::int32_t> act(30, 0);
-    std::vector<std::int8_t> wts(30, -1);
+    std::vector<std::uint16_t> wts(30, 0);
     fw.finish(act, wts);
     w.commit();
   }
@@ -364,7 +364,7 @@ TEST(replay, format_version_1_replays) {
       ASSERT_EQ(replayed_activation(log, s),
                 std::vector<std::int32_t>(f.activation().begin(), f.activation().end()))
           << "K = " << K;
-      ASSERT_EQ(replayed_weights(log, s), adapted_slots(f)) << "K = " << K;
+      ASSERT_EQ(replayed_weights(log, s), adapted_connections(f)) << "K = " << K;
     }
   }
 }

@@ -86,7 +86,7 @@ TEST(run_file, field_reads_back_identically) {
   sapf::map_cspace(f, occ, goal);
   const execution_context ctx(2);
   wavefront_log log;
-  field_meta meta = meta_for(s, "event", goal);
+  field_meta meta = meta_for(s, "event", goal, 2);
   meta.start = std::vector<std::int64_t>{1, 2, 3};
   {
     run_file_writer w(dir / "run.h5", "wenn test");
@@ -97,7 +97,7 @@ TEST(run_file, field_reads_back_identically) {
     opt.mode = stepper_mode::event;
     opt.sink = &t;
     run(f, ctx, opt);
-    fw.finish(f.activation(), adapted_slots(f));
+    fw.finish(f.activation(), adapted_connections(f));
     const std::vector<double> path = {1, 2, 0.5, 3, 4, 0.25};
     w.write_path("robot_1", "holonomic", path);
     // A car-like path has a fourth column, the direction of travel.
@@ -126,7 +126,7 @@ TEST(run_file, field_reads_back_identically) {
   EXPECT_EQ(d.meta.first_centre, meta.first_centre);
   EXPECT_EQ(d.occupancy, occ);
   EXPECT_EQ(d.activation, std::vector<std::int32_t>(f.activation().begin(), f.activation().end()));
-  EXPECT_EQ(d.weights, adapted_slots(f));
+  EXPECT_EQ(d.weights, adapted_connections(f));
   EXPECT_EQ(d.meta.cycles, log.size());
   EXPECT_EQ(d.wavefront_neurons, std::vector<index_t>(log.neurons().begin(), log.neurons().end()));
   EXPECT_EQ(d.wavefront_offsets, std::vector<index_t>(log.offsets().begin(), log.offsets().end()));
@@ -164,7 +164,7 @@ TEST(run_file, refuses_foreign_truncated_and_missing_files) {
     std::vector<std::uint8_t> occ(64 * 64, 0);
     auto& fw = w.begin_field("map", meta_for(s, "sweep", 0), occ);
     std::vector<std::int32_t> act(64 * 64, 0);
-    std::vector<std::int8_t> wts(64 * 64, -1);
+    std::vector<std::uint16_t> wts(64 * 64, 0);
     fw.finish(act, wts);
     w.commit();
   }
@@ -202,10 +202,10 @@ TEST(run_file, many_wavefronts_over_several_buffers_read_back_identically) {
     std::sort(order.begin() + offsets[k], order.begin() + offsets[k + 1]);
   ASSERT_GT(offsets.size(), std::size_t{1} << 19);
   std::vector<std::int32_t> act(n);
-  std::vector<std::int8_t> wts(n);
+  std::vector<std::uint16_t> wts(n);
   for (std::size_t i = 0; i < n; ++i) {
     act[i] = static_cast<std::int32_t>(rng());
-    wts[i] = static_cast<std::int8_t>(static_cast<int>(rng() % 5) - 1);
+    wts[i] = static_cast<std::uint16_t>(rng() % 5);
   }
   const field_meta meta = meta_for(s, "event", order.front());
   {
@@ -265,7 +265,7 @@ TEST(run_file, wavefronts_in_place_make_the_same_field_as_copied_ones) {
       std::sort(order.begin() + offsets[k], order.begin() + offsets[k + 1]);
     const std::vector<std::uint8_t> occ(n, 0);
     const std::vector<std::int32_t> act(n, 3);
-    const std::vector<std::int8_t> wts(n, 1);
+    const std::vector<std::uint16_t> wts(n, 2);
     const fs::path file = dir / ("run" + std::to_string(n) + ".h5");
     {
       run_file_writer w(file, "wenn test");
@@ -316,8 +316,8 @@ TEST(run_file, long_rows_and_any_occupancy_bytes_read_back) {
   }
   std::vector<std::int32_t> act(n);
   std::iota(act.begin(), act.end(), -7);
-  std::vector<std::int8_t> wts(n);
-  for (std::size_t i = 0; i < n; ++i) wts[i] = static_cast<std::int8_t>(i % 9) - 1;
+  std::vector<std::uint16_t> wts(n);
+  for (std::size_t i = 0; i < n; ++i) wts[i] = static_cast<std::uint16_t>(i % 5);
   {
     run_file_writer w(dir / "run.h5", "wenn test");
     for (const auto* occ : {&bits, &bytes}) {
@@ -346,7 +346,7 @@ TEST(run_file, small_run_makes_a_small_file) {
   std::vector<std::uint8_t> occ(100, 0);
   occ[55] = 1;
   std::vector<std::int32_t> act(100, 0);
-  std::vector<std::int8_t> wts(100, -1);
+  std::vector<std::uint16_t> wts(100, 0);
   {
     run_file_writer w(dir / "run.h5", "wenn test");
     auto& fw = w.begin_field("map", meta_for(s, "event", 0), occ);
@@ -378,7 +378,7 @@ TEST(run_file, small_run_makes_a_small_file) {
   {
     const std::vector<std::uint8_t> zeros(n, 0);
     const std::vector<std::int32_t> big_act(n, 1);
-    const std::vector<std::int8_t> big_wts(n, 0);
+    const std::vector<std::uint16_t> big_wts(n, 0);
     run_file_writer w(dir / "big.h5", "wenn test");
     auto& fw = w.begin_field("map", meta_for(big, "event", 0), zeros);
     const std::vector<index_t> wave = {0, 1, 2};
@@ -408,7 +408,7 @@ TEST(run_file, abandoned_writer_with_queued_work_leaves_nothing) {
       for (int k = 0; k < 40; ++k) fw.on_wavefront(wave);
       if (finish) {
         const std::vector<std::int32_t> act(n, 1);
-        const std::vector<std::int8_t> wts(n, 0);
+        const std::vector<std::uint16_t> wts(n, 0);
         fw.finish(act, wts);
       }
       EXPECT_TRUE(fs::exists(w.temporary_path()));
@@ -429,7 +429,7 @@ TEST(run_file, writer_thread_failure_is_thrown_to_the_caller) {
   std::vector<index_t> wave(4000);
   std::iota(wave.begin(), wave.end(), index_t{0});
   const std::vector<std::int32_t> act(n, 1);
-  const std::vector<std::int8_t> wts(n, 0);
+  const std::vector<std::uint16_t> wts(n, 0);
 
   struct file_size_limit { // RLIMIT_FSIZE for this process; writes past it fail (EFBIG)
     rlimit saved{};
@@ -486,7 +486,7 @@ TEST(run_file, text_is_fixed_length_and_variable_length_text_is_checked) {
     run_file_writer w(run, "wenn test --out 'x y'");
     w.write_scenario("Workspace:\n0 28\n");
     auto& fw = w.begin_field("map", meta_for(s, "sweep", 0), occ);
-    fw.finish(std::vector<std::int32_t>(12, 1), std::vector<std::int8_t>(12, 0));
+    fw.finish(std::vector<std::int32_t>(12, 1), std::vector<std::uint16_t>(12, 0));
     w.commit();
   }
   {
@@ -741,7 +741,7 @@ TEST(run_file, encodings_are_not_mixed_up) {
     m.encoding = encoding_of(f);
     auto& fw = w.begin_field("map", m, occ);
     const std::vector<std::int32_t> act(30, 0);
-    const std::vector<std::int8_t> wts(30, -1);
+    const std::vector<std::uint16_t> wts(30, 0);
     EXPECT_THROW(fw.finish(act, wts), logic_error);
     m.encoding.connectivity = 0; // dense weights of no slots
     EXPECT_THROW(w.begin_field("other", m, occ), logic_error);
@@ -761,7 +761,7 @@ TEST(run_file, encodings_are_not_mixed_up) {
   EXPECT_EQ(r.read_field("map").meta.encoding, field_encoding{});
   EXPECT_THROW((void)r.read_field_of<test::spreading_model>("map"), run_file_error);
   EXPECT_EQ(stored_type(dir / "c.h5", "fields/map/activation"), "int32");
-  EXPECT_EQ(stored_type(dir / "c.h5", "fields/map/weights"), "int8");
+  EXPECT_EQ(stored_type(dir / "c.h5", "fields/map/weights"), "uint8");
 }
 
 namespace {
@@ -772,7 +772,9 @@ namespace {
 void check_v1_field(const run_file_reader& r, const std::string& name) {
   SCOPED_TRACE(name);
   const field_data d = r.read_field(name);
-  EXPECT_EQ(d.meta.encoding, field_encoding{});
+  // Stored as int8 slots (-1 for none), read as connections (0 for none, slot + 1).
+  EXPECT_EQ(d.meta.encoding.weights, weight_encoding::adapted_slot);
+  EXPECT_EQ(d.meta.encoding.weight, number_type::int8);
   std::vector<bool> periodic(d.meta.periodic.begin(), d.meta.periodic.end());
   const shape s(d.meta.dims, periodic);
   sapf::sapf_field f(s, static_cast<int>(d.meta.neighbourhood_order));
@@ -785,7 +787,7 @@ void check_v1_field(const run_file_reader& r, const std::string& name) {
   run(f, execution_context(1), opt);
   EXPECT_EQ(d.meta.cycles, log.size());
   EXPECT_EQ(d.activation, std::vector<std::int32_t>(f.activation().begin(), f.activation().end()));
-  EXPECT_EQ(d.weights, adapted_slots(f));
+  EXPECT_EQ(d.weights, adapted_connections(f));
   EXPECT_EQ(d.wavefront_neurons, std::vector<index_t>(log.neurons().begin(), log.neurons().end()));
   EXPECT_EQ(d.wavefront_offsets, std::vector<index_t>(log.offsets().begin(), log.offsets().end()));
 }

@@ -133,7 +133,7 @@ std::vector<index_t> bfs(const random_case& c) {
 
 struct outcome {
   std::vector<sapf::activation> x;
-  std::vector<sapf::weight> w;
+  std::vector<std::uint8_t> w; ///< the field's weight bytes: its connections
   std::vector<index_t> neurons, offsets;
   run_result result;
 };
@@ -160,7 +160,7 @@ outcome simulate(const random_case& c, stepper_mode mode, int threads, index_t m
   outcome o;
   o.result = run(f, ctx, opt);
   o.x.assign(f.activation().begin(), f.activation().end());
-  o.w.assign(f.weights().begin(), f.weights().end());
+  o.w.assign(f.weight_bytes().begin(), f.weight_bytes().end());
   o.neurons.assign(log.neurons().begin(), log.neurons().end());
   o.offsets.assign(log.offsets().begin(), log.offsets().end());
   return o;
@@ -219,10 +219,9 @@ void expect_weights_follow_priority(const random_case& c, const outcome& o) {
         }
       }
     }
-    // Neuron-major: w_{i_s, i} at i * n + s.
-    for (std::size_t slot = 0; slot < n; ++slot)
-      ASSERT_EQ(o.w[ui * n + slot], static_cast<int>(slot) == want ? 1 : 0)
-          << "neuron " << i << " slot " << slot;
+    // One connection a neuron (one byte for n < 256): 0 for none, k for slot k - 1.
+    ASSERT_LT(n, 256u);
+    ASSERT_EQ(o.w[ui], want + 1) << "neuron " << i;
   }
 }
 
@@ -409,62 +408,97 @@ TEST(steppers, cancelled_run_reports_cancelled) {
   EXPECT_EQ(r.wavefronts, 2);
 }
 
-// adapted_slots (branch-free, per n) against adapted_slot neuron by neuron, on random
-// one-hot weights (at most one non-zero per neuron, of 1), for every neighbourhood size
-// the dispatch knows and one it does not; two non-zero weights must throw, and so must
-// one non-zero weight other than 1, which a slot cannot hold.
-TEST(steppers, adapted_slots_equals_adapted_slot) {
+// A one-hot field holds one connection a neuron, 1 byte wide while n + 1 <= 256 and 2
+// beyond: random connections read back as set, through connection, adapted_slot,
+// adapted_connections and the raw bytes, for neighbourhoods of 4 to 728 slots.
+TEST(steppers, one_hot_field_holds_each_connection) {
   std::mt19937_64 rng(77);
-  const std::vector<std::pair<std::vector<index_t>, int>> cases = {
-      {{40, 37}, 1}, {{9, 10, 11}, 1}, {{40, 37}, 2}, {{9, 10, 11}, 2}};
+  const std::vector<std::pair<std::vector<index_t>, int>> cases = {{{40, 37}, 1},
+                                                                   {{9, 10, 11}, 3},
+                                                                   {{4, 5, 4, 3}, 4},
+                                                                   {{3, 4, 3, 3, 3}, 5},
+                                                                   {{3, 3, 3, 3, 3, 3}, 6}};
   for (const auto& [dims, k] : cases) {
     sapf::sapf_field f(shape(dims), k);
     const int n = f.connectivity();
-    std::uniform_int_distribution<int> pick(-1, n - 1);
+    ASSERT_EQ(f.connection_width(), n + 1 <= 256 ? 1 : 2) << "n " << n;
+    ASSERT_EQ(f.weight_bytes().size(),
+              static_cast<std::size_t>(f.size()) * static_cast<std::size_t>(f.connection_width()));
+    std::uniform_int_distribution<int> pick(0, n);
+    std::vector<std::uint16_t> want(static_cast<std::size_t>(f.size()));
     for (index_t i = 0; i < f.size(); ++i) {
-      const int s = pick(rng);
-      if (s >= 0) f.weights_of(i)[s] = 1;
+      want[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(pick(rng));
+      f.set_connection(i, want[static_cast<std::size_t>(i)]);
     }
-    const auto slots = adapted_slots(f);
-    ASSERT_EQ(slots.size(), static_cast<std::size_t>(f.size()));
-    for (index_t i = 0; i < f.size(); ++i)
-      ASSERT_EQ(slots[static_cast<std::size_t>(i)], f.adapted_slot(i))
-          << "n " << n << " neuron " << i;
-    const index_t j = f.size() / 2;
-    std::fill_n(f.weights_of(j), n, sapf::weight{0});
-    f.weights_of(j)[n - 1] = 2;
-    EXPECT_THROW(adapted_slots(f), logic_error) << "a weight of 2, n " << n;
-    f.weights_of(j)[n - 1] = 1;
-    EXPECT_NO_THROW(adapted_slots(f)) << "n " << n;
-    f.weights_of(j)[0] = 1;
-    EXPECT_THROW(adapted_slots(f), logic_error) << "two weights, n " << n;
-    // Any byte in any slot (n = 4 and 8 read a neuron's weights as one word): a slot
-    // exactly where adapted_slot gives one, a throw exactly where adapted_slot throws.
-    std::uniform_int_distribution<int> byte(0, 255);
-    for (int t = 0; t < 200; ++t) {
-      const index_t i = static_cast<index_t>(rng() % static_cast<std::uint64_t>(f.size()));
-      std::fill_n(f.weights_of(i), n, sapf::weight{0});
-      const int s = pick(rng);
-      if (s >= 0) f.weights_of(i)[s] = static_cast<sapf::weight>(t % 2 ? 1 : byte(rng));
-      if (t % 5 == 0) f.weights_of(i)[(s + 1 + n) % n] = static_cast<sapf::weight>(byte(rng));
-      bool throws = false;
-      for (index_t q = 0; q < f.size() && !throws; ++q) {
-        try {
-          (void)f.adapted_slot(q);
-        } catch (const logic_error&) {
-          throws = true;
-        }
-      }
-      if (throws) {
-        ASSERT_THROW(adapted_slots(f), logic_error) << "n " << n << " case " << t;
-        std::fill_n(f.weights_of(i), n, sapf::weight{0}); // back to one-hot
-      } else {
-        const auto again = adapted_slots(f);
-        ASSERT_EQ(again[static_cast<std::size_t>(i)], f.adapted_slot(i))
-            << "n " << n << " case " << t;
-      }
+    for (index_t i = 0; i < f.size(); ++i) {
+      ASSERT_EQ(f.connection(i), want[static_cast<std::size_t>(i)]) << "n " << n;
+      ASSERT_EQ(f.adapted_slot(i), want[static_cast<std::size_t>(i)] - 1) << "n " << n;
     }
+    EXPECT_EQ(adapted_connections(f), want) << "n " << n;
+    if (f.connection_width() == 1) {
+      const auto c = f.connections<std::uint8_t>();
+      EXPECT_TRUE(std::equal(c.begin(), c.end(), want.begin())) << "n " << n;
+      EXPECT_THROW((void)f.connections<std::uint16_t>(), logic_error);
+    } else {
+      const auto c = f.connections<std::uint16_t>();
+      EXPECT_TRUE(std::equal(c.begin(), c.end(), want.begin())) << "n " << n;
+      EXPECT_THROW((void)f.connections<std::uint8_t>(), logic_error);
+    }
+    f.reset_state();
+    EXPECT_TRUE(std::all_of(f.weight_bytes().begin(), f.weight_bytes().end(),
+                            [](std::uint8_t v) { return v == 0; }));
   }
+}
+
+namespace {
+
+// SAPF's learning but for one thing: every active neighbour's weight becomes 1, not only
+// the first one's. It declares one-hot weights all the same, which every neuron next to
+// two active ones breaks.
+struct two_hot_model {
+  using activation_type = std::int32_t;
+  using weight_type = std::uint8_t;
+  using input_type = std::uint8_t;
+  static constexpr bool wavefront_local = true;
+  static constexpr bool turns_active_at_once = true;
+  static constexpr weight_encoding weight_layout = weight_encoding::adapted_slot;
+  static constexpr bool is_active(std::int32_t x) { return x > 0; }
+  static constexpr bool frozen(std::int32_t x, std::uint8_t alpha) { return x + alpha > 0; }
+  static std::int32_t update(std::int32_t x, std::uint8_t* w, std::span<const std::int32_t> X,
+                             std::uint8_t alpha, std::uint8_t beta) {
+    if (frozen(x, alpha)) return x;
+    std::int32_t best = 0;
+    for (std::size_t s = 0; s < X.size(); ++s)
+      if (X[s] > 0) {
+        w[s] = 1;
+        best = std::max(best, X[s] + 1);
+      }
+    return x + beta + best;
+  }
+};
+
+} // namespace
+
+// A model that declares one-hot weights and breaks the promise is refused, by the scalar
+// update and by both steppers, with a logic_error (our bug, not the user's input): the
+// field could not hold its weights.
+TEST(steppers, a_model_that_breaks_one_hot_is_refused) {
+  for (const auto mode : {stepper_mode::sweep, stepper_mode::event}) {
+    field<two_hot_model> f(shape({12, 12}), 2);
+    f.excitatory()[static_cast<std::size_t>(5 * 12 + 5)] = 1;
+    const execution_context ctx(1);
+    run_options opt;
+    opt.mode = mode;
+    EXPECT_THROW(run(f, ctx, opt), logic_error)
+        << (mode == stepper_mode::sweep ? "sweep" : "event");
+  }
+  // One neighbour active: one weight, which a connection holds.
+  field<two_hot_model> g(shape({3, 3}), 1);
+  std::array<std::int32_t, 4> X{0, 3, 0, 0};
+  EXPECT_EQ(update_neuron(g, 4, 0, std::span<const std::int32_t>(X), 0, 0), 4);
+  EXPECT_EQ(g.connection(4), 2);
+  std::array<std::int32_t, 4> Y{2, 3, 0, 0};
+  EXPECT_THROW(update_neuron(g, 1, 0, std::span<const std::int32_t>(Y), 0, 0), logic_error);
 }
 
 // Inputs other than 0 and 1: obstacles and some free neurons inhibited by 1 .. 255, the
@@ -534,7 +568,8 @@ TEST(steppers, resumed_run_equals_one_run) {
           EXPECT_EQ(r1.wavefronts + r2.wavefronts, whole.result.wavefronts);
           EXPECT_EQ(r2.active, whole.result.active);
           ASSERT_TRUE(std::equal(f.activation().begin(), f.activation().end(), whole.x.begin()));
-          ASSERT_TRUE(std::equal(f.weights().begin(), f.weights().end(), whole.w.begin()));
+          ASSERT_TRUE(
+              std::equal(f.weight_bytes().begin(), f.weight_bytes().end(), whole.w.begin()));
           std::vector<index_t> neurons(first.neurons().begin(), first.neurons().end());
           neurons.insert(neurons.end(), second.neurons().begin(), second.neurons().end());
           ASSERT_EQ(neurons, whole.neurons);
@@ -646,7 +681,7 @@ TEST(steppers, event_field_is_complete_when_a_sink_throws) {
     opt.sink = &sink;
     EXPECT_THROW(run(f, ctx, opt), std::runtime_error);
     EXPECT_EQ(std::vector<sapf::activation>(f.activation().begin(), f.activation().end()), want.x);
-    EXPECT_EQ(std::vector<sapf::weight>(f.weights().begin(), f.weights().end()), want.w);
+    EXPECT_EQ(std::vector<std::uint8_t>(f.weight_bytes().begin(), f.weight_bytes().end()), want.w);
   }
 }
 
@@ -664,7 +699,7 @@ struct ramping_model {
   static constexpr std::int32_t ramp = 3;
   static constexpr bool wavefront_local = true;
   static constexpr bool turns_active_at_once = false;
-  static constexpr weight_encoding run_file_weights = weight_encoding::dense;
+  static constexpr weight_encoding weight_layout = weight_encoding::dense;
   static constexpr bool is_active(std::int32_t x) { return x >= ramp; }
   static constexpr bool frozen(std::int32_t x, std::uint8_t alpha) { return x >= ramp || alpha; }
   static std::int32_t update(std::int32_t x, std::uint8_t*, std::span<const std::int32_t> X,

@@ -23,7 +23,8 @@ def test_replay_at_every_cycle_equals_a_run_stopped_there(tmp_path, rng):
             state = rf.replay(K)
             run = wenn.simulate(occ, goal, neighbourhood=k, periodic=periodic, max_cycles=K)
             assert state.cycles == run.cycles == K
-            for name in ("activation", "weights", "slots", "occupancy", "neurons", "offsets"):
+            for name in ("activation", "weights", "slots", "connections", "occupancy", "neurons",
+                         "offsets"):
                 np.testing.assert_array_equal(getattr(state, name), getattr(run, name),
                                               err_msg=f"{name} at K={K}")
             for c in range(K):
@@ -42,7 +43,7 @@ def test_attributes(tmp_path, rng):
     assert a["axes"] == "a0,a1,a2" and a["neighbourhood"] == "k<=1"
     with h5py.File(tmp_path / "r.h5", "r") as f:
         assert a["cycles"] == f["fields/map"].attrs["cycles"]
-    assert rf.scenario is None and rf.format_version == 2
+    assert rf.scenario is None and rf.format_version == 3
     assert rf.attributes("map") == a
 
 

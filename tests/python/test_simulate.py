@@ -33,7 +33,7 @@ def check_weights(run, k, periodic=None):
             continue
         assert counts[c] == 1, c
         s = int(run.slots[c])
-        assert run.weights[c][s] == 1
+        assert run.weights[c][s] == 1 and run.connections[c] == s + 1
         n = tuple((ci + oi) % shape[a] if periodic[a] else ci + oi
                   for a, (ci, oi) in enumerate(zip(c, offsets[s])))
         assert act[n] == act[c] - 1, (c, n)
@@ -154,7 +154,8 @@ def test_out_file_equals_the_command_lines(tmp_path, rng, mode, k):
     assert wenn.open(tmp_path / "py.h5").command_line.startswith("wenn.simulate from Python")
     with h5py.File(tmp_path / "py.h5", "r") as f:
         np.testing.assert_array_equal(f["fields/map/activation"][()], run.activation)
-        np.testing.assert_array_equal(f["fields/map/weights"][()], run.slots)
+        np.testing.assert_array_equal(f["fields/map/weights"][()], run.connections)
+    np.testing.assert_array_equal(run.slots, run.connections.astype(np.int16) - 1)
     code, out, err = cli("verify", tmp_path / "py.h5")
     assert code == 0 and out.startswith("verified: map"), err
 
@@ -300,9 +301,9 @@ def test_max_memory_refuses_as_the_command_line(tmp_path):
                                                       str(tmp_path / "m.map"))
         assert code == 2 and err == f"wenn: {expected}\n"
     assert sorted(os.listdir(tmp_path)) == ["m.map"]
-    # 3072 cells at about 24 bytes: refused under 64K as bytes, run under 1 MiB.
+    # 3072 cells at about 21 bytes: refused under 48K as bytes, run under 1 MiB.
     with pytest.raises(ValueError, match=r"over max_memory \("):
-        wenn.simulate(occ, (3, 4), max_memory=64 << 10)
+        wenn.simulate(occ, (3, 4), max_memory=48 << 10)
     assert wenn.simulate(occ, (3, 4), max_memory="1M").status == "equilibrium"
     assert wenn.simulate(occ, (3, 4), max_memory=1 << 20).status == "equilibrium"
     with pytest.raises(ValueError, match="max_memory: expected a size in bytes"):

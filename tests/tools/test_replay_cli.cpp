@@ -123,15 +123,15 @@ TEST_F(replay_cli, verify_names_a_flipped_activation) {
   const field_data s = run_file_reader(sweep).read_field("map");
   const index_t j = s.wavefront_neurons[5];
   const int slot = s.weights[static_cast<std::size_t>(j)];
-  ASSERT_GE(slot, 0);
+  ASSERT_GE(slot, 1);
   rewrite(sweep, dir / "weight.h5", [&](const std::string&, field_data& f) {
-    f.weights[static_cast<std::size_t>(j)] = static_cast<std::int8_t>((slot + 1) % 4);
+    f.weights[static_cast<std::size_t>(j)] = static_cast<std::uint16_t>(slot % 4 + 1);
   });
   const auto rw = wenn("verify " + (dir / "weight.h5").string());
   EXPECT_EQ(rw.code, 4) << rw.out << rw.err;
-  EXPECT_TRUE(contains(rw.err, "weights (adapted slot) of " + neuron_text(s, j) + ": expected " +
+  EXPECT_TRUE(contains(rw.err, "weights (connection) of " + neuron_text(s, j) + ": expected " +
                                    std::to_string(slot) + ", found " +
-                                   std::to_string((slot + 1) % 4)))
+                                   std::to_string(slot % 4 + 1)))
       << rw.err;
 }
 
@@ -276,7 +276,7 @@ TEST_F(replay_cli, replay_export_writes_the_state_at_k) {
       active[static_cast<std::size_t>(d.wavefront_neurons[q])] = true;
     for (std::size_t i = 0; i < active.size(); ++i) {
       ASSERT_EQ(e.activation[i], active[i] ? d.activation[i] : 0) << "neuron " << i;
-      ASSERT_EQ(e.weights[i], active[i] ? d.weights[i] : -1) << "neuron " << i;
+      ASSERT_EQ(e.weights[i], active[i] ? d.weights[i] : 0) << "neuron " << i;
     }
     EXPECT_EQ(e.wavefront_offsets, std::vector<index_t>(d.wavefront_offsets.begin(),
                                                         d.wavefront_offsets.begin() + K + 1));

@@ -104,10 +104,11 @@ TEST_F(simulate_cli, run_file_holds_the_breadth_first_distances) {
     EXPECT_EQ(d.wavefront_neurons, neurons);
     EXPECT_EQ(d.wavefront_offsets, offsets);
     for (std::size_t i = 0; i < dist.size(); ++i) {
-      // Activation = distance + 1 on the reachable set, 0 elsewhere; the adapted slot
-      // points at a neighbour one step nearer the goal (none at the goal or off the set).
+      // Activation = distance + 1 on the reachable set, 0 elsewhere; the adapted
+      // connection (slot + 1, 0 for none) points at a neighbour one step nearer the goal
+      // (none at the goal or off the set).
       ASSERT_EQ(d.activation[i], dist[i] + 1) << "cell " << i;
-      const int slot = d.weights[i];
+      const int slot = d.weights[i] - 1;
       if (dist[i] <= 0) {
         ASSERT_EQ(slot, -1) << "cell " << i;
         continue;

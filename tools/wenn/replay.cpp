@@ -8,8 +8,10 @@
 #include "commands.hpp"
 
 #include "wenn/engine/errors.hpp"
+#include "wenn/engine/neighbourhood.hpp"
 #include "wenn/engine/replay.hpp"
 #include "wenn/engine/run_file.hpp"
+#include "wenn/sapf/sapf.hpp"
 #include "wenn/tools/outputs.hpp"
 #include "wenn/tools/replay.hpp"
 
@@ -124,8 +126,14 @@ void export_state(const field_log_reader& log, const replayed_state& s, const st
   const auto activation = replayed_activation(log, s);
   const auto weights = replayed_weights(log, s);
   run_file_writer w(out, command_line);
+  // In this version's encoding (an older file's int8 slots become connections).
+  field_meta meta = log.meta();
+  std::vector<bool> wrap;
+  for (const auto p : meta.periodic) wrap.push_back(p != 0);
+  meta.encoding = encoding_of<sapf::model>(
+      neighbourhood(shape(meta.dims, wrap), static_cast<int>(meta.neighbourhood_order)).size());
   // The writer takes cycles from the wavefronts it receives: K.
-  auto& fw = w.begin_field(log.field_name(), log.meta(), occupancy);
+  auto& fw = w.begin_field(log.field_name(), meta, occupancy);
   for (index_t k = 0; k < s.cycle; ++k) fw.on_wavefront(s.wavefront(k));
   fw.finish(activation, weights);
   w.commit();
@@ -144,7 +152,9 @@ int replay_command(const replay_args& a, const std::string& command_line) {
   if (a.cycle) tools::check_cycle(a.file, name, C, *a.cycle, "--cycle");
   // The wavefront table holds for any model; the activations printed and the state
   // exported are SAPF's types.
-  if ((a.cycle || !a.export_path.empty()) && log.encoding() != field_encoding{})
+  if ((a.cycle || !a.export_path.empty()) &&
+      (log.encoding().weights != weight_encoding::adapted_slot ||
+       log.encoding().activation != number_type::int32))
     throw run_file_error(a.file + ": field '" + name + "' holds " + to_string(log.encoding()) +
                          "; --cycle and --export read SAPF's int32 activations and adapted slots"
                          " (without them, wenn replay prints the wavefront table of any model)");

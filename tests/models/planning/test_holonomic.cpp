@@ -35,7 +35,7 @@ planned plan(const planning::cspace& cs, stepper_mode mode, int threads) {
   run(f, ctx, opt);
   planned p;
   p.activation.assign(f.activation().begin(), f.activation().end());
-  p.weights.assign(f.weights().begin(), f.weights().end());
+  p.weights.assign(f.weight_bytes().begin(), f.weight_bytes().end());
   if (cs.start_free && cs.goal_free)
     p.path = planning::descend(cs.field_shape, f.activation(), cs.start.cell, cs.neighbourhood);
   return p;

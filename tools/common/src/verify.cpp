@@ -51,7 +51,7 @@ private:
 // The first difference between the re-simulation (expected) and the file (found).
 std::optional<std::string> first_difference(const field_data& d, const wavefront_log& sim,
                                             std::span<const std::int32_t> x,
-                                            std::span<const std::int8_t> w, const locator& at) {
+                                            std::span<const std::uint16_t> w, const locator& at) {
   const index_t C = d.meta.cycles;
   for (index_t k = 0; k < C; ++k) {
     const auto b = static_cast<std::size_t>(d.wavefront_offsets[static_cast<std::size_t>(k)]);
@@ -112,7 +112,7 @@ std::optional<std::string> first_difference(const field_data& d, const wavefront
     return std::nullopt;
   };
   if (auto diff = array_difference("activation", x, d.activation)) return diff;
-  return array_difference("weights (adapted slot)", w, d.weights);
+  return array_difference("weights (connection)", w, d.weights);
 }
 
 // Simulates one field again and compares.
@@ -166,7 +166,7 @@ field_verdict verify_field(const std::string& file, const std::string& name, con
     *diff += m.neighbourhood;
     *diff += "'";
   } else {
-    diff = first_difference(d, sim, f->activation(), adapted_slots(*f), at);
+    diff = first_difference(d, sim, f->activation(), adapted_connections(*f), at);
   }
   if (diff) {
     v.difference = file + ": field " + name + " differs from its re-simulation: " + *diff;

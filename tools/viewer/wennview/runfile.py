@@ -11,7 +11,7 @@ import numpy as np
 
 # The versions of docs/RUN_FILE.md the viewer reads: 2 stores wavefront indices as
 # uint32 and declares the weight encoding, neither of which the viewer's figures need.
-FORMAT_VERSIONS = (1, 2)
+FORMAT_VERSIONS = (1, 2, 3)
 
 
 class RunFileError(Exception):
@@ -257,7 +257,7 @@ def read(path, arrays=True):
         version = f.attrs.get("format_version")
         if version is None or int(np.asarray(version).reshape(-1)[0]) not in FORMAT_VERSIONS:
             raise RunFileError(f"unsupported format_version {version} (this viewer reads "
-                               f"{' and '.join(map(str, FORMAT_VERSIONS))})")
+                               f"{FORMAT_VERSIONS[0]} to {FORMAT_VERSIONS[-1]})")
         rf = RunFile(path=path, attrs={k: _text(v) if isinstance(v, (bytes, str)) else v
                                        for k, v in f.attrs.items()})
         try:

@@ -8,6 +8,8 @@
 #include "wenn/engine/neuron_model.hpp"
 #include "wenn/engine/shape.hpp"
 
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -22,6 +24,12 @@ namespace wenn {
 template <class T>
 using field_array = std::vector<T, zeroed_allocator<T>>;
 
+/// How many bytes one neuron's connection takes in a one-hot field of n weights per
+/// neuron: the narrowest unsigned integer that holds n + 1 values (0 is "none").
+constexpr int connection_bytes(int n) {
+  return n + 1 <= 256 ? 1 : 2;
+}
+
 template <neuron_model M>
 class field {
 public:
@@ -29,12 +37,17 @@ public:
   using activation_type = typename M::activation_type;
   using weight_type = typename M::weight_type;
   using input_type = typename M::input_type;
+  /// Whether the field holds each w_i as its one connection (weight_encoding::adapted_slot)
+  /// rather than as n weights.
+  static constexpr bool one_hot = M::weight_layout == weight_encoding::adapted_slot;
 
   /// A resting field (all state zero, as at the start of section 3.3).
   field(shape s, int neighbourhood_order)
       : shape_(std::move(s)), hood_(shape_, neighbourhood_order),
         x_(static_cast<std::size_t>(shape_.size())),
-        w_(static_cast<std::size_t>(shape_.size()) * static_cast<std::size_t>(hood_.size())),
+        w_(static_cast<std::size_t>(shape_.size()) *
+           (one_hot ? static_cast<std::size_t>(connection_bytes(hood_.size()))
+                    : static_cast<std::size_t>(hood_.size()) * sizeof(weight_type))),
         alpha_(static_cast<std::size_t>(shape_.size())),
         beta_(static_cast<std::size_t>(shape_.size())) {}
 
@@ -47,18 +60,60 @@ public:
 
   std::span<activation_type> activation() { return x_; }
   std::span<const activation_type> activation() const { return x_; }
-  /// All weights, neuron-major: w_{i_s, i} is weights()[i * n + s]. A neuron's n weights
-  /// share a cache line, which is what the event stepper's scattered neurons need, and
-  /// are the contiguous w_i the model's update takes.
-  std::span<weight_type> weights() { return w_; }
-  std::span<const weight_type> weights() const { return w_; }
-  /// The n weights of neuron i.
-  weight_type* weights_of(index_t i) {
-    return w_.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(connectivity());
+  /// All weights of a dense field, neuron-major: w_{i_s, i} is weights()[i * n + s]. A
+  /// neuron's n weights share a cache line, which is what the event stepper's scattered
+  /// neurons need, and are the contiguous w_i the model's update takes.
+  std::span<weight_type> weights() requires(!one_hot) {
+    return {reinterpret_cast<weight_type*>(w_.data()), w_.size() / sizeof(weight_type)};
   }
-  const weight_type* weights_of(index_t i) const {
-    return w_.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(connectivity());
+  std::span<const weight_type> weights() const requires(!one_hot) {
+    return {reinterpret_cast<const weight_type*>(w_.data()), w_.size() / sizeof(weight_type)};
   }
+  /// The n weights of neuron i (dense fields).
+  weight_type* weights_of(index_t i) requires(!one_hot) {
+    return weights().data() +
+           static_cast<std::size_t>(i) * static_cast<std::size_t>(connectivity());
+  }
+  const weight_type* weights_of(index_t i) const requires(!one_hot) {
+    return weights().data() +
+           static_cast<std::size_t>(i) * static_cast<std::size_t>(connectivity());
+  }
+
+  /// Bytes per connection of a one-hot field: 1 or 2 (connection_bytes).
+  int connection_width() const requires one_hot { return connection_bytes(connectivity()); }
+  /// The connections of a one-hot field as K (std::uint8_t or std::uint16_t, which must
+  /// be connection_width() bytes): per neuron 0 for none, k for the connection from
+  /// neighbour i_k, whose weight is 1; the run file's "weights" array as it is.
+  template <class K>
+  std::span<K> connections() requires one_hot {
+    if (sizeof(K) != static_cast<std::size_t>(connection_width()))
+      throw logic_error("connections: width mismatch");
+    return {reinterpret_cast<K*>(w_.data()), static_cast<std::size_t>(size())};
+  }
+  template <class K>
+  std::span<const K> connections() const requires one_hot {
+    if (sizeof(K) != static_cast<std::size_t>(connection_width()))
+      throw logic_error("connections: width mismatch");
+    return {reinterpret_cast<const K*>(w_.data()), static_cast<std::size_t>(size())};
+  }
+  /// Neuron i's connection (0 for none, k for i_k), either layout; throws logic_error for
+  /// a dense w_i that is not one-hot.
+  int connection(index_t i) const;
+  /// Sets neuron i's connection (one-hot fields), k in [0, n].
+  void set_connection(index_t i, int k) requires one_hot {
+    const auto u = static_cast<std::size_t>(i);
+    if (connection_width() == 1)
+      w_[u] = static_cast<std::uint8_t>(k);
+    else {
+      const auto v = static_cast<std::uint16_t>(k);
+      std::memcpy(w_.data() + 2 * u, &v, 2);
+    }
+  }
+  /// The bytes that hold the weights: what the run file writer and the stepper's bulk
+  /// passes read (the layout above).
+  std::span<std::uint8_t> weight_bytes() { return w_; }
+  std::span<const std::uint8_t> weight_bytes() const { return w_; }
+
   /// Exchanges the activation array with another of the same size: the sweep's double
   /// buffer flips without copying.
   void swap_activation(field_array<activation_type>& other) {
@@ -76,19 +131,19 @@ public:
     // the kernel's zero page, and the run's first write to it then gets ordinary pages
     // instead of a huge one, which the stepper's scattered reads of x pay for.
     std::fill(x_.begin(), x_.end(), activation_type{});
-    std::fill(w_.begin(), w_.end(), weight_type{});
+    std::fill(w_.begin(), w_.end(), std::uint8_t{});
   }
 
-  /// The slot of neuron i's one adapted (non-zero) connection, -1 for none; the run
-  /// file's "weights" array for an adapted_slot model. Throws logic_error if more than
-  /// one is non-zero or one is other than 1: a slot could not hold it.
-  int adapted_slot(index_t i) const;
+  /// The slot of neuron i's one adapted (non-zero) connection, -1 for none: connection
+  /// minus 1. Throws logic_error if more than one weight is non-zero or one is other
+  /// than 1.
+  int adapted_slot(index_t i) const { return connection(i) - 1; }
 
 private:
   shape shape_;
   neighbourhood hood_;
   field_array<activation_type> x_;
-  field_array<weight_type> w_;
+  field_array<std::uint8_t> w_; ///< dense weights (weight_type) or connections
   field_array<input_type> alpha_;
   field_array<input_type> beta_;
 };
@@ -100,106 +155,80 @@ private:
 namespace wenn {
 
 template <neuron_model M>
-int field<M>::adapted_slot(index_t i) const {
-  int slot = -1;
-  const weight_type* w = weights_of(i);
-  for (int s = 0; s < hood_.size(); ++s) {
-    if (w[s] != weight_type{}) {
-      if (slot >= 0) throw logic_error("neuron has more than one adapted connection");
-      if (w[s] != weight_type{1}) throw logic_error("neuron has an adapted weight other than 1");
-      slot = s;
-    }
-  }
-  return slot;
-}
-
-} // namespace wenn
-
-namespace wenn {
-
-/// The run file's "weights" array for neurons [first, first + count) of an adapted_slot
-/// model: per neuron, its adapted slot or -1, into out. Throws logic_error (as
-/// adapted_slot) if a neuron has more than one adapted connection or one other than 1.
-template <neuron_model M>
-void adapted_slots(const field<M>& f, index_t first, index_t count, std::int8_t* out) {
-  const int n = f.connectivity();
-  const auto* w = f.weights().data();
-  // Branch-free over all neurons (the last non-zero slot and a count of non-zero ones),
-  // so that the loop vectorises for the usual n: it runs after every simulation. The
-  // count is checked after.
-  auto scan = [&](auto nn) {
-    constexpr int NN = decltype(nn)::value;
-    const int m = NN > 0 ? NN : n;
-    int most = 0, other = 0; // other: a non-zero weight that is not 1
-    for (index_t q = 0; q < count; ++q) {
-      const index_t i = first + q;
-      int slot = -1, seen = 0;
-      for (int s = 0; s < m; ++s) {
-        const auto v = w[i * m + s];
-        const bool nz = v != typename M::weight_type{};
-        slot = nz ? s : slot;
-        seen += nz ? 1 : 0;
-        other |= nz && v != typename M::weight_type{1} ? 1 : 0;
+int field<M>::connection(index_t i) const {
+  if constexpr (one_hot) {
+    const auto u = static_cast<std::size_t>(i);
+    if (connection_width() == 1) return w_[u];
+    std::uint16_t v;
+    std::memcpy(&v, w_.data() + 2 * u, 2);
+    return v;
+  } else {
+    int slot = -1;
+    const weight_type* w = weights_of(i);
+    for (int s = 0; s < hood_.size(); ++s) {
+      if (w[s] != weight_type{}) {
+        if (slot >= 0) throw logic_error("neuron has more than one adapted connection");
+        if (w[s] != weight_type{1}) throw logic_error("neuron has an adapted weight other than 1");
+        slot = s;
       }
-      out[q] = static_cast<std::int8_t>(slot);
-      most = seen > most ? seen : most;
     }
-    return other ? 2 : most;
-  };
-  // Byte weights, n = 4 or 8: a neuron's weights are one machine word, and its slot and
-  // count come from the word's non-zero bytes without a loop over slots.
-  auto scan_words = [&](auto word_tag) {
-    using word = decltype(word_tag);
-    constexpr word low7 = ~word{0} / 0xff * 0x7f, high = ~word{0} / 0xff * 0x80;
-    constexpr word ones = ~word{0} / 0xff;
-    int most = 0;
-    word other = 0; // bits above bit 0 in some weight: a weight other than 0 and 1
-    for (index_t q = 0; q < count; ++q) {
-      word v;
-      std::memcpy(&v, w + (first + q) * static_cast<index_t>(sizeof(word)), sizeof(word));
-      // The top bit of each byte of nz is set where v's byte is not 0.
-      const word nz = (((v & low7) + low7) | v) & high;
-      // The last non-zero slot, or -1 where there is none (bit_width 0).
-      out[q] = static_cast<std::int8_t>((static_cast<int>(std::bit_width(nz)) - 1) >> 3);
-      const int seen = std::popcount(nz);
-      most = seen > most ? seen : most;
-      other |= v & ~ones;
-    }
-    return other ? 2 : most;
-  };
-  constexpr bool byte_words = std::is_same_v<typename M::weight_type, std::uint8_t> &&
-                              std::endian::native == std::endian::little;
-  int most = 0;
-  switch (n) {
-  case 4:
-    if constexpr (byte_words)
-      most = scan_words(std::uint32_t{});
-    else
-      most = scan(std::integral_constant<int, 4>{});
-    break;
-  case 6:
-    most = scan(std::integral_constant<int, 6>{});
-    break;
-  case 8:
-    if constexpr (byte_words)
-      most = scan_words(std::uint64_t{});
-    else
-      most = scan(std::integral_constant<int, 8>{});
-    break;
-  default:
-    most = scan(std::integral_constant<int, 0>{});
-    break;
+    return slot + 1;
   }
-  if (most > 1)
-    for (index_t i = first; i < first + count; ++i)
-      (void)f.adapted_slot(i); // the first such neuron throws
 }
 
-/// adapted_slots for the whole field.
+/// One update of neuron i (M::update) with w_i as the model sees it, n weights; returns
+/// the next activation. A one-hot field decodes the connection into n weights and
+/// stores the result back as its connection (eq. 3.10's one adapted weight), so the
+/// model's update stays the literal one; a w_i that update leaves other than one-hot
+/// is the model breaking its declaration: logic_error.
 template <neuron_model M>
-std::vector<std::int8_t> adapted_slots(const field<M>& f) {
-  std::vector<std::int8_t> out(static_cast<std::size_t>(f.size()));
-  adapted_slots(f, 0, f.size(), out.data());
+typename M::activation_type update_neuron(field<M>& f, index_t i, typename M::activation_type x,
+                                          std::span<const typename M::activation_type> X,
+                                          typename M::input_type alpha,
+                                          typename M::input_type beta) {
+  using W = typename M::weight_type;
+  if constexpr (field<M>::one_hot) {
+    const int n = f.connectivity();
+    std::array<W, max_neighbours> w{};
+    const int k = f.connection(i);
+    if (k > 0) w[static_cast<std::size_t>(k - 1)] = W{1};
+    const auto xn = M::update(x, w.data(), X, alpha, beta);
+    int next = 0, nonzero = 0;
+    bool ones = true;
+    for (int s = 0; s < n; ++s) {
+      const W v = w[static_cast<std::size_t>(s)];
+      nonzero += v != W{} ? 1 : 0;
+      ones = ones && (v == W{} || v == W{1});
+      next = v != W{} ? s + 1 : next;
+    }
+    if (nonzero > 1 || !ones)
+      throw logic_error("a one-hot model's update left more than one weight, or one other "
+                        "than 1, non-zero");
+    if (next != k) f.set_connection(i, next);
+    return xn;
+  } else {
+    return M::update(x, f.weights_of(i), X, alpha, beta);
+  }
+}
+
+/// Every neuron's connection (0 for none, k for i_k), either layout: the run file's
+/// "weights" array of a one-hot field, widened to 16 bits. Throws logic_error (as
+/// connection) where a dense w_i is not one-hot.
+template <neuron_model M>
+std::vector<std::uint16_t> adapted_connections(const field<M>& f) {
+  std::vector<std::uint16_t> out(static_cast<std::size_t>(f.size()));
+  if constexpr (field<M>::one_hot) {
+    if (f.connection_width() == 1) {
+      const auto k = f.template connections<std::uint8_t>();
+      std::copy(k.begin(), k.end(), out.begin());
+    } else {
+      const auto k = f.template connections<std::uint16_t>();
+      std::copy(k.begin(), k.end(), out.begin());
+    }
+  } else {
+    for (index_t i = 0; i < f.size(); ++i)
+      out[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(f.connection(i));
+  }
   return out;
 }
 

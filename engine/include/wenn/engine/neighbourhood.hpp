@@ -13,8 +13,11 @@
 
 namespace wenn {
 
-/// Largest neighbourhood we support: the run file stores the adapted slot as int8.
-inline constexpr int max_neighbours = 127;
+/// Largest neighbourhood we support: 3^6 - 1, the full order-1 neighbourhood of a
+/// 6-axis field (a coordination space of 6 robots). The bound is the steppers' stack
+/// arrays of one neuron's neighbour activations and decoded weights (docs/ARCHITECTURE.md);
+/// the storage holds any n (connections of 1 or 2 bytes, connection_bytes).
+inline constexpr int max_neighbours = 728;
 
 /// Whether coordinate c on an axis of extent dim is interior: c - 1 and c + 1 both lie on
 /// the axis, so every neighbour offset of +-1 there needs no border or wrap handling.
@@ -45,7 +48,7 @@ public:
   /// Every neighbour of neuron i at coords, in slot order, into out[0 .. size()): the
   /// same as neighbour() for each slot, with the border tests made once per axis
   /// rather than once per slot and axis (a high-rank field, such as a coordination
-  /// space, has most of its neurons on some border and up to 127 slots).
+  /// space, has most of its neurons on some border and hundreds of slots).
   void neighbours(const shape& sh, std::span<const index_t> coords, index_t i, index_t* out) const;
   /// True when every neighbour of coords is i + deltas()[s], with no border or wrap.
   bool interior(const shape& sh, std::span<const index_t> coords) const {

@@ -8,12 +8,15 @@
 
 namespace wenn {
 
-/// How the run file stores a model's weights (docs/RUN_FILE.md), as the model declares
-/// in run_file_weights.
+/// How a field holds a model's weights, and so the run file (docs/RUN_FILE.md), as the
+/// model declares in weight_layout.
 enum class weight_encoding {
-  /// One int8 per neuron: the slot of its one non-zero weight, which must be 1, or -1
-  /// for none. Exact for one-hot weights (SAPF's learning, eq. 3.10) and n times smaller
-  /// than the vectors; a field that breaks the promise is refused when it is written.
+  /// One-hot weight vectors: every w_i is all 0 but for at most one connection, of
+  /// weight 1 (SAPF's learning, eq. 3.10, adapts exactly one). The field holds each w_i as
+  /// its connection k, the narrowest unsigned integer that holds n + 1 values: 0 for
+  /// none, k for the connection from neighbour i_k (slot k - 1). n times smaller than
+  /// the vectors; the model's update still sees w_i as n weights (update_neuron), and a
+  /// w_i that breaks the promise is refused there (logic_error).
   adapted_slot,
   /// Every neuron's whole weight vector: n values of weight_type.
   dense,
@@ -29,8 +32,9 @@ enum class weight_encoding {
 ///                    one cycle: updates the weights w (n of them, in place) and returns
 ///                    the next activation, given the neighbours' activations X (absent
 ///                    neighbours read as a resting activation, X[s] = activation_type{}).
-///   run_file_weights how the run file stores the weights (weight_encoding): adapted_slot
-///                    only if every neuron ends with at most one non-zero weight, of 1
+///   weight_layout    how the field and the run file hold the weights (weight_encoding):
+///                    adapted_slot only if every w_i stays one-hot, before and after
+///                    every update
 /// It must be a pure function of its arguments, so that any evaluation order and any
 /// thread count give the same field.
 ///
@@ -49,7 +53,7 @@ concept neuron_model = M::turns_active_at_once &&
              std::span<const typename M::activation_type> nx, typename M::input_type in) {
   { M::is_active(x) } -> std::convertible_to<bool>;
   { M::update(x, w, nx, in, in) } -> std::same_as<typename M::activation_type>;
-  { M::run_file_weights } -> std::convertible_to<weight_encoding>;
+  { M::weight_layout } -> std::convertible_to<weight_encoding>;
 };
 
 /// A number the run file stores as it is: a fixed-width integer or an IEEE float.
@@ -64,8 +68,7 @@ concept run_file_number = std::is_same_v<T, std::int8_t> || std::is_same_v<T, st
 /// activation_type, and weights as it declares (dense ones in its weight_type).
 template <class M>
 concept recordable_model = neuron_model<M> && run_file_number<typename M::activation_type> &&
-    (M::run_file_weights == weight_encoding::adapted_slot ||
-     run_file_number<typename M::weight_type>);
+    (M::weight_layout == weight_encoding::adapted_slot || run_file_number<typename M::weight_type>);
 
 /// A model whose neurons change only where a wave reaches them: a neuron can change in
 /// a cycle only if it is inactive and either has a non-zero excitatory input or a
@@ -87,16 +90,25 @@ concept wavefront_local_model = neuron_model<M> && M::wavefront_local &&
 ///                          (it may use narrower arithmetic than update());
 ///   update_run(x, y, w, deltas, n, alpha, beta, first, len)
 ///                          for i in [first, first + len): y[i] = the next activation,
-///                          weights w[i * n + s] updated in place (neuron-major, as
-///                          field::weights()).
+///                          weights updated in place: for dense weights w is W*, w_i is
+///                          w[i * n .. i * n + n) (neuron-major, as field::weights()); for
+///                          one-hot weights w is the field's connections (std::uint8_t*
+///                          or std::uint16_t*, as field::connections<K>()), and the
+///                          kernel returns false if some w_i did not stay one-hot.
 /// It must compute exactly what update() computes; the steppers' tests compare both.
 template <class M>
 concept run_kernel_model = neuron_model<M> &&
     requires(const typename M::activation_type* x, typename M::activation_type* y,
-             typename M::weight_type* w, const std::int64_t* d, const typename M::input_type* in,
-             std::int64_t i) {
+             typename M::weight_type* w, std::uint8_t* k8, std::uint16_t* k16,
+             const std::int64_t* d, const typename M::input_type* in, std::int64_t i) {
   { M::run_kernel_fits(int{}, i) } -> std::convertible_to<bool>;
-  M::update_run(x, y, w, d, int{}, in, in, i, i);
+  requires M::weight_layout != weight_encoding::dense || requires {
+    M::update_run(x, y, w, d, int{}, in, in, i, i);
+  };
+  requires M::weight_layout != weight_encoding::adapted_slot || requires {
+    { M::update_run(x, y, k8, d, int{}, in, in, i, i) } -> std::same_as<bool>;
+    { M::update_run(x, y, k16, d, int{}, in, in, i, i) } -> std::same_as<bool>;
+  };
 };
 
 } // namespace wenn

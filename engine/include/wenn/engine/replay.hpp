@@ -9,7 +9,7 @@
 // declares (turns_active_at_once, neuron_model.hpp): an active neuron never changes, and
 // a neuron changes from rest only in the cycle it turns active. Then a neuron active at K already
 // holds its equilibrium value (the file's activation and weights), and every other one
-// is still at rest (activation 0; weights all 0, or adapted slot -1), as every field of
+// is still at rest (activation 0; weights all 0, or connection 0), as every field of
 // wenn's tools starts: the file does not hold a state other than rest to start from.
 // Values come in the model's types (encoding_of); for SAPF this is eq. 3.9
 // and 3.10 with I(x_i + alpha_i) = gamma, and it gives activation k + 1 for wavefront k;
@@ -18,6 +18,7 @@
 // Cost: replay at K reads offsets[0..K] and neurons[0..offsets[K]) with HDF5 hyperslabs
 // and the equilibrium arrays only at those neurons, so it is O(size of the first K
 // wavefronts), not of the file. No HDF5 type appears here.
+#include "wenn/engine/errors.hpp"
 #include "wenn/engine/run_file.hpp"
 #include "wenn/engine/shape.hpp"
 
@@ -28,6 +29,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace wenn {
@@ -70,16 +72,25 @@ public:
     read_at("activation", number_type_of<A>(), neurons, sink_into(out));
     return out;
   }
-  /// The same for the weights: one adapted slot per neuron (W = int8), or the
-  /// connectivity dense weights of each neuron, neuron after neuron.
-  template <run_file_number W = std::int8_t>
+  /// The same for the weights: one connection per neuron (W = uint16: 0 for none, k
+  /// for i_k, whatever width and version the file stores), or the connectivity dense
+  /// weights of each neuron, neuron after neuron.
+  template <run_file_number W = std::uint16_t>
   std::vector<W> read_weights_at(std::span<const index_t> neurons) const {
+    if (encoding().weights == weight_encoding::adapted_slot) {
+      if constexpr (std::is_same_v<W, std::uint16_t>)
+        return read_connections_at(neurons);
+      else
+        throw logic_error(
+            "read_weights_at: an adapted-slot field's weights are uint16 connections");
+    }
     std::vector<W> out;
     read_at("weights", number_type_of<W>(), neurons, sink_into(out));
     return out;
   }
 
 private:
+  std::vector<std::uint16_t> read_connections_at(std::span<const index_t> neurons) const;
   void read_at(const char* what, number_type t, std::span<const index_t> neurons,
                const array_sink& sink) const;
   struct impl;
@@ -103,8 +114,8 @@ struct replayed_state {
 replayed_state replay(const field_log_reader& log, index_t cycle);
 
 /// Values at cycle K over the whole field (see the file comment): the stored
-/// equilibrium value where active, rest elsewhere (activation 0; weights 0, or adapted
-/// slot -1), in the stored types (A, W as for read_activation_at, read_weights_at).
+/// equilibrium value where active, rest elsewhere (activation 0; weights or connection
+/// 0), in the stored types (A, W as for read_activation_at, read_weights_at).
 template <run_file_number A = std::int32_t>
 std::vector<A> replayed_activation(const field_log_reader& log, const replayed_state& state) {
   std::vector<A> out(static_cast<std::size_t>(log.size()), A{});
@@ -112,11 +123,11 @@ std::vector<A> replayed_activation(const field_log_reader& log, const replayed_s
   for (std::size_t q = 0; q < v.size(); ++q) out[static_cast<std::size_t>(state.neurons[q])] = v[q];
   return out;
 }
-template <run_file_number W = std::int8_t>
+template <run_file_number W = std::uint16_t>
 std::vector<W> replayed_weights(const field_log_reader& log, const replayed_state& state) {
   const bool dense = log.encoding().weights == weight_encoding::dense;
   const std::size_t per = dense ? static_cast<std::size_t>(log.encoding().connectivity) : 1;
-  std::vector<W> out(static_cast<std::size_t>(log.size()) * per, dense ? W{} : W(-1));
+  std::vector<W> out(static_cast<std::size_t>(log.size()) * per, W{});
   const auto v = log.read_weights_at<W>(state.neurons);
   for (std::size_t q = 0; q < state.neurons.size(); ++q)
     std::copy_n(v.begin() + static_cast<std::ptrdiff_t>(q * per), per,

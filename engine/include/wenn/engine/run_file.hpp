@@ -29,9 +29,11 @@
 
 namespace wenn {
 
-/// The version the writer writes: 2 declares each field's weight encoding, stores
-/// activations in the model's type and wavefront indices as uint32 when they fit.
-inline constexpr std::int64_t run_file_format_version = 2;
+/// The version the writer writes: 3 stores a one-hot field's weights as its connections
+/// (uint8 or uint16: 0 for none, k for neighbour i_k); 2 declared each field's weight
+/// encoding, stored activations in the model's type and wavefront indices as uint32
+/// when they fit.
+inline constexpr std::int64_t run_file_format_version = 3;
 /// The oldest version the readers still read (1: SAPF's encoding, int64 indices).
 inline constexpr std::int64_t run_file_oldest_version = 1;
 
@@ -85,8 +87,10 @@ constexpr number_type number_type_of() {
 struct field_encoding {
   weight_encoding weights = weight_encoding::adapted_slot;
   number_type activation = number_type::int32;
-  /// int8 for adapted slots, the model's weight_type for dense weights.
-  number_type weight = number_type::int8;
+  /// For adapted slots the connections' type: uint8 or uint16 by the connectivity
+  /// (connection_bytes), int8 slots in files of version 1 and 2; for dense weights the
+  /// model's weight_type.
+  number_type weight = number_type::uint8;
   /// Dense weights per neuron, the weights array's last axis; 0 for adapted slots.
   int connectivity = 0;
   bool operator==(const field_encoding&) const = default;
@@ -99,11 +103,13 @@ std::string to_string(const field_encoding& e);
 template <recordable_model M>
 field_encoding encoding_of(int n) {
   field_encoding e;
-  e.weights = M::run_file_weights;
+  e.weights = M::weight_layout;
   e.activation = number_type_of<typename M::activation_type>();
-  if constexpr (M::run_file_weights == weight_encoding::dense) {
+  if constexpr (M::weight_layout == weight_encoding::dense) {
     e.weight = number_type_of<typename M::weight_type>();
     e.connectivity = n;
+  } else {
+    e.weight = connection_bytes(n) == 1 ? number_type::uint8 : number_type::uint16;
   }
   return e;
 }
@@ -232,9 +238,12 @@ public:
     /// computes a field's adapted slots straight into the buffers.
     using array_fill = std::function<void(index_t first, index_t n, void* out)>;
     void finish(const array_fill& activation, const array_fill& weights);
-    /// The same from whole arrays (one value per neuron), for SAPF's encoding only; they
-    /// are copied as the writer thread writes them, and need not outlive the call.
-    void finish(std::span<const std::int32_t> activation, std::span<const std::int8_t> weights);
+    /// The same from whole arrays (one value per neuron), for SAPF's encoding only: int32
+    /// activations and connections (0 for none, k for i_k; each must fit the field's
+    /// connection type). They are copied as the writer thread writes them, and need not
+    /// outlive the call.
+    void finish(std::span<const std::int32_t> activation,
+                std::span<const std::uint16_t> connections);
     /// The encoding the field was begun with (its meta.encoding).
     const field_encoding& encoding() const;
 
@@ -277,8 +286,8 @@ private:
 };
 
 /// Finishes a field's run-file entry from the field itself, in its model's encoding
-/// (which the field must have been begun with): its activations, and its adapted slots
-/// (adapted_slots) or weight vectors, block by block into the writer's buffers.
+/// (which the field must have been begun with): its activations, and its connections
+/// or weight vectors, block by block into the writer's buffers, as the field holds them.
 template <recordable_model M>
 void finish_field(run_file_writer::field_writer& fw, const field<M>& f) {
   if (fw.encoding() != encoding_of(f))
@@ -288,9 +297,12 @@ void finish_field(run_file_writer::field_writer& fw, const field<M>& f) {
   const auto activation = [x](index_t first, index_t n, void* out) {
     std::memcpy(out, x + first, static_cast<std::size_t>(n) * sizeof *x);
   };
-  if constexpr (M::run_file_weights == weight_encoding::adapted_slot) {
-    fw.finish(activation, [&f](index_t first, index_t n, void* out) {
-      adapted_slots(f, first, n, static_cast<std::int8_t*>(out));
+  if constexpr (M::weight_layout == weight_encoding::adapted_slot) {
+    const auto* k = f.weight_bytes().data();
+    const auto width = static_cast<std::size_t>(f.connection_width());
+    fw.finish(activation, [k, width](index_t first, index_t n, void* out) {
+      std::memcpy(out, k + static_cast<std::size_t>(first) * width,
+                  static_cast<std::size_t>(n) * width);
     });
   } else {
     const auto* w = f.weights().data();
@@ -308,18 +320,20 @@ struct basic_field_data {
   field_meta meta;
   std::vector<std::uint8_t> occupancy;
   std::vector<A> activation;
-  /// One adapted slot per neuron, or connectivity dense values per neuron, neuron-major.
+  /// One connection per neuron (0 for none, k for i_k, whatever the file stores), or
+  /// connectivity dense values per neuron, neuron-major.
   std::vector<W> weights;
   std::vector<index_t> wavefront_neurons;
   std::vector<index_t> wavefront_offsets;
 };
 /// A field in SAPF's encoding: int32 activations, adapted slots.
-using field_data = basic_field_data<std::int32_t, std::int8_t>;
+using field_data = basic_field_data<std::int32_t, std::uint16_t>;
 
-/// What a run file stores per weight for model M: an int8 slot, or its weight_type.
+/// What a reader gives per weight for model M: a connection (uint16, of any stored
+/// width or version), or its weight_type.
 template <recordable_model M>
-using stored_weight_t = std::conditional_t<M::run_file_weights == weight_encoding::adapted_slot,
-                                           std::int8_t, typename M::weight_type>;
+using stored_weight_t = std::conditional_t<M::weight_layout == weight_encoding::adapted_slot,
+                                           std::uint16_t, typename M::weight_type>;
 template <recordable_model M>
 using model_field_data = basic_field_data<typename M::activation_type, stored_weight_t<M>>;
 

@@ -26,7 +26,8 @@ inline constexpr unsigned frozen = 1, seen = 2, border = 4, alpha = 8, beta = 16
 // ends (flush_weights), instead of a cache miss per neuron mid-run.
 //   0           all weights 0, in the field as well (or a frozen neuron, never
 //               evaluated, whose weights the field holds);
-//   1 .. 6      weight code - 1 is 1 and the others 0; the field still holds zeros;
+//   1 .. 6      weight code - 1 is 1 and the others 0; the field still holds zeros (a
+//               one-hot field's connection: the code is the connection k itself);
 //   in_field    anything else: the field holds the weights, read and written there.
 inline constexpr unsigned code_shift = 5, in_field = 7;
 inline constexpr unsigned code_mask = in_field << code_shift;
@@ -78,6 +79,20 @@ inline void flush_weights(const std::uint8_t* cells, W* w, index_t n_runtime, in
     const bool one_hot = code - 1u < in_field - 1u; // 1 .. in_field - 1
     const index_t slot = static_cast<index_t>(code) - 1;
     if (one_hot) w[i * n + slot] = W{1};
+  }
+}
+
+/// The weight codes of neurons [i0, i1) into a one-hot field's connections k (0 for
+/// none, k for i_k, which a code 1 .. 6 is as it stands); a connection the field holds
+/// (code in_field) or none (0) stays. Without a branch, vectorised.
+template <class K>
+inline void flush_connections(const std::uint8_t* cells, K* k, index_t i0, index_t i1) noexcept {
+  const std::uint8_t* __restrict cr = cells;
+  K* __restrict kr = k;
+  for (index_t i = i0; i < i1; ++i) {
+    const unsigned code = cr[i] >> code_shift;
+    const bool one_hot = code - 1u < in_field - 1u; // 1 .. in_field - 1
+    kr[i] = one_hot ? static_cast<K>(code) : kr[i];
   }
 }
 

@@ -44,7 +44,10 @@ public:
     const A* x = f.activation().data();
     const I* alpha = alpha_;
     const I* beta = beta_;
-    const W* w = f.weights().data();
+    // The weights in the field's layout (n weights or one connection a neuron): all the
+    // first pass asks is whether a neuron's bytes are all 0.
+    const std::uint8_t* w = f.weight_bytes().data();
+    const index_t wb = static_cast<index_t>(f.weight_bytes().size()) / std::max<index_t>(N, 1);
     const int n = f.connectivity();
     // One byte per neuron (its cell, cell_codes.hpp) holds all the stepper asks of a
     // neuron besides x: at large N every array a neuron reads is one more cache miss.
@@ -69,7 +72,7 @@ public:
         const A* __restrict xr = x;
         const I* __restrict ar = alpha;
         const I* __restrict br = beta;
-        const W* __restrict wr = w;
+        const std::uint8_t* __restrict wr = w;
         std::uint8_t* __restrict cr = cl;
         index_t act = 0;
         for (index_t i = i0; i < i1; ++i) {
@@ -80,13 +83,13 @@ public:
         }
         actives[b] = act;
         // All weights 0 in the chunk, as in a fresh field, is one more such loop.
-        for (index_t k = i0 * n; k < i1 * n; ++k) weighted |= wr[k] != W{} ? 1u : 0u;
+        for (index_t k = i0 * wb; k < i1 * wb; ++k) weighted |= wr[k] != 0 ? 1u : 0u;
       }
       // Frozen neurons are never evaluated, and their weights stay as they are.
       if (weighted != 0)
         for (index_t i = i0; i < i1; ++i)
           if (!(cl[i] & cell::frozen) &&
-              !std::all_of(w + i * n, w + (i + 1) * n, [](W v) { return v == W{}; }))
+              !std::all_of(w + i * wb, w + (i + 1) * wb, [](std::uint8_t v) { return v == 0; }))
             cl[i] = static_cast<std::uint8_t>(cl[i] | cell::in_field << cell::code_shift);
       for (index_t i = i0; i < i1; ++i)
         if ((cl[i] & (cell::beta | cell::frozen)) == cell::beta) first_lists[b].push_back(i);
@@ -273,13 +276,18 @@ private:
     const unsigned m = cl[i];
     std::array<A, slots> nx;
     neighbours_of(i, m, n, x, c, nx.data());
-    W* wf = f_.weights().data() + i * n;
     std::array<W, slots> w{};
     const unsigned code = m >> cell::code_shift;
-    if (code == cell::in_field)
-      std::copy_n(wf, n, w.data());
-    else if (code != 0)
+    if (code == cell::in_field) {
+      if constexpr (field<M>::one_hot) {
+        const int k = f_.connection(i);
+        if (k > 0) w[static_cast<std::size_t>(k - 1)] = W{1};
+      } else {
+        std::copy_n(f_.weights_of(i), n, w.data());
+      }
+    } else if (code != 0) {
       w[code - 1] = W{1};
+    }
     const A xn =
         M::update(x[i], w.data(), std::span<const A>(nx.data(), static_cast<std::size_t>(n)),
                   alpha_of(i, m), beta_of(i, m));
@@ -289,12 +297,23 @@ private:
       const W v = w[static_cast<std::size_t>(s)];
       if (v == W{}) continue;
       ++nonzero;
-      one = v == W{1};
+      one = one && v == W{1};
       next = static_cast<unsigned>(s) + 1;
     }
-    if (code == cell::in_field || nonzero > 1 || !one || next >= cell::in_field) {
-      std::copy_n(w.data(), n, wf);
-      next = cell::in_field;
+    if constexpr (field<M>::one_hot) {
+      if (nonzero > 1 || !one)
+        throw logic_error("a one-hot model's update left more than one weight, or one other "
+                          "than 1, non-zero");
+      // A connection past the code's reach lives in the field from now on.
+      if (code == cell::in_field || next >= cell::in_field) {
+        f_.set_connection(i, static_cast<int>(next));
+        next = cell::in_field;
+      }
+    } else {
+      if (code == cell::in_field || nonzero > 1 || !one || next >= cell::in_field) {
+        std::copy_n(w.data(), n, f_.weights_of(i));
+        next = cell::in_field;
+      }
     }
     cl[i] = static_cast<std::uint8_t>((m & ~cell::code_mask) | (next << cell::code_shift));
     return xn;
@@ -302,15 +321,24 @@ private:
 
   // The weight codes of neurons [i0, i1) into the field (see finish).
   void flush(index_t i0, index_t i1) noexcept {
-    switch (f_.connectivity()) {
-    case 4:
-      return cell::flush_weights<4>(cells_, f_.weights().data(), f_.connectivity(), i0, i1);
-    case 6:
-      return cell::flush_weights<6>(cells_, f_.weights().data(), f_.connectivity(), i0, i1);
-    case 8:
-      return cell::flush_weights<8>(cells_, f_.weights().data(), f_.connectivity(), i0, i1);
-    default:
-      return cell::flush_weights<0>(cells_, f_.weights().data(), f_.connectivity(), i0, i1);
+    if constexpr (field<M>::one_hot) {
+      if (f_.connection_width() == 1)
+        cell::flush_connections(cells_, f_.template connections<std::uint8_t>().data(), i0, i1);
+      else
+        cell::flush_connections(cells_, f_.template connections<std::uint16_t>().data(), i0, i1);
+      return;
+    } else {
+      auto* w = f_.weights().data();
+      switch (f_.connectivity()) {
+      case 4:
+        return cell::flush_weights<4>(cells_, w, f_.connectivity(), i0, i1);
+      case 6:
+        return cell::flush_weights<6>(cells_, w, f_.connectivity(), i0, i1);
+      case 8:
+        return cell::flush_weights<8>(cells_, w, f_.connectivity(), i0, i1);
+      default:
+        return cell::flush_weights<0>(cells_, w, f_.connectivity(), i0, i1);
+      }
     }
   }
 
@@ -390,12 +418,22 @@ private:
     const bool pf = prefetch_;
     part& pt = parts_[b];
     pt.left.clear();
-    std::array<entry*, slots> out{};
+    // Each slot's list grows as it fills, not to the wavefront's length up front: at
+    // high rank most slots find few neurons, and n lists as long as the wavefront were
+    // most of a 4-D run's memory (bench/README.md, "Bytes per neuron").
+    std::array<entry*, slots> out{}, end{};
     for (int s = 0; s < n; ++s) {
       const auto us = static_cast<std::size_t>(s);
-      if (pt.found[us].size() < r1 - r0) pt.found[us].resize(r1 - r0);
       out[us] = pt.found[us].data();
+      end[us] = out[us] + pt.found[us].size();
     }
+    auto grow = [&](std::size_t us) {
+      auto& v = pt.found[us];
+      const auto used = static_cast<std::size_t>(out[us] - v.data());
+      v.resize(std::max<std::size_t>(64, 2 * v.size()));
+      out[us] = v.data() + used;
+      end[us] = v.data() + v.size();
+    };
     auto take = [&](index_t j, int s) {
       const auto us = static_cast<std::size_t>(s);
       if (j < lo || j >= hi) {
@@ -405,6 +443,7 @@ private:
       const unsigned mj = cl[j];
       if (mj & (cell::frozen | cell::seen)) return;
       cl[j] = static_cast<std::uint8_t>(mj | cell::seen);
+      if (out[us] == end[us]) grow(us);
       *out[us]++ = {j, evaluate_one<NN>(j, x, cl, c)};
     };
     for (std::size_t r = r0; r < r1; ++r) {

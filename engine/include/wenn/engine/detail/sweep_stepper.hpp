@@ -29,10 +29,33 @@ inline typename M::activation_type update_one(field<M>& f,
                                               std::span<const typename M::activation_type> x,
                                               index_t i, const typename M::activation_type* nx) {
   const auto ui = static_cast<std::size_t>(i);
-  return M::update(
-      x[ui], f.weights_of(i),
+  return update_neuron(
+      f, i, x[ui],
       std::span<const typename M::activation_type>(nx, static_cast<std::size_t>(f.connectivity())),
       f.inhibitory()[ui], f.excitatory()[ui]);
+}
+
+/// The model's run kernel over neurons [i, i + len) with the field's weights in their
+/// layout; throws logic_error where a one-hot model's kernel broke the promise.
+template <run_kernel_model M>
+inline void run_kernel(field<M>& f, const typename M::activation_type* x,
+                       typename M::activation_type* y, index_t i, index_t len) {
+  const auto* d = f.hood().deltas().data();
+  const int n = f.hood().size();
+  const auto* a = f.inhibitory().data();
+  const auto* b = f.excitatory().data();
+  if constexpr (field<M>::one_hot) {
+    const bool kept =
+        f.connection_width() == 1
+            ? M::update_run(x, y, f.template connections<std::uint8_t>().data(), d, n, a, b, i, len)
+            : M::update_run(x, y, f.template connections<std::uint16_t>().data(), d, n, a, b, i,
+                            len);
+    if (!kept)
+      throw logic_error("a one-hot model's run kernel left more than one weight, or one other "
+                        "than 1, non-zero");
+  } else {
+    M::update_run(x, y, f.weights().data(), d, n, a, b, i, len);
+  }
 }
 
 template <neuron_model M>
@@ -82,9 +105,7 @@ public:
         if (interior && use_kernel_) {
           // The interior of a row in one call of the model's run kernel.
           const index_t run_len = std::min(i1 - i, len - 1 - p);
-          if constexpr (run_kernel_model<M>)
-            M::update_run(x.data(), next_.data(), f_.weights().data(), hood.deltas().data(),
-                          hood.size(), f_.inhibitory().data(), f_.excitatory().data(), i, run_len);
+          if constexpr (run_kernel_model<M>) run_kernel(f_, x.data(), next_.data(), i, run_len);
           // Newly active neurons, appended without a branch: a random field makes
           // "turned active" unpredictable, and locals keep the loop free of reloads.
           const std::size_t at = found.size();

@@ -93,8 +93,8 @@ enum class collision_test {
 
 /// The neighbourhood order of the coordination field of k robots: k (the full
 /// neighbourhood, any robots advancing at once) while its 3^k - 1 neighbours fit the
-/// engine's max_neighbours (k <= 4), else the largest order that fits (2 for 5 robots:
-/// at most two advance in one step).
+/// engine's max_neighbours (k <= 6), else the largest order that fits (3 for 7 robots:
+/// at most three advance in one step).
 int field_order(int robots);
 
 /// The coordination diagram: the grid n_1 x ... x n_k and its obstacle cells.

@@ -5,7 +5,8 @@
 // the model struct the engine's steppers run.
 //
 // Types: activations are int32 (an L1 distance + 1 fits for any field we can hold),
-// weights uint8 (the unit step only ever makes one of them 1), external inputs uint8
+// weights uint8 (the unit step only ever makes one of them 1, so the field holds each
+// w_i as its one connection: weight_encoding::adapted_slot), external inputs uint8
 // (unit inhibitory input on obstacles, unit excitatory input on the goal). Sums are
 // taken in int64 so that gamma plus any activation cannot overflow.
 #include "wenn/engine/neuron_model.hpp"
@@ -89,7 +90,7 @@ struct model {
   /// (eq. 3.9) in the same cycle; frozen, it never changes again.
   static constexpr bool turns_active_at_once = true;
   /// Eq. 3.10 sets one weight to 1 where all were 0, once: a slot holds it exactly.
-  static constexpr weight_encoding run_file_weights = weight_encoding::adapted_slot;
+  static constexpr weight_encoding weight_layout = weight_encoding::adapted_slot;
 
   static constexpr bool is_active(activation x) { return x > 0; }
   /// I(x_i + alpha_i) = gamma (eq. 3.11): the neuron is active or inhibited, and r(.)
@@ -111,58 +112,57 @@ struct model {
   static constexpr bool run_kernel_fits(int n, std::int64_t neurons) {
     return n >= 1 && std::int64_t{n} * (neurons + 2) < (std::int64_t{1} << 29);
   }
-  static void update_run(const activation* x, activation* y, weight* w, const std::int64_t* deltas,
+  /// k: the field's connections (0 for none, k for i_k), one per neuron, as uint8 or
+  /// uint16 (field::connections). Returns false if some neuron ended with more than one
+  /// weight, or one other than 1, non-zero: eq. 3.10 never does that.
+  template <class K>
+  static bool update_run(const activation* x, activation* y, K* k, const std::int64_t* deltas,
                          int n, const input* alpha, const input* beta, std::int64_t first,
                          std::int64_t len) {
     switch (n) {
     case 4:
-      return run_n<4>(x, y, w, deltas, alpha, beta, first, len);
+      return run_n<4>(x, y, k, deltas, alpha, beta, first, len);
     case 6:
-      return run_n<6>(x, y, w, deltas, alpha, beta, first, len);
+      return run_n<6>(x, y, k, deltas, alpha, beta, first, len);
     case 8:
-      return run_n<8>(x, y, w, deltas, alpha, beta, first, len);
+      return run_n<8>(x, y, k, deltas, alpha, beta, first, len);
     case 18:
-      return run_n<18>(x, y, w, deltas, alpha, beta, first, len);
+      return run_n<18>(x, y, k, deltas, alpha, beta, first, len);
     case 26:
-      return run_n<26>(x, y, w, deltas, alpha, beta, first, len);
+      return run_n<26>(x, y, k, deltas, alpha, beta, first, len);
     default:
-      break;
-    }
-    // Other neighbourhood sizes: the scalar update, n not known at compile time.
-    std::array<activation, 127> X{};
-    for (std::int64_t i = first; i < first + len; ++i) {
-      for (int s = 0; s < n; ++s) X[static_cast<std::size_t>(s)] = x[i + deltas[s]];
-      y[i] = update(x[i], w + i * n,
-                    std::span<const activation>(X.data(), static_cast<std::size_t>(n)), alpha[i],
-                    beta[i]);
+      return run_n<0>(x, y, k, deltas, alpha, beta, first, len, n);
     }
   }
 
 private:
   // Chunks of neurons are computed into local buffers first: stores to locals cannot
-  // alias the field's arrays, which is what lets the compiler vectorise the loop.
-  template <int N>
-  static void run_n(const activation* x, activation* y, weight* w, const std::int64_t* deltas,
-                    const input* alpha, const input* beta, std::int64_t first, std::int64_t len) {
+  // alias the field's arrays, which is what lets the compiler vectorise the loop. N is
+  // the neighbourhood size, or 0 for one known only at run time (nn).
+  template <int N, class K>
+  static bool run_n(const activation* x, activation* y, K* k, const std::int64_t* deltas,
+                    const input* alpha, const input* beta, std::int64_t first, std::int64_t len,
+                    int nn = N) {
     constexpr int chunk = 256;
-    constexpr bool packed = (N == 4 || N == 8) && std::endian::native == std::endian::little;
-    using word = std::conditional_t<N == 4, std::uint32_t, std::uint64_t>;
+    const int n = N > 0 ? N : nn;
     alignas(64) std::int32_t ybuf[chunk];
-    alignas(64) std::uint8_t wbuf[chunk * N]; // neuron-major, as the field
-    const activation* nb[N];
-    for (int s = 0; s < N; ++s) nb[s] = x + deltas[s];
+    alignas(64) K kbuf[chunk];
+    std::int32_t broken = 0; // a neuron left with two non-zero weights, or one above 1
     for (std::int64_t c0 = first; c0 < first + len; c0 += chunk) {
       const int m = static_cast<int>(std::min<std::int64_t>(chunk, first + len - c0));
       for (int q = 0; q < m; ++q) {
         const std::int64_t i = c0 + q;
         const std::int32_t xi = x[i];
+        const std::int32_t k_old = k[i];
         // I(x_i + alpha_i), eq. 3.11
         const std::int32_t self = xi + alpha[i] > 0 ? gamma32 : 0;
         std::int32_t earlier = 0;
         std::int32_t drive = self + beta[i];
-        // Slot s with old weight w_old: returns the new weight and adds slot s's terms.
-        auto slot = [&](int s, std::int32_t w_old) {
-          const std::int32_t xs = nb[s][i];
+        std::int32_t k_new = 0, nonzero = 0, above = 0;
+        for (int s = 0; s < n; ++s) {
+          const std::int32_t xs = x[i + deltas[s]];
+          // w_{i_s, i}: 1 on the connection, 0 elsewhere (the one-hot w_i)
+          const std::int32_t w_old = k_old == s + 1 ? 1 : 0;
           // V_k of eq. 3.12: x_ik, inhibited once an earlier slot is active
           const std::int32_t v = s == 0 ? xs : xs + (earlier > 0 ? gamma32 : 0);
           // eq. 3.10: w += U(I(x_i + alpha_i) + V_k)
@@ -170,29 +170,19 @@ private:
           // eq. 3.9: the propagatory term w_ji (x_j + 1)
           drive += wk * (xs + 1);
           earlier += xs;
-          return wk;
-        };
-        if constexpr (packed) {
-          // The N weights of neuron i as one word (byte s = slot s): one lane per neuron
-          // where N separate byte loads would not vectorise.
-          word in;
-          std::memcpy(&in, w + i * N, sizeof in);
-          word out = 0;
-          for (int s = 0; s < N; ++s) {
-            const std::int32_t wk = slot(s, static_cast<std::int32_t>((in >> (8 * s)) & 0xff));
-            out |= static_cast<word>(wk & 0xff) << (8 * s);
-          }
-          std::memcpy(wbuf + q * N, &out, sizeof out);
-        } else {
-          for (int s = 0; s < N; ++s)
-            wbuf[q * N + s] = static_cast<std::uint8_t>(slot(s, w[i * N + s]));
+          k_new = wk != 0 ? s + 1 : k_new;
+          nonzero += wk != 0 ? 1 : 0;
+          above |= wk > 1 ? 1 : 0;
         }
+        broken |= above | (nonzero > 1 ? 1 : 0);
+        kbuf[q] = static_cast<K>(k_new);
         // eq. 3.9: x_i + r(...)
         ybuf[q] = xi + (drive > 0 ? drive : 0);
       }
       std::copy(ybuf, ybuf + m, y + c0);
-      std::copy(wbuf, wbuf + m * N, w + c0 * N);
+      std::copy(kbuf, kbuf + m, k + c0);
     }
+    return broken == 0;
   }
 };
 

@@ -4,6 +4,7 @@
 // in the machine's available memory, or under --max-memory, is refused with both
 // figures (input_error: exit 2, ValueError).
 #include "wenn/engine/errors.hpp"
+#include "wenn/engine/field.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -99,12 +100,13 @@ inline void check_memory(const std::string& what, double cells, double bytes_per
   throw input_error(what + buf + size(need) + ", over " + source + " (" + size(*limit) + ")");
 }
 
-/// What a field costs per neuron with `slots` weights: activation and its sweep copy
-/// (8), the inputs (2), the weights, occupancy and marks (2), the wavefront log on its
-/// way to the file (8): more than any stepper uses (bench/README.md: 11-15 bytes with
-/// 4 slots), so a refusal is never a run that would have fitted.
+/// What a SAPF field costs per neuron with `slots` weights: activation and its sweep
+/// copy (8), the inputs (2), the one-hot weights as a connection (1, or 2 from 255
+/// slots: connection_bytes), occupancy and marks (2), the wavefront log on its way to
+/// the file (8): more than any stepper uses (bench/README.md, "Bytes per neuron"), so a
+/// refusal is never a run that would have fitted.
 inline double field_bytes_per_cell(int slots) {
-  return 8.0 + 2.0 + slots + 2.0 + 8.0;
+  return 8.0 + 2.0 + connection_bytes(slots) + 2.0 + 8.0;
 }
 
 /// Neighbourhood slots of a rank-r field of order K (section 3.1): sum over k <= K of
