@@ -37,10 +37,15 @@ target_link_libraries(bench_coordination PRIVATE wenn_coordination wenn_sapf wen
 add_executable(bench_high_rank high_rank.cpp)
 target_link_libraries(bench_high_rank PRIVATE wenn_engine wenn_sapf wenn_warnings)
 
+# Peak memory per neuron of a whole simulation as the tools run it, by rank, stepper
+# and output (bench/README.md, "Bytes per neuron").
+add_executable(bench_bytes_per_neuron bytes_per_neuron.cpp)
+target_link_libraries(bench_bytes_per_neuron PRIVATE wenn_tools wenn_warnings)
+
 # All of them: cmake --build build --target benchmarks
 add_custom_target(benchmarks)
 add_dependencies(benchmarks bench_field bench_memory bench_cspace bench_reeds_shepp bench_carlike
-  bench_coordination bench_scaling wenn_floor bench_high_rank)
+  bench_coordination bench_scaling wenn_floor bench_high_rank bench_bytes_per_neuron)
 
 # OMPL's sampling planners on car-like scenarios, the reference of wenn's car-like
 # converter (carlike_vs_ompl/README.md); libompl.so alone, as above.

@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 
 namespace wenn::detail {
@@ -33,6 +34,14 @@ byte_buffer writer_thread::acquire(std::size_t bytes) {
     ++pooled_;
   }
   return byte_buffer(bytes);
+}
+
+void writer_thread::set_pool_target(std::size_t k) {
+  {
+    std::lock_guard lk(m_);
+    lim_.pool_target = std::max<std::size_t>(1, k);
+  }
+  space_cv_.notify_all();
 }
 
 void writer_thread::finish_and_join(std::function<void()> closing) {

@@ -84,6 +84,10 @@ public:
   /// Faults in full-size buffers for the pool, up to k in circulation.
   void warm(std::size_t k);
 
+  /// Sets the pool's target (limits::pool_target), at least 1: how many full-size
+  /// buffers circulate before the producer waits for one to come back.
+  void set_pool_target(std::size_t k);
+
 private:
   struct job {
     task run;
