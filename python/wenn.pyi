@@ -110,7 +110,16 @@ class Coordination:
 
     outcome: str
     """'found', 'start_collides', 'goal_collides', 'blocked' or 'must_back_up'."""
-    field: Run
+    field: Optional[Run]
+    """The coordination field when one group of robots has one, else None."""
+    @property
+    def fields(self) -> tuple[Run, ...]:
+        """One field per group of two or more robots, in the order of groups."""
+    @property
+    def groups(self) -> tuple[list[str], ...]:
+        """The robots that can meet, group by group ('robot_N')."""
+    cells: list[Optional[npt.NDArray[np.int64]]]
+    """Per robot, c x 2 first and last samples of its axis's cells, or None alone."""
     paths: list[npt.NDArray[np.float64]]
     """Per robot, n_a x 3 samples (x, y, theta): /paths/robot_N/coordination."""
     schedule: Optional[npt.NDArray[np.float64]]

@@ -453,7 +453,10 @@ struct robot {
 // The coordination of several robots: what `wenn plan` prints and writes of it.
 struct coordination_result {
   std::string outcome;
-  std::shared_ptr<run_state> field;
+  std::shared_ptr<run_state> field;               // the one group's, when only one has a field
+  std::vector<std::shared_ptr<run_state>> fields; // one per group of two or more robots
+  std::vector<std::vector<std::string>> groups;
+  std::vector<py::object> cells; // per robot, c x 2 first and last samples, or None
   std::vector<py::object> paths; // per robot, n_a x 3 samples
   py::object schedule = py::none(), samples = py::none();
   std::optional<index_t> makespan;
@@ -519,7 +522,6 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
   };
   struct coordination_owner_t {
     wenn::tools::coordination_plan plan;
-    reserved_log log;
   };
   std::vector<std::shared_ptr<owner_t>> owners;
   std::shared_ptr<coordination_owner_t> co;
@@ -555,8 +557,8 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
                                                        "max_memory"));
       co = std::make_shared<coordination_owner_t>();
       co->plan = wenn::tools::coordinate(sc, std::move(paths), m, ctx, writer ? &*writer : nullptr,
-                                         pr.runner(), &co->log, max_memory, "max_memory");
-      cancelled = co->plan.result.status == wenn::run_status::cancelled;
+                                         pr.runner(), true, max_memory, "max_memory");
+      cancelled = co->plan.cancelled;
     }
     if (writer && !cancelled) writer->commit();
   }
@@ -587,8 +589,25 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
     const auto& c = co->plan;
     coordination_result cr;
     cr.outcome = outcome_text(c.schedule.status);
-    cr.field = run_state_of(co, *c.field, co->log, c.meta, c.result, "coordination");
-    cr.field->field_seconds = c.field_seconds;
+    cr.cells.assign(c.paths.size(), py::none());
+    for (auto& g : co->plan.groups) {
+      std::vector<std::string> names;
+      for (const int r : g.robots) names.push_back(wenn::coordination::robot_name(r));
+      cr.groups.push_back(std::move(names));
+      if (!g.field) continue;
+      auto st = run_state_of(co, *g.field, g.log, g.meta, g.result, g.field_name);
+      st->field_seconds = g.field_seconds;
+      cr.fields.push_back(std::move(st));
+      for (std::size_t j = 0; j < g.robots.size(); ++j) {
+        std::vector<index_t> rows;
+        const auto& ax = g.axis_cells[j];
+        for (index_t cell = 0; cell < ax.cells(); ++cell)
+          rows.insert(rows.end(), {ax.first[static_cast<std::size_t>(cell)], ax.last_sample(cell)});
+        cr.cells[static_cast<std::size_t>(g.robots[j])] = py::array_t<index_t>(
+            std::vector<py::ssize_t>{static_cast<py::ssize_t>(ax.cells()), 2}, rows.data());
+      }
+    }
+    if (cr.fields.size() == 1) cr.field = cr.fields.front();
     for (const auto& rows : c.path_rows) cr.paths.push_back(rows_array(rows, 3));
     cr.spacing = c.spacing;
     const auto k = static_cast<py::ssize_t>(c.paths.size());
@@ -825,8 +844,20 @@ outcome 'found' gives the schedule; otherwise why and robots say what failed, as
                     "each other for good) or 'must_back_up' (only a schedule moving a robot back "
                     "exists).")
       .def_readonly("field", &coordination_result::field,
-                    "The coordination space's field (a Run): one axis per robot, its sample "
-                    "index along its path.")
+                    "The coordination field (a Run) when one group of robots has one (the run "
+                    "file's /fields/coordination): one axis per robot of the group, its cells "
+                    "along its path; None when several groups have fields (see fields).")
+      .def_property_readonly(
+          "fields", [](const coordination_result& c) { return py::tuple(py::cast(c.fields)); },
+          "One field (a Run) per group of two or more robots, in the order of groups, named "
+          "as in the run file (coordination, or coordination_1, coordination_2, ...).")
+      .def_property_readonly(
+          "groups", [](const coordination_result& c) { return py::tuple(py::cast(c.groups)); },
+          "The robots that can meet, group by group (lists of 'robot_N'); robots of different "
+          "groups never meet, and a robot meeting no one is a group alone, without a field.")
+      .def_readonly("cells", &coordination_result::cells,
+                    "Per robot, c x 2 int64: the first and last sample of each cell of its "
+                    "field's axis (/paths/robot_N/coordination_cells); None for a robot alone.")
       .def_readonly("paths", &coordination_result::paths,
                     "Per robot, its path's samples as n_a x 3 rows of x, y, theta (the run "
                     "file's /paths/robot_N/coordination).")

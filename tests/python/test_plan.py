@@ -191,10 +191,10 @@ def test_case5_three_carlike_robots_as_the_command_line(tmp_path):
 
 def test_max_memory_refuses_as_the_command_line(tmp_path):
     with open(tmp_path / "crossing.ws", "w") as f:
-        f.write(CROSSING)
+        f.write(CROSSING + "coordination_axes fine\n")
     ws = str(tmp_path / "crossing.ws")
     # 1K: the C-space already; 100K: the C-space fits (576 cells), the coordination
-    # space of the two paths does not; then a size that is no size.
+    # space of the two paths at one cell a sample does not; then a size that is no size.
     for limit, part in (("1K", "expected a field that fits in memory"),
                         ("100K", "the coordination space of 2 robots"),
                         ("8X", "expected a size in bytes")):
@@ -210,3 +210,31 @@ def test_max_memory_refuses_as_the_command_line(tmp_path):
     assert wenn.plan(ws, max_memory=1 << 30).coordination.outcome == "found"
     with pytest.raises(ValueError, match="max_memory: expected a size in bytes"):
         wenn.plan(ws, max_memory=1.5)
+
+
+def test_groups_have_a_field_each_and_robots_alone_none(tmp_path):
+    # Two crossings far apart, and a fifth robot far from both: two groups with a field
+    # each, as the run file names them, and one robot alone.
+    squares = "Robots:\n5\n" + "Rectangle\n.5 -.5\n.5 .5\n-.5 .5\n-.5 -.5\n" * 5
+    text = ("Workspace:\n0 40\n0 40\nObstacles:\n0\n" + squares +
+            "Start:\n2 6 0\n6 2 0\n22 26 0\n26 22 0\n2 36 0\n"
+            "Goal:\n10 6 0\n6 10 0\n30 26 0\n26 30 0\n10 36 0\n"
+            "Settings:\nresolution 0.5\nprotective_layer 0\ncoordination polygons\n")
+    p = wenn.plan(text, mode="event", out=tmp_path / "groups.h5")
+    c = p.coordination
+    assert c.outcome == "found"
+    check_schedule(c)
+    assert c.groups == (["robot_1", "robot_2"], ["robot_3", "robot_4"], ["robot_5"])
+    assert c.field is None and [f.field for f in c.fields] == ["coordination_1", "coordination_2"]
+    assert c.cells[4] is None
+    with h5py.File(tmp_path / "groups.h5", "r") as f:
+        text = lambda v: v.decode() if isinstance(v, bytes) else v  # fixed-length strings
+        assert text(f["schedule"].attrs["groups"]) == "robot_1,robot_2;robot_3,robot_4;robot_5"
+        for field, robots in zip(c.fields, c.groups):
+            assert text(f[f"fields/{field.field}"].attrs["axes"]) == ",".join(robots)
+            np.testing.assert_array_equal(field.activation,
+                                          f[f"fields/{field.field}/activation"][()])
+            for r, name in enumerate(robots):
+                cells = c.cells[int(name.split("_")[1]) - 1]
+                assert cells.shape == (field.activation.shape[r], 2)
+                np.testing.assert_array_equal(cells, f[f"paths/{name}/coordination_cells"][()])

@@ -81,9 +81,18 @@ TEST_F(coordinate_cli, two_robots_crossing_are_scheduled_apart_at_and_between_st
   std::vector<std::vector<double>> paths;
   for (const char* robot : {"robot_1", "robot_2"})
     paths.push_back(rd.read_path(robot, "coordination").value());
-  EXPECT_EQ(field.meta.dims,
-            (std::vector<std::int64_t>{static_cast<std::int64_t>(paths[0].size() / 3),
-                                       static_cast<std::int64_t>(paths[1].size() / 3)}));
+  // The field's axes are the robots' cells: runs of consecutive samples from the first
+  // to the last, fewer than the samples (one cell for each stretch where the two robots
+  // cannot meet).
+  for (std::size_t a = 0; a < 2; ++a) {
+    const auto cells = rd.read_path(a ? "robot_2" : "robot_1", "coordination_cells").value();
+    ASSERT_EQ(cells.size() % 2, 0u);
+    EXPECT_EQ(field.meta.dims[a], static_cast<std::int64_t>(cells.size() / 2));
+    EXPECT_LT(cells.size() / 2, paths[a].size() / 3);
+    EXPECT_EQ(cells.front(), 0);
+    EXPECT_EQ(cells.back(), paths[a].size() / 3 - 1.0);
+    for (std::size_t c = 2; c < cells.size(); c += 2) EXPECT_EQ(cells[c], cells[c - 1] + 1);
+  }
   // The schedule's poses are the paths' samples; each robot advances or waits.
   int waits = 0;
   for (std::size_t t = 0; t < s.T; ++t)
@@ -170,6 +179,7 @@ TEST_F(coordinate_cli, a_coordination_space_over_the_memory_limit_is_refused_bef
   const fs::path run = dir / "big.h5";
   const auto r = wenn("plan " + (fs::path(WENN_SOURCE_DIR) / "scenarios/case5.ws").string() +
                       " --mode event --max-memory 64M --out " + run.string());
+  // (case5.ws takes the fine axes: 190 x 217 x 219 cells.)
   EXPECT_EQ(r.code, 2) << r.out << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   for (const char* part :

@@ -164,6 +164,9 @@ def cmd_figures(a):
     return 0
 
 
+MAX_GROUP_FIGURES = 4
+
+
 def coordination_figures(run, sc, folder):
     """The figures of several coordinated robots, when the file has /schedule."""
     cf = run.coordination_field()
@@ -178,13 +181,22 @@ def coordination_figures(run, sc, folder):
                      ("coordination_paths.png", coordination.paths_figure),
                      ("coordination_time.png", coordination.time_figure)):
         print(f"wrote {fn(motion, os.path.join(folder, name))}")
-    if cf is not None and cf.ndim == 2:
-        print(f"wrote {coordination.diagram_figure(motion, cf, os.path.join(folder, 'coordination_diagram.png'))}")
-    elif cf is not None and cf.ndim <= coordination.MAX_PAIR_ROBOTS:
-        print(f"wrote {coordination.pairs_figure(motion, cf, os.path.join(folder, 'coordination_pairs.png'))}")
-    elif cf is not None:
-        print(f"note: the coordination space of {cf.ndim} robots is not drawn "
-              f"(coordination_pairs.png is for {coordination.MAX_PAIR_ROBOTS} robots at most)")
+    # One field per group of robots that can meet; several are drawn as
+    # coordination_N_diagram.png or _pairs.png, the first MAX_GROUP_FIGURES of them.
+    fields = sorted((f for f in run.fields.values() if f.is_coordination),
+                    key=lambda f: (len(f.name), f.name))  # coordination_2 before _10
+    for n, f in enumerate(fields):
+        prefix = "coordination" if len(fields) == 1 else f.name
+        if n >= MAX_GROUP_FIGURES:
+            print(f"note: {len(fields) - n} more coordination fields not drawn")
+            break
+        if f.ndim == 2:
+            print(f"wrote {coordination.diagram_figure(motion, f, os.path.join(folder, prefix + '_diagram.png'))}")
+        elif f.ndim <= coordination.MAX_PAIR_ROBOTS:
+            print(f"wrote {coordination.pairs_figure(motion, f, os.path.join(folder, prefix + '_pairs.png'))}")
+        else:
+            print(f"note: the coordination space of {f.ndim} robots is not drawn "
+                  f"(coordination_pairs.png is for {coordination.MAX_PAIR_ROBOTS} robots at most)")
     out, frames, n = coordination.motion_gif(motion, os.path.join(folder, "coordination.gif"))
     print(f"wrote {out}: {frames} frames, every {n} step{'s' if n > 1 else ''} "
           f"of {run.schedule.steps}")

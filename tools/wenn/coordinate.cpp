@@ -6,6 +6,7 @@
 #include "progress.hpp"
 #include "wenn/tools/memory.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace wenn::cli {
@@ -15,26 +16,61 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
                const execution_context& ctx, const std::string& max_memory) {
   const int k = static_cast<int>(paths.size());
   const tools::coordination_plan c = tools::coordinate(sc, std::move(paths), mode, ctx, &writer,
-                                                       run_with_progress, nullptr, max_memory);
-  if (c.result.status == run_status::cancelled) return exit_interrupted;
+                                                       run_with_progress, false, max_memory);
+  if (c.cancelled) return exit_interrupted;
 
   std::printf("wenn plan: %s, coordination of %d robots (section 4.6.3)\n", sc.source.c_str(), k);
+  // Many robots: the range of the paths' samples, not every count.
+  std::string samples = c.samples;
+  if (k > 6) {
+    index_t lo = c.paths.front().size(), hi = lo;
+    for (const auto& p : c.paths) {
+      lo = std::min(lo, p.size());
+      hi = std::max(hi, p.size());
+    }
+    samples = std::to_string(lo) + " to " + std::to_string(hi) + " a path,";
+  }
   std::printf("  samples  every %.3g world units of travel at most (%s); %s samples\n", c.spacing,
               sc.settings.coordination_spacing > 0 ? "coordination_spacing"
                                                    : "a tenth of the smallest robot's side",
-              c.dims.c_str());
-  std::printf("  cells    free only if every pair is apart over the cell's whole box (%s); "
-              "%lld of %.0f free\n",
-              c.test == coordination::collision_test::polygons ? "exact polygons"
-                                                               : "bounding circles",
-              static_cast<long long>(c.free_neurons), c.cells);
-  std::printf("  field    %lld wavefronts, %s stepper, neighbourhood k<=%d (%d neighbours: %s "
-              "in one step); diagram %.3f s, field %.3f s\n",
-              static_cast<long long>(c.result.wavefronts), std::string(to_string(mode)).c_str(),
-              c.order, tools::neighbourhood_slots(k, c.order),
-              c.order == 1 ? "one robot advances"
-                           : ("up to " + std::to_string(c.order) + " robots advance").c_str(),
-              c.build_seconds, c.field_seconds);
+              samples.c_str());
+  int alone = 0;
+  for (const auto& g : c.groups) alone += g.robots.size() == 1;
+  std::printf("  groups   %zu of robots that can meet (exact polygons over the samples' boxes), "
+              "%d robot%s meeting no one; %.3f s\n",
+              c.groups.size() - static_cast<std::size_t>(alone), alone, alone == 1 ? "" : "s",
+              c.groups_seconds);
+  for (const auto& g : c.groups) {
+    if (g.robots.size() == 1) continue;
+    const int gk = static_cast<int>(g.robots.size());
+    std::printf("  group    %s: field %s\n", g.axes.c_str(), g.field_name.c_str());
+    std::string chunks;
+    for (const auto n : g.chunk) {
+      if (!chunks.empty()) chunks += ','; // two appends: GCC 12's false -Wrestrict
+      chunks += std::to_string(n);
+    }
+    if (c.fine_axes)
+      std::printf("  axes     %s cells, one a sample (%s)\n", g.dims.c_str(),
+                  sc.settings.coordination_moves == "single" ? "coordination_moves single"
+                                                             : "coordination_axes fine");
+    else
+      std::printf("  axes     %s cells: one for each stretch where a robot meets no one, at "
+                  "most %s samples a cell where it can (%.4g cells at one a sample; at most "
+                  "coordination_cells %.4g)\n",
+                  g.dims.c_str(), chunks.c_str(), g.fine_cells, sc.settings.coordination_cells);
+    std::printf("  cells    free only if every pair is apart over the cell's whole box (%s); "
+                "%lld of %.0f free\n",
+                c.test == coordination::collision_test::polygons ? "exact polygons"
+                                                                 : "bounding circles",
+                static_cast<long long>(g.free_neurons), g.cells);
+    std::printf("  field    %lld wavefronts, %s stepper, neighbourhood k<=%d (%d neighbours: %s "
+                "in one step); diagram %.3f s, field %.3f s\n",
+                static_cast<long long>(g.result.wavefronts), std::string(to_string(mode)).c_str(),
+                g.order, tools::neighbourhood_slots(gk, g.order),
+                g.order == 1 ? "one robot crosses into its next cell"
+                             : ("up to " + std::to_string(g.order) + " robots cross").c_str(),
+                g.build_seconds, g.field_seconds);
+  }
   const coordination::schedule_result& s = c.schedule;
   if (s.status != coordination::outcome::found) {
     std::printf("  schedule none: %s\n", s.why.c_str());

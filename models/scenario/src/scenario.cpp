@@ -604,6 +604,18 @@ private:
       st.seed = seed;
     } else if (key == "coordination_spacing") {
       positive(st.coordination_spacing, "world units of travel between samples");
+    } else if (key == "coordination_axes") {
+      if (!one_value || (value != "conflicts" && value != "fine")) {
+        fail(l.number, cat("expected 'coordination_axes' followed by 'conflicts' (fine cells "
+                           "only where robots can meet) or 'fine' (one cell a sample), ",
+                           got(&l)));
+      }
+      st.coordination_axes = std::string(value);
+    } else if (key == "coordination_cells") {
+      positive(st.coordination_cells, "the most cells of one coordination space");
+      if (st.coordination_cells < 1 || st.coordination_cells > 1e15)
+        fail(l.number,
+             cat("expected 'coordination_cells' followed by a number from 1 to 1e15, ", got(&l)));
     } else if (key == "coordination_moves") {
       if (!one_value || (value != "together" && value != "single")) {
         fail(l.number, cat("expected 'coordination_moves' followed by 'together' (any robots "
@@ -634,10 +646,10 @@ private:
   }
 
   static constexpr const char* known_keys[] = {
-      "resolution",        "orientations",         "neighbourhood",       "protective_layer",
-      "turning_radius",    "kinematics",           "shortcut_iterations", "seed",
-      "coordination",      "coordination_spacing", "reverse_cost",        "reversal_cost",
-      "coordination_moves"};
+      "resolution",         "orientations",         "neighbourhood",       "protective_layer",
+      "turning_radius",     "kinematics",           "shortcut_iterations", "seed",
+      "coordination",       "coordination_spacing", "reverse_cost",        "reversal_cost",
+      "coordination_moves", "coordination_axes",    "coordination_cells"};
 
   // The known key within an edit distance of 2 (or a third of the key's length, if
   // larger) of `key`, the closest first; empty when none is that close.

@@ -9,8 +9,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
+#include <map>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -153,8 +156,8 @@ std::vector<std::int32_t> field_of(const coordination::diagram& d, stepper_mode 
 
 // k random rectangles crossing a small square along straight holonomic paths (turning on
 // the way), with starts and goals apart.
-std::vector<robot_path> random_paths(int k, double spacing, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> side(0.6, 1.4), at(0.0, 6.0),
+std::vector<robot_path> random_paths(int k, double spacing, std::mt19937_64& rng, double room = 6) {
+  std::uniform_real_distribution<double> side(0.6, 1.4), at(0.0, room),
       angle(-std::numbers::pi, std::numbers::pi);
   for (;;) {
     std::vector<robot_path> paths;
@@ -439,6 +442,184 @@ TEST(Schedule, ARobotCrossingAnotherWaitsOrGoesFirstAndNeitherOverlaps) {
   EXPECT_EQ(schedule_problem(paths, s, true, nullptr, 16), "");
   // Going together would take 40 steps; the crossing costs some.
   EXPECT_GT(s.length() - 1, 40);
+}
+
+// The paths' coordination the way `wenn plan` runs it: the coupled groups, each group's
+// space (axes `kind`, at most `budget` cells) as a field, its schedule in samples, and
+// the groups side by side. Also returns the groups.
+coordination::schedule_result coordinated(const std::vector<robot_path>& paths, collision_test test,
+                                          coordination::axes_kind kind, double budget,
+                                          std::vector<std::vector<int>>* groups_out = nullptr) {
+  const auto groups = coordination::coupled_groups(paths);
+  if (groups_out) *groups_out = groups;
+  std::vector<coordination::schedule_result> schedules;
+  for (const auto& g : groups) {
+    if (g.size() == 1) {
+      schedules.emplace_back();
+      continue;
+    }
+    std::vector<robot_path> gp;
+    for (const int r : g) gp.push_back(paths[static_cast<std::size_t>(r)]);
+    auto d = coordination::build_diagram(coordination::plan_diagram(gp, test, kind, budget));
+    d.names = g;
+    auto s =
+        coordination::to_samples(d, coordination::schedule(d, field_of(d, stepper_mode::event)));
+    if (s.status != outcome::found) return s;
+    schedules.push_back(std::move(s));
+  }
+  std::vector<index_t> sizes;
+  for (const auto& p : paths) sizes.push_back(p.size());
+  return coordination::side_by_side(groups, schedules, sizes);
+}
+
+TEST(Groups, RobotsOfDifferentGroupsNeverMeetAndTheMergedSchedulesAreSound) {
+  std::mt19937_64 rng(25);
+  int scenarios_with_groups = 0, found = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const int k = 3 + trial % 4;
+    const double spacing = 0.5;
+    // Random paths in a room 16 wide: some pairs far apart, some crossing.
+    const auto paths = random_paths(k, spacing, rng, 16);
+    std::vector<std::vector<int>> groups;
+    const auto test = trial % 2 ? collision_test::polygons : collision_test::circles;
+    const auto s = coordinated(paths, test, coordination::axes_kind::conflicts, 1e6, &groups);
+    scenarios_with_groups += groups.size() > 1;
+    // Independently: robots of different groups have no blocked pair of samples at all,
+    // and every robot of a group of several meets someone of it.
+    std::vector<int> group_of(static_cast<std::size_t>(k), -1);
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      for (const int r : groups[g]) group_of[static_cast<std::size_t>(r)] = static_cast<int>(g);
+    for (int a = 0; a < k; ++a) {
+      ASSERT_GE(group_of[static_cast<std::size_t>(a)], 0);
+      bool meets_own = false;
+      for (int b = 0; b < k; ++b) {
+        if (a == b) continue;
+        const auto t =
+            coordination::pair_table(paths[static_cast<std::size_t>(a)],
+                                     paths[static_cast<std::size_t>(b)], collision_test::polygons);
+        const bool meet = std::find(t.begin(), t.end(), 1) != t.end();
+        if (group_of[static_cast<std::size_t>(a)] != group_of[static_cast<std::size_t>(b)]) {
+          ASSERT_FALSE(meet) << a << " and " << b << " meet in different groups";
+        }
+        meets_own = meets_own || meet;
+      }
+      if (groups[static_cast<std::size_t>(group_of[static_cast<std::size_t>(a)])].size() > 1) {
+        EXPECT_TRUE(meets_own) << a;
+      }
+    }
+    if (s.status == outcome::found) {
+      ++found;
+      ASSERT_EQ(schedule_problem(paths, s, true, nullptr, 8), "");
+    } else {
+      ASSERT_GE(s.robots.size(), 2u) << s.why;
+      for (const int r : s.robots) {
+        const int g = group_of[static_cast<std::size_t>(r)];
+        EXPECT_EQ(g, group_of[static_cast<std::size_t>(s.robots[0])]) << s.why;
+        EXPECT_NE(s.why.find(coordination::robot_name(r)), std::string::npos) << s.why;
+      }
+    }
+  }
+  EXPECT_GE(scenarios_with_groups, 6);
+  EXPECT_GE(found, 6);
+}
+
+TEST(Groups, TwoFarApartPairsAreTwoGroups) {
+  // Two crossings 40 units apart, each of two unit squares meeting at its middle.
+  const double a0[6] = {-5, 0, 0, 5, 0, 0},
+               a1[6] = {0, -5, std::numbers::pi / 2, 0, 5, std::numbers::pi / 2},
+               b0[6] = {35, 0, 0, 45, 0, 0},
+               b1[6] = {40, -5, std::numbers::pi / 2, 40, 5, std::numbers::pi / 2};
+  std::vector<robot_path> paths;
+  for (const double* rows : {a0, b0, a1, b1})
+    paths.push_back(robot_path::from_rows(std::span<const double>(rows, 6), rect(1, 1), 0.25));
+  std::vector<std::vector<int>> groups;
+  const auto s = coordinated(paths, collision_test::polygons, coordination::axes_kind::conflicts,
+                             1e6, &groups);
+  EXPECT_EQ(groups, (std::vector<std::vector<int>>{{0, 2}, {1, 3}}));
+  ASSERT_EQ(s.status, outcome::found) << s.why;
+  EXPECT_EQ(schedule_problem(paths, s, true, nullptr, 16), "");
+  // Each pair crosses as the two-robot diagram alone would have it: one waits.
+  EXPECT_GT(s.length() - 1, 40);
+}
+
+TEST(Axes, CellsCoverEachPathAndFreeStretchesAreOneCell) {
+  const double ra[6] = {-10, 0, 0, 10, 0, 0},
+               rb[6] = {0, -10, std::numbers::pi / 2, 0, 10, std::numbers::pi / 2};
+  std::vector<robot_path> paths{robot_path::from_rows(ra, rect(1, 1), 0.25),
+                                robot_path::from_rows(rb, rect(1, 1), 0.25)};
+  const auto plan = coordination::plan_diagram(paths, collision_test::polygons,
+                                               coordination::axes_kind::conflicts);
+  const auto fine = coordination::pair_table(paths[0], paths[1], collision_test::polygons);
+  for (int a = 0; a < 2; ++a) {
+    const auto& ax = plan.axes[static_cast<std::size_t>(a)];
+    ASSERT_EQ(ax.first.front(), 0);
+    ASSERT_EQ(ax.first.back(), paths[static_cast<std::size_t>(a)].size());
+    // A free stretch before and after the crossing, the crossing a cell a sample.
+    EXPECT_EQ(ax.last_sample(0) > 0, true);
+    EXPECT_EQ(ax.cells(), 2 + (ax.first[ax.first.size() - 2] - ax.first[1]));
+  }
+  // A pair of cells is blocked exactly when some pair of their samples is.
+  const auto& xa = plan.axes[0];
+  const auto& xb = plan.axes[1];
+  const index_t nb = paths[1].size();
+  for (index_t i = 0; i < xa.cells(); ++i)
+    for (index_t j = 0; j < xb.cells(); ++j) {
+      bool any = false;
+      for (index_t p = xa.first[static_cast<std::size_t>(i)]; p <= xa.last_sample(i); ++p)
+        for (index_t q = xb.first[static_cast<std::size_t>(j)]; q <= xb.last_sample(j); ++q)
+          any = any || fine[static_cast<std::size_t>(p * nb + q)];
+      ASSERT_EQ(plan.pairs[0][static_cast<std::size_t>(i * xb.cells() + j)], any) << i << " " << j;
+    }
+  // A budget makes the crossing's cells longer until it is met.
+  const auto small = coordination::plan_diagram(paths, collision_test::polygons,
+                                                coordination::axes_kind::conflicts, 100);
+  EXPECT_LE(small.cells, 100);
+  EXPECT_GT(small.chunk[0] * small.chunk[1], 1);
+}
+
+// Non-uniform axes against the fine diagram on random 2- and 3-robot scenarios. With no
+// budget only free stretches are merged, which loses no schedule: each finds one exactly
+// when the other does. With a tight budget the conflict stretches' cells grow and some
+// schedules are lost, never gained (a coarse cell is blocked wherever a fine one in it is).
+TEST(Axes, ConflictAxesFindASchedulePreciselyWhenTheFineDiagramDoes) {
+  std::mt19937_64 rng(2525);
+  struct tally {
+    int both = 0, fine_only = 0, coarse_only = 0, neither = 0;
+    double fine_steps = 0, coarse_steps = 0;
+  };
+  std::map<std::string, tally> tallies;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int k = 2 + trial % 2;
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const auto paths = random_paths(k, k == 2 ? 0.25 : 0.4, rng);
+    const auto test = trial % 4 < 2 ? collision_test::polygons : collision_test::circles;
+    const auto fine = coordinated(paths, test, coordination::axes_kind::fine, 0);
+    for (const double budget : {0.0, 400.0, 100.0}) {
+      const auto s = coordinated(paths, test, coordination::axes_kind::conflicts, budget);
+      if (s.status == outcome::found) {
+        ASSERT_EQ(schedule_problem(paths, s, true, nullptr, 8), "");
+      }
+      auto& t = tallies[std::to_string(k) + " robots, budget " + std::to_string(int(budget))];
+      const bool f = fine.status == outcome::found, c = s.status == outcome::found;
+      (f && c ? t.both : f ? t.fine_only : c ? t.coarse_only : t.neither)++;
+      if (f && c) {
+        t.fine_steps += static_cast<double>(fine.length() - 1);
+        t.coarse_steps += static_cast<double>(s.length() - 1);
+      }
+      if (budget == 0) {
+        EXPECT_EQ(f, c);
+      }
+      EXPECT_FALSE(c && !f) << "a coarser diagram found what the fine one did not";
+    }
+  }
+  for (const auto& [what, t] : tallies) {
+    std::printf("[ axes     ] %s: both %d, fine only %d, conflicts only %d, neither %d; "
+                "mean makespan where both: fine %.1f, conflicts %.1f\n",
+                what.c_str(), t.both, t.fine_only, t.coarse_only, t.neither,
+                t.both ? t.fine_steps / t.both : 0.0, t.both ? t.coarse_steps / t.both : 0.0);
+    RecordProperty(what + " fine only", t.fine_only);
+  }
 }
 
 } // namespace

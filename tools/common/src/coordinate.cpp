@@ -34,7 +34,8 @@ kinematics::pose pose_of(const scenario::pose& p) {
 
 constexpr const char* coordination_motion =
     "each robot along its own path (the motion of its holonomic or carlike path), from its "
-    "sample at one step to its sample at the next at a uniform rate; all robots at once";
+    "sample at one step to its sample at the next at a uniform rate; all robots at once; "
+    "robots of different groups never meet";
 
 // The memory guard of a coordination space of k robots and `cells` cells (the whole
 // space, or what one path's samples alone make of it): its neurons with every neighbour
@@ -92,59 +93,137 @@ coordination::robot_path coordination_path(const scenario::scenario& sc, std::si
 coordination_plan coordinate(const scenario::scenario& sc,
                              std::vector<coordination::robot_path> paths, stepper_mode mode,
                              const execution_context& ctx, run_file_writer* writer,
-                             const field_runner& runner, reserved_log* log,
+                             const field_runner& runner, bool keep_logs,
                              const std::string& max_memory, const char* option) {
   coordination_plan c;
   c.paths = std::move(paths);
   const int k = static_cast<int>(c.paths.size());
+  auto u = [](auto i) { return static_cast<std::size_t>(i); };
   c.test = sc.settings.coordination == "polygons" ? coordination::collision_test::polygons
                                                   : coordination::collision_test::circles;
   c.spacing = coordination_spacing(sc);
-  for (const auto& p : c.paths) c.dims += (c.dims.empty() ? "" : " x ") + std::to_string(p.size());
-  // The dense k-dimensional field, refused before anything is allocated when it would
-  // not fit: its neurons with every neighbour of the full neighbourhood, the diagram and
-  // the schedule's two bytes of reachability a cell.
-  c.cells = coordination::diagram_cells(c.paths);
-  check_coordination_space(sc.source + ": the coordination space of " + std::to_string(k) +
-                               " robots (" + c.dims + ")",
-                           c.cells, k, max_memory, option);
-
-  spdlog::info("plan: coordination: building the diagram of {} robots ({})", k, c.dims);
-  const auto t0 = clock::now();
-  const coordination::diagram d = coordination::build_diagram(
-      c.paths, c.test, sc.settings.coordination_moves == "single" ? 1 : 0);
-  c.build_seconds = seconds_since(t0);
-  c.order = d.order;
-  const index_t goal = d.grid.size() - 1;
-
+  for (const auto& p : c.paths)
+    c.samples += (c.samples.empty() ? "" : " x ") + std::to_string(p.size());
   for (int a = 0; a < k; ++a) {
     // Two appends, not "," + name: GCC 12's false -Wrestrict (bug 105329).
     if (a) c.axes += ',';
     c.axes += coordination::robot_name(a);
   }
-  c.meta =
-      make_field_meta(d.grid, d.order, std::string(to_string(mode)), ctx.threads(), goal, c.axes);
-  c.meta.start = std::vector<std::int64_t>(static_cast<std::size_t>(k), 0);
-  c.meta.first_centre.assign(static_cast<std::size_t>(k), 0.0); // an axis counts samples
+  const bool single = sc.settings.coordination_moves == "single";
+  // One robot at a time takes the fine axes: a robot there moves only in its own steps,
+  // so it could not glide through a long cell while the others stand.
+  const auto kind = single || sc.settings.coordination_axes == "fine"
+                        ? coordination::axes_kind::fine
+                        : coordination::axes_kind::conflicts;
+  c.fine_axes = kind == coordination::axes_kind::fine;
 
-  spdlog::info("plan: coordination: simulating the field");
-  stop_point("coordination_field");
-  const auto t1 = clock::now();
-  c.field = std::make_unique<sapf::sapf_field>(d.grid, d.order); // d.order robots at once
-  sapf::sapf_field& f = *c.field;
-  sapf::map_cspace(f, d.occupancy, goal);
-  c.free_neurons = free_cells(d.occupancy);
-  run_options opt;
-  opt.mode = mode;
-  c.result = run_field(f, ctx, opt, runner, c.free_neurons, writer, "coordination", c.meta,
-                       d.occupancy, log)
-                 .result;
-  if (c.result.status == run_status::cancelled) return c;
-  c.field_seconds = seconds_since(t1);
-  c.schedule = coordination::schedule(d, f.activation());
+  spdlog::info("plan: coordination: which of {} robots can meet", k);
+  const auto t0 = clock::now();
+  const auto groups = coordination::coupled_groups(c.paths);
+  c.groups_seconds = seconds_since(t0);
+  int fields = 0;
+  for (const auto& g : groups) fields += g.size() > 1;
+  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+    coordination_group& G = c.groups.emplace_back();
+    G.robots = groups[gi];
+    for (const int r : G.robots) {
+      if (!G.axes.empty()) G.axes += ',';
+      G.axes += coordination::robot_name(r);
+    }
+    if (gi) c.groups_text += ';';
+    c.groups_text += G.axes;
+  }
+
+  std::vector<coordination::schedule_result> schedules;
+  int field_number = 0;
+  for (auto& G : c.groups) {
+    const int gk = static_cast<int>(G.robots.size());
+    if (gk == 1) {
+      schedules.emplace_back(); // drives straight on (side_by_side)
+      G.cells = G.fine_cells = static_cast<double>(c.paths[u(G.robots[0])].size());
+      continue;
+    }
+    G.field_name = fields == 1 ? "coordination" : "coordination_" + std::to_string(++field_number);
+    std::vector<coordination::robot_path> gp;
+    for (const int r : G.robots) gp.push_back(c.paths[u(r)]);
+    const std::string space = sc.source + ": the coordination space of " + std::to_string(gk) +
+                              " robots (" + G.axes + ")";
+    if (gk > 31)
+      throw input_error(space + ": expected at most 31 robots that can meet one another, got " +
+                        std::to_string(gk) +
+                        "; robots whose paths stay apart are coordinated "
+                        "apart");
+    spdlog::info("plan: coordination: the axes of {}", G.axes);
+    const auto t1 = clock::now();
+    coordination::diagram_plan plan =
+        coordination::plan_diagram(gp, c.test, kind, sc.settings.coordination_cells);
+    G.cells = plan.cells;
+    G.fine_cells = plan.fine_cells;
+    G.chunk = plan.chunk;
+    if (kind == coordination::axes_kind::conflicts && plan.cells > sc.settings.coordination_cells)
+      throw input_error(space + ": expected at most coordination_cells " +
+                        std::to_string(static_cast<long long>(sc.settings.coordination_cells)) +
+                        " cells, got " + std::to_string(plan.cells) +
+                        " with one cell for each stretch where a robot can meet another; a "
+                        "larger coordination_cells or coordination_spacing makes fewer");
+    for (const auto& ax : plan.axes)
+      G.dims += (G.dims.empty() ? "" : " x ") + std::to_string(ax.cells());
+    // The dense field of the group, refused before anything is allocated when it would
+    // not fit: its neurons with every neighbour of the full neighbourhood, the diagram and
+    // the schedule's two bytes of reachability a cell.
+    check_coordination_space(space + (kind == coordination::axes_kind::fine
+                                          ? " (" + c.samples + ")"
+                                          : " (" + G.dims + " cells)"),
+                             plan.cells, gk, max_memory, option);
+
+    spdlog::info("plan: coordination: building the diagram of {} ({} cells)", G.axes, G.dims);
+    coordination::diagram d = coordination::build_diagram(std::move(plan), single ? 1 : 0);
+    d.names = G.robots;
+    G.build_seconds = seconds_since(t1);
+    G.order = d.order;
+    G.axis_cells = d.axes;
+    const index_t goal = d.grid.size() - 1;
+    G.meta =
+        make_field_meta(d.grid, d.order, std::string(to_string(mode)), ctx.threads(), goal, G.axes);
+    G.meta.start = std::vector<std::int64_t>(u(gk), 0);
+    G.meta.first_centre.assign(u(gk), 0.0); // an axis counts cells
+
+    spdlog::info("plan: coordination: simulating the field of {}", G.axes);
+    stop_point("coordination_field");
+    const auto t2 = clock::now();
+    G.field = std::make_unique<sapf::sapf_field>(d.grid, d.order); // d.order robots at once
+    sapf::sapf_field& f = *G.field;
+    sapf::map_cspace(f, d.occupancy, goal);
+    G.free_neurons = free_cells(d.occupancy);
+    run_options opt;
+    opt.mode = mode;
+    G.result = run_field(f, ctx, opt, runner, G.free_neurons, writer, G.field_name, G.meta,
+                         d.occupancy, keep_logs ? &G.log : nullptr)
+                   .result;
+    if (G.result.status == run_status::cancelled) {
+      c.cancelled = true;
+      return c;
+    }
+    G.field_seconds = seconds_since(t2);
+    G.schedule = coordination::to_samples(d, coordination::schedule(d, f.activation()));
+    schedules.push_back(G.schedule);
+    if (writer)
+      for (std::size_t j = 0; j < G.robots.size(); ++j) {
+        const auto& ax = G.axis_cells[j];
+        std::vector<double> rows;
+        for (index_t cell = 0; cell < ax.cells(); ++cell)
+          rows.insert(rows.end(), {static_cast<double>(ax.first[u(cell)]),
+                                   static_cast<double>(ax.last_sample(cell))});
+        writer->write_path(coordination::robot_name(G.robots[j]), "coordination_cells", rows,
+                           {{"field", G.field_name},
+                            {"columns", "first and last sample of each cell of the field's axis "
+                                        "for this robot"}},
+                           2);
+      }
+  }
 
   for (int a = 0; a < k; ++a) {
-    const auto& p = c.paths[static_cast<std::size_t>(a)];
+    const auto& p = c.paths[u(a)];
     std::vector<double>& rows = c.path_rows.emplace_back();
     for (index_t i = 0; i < p.size(); ++i) {
       const auto& q = p.sample(i);
@@ -152,27 +231,36 @@ coordination_plan coordinate(const scenario::scenario& sc,
     }
     if (writer)
       writer->write_path(coordination::robot_name(a), "coordination", rows,
-                         {{"motion", "along the robot's path, the samples of the coordination "
-                                     "space's axis for this robot"},
+                         {{"motion", "along the robot's path, the samples its schedule "
+                                     "steps through"},
                           {"reference_step", std::to_string(p.reference_step())},
                           {"point_step", std::to_string(p.point_step())}});
   }
-  if (c.schedule.status != coordination::outcome::found) return c;
+  // The first group that failed speaks for the scenario.
+  for (const auto& s : schedules)
+    if (s.status != coordination::outcome::found) {
+      c.schedule = s;
+      return c;
+    }
+  std::vector<index_t> sizes;
+  for (const auto& p : c.paths) sizes.push_back(p.size());
+  c.schedule = coordination::side_by_side(groups, schedules, sizes);
 
   const index_t T = c.schedule.length();
   for (index_t t = 0; t < T; ++t)
     for (int a = 0; a < k; ++a) {
-      const index_t i = c.schedule.steps[static_cast<std::size_t>(t * k + a)];
-      const auto& q = c.paths[static_cast<std::size_t>(a)].sample(i);
+      const index_t i = c.schedule.steps[u(t * k + a)];
+      const auto& q = c.paths[u(a)].sample(i);
       c.poses.insert(c.poses.end(), {q.position.x(), q.position.y(), wrapped(q.theta)});
-      c.samples.push_back(static_cast<double>(i));
+      c.samples_rows.push_back(static_cast<double>(i));
     }
   if (writer) {
     const auto T64 = static_cast<std::uint64_t>(T), k64 = static_cast<std::uint64_t>(k);
-    writer->write_array("schedule", c.poses, {T64, k64, 3},
-                        {{"robots", c.axes}, {"motion", coordination_motion}},
-                        {{"spacing", c.spacing}});
-    writer->write_array("schedule_samples", c.samples, {T64, k64}, {{"robots", c.axes}});
+    writer->write_array(
+        "schedule", c.poses, {T64, k64, 3},
+        {{"robots", c.axes}, {"groups", c.groups_text}, {"motion", coordination_motion}},
+        {{"spacing", c.spacing}});
+    writer->write_array("schedule_samples", c.samples_rows, {T64, k64}, {{"robots", c.axes}});
   }
   return c;
 }

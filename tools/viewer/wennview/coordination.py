@@ -332,6 +332,26 @@ def time_figure(motion, out):
 
 # --- the coordination diagram of two robots (section 4.6.3) -----------------------------
 
+def field_cells(motion, field):
+    """The schedule in a coordination field's cells: T x field.ndim, the columns of the
+    field's robots (its axes), each sample mapped to the cell holding it by the robot's
+    /paths/robot_N/coordination_cells (first and last sample of each cell); a file
+    without them has one cell a sample. None when the schedule lacks a robot."""
+    s = motion.schedule
+    if s.samples is None:
+        return None
+    cols = []
+    for name in field.axes:
+        if name not in motion.robots:
+            return None
+        v = s.samples[:, motion.robots.index(name)]
+        cells = motion.run.paths.get(name, {}).get("coordination_cells")
+        if cells is not None:
+            v = np.searchsorted(cells[:, 0], v, side="right") - 1
+        cols.append(np.asarray(v, dtype=float))
+    return np.column_stack(cols)
+
+
 def diagram_figure(motion, field, out):
     """k = 2: the coordination space as an image, collisions dark, the schedule on top."""
     s = motion.schedule
@@ -348,9 +368,10 @@ def diagram_figure(motion, field, out):
     handles = [Patch(facecolor=draw.CSPACE_COLOUR,
                      label=f"the two robots collide ({int(occ.sum())} of {occ.size} cells)"),
                Patch(facecolor="white", edgecolor="black", label="free")]
-    if s.samples is not None and s.samples.shape[1] >= 2:
-        u = field.centre(0, s.samples[:, 0])
-        v = field.centre(1, s.samples[:, 1])
+    cells = field_cells(motion, field)
+    if cells is not None:
+        u = field.centre(0, cells[:, 0])
+        v = field.centre(1, cells[:, 1])
         handles += ax.plot(u, v, "-", color="#ff7f00", linewidth=2.2, zorder=3,
                            label=f"schedule: {s.steps} steps")
     if field.start is not None:
@@ -366,8 +387,8 @@ def diagram_figure(motion, field, out):
     ax.set_ylim(bottom - pad, top + pad)
     ax.set_aspect("equal")
     a1, a2 = field.axes[0], field.axes[1]
-    ax.set_xlabel(f"{a1}: sample along its path (0 .. {n1 - 1})")
-    ax.set_ylabel(f"{a2}: sample along its path (0 .. {n2 - 1})")
+    ax.set_xlabel(f"{a1}: cell along its path (0 .. {n1 - 1})")
+    ax.set_ylabel(f"{a2}: cell along its path (0 .. {n2 - 1})")
     draw.legend_below(ax, handles, ncol=2)
     spacing = f", samples {s.spacing:g} apart at most" if s.spacing else ""
     draw.titled(ax, f"Coordination diagram of {a1} and {a2}{spacing}", motion.run, field)
@@ -387,6 +408,7 @@ def pairs_figure(motion, field, out):
     drawn projected on each panel."""
     s = motion.schedule
     k = field.ndim
+    cells = field_cells(motion, field)
     occ = field.occupancy > 0
     pairs = [(i, j) for i in range(k) for j in range(i + 1, k)]
     cols = min(3, len(pairs))
@@ -404,9 +426,8 @@ def pairs_figure(motion, field, out):
         ax.imshow(blocked.T.astype(np.uint8), origin="lower", cmap=cmap, vmin=0, vmax=1,
                   extent=(-0.5, ni - 0.5, -0.5, nj - 0.5), interpolation="nearest",
                   zorder=1)
-        if s.samples is not None and s.samples.shape[1] == k:
-            ax.plot(s.samples[:, i], s.samples[:, j], "-", color="#ff7f00", linewidth=1.8,
-                    zorder=3)
+        if cells is not None:
+            ax.plot(cells[:, i], cells[:, j], "-", color="#ff7f00", linewidth=1.8, zorder=3)
         ax.plot(0, 0, "o", color=draw.START_COLOUR, markeredgecolor="black", markersize=6,
                 zorder=4)
         ax.plot(ni - 1, nj - 1, "*", color=draw.GOAL_COLOUR, markeredgecolor="black",
@@ -415,8 +436,8 @@ def pairs_figure(motion, field, out):
         ax.set_xlim(-0.5 - pad, ni - 0.5 + pad)
         ax.set_ylim(-0.5 - pad, nj - 0.5 + pad)
         ax.set_aspect("equal")
-        ax.set_xlabel(f"{field.axes[i]} sample", fontsize=9)
-        ax.set_ylabel(f"{field.axes[j]} sample", fontsize=9)
+        ax.set_xlabel(f"{field.axes[i]} cell", fontsize=9)
+        ax.set_ylabel(f"{field.axes[j]} cell", fontsize=9)
         ax.tick_params(labelsize=7)
         ax.set_title(f"{field.axes[i]} and {field.axes[j]}: {int(blocked.sum())} of "
                      f"{blocked.size} dark", fontsize=9)

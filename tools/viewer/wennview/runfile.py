@@ -59,7 +59,7 @@ class Field:
     @property
     def is_coordination(self):
         """The coordination space of several robots: one axis per robot (robot_1, ...),
-        the sample index along its path, not a place in the workspace."""
+        its cells along its path, not a place in the workspace."""
         return self.name == "coordination" or all(a.startswith("robot_") for a in self.axes)
 
     def wavefront_sizes(self):

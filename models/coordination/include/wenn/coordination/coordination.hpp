@@ -97,28 +97,83 @@ enum class collision_test {
 /// at most two advance in one step).
 int field_order(int robots);
 
-/// The coordination diagram: the grid n_1 x ... x n_k and its obstacle cells.
+/// One axis of the coordination space: its robot's samples 0 .. n-1 cut into cells of
+/// consecutive samples, cell c holding samples first[c] .. first[c + 1] - 1 (first
+/// starts at 0 and ends at n). A cell's box is the union of its samples' boxes: the
+/// path from half a sample before its first sample to half a sample after its last.
+struct axis_cells {
+  std::vector<index_t> first;
+  index_t cells() const { return static_cast<index_t>(first.size()) - 1; }
+  index_t last_sample(index_t cell) const { return first[static_cast<std::size_t>(cell) + 1] - 1; }
+  /// One cell a sample: today's uniform axis.
+  static axis_cells fine(index_t samples);
+};
+
+/// How the coordination space's axes are cut (docs/PLANNING.md, "Resolution").
+enum class axes_kind {
+  fine,     ///< one cell a sample along the whole path
+  conflicts ///< one cell for each stretch where the robot meets no one of its group; in
+            ///< the stretches where it can meet one, cells of `chunk` samples
+};
+
+/// The coordination diagram: the grid of cells c_1 x ... x c_k and its obstacle cells.
 struct diagram {
   shape grid = shape({1});
   int order = 1;                       ///< field_order(k): how many robots may advance in one step
   std::vector<std::uint8_t> occupancy; ///< 1 = some pair collides; C-order over grid
-  /// For each pair (a, b), a < b, in order (0,1), (0,2), ..., (1,2), ...: n_a x n_b
-  /// bytes, 1 where a at sample i and b at sample j collide (over their boxes).
+  /// For each pair (a, b), a < b, in order (0,1), (0,2), ..., (1,2), ...: c_a x c_b
+  /// bytes, 1 where a anywhere in cell i's box and b in cell j's box collide.
   std::vector<std::vector<std::uint8_t>> pairs;
   std::vector<std::pair<int, int>> pair_robots;
+  std::vector<axis_cells> axes; ///< per robot, its samples' cells
+  /// The robots' numbers in messages (robot_name), when the diagram is a group's of a
+  /// larger scenario; empty: 0 .. k-1.
+  std::vector<int> names;
 };
 
 /// The pair table of robots a and b: 1 where they collide with a anywhere in sample
 /// i's box and b in sample j's box.
 std::vector<std::uint8_t> pair_table(const robot_path& a, const robot_path& b, collision_test test);
 
-/// Number of cells of the diagram of these paths (a double: it may not fit an index).
+/// Whether robots a and b can ever meet: whether the exact polygon test blocks any
+/// pair of their samples' boxes (pair_table(a, b, polygons) has a 1). Robots that
+/// cannot may move at any times at all without touching.
+bool can_meet(const robot_path& a, const robot_path& b);
+
+/// The robots coupled by can_meet, directly or through others: the connected
+/// components, each ascending, in the order of their first robot; a robot that meets no
+/// one is a group of its own.
+std::vector<std::vector<int>> coupled_groups(std::span<const robot_path> paths);
+
+/// Number of cells of the fine diagram of these paths (a double: it may not fit an index).
 double diagram_cells(std::span<const robot_path> paths);
 
-/// The whole diagram (pair tables, then every cell). Allocates diagram_cells bytes
-/// and more: check memory first.
+/// The coordination space of some paths before a cell of it is made: its axes and the
+/// pair tables over their cells, small next to the space itself.
+struct diagram_plan {
+  std::vector<axis_cells> axes;
+  std::vector<std::vector<std::uint8_t>> pairs; ///< as diagram::pairs
+  std::vector<std::pair<int, int>> pair_robots;
+  /// Per robot, the most samples one cell of a conflict stretch holds (1: as fine as
+  /// the samples there).
+  std::vector<index_t> chunk;
+  double fine_cells = 0; ///< the product of the samples a path
+  double cells = 0;      ///< the product of the cells an axis
+};
+
+/// The axes and pair tables of the paths' coordination space. `conflicts`: free stretches
+/// of one cell each, and, while the cells number more than `cell_budget` (0: no budget),
+/// the robot with the most cells has its conflict stretches' cells doubled in length;
+/// when even a cell a stretch is too many, plan.cells says so (the caller refuses).
+diagram_plan plan_diagram(std::span<const robot_path> paths, collision_test test, axes_kind kind,
+                          double cell_budget = 0);
+
+/// The whole diagram of a plan (every cell). Allocates plan.cells bytes and more: check
+/// memory first.
 /// `order`: how many robots may advance in one step, 1 to field_order(k) (0: that, the
 /// default; 1: one robot at a time, the thesis's sequences of section 5.3).
+diagram build_diagram(diagram_plan plan, int order = 0);
+/// The fine diagram (one cell a sample) of the paths.
 diagram build_diagram(std::span<const robot_path> paths, collision_test test, int order = 0);
 
 enum class outcome {
@@ -131,8 +186,9 @@ enum class outcome {
 
 struct schedule_result {
   enum outcome status = outcome::found;
-  std::vector<int> robots; ///< the robots involved in a failure, 0-based, ascending
-  std::string why;         ///< one sentence, robots named 1-based as "robot_N"
+  std::vector<int>
+      robots;      ///< the robots involved in a failure, 0-based (as diagram::names), ascending
+  std::string why; ///< one sentence, robots named 1-based as "robot_N"
   /// T x k sample indices, row t = every robot's sample at step t; starts at all 0,
   /// ends at all n_a - 1, each robot's index non-decreasing by at most 1 a step.
   std::vector<index_t> steps;
@@ -151,6 +207,25 @@ struct schedule_result {
 /// never moves back along its path (section 4.6.3's coordination is monotone); when only a schedule
 /// that does exists, or none, the result says so and names the robots whose pair causes it.
 schedule_result schedule(const diagram& d, std::span<const std::int32_t> activation);
+
+/// A schedule over a diagram's cells as one over the paths' samples (the same when every
+/// cell is one sample). Each step of `over_cells` from cell c to c' becomes: the robots
+/// that change cell advance to their cells' last samples, then all of them cross into
+/// their next cells' first samples in one step together; meanwhile every robot advances
+/// within its own cell at every step (in a cell it is apart from the others wherever in
+/// it it is). Each step moves a robot at most one sample, and at every moment every
+/// robot is within the box of its cell of c or, crossing, of c', both free: the
+/// schedule in samples is as sound as the one over cells.
+schedule_result to_samples(const diagram& d, const schedule_result& over_cells);
+
+/// Groups' schedules (over samples) run side by side: `groups` the robots of each
+/// (as coupled_groups), `schedules` one per group, `samples` each robot's path length;
+/// every group starts at step 0 and waits at its goals once there; a group of one robot
+/// may have an empty schedule (robots_count 0): it drives straight through its samples.
+/// Sound when robots of different groups never meet (can_meet).
+schedule_result side_by_side(const std::vector<std::vector<int>>& groups,
+                             const std::vector<schedule_result>& schedules,
+                             std::span<const index_t> samples);
 
 /// The default sample spacing: a tenth of the smallest robot's smaller side (of its
 /// bounding box in its own frame), small against every robot.

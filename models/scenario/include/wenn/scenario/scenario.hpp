@@ -49,6 +49,13 @@ struct settings {
   /// Spacing of the samples along each path in the coordination space (world units of
   /// travel); 0 = a tenth of the smallest robot's smaller side.
   double coordination_spacing = 0;
+  /// Several robots: how the coordination space's axes are cut: "conflicts" (one cell for
+  /// each stretch of a path where its robot meets no one, the samples elsewhere) or
+  /// "fine" (one cell a sample along the whole path).
+  std::string coordination_axes = "conflicts";
+  /// Several robots, coordination_axes conflicts: the most cells one group's coordination
+  /// space may have before its conflict stretches are cut into longer cells.
+  double coordination_cells = 1e7;
   /// Line of every key the file sets, so later checks can name it; a key left at its
   /// default is absent. (A key we do not know is an error.)
   std::map<std::string, int> lines;

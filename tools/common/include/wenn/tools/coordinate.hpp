@@ -8,6 +8,7 @@
 #include "wenn/tools/plan.hpp"
 #include "wenn/tools/simulate.hpp"
 
+#include <deque>
 #include <memory>
 #include <span>
 #include <string>
@@ -32,35 +33,62 @@ coordination::robot_path coordination_path(const scenario::scenario& sc, std::si
                                            const std::string& max_memory,
                                            const char* option = "--max-memory");
 
+/// One group of robots that can meet (coordination::coupled_groups) and its own
+/// coordination field; a robot that meets no one is a group without a field.
+struct coordination_group {
+  std::vector<int> robots; ///< the scenario's robots, 0-based, ascending
+  std::string axes;        ///< "robot_1,robot_3": the field's axes
+  /// /fields/<name>: "coordination" when the scenario has one group with a field,
+  /// else coordination_1, coordination_2, ... in group order; empty without a field.
+  std::string field_name;
+  std::string dims;           ///< cells an axis, e.g. "61 x 48"
+  double cells = 0;           ///< of the space as planned (product of dims)
+  double fine_cells = 0;      ///< one cell a sample
+  std::vector<index_t> chunk; ///< per robot, samples a cell of a conflict stretch
+  int order = 1;              ///< how many robots may advance in one step
+  std::vector<coordination::axis_cells> axis_cells; ///< per robot of the group
+  std::unique_ptr<sapf::sapf_field> field;
+  field_meta meta; ///< as written to the run file, cycles = the wavefronts
+  run_result result;
+  reserved_log log; ///< every wavefront, when coordinate() was asked to keep them
+  index_t free_neurons = 0;
+  double build_seconds = 0, field_seconds = 0;
+  coordination::schedule_result schedule; ///< over the group's samples, robots as in `robots`
+};
+
 struct coordination_plan {
   std::vector<coordination::robot_path> paths; ///< one per robot, robot order
   /// Each path's samples as rows of x, y, theta in [0, 2 pi): /paths/robot_N/coordination.
   std::vector<std::vector<double>> path_rows;
   double spacing = 0;
   coordination::collision_test test = coordination::collision_test::circles;
-  std::string dims; ///< the samples a path, e.g. "190 x 217 x 219"
-  double cells = 0;
-  std::string axes; ///< "robot_1,robot_2,..."
-  int order = 1;    ///< how many robots may advance in one step
-  std::unique_ptr<sapf::sapf_field> field;
-  field_meta meta; ///< as written to the run file, cycles = the wavefronts
-  run_result result;
-  index_t free_neurons = 0;
-  double build_seconds = 0, field_seconds = 0;
+  std::string samples;    ///< the samples a path, e.g. "190 x 217 x 219"
+  std::string axes;       ///< "robot_1,robot_2,...": every robot
+  bool fine_axes = false; ///< one cell a sample (coordination_axes fine, or moves single)
+  /// The coupled groups in order of their first robot; a deque, so that a field's log
+  /// stays where its run file writer reads it.
+  std::deque<coordination_group> groups;
+  std::string groups_text; ///< "robot_1,robot_2;robot_3": the groups, /schedule's attribute
+  double groups_seconds = 0;
+  bool cancelled = false; ///< a field's run was cancelled: nothing after it was done
+  /// Every robot's schedule side by side (when every group has one), or the first
+  /// group's failure, robots numbered as the scenario's.
   coordination::schedule_result schedule;
-  std::vector<double> poses;   ///< T x k x 3, /schedule (when found)
-  std::vector<double> samples; ///< T x k sample indices, /schedule_samples (when found)
+  std::vector<double> poses;        ///< T x k x 3, /schedule (when found)
+  std::vector<double> samples_rows; ///< T x k sample indices, /schedule_samples (when found)
 };
 
-/// The coordination of `paths` (one per robot of sc): the memory guard (input_error
-/// naming sc.source, before anything is allocated; `max_memory`/`option` as for
-/// check_memory), the diagram, its field run by `runner` (into `writer` and `log` when
-/// set), the schedule, and the resampled paths and /schedule written. When the run is
-/// cancelled, result.status says so and nothing after the field was done (do not commit).
+/// The coordination of `paths` (one per robot of sc): the coupled groups, then for each
+/// group of two or more robots the memory guard (input_error naming sc.source, before
+/// its field is allocated; `max_memory`/`option` as for check_memory), its diagram, its
+/// field run by `runner` (into `writer`, and each group's log when `keep_logs`) and its
+/// schedule; the groups' schedules side by side, and the resampled paths, each robot's
+/// cells and /schedule written. When a run is cancelled, `cancelled` says so and nothing
+/// after that field was done (do not commit).
 coordination_plan coordinate(const scenario::scenario& sc,
                              std::vector<coordination::robot_path> paths, stepper_mode mode,
                              const execution_context& ctx, run_file_writer* writer,
-                             const field_runner& runner, reserved_log* log,
+                             const field_runner& runner, bool keep_logs,
                              const std::string& max_memory, const char* option = "--max-memory");
 
 } // namespace wenn::tools
