@@ -9,7 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 
 using namespace wenn;
@@ -135,6 +138,119 @@ TEST_F(coordinate_cli, two_robots_crossing_are_scheduled_apart_at_and_between_st
   const auto rp = wenn("replay " + run.string() + " --field coordination --cycle 3");
   EXPECT_EQ(rp.code, 0) << rp.out << rp.err;
   EXPECT_NE(rp.out.find("robot_1, robot_2"), std::string::npos) << rp.out;
+}
+
+// Every pair of robots' squares apart at every step of a stored schedule and at `between`
+// points on the way to the next (holonomic paths at a fixed orientation: straight between
+// samples), by exact polygon tests; pairs whose squares' bounding circles are apart over
+// a whole step are passed over. Returns the first overlap, empty when none.
+std::string first_overlap(const stored_schedule& s, double side, int between = 4) {
+  const double h = side / 2;
+  const geometry::polygon square = {{h, -h}, {h, h}, {-h, h}, {-h, -h}};
+  const std::size_t R = s.R;
+  auto pose = [&](std::size_t t, std::size_t a) { return &s.poses[(t * R + a) * 3]; };
+  for (std::size_t t = 0; t + 1 < s.T; ++t)
+    for (std::size_t a = 0; a < R; ++a)
+      for (std::size_t b = a + 1; b < R; ++b) {
+        const double *a0 = pose(t, a), *a1 = pose(t + 1, a), *b0 = pose(t, b), *b1 = pose(t + 1, b);
+        // Each centre moves at most its step; the squares reach h * sqrt(2) from them.
+        const double reach = std::hypot(a1[0] - a0[0], a1[1] - a0[1]) +
+                             std::hypot(b1[0] - b0[0], b1[1] - b0[1]) + 2 * h * std::sqrt(2.0);
+        if (std::hypot(a0[0] - b0[0], a0[1] - b0[1]) > reach + 1e-9) continue;
+        for (int q = 0; q <= between; ++q) {
+          const double u = static_cast<double>(q) / between;
+          auto at = [&](const double* p0, const double* p1) {
+            return geometry::place(square, p0[0] + u * (p1[0] - p0[0]), p0[1] + u * (p1[1] - p0[1]),
+                                   p0[2]);
+          };
+          if (geometry::intersects(at(a0, a1), at(b0, b1)))
+            return "robot_" + std::to_string(a + 1) + " and robot_" + std::to_string(b + 1) +
+                   " overlap at step " + std::to_string(t) + " + " + std::to_string(q) + "/" +
+                   std::to_string(between);
+        }
+      }
+  return {};
+}
+
+// Issue 25's scale targets: 4 robots of the thesis's size all crossing, 10 in a ring each
+// going to the next one's start (one group of ten), 100 in a warehouse (40 small groups).
+TEST_F(coordinate_cli, the_scale_scenarios_are_coordinated_in_groups_and_kept_apart) {
+  const struct {
+    const char* file;
+    double side;
+    std::size_t robots;
+    const char* groups;
+  } cases[] = {{"scale4.ws", 5, 4, "groups   1 of robots that can meet"},
+               {"ring10.ws", 5, 10, "groups   1 of robots that can meet"},
+               {"warehouse100.ws", 2, 100, "groups   40 of robots that can meet"}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.file);
+    const fs::path run = dir / (std::string(c.file) + ".h5");
+    const auto r = wenn("plan " + (fs::path(WENN_SOURCE_DIR) / "scenarios" / c.file).string() +
+                        " --mode event --out " + run.string());
+    ASSERT_EQ(r.code, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find(c.groups), std::string::npos) << r.out;
+    const auto s = read_schedule(run);
+    ASSERT_EQ(s.R, c.robots);
+    // Every robot from its first sample to its last, a sample a step at most.
+    const run_file_reader rd(run);
+    for (std::size_t a = 0; a < s.R; ++a) {
+      const auto path = rd.read_path("robot_" + std::to_string(a + 1), "coordination").value();
+      ASSERT_EQ(s.samples[a], 0);
+      ASSERT_EQ(s.samples[(s.T - 1) * s.R + a], path.size() / 3 - 1.0);
+      for (std::size_t t = 1; t < s.T; ++t) {
+        const double d = s.samples[t * s.R + a] - s.samples[(t - 1) * s.R + a];
+        ASSERT_TRUE(d == 0 || d == 1) << a << " at " << t;
+      }
+    }
+    EXPECT_EQ(first_overlap(s, c.side), "");
+    if (std::string(c.file) == "scale4.ws") {
+      // The check sees an overlap where there is one: every robot driving on without
+      // waiting meets another in the middle.
+      stored_schedule lockstep = s;
+      std::vector<std::vector<double>> paths;
+      std::size_t longest = 0;
+      for (std::size_t a = 0; a < s.R; ++a) {
+        paths.push_back(rd.read_path("robot_" + std::to_string(a + 1), "coordination").value());
+        longest = std::max(longest, paths.back().size() / 3);
+      }
+      lockstep.T = longest;
+      lockstep.poses.clear();
+      for (std::size_t t = 0; t < longest; ++t)
+        for (const auto& p : paths) {
+          const std::size_t i = std::min(t, p.size() / 3 - 1);
+          lockstep.poses.insert(lockstep.poses.end(), {p[3 * i], p[3 * i + 1], p[3 * i + 2]});
+        }
+      EXPECT_NE(first_overlap(lockstep, c.side), "");
+    }
+  }
+  // The ring's robots go largely at once, not one after another: the makespan is well
+  // under the sum of their paths' samples.
+  {
+    const auto s = read_schedule(dir / "ring10.ws.h5");
+    const run_file_reader rd(dir / "ring10.ws.h5");
+    double samples = 0;
+    for (std::size_t a = 0; a < s.R; ++a)
+      samples += rd.read_path("robot_" + std::to_string(a + 1), "coordination").value().size() / 3;
+    EXPECT_LT(static_cast<double>(s.T - 1), samples / 4);
+  }
+  // The ring's 10-D field verifies against its re-simulation.
+  const auto v = wenn("verify " + (dir / "ring10.ws.h5").string());
+  EXPECT_EQ(v.code, 0) << v.out << v.err;
+}
+
+TEST_F(coordinate_cli, a_group_over_coordination_cells_even_at_a_cell_a_stretch_is_refused) {
+  // The ring of ten at one cell a stretch has 3^10 = 59049 cells at least.
+  std::ifstream in(fs::path(WENN_SOURCE_DIR) / "scenarios/ring10.ws");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  write("ring.ws", text + "coordination_cells 1000\n");
+  const fs::path run = dir / "ring.h5";
+  const auto r = wenn("plan " + (dir / "ring.ws").string() + " --mode event --out " + run.string());
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  for (const char* part : {"ring.ws", "coordination space of 10 robots", "coordination_cells 1000"})
+    EXPECT_NE(r.err.find(part), std::string::npos) << part << "\n" << r.err;
+  EXPECT_FALSE(fs::exists(run));
 }
 
 TEST_F(coordinate_cli, robots_swapping_places_in_a_corridor_exit_3_naming_both) {

@@ -462,34 +462,66 @@ schedule_result schedule(const diagram& d, std::span<const std::int32_t> activat
         "have to move back out of another's way, which path coordination does not do");
 
   // The descent: the smallest activation among the live successors; of equals, the one
-  // advancing more robots, then the robots that advanced last (a robot under way keeps
-  // going rather than the schedule switching between equal ways), then the lower offset.
+  // advancing more robots, then the move whose robots are soonest at their cells' ends,
+  // where to_samples lets them cross (robots waiting there go before one that still has
+  // a long cell to drive through; with one cell a sample every robot is always there),
+  // then the robots that advanced last (a robot under way keeps going rather than the
+  // schedule switching between equal ways), then the lower offset. `pos` follows each
+  // robot's sample as to_samples moves it.
   index_t i = 0;
   std::uint32_t last = 0;
   std::fill(c.begin(), c.end(), 0);
+  std::vector<index_t> pos(u(k), 0);
+  auto end_of = [&](int a) {
+    return d.axes.empty() ? pos[u(a)] : d.axes[u(a)].last_sample(c[u(a)]);
+  };
+  auto wait = [&](const move& m) {
+    index_t w = 0;
+    for (int a = 0; a < k; ++a)
+      if (m.mask & (1u << a)) w = std::max(w, end_of(a) - pos[u(a)]);
+    return w;
+  };
   r.steps.insert(r.steps.end(), c.begin(), c.end());
   while (i != goal) {
     const std::uint32_t high = axes_mask(false);
     const move* best = nullptr;
+    index_t best_wait = 0;
     for (const move& m : moves) {
       if ((m.mask & ~high) != 0) continue;
       const index_t j = i + m.offset;
       if (!to[u(j)] || activation[u(j)] <= 0) continue;
+      const index_t w = wait(m);
       if (!best) {
         best = &m;
+        best_wait = w;
         continue;
       }
       const std::int32_t aj = activation[u(j)], ab = activation[u(i + best->offset)];
-      if (aj < ab || (aj == ab &&
-                      (m.robots > best->robots || (m.robots == best->robots && best->mask != last &&
-                                                   (m.mask == last || m.mask > best->mask)))))
+      // Of equal activations: more robots, less waiting, the last robots, the higher mask.
+      const bool more = m.robots > best->robots, same = m.robots == best->robots;
+      const bool sooner = w < best_wait, as_soon = w == best_wait;
+      const bool keeps = best->mask != last && (m.mask == last || m.mask > best->mask);
+      if (aj < ab || (aj == ab && (more || (same && (sooner || (as_soon && keeps)))))) {
         best = &m;
+        best_wait = w;
+      }
     }
     if (!best) throw logic_error("coordination: a live cell without a live successor");
     last = best->mask;
     i += best->offset;
-    for (int a = 0; a < k; ++a)
-      if (best->mask & (1u << a)) ++c[u(a)];
+    // As to_samples: every robot advances inside its cell while the movers reach their
+    // cells' ends, then the movers cross and the others advance once more.
+    for (int a = 0; a < k; ++a) {
+      const index_t end = end_of(a);
+      pos[u(a)] = std::min(pos[u(a)] + best_wait, end);
+      if (best->mask & (1u << a)) {
+        ++c[u(a)];
+        pos[u(a)] = end + 1;
+      } else {
+        pos[u(a)] = std::min(pos[u(a)] + 1, end);
+      }
+    }
+    if (d.axes.empty()) pos = c;
     r.steps.insert(r.steps.end(), c.begin(), c.end());
   }
   return r;

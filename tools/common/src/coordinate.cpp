@@ -53,6 +53,13 @@ void check_coordination_space(const std::string& what, double cells, int k,
   }
 }
 
+// A count of cells as a whole number while a double holds it exactly.
+std::string cells_text(double cells) {
+  char b[32];
+  std::snprintf(b, sizeof b, cells < 1e15 ? "%.0f" : "%.4g", cells);
+  return b;
+}
+
 } // namespace
 
 bool coordinated(const scenario::scenario& sc) {
@@ -163,7 +170,7 @@ coordination_plan coordinate(const scenario::scenario& sc,
     if (kind == coordination::axes_kind::conflicts && plan.cells > sc.settings.coordination_cells)
       throw input_error(space + ": expected at most coordination_cells " +
                         std::to_string(static_cast<long long>(sc.settings.coordination_cells)) +
-                        " cells, got " + std::to_string(plan.cells) +
+                        " cells, got " + cells_text(plan.cells) +
                         " with one cell for each stretch where a robot can meet another; a "
                         "larger coordination_cells or coordination_spacing makes fewer");
     for (const auto& ax : plan.axes)
