@@ -841,7 +841,8 @@ outcome 'found' gives the schedule; otherwise why and robots say what failed, as
 `wenn plan` prints it (exit 3 there).)")
       .def_readonly("outcome", &coordination_result::outcome,
                     "'found', 'start_collides', 'goal_collides', 'blocked' (the paths block "
-                    "each other for good) or 'must_back_up' (only a schedule moving a robot back "
+                    "each other for good) or 'must_back_up' (coordination_back_up off: only a "
+                    "schedule moving a robot back "
                     "exists).")
       .def_readonly("field", &coordination_result::field,
                     "The coordination field (a Run) when one group of robots has one (the run "

@@ -80,21 +80,22 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
 
   const index_t T = s.length();
   for (int a = 0; a < k; ++a) {
-    // Waiting: steps before its arrival at which the robot stays where it is.
-    index_t arrival = 0, waits = 0;
+    // Arrival: the step from which the robot stays at its last sample; waiting: steps
+    // before it at which it stays where it is; backing: steps back along its path.
+    index_t arrival = 0, waits = 0, backs = 0;
     const index_t last = c.paths[static_cast<std::size_t>(a)].size() - 1;
-    for (index_t t = 1; t < T; ++t) {
-      const index_t prev = s.steps[static_cast<std::size_t>((t - 1) * k + a)];
-      const index_t now = s.steps[static_cast<std::size_t>(t * k + a)];
-      if (prev == last) break;
-      arrival = t;
-      if (now == prev) ++waits;
+    auto at = [&](index_t t) { return s.steps[static_cast<std::size_t>(t * k + a)]; };
+    for (index_t t = 0; t < T; ++t)
+      if (at(t) != last) arrival = t + 1;
+    for (index_t t = 1; t <= arrival && t < T; ++t) {
+      waits += at(t) == at(t - 1);
+      backs += at(t) < at(t - 1);
     }
-    std::printf("  %-8s path %.4g world units, %lld samples; waits %lld steps, arrives at step "
-                "%lld\n",
+    std::printf("  %-8s path %.4g world units, %lld samples; waits %lld steps, ",
                 coordination::robot_name(a).c_str(), c.paths[static_cast<std::size_t>(a)].length(),
-                static_cast<long long>(last + 1), static_cast<long long>(waits),
-                static_cast<long long>(arrival));
+                static_cast<long long>(last + 1), static_cast<long long>(waits));
+    if (backs) std::printf("backs up %lld steps, ", static_cast<long long>(backs));
+    std::printf("arrives at step %lld\n", static_cast<long long>(arrival));
   }
   std::printf("  makespan %lld steps, each moving a robot at most one sample along its path\n",
               static_cast<long long>(T - 1));

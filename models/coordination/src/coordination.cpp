@@ -346,7 +346,7 @@ diagram build_diagram(std::span<const robot_path> paths, collision_test test, in
   return build_diagram(plan_diagram(paths, test, axes_kind::fine), order);
 }
 
-schedule_result schedule(const diagram& d, std::span<const std::int32_t> activation) {
+schedule_result schedule(const diagram& d, std::span<const std::int32_t> activation, bool back_up) {
   const shape& g = d.grid;
   const int k = g.rank();
   const index_t N = g.size();
@@ -454,18 +454,66 @@ schedule_result schedule(const diagram& d, std::span<const std::int32_t> activat
       c[u(a)] = g.dim(a) - 1;
     }
   }
-  if (!to[0])
+  if (!to[0] && !back_up)
     return fail(
         outcome::must_back_up,
         [](const auto& t, index_t na, index_t nb) { return !pair_route(t, na, nb, true); },
         " cannot pass each other with every robot moving forward along its path: one would "
-        "have to move back out of another's way, which path coordination does not do");
+        "have to move back out of another's way (coordination_back_up on)");
+  if (!to[0]) {
+    // Only a route on which some robot moves back along its path out of another's way:
+    // the field's own gradient, every move of its neighbourhood (each robot of a move one
+    // cell forward or back). The activation is the number of steps to the goal over that
+    // neighbourhood, so a neighbour one less always exists and the descent ends there.
+    struct signed_move {
+      index_t offset;
+      std::uint32_t mask, back; ///< the robots that move, and which of them go back
+    };
+    std::vector<signed_move> all;
+    for (const move& m : moves)
+      for (std::uint32_t b = m.mask;; b = (b - 1) & m.mask) {
+        signed_move sm{0, m.mask, b};
+        for (int a = 0; a < k; ++a)
+          if (m.mask & (1u << a)) sm.offset += (b & (1u << a) ? -1 : 1) * g.stride(a);
+        all.push_back(sm);
+        if (b == 0) break;
+      }
+    index_t i = 0;
+    std::fill(c.begin(), c.end(), 0);
+    r.steps.insert(r.steps.end(), c.begin(), c.end());
+    while (i != goal) {
+      const std::uint32_t high = axes_mask(false), low = axes_mask(true);
+      const signed_move* best = nullptr;
+      for (const signed_move& m : all) {
+        // Forward robots need a cell ahead, backward ones a cell behind.
+        if (((m.mask & ~m.back) & ~high) != 0 || (m.back & ~low) != 0) continue;
+        const std::int32_t aj = activation[u(i + m.offset)];
+        if (aj <= 0 || aj >= activation[u(i)]) continue;
+        // The smallest activation; of equals, fewer robots going back, then more forward.
+        if (!best) {
+          best = &m;
+          continue;
+        }
+        const std::int32_t ab = activation[u(i + best->offset)];
+        const int mb = std::popcount(m.back), bb = std::popcount(best->back);
+        const int mf = std::popcount(m.mask) - mb, bf = std::popcount(best->mask) - bb;
+        if (aj < ab || (aj == ab && (mb < bb || (mb == bb && mf > bf)))) best = &m;
+      }
+      if (!best) throw logic_error("coordination: an active cell without a lower neighbour");
+      i += best->offset;
+      for (int a = 0; a < k; ++a)
+        if (best->mask & (1u << a)) c[u(a)] += best->back & (1u << a) ? -1 : 1;
+      r.backs += std::popcount(best->back);
+      r.steps.insert(r.steps.end(), c.begin(), c.end());
+    }
+    return r;
+  }
 
-  // The descent: the smallest activation among the live successors; of equals, the one
-  // advancing more robots, then the move whose robots are soonest at their cells' ends,
-  // where to_samples lets them cross (robots waiting there go before one that still has
-  // a long cell to drive through; with one cell a sample every robot is always there),
-  // then the robots that advanced last (a robot under way keeps going rather than the
+  // The descent: the smallest activation among the live successors; of equals, the move
+  // whose robots are soonest at their cells' ends, where to_samples lets them cross
+  // (robots waiting there go before one that still has a long cell to drive through;
+  // with one cell a sample every robot is always there), then the one advancing more
+  // robots, then the robots that advanced last (a robot under way keeps going rather than the
   // schedule switching between equal ways), then the lower offset. `pos` follows each
   // robot's sample as to_samples moves it.
   index_t i = 0;
@@ -497,11 +545,11 @@ schedule_result schedule(const diagram& d, std::span<const std::int32_t> activat
         continue;
       }
       const std::int32_t aj = activation[u(j)], ab = activation[u(i + best->offset)];
-      // Of equal activations: more robots, less waiting, the last robots, the higher mask.
+      // Of equal activations: less waiting, more robots, the last robots, the higher mask.
       const bool more = m.robots > best->robots, same = m.robots == best->robots;
       const bool sooner = w < best_wait, as_soon = w == best_wait;
       const bool keeps = best->mask != last && (m.mask == last || m.mask > best->mask);
-      if (aj < ab || (aj == ab && (more || (same && (sooner || (as_soon && keeps)))))) {
+      if (aj < ab || (aj == ab && (sooner || (as_soon && (more || (same && keeps)))))) {
         best = &m;
         best_wait = w;
       }
@@ -533,48 +581,66 @@ schedule_result to_samples(const diagram& d, const schedule_result& over_cells) 
   auto u = [](auto i) { return static_cast<std::size_t>(i); };
   if (static_cast<int>(d.axes.size()) != k)
     throw logic_error("coordination: a schedule and a diagram of different robots");
+  const index_t T = over_cells.length();
+  // change[t * k + a]: how robot a's cell changes from row t - 1 to row t (-1, 0, +1);
+  // toward[t * k + a]: the way of its next change at t or later (+1 when none), the end
+  // of its cell it heads for meanwhile.
+  std::vector<int> change(u(T * k), 0), toward(u((T + 1) * k), 1);
+  for (index_t t = 1; t < T; ++t)
+    for (int a = 0; a < k; ++a) {
+      const index_t delta = over_cells.steps[u(t * k + a)] - over_cells.steps[u((t - 1) * k + a)];
+      if (delta < -1 || delta > 1)
+        throw logic_error("coordination: a schedule over cells that jumps");
+      change[u(t * k + a)] = static_cast<int>(delta);
+    }
+  for (index_t t = T - 1; t >= 1; --t)
+    for (int a = 0; a < k; ++a)
+      toward[u(t * k + a)] =
+          change[u(t * k + a)] ? change[u(t * k + a)] : toward[u((t + 1) * k + a)];
   schedule_result r = over_cells;
   r.steps.clear();
+  r.backs = 0;
   std::vector<index_t> pos(u(k), 0), cell(u(k), 0);
-  auto end_of = [&](int a) { return d.axes[u(a)].last_sample(cell[u(a)]); };
-  // One step: the robots in `crossing` cross into their next cells (each at its cell's
-  // last sample), every other robot advances within its cell if it can.
-  auto step = [&](const std::vector<std::uint8_t>& crossing) {
+  // The end of its cell robot a heads for: the last sample going forward, the first back.
+  auto target = [&](int a, int way) {
+    return way < 0 ? d.axes[u(a)].first[u(cell[u(a)])] : d.axes[u(a)].last_sample(cell[u(a)]);
+  };
+  // One step: the robots with crossing[a] != 0 cross into the cell that way (each at its
+  // cell's end on that side), every other robot moves a sample toward the end it heads for.
+  auto step = [&](const std::vector<int>& crossing, index_t t) {
     for (int a = 0; a < k; ++a) {
       if (crossing[u(a)]) {
-        ++pos[u(a)];
-        ++cell[u(a)];
-      } else if (pos[u(a)] < end_of(a)) {
-        ++pos[u(a)];
+        pos[u(a)] += crossing[u(a)];
+        cell[u(a)] += crossing[u(a)];
+        r.backs += crossing[u(a)] < 0;
+        continue;
+      }
+      const index_t to = target(a, toward[u(t * k + a)]);
+      if (pos[u(a)] != to) {
+        r.backs += to < pos[u(a)];
+        pos[u(a)] += to > pos[u(a)] ? 1 : -1;
       }
     }
     r.steps.insert(r.steps.end(), pos.begin(), pos.end());
   };
   r.steps.insert(r.steps.end(), pos.begin(), pos.end());
-  const std::vector<std::uint8_t> none(u(k), 0);
-  const index_t T = over_cells.length();
+  const std::vector<int> none(u(k), 0);
   for (index_t t = 1; t < T; ++t) {
-    std::vector<std::uint8_t> crossing(u(k), 0);
-    for (int a = 0; a < k; ++a) {
-      const index_t before = over_cells.steps[u((t - 1) * k + a)];
-      const index_t after = over_cells.steps[u(t * k + a)];
-      if (after != before && after != before + 1)
-        throw logic_error("coordination: a schedule over cells that jumps");
-      crossing[u(a)] = after != before;
-    }
+    const std::vector<int> crossing(change.begin() + t * k, change.begin() + (t + 1) * k);
     for (;;) {
       bool ready = true;
-      for (int a = 0; a < k; ++a) ready = ready && (!crossing[u(a)] || pos[u(a)] == end_of(a));
+      for (int a = 0; a < k; ++a)
+        ready = ready && (!crossing[u(a)] || pos[u(a)] == target(a, crossing[u(a)]));
       if (ready) break;
-      step(none);
+      step(none, t);
     }
-    step(crossing);
+    step(crossing, t);
   }
   for (;;) {
     bool done = true;
-    for (int a = 0; a < k; ++a) done = done && pos[u(a)] == end_of(a);
+    for (int a = 0; a < k; ++a) done = done && pos[u(a)] == target(a, 1);
     if (done) break;
-    step(none);
+    step(none, T);
   }
   for (int a = 0; a < k; ++a)
     if (cell[u(a)] + 1 != d.axes[u(a)].cells())

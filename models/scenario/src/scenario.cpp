@@ -611,6 +611,13 @@ private:
                            got(&l)));
       }
       st.coordination_axes = std::string(value);
+    } else if (key == "coordination_back_up") {
+      if (!one_value || (value != "on" && value != "off")) {
+        fail(l.number, cat("expected 'coordination_back_up' followed by 'on' (a robot may move "
+                           "back along its path out of another's way) or 'off', ",
+                           got(&l)));
+      }
+      st.coordination_back_up = std::string(value);
     } else if (key == "coordination_cells") {
       positive(st.coordination_cells, "the most cells of one coordination space");
       if (st.coordination_cells < 1 || st.coordination_cells > 1e15)

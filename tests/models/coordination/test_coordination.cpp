@@ -55,7 +55,7 @@ geometry::polygon placed(const robot_path& p, const pose& q) {
 std::string schedule_problem(const std::vector<robot_path>& paths,
                              const coordination::schedule_result& s, bool straight,
                              const geometry::collision_checker* obstacles_of_robot0 = nullptr,
-                             int between = 4) {
+                             int between = 4, bool backs = false) {
   const int k = static_cast<int>(paths.size());
   const index_t T = s.length();
   if (T < 1) return "empty schedule";
@@ -66,7 +66,8 @@ std::string schedule_problem(const std::vector<robot_path>& paths,
       return "robot " + std::to_string(a) + " does not end at its last sample";
     for (index_t t = 1; t < T; ++t) {
       const index_t d = idx(t, a) - idx(t - 1, a);
-      if (d != 0 && d != 1) return "robot " + std::to_string(a) + " jumps or goes back";
+      if (d != 0 && d != 1 && !(backs && d == -1))
+        return "robot " + std::to_string(a) + " jumps or goes back";
     }
   }
   for (index_t t = 0; t < T; ++t)
@@ -395,6 +396,40 @@ TEST(Schedule, ARouteThatNeedsAStepBackIsRefusedNotTaken) {
   EXPECT_NE(s.why.find("move back"), std::string::npos) << s.why;
 }
 
+TEST(Schedule, AllowedToBackUpTheRouteThatNeedsAStepBackIsTaken) {
+  std::vector<std::string> rows(10, "...##.......");
+  rows.insert(rows.end(), 2, "......####..");
+  auto d = hand_made(rows);
+  d.axes = {coordination::axis_cells::fine(12), coordination::axis_cells::fine(12)};
+  const auto act = field_of(d, stepper_mode::event);
+  const auto s = coordination::schedule(d, act, true);
+  ASSERT_EQ(s.status, outcome::found) << s.why;
+  EXPECT_GT(s.backs, 0);
+  // Every cell on the way is free, every step a neighbour of the field's order, the
+  // activation one less each step (the field's gradient), from the start to the goal.
+  const index_t T = s.length();
+  ASSERT_GE(T, 2);
+  EXPECT_EQ(s.steps[0], 0);
+  EXPECT_EQ(s.steps[1], 0);
+  EXPECT_EQ(s.steps[static_cast<std::size_t>(2 * T - 2)], 11);
+  EXPECT_EQ(s.steps[static_cast<std::size_t>(2 * T - 1)], 11);
+  index_t back_steps = 0;
+  for (index_t t = 0; t < T; ++t) {
+    const index_t i = s.steps[static_cast<std::size_t>(2 * t)],
+                  j = s.steps[static_cast<std::size_t>(2 * t + 1)];
+    ASSERT_EQ(d.occupancy[static_cast<std::size_t>(i * 12 + j)], 0) << t;
+    if (t == 0) continue;
+    const index_t di = i - s.steps[static_cast<std::size_t>(2 * t - 2)],
+                  dj = j - s.steps[static_cast<std::size_t>(2 * t - 1)];
+    ASSERT_TRUE(std::abs(di) <= 1 && std::abs(dj) <= 1 && (di || dj)) << t;
+    back_steps += (di < 0) + (dj < 0);
+    ASSERT_EQ(act[static_cast<std::size_t>(i * 12 + j)] + t, act[0]) << t;
+  }
+  EXPECT_EQ(back_steps, s.backs);
+  // The same in samples (one cell a sample): unchanged.
+  EXPECT_EQ(coordination::to_samples(d, s).steps, s.steps);
+}
+
 TEST(Schedule, RobotsOverlappingAtTheirStartsOrGoalsAreNamed) {
   auto d = hand_made({"#...", "....", "...."});
   auto s = coordination::schedule(d, field_of(d, stepper_mode::event));
@@ -620,6 +655,35 @@ TEST(Axes, ConflictAxesFindASchedulePreciselyWhenTheFineDiagramDoes) {
                 t.both ? t.fine_steps / t.both : 0.0, t.both ? t.coarse_steps / t.both : 0.0);
     RecordProperty(what + " fine only", t.fine_only);
   }
+}
+
+// Random scenarios whose only schedules move a robot back: allowed to back up, each gets
+// a schedule, checked with exact polygons at and between steps (a step back is the same
+// motion as one forward, reversed), on the fine axes and on the conflict axes.
+TEST(Schedule, RandomScenariosThatMustBackUpAreScheduledSoundlyWhenAllowed) {
+  std::mt19937_64 rng(4625);
+  int backed = 0;
+  for (int trial = 0; trial < 3000 && backed < 6; ++trial) {
+    const int k = 2 + trial % 2;
+    const auto paths = random_paths(k, k == 2 ? 0.25 : 0.4, rng);
+    const auto test = trial % 4 < 2 ? collision_test::polygons : collision_test::circles;
+    const auto fine = coordination::build_diagram(paths, test);
+    const auto act = field_of(fine, stepper_mode::event);
+    if (coordination::schedule(fine, act).status != outcome::must_back_up) continue;
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    ++backed;
+    const auto s = coordination::schedule(fine, act, true);
+    ASSERT_EQ(s.status, outcome::found) << s.why;
+    EXPECT_GT(s.backs, 0);
+    ASSERT_EQ(schedule_problem(paths, s, true, nullptr, 8, true), "");
+    auto d = coordination::build_diagram(
+        coordination::plan_diagram(paths, test, coordination::axes_kind::conflicts));
+    const auto sc = coordination::to_samples(
+        d, coordination::schedule(d, field_of(d, stepper_mode::event), true));
+    ASSERT_EQ(sc.status, outcome::found) << sc.why;
+    ASSERT_EQ(schedule_problem(paths, sc, true, nullptr, 8, true), "");
+  }
+  EXPECT_GE(backed, 3);
 }
 
 } // namespace

@@ -299,6 +299,35 @@ TEST(scenario, car_like_settings_are_read) {
   EXPECT_EQ(costly.settings.reversal_cost, 0);
 }
 
+TEST(scenario, coordination_axes_and_cells_are_read_and_checked) {
+  const scenario plain = parse(append(""), "c.scn");
+  EXPECT_EQ(plain.settings.coordination_axes, "conflicts");
+  EXPECT_EQ(plain.settings.coordination_cells, 1e7);
+  const scenario fine = parse(append("coordination_axes fine\ncoordination_cells 5e4\n"), "c.scn");
+  EXPECT_EQ(fine.settings.coordination_axes, "fine");
+  EXPECT_EQ(fine.settings.coordination_cells, 5e4);
+  EXPECT_EQ(plain.settings.coordination_back_up, "on");
+  EXPECT_EQ(parse(append("coordination_back_up off\n"), "c.scn").settings.coordination_back_up,
+            "off");
+  for (const auto& [text, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"coordination_axes coarse", "expected 'coordination_axes' followed by 'conflicts'"},
+           {"coordination_cells 0", "expected 'coordination_cells' followed by a number > 0"},
+           {"coordination_cells 0.5", "a number from 1 to 1e15"},
+           {"coordination_cells 1e16", "a number from 1 to 1e15"},
+           {"coordination_back_up yes", "expected 'coordination_back_up' followed by 'on'"},
+       }) {
+    SCOPED_TRACE(text);
+    try {
+      parse(append(text + "\n"), "x.scn");
+      ADD_FAILURE() << "accepted";
+    } catch (const wenn::input_error& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("x.scn:40: "), std::string::npos) << m;
+      EXPECT_NE(m.find(expect), std::string::npos) << m;
+    }
+  }
+}
+
 TEST(scenario, unknown_settings_are_errors_naming_the_nearest_key) {
   // A misspelt key used to leave its setting at the default without a word.
   const std::vector<std::pair<std::string, std::string>> cases = {

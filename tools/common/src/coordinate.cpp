@@ -212,7 +212,8 @@ coordination_plan coordinate(const scenario::scenario& sc,
       return c;
     }
     G.field_seconds = seconds_since(t2);
-    G.schedule = coordination::to_samples(d, coordination::schedule(d, f.activation()));
+    G.schedule = coordination::to_samples(
+        d, coordination::schedule(d, f.activation(), sc.settings.coordination_back_up == "on"));
     schedules.push_back(G.schedule);
     if (writer)
       for (std::size_t j = 0; j < G.robots.size(); ++j) {

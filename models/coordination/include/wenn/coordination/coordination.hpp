@@ -190,23 +190,33 @@ struct schedule_result {
       robots;      ///< the robots involved in a failure, 0-based (as diagram::names), ascending
   std::string why; ///< one sentence, robots named 1-based as "robot_N"
   /// T x k sample indices, row t = every robot's sample at step t; starts at all 0,
-  /// ends at all n_a - 1, each robot's index non-decreasing by at most 1 a step.
+  /// ends at all n_a - 1, each robot's index changing by at most 1 a step, and never
+  /// decreasing unless the schedule backs up.
   std::vector<index_t> steps;
   int robots_count = 0;
+  /// Robot-steps back along a path (only when schedule() was allowed to back up).
+  index_t backs = 0;
   index_t length() const {
     return robots_count ? static_cast<index_t>(steps.size()) / robots_count : 0;
   }
 };
 
-/// The schedule from the equilibrium activations of the WENN field over the diagram
-/// (goal neuron at the last index of every path, neighbourhood order d.order): from the
-/// first index of every path, each step goes to the neighbour with the smallest non-zero
-/// activation among those that advance at most d.order robots by one sample and leave
-/// the others waiting, and from which the goal can still be reached so (ties: more robots
-/// advancing, then the robots that advanced in the step before, then the lower offset). A robot
-/// never moves back along its path (section 4.6.3's coordination is monotone); when only a schedule
-/// that does exists, or none, the result says so and names the robots whose pair causes it.
-schedule_result schedule(const diagram& d, std::span<const std::int32_t> activation);
+/// The schedule over the diagram's cells from the equilibrium activations of the WENN
+/// field over it (goal neuron at the last cell of every axis, neighbourhood order
+/// d.order): from the first cell of every axis, each step goes to the neighbour with the
+/// smallest non-zero activation among those that advance at most d.order robots by one
+/// cell and leave the others waiting, and from which the goal can still be reached so
+/// (ties: the robots soonest at their cells' ends as to_samples moves them, then more
+/// robots advancing, then the robots that advanced in the step before, then the higher
+/// offset). Without `back_up` a robot never moves back along its path (section 4.6.3's
+/// coordination is monotone); when only a schedule that does exists, or none, the result
+/// says so and names the robots whose pair causes it. With `back_up`, where no schedule
+/// with every robot moving forward exists but the start reaches the goal over the
+/// field's neighbourhood, the schedule follows the field's gradient instead, some robots
+/// moving back along their paths (sound by the same boxes: a box is the same whichever
+/// way the robot goes through it); `backs` counts those steps.
+schedule_result schedule(const diagram& d, std::span<const std::int32_t> activation,
+                         bool back_up = false);
 
 /// A schedule over a diagram's cells as one over the paths' samples (the same when every
 /// cell is one sample). Each step of `over_cells` from cell c to c' becomes: the robots

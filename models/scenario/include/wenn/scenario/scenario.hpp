@@ -56,6 +56,9 @@ struct settings {
   /// Several robots, coordination_axes conflicts: the most cells one group's coordination
   /// space may have before its conflict stretches are cut into longer cells.
   double coordination_cells = 1e7;
+  /// Several robots: "on" lets a robot move back along its path out of another's way
+  /// where no schedule with every robot moving forward exists; "off" fails there.
+  std::string coordination_back_up = "on";
   /// Line of every key the file sets, so later checks can name it; a key left at its
   /// default is absent. (A key we do not know is an error.)
   std::map<std::string, int> lines;
