@@ -234,9 +234,19 @@ TEST_F(coordinate_cli, the_scale_scenarios_are_coordinated_in_groups_and_kept_ap
       samples += rd.read_path("robot_" + std::to_string(a + 1), "coordination").value().size() / 3;
     EXPECT_LT(static_cast<double>(s.T - 1), samples / 4);
   }
-  // The ring's 10-D field verifies against its re-simulation.
+  // The ring's 10-D field verifies against its re-simulation, and so do the warehouse's
+  // 40 group fields (coordination_1 .. coordination_40, each with its robots as axes),
+  // which replay names.
   const auto v = wenn("verify " + (dir / "ring10.ws.h5").string());
   EXPECT_EQ(v.code, 0) << v.out << v.err;
+  const auto vw = wenn("verify " + (dir / "warehouse100.ws.h5").string());
+  EXPECT_EQ(vw.code, 0) << vw.out << vw.err;
+  for (const char* field : {"verified: coordination_1 (", "verified: coordination_40 ("})
+    EXPECT_NE(vw.out.find(field), std::string::npos) << field << "\n" << vw.out;
+  const auto rp = wenn("replay " + (dir / "warehouse100.ws.h5").string() +
+                       " --field coordination_40 --cycle 5");
+  EXPECT_EQ(rp.code, 0) << rp.out << rp.err;
+  EXPECT_NE(rp.out.find("(robot_99, robot_100)"), std::string::npos) << rp.out;
 }
 
 TEST_F(coordinate_cli, a_group_over_coordination_cells_even_at_a_cell_a_stretch_is_refused) {

@@ -160,6 +160,18 @@ coordination_plan coordinate(const scenario::scenario& sc,
                         std::to_string(gk) +
                         "; robots whose paths stay apart are coordinated "
                         "apart");
+    // The pair tables come first, a byte for each pair of samples (and at most as much
+    // again over cells): refused before they are made when they would not fit.
+    double pair_samples = 0;
+    for (std::size_t x = 0; x < gp.size(); ++x)
+      for (std::size_t y = x + 1; y < gp.size(); ++y)
+        pair_samples += static_cast<double>(gp[x].size()) * static_cast<double>(gp[y].size());
+    try {
+      check_memory(space + " (its pair tables)", pair_samples, 2, max_memory, option);
+    } catch (const input_error& e) {
+      throw input_error(std::string(e.what()) +
+                        "; a larger coordination_spacing gives fewer samples a path");
+    }
     spdlog::info("plan: coordination: the axes of {}", G.axes);
     const auto t1 = clock::now();
     coordination::diagram_plan plan =
