@@ -287,6 +287,17 @@ protective_layer 0
   EXPECT_FALSE(rd.read_array("schedule").has_value());
 }
 
+TEST_F(coordinate_cli, the_bundled_corridor_swap_of_thesis_sized_robots_fails_naming_both) {
+  const fs::path run = dir / "swap.h5";
+  const auto r =
+      wenn("plan " + (fs::path(WENN_SOURCE_DIR) / "scenarios/corridor_swap.ws").string() +
+           " --mode event --out " + run.string());
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("robot_1 and robot_2 block each other for good"), std::string::npos)
+      << r.err;
+}
+
 TEST_F(coordinate_cli, coordination_off_plans_each_robot_alone) {
   std::string text = crossing;
   text.replace(text.find("coordination polygons"), 21, "coordination off");
