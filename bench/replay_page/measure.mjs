@@ -1,7 +1,16 @@
 // Times the replay page (tools/viewer/web) in Debian's chromium, headless, on one run
-// file: how long it takes to open (from navigation until the first cycle is drawn), and
-// how long the slider takes to redraw (from the input event until the page has drawn
-// the cycle: the wavefronts read, the changed pixels painted, the canvas updated).
+// file, and weighs it:
+// - open: from navigation until the first cycle is drawn and a frame holding it is
+//   presented, with the page's own split (data-phases);
+// - background: from that first draw until the rest of the wavefront log is read and
+//   marked (the pane's data-log="read"), after which any move costs a repaint only;
+// - a jump to the last cycle made right at opening, before the background read is done;
+// - slider moves once the log is read: from the input event until the page has drawn the
+//   cycle (the changed pixels painted, the canvas updated) and the next frame is
+//   presented; beside it the page's own draw time (data-draw-ms, input to putImageData);
+// - memory once every move is done: the renderer process's resident set (the page, its
+//   worker, the WebAssembly heap, the canvases), the JS heaps of the page and of the
+//   worker (CDP Runtime.getHeapUsage, array buffers included).
 //
 // Usage: node bench/replay_page/measure.mjs RUN.h5 [ROUNDS] [--picker]
 //   --picker: the file opened through the page's file picker (read piece by piece from
@@ -17,7 +26,7 @@ const source = path.resolve(here, "../..");
 const picker = process.argv.includes("--picker");
 const [run, roundsArg] = process.argv.slice(2).filter((a) => a !== "--picker");
 if (!run) {
-  console.error("usage: node bench/replay_page/measure.mjs RUN.h5 [ROUNDS]");
+  console.error("usage: node bench/replay_page/measure.mjs RUN.h5 [ROUNDS] [--picker]");
   process.exit(2);
 }
 const rounds = Number(roundsArg || 3);
@@ -36,11 +45,26 @@ const browser = await puppeteer.launch({ executablePath: "/usr/bin/chromium", he
   args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
     "--disable-component-update", "--disable-sync", "--disable-dev-shm-usage"] });
 const median = (a) => a.slice().sort((x, y) => x - y)[Math.floor(a.length / 2)];
+const MB = (b) => (b / 1e6).toFixed(0);
 
-const opens = [];
-const phases = [];
-const redraws = {};
-for (let r = 0; r < rounds; ++r) {
+// The renderer processes of this browser (one page open at a time), from /proc.
+function rendererKb() {
+  let kb = 0;
+  for (const pid of fs.readdirSync("/proc").filter((d) => /^\d+$/.test(d))) {
+    try {
+      const cmd = fs.readFileSync(`/proc/${pid}/cmdline`, "utf8");
+      if (!cmd.includes("--type=renderer") || !cmd.includes(profile)) continue;
+      if (cmd.includes("--extension-process")) continue;
+      const status = fs.readFileSync(`/proc/${pid}/status`, "utf8");
+      kb += Number(status.match(/VmRSS:\s+(\d+)/)[1]);
+    } catch (e) {
+      // gone meanwhile
+    }
+  }
+  return kb;
+}
+
+async function openPage(query) {
   const page = await browser.newPage();
   await page.setViewport({ width: 1400, height: 1000 });
   const t0 = Date.now();
@@ -48,45 +72,79 @@ for (let r = 0; r < rounds; ++r) {
     await page.goto(url.split("?")[0]);
     await (await page.$("#open-a")).uploadFile(path.resolve(run));
   } else {
-    await page.goto(`${url}&cycle=0`);
+    await page.goto(`${url}${query}`);
   }
   await page.waitForFunction(() => document.querySelector("#pane-a .field-canvas")?.dataset.cycle === "0",
     { timeout: 300000, polling: 20 });
-  opens.push(Date.now() - t0);
-  phases.push(await page.$eval("#pane-a", (p) => p.dataset.phases));
-  const st = await page.evaluate(() => window.wennReplay.stats());
-  phases.push(`(read ${(st.bytes / 1e6).toFixed(1)} MB in ${st.requests} requests at cycle 0)`);
-  const C = Number(await page.$eval("#cycle", (e) => e.max));
-  // Each move: from the input event to the drawn cycle, timed in the page.
-  const moves = [["step +1 from 0", 1], ["jump to C/2", Math.floor(C / 2)], ["step +1", Math.floor(C / 2) + 1],
-    ["step -1", Math.floor(C / 2)], ["jump to C", C], ["jump back to C/4", Math.floor(C / 4)],
-    ["step +1 (read before)", Math.floor(C / 4) + 1], ["to C/2 again (read before)", Math.floor(C / 2)]];
-  for (const [name, K] of moves) {
-    const ms = await page.evaluate((K) => new Promise((resolve) => {
-      const c = document.querySelector("#pane-a .field-canvas");
-      const t = performance.now();
-      const obs = new MutationObserver(() => {
-        if (c.dataset.cycle === String(K) && document.getElementById("pane-a").dataset.status === "drawn") {
-          obs.disconnect();
-          // Until the frame with the new pixels is presented.
-          requestAnimationFrame(() => resolve(performance.now() - t));
-        }
-      });
-      obs.observe(c, { attributes: true });
-      const s = document.getElementById("cycle");
-      s.value = String(K);
-      s.dispatchEvent(new Event("input", { bubbles: true }));
-    }), K);
-    (redraws[name] ||= []).push(ms);
+  // Until a frame holding the first draw is presented.
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0))));
+  return { page, ms: Date.now() - t0 };
+}
+
+// One slider move: from the input event to the drawn cycle and the next frame.
+function move(page, K) {
+  return page.evaluate((K) => new Promise((resolve) => {
+    const c = document.querySelector("#pane-a .field-canvas");
+    const t = performance.now();
+    const obs = new MutationObserver(() => {
+      if (c.dataset.cycle === String(K) && document.getElementById("pane-a").dataset.status === "drawn") {
+        obs.disconnect();
+        const drawn = performance.now() - t;
+        requestAnimationFrame(() => setTimeout(() => resolve({ ms: performance.now() - t, drawn }), 0));
+      }
+    });
+    obs.observe(c, { attributes: true });
+    const s = document.getElementById("cycle");
+    s.value = String(K);
+    s.dispatchEvent(new Event("input", { bubbles: true }));
+  }), K);
+}
+
+const opens = [], phases = [], background = [], early = [], redraws = {}, memory = [];
+for (let r = 0; r < rounds; ++r) {
+  // A jump to the end right at opening, before the background read is done.
+  {
+    const { page } = await openPage("&cycle=0");
+    const C = Number(await page.$eval("#cycle", (e) => e.max));
+    early.push((await move(page, C)).ms);
+    await page.close();
   }
-  const end = await page.evaluate(() => window.wennReplay.stats());
-  phases.push(`(${(end.bytes / 1e6).toFixed(1)} MB after the moves)`);
+  const { page, ms } = await openPage("&cycle=0");
+  opens.push(ms);
+  const t0 = Date.now();
+  await page.waitForFunction(() => document.getElementById("pane-a").dataset.log === "read", { timeout: 300000, polling: 10 });
+  background.push(Date.now() - t0);
+  phases.push(await page.$eval("#pane-a", (p) => p.dataset.phases));
+  const C = Number(await page.$eval("#cycle", (e) => e.max));
+  const h = Math.floor(C / 2), q = Math.floor(C / 4);
+  const moves = [["step +1 from 0", 1], ["jump to C/2", h], ["step +1", h + 1], ["step -1", h],
+    ["jump to C", C], ["jump back to C/4", q], ["step +1 at C/4", q + 1], ["jump to 0", 0],
+    ["jump 0 -> C", C], ["jump C -> 0", 0]];
+  for (const [name, K] of moves) {
+    const { ms: t, drawn } = await move(page, K);
+    (redraws[name] ||= []).push([t, drawn]);
+  }
+  const st = await page.evaluate(() => window.wennReplay.stats());
+  const main = await page.target().createCDPSession();
+  const mainHeap = await main.send("Runtime.getHeapUsage");
+  const worker = page.workers()[0];
+  const workerHeap = worker ? await worker.client.send("Runtime.getHeapUsage") : null;
+  memory.push({ renderer: rendererKb() * 1024, main: mainHeap, worker: workerHeap, read: st.bytes, wasm: st.wasmHeap });
   await page.close();
 }
-console.log(`${path.basename(run)}${picker ? " through the picker" : ""}: open (navigation to first drawn cycle) ms: ${opens.join(", ")} (median ${median(opens)})`);
-console.log(`  of which (ms): ${phases.join(" ")}`);
+console.log(`${path.basename(run)}${picker ? " through the picker" : ""}:`);
+console.log(`  open (navigation to the first cycle drawn and presented) ms: ${opens.join(", ")} (median ${median(opens)})`);
+console.log(`    of which (ms): ${phases.join(" ")}`);
+console.log(`  background read of the rest of the log, after the first draw, ms: ${background.join(", ")} (median ${median(background)})`);
+console.log(`  jump to C right at opening (log not yet read) ms: ${early.map((v) => v.toFixed(0)).join(", ")} (median ${median(early).toFixed(0)})`);
 for (const [name, list] of Object.entries(redraws)) {
-  console.log(`  redraw ${name}: ${list.map((v) => v.toFixed(0)).join(", ")} ms (median ${median(list).toFixed(0)})`);
+  console.log(`  redraw ${name}: ${list.map(([t]) => t.toFixed(0)).join(", ")} ms (median ${median(list.map(([t]) => t)).toFixed(0)});` +
+    ` drawn in ${list.map(([, d]) => d.toFixed(0)).join(", ")}`);
+}
+for (const m of memory) {
+  const heap = (h) => (h ? `${MB(h.usedSize)} MB used of ${MB(h.totalSize)}, ${MB(h.backingStorageSize || 0)} MB array buffers` : "?");
+  console.log(`  memory: renderer process ${MB(m.renderer)} MB resident; page JS heap ${heap(m.main)}; ` +
+    `worker JS heap ${heap(m.worker)}, its WebAssembly heap ${MB(m.wasm)} MB${picker ? `; ${MB(m.read)} MB read from the file` : ""}`);
 }
 await browser.close();
 server.kill();

@@ -195,7 +195,8 @@ function isHdf5(peek, size) {
 }
 
 async function handle(msg) {
-  const { FS } = await ready;
+  const Module = await ready;
+  const { FS } = Module;
   if (msg.op === "open") {
     const size = msg.buffer ? msg.buffer.byteLength : msg.blob.size;
     const dir = `/f${msg.key}`;
@@ -247,7 +248,9 @@ async function handle(msg) {
       throw new RunFileError(`damaged run file (${e.message || e})`);
     }
   }
-  if (msg.op === "stats") return { ...stats };
+  // What was read from a picked file, and the WebAssembly heap (libhdf5's memory: it grows
+  // to the largest hyperslab read and stays so).
+  if (msg.op === "stats") return { ...stats, wasmHeap: Module.HEAPU8.byteLength };
   const entry = open.get(msg.key);
   if (!entry) throw new Error(`file ${msg.key} is not open`);
   if (msg.op === "slice") {

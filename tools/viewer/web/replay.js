@@ -1,14 +1,18 @@
 // wenn replay: a run file's fields, cycle by cycle (docs/RUN_FILE.md, "Replay"). The
-// state at cycle K is the field after wavefronts 0..K-1; the page reads wavefronts by
-// hyperslab as the slider asks for them, each once, and paints only the neurons whose
-// state changed between the cycle drawn and the one asked for.
+// state at cycle K is the field after wavefronts 0..K-1. Opening reads what the first
+// draw needs; the slider's wavefronts are read by hyperslab as it asks for them, each
+// once, and after the first draw the rest of the log in the background, a piece at a time
+// (readInBackground), so that a jump over thousands of unread wavefronts costs a repaint
+// only. A draw paints only the neurons whose state changed between the cycle drawn and
+// the one asked for, or, when they are many, every pixel in one pass.
 //
 // For tests and scripts, each pane's field canvas says what it shows: data-cycle (the
 // cycle drawn, set once drawing is done), data-field, data-h and data-v (the axes drawn
 // across and up), data-flip ("1" when the v axis grows upwards: planning fields and the
 // coordination space; an image map keeps its rows from the top), data-slice (the fixed
 // coordinates of the other axes). The canvas holds one pixel per neuron; the overlay
-// above it holds the plans.
+// above it holds the plans. The pane says data-log="read" once the whole wavefront log of
+// its field is read and marked on the view.
 import { parseScenario } from "./scenario.js";
 
 const REST = [158, 158, 158];
@@ -63,6 +67,22 @@ function rgba([r, g, b]) { // little-endian: ImageData's bytes r, g, b, a as one
   return ((255 << 24) | (b << 16) | (g << 8) | r) >>> 0;
 }
 const REST_PX = rgba(REST), OBSTACLE_PX = rgba(OBSTACLE), FRONT_PX = rgba(FRONT);
+
+// A pixel's colour without a branch: PALETTE[state + look], where look is the pixel's
+// (obstacle ? 256 : 0) | its activation's LUT index, and state is one of the rows below,
+// read from a table by the pixel's wavefront (stateTable). With a fifth of a map's pixels
+// obstacles at random, a branch a pixel was mispredicted often enough to make repainting
+// 4096 x 4096 pixels 3-4 times slower.
+const ACTIVE = 0, FRONT_ROW = 512, AT_REST = 1024;
+const PALETTE = (() => {
+  const pal = new Uint32Array(1536);
+  for (let i = 0; i < 512; ++i) {
+    pal[ACTIVE + i] = LUT[i & 255];
+    pal[FRONT_ROW + i] = FRONT_PX;
+    pal[AT_REST + i] = i & 256 ? OBSTACLE_PX : REST_PX;
+  }
+  return pal;
+})();
 
 // ---------------------------------------------------------------------------------
 // Neighbourhood slots in the run file's order (docs/RUN_FILE.md): offsets with 1..K
@@ -258,9 +278,13 @@ async function chooseField(pane, name) {
   pane.el.querySelector(".field").value = name;
   const N = field.dims.reduce((a, b) => a * b, 1);
   const M = field.offsets[field.cycles];
-  // The wavefront log as read so far: neurons[0 : offsets[readK]].
-  field.log = N < 2 ** 32 ? new Uint32Array(M) : new Float64Array(M);
-  field.readK = 0;
+  // The wavefront log as read so far: neurons[0 : offsets[readK]]; kept when the field
+  // is chosen again.
+  if (!field.log) {
+    field.log = N < 2 ** 32 ? new Uint32Array(M) : new Float64Array(M);
+    field.readK = 0;
+    field.key = pane.key;
+  }
   field.strides = field.dims.map((_, a) => field.dims.slice(a + 1).reduce((x, y) => x * y, 1));
   field.slots = field.weightEncoding === "adapted_slot" ?
     slotOffsets(field.dims.length, Number((field.neighbourhood.match(/<=\s*(\d+)/) || [0, 1])[1])) : null;
@@ -320,6 +344,7 @@ async function chooseView(pane, view) {
   const d = field.dims.length;
   pane.view = view;
   pane.el.dataset.status = "loading";
+  delete pane.el.dataset.log;
   pane.el.querySelector(".axis-h").value = String(view.h);
   pane.el.querySelector(".axis-v").value = String(view.v);
   sliceControls(pane);
@@ -347,16 +372,15 @@ async function chooseView(pane, view) {
   }
   const actLo = lo === Infinity ? 1 : lo, actScale = hi > actLo ? 255 / (hi - actLo) : 0;
   // To pixel order (p = row * W + column), whatever the order of the two axes: the
-  // occupancy, and the colour each neuron takes when active (the activations themselves
-  // are not kept: hover reads its neuron's from the file).
-  view.occ = new Uint8Array(n);
-  view.colour = new Uint32Array(n);
+  // occupancy, and the colour each neuron takes when active, as its look (PALETTE; the
+  // activations themselves are not kept: hover reads its neuron's from the file).
+  view.look = new Uint16Array(n);
   const first = Math.min(view.h, view.v), second = Math.max(view.h, view.v);
   const inner = d > 1 ? field.dims[second] : 1;
   // The slice is [first][second]; walked in tiles so that both sides stay in cache.
   const n1 = d > 1 ? field.dims[first] : n, n2 = inner, T = 64;
   const hFirst = d < 2 || first === view.h;
-  const { occ: vOcc, colour } = view;
+  const { look } = view;
   for (let a0 = 0; a0 < n1; a0 += T) {
     for (let b0 = 0; b0 < n2; b0 += T) {
       const a1 = Math.min(a0 + T, n1), b1 = Math.min(b0 + T, n2);
@@ -365,22 +389,23 @@ async function chooseView(pane, view) {
           const i = c1 * n2 + c2;
           const hc = hFirst ? c1 : c2, vc = d < 2 ? 0 : hFirst ? c2 : c1;
           const p = (view.flip ? H - 1 - vc : vc) * W + hc;
-          vOcc[p] = occ[i];
           const k = ((act[i] - actLo) * actScale + 0.5) | 0;
-          colour[p] = LUT[k < 0 ? 0 : k > 255 ? 255 : k];
+          look[p] = (occ[i] ? 256 : 0) | (k < 0 ? 0 : k > 255 ? 255 : k);
         }
       }
     }
   }
-  // The wavefront each neuron turned active in, plus one; 0: not among those read.
-  view.wave = new Int32Array(n);
+  // The wavefront each pixel's neuron turned active in, plus one; 0: not among those
+  // read. Two bytes a pixel where the cycles allow (a 4096 x 4096 run has 8187).
+  view.wave = field.cycles < 0xffff ? new Uint16Array(n) : new Int32Array(n);
+  view.markedK = 0; // wavefronts 0..markedK-1 are marked on it
   if (pane.phases) {
     pane.phases.slices = tSlices - tView;
     pane.phases.arrange = performance.now() - tSlices;
   }
   view.pixelOf = pixelMapper(field, view);
   // The wavefronts already read, onto this slice.
-  markWaves(field, view, 0, field.readK);
+  catchUp(pane);
   pane.canvas.width = W;
   pane.canvas.height = H;
   layout(pane);
@@ -458,25 +483,84 @@ function markWaves(field, view, k0, k1) {
   }
 }
 
-// Reads wavefronts readK..K-1 in one hyperslab, the first time the slider passes them.
-async function readTo(pane, K) {
-  const { field } = pane;
-  if (K <= field.readK) return;
-  const a = field.offsets[field.readK], b = field.offsets[K];
-  if (b > a) {
-    const data = await ask({ op: "slice", key: pane.key, path: `fields/${field.name}/wavefronts/neurons`, ranges: [[a, b]] });
-    if (pane.field !== field) return;
-    field.log.set(data, a);
-  }
-  const k0 = field.readK;
-  field.readK = K;
-  markWaves(field, pane.view, k0, K);
+// The wavefronts read but not yet marked on the pane's view, marked.
+function catchUp(pane) {
+  const { field, view } = pane;
+  if (!view || !view.wave || view.markedK >= field.readK) return;
+  markWaves(field, view, view.markedK, field.readK);
+  view.markedK = field.readK;
+  if (field.readK >= field.cycles) pane.el.dataset.log = "read";
 }
 
-function pixelColour(view, p, K) {
-  const w = view.wave[p] - 1;
-  // Unsigned: -1 (not read as active) compares above every K.
-  return (w >>> 0) >= K ? (view.occ[p] ? OBSTACLE_PX : REST_PX) : w === K - 1 ? FRONT_PX : view.colour[p];
+// Reads wavefronts readK..K-1 of the field in one hyperslab. One read at a time a field
+// (the slider's and the background's): each entry lands once, in order.
+async function readTo(pane, K) {
+  const field = pane.field;
+  while (field.readK < K && pane.field === field) {
+    if (!field.reading) {
+      field.reading = (async () => {
+        const a = field.offsets[field.readK], b = field.offsets[K];
+        if (b > a) {
+          const data = await ask({ op: "slice", key: field.key, path: `fields/${field.name}/wavefronts/neurons`, ranges: [[a, b]] });
+          field.log.set(data, a);
+        }
+        field.readK = K;
+      })().finally(() => { field.reading = null; });
+    }
+    await field.reading;
+  }
+  if (pane.field === field) catchUp(pane);
+}
+
+// Entries of the log a background read asks for at once: about 10 ms of marking, so the
+// page answers the slider between pieces.
+const PIECE = 1 << 21;
+
+// After the first draw: the rest of the field's log, piece by piece, marked on the view
+// as it comes.
+async function readInBackground(pane) {
+  const field = pane.field;
+  if (field.background) return;
+  field.background = true;
+  const { offsets } = field;
+  try {
+    while (pane.field === field && field.readK < field.cycles) {
+      // The first cycle at least PIECE entries on, by bisection of the offsets.
+      const want = offsets[field.readK] + PIECE;
+      let lo = field.readK + 1, hi = field.cycles;
+      while (lo < hi) {
+        const mid = (lo + hi) >> 1;
+        if (offsets[mid] >= want) hi = mid; else lo = mid + 1;
+      }
+      await readTo(pane, lo);
+    }
+  } catch (e) {
+    // The file was closed meanwhile (another opened in the pane): nothing to read into.
+  } finally {
+    field.background = false;
+  }
+}
+
+// In chromium (headless, software compositing) the first change to a large canvas after
+// its first frame is shown takes long to present: 200-300 ms for 4096 x 4096 pixels here,
+// where every later change takes 10-20 ms. So once a view's first frame is out, one of
+// its pixels is put again, unchanged, and the next frame pays that while nobody waits.
+function warmUp(pane, view) {
+  requestAnimationFrame(() => setTimeout(() => {
+    if (pane.view === view && !pane.busy) pane.ctx.putImageData(pane.image, 0, 0, 0, 0, 1, 1);
+  }, 0));
+}
+
+// The PALETTE row of each wave value (a wavefront plus one, 0 for none) at cycle K.
+function stateTable(pane, K) {
+  if (pane.stateK === K) return pane.states;
+  const C = pane.field.cycles;
+  if (!pane.states || pane.states.length !== C + 1) pane.states = new Uint16Array(C + 1);
+  const st = pane.states;
+  st[0] = AT_REST;
+  for (let v = 1; v <= C; ++v) st[v] = v < K ? ACTIVE : v === K ? FRONT_ROW : AT_REST;
+  pane.stateK = K;
+  return st;
 }
 
 function paint(pane, K) {
@@ -487,12 +571,10 @@ function paint(pane, K) {
   // wavefront of each (it was, or becomes, the highlighted one).
   const lo = Math.max(0, Math.min(from, K) - 1), hi = Math.max(from, K);
   const changed = from < 0 ? Infinity : field.offsets[hi] - field.offsets[lo];
+  const st = stateTable(pane, K);
+  const { wave, look } = view;
   if (changed > (W * H) / 4) {
-    const { wave, occ, colour } = view;
-    for (let p = 0, n = W * H; p < n; ++p) {
-      const w = wave[p] - 1;
-      pixels[p] = (w >>> 0) >= K ? (occ[p] ? OBSTACLE_PX : REST_PX) : w === K - 1 ? FRONT_PX : colour[p];
-    }
+    for (let p = 0, n = W * H; p < n; ++p) pixels[p] = PALETTE[st[wave[p]] + look[p]];
     pane.ctx.putImageData(pane.image, 0, 0);
   } else if (changed > 0) {
     let x0 = W, x1 = -1, y0 = H, y1 = -1;
@@ -500,7 +582,7 @@ function paint(pane, K) {
     for (let j = field.offsets[lo], end = field.offsets[hi]; j < end; ++j) {
       const p = view.pixelOf(log[j]);
       if (p < 0) continue;
-      pixels[p] = pixelColour(view, p, K);
+      pixels[p] = PALETTE[st[wave[p]] + look[p]];
       const y = Math.floor(p / W), x = p - y * W;
       if (x < x0) x0 = x;
       if (x > x1) x1 = x;
@@ -525,8 +607,10 @@ async function requestDraw(pane) {
       const K = Math.min(cycle, pane.field.cycles);
       const t0 = performance.now();
       await readTo(pane, K);
-      if (view !== pane.view || !view.occ) continue;
+      if (view !== pane.view || !view.look) continue;
+      const first = pane.drawn < 0;
       paint(pane, K);
+      if (first) warmUp(pane, view);
       const ms = performance.now() - t0;
       info(pane, K);
       pane.draws += 1;
@@ -542,6 +626,7 @@ async function requestDraw(pane) {
         pane.canvas.dataset.cycle = String(K);
         pane.el.dataset.status = "drawn";
       }
+      readInBackground(pane);
     } while (pane.again);
   } catch (e) {
     paneMessage(pane, `${pane.name}: ${e.message}`);
@@ -568,7 +653,7 @@ function info(pane, K) {
 
 async function hover(pane, e) {
   const { field, view } = pane;
-  if (!view || !view.occ) return;
+  if (!view || !view.look) return;
   const px = Math.floor((e.offsetX / pane.cssW) * view.W), py = Math.floor((e.offsetY / pane.cssH) * view.H);
   if (px < 0 || py < 0 || px >= view.W || py >= view.H) return;
   const p = py * view.W + px;
@@ -601,7 +686,7 @@ async function hover(pane, e) {
     slotText = activeAtK ? `adapted slot ${slot}${offset}` : `adapted slot -1 (at rest; ${slot} at equilibrium)`;
   }
   const el = pane.el.querySelector(".hover");
-  const status = view.occ[p] ? "obstacle" : activeAtK ? `active since cycle ${w + 1} (wavefront ${w})` :
+  const status = view.look[p] & 256 ? "obstacle" : activeAtK ? `active since cycle ${w + 1} (wavefront ${w})` :
     w >= K ? `at rest at cycle ${K}; turns active in cycle ${w + 1}` :
     eqAct > 0 ? `at rest at cycle ${K}; active at equilibrium` : "never active";
   el.textContent = `(${coords.join(", ")})${worldText}: activation ${activeAtK ? eqAct : 0}` +
