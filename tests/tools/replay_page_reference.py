@@ -67,11 +67,21 @@ def state(wenn, run, field, k, h, v, flip, fixed, outdir):
             "export": os.path.join(outdir, f"{field}-{k}.h5")}
 
 
+def adapted_slot(stored, version):
+    """The slot of an adapted_slot weight as stored (docs/RUN_FILE.md): -1 for none.
+    Versions 1 and 2 store the slot, -1 for none; version 3 on store slot + 1, 0 for none."""
+    if version >= 3:
+        return stored - 1 if stored else -1
+    return stored
+
+
 def neuron(exported, field, coords):
     with h5py.File(exported, "r") as f:
         g = f[f"fields/{field}"]
         c = tuple(int(x) for x in coords.split(","))
-        return {"activation": int(g["activation"][c]), "slot": int(g["weights"][c])}
+        version = int(np.asarray(f.attrs["format_version"]).reshape(-1)[0])
+        return {"activation": int(g["activation"][c]),
+                "slot": adapted_slot(int(g["weights"][c]), version)}
 
 
 def schedule(run, t):

@@ -82,13 +82,49 @@ before(async () => {
   fs.writeFileSync(files.text, "not HDF5 at all\n");
   files.foreign = path.join(WORK, "foreign.h5");
   execFileSync(PYTHON, ["-c", "import h5py,sys; f=h5py.File(sys.argv[1],'w'); f['x']=[1,2,3]; f.close()", files.foreign]);
+  // LZ4 (wenn --compress lz4): the map, case 3's C-space, and a 1100 x 1100 map whose
+  // log and occupancy span several chunks (for the page's reader against h5py).
   files.lz4 = path.join(WORK, "lz4.h5");
   wenn("simulate", "--map", path.join(SOURCE, "scenarios/maps/default.map"), "--goal", "8", "8",
     "--compress", "lz4", "--out", files.lz4);
-  // A run file from a later wenn: format_version 3.
+  files.lz4case3 = path.join(WORK, "lz4case3.h5");
+  wenn("plan", path.join(SOURCE, "scenarios/case3.ws"), "--compress", "lz4", "--out", files.lz4case3);
+  files.lz4big = path.join(WORK, "lz4big.h5");
+  execFileSync(PYTHON, ["-c", `
+import sys, numpy as np
+rng = np.random.default_rng(28)
+img = np.where(rng.random((1100, 1100)) < 0.2, 0, 255).astype(np.uint8)
+img[:4, :4] = 255
+open(sys.argv[1], "wb").write(b"P5\\n1100 1100\\n255\\n" + img.tobytes())`, path.join(WORK, "big.pgm")]);
+  wenn("simulate", "--map", path.join(WORK, "big.pgm"), "--goal", "1", "1", "--mode", "event",
+    "--compress", "lz4", "--out", files.lz4big);
+  // The map's LZ4 occupancy damaged inside its first block: a match reaching before the
+  // block's start (token 0x0f, offset 0xffff).
+  files.lz4bad = path.join(WORK, "lz4bad.h5");
+  fs.copyFileSync(files.lz4, files.lz4bad);
+  execFileSync(PYTHON, ["-c", `
+import h5py, sys
+with h5py.File(sys.argv[1], "r") as f:
+    info = f["fields/map/occupancy"].id.get_chunk_info(0)
+with open(sys.argv[1], "r+b") as out:
+    out.seek(info.byte_offset + 16)
+    out.write(bytes([0x0f, 0xff, 0xff]))`, files.lz4bad]);
+  // Version 3 as the format defines it (docs/RUN_FILE.md): adapted-slot weights unsigned,
+  // 0 for none and k for slot k - 1; made here from the map's version 2 file.
+  files.v3 = path.join(WORK, "v3.h5");
+  fs.copyFileSync(files.map, files.v3);
+  execFileSync(PYTHON, ["-c", `
+import h5py, sys, numpy as np
+with h5py.File(sys.argv[1], "r+") as f:
+    g = f["fields/map"]
+    w = g["weights"][...].astype(np.int16)
+    del g["weights"]
+    g["weights"] = np.where(w < 0, 0, w + 1).astype(np.uint8)
+    f.attrs["format_version"] = np.int64(3)`, files.v3]);
+  // A run file from a later wenn: format_version 4.
   files.future = path.join(WORK, "future.h5");
   fs.copyFileSync(files.map, files.future);
-  execFileSync(PYTHON, ["-c", "import h5py,sys; f=h5py.File(sys.argv[1],'r+'); f.attrs['format_version']=3; f.close()", files.future]);
+  execFileSync(PYTHON, ["-c", "import h5py,sys; f=h5py.File(sys.argv[1],'r+'); f.attrs['format_version']=4; f.close()", files.future]);
 
   // The server of `wenn_view.py serve`, on a free port: it prints the URL when it listens.
   server = spawn(PYTHON, [path.join(SOURCE, "tools/viewer/wenn_view.py"), "serve", files.map, files.case3],
@@ -471,9 +507,7 @@ test("a file that is not a run file gets one clear line", async () => {
   for (const [file, line] of [
     [files.text, "notes.h5: not an HDF5 file (or unreadable)"],
     [files.foreign, "foreign.h5: not a wenn run file (root attribute 'format' is not 'wenn run file')"],
-    [files.future, "future.h5: unsupported format_version 3 (this page reads 1 and 2)"],
-    [files.lz4, "lz4.h5: /fields/map/wavefronts/neurons is stored through HDF5 filter 32004 (LZ4, wenn --compress lz4), " +
-      "which this page cannot decode; rewrite the file uncompressed (h5repack -f NONE IN OUT) to open it here"],
+    [files.future, "future.h5: unsupported format_version 4 (this page reads 1, 2 and 3)"],
   ]) {
     await (await page.$("#open-a")).uploadFile(file);
     await page.waitForFunction(() => document.querySelector("#pane-a") && document.querySelector("#pane-a").dataset.status === "error",
@@ -494,6 +528,184 @@ test("a file that is not a run file gets one clear line", async () => {
   assert.equal(failure.status, 2);
   assert.equal(failure.stderr, `wenn_view: ${files.foreign}: not a wenn run file (root attribute 'format' is not 'wenn run file')\n`);
   assert.equal(failure.stdout, "");
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+// The pointer over neuron pixel (x, y) of a pane's canvas of W x H pixels; the hover line
+// once it names that neuron.
+async function hoverNeuron(page, pane, x, y, W, H) {
+  const box = await (await page.$(`#${pane} .field-canvas`)).boundingBox();
+  await page.mouse.move(box.x + ((x + 0.5) * box.width) / W, box.y + ((y + 0.5) * box.height) / H);
+  await page.waitForFunction((pane, n) => document.querySelector(`#${pane} .hover`).dataset.neuron === n,
+    { timeout: 20000 }, pane, `${x},${y}`);
+  return page.$eval(`#${pane} .hover`, (e) => ({ ...e.dataset, text: e.textContent }));
+}
+
+test("a jump over unread wavefronts, while the rest of the log is read in the background and after, matches wenn replay", async () => {
+  // The log read 300 entries a piece (?piece=300), so that the background read is still
+  // going when the slider jumps; whichever comes first, every drawn cycle must match.
+  const page = await openPage(`?file=${served("map.h5")}&cycle=0&piece=300`);
+  await waitDrawn(page, "pane-a", 0);
+  const C = Number(await page.$eval("#cycle", (e) => e.max));
+  await slide(page, "#cycle", C);
+  await waitDrawn(page, "pane-a", C);
+  await checkCycle(page, "pane-a", files.map, C);
+  await slide(page, "#cycle", 0);
+  await waitDrawn(page, "pane-a", 0);
+  await checkCycle(page, "pane-a", files.map, 0);
+  await page.waitForFunction(() => document.getElementById("pane-a").dataset.log === "read", { timeout: 60000 });
+  for (const K of [C, 0, Math.floor(C / 2), 1, C - 1]) {
+    await slide(page, "#cycle", K);
+    await waitDrawn(page, "pane-a", K);
+    await checkCycle(page, "pane-a", files.map, K);
+  }
+  // Hover knows when a neuron turns active from the log read in the background.
+  await slide(page, "#cycle", 20);
+  await waitDrawn(page, "pane-a", 20);
+  const want = await reference("state", WENN, files.map, "map", C, 0, 1, 0, "[]", WORK);
+  const p = want.classes.indexOf("f"); // a neuron of the last wavefront: at rest at cycle 20
+  const hovered = await hoverNeuron(page, "pane-a", p % want.W, Math.floor(p / want.W), want.W, want.H);
+  assert.match(hovered.text, new RegExp(`at rest at cycle 20; turns active in cycle ${C}$`));
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test("LZ4 run files open (the page's own decoder): a map and case 3's C-space match wenn replay", async () => {
+  const page = await openPage("");
+  await (await page.$("#open-a")).uploadFile(files.lz4);
+  await page.waitForFunction(() => document.querySelector("#pane-a .title")?.textContent === "lz4.h5" &&
+    document.querySelector("#pane-a").dataset.status === "drawn", { timeout: 20000 });
+  const C = Number(await page.$eval("#cycle", (e) => e.max));
+  assert.equal(C, Number(wenn("replay", files.lz4, "--cycle", "0").match(/(\d+) wavefronts/)[1]));
+  for (const K of [C, 1, Math.floor(C / 2), 0, 7]) {
+    await slide(page, "#cycle", K);
+    await waitDrawn(page, "pane-a", K);
+    await checkCycle(page, "pane-a", files.lz4, K);
+  }
+  await page.screenshot({ path: path.join(OUT, "lz4-map.png") });
+  await (await page.$("#open-a")).uploadFile(files.lz4case3);
+  await page.waitForFunction(() => document.querySelector("#pane-a .title")?.textContent === "lz4case3.h5" &&
+    document.querySelector("#pane-a").dataset.status === "drawn", { timeout: 20000 });
+  await slide(page, "#cycle", 25);
+  await waitDrawn(page, "pane-a", 25);
+  await checkCycle(page, "pane-a", files.lz4case3, 25);
+  await slide(page, "#pane-a .slice-2", 5);
+  await page.waitForFunction(() => JSON.parse(document.querySelector("#pane-a .field-canvas").dataset.slice)[2] === 5 &&
+    document.querySelector("#pane-a").dataset.status === "drawn", { timeout: 20000 });
+  await checkCycle(page, "pane-a", files.lz4case3, 25);
+  // x across, theta up, at y = 30: the occupancy's hyperslab across its last axis.
+  await page.select("#pane-a .axis-v", "2");
+  await page.waitForSelector("#pane-a .slice-1");
+  await slide(page, "#pane-a .slice-1", 30);
+  await page.waitForFunction(() => {
+    const c = document.querySelector("#pane-a .field-canvas");
+    return c.dataset.v === "2" && JSON.parse(c.dataset.slice)[1] === 30 && c.dataset.cycle === "25" &&
+      document.querySelector("#pane-a").dataset.status === "drawn";
+  }, { timeout: 20000 });
+  await checkCycle(page, "pane-a", files.lz4case3, 25);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test("the page's LZ4 reader agrees with h5py on datasets of several chunks, and refuses damaged blocks", async () => {
+  const { locateChunks, readBytes, lz4Block, ChunkError } = await import(path.join(WEB, "h5chunks.js"));
+  const bytes = new Uint8Array(fs.readFileSync(files.lz4big));
+  const read = (at, n) => bytes.subarray(at, at + n);
+  const cases = [["fields/map/wavefronts/neurons", [[]], "[...]"], ["fields/map/wavefronts/neurons", [[500000, 600001]], "[500000:600001]"],
+    ["fields/map/wavefronts/offsets", [[]], "[...]"], ["fields/map/occupancy", [[], []], "[...]"],
+    ["fields/map/occupancy", [[300, 900], [5, 1000]], "[300:900, 5:1000]"], ["fields/map/occupancy", [[549, 551], [0, 1]], "[549:551, 0:1]"]];
+  const dumps = JSON.parse(execFileSync(PYTHON, ["-c", `
+import h5py, sys, json, base64
+out = []
+with h5py.File(sys.argv[1], "r") as f:
+    for path, index in json.loads(sys.argv[2]):
+        ds = f[path]
+        assert "32004" in ds._filters, path
+        out.append({"chunks": ds.id.get_num_chunks(), "data": base64.b64encode(eval("ds" + index).tobytes()).decode()})
+print(json.dumps(out))`, files.lz4big, JSON.stringify(cases.map(([p, , i]) => [p, i]))], { encoding: "utf8", maxBuffer: 1 << 26 }));
+  for (let c = 0; c < cases.length; ++c) {
+    const [p, ranges, index] = cases[c];
+    const info = locateChunks(read, bytes.length, p);
+    assert.equal(info.chunks.size, dumps[c].chunks, `${p}: chunks found`);
+    const got = Buffer.from(readBytes(info, ranges));
+    assert.ok(got.equals(Buffer.from(dumps[c].data, "base64")), `${p}${index}: bytes differ from h5py's`);
+  }
+  assert.ok(dumps[0].chunks > 1 && dumps[3].chunks > 1, "the fixture spans several chunks");
+  // Blocks that would read or write past an end, or copy from before the start.
+  const out = new Uint8Array(64);
+  for (const [block, why] of [[[0x50, 1, 2], /literals past its compressed bytes/], [[0x0f, 0xff, 0xff], /match offset before its start/],
+    [[0x10, 7, 0x01], /ends inside a match offset/], [[0x1f, 7, 1, 0, 255], /ends inside a match length/],
+    [[0x10, 7, 1, 0], /ends before its last sequence/], [[0x1f, 7, 1, 0, 200, 0x00], /match past its size/]]) {
+    assert.throws(() => lz4Block(new Uint8Array(block), 0, block.length, out, 0, out.length), (e) => e instanceof ChunkError && why.test(e.message),
+      `block [${block}]`);
+  }
+  // And well-formed ones: "ab", a 10-byte match at offset 2, 5 literals; "abc", a 40-byte
+  // match at offset 3 (a run copied by doubling), 5 literals.
+  for (const [block, text] of [[[0x26, 97, 98, 2, 0, 0x50, 99, 100, 101, 102, 103], "ababababababcdefg"],
+    [[0x3f, 97, 98, 99, 3, 0, 21, 0x50, 118, 119, 120, 121, 122], `${"abc".repeat(15).slice(0, 43)}vwxyz`]]) {
+    const dst = new Uint8Array(text.length);
+    lz4Block(new Uint8Array(block), 0, block.length, dst, 0, dst.length);
+    assert.equal(Buffer.from(dst).toString(), text);
+  }
+});
+
+test("a damaged LZ4 chunk gets one clear line, as wenn refuses it", async () => {
+  let failure;
+  try {
+    execFileSync(WENN, ["replay", files.lz4bad, "--cycle", "3"], { encoding: "utf8", stdio: "pipe" });
+  } catch (e) {
+    failure = e;
+  }
+  assert.ok(failure && failure.status === 2, "wenn replay reads the damaged file");
+  assert.match(failure.stderr, /damaged LZ4 data/);
+  const page = await openPage("");
+  await (await page.$("#open-a")).uploadFile(files.lz4bad);
+  await page.waitForFunction(() => document.querySelector("#pane-a")?.dataset.status === "error", { timeout: 20000 });
+  const line = await page.$eval("#message", (e) => e.textContent);
+  assert.match(line, /^lz4bad\.h5: damaged run file \(\/fields\/map\/occupancy: the chunk at 0x[0-9a-f]+: an LZ4 block that has a match offset before its start \(block 0 of the chunk\)\)$/);
+  assert.equal(await page.$eval("#pane-a .pane-message", (e) => e.textContent), line);
+  await page.screenshot({ path: path.join(OUT, "refused-lz4bad.h5.png") });
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test("format version 3: adapted slots stored as slot + 1 (0 none) read as version 2's", async () => {
+  const { adaptedSlot } = await import(path.join(WEB, "runformat.js"));
+  for (const version of [1, 2]) {
+    assert.deepEqual([-1, 0, 3, 7, 125].map((v) => adaptedSlot(v, version)), [-1, 0, 3, 7, 125]);
+  }
+  assert.deepEqual([0, 1, 4, 8, 255, 256, 65535].map((v) => adaptedSlot(v, 3)), [-1, 0, 3, 7, 254, 255, 65534]);
+  const page = await openPage("");
+  await (await page.$("#open-a")).uploadFile(files.v3);
+  await page.waitForFunction(() => document.querySelector("#pane-a .title")?.textContent === "v3.h5" &&
+    document.querySelector("#pane-a").dataset.status === "drawn", { timeout: 20000 });
+  const C = Number(await page.$eval("#cycle", (e) => e.max));
+  await slide(page, "#cycle", C);
+  await waitDrawn(page, "pane-a", C);
+  await checkCycle(page, "pane-a", files.map, C); // wenn replay reads versions 1 and 2 only
+  const want = await reference("state", WENN, files.map, "map", C, 0, 1, 0, "[]", WORK);
+  // Active neurons with each slot, one never active and one obstacle: against the
+  // version 2 file the version 3 one was made from.
+  const picks = [];
+  for (let p = 0, seen = new Set(); p < want.classes.length && seen.size < 4; p += 37) {
+    if (want.classes[p] !== "a") continue;
+    const n = await reference("neuron", files.map, "map", `${p % want.W},${Math.floor(p / want.W)}`);
+    if (n.slot >= 0 && !seen.has(n.slot)) {
+      seen.add(n.slot);
+      picks.push(p);
+    }
+  }
+  assert.ok(picks.length >= 2, "the map's active neurons take several slots");
+  picks.push(want.classes.indexOf("o"), want.classes.indexOf("r"));
+  for (const p of picks.filter((q) => q >= 0)) {
+    const x = p % want.W, y = Math.floor(p / want.W);
+    const hovered = await hoverNeuron(page, "pane-a", x, y, want.W, want.H);
+    const n = await reference("neuron", files.map, "map", `${x},${y}`);
+    assert.equal(Number(hovered.slot), n.slot, hovered.text);
+    assert.equal(Number(hovered.activation), n.activation, hovered.text);
+    if (n.slot >= 0) assert.match(hovered.text, new RegExp(`adapted slot ${n.slot} → \\(`));
+  }
   assert.deepEqual(page.errors, []);
   await page.close();
 });

@@ -6,10 +6,15 @@
 // libhdf5 first reads from them (FileReaderSync; a worker may), so opening reads the
 // metadata, and a hyperslab the chunks it lies in. A File over 4 GiB, too large for
 // one typed array, is mounted through WORKERFS instead (about 40 ms a read here).
+//
+// Datasets compressed by wenn --compress lz4 are read by h5chunks.js from the same bytes,
+// since h5wasm carries no LZ4 filter: h5wasm still reads their metadata, the page's own
+// reader finds and decodes their chunks.
 import h5wasm from "./node_modules/h5wasm/dist/esm/hdf5_hl.js";
+import { ChunkError, locateChunks, readBytes } from "./h5chunks.js";
 
-const FORMAT_VERSIONS = [1, 2];
-const open = new Map(); // key -> {file, dir}
+const FORMAT_VERSIONS = [1, 2, 3];
+const open = new Map(); // key -> {file, release, access}
 let ready = null;
 
 class RunFileError extends Error {}
@@ -45,18 +50,78 @@ function plain(a) {
   return a;
 }
 
+const LZ4 = 32004;
+
+function isLz4(ds) {
+  return (ds.filters || []).some((f) => f.id === LZ4);
+}
+
+// h5wasm reads deflate and shuffle itself; LZ4 and shuffle are read by h5chunks.js.
 function filterNote(ds, where) {
-  // h5wasm reads deflate and shuffle itself; LZ4 (32004) is a plugin it does not carry.
-  for (const f of ds.filters || []) {
-    if (f.id !== 1 && f.id !== 2) {
-      throw new RunFileError(`${where} is stored through HDF5 filter ${f.id}` +
-        (f.id === 32004 ? " (LZ4, wenn --compress lz4)" : "") +
-        ", which this page cannot decode; rewrite the file uncompressed (h5repack -f NONE IN OUT) to open it here");
+  const ids = (ds.filters || []).map((f) => f.id);
+  for (const id of ids) {
+    if (id !== 1 && id !== 2 && id !== LZ4) {
+      throw new RunFileError(`${where} is stored through HDF5 filter ${id}, which this page cannot decode;` +
+        " rewrite the file uncompressed (h5repack -f NONE IN OUT) to open it here");
     }
+  }
+  if (ids.includes(LZ4) && ids.includes(1)) {
+    throw new RunFileError(`${where} is stored through deflate and LZ4 together, which wenn does not write and this page cannot decode;` +
+      " rewrite the file uncompressed (h5repack -f NONE IN OUT) to open it here");
   }
 }
 
-function readField(f, name) {
+// Typed arrays by h5wasm's dtype ("<I": little-endian uint32).
+const ARRAYS = { b: Int8Array, B: Uint8Array, h: Int16Array, H: Uint16Array, i: Int32Array, I: Uint32Array,
+  q: BigInt64Array, Q: BigUint64Array, f: Float32Array, d: Float64Array };
+
+// A file's datasets by hyperslab: through h5wasm, or through h5chunks.js for LZ4 ones.
+class Access {
+  constructor(file, peek, size) {
+    Object.assign(this, { file, peek, size, chunked: new Map() });
+  }
+
+  dataset(path) {
+    const ds = this.file.get(path);
+    if (!ds || ds.type !== "Dataset") throw new RunFileError(`no dataset ${path}`);
+    return ds;
+  }
+
+  // ranges: per axis [a, b), or [] for the whole axis (as h5wasm's slice takes them).
+  slice(path, ranges) {
+    const ds = this.dataset(path);
+    if (!isLz4(ds)) return plain(ds.slice(ranges));
+    let info = this.chunked.get(path);
+    if (!info) {
+      const type = ds.dtype;
+      const Array = typeof type === "string" && type[0] !== ">" ? ARRAYS[type.slice(1)] : undefined;
+      if (!Array) throw new RunFileError(`/${path}: LZ4-compressed ${JSON.stringify(type)} data, which this page cannot decode`);
+      try {
+        info = locateChunks(this.peek, this.size, path);
+      } catch (e) {
+        if (!(e instanceof ChunkError)) throw e;
+        throw new RunFileError(`/${path} is LZ4-compressed in an HDF5 layout this page cannot read: ${e.message}`);
+      }
+      if (info.esize !== Array.BYTES_PER_ELEMENT) throw new RunFileError(`damaged run file (/${path}: its chunks disagree with its type)`);
+      info.Array = Array;
+      this.chunked.set(path, info);
+    }
+    let bytes;
+    try {
+      bytes = readBytes(info, ranges.length ? ranges : info.shape.map(() => []));
+    } catch (e) {
+      if (!(e instanceof ChunkError)) throw e;
+      throw new RunFileError(`damaged run file (${e.message})`);
+    }
+    return plain(new info.Array(bytes.buffer, bytes.byteOffset, bytes.length / info.esize));
+  }
+
+  whole(path) {
+    return this.slice(path, (this.dataset(path).shape || []).map(() => []));
+  }
+}
+
+function readField(f, access, name) {
   const where = `/fields/${name}`;
   const g = f.get(where);
   if (!g || g.type !== "Group") throw new RunFileError(`${where}: expected a group`);
@@ -79,7 +144,7 @@ function readField(f, name) {
   filterNote(neurons, `${where}/wavefronts/neurons`);
   filterNote(offsetsDs, `${where}/wavefronts/offsets`);
   filterNote(occ, `${where}/occupancy`);
-  const offsets = plain(offsetsDs.value);
+  const offsets = access.whole(`${where}/wavefronts/offsets`);
   const M = Number((neurons.shape || [0])[0]);
   if (offsets.length < 1 || offsets[0] !== 0 || offsets[offsets.length - 1] !== M) {
     throw new RunFileError(`${where}/wavefronts/offsets: inconsistent with neurons (${M} entries)`);
@@ -102,25 +167,26 @@ function readField(f, name) {
     fixedTheta: attr(g, "fixed_theta") === undefined ? null : Number(num(attr(g, "fixed_theta"))),
     weightEncoding: text(attr(g, "weight_encoding")) || "adapted_slot",
     weightsRank: weights ? (weights.shape || []).length : 0,
+    weightsType: weights ? weights.dtype : null,
     activationType: act.dtype, neuronType: neurons.dtype, offsets,
   };
 }
 
-function readRun(f) {
+function readRun(f, access) {
   const fmt = text(attr(f, "format"));
   if (fmt !== "wenn run file") {
     throw new RunFileError("not a wenn run file (root attribute 'format' is not 'wenn run file')");
   }
   const version = num(attr(f, "format_version"));
   if (!FORMAT_VERSIONS.includes(Number(version))) {
-    throw new RunFileError(`unsupported format_version ${version} (this page reads ${FORMAT_VERSIONS.join(" and ")})`);
+    throw new RunFileError(`unsupported format_version ${version} (this page reads ${FORMAT_VERSIONS.slice(0, -1).join(", ")} and ${FORMAT_VERSIONS.at(-1)})`);
   }
   const root = f.keys();
   if (!root.includes("fields") || f.get("fields").keys().length === 0) throw new RunFileError("no fields in /fields");
   const run = { version: Number(version), wennVersion: text(attr(f, "wenn_version")) || "",
     commandLine: text(attr(f, "command_line")) || "", fields: [], scenario: null, paths: {},
     schedule: null };
-  for (const name of f.get("fields").keys()) run.fields.push(readField(f, name));
+  for (const name of f.get("fields").keys()) run.fields.push(readField(f, access, name));
   if (root.includes("scenario")) run.scenario = text(f.get("scenario").value);
   if (root.includes("paths")) {
     for (const robot of f.get("paths").keys()) {
@@ -238,8 +304,9 @@ async function handle(msg) {
       throw new RunFileError("not an HDF5 file (or unreadable)");
     }
     try {
-      const run = readRun(f);
-      open.set(msg.key, { file: f, release });
+      const access = new Access(f, peek, size);
+      const run = readRun(f, access);
+      open.set(msg.key, { file: f, release, access });
       return run;
     } catch (e) {
       f.close();
@@ -253,11 +320,7 @@ async function handle(msg) {
   if (msg.op === "stats") return { ...stats, wasmHeap: Module.HEAPU8.byteLength };
   const entry = open.get(msg.key);
   if (!entry) throw new Error(`file ${msg.key} is not open`);
-  if (msg.op === "slice") {
-    const ds = entry.file.get(msg.path);
-    if (!ds) throw new RunFileError(`no dataset ${msg.path}`);
-    return plain(ds.slice(msg.ranges));
-  }
+  if (msg.op === "slice") return entry.access.slice(msg.path, msg.ranges);
   if (msg.op === "close") {
     entry.file.close();
     entry.release();

@@ -14,6 +14,7 @@
 // above it holds the plans. The pane says data-log="read" once the whole wavefront log of
 // its field is read and marked on the view.
 import { parseScenario } from "./scenario.js";
+import { adaptedSlot } from "./runformat.js";
 
 const REST = [158, 158, 158];
 const OBSTACLE = [0, 0, 0];
@@ -357,10 +358,17 @@ async function chooseView(pane, view) {
   const ranges = field.dims.map((n, a) => (a === view.h || a === view.v ? [] : [view.fixed[a], view.fixed[a] + 1]));
   const token = (pane.viewToken = (pane.viewToken || 0) + 1);
   const tView = performance.now();
-  const [occ, act] = await Promise.all([
-    ask({ op: "slice", key: pane.key, path: `fields/${field.name}/occupancy`, ranges }),
-    ask({ op: "slice", key: pane.key, path: `fields/${field.name}/activation`, ranges }),
-  ]);
+  let occ, act;
+  try {
+    [occ, act] = await Promise.all([
+      ask({ op: "slice", key: pane.key, path: `fields/${field.name}/occupancy`, ranges }),
+      ask({ op: "slice", key: pane.key, path: `fields/${field.name}/activation`, ranges }),
+    ]);
+  } catch (e) {
+    if (token !== pane.viewToken) return;
+    failed(pane, e);
+    return;
+  }
   if (token !== pane.viewToken) return; // a later view was asked for meanwhile
   const tSlices = performance.now();
   // The activations' range on the slice, for the colours.
@@ -513,8 +521,17 @@ async function readTo(pane, K) {
 }
 
 // Entries of the log a background read asks for at once: about 10 ms of marking, so the
-// page answers the slider between pieces.
-const PIECE = 1 << 21;
+// page answers the slider between pieces. (?piece=N sets it, for the tests: a small
+// file read in many pieces.)
+const PIECE = Number(new URLSearchParams(location.search).get("piece")) || 1 << 21;
+
+// A read that failed (a damaged file): one line on the pane and at the top.
+function failed(pane, e) {
+  const line = `${pane.name}: ${e.message}`;
+  paneMessage(pane, line);
+  showMessage(line);
+  pane.el.dataset.status = "error";
+}
 
 // After the first draw: the rest of the field's log, piece by piece, marked on the view
 // as it comes.
@@ -535,7 +552,8 @@ async function readInBackground(pane) {
       await readTo(pane, lo);
     }
   } catch (e) {
-    // The file was closed meanwhile (another opened in the pane): nothing to read into.
+    // Unless the file was closed meanwhile (another opened in the pane), the file's fault.
+    if (pane.field === field) failed(pane, e);
   } finally {
     field.background = false;
   }
@@ -543,8 +561,9 @@ async function readInBackground(pane) {
 
 // In chromium (headless, software compositing) the first change to a large canvas after
 // its first frame is shown takes long to present: 200-300 ms for 4096 x 4096 pixels here,
-// where every later change takes 10-20 ms. So once a view's first frame is out, one of
-// its pixels is put again, unchanged, and the next frame pays that while nobody waits.
+// where later changes take 10-20 ms. So once a view's first frame is out, one of its
+// pixels is put again, unchanged, and the next frame pays that while nobody waits. (The
+// first repaint of every pixel still pays about as much once: bench/README.md.)
 function warmUp(pane, view) {
   requestAnimationFrame(() => setTimeout(() => {
     if (pane.view === view && !pane.busy) pane.ctx.putImageData(pane.image, 0, 0, 0, 0, 1, 1);
@@ -629,8 +648,7 @@ async function requestDraw(pane) {
       readInBackground(pane);
     } while (pane.again);
   } catch (e) {
-    paneMessage(pane, `${pane.name}: ${e.message}`);
-    pane.el.dataset.status = "error";
+    failed(pane, e);
   } finally {
     pane.busy = false;
   }
@@ -668,7 +686,8 @@ async function hover(pane, e) {
   const eqAct = Number((await ask({ op: "slice", key: pane.key, path: `fields/${field.name}/activation`, ranges }))[0]);
   if (token !== pane.hoverToken) return;
   if (field.weightsRank === field.dims.length) {
-    slot = Number((await ask({ op: "slice", key: pane.key, path: `fields/${field.name}/weights`, ranges }))[0]);
+    const stored = (await ask({ op: "slice", key: pane.key, path: `fields/${field.name}/weights`, ranges }))[0];
+    slot = adaptedSlot(stored, pane.run.version);
     if (token !== pane.hoverToken) return;
   } else if (field.weightsRank) {
     const w = await ask({ op: "slice", key: pane.key, path: `fields/${field.name}/weights`,
@@ -681,7 +700,7 @@ async function hover(pane, e) {
   const world = field.axes.map((a, i) => field.firstCentre[i] + coords[i] * field.cellSize[i]);
   const worldText = pane.run.scenario && field.name !== "coordination" ? ` = (${world.map((v, i) => (field.axes[i] === "theta" ?
     `${((v * 180) / Math.PI).toFixed(0)}°` : v.toFixed(2))).join(", ")})` : "";
-  const offset = slot !== null && slot >= 0 && field.slots ? ` → (${field.slots[slot].map((v) => (v > 0 ? `+${v}` : v)).join(",")})` : "";
+  const offset = slot !== null && slot >= 0 && field.slots && slot < field.slots.length ? ` → (${field.slots[slot].map((v) => (v > 0 ? `+${v}` : v)).join(",")})` : "";
   if (slot !== null) {
     slotText = activeAtK ? `adapted slot ${slot}${offset}` : `adapted slot -1 (at rest; ${slot} at equilibrium)`;
   }
