@@ -2,15 +2,16 @@
 // file, and weighs it:
 // - open: from navigation until the first cycle is drawn and a frame holding it is
 //   presented, with the page's own split (data-phases);
-// - background: from that first draw until the rest of the wavefront log is read and
+// - background: from the end of opening until the rest of the wavefront log is read and
 //   marked (the pane's data-log="read"), after which any move costs a repaint only;
 // - a jump to the last cycle made right at opening, before the background read is done;
 // - slider moves once the log is read: from the input event until the page has drawn the
 //   cycle (the changed pixels painted, the canvas updated) and the next frame is
-//   presented; beside it the page's own draw time (data-draw-ms, input to putImageData);
-// - memory once every move is done: the renderer process's resident set (the page, its
-//   worker, the WebAssembly heap, the canvases), the JS heaps of the page and of the
-//   worker (CDP Runtime.getHeapUsage, array buffers included).
+//   presented; beside it ("drawn in") the time until the page has drawn it (data-cycle);
+// - memory once every move is done: the page's renderer process's resident set (the page,
+//   its worker, the WebAssembly heap, the canvas and what the compositor is handed), the
+//   JS heaps of the page and of the worker (CDP Runtime.getHeapUsage, array buffers
+//   included) and the worker's WebAssembly heap.
 //
 // Usage: node bench/replay_page/measure.mjs RUN.h5 [ROUNDS] [--picker]
 //   --picker: the file opened through the page's file picker (read piece by piece from
@@ -40,28 +41,50 @@ const url = await new Promise((resolve) => {
     if (text.includes("\n")) resolve(text.split("\n")[0]);
   });
 });
-const profile = fs.mkdtempSync(path.join(os.tmpdir(), "wenn-replay-bench-"));
-const browser = await puppeteer.launch({ executablePath: "/usr/bin/chromium", headless: true, userDataDir: profile,
-  args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-    "--disable-component-update", "--disable-sync", "--disable-dev-shm-usage"] });
+// A browser of its own for each round, so that the memory weighed is one page's.
+let browser, profile;
+async function launch() {
+  profile = fs.mkdtempSync(path.join(os.tmpdir(), "wenn-replay-bench-"));
+  browser = await puppeteer.launch({ executablePath: "/usr/bin/chromium", headless: true, userDataDir: profile,
+    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+      "--disable-component-update", "--disable-sync", "--disable-dev-shm-usage"] });
+}
+async function quit() {
+  await browser.close();
+  fs.rmSync(profile, { recursive: true, force: true });
+}
 const median = (a) => a.slice().sort((x, y) => x - y)[Math.floor(a.length / 2)];
 const MB = (b) => (b / 1e6).toFixed(0);
 
-// The renderer processes of this browser (one page open at a time), from /proc.
-function rendererKb() {
-  let kb = 0;
+// The page's renderer process (the largest of this browser's: the others hold blank and
+// spare pages of about 100 MB, mostly chromium's own code), from /proc/PID/smaps: its
+// resident bytes, of which anonymous (the JS and WebAssembly heaps, their array buffers,
+// the canvas's own pixels), shared memory (what the compositor is handed) and chromium's
+// mapped code and data (shared with its other processes).
+function renderer() {
+  let best = null;
   for (const pid of fs.readdirSync("/proc").filter((d) => /^\d+$/.test(d))) {
     try {
       const cmd = fs.readFileSync(`/proc/${pid}/cmdline`, "utf8");
       if (!cmd.includes("--type=renderer") || !cmd.includes(profile)) continue;
-      if (cmd.includes("--extension-process")) continue;
-      const status = fs.readFileSync(`/proc/${pid}/status`, "utf8");
-      kb += Number(status.match(/VmRSS:\s+(\d+)/)[1]);
+      const m = { rss: 0, anon: 0, shm: 0, code: 0 };
+      let kind = "anon";
+      for (const line of fs.readFileSync(`/proc/${pid}/smaps`, "utf8").split("\n")) {
+        if (/^[0-9a-f]+-[0-9a-f]+ /.test(line)) {
+          const name = line.split(/\s+/).slice(5).join(" ");
+          kind = name.startsWith("/memfd:") || name.startsWith("/dev/shm") ? "shm" : name.startsWith("/") ? "code" : "anon";
+        } else if (line.startsWith("Rss:")) {
+          const kb = Number(line.split(/\s+/)[1]) * 1024;
+          m.rss += kb;
+          m[kind] += kb;
+        }
+      }
+      if (!best || m.rss > best.rss) best = m;
     } catch (e) {
       // gone meanwhile
     }
   }
-  return kb;
+  return best;
 }
 
 async function openPage(query) {
@@ -102,13 +125,7 @@ function move(page, K) {
 
 const opens = [], phases = [], background = [], early = [], redraws = {}, memory = [];
 for (let r = 0; r < rounds; ++r) {
-  // A jump to the end right at opening, before the background read is done.
-  {
-    const { page } = await openPage("&cycle=0");
-    const C = Number(await page.$eval("#cycle", (e) => e.max));
-    early.push((await move(page, C)).ms);
-    await page.close();
-  }
+  await launch();
   const { page, ms } = await openPage("&cycle=0");
   opens.push(ms);
   const t0 = Date.now();
@@ -129,13 +146,21 @@ for (let r = 0; r < rounds; ++r) {
   const mainHeap = await main.send("Runtime.getHeapUsage");
   const worker = page.workers()[0];
   const workerHeap = worker ? await worker.client.send("Runtime.getHeapUsage") : null;
-  memory.push({ renderer: rendererKb() * 1024, main: mainHeap, worker: workerHeap, read: st.bytes, wasm: st.wasmHeap });
+  memory.push({ renderer: renderer(), main: mainHeap, worker: workerHeap, read: st.bytes, wasm: st.wasmHeap });
   await page.close();
+  // A jump to the end right at opening, before the background read is done.
+  {
+    const { page } = await openPage("&cycle=0");
+    const C = Number(await page.$eval("#cycle", (e) => e.max));
+    early.push((await move(page, C)).ms);
+    await page.close();
+  }
+  await quit();
 }
 console.log(`${path.basename(run)}${picker ? " through the picker" : ""}:`);
 console.log(`  open (navigation to the first cycle drawn and presented) ms: ${opens.join(", ")} (median ${median(opens)})`);
 console.log(`    of which (ms): ${phases.join(" ")}`);
-console.log(`  background read of the rest of the log, after the first draw, ms: ${background.join(", ")} (median ${median(background)})`);
+console.log(`  background read of the rest of the log, after opening, ms: ${background.join(", ")} (median ${median(background)})`);
 console.log(`  jump to C right at opening (log not yet read) ms: ${early.map((v) => v.toFixed(0)).join(", ")} (median ${median(early).toFixed(0)})`);
 for (const [name, list] of Object.entries(redraws)) {
   console.log(`  redraw ${name}: ${list.map(([t]) => t.toFixed(0)).join(", ")} ms (median ${median(list.map(([t]) => t)).toFixed(0)});` +
@@ -143,9 +168,9 @@ for (const [name, list] of Object.entries(redraws)) {
 }
 for (const m of memory) {
   const heap = (h) => (h ? `${MB(h.usedSize)} MB used of ${MB(h.totalSize)}, ${MB(h.backingStorageSize || 0)} MB array buffers` : "?");
-  console.log(`  memory: renderer process ${MB(m.renderer)} MB resident; page JS heap ${heap(m.main)}; ` +
+  const r = m.renderer;
+  console.log(`  memory: the page's renderer process ${MB(r.rss)} MB resident (${MB(r.anon)} anonymous, ${MB(r.shm)} shared memory, ` +
+    `${MB(r.code)} chromium's mapped files); page JS heap ${heap(m.main)}; ` +
     `worker JS heap ${heap(m.worker)}, its WebAssembly heap ${MB(m.wasm)} MB${picker ? `; ${MB(m.read)} MB read from the file` : ""}`);
 }
-await browser.close();
 server.kill();
-fs.rmSync(profile, { recursive: true, force: true });
