@@ -72,8 +72,8 @@ const REST_PX = rgba(REST), OBSTACLE_PX = rgba(OBSTACLE), FRONT_PX = rgba(FRONT)
 // A pixel's colour without a branch: PALETTE[state + look], where look is the pixel's
 // (obstacle ? 256 : 0) | its activation's LUT index, and state is one of the rows below,
 // read from a table by the pixel's wavefront (stateTable). With a fifth of a map's pixels
-// obstacles at random, a branch a pixel was mispredicted often enough to make repainting
-// 4096 x 4096 pixels 3-4 times slower.
+// obstacles at random, a branch a pixel made repainting 4096 x 4096 pixels 3-4 times
+// slower (bench/README.md).
 const ACTIVE = 0, FRONT_ROW = 512, AT_REST = 1024;
 const PALETTE = (() => {
   const pal = new Uint32Array(1536);
