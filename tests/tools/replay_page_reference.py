@@ -2,10 +2,11 @@
 """What the replay page must show, from `wenn replay` and h5py: the reference of
 tests/tools/test_replay_page.mjs, which compares it with the page in a browser.
 
-  replay_page_reference.py state WENN RUN.h5 FIELD K H V FLIP FIXED OUTDIR
+  replay_page_reference.py state WENN RUN.h5 FIELD K H V FLIP FIXED OUTDIR [BLOCK]
       the state at cycle K from `wenn replay --cycle K --export` (and K-1, for the
       wavefront of cycle K), one character per pixel of the page's view (axis H across,
-      V down, or up when FLIP is 1; the other axes at FIXED, a JSON list):
+      V down, or up when FLIP is 1; the other axes at FIXED, a JSON list; with BLOCK s,
+      a pixel per s x s neurons, the neuron at multiples of s on both axes):
       o obstacle, f the wavefront of cycle K, a active before it, r at rest; and the
       active count and last wavefront's size from `wenn replay --cycle K --csv`
   replay_page_reference.py neuron EXPORT.h5 FIELD X,Y[,...]
@@ -40,23 +41,23 @@ def export(wenn, run, field, k, outdir):
     return active, occ, rows
 
 
-def view(a, h, v, flip, fixed):
+def view(a, h, v, flip, fixed, block=1):
     """The page's pixels of array a: rows from the top, p = row * W + column."""
     index = tuple(slice(None) if i in (h, v) else fixed[i] for i in range(a.ndim))
     s = a[index]
     if a.ndim == 1:
-        return s[None, :]
+        return s[None, ::block]
     if h > v:  # the slice's axes come in index order
         s = s.T
-    img = s.T  # [v][h]
+    img = s.T[::block, ::block]  # [v][h], the blocks' first neurons
     return img[::-1] if flip else img
 
 
-def state(wenn, run, field, k, h, v, flip, fixed, outdir):
+def state(wenn, run, field, k, h, v, flip, fixed, outdir, block=1):
     active, occ, rows = export(wenn, run, field, k, outdir)
     before = export(wenn, run, field, k - 1, outdir)[0] if k > 0 else np.zeros_like(active)
     front = active & ~before
-    A, F, O = (view(x, h, v, flip, fixed) for x in (active, front, occ))
+    A, F, O = (view(x, h, v, flip, fixed, block) for x in (active, front, occ))
     classes = np.full(A.shape, "r")
     classes[A] = "a"
     classes[F] = "f"
@@ -113,9 +114,10 @@ def main(argv):
 
 
 def command(argv):
-    if argv[:1] == ["state"] and len(argv) == 10:
-        wenn, run, field, k, h, v, flip, fixed, outdir = argv[1:]
-        r = state(wenn, run, field, int(k), int(h), int(v), flip == "1", json.loads(fixed), outdir)
+    if argv[:1] == ["state"] and len(argv) in (10, 11):
+        wenn, run, field, k, h, v, flip, fixed, outdir = argv[1:10]
+        r = state(wenn, run, field, int(k), int(h), int(v), flip == "1", json.loads(fixed), outdir,
+                  int(argv[10]) if len(argv) == 11 else 1)
     elif argv[:1] == ["neuron"] and len(argv) == 4:
         r = neuron(*argv[1:])
     elif argv[:1] == ["schedule"] and len(argv) == 3:

@@ -210,7 +210,7 @@ function diff(expected, got, W) {
 async function checkCycle(page, pane, run, K) {
   const got = await canvasClasses(page, pane);
   const fixed = JSON.parse(got.slice);
-  const want = await reference("state", WENN, run, got.field, K, got.h, got.v, got.flip, JSON.stringify(fixed), WORK);
+  const want = await reference("state", WENN, run, got.field, K, got.h, got.v, got.flip, JSON.stringify(fixed), WORK, got.block);
   assert.equal(got.W, want.W);
   assert.equal(got.H, want.H);
   assert.ok(got.classes === want.classes,
@@ -532,13 +532,13 @@ test("a file that is not a run file gets one clear line", async () => {
   await page.close();
 });
 
-// The pointer over neuron pixel (x, y) of a pane's canvas of W x H pixels; the hover line
-// once it names that neuron.
-async function hoverNeuron(page, pane, x, y, W, H) {
+// The pointer over pixel (x, y) of a pane's canvas of W x H pixels; the hover line once
+// it names the neuron (that pixel's unless given).
+async function hoverNeuron(page, pane, x, y, W, H, neuron = `${x},${y}`) {
   const box = await (await page.$(`#${pane} .field-canvas`)).boundingBox();
   await page.mouse.move(box.x + ((x + 0.5) * box.width) / W, box.y + ((y + 0.5) * box.height) / H);
   await page.waitForFunction((pane, n) => document.querySelector(`#${pane} .hover`).dataset.neuron === n,
-    { timeout: 20000 }, pane, `${x},${y}`);
+    { timeout: 20000 }, pane, neuron);
   return page.$eval(`#${pane} .hover`, (e) => ({ ...e.dataset, text: e.textContent }));
 }
 
@@ -708,4 +708,41 @@ test("format version 3: adapted slots stored as slot + 1 (0 none) read as versio
   }
   assert.deepEqual(page.errors, []);
   await page.close();
+});
+
+test("a slice larger than the canvas is drawn a pixel per block of neurons, each its block's first", async () => {
+  // The canvas at most 40 pixels a side (?canvas=40): the 128 x 96 map in blocks of 4.
+  const page = await openPage(`?file=${served("map.h5")}&cycle=0&canvas=40`);
+  await waitDrawn(page, "pane-a", 0);
+  assert.equal(await page.$eval("#pane-a .field-canvas", (c) => c.dataset.block), "4");
+  const C = Number(await page.$eval("#cycle", (e) => e.max));
+  for (const K of [C, 9, Math.floor(C / 2), 0]) {
+    await slide(page, "#cycle", K);
+    await waitDrawn(page, "pane-a", K);
+    const want = await checkCycle(page, "pane-a", files.map, K);
+    assert.equal(want.W, 32);
+  }
+  await slide(page, "#cycle", C);
+  await waitDrawn(page, "pane-a", C);
+  // Pixel (5, 7) shows neuron (20, 28), the first of its block.
+  const hovered = await hoverNeuron(page, "pane-a", 5, 7, 32, 24, "20,28");
+  assert.equal(hovered.text.slice(0, hovered.text.indexOf(":")), "(20, 28)");
+  const n = await reference("neuron", files.map, "map", "20,28");
+  assert.equal(Number(hovered.activation), n.activation, hovered.text);
+  await page.close();
+  // Case 3's C-space, its y axis upwards, in blocks; then x across and theta up.
+  const p3 = await openPage(`?file=${served("case3.h5")}&cycle=25&canvas=30`);
+  await waitDrawn(p3, "pane-a", 25);
+  assert.ok(Number(await p3.$eval("#pane-a .field-canvas", (c) => c.dataset.block)) > 1);
+  await checkCycle(p3, "pane-a", files.case3, 25);
+  await p3.select("#pane-a .axis-v", "2");
+  await p3.waitForSelector("#pane-a .slice-1");
+  await slide(p3, "#pane-a .slice-1", 30);
+  await p3.waitForFunction(() => {
+    const c = document.querySelector("#pane-a .field-canvas");
+    return c.dataset.v === "2" && JSON.parse(c.dataset.slice)[1] === 30 && c.dataset.cycle === "25";
+  }, { timeout: 20000 });
+  await checkCycle(p3, "pane-a", files.case3, 25);
+  assert.deepEqual(p3.errors, []);
+  await p3.close();
 });

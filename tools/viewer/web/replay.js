@@ -10,8 +10,9 @@
 // cycle drawn, set once drawing is done), data-field, data-h and data-v (the axes drawn
 // across and up), data-flip ("1" when the v axis grows upwards: planning fields and the
 // coordination space; an image map keeps its rows from the top), data-slice (the fixed
-// coordinates of the other axes). The canvas holds one pixel per neuron; the overlay
-// above it holds the plans. The pane says data-log="read" once the whole wavefront log of
+// coordinates of the other axes), data-block (s: the canvas holds one pixel per neuron
+// when 1, else one per block of s x s neurons, showing the block's first, CANVAS_MAX); the
+// overlay above it holds the plans. The pane says data-log="read" once the whole wavefront log of
 // its field is read and marked on the view.
 import { parseScenario } from "./scenario.js";
 import { adaptedSlot } from "./runformat.js";
@@ -353,6 +354,12 @@ async function chooseView(pane, view) {
   view.W = W;
   view.H = H;
   view.flip = d > 1 && flipOf(pane);
+  // The canvas: one pixel a neuron, or one a block of s x s (PW x PH pixels) when the
+  // slice is larger than CANVAS_MAX a side; the blocks cover EW x EH neurons.
+  const s = (view.s = Math.max(1, Math.ceil(Math.max(W, H) / CANVAS_MAX)));
+  const PW = (view.PW = Math.ceil(W / s)), PH = (view.PH = Math.ceil(H / s));
+  view.EW = PW * s;
+  view.EH = PH * s;
   // The occupancy and activations of the slice shown, by hyperslab: one row of the
   // field's axes, the two drawn whole, the others at their fixed coordinate.
   const ranges = field.dims.map((n, a) => (a === view.h || a === view.v ? [] : [view.fixed[a], view.fixed[a] + 1]));
@@ -379,10 +386,11 @@ async function chooseView(pane, view) {
     if (a > 0) { if (a < lo) lo = a; if (a > hi) hi = a; }
   }
   const actLo = lo === Infinity ? 1 : lo, actScale = hi > actLo ? 255 / (hi - actLo) : 0;
-  // To pixel order (p = row * W + column), whatever the order of the two axes: the
-  // occupancy, and the colour each neuron takes when active, as its look (PALETTE; the
-  // activations themselves are not kept: hover reads its neuron's from the file).
-  view.look = new Uint16Array(n);
+  // To pixel order (p = row * PW + column), whatever the order of the two axes: the
+  // occupancy, and the colour each neuron shown takes when active, as its look (PALETTE;
+  // the activations themselves are not kept: hover reads its neuron's from the file).
+  const np = PW * PH;
+  view.look = new Uint16Array(np);
   const first = Math.min(view.h, view.v), second = Math.max(view.h, view.v);
   const inner = d > 1 ? field.dims[second] : 1;
   // The slice is [first][second]; walked in tiles so that both sides stay in cache.
@@ -396,7 +404,8 @@ async function chooseView(pane, view) {
         for (let c2 = b0; c2 < b1; ++c2) {
           const i = c1 * n2 + c2;
           const hc = hFirst ? c1 : c2, vc = d < 2 ? 0 : hFirst ? c2 : c1;
-          const p = (view.flip ? H - 1 - vc : vc) * W + hc;
+          if (s > 1 && (hc % s || vc % s)) continue; // not the block's first neuron
+          const p = (view.flip ? PH - 1 - vc / s : vc / s) * PW + hc / s;
           const k = ((act[i] - actLo) * actScale + 0.5) | 0;
           look[p] = (occ[i] ? 256 : 0) | (k < 0 ? 0 : k > 255 ? 255 : k);
         }
@@ -405,7 +414,7 @@ async function chooseView(pane, view) {
   }
   // The wavefront each pixel's neuron turned active in, plus one; 0: not among those
   // read. Two bytes a pixel where the cycles allow (a 4096 x 4096 run has 8187).
-  view.wave = field.cycles < 0xffff ? new Uint16Array(n) : new Int32Array(n);
+  view.wave = field.cycles < 0xffff ? new Uint16Array(np) : new Int32Array(np);
   view.markedK = 0; // wavefronts 0..markedK-1 are marked on it
   if (pane.phases) {
     pane.phases.slices = tSlices - tView;
@@ -414,14 +423,14 @@ async function chooseView(pane, view) {
   view.pixelOf = pixelMapper(field, view);
   // The wavefronts already read, onto this slice.
   catchUp(pane);
-  pane.canvas.width = W;
-  pane.canvas.height = H;
+  pane.canvas.width = PW;
+  pane.canvas.height = PH;
   layout(pane);
-  pane.image = pane.ctx.createImageData(W, H);
+  pane.image = pane.ctx.createImageData(PW, PH);
   pane.pixels = new Uint32Array(pane.image.data.buffer);
   pane.drawn = -1; // nothing on the canvas yet: the next draw paints every pixel
   Object.assign(pane.canvas.dataset, { field: field.name, h: String(view.h), v: String(view.v),
-    flip: view.flip ? "1" : "0", slice: JSON.stringify(view.fixed) });
+    flip: view.flip ? "1" : "0", slice: JSON.stringify(view.fixed), block: String(s) });
   delete pane.canvas.dataset.cycle;
   drawOverlay(pane);
   requestDraw(pane);
@@ -433,9 +442,9 @@ function layout(pane) {
   const { view } = pane;
   const wide = panes.length > 1 ? Math.min(620, Math.floor((window.innerWidth - 100) / 2)) :
     Math.min(820, window.innerWidth - 60);
-  const scale = Math.min(wide / view.W, (window.innerHeight * 0.75) / view.H);
-  pane.cssW = Math.max(1, Math.round(view.W * scale));
-  pane.cssH = Math.max(1, Math.round(view.H * scale));
+  const scale = Math.min(wide / view.EW, (window.innerHeight * 0.75) / view.EH);
+  pane.cssW = Math.max(1, Math.round(view.EW * scale));
+  pane.cssH = Math.max(1, Math.round(view.EH * scale));
   pane.canvas.style.width = `${pane.cssW}px`;
   pane.canvas.style.height = `${pane.cssH}px`;
   const dpr = window.devicePixelRatio || 1;
@@ -459,12 +468,12 @@ window.addEventListener("resize", relayout);
 // Neuron index -> pixel of the view, or -1 when the neuron is off the slice.
 function pixelMapper(field, view) {
   const { dims, strides } = field;
-  const d = dims.length, { h, v, W, H, flip, fixed } = view;
-  if (d === 2 && h === 0 && v === 1) {
+  const d = dims.length, { h, v, PW, PH, s, flip, fixed } = view;
+  if (d === 2 && h === 0 && v === 1 && s === 1) {
     const Y = dims[1];
     return (i) => {
       const x = Math.floor(i / Y), y = i - x * Y;
-      return (flip ? H - 1 - y : y) * W + x;
+      return (flip ? PH - 1 - y : y) * PW + x;
     };
   }
   return (i) => {
@@ -476,7 +485,8 @@ function pixelMapper(field, view) {
       else if (a === v) vc = c;
       else if (c !== fixed[a]) return -1;
     }
-    return (flip ? H - 1 - vc : vc) * W + hc;
+    if (hc % s || vc % s) return -1; // not its block's first neuron: not shown
+    return (flip ? PH - 1 - vc / s : vc / s) * PW + hc / s;
   };
 }
 
@@ -519,6 +529,13 @@ async function readTo(pane, K) {
   }
   if (pane.field === field) catchUp(pane);
 }
+
+// The most pixels a side of a field's canvas: a larger slice is drawn one pixel per block
+// of neurons, its first (what the browser's pixelated scaling of a neuron-per-pixel
+// canvas to the page would show of it anyway). In chromium (headless, software
+// compositing) every frame of a changed canvas costs in proportion to its pixels, and a
+// 4096 x 4096 one now and then 0.2-0.5 s (bench/README.md). ?canvas=N sets it.
+const CANVAS_MAX = Number(new URLSearchParams(location.search).get("canvas")) || 1024;
 
 // Entries of the log a background read asks for at once: about 10 ms of marking, so the
 // page answers the slider between pieces. (?piece=N sets it, for the tests: a small
@@ -584,7 +601,7 @@ function stateTable(pane, K) {
 
 function paint(pane, K) {
   const { field, view, pixels } = pane;
-  const { W, H } = view;
+  const { PW: W, PH: H } = view;
   const from = pane.drawn;
   // Only the neurons of wavefronts between the two cycles change, and the last
   // wavefront of each (it was, or becomes, the highlighted one).
@@ -592,6 +609,7 @@ function paint(pane, K) {
   const changed = from < 0 ? Infinity : field.offsets[hi] - field.offsets[lo];
   const st = stateTable(pane, K);
   const { wave, look } = view;
+  // Every pixel in one pass when the changed neurons outnumber a quarter of the pixels.
   if (changed > (W * H) / 4) {
     for (let p = 0, n = W * H; p < n; ++p) pixels[p] = PALETTE[st[wave[p]] + look[p]];
     pane.ctx.putImageData(pane.image, 0, 0);
@@ -672,12 +690,13 @@ function info(pane, K) {
 async function hover(pane, e) {
   const { field, view } = pane;
   if (!view || !view.look) return;
-  const px = Math.floor((e.offsetX / pane.cssW) * view.W), py = Math.floor((e.offsetY / pane.cssH) * view.H);
-  if (px < 0 || py < 0 || px >= view.W || py >= view.H) return;
-  const p = py * view.W + px;
+  // The pixel under the pointer and the neuron it shows.
+  const px = Math.floor((e.offsetX / pane.cssW) * view.PW), py = Math.floor((e.offsetY / pane.cssH) * view.PH);
+  if (px < 0 || py < 0 || px >= view.PW || py >= view.PH) return;
+  const p = py * view.PW + px;
   const coords = view.fixed.slice();
-  coords[view.h] = px;
-  if (field.dims.length > 1) coords[view.v] = view.flip ? view.H - 1 - py : py;
+  coords[view.h] = px * view.s;
+  if (field.dims.length > 1) coords[view.v] = (view.flip ? view.PH - 1 - py : py) * view.s;
   const token = (pane.hoverToken = (pane.hoverToken || 0) + 1);
   const K = pane.drawn;
   const ranges = coords.map((c) => [c, c + 1]);
@@ -721,10 +740,10 @@ async function hover(pane, e) {
 function toOverlay(pane, axisValues) {
   // World (or sample) coordinates on the h and v axes -> overlay pixels.
   const { field, view } = pane;
-  const sx = pane.overlay.width / view.W, sy = pane.overlay.height / view.H;
+  const sx = pane.overlay.width / view.EW, sy = pane.overlay.height / view.EH;
   const ch = (axisValues[0] - field.firstCentre[view.h]) / field.cellSize[view.h] + 0.5;
   const cv = (axisValues[1] - field.firstCentre[view.v]) / field.cellSize[view.v] + 0.5;
-  return [ch * sx, (view.flip ? view.H - cv : cv) * sy];
+  return [ch * sx, (view.flip ? view.EH - cv : cv) * sy];
 }
 
 function placed(poly, x, y, th) {
