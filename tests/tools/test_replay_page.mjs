@@ -745,4 +745,14 @@ test("a slice larger than the canvas is drawn a pixel per block of neurons, each
   await checkCycle(p3, "pane-a", files.case3, 25);
   assert.deepEqual(p3.errors, []);
   await p3.close();
+  // And an LZ4 file's occupancy, whose every s-th neuron the page picks itself.
+  const p4 = await openPage("?canvas=40");
+  await (await p4.$("#open-a")).uploadFile(files.lz4);
+  await p4.waitForFunction(() => document.querySelector("#pane-a")?.dataset.status === "drawn", { timeout: 20000 });
+  assert.equal(await p4.$eval("#pane-a .field-canvas", (c) => c.dataset.block), "4");
+  await slide(p4, "#cycle", 50);
+  await waitDrawn(p4, "pane-a", 50);
+  await checkCycle(p4, "pane-a", files.lz4, 50);
+  assert.deepEqual(p4.errors, []);
+  await p4.close();
 });

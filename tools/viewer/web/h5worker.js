@@ -75,6 +75,25 @@ function filterNote(ds, where) {
 const ARRAYS = { b: Int8Array, B: Uint8Array, h: Int16Array, H: Uint16Array, i: Int32Array, I: Uint32Array,
   q: BigInt64Array, Q: BigUint64Array, f: Float32Array, d: Float64Array };
 
+// Every steps[k]-th element along each axis of a C-order array of shape count.
+function strided(data, count, steps) {
+  const rank = count.length;
+  const outCount = count.map((n, k) => Math.ceil(n / steps[k]));
+  const out = new data.constructor(outCount.reduce((a, b) => a * b, 1));
+  const stride = count.map((_, k) => count.slice(k + 1).reduce((a, b) => a * b, 1));
+  const at = new Array(rank).fill(0);
+  for (let o = 0; o < out.length; ++o) {
+    let i = 0;
+    for (let k = 0; k < rank; ++k) i += at[k] * steps[k] * stride[k];
+    out[o] = data[i];
+    for (let k = rank - 1; k >= 0; --k) {
+      if (++at[k] < outCount[k]) break;
+      at[k] = 0;
+    }
+  }
+  return out;
+}
+
 // A file's datasets by hyperslab: through h5wasm, or through h5chunks.js for LZ4 ones.
 class Access {
   constructor(file, peek, size) {
@@ -107,13 +126,18 @@ class Access {
       this.chunked.set(path, info);
     }
     let bytes;
+    const whole = ranges.length ? ranges.map((r) => r.slice(0, 2)) : info.shape.map(() => []);
     try {
-      bytes = readBytes(info, ranges.length ? ranges : info.shape.map(() => []));
+      bytes = readBytes(info, whole);
     } catch (e) {
       if (!(e instanceof ChunkError)) throw e;
       throw new RunFileError(`damaged run file (${e.message})`);
     }
-    return plain(new info.Array(bytes.buffer, bytes.byteOffset, bytes.length / info.esize));
+    const data = new info.Array(bytes.buffer, bytes.byteOffset, bytes.length / info.esize);
+    // Steps ([a, b, step], as h5wasm takes them) applied to what was read.
+    const count = info.shape.map((n, k) => (whole[k].length ? whole[k][1] - whole[k][0] : n));
+    const steps = info.shape.map((n, k) => (ranges[k] && ranges[k][2]) || 1);
+    return plain(steps.some((v) => v > 1) ? strided(data, count, steps) : data);
   }
 
   whole(path) {

@@ -360,9 +360,10 @@ async function chooseView(pane, view) {
   const PW = (view.PW = Math.ceil(W / s)), PH = (view.PH = Math.ceil(H / s));
   view.EW = PW * s;
   view.EH = PH * s;
-  // The occupancy and activations of the slice shown, by hyperslab: one row of the
-  // field's axes, the two drawn whole, the others at their fixed coordinate.
-  const ranges = field.dims.map((n, a) => (a === view.h || a === view.v ? [] : [view.fixed[a], view.fixed[a] + 1]));
+  // The occupancy and activations of the neurons shown, by hyperslab: the two axes drawn
+  // whole (every s-th neuron of them), the others at their fixed coordinate.
+  const ranges = field.dims.map((n, a) => (a === view.h || a === view.v ? (s > 1 ? [0, n, s] : []) :
+    [view.fixed[a], view.fixed[a] + 1]));
   const token = (pane.viewToken = (pane.viewToken || 0) + 1);
   const tView = performance.now();
   let occ, act;
@@ -378,8 +379,8 @@ async function chooseView(pane, view) {
   }
   if (token !== pane.viewToken) return; // a later view was asked for meanwhile
   const tSlices = performance.now();
-  // The activations' range on the slice, for the colours.
-  const n = W * H;
+  // The activations' range on the neurons shown, for the colours.
+  const np = PW * PH, n = np;
   let lo = Infinity, hi = -Infinity;
   for (let i = 0; i < n; ++i) {
     const a = act[i];
@@ -389,12 +390,11 @@ async function chooseView(pane, view) {
   // To pixel order (p = row * PW + column), whatever the order of the two axes: the
   // occupancy, and the colour each neuron shown takes when active, as its look (PALETTE;
   // the activations themselves are not kept: hover reads its neuron's from the file).
-  const np = PW * PH;
   view.look = new Uint16Array(np);
   const first = Math.min(view.h, view.v), second = Math.max(view.h, view.v);
-  const inner = d > 1 ? field.dims[second] : 1;
+  const inner = d > 1 ? Math.ceil(field.dims[second] / s) : 1;
   // The slice is [first][second]; walked in tiles so that both sides stay in cache.
-  const n1 = d > 1 ? field.dims[first] : n, n2 = inner, T = 64;
+  const n1 = d > 1 ? Math.ceil(field.dims[first] / s) : n, n2 = inner, T = 64;
   const hFirst = d < 2 || first === view.h;
   const { look } = view;
   for (let a0 = 0; a0 < n1; a0 += T) {
@@ -403,9 +403,8 @@ async function chooseView(pane, view) {
       for (let c1 = a0; c1 < a1; ++c1) {
         for (let c2 = b0; c2 < b1; ++c2) {
           const i = c1 * n2 + c2;
-          const hc = hFirst ? c1 : c2, vc = d < 2 ? 0 : hFirst ? c2 : c1;
-          if (s > 1 && (hc % s || vc % s)) continue; // not the block's first neuron
-          const p = (view.flip ? PH - 1 - vc / s : vc / s) * PW + hc / s;
+          const hc = hFirst ? c1 : c2, vc = d < 2 ? 0 : hFirst ? c2 : c1; // in blocks
+          const p = (view.flip ? PH - 1 - vc : vc) * PW + hc;
           const k = ((act[i] - actLo) * actScale + 0.5) | 0;
           look[p] = (occ[i] ? 256 : 0) | (k < 0 ? 0 : k > 255 ? 255 : k);
         }
