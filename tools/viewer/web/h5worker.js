@@ -107,7 +107,8 @@ class Access {
   }
 
   // ranges: per axis [a, b), or [] for the whole axis (as h5wasm's slice takes them).
-  slice(path, ranges) {
+  slice(at, ranges) {
+    const path = at.replace(/^\/+/, ""); // "fields/map/...", however asked for
     const ds = this.dataset(path);
     if (!isLz4(ds)) return plain(ds.slice(ranges));
     let info = this.chunked.get(path);
