@@ -109,18 +109,20 @@ with h5py.File(sys.argv[1], "r") as f:
 with open(sys.argv[1], "r+b") as out:
     out.seek(info.byte_offset + 16)
     out.write(bytes([0x0f, 0xff, 0xff]))`, files.lz4bad]);
-  // Version 3 as the format defines it (docs/RUN_FILE.md): adapted-slot weights unsigned,
-  // 0 for none and k for slot k - 1; made here from the map's version 2 file.
-  files.v3 = path.join(WORK, "v3.h5");
-  fs.copyFileSync(files.map, files.v3);
+  // Version 2 as the format defined it (docs/RUN_FILE.md): adapted-slot weights int8, -1
+  // for none and s for slot s; made here from the map's version 3 file (0 for none, k for
+  // slot k - 1), which wenn writes now.
+  files.v2 = path.join(WORK, "v2.h5");
+  fs.copyFileSync(files.map, files.v2);
   execFileSync(PYTHON, ["-c", `
 import h5py, sys, numpy as np
 with h5py.File(sys.argv[1], "r+") as f:
+    assert f.attrs["format_version"] == 3
     g = f["fields/map"]
     w = g["weights"][...].astype(np.int16)
     del g["weights"]
-    g["weights"] = np.where(w < 0, 0, w + 1).astype(np.uint8)
-    f.attrs["format_version"] = np.int64(3)`, files.v3]);
+    g["weights"] = (w - 1).astype(np.int8)
+    f.attrs["format_version"] = np.int64(2)`, files.v2]);
   // A run file from a later wenn: format_version 4.
   files.future = path.join(WORK, "future.h5");
   fs.copyFileSync(files.map, files.future);
@@ -670,23 +672,23 @@ test("a damaged LZ4 chunk gets one clear line, as wenn refuses it", async () => 
   await page.close();
 });
 
-test("format version 3: adapted slots stored as slot + 1 (0 none) read as version 2's", async () => {
+test("format version 2: adapted slots stored as int8 (-1 none) read as version 3's", async () => {
   const { adaptedSlot } = await import(path.join(WEB, "runformat.js"));
   for (const version of [1, 2]) {
     assert.deepEqual([-1, 0, 3, 7, 125].map((v) => adaptedSlot(v, version)), [-1, 0, 3, 7, 125]);
   }
   assert.deepEqual([0, 1, 4, 8, 255, 256, 65535].map((v) => adaptedSlot(v, 3)), [-1, 0, 3, 7, 254, 255, 65534]);
   const page = await openPage("");
-  await (await page.$("#open-a")).uploadFile(files.v3);
-  await page.waitForFunction(() => document.querySelector("#pane-a .title")?.textContent === "v3.h5" &&
+  await (await page.$("#open-a")).uploadFile(files.v2);
+  await page.waitForFunction(() => document.querySelector("#pane-a .title")?.textContent === "v2.h5" &&
     document.querySelector("#pane-a").dataset.status === "drawn", { timeout: 20000 });
   const C = Number(await page.$eval("#cycle", (e) => e.max));
   await slide(page, "#cycle", C);
   await waitDrawn(page, "pane-a", C);
-  await checkCycle(page, "pane-a", files.map, C); // wenn replay reads versions 1 and 2 only
+  await checkCycle(page, "pane-a", files.v2, C);
   const want = await reference("state", WENN, files.map, "map", C, 0, 1, 0, "[]", WORK);
   // Active neurons with each slot, one never active and one obstacle: against the
-  // version 2 file the version 3 one was made from.
+  // version 3 file the version 2 one was made from.
   const picks = [];
   for (let p = 0, seen = new Set(); p < want.classes.length && seen.size < 4; p += 37) {
     if (want.classes[p] !== "a") continue;
