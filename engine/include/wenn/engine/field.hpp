@@ -189,7 +189,9 @@ typename M::activation_type update_neuron(field<M>& f, index_t i, typename M::ac
   using W = typename M::weight_type;
   if constexpr (field<M>::one_hot) {
     const int n = f.connectivity();
-    std::array<W, max_neighbours> w{};
+    // Only the n weights the update sees are zeroed: the array is max_neighbours long.
+    std::array<W, max_neighbours> w;
+    std::fill_n(w.data(), n, W{});
     const int k = f.connection(i);
     if (k > 0) w[static_cast<std::size_t>(k - 1)] = W{1};
     const auto xn = M::update(x, w.data(), X, alpha, beta);

@@ -135,6 +135,10 @@ public:
       return cycle_n<6>();
     case 8:
       return cycle_n<8>();
+    case 26: // 3-D, and 3 robots' coordination space
+      return cycle_n<26>();
+    case 80: // 4-D, and 4 robots'
+      return cycle_n<80>();
     default:
       return cycle_n<0>();
     }
@@ -276,7 +280,9 @@ private:
     const unsigned m = cl[i];
     std::array<A, slots> nx;
     neighbours_of(i, m, n, x, c, nx.data());
-    std::array<W, slots> w{};
+    // Only the n weights the update sees are zeroed: the array is max_neighbours long.
+    std::array<W, slots> w;
+    std::fill_n(w.data(), n, W{});
     const unsigned code = m >> cell::code_shift;
     if (code == cell::in_field) {
       if constexpr (field<M>::one_hot) {

@@ -148,6 +148,11 @@ private:
     alignas(64) std::int32_t ybuf[chunk];
     alignas(64) K kbuf[chunk];
     std::int32_t broken = 0; // a neuron left with two non-zero weights, or one above 1
+    // The neighbours' rows, one pointer per slot, when n is known here: plain strided
+    // loads the compiler vectorises.
+    const activation* nb[N > 0 ? N : 1];
+    if constexpr (N > 0)
+      for (int s = 0; s < N; ++s) nb[s] = x + deltas[s];
     for (std::int64_t c0 = first; c0 < first + len; c0 += chunk) {
       const int m = static_cast<int>(std::min<std::int64_t>(chunk, first + len - c0));
       for (int q = 0; q < m; ++q) {
@@ -160,7 +165,7 @@ private:
         std::int32_t drive = self + beta[i];
         std::int32_t k_new = 0, nonzero = 0, above = 0;
         for (int s = 0; s < n; ++s) {
-          const std::int32_t xs = x[i + deltas[s]];
+          const std::int32_t xs = N > 0 ? nb[s][i] : x[i + deltas[s]];
           // w_{i_s, i}: 1 on the connection, 0 elsewhere (the one-hot w_i)
           const std::int32_t w_old = k_old == s + 1 ? 1 : 0;
           // V_k of eq. 3.12: x_ik, inhibited once an earlier slot is active
