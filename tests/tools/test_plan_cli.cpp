@@ -453,15 +453,15 @@ TEST_F(plan_cli, case4_drives_the_car_from_start_to_goal) {
 }
 
 TEST_F(plan_cli, a_car_that_cannot_turn_in_the_pocket_exits_3) {
-  // A corridor two robots wide turning at a right angle: the robot turns there on the
-  // spot, a car of turning radius 20 cannot (one of radius 3 cuts the corner, one of 8
-  // makes a six-point turn there: test_carlike).
+  // A corridor 1.6 and 1.5 units wide turning at a right angle: the 0.8 x 0.4 robot
+  // turns there on the spot, a car of turning radius 20 cannot (one of radius 3 cuts the
+  // corner, one of 8 turns there with reversals: test_carlike).
   const std::string pocket = "Workspace:\n0 10\n0 10\nObstacles:\n2\n"
-                             "Rectangle\n0 2.5\n7.5 2.5\n7.5 10\n0 10\n"
+                             "Rectangle\n0 1.6\n8 1.6\n8 10\n0 10\n"
                              "Rectangle\n9.5 0\n10 0\n10 10\n9.5 10\n"
                              "Robot:\n1\nRectangle\n.4 -.2\n.4 .2\n-.4 .2\n-.4 -.2\n"
-                             "Start:\n1.5 1.25 0\nGoal:\n8.5 8.5 90\n"
-                             "Settings:\nresolution 0.25\norientations 18\nprotective_layer 1\n"
+                             "Start:\n1.5 0.8 0\nGoal:\n8.75 8.5 90\n"
+                             "Settings:\nresolution 0.25\norientations 18\nprotective_layer 0\n"
                              "kinematics carlike\nturning_radius 20\n";
   write("in_pocket.ws", pocket);
   const auto r =

@@ -80,9 +80,15 @@ bool print_carlike(const tools::carlike_result& c) {
     std::printf("  car    none (turning radius %.4g): %s\n", opt.radius, car.why.c_str());
     return false;
   }
-  std::printf("  car    turning radius %.4g, from the exact start to the exact goal; curves "
-              "certified at every %.3g of arc length\n",
-              opt.radius, opt.step);
+  if (opt.certify == planning::carlike_options::certification::exact)
+    std::printf("  car    turning radius %.4g, from the exact start to the exact goal; curves "
+                "certified on the exact polygons, at least %.3g clear at every sample and %.3g "
+                "between; rows every %.3g of arc length\n",
+                opt.radius, opt.clearance, 0.5 * opt.clearance, opt.step);
+  else
+    std::printf("  car    turning radius %.4g, from the exact start to the exact goal; curves "
+                "certified at every %.3g of arc length\n",
+                opt.radius, opt.step);
   std::printf("  car    %d pieces, %.4g world units before shortcutting; after %d of %d "
               "shortcuts: %zu pieces, %.4g world units, %d reversals; %.3f s\n",
               car.pieces_before_shortcut, car.length_before_shortcut, car.shortcuts,

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -563,7 +564,13 @@ exact_collision_checker::exact_collision_checker(workspace ws, polygon robot_loc
     o = counter_clockwise(o);
     const bounds b = bounds_of(o);
     obstacle_bounds_.push_back({b.xmin, b.xmax, b.ymin, b.ymax});
+    for (polygon& piece : convex_pieces(o)) {
+      const bounds pb = bounds_of(piece);
+      piece_bounds_.push_back({pb.xmin, pb.xmax, pb.ymin, pb.ymax});
+      obstacle_pieces_.push_back(std::move(piece));
+    }
   }
+  robot_pieces_ = convex_pieces(robot_);
 }
 
 bool exact_collision_checker::in_collision(double x, double y, double theta) const {
@@ -580,6 +587,90 @@ bool exact_collision_checker::in_collision(double x, double y, double theta) con
     if (bg::intersects(placed, ws_.obstacles[k])) return true;
   }
   return false;
+}
+
+namespace {
+
+// Distance from q to the segment [a, b].
+double to_segment(const point& q, const point& a, const point& b) {
+  const point d = b - a;
+  const double l2 = d.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((q - a).dot(d) / l2, 0.0, 1.0) : 0.0;
+  return (q - (a + t * d)).norm();
+}
+
+// The distance between two convex counter-clockwise polygons, capped at `cap`; 0 when
+// they touch or overlap. Two convex polygons are disjoint exactly when an edge normal of
+// one separates them (separating axes); then their nearest points include a vertex of
+// one on an edge of the other. The largest separation along a normal is a lower bound on
+// the distance, so one of at least `cap` ends the test.
+double convex_distance(const polygon& a, const polygon& b, double cap) {
+  bool separated = false;
+  for (int side = 0; side < 2; ++side) {
+    const polygon& p = side == 0 ? a : b;
+    const polygon& o = side == 0 ? b : a;
+    for (std::size_t i = 0, n = p.size(); i < n; ++i) {
+      const point e = p[next_index(i, n)] - p[i];
+      const double len = e.norm();
+      if (!(len > 0)) continue;
+      const point normal(e.y() / len, -e.x() / len); // outward for counter-clockwise
+      double lowest = std::numeric_limits<double>::infinity();
+      for (const point& v : o) lowest = std::min(lowest, normal.dot(v - p[i]));
+      if (lowest >= cap) return cap;
+      if (lowest > 0) separated = true;
+    }
+  }
+  if (!separated) return 0;
+  double d = cap;
+  for (int side = 0; side < 2; ++side) {
+    const polygon& p = side == 0 ? a : b;
+    const polygon& o = side == 0 ? b : a;
+    for (const point& v : o)
+      for (std::size_t i = 0, n = p.size(); i < n; ++i)
+        d = std::min(d, to_segment(v, p[i], p[next_index(i, n)]));
+  }
+  return d;
+}
+
+} // namespace
+
+double exact_collision_checker::clearance(double x, double y, double theta, double cap) const {
+  const Eigen::Isometry2d m = placement(x, y, theta);
+  // The border: the rectangle is convex, so the vertices come closest to its sides.
+  bounds r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+           std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  polygon placed;
+  std::vector<std::size_t> ends; // placed holds the pieces one after another
+  for (const polygon& piece : robot_pieces_) {
+    for (const point& v : piece) {
+      const point w = m * v;
+      placed.push_back(w);
+      r.xmin = std::min(r.xmin, w.x());
+      r.xmax = std::max(r.xmax, w.x());
+      r.ymin = std::min(r.ymin, w.y());
+      r.ymax = std::max(r.ymax, w.y());
+    }
+    ends.push_back(placed.size());
+  }
+  double c =
+      std::min({cap, r.xmin - ws_.xmin, ws_.xmax - r.xmax, r.ymin - ws_.ymin, ws_.ymax - r.ymax});
+  if (!(c > 0)) return 0;
+  polygon one;
+  for (std::size_t k = 0; k < obstacle_pieces_.size(); ++k) {
+    const auto& o = piece_bounds_[k];
+    // The boxes' distance is a lower bound on the polygons': skip a piece that cannot
+    // lower c.
+    const double dx = std::max({0.0, o[0] - r.xmax, r.xmin - o[1]});
+    const double dy = std::max({0.0, o[2] - r.ymax, r.ymin - o[3]});
+    if (dx * dx + dy * dy >= c * c) continue;
+    for (std::size_t p = 0, from = 0; p < ends.size(); from = ends[p], ++p) {
+      one.assign(placed.begin() + static_cast<std::ptrdiff_t>(from),
+                 placed.begin() + static_cast<std::ptrdiff_t>(ends[p]));
+      c = std::min(c, convex_distance(one, obstacle_pieces_[k], c));
+      if (!(c > 0)) return 0;
+    }
+  }
+  return c;
 }
 
 } // namespace wenn::geometry

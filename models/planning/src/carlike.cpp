@@ -106,7 +106,7 @@ by_cost(const kinematics::pose& from, const kinematics::pose& to, double radius,
 }
 
 // The cheapest certified curve of the 48 words' candidates.
-std::optional<kinematics::curve> cheapest_certified(const cell_certifier& cert,
+std::optional<kinematics::curve> cheapest_certified(const certifier& cert,
                                                     const kinematics::pose& from,
                                                     const kinematics::pose& to, const costs& k) {
   for (auto& [v, c] : by_cost(from, to, cert.radius(), k))
@@ -119,7 +119,7 @@ std::optional<kinematics::curve> cheapest_certified(const cell_certifier& cert,
 using stops = std::vector<std::vector<kinematics::pose>>;
 
 // Adds `p` to `stop` when it is certified and not already there.
-void add_pose(const cell_certifier& cert, std::vector<kinematics::pose>& stop,
+void add_pose(const certifier& cert, std::vector<kinematics::pose>& stop,
               const kinematics::pose& p) {
   for (const auto& o : stop)
     if ((o.position - p.position).norm() < 1e-12 &&
@@ -137,7 +137,7 @@ void add_pose(const cell_certifier& cert, std::vector<kinematics::pose>& stop,
 // `reach`: a curve joins stops at most this many apart; `first_only`: of each pair of
 // poses only the cheapest candidate is tried (for the refinement of a path that is
 // nearly the cheapest already), else every candidate, cheapest first.
-std::vector<kinematics::curve> cheapest_chain(const cell_certifier& cert, const stops& at,
+std::vector<kinematics::curve> cheapest_chain(const certifier& cert, const stops& at,
                                               const costs& k, double bound,
                                               std::size_t reach = SIZE_MAX,
                                               bool first_only = false) {
@@ -247,7 +247,7 @@ std::vector<kinematics::curve> cheapest_chain(const cell_certifier& cert, const 
 // Rounds of the chain search over the car path itself: stops every `spacing` of arc
 // length along it, each at the path's heading there and turned a little either way, so
 // the chain can straighten what the shortcuts left; a round that gains nothing ends it.
-void refine(const cell_certifier& cert, carlike_path& path, const costs& k, int rounds) {
+void refine(const certifier& cert, carlike_path& path, const costs& k, int rounds) {
   const double spacing = 0.5 * cert.radius();
   for (int r = 0; r < rounds; ++r) {
     const double total = path.length();
@@ -282,7 +282,7 @@ void refine(const cell_certifier& cert, carlike_path& path, const costs& k, int 
 
 cell_certifier::cell_certifier(const cspace& cs, std::span<const std::uint8_t> occupancy,
                                double radius, double step)
-    : cs_(cs), occ_(occupancy), radius_(radius), step_(step) {
+    : certifier(radius), cs_(cs), occ_(occupancy), step_(step) {
   if (!cs.three_d()) throw logic_error("car-like certification needs orientation layers");
   if (occupancy.size() != static_cast<std::size_t>(cs.grid.nx * cs.grid.ny * cs.grid.ntheta))
     throw logic_error("car-like certification on an occupancy of the wrong size");
@@ -299,7 +299,7 @@ bool cell_certifier::certified(const kinematics::pose& q) const {
   const auto [j0, j1] = cells_meeting(y - h, y + h, g.y0, g.cell, g.half_cell());
   if (i0 < 0 || j0 < 0 || i1 >= g.nx || j1 >= g.ny) return false; // off the grid
   // Heading moves at most (ds / 2) / R within half a step of arc length.
-  const double t = wrap_2pi(q.theta), w = h / radius_;
+  const double t = wrap_2pi(q.theta), w = h / radius();
   auto [k0, k1] = cells_meeting(t - w, t + w, g.theta0, g.dtheta, g.half_turn());
   if (k1 - k0 + 1 >= g.ntheta) {
     k0 = 0;
@@ -356,6 +356,84 @@ bool cell_certifier::certified(const kinematics::curve& c) const {
   return true;
 }
 
+std::string cell_certifier::refusal() const {
+  return "a cell its box meets is blocked or off the grid";
+}
+
+exact_certifier::exact_certifier(const geometry::exact_collision_checker& exact, double radius,
+                                 double clearance)
+    : certifier(radius), exact_(exact), clearance_(clearance),
+      arc_factor_(1 + geometry::reach(exact.robot()) / radius) {
+  if (!(radius > 0 && clearance > 0 && std::isfinite(radius) && std::isfinite(clearance)))
+    throw logic_error("exact car-like certification needs a radius and a clearance > 0");
+}
+
+double exact_certifier::clearance_at(const kinematics::pose& q, double cap) const {
+  const double x = q.position.x(), y = q.position.y();
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(q.theta)) return 0;
+  return exact_.clearance(x, y, q.theta, cap);
+}
+
+bool exact_certifier::certified(const kinematics::pose& q) const {
+  return clearance_at(q, clearance_) >= clearance_;
+}
+
+std::string exact_certifier::refusal() const {
+  char b[96];
+  std::snprintf(b, sizeof b, "the robot there is within %.4g of an obstacle or the border",
+                clearance_);
+  return b;
+}
+
+bool exact_certifier::certified(const kinematics::curve& c) const {
+  // Why a sample covers an interval: on a line every point of the robot moves as the
+  // reference point, by the arc length; on an arc of radius R it turns about the arc's
+  // centre, at most R + reach from it, by (arc length) / R, so it moves at most
+  // (1 + reach / R) x the arc length. A sample at clearance c leaves the robot at least
+  // clearance / 2 away over (c - clearance / 2) / k of arc length either side.
+  const auto segs = c.segments();
+  if (segs.empty()) return certified(c.start()) && certified(c.goal());
+  struct gap {
+    std::size_t seg;
+    double a, b; // arc lengths along the segment, closed
+  };
+  std::array<kinematics::pose, kinematics::curve::max_segments> knot;
+  std::array<double, kinematics::curve::max_segments> factor{};
+  std::vector<gap> todo, next;
+  double s0 = 0;
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    knot[i] = c.at(s0);
+    factor[i] = segs[i].type == kinematics::steer::straight ? 1.0 : arc_factor_;
+    // Each sample covers at least clearance / k of the segment, so this bounds its samples.
+    if (segs[i].length * factor[i] / clearance_ > 1e8)
+      throw input_error("expected at most 1e8 samples of a curve, got a turning radius this "
+                        "small against the robot");
+    todo.push_back({i, 0.0, segs[i].length});
+    s0 += segs[i].length;
+  }
+  const double half = 0.5 * clearance_;
+  // Breadth first: every gap's middle before any gap's halves, so a curve through an
+  // obstacle is refused after a few samples wherever the obstacle lies.
+  while (!todo.empty()) {
+    next.clear();
+    for (const gap& g : todo) {
+      const double m = 0.5 * (g.a + g.b), k = factor[g.seg];
+      const auto& sg = segs[g.seg];
+      const kinematics::pose q =
+          kinematics::advance(knot[g.seg], sg.type, sg.direction * m, radius());
+      // No more clearance than covers the whole gap is needed.
+      const double cap = half + k * 0.5 * (g.b - g.a) * (1 + 1e-9) + 1e-12;
+      const double cl = clearance_at(q, std::max(cap, clearance_));
+      if (!(cl >= clearance_)) return false;
+      const double r = (cl - half) / k;
+      if (m - r > g.a) next.push_back({g.seg, g.a, m - r});
+      if (m + r < g.b) next.push_back({g.seg, m + r, g.b});
+    }
+    std::swap(todo, next);
+  }
+  return true;
+}
+
 double default_step(const cspace& cs, double radius) {
   const double turn_arc = cs.three_d() ? radius * cs.grid.dtheta : cs.grid.cell;
   return std::min(cs.grid.cell, turn_arc) / 8.0;
@@ -403,17 +481,24 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
                         const kinematics::pose& start, const kinematics::pose& goal,
                         const carlike_options& options) {
   const double R = options.radius;
-  const cell_certifier cert(cs, options.certify_protective_layer ? cs.occupancy : cs.box_occupancy,
-                            R, options.step > 0 ? options.step : default_step(cs, R));
+  std::optional<geometry::exact_collision_checker> exact;
+  std::optional<cell_certifier> cells;
+  std::optional<exact_certifier> by_polygons;
+  if (options.certify == carlike_options::certification::exact) {
+    exact.emplace(cs.workspace, cs.robot);
+    by_polygons.emplace(*exact, R, options.clearance);
+  } else {
+    cells.emplace(cs, options.certify_protective_layer ? cs.occupancy : cs.box_occupancy, R,
+                  options.step > 0 ? options.step : default_step(cs, R));
+  }
+  const certifier& cert = by_polygons ? static_cast<const certifier&>(*by_polygons) : *cells;
   carlike_path out;
   if (!cert.certified(start)) {
-    out.why = "the exact start pose " + pose_text(start) +
-              " is not certified: a cell its box meets is blocked or off the grid";
+    out.why = "the exact start pose " + pose_text(start) + " is not certified: " + cert.refusal();
     return out;
   }
   if (!cert.certified(goal)) {
-    out.why = "the exact goal pose " + pose_text(goal) +
-              " is not certified: a cell its box meets is blocked or off the grid";
+    out.why = "the exact goal pose " + pose_text(goal) + " is not certified: " + cert.refusal();
     return out;
   }
 
@@ -443,7 +528,7 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
     if (b - a <= 1) {
       out.why = "no Reeds-Shepp curve of turning radius " + std::to_string(R) +
                 " joins holonomic step " + std::to_string(a) + " -> " + std::to_string(b) + ", " +
-                pose_text(q[a]) + " to " + pose_text(q[b]) + ", in free cells";
+                pose_text(q[a]) + " to " + pose_text(q[b]) + " that is certified";
       return false;
     }
     const double half = 0.5 * (cum[a] + cum[b]);

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -996,6 +997,44 @@ TEST(geometry, rasterise_matches_the_exact_checker_for_a_non_convex_robot) {
   const double a = uniform(rng, 1, 2), b = uniform(rng, 0.3, 0.6);
   s.robot = any_orientation(rng, {{-b, -b}, {a, -b}, {a, b}, {b, b}, {b, a}, {-b, a}});
   expect_matches_checker(s);
+}
+
+// The checker's clearance (its own convex-piece distances) against Boost.Geometry's
+// distance between the whole polygons and the vertices' distances to the border, at
+// random poses in random scenes with star-shaped obstacles, for a rectangle and an
+// L-shaped robot: equal up to rounding below the cap, the cap above it, and 0 exactly
+// where in_collision says the robot collides.
+TEST(geometry, clearance_is_the_distance_to_the_nearest_obstacle_or_border) {
+  std::mt19937_64 rng(4208);
+  int touching = 0, capped = 0, measured = 0;
+  for (int n = 0; n < 6; ++n) {
+    scene s = random_scene(rng, 1);
+    if (n % 2 == 1) {
+      const double a = uniform(rng, 1, 2), b = uniform(rng, 0.3, 0.6);
+      s.robot = any_orientation(rng, {{-b, -b}, {a, -b}, {a, b}, {b, b}, {b, a}, {-b, a}});
+    }
+    const geo::exact_collision_checker checker(s.ws, s.robot);
+    for (int t = 0; t < 400; ++t) {
+      const double x = uniform(rng, s.ws.xmin, s.ws.xmax), y = uniform(rng, s.ws.ymin, s.ws.ymax);
+      const double theta = uniform(rng, -pi, pi), cap = uniform(rng, 0.05, 3);
+      const polygon placed = geo::place(s.robot, x, y, theta);
+      double d = std::numeric_limits<double>::infinity();
+      for (const point& v : placed)
+        d = std::min(
+            {d, v.x() - s.ws.xmin, s.ws.xmax - v.x(), v.y() - s.ws.ymin, s.ws.ymax - v.y()});
+      d = std::max(d, 0.0);
+      for (const polygon& o : s.ws.obstacles) d = std::min(d, geo::distance(placed, o));
+      const double c = checker.clearance(x, y, theta, cap);
+      EXPECT_EQ(c == 0, checker.in_collision(x, y, theta)) << x << " " << y << " " << theta;
+      EXPECT_NEAR(c, std::min(d, cap), 1e-9) << x << " " << y << " " << theta;
+      touching += c == 0;
+      capped += c == cap;
+      measured += c > 0 && c < cap;
+    }
+  }
+  EXPECT_GT(touching, 200);
+  EXPECT_GT(capped, 100);
+  EXPECT_GT(measured, 200);
 }
 
 // Turned rectilinear obstacles and robot (collinear only up to rounding): their convex

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -70,6 +71,34 @@ converted convert(const scenario::scenario& sc, int iterations, std::uint64_t se
   return convert_robot(sc, 0, iterations, seed, chain_search);
 }
 
+// How far the robot at q is from the nearest obstacle (Boost.Geometry's distance) or the
+// border (its vertices' distances to the sides): independent of the certifier's own.
+double distance_to_nearest(const planning::cspace& cs, const kinematics::pose& q) {
+  const auto placed = geometry::place(cs.robot, q.position.x(), q.position.y(), q.theta);
+  const auto& ws = cs.workspace;
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& v : placed)
+    d = std::min({d, v.x() - ws.xmin, ws.xmax - v.x(), v.y() - ws.ymin, ws.ymax - v.y()});
+  double xmin = d, xmax = -d, ymin = d, ymax = -d;
+  for (const auto& v : placed) {
+    xmin = std::min(xmin, v.x()), xmax = std::max(xmax, v.x());
+    ymin = std::min(ymin, v.y()), ymax = std::max(ymax, v.y());
+  }
+  for (const auto& o : ws.obstacles) {
+    // An obstacle whose bounding box is no nearer than d is no nearer either.
+    double oxmin = o[0].x(), oxmax = oxmin, oymin = o[0].y(), oymax = oymin;
+    for (const auto& v : o) {
+      oxmin = std::min(oxmin, v.x()), oxmax = std::max(oxmax, v.x());
+      oymin = std::min(oymin, v.y()), oymax = std::max(oymax, v.y());
+    }
+    const double dx = std::max({0.0, oxmin - xmax, xmin - oxmax});
+    const double dy = std::max({0.0, oymin - ymax, ymin - oymax});
+    if (std::hypot(dx, dy) >= d) continue;
+    d = std::min(d, geometry::distance(placed, o));
+  }
+  return d;
+}
+
 // What must hold along a car-like path, from its sampled rows (K x 4) and its curves,
 // checked without the cells.
 void check_car(const converted& c, const scenario::scenario& sc, std::size_t r = 0) {
@@ -112,13 +141,19 @@ void check_car(const converted& c, const scenario::scenario& sc, std::size_t r =
         << "sample " << k << ": sideways motion";
     EXPECT_GT(a[3] * h.dot(d), 0) << "sample " << k << ": against its direction of travel";
   }
-  // Between samples: the curves themselves, exactly, at ten points per step.
+  // Between samples: the curves themselves, exactly, at ten points per step; certified
+  // on the exact polygons, also at least half the clearance from every obstacle
+  // (Boost.Geometry's distance) and the border, at one point per step.
+  const bool by_polygons = c.opt.certify == planning::carlike_options::certification::exact;
   for (const auto& piece : car.pieces) {
     const int n = static_cast<int>(std::ceil(piece.length() / (c.opt.step / 10))) + 1;
     for (int i = 0; i <= n; ++i) {
       const auto q = piece.at(piece.length() * i / n);
       EXPECT_FALSE(exact.in_collision(q.position.x(), q.position.y(), q.theta))
           << piece.word() << " at " << piece.length() * i / n;
+      if (by_polygons && i % 10 == 0)
+        EXPECT_GE(distance_to_nearest(c.cs, q), 0.5 * c.opt.clearance - 1e-9)
+            << piece.word() << " at " << piece.length() * i / n;
     }
   }
   // Pieces join up.
@@ -309,9 +344,19 @@ TEST(carlike, a_reverse_cost_makes_the_cars_of_cases_5_to_8_drive_forwards) {
   }
 }
 
-// A corridor two robots wide, turning at a right angle: the robot can turn
-// there on the spot, a car of turning radius 3 cannot.
-std::string pocket(const std::string& radius = "20") {
+// A corridor turning at a right angle, two robots wide (or, narrow, 1.6 and 1.5 units
+// for the 0.8 x 0.4 robot, and no protective layer): the robot can turn there on the
+// spot, a car of turning radius 20 can only by many reversals.
+std::string pocket(const std::string& radius = "20", bool narrow = false) {
+  if (narrow)
+    return "Workspace:\n0 10\n0 10\nObstacles:\n2\n"
+           "Rectangle\n0 1.6\n8 1.6\n8 10\n0 10\n"
+           "Rectangle\n9.5 0\n10 0\n10 10\n9.5 10\n"
+           "Robot:\n1\nRectangle\n.4 -.2\n.4 .2\n-.4 .2\n-.4 -.2\n"
+           "Start:\n1.5 0.8 0\nGoal:\n8.75 8.5 90\n"
+           "Settings:\nresolution 0.25\norientations 18\nprotective_layer 0\n"
+           "kinematics carlike\nturning_radius " +
+           radius + "\n";
   return "Workspace:\n0 10\n0 10\nObstacles:\n2\n"
          "Rectangle\n0 2.5\n7.5 2.5\n7.5 10\n0 10\n"
          "Rectangle\n9.5 0\n10 0\n10 10\n9.5 10\n"
@@ -322,31 +367,47 @@ std::string pocket(const std::string& radius = "20") {
          radius + "\n";
 }
 
-// A pocket whose corner a car of radius 20 cannot turn.
+// The narrow pocket's corner a car of radius 20 cannot turn (the converter finds no
+// chain of certified curves through the holonomic path's configurations there).
 TEST(carlike, a_turn_tighter_than_the_radius_has_no_car_path) {
-  const auto sc = scenario::parse(pocket(), "pocket.ws");
+  const auto sc = scenario::parse(pocket("20", true), "pocket.ws");
   const auto c = convert(sc, 10, 1);
   ASSERT_FALSE(c.holonomic.empty()) << "the holonomic robot must get through";
   EXPECT_FALSE(c.car.found);
   EXPECT_TRUE(c.car.pieces.empty());
   EXPECT_NE(c.car.why.find("no Reeds-Shepp curve"), std::string::npos) << c.car.why;
   // A car that turns tightly enough gets through; so does one of radius 3, cutting the
-  // corner (the thesis's converter alone, bound to the holonomic steps, does not), and one
-  // of radius 8, with reversals: a chain that skips the holonomic turns on the spot.
+  // corner, and one of radius 8, with reversals: a chain that skips the holonomic turns
+  // on the spot (the thesis's converter alone, bound to the holonomic steps, finds
+  // neither).
   for (const char* r : {"0.3", "3", "8"}) {
     SCOPED_TRACE(r);
-    const auto other = scenario::parse(pocket(r), "pocket.ws");
+    const auto other = scenario::parse(pocket(r, true), "pocket.ws");
     const auto car = convert(other, 10, 1);
     check_car(car, other);
     if (std::string(r) != "0.3") {
       EXPECT_FALSE(convert(other, 10, 1, false).car.found);
     }
   }
-  // Nor when the protective layer is counted as obstacle, the stricter test.
-  auto strict = c.opt;
-  strict.certify_protective_layer = true;
+}
+
+// In the wide pocket the radius-20 car turns by many reversals on the exact polygons;
+// on the cells, whose boxes leave less room, it finds no path, nor with the protective
+// layer counted as obstacle.
+TEST(carlike, the_exact_polygons_leave_room_the_cells_do_not) {
+  const auto sc = scenario::parse(pocket(), "pocket.ws");
+  const auto c = convert(sc, 10, 1);
+  check_car(c, sc);
+  EXPECT_GE(c.car.reversals(), 4);
+  auto cells = c.opt;
+  cells.certify = planning::carlike_options::certification::cells;
+  const auto on_cells =
+      planning::to_carlike(c.cs, c.holonomic, pose_of(sc.starts[0]), pose_of(sc.goals[0]), cells);
+  EXPECT_FALSE(on_cells.found);
+  EXPECT_NE(on_cells.why.find("no Reeds-Shepp curve"), std::string::npos) << on_cells.why;
+  cells.certify_protective_layer = true;
   EXPECT_FALSE(
-      planning::to_carlike(c.cs, c.holonomic, pose_of(sc.starts[0]), pose_of(sc.goals[0]), strict)
+      planning::to_carlike(c.cs, c.holonomic, pose_of(sc.starts[0]), pose_of(sc.goals[0]), cells)
           .found);
 }
 
@@ -359,6 +420,7 @@ TEST(carlike, an_exact_start_or_goal_the_cells_do_not_certify_is_refused) {
   for (index_t k = 0; k < g.ntheta; ++k)
     cs.box_occupancy[static_cast<std::size_t>((4 * g.ny + 3) * g.ntheta + k)] = 1;
   planning::carlike_options opt;
+  opt.certify = planning::carlike_options::certification::cells;
   const std::vector<double> rows = {2, 2, 0, 7, 7, 0};
   const auto car = planning::to_carlike(cs, rows, pose_of(sc.starts[0]), pose_of(sc.goals[0]), opt);
   EXPECT_FALSE(car.found);
@@ -371,6 +433,96 @@ TEST(carlike, an_exact_start_or_goal_the_cells_do_not_certify_is_refused) {
   const auto cs_free = planning::build_cspace(sc, 0);
   EXPECT_TRUE(
       planning::to_carlike(cs_free, rows, pose_of(sc.starts[0]), pose_of(sc.goals[0]), opt).found);
+}
+
+// On the exact polygons: a start or goal pose closer to the border than the clearance is
+// refused, one just farther converts.
+TEST(carlike, an_exact_start_or_goal_within_the_clearance_is_refused) {
+  // The robot's back edge is 0.3 behind its reference point: at x = 0.305 it is 0.005
+  // from the border, at 0.315 0.015 (clearance 0.01).
+  planning::carlike_options opt;
+  for (const double x : {0.305, 0.315}) {
+    const auto sc = scenario::parse(room(x, 5, 0, 7, 7, 0), "room.ws");
+    const auto cs = planning::build_cspace(sc, 0);
+    const std::vector<double> rows = {x, 5, 0, 7, 7, 0};
+    const auto car =
+        planning::to_carlike(cs, rows, pose_of(sc.starts[0]), pose_of(sc.goals[0]), opt);
+    const auto back =
+        planning::to_carlike(cs, rows, pose_of(sc.goals[0]), pose_of(sc.starts[0]), opt);
+    EXPECT_EQ(car.found, x > 0.31) << car.why;
+    EXPECT_EQ(back.found, x > 0.31) << back.why;
+    if (x > 0.31) continue;
+    EXPECT_NE(car.why.find("exact start pose"), std::string::npos) << car.why;
+    EXPECT_NE(car.why.find("within 0.01 of an obstacle or the border"), std::string::npos)
+        << car.why;
+    EXPECT_NE(back.why.find("exact goal pose"), std::string::npos) << back.why;
+  }
+}
+
+// The exact certifier on random curves (fixed seed) among random obstacles: a curve it
+// certifies keeps at least half the clearance from every obstacle and the border at
+// every point of a fine sampling (Boost.Geometry's distance, not the certifier's), and a
+// curve that keeps 1.5 clearances everywhere (by the same sampling, less what the robot
+// can move between its points) is certified.
+TEST(carlike, an_exact_certified_curve_keeps_half_the_clearance_everywhere) {
+  std::mt19937_64 rng(4712);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int certified = 0, refused = 0, roomy = 0;
+  for (int scene = 0; scene < 6; ++scene) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "Workspace:\n0 10\n0 10\nObstacles:\n4\n";
+    for (int i = 0; i < 4; ++i) {
+      const double cx = 1 + 8 * u(rng), cy = 1 + 8 * u(rng), r = 0.3 + 0.7 * u(rng);
+      // A triangle and three quadrilaterals, some non-convex (an arrow head).
+      if (i == 0)
+        s << "Polygon 3\n"
+          << cx - r << " " << cy - r << "\n"
+          << cx + r << " " << cy << "\n"
+          << cx << " " << cy + r << "\n";
+      else
+        s << "Polygon 4\n"
+          << cx - r << " " << cy - r << "\n"
+          << cx + r << " " << cy - r << "\n"
+          << cx + (i == 3 ? -0.5 : 1.0) * r * 0.8 << " " << cy << "\n"
+          << cx << " " << cy + r << "\n";
+    }
+    s << "Robot:\n1\nRectangle\n.6 -.3\n.6 .3\n-.3 .3\n-.3 -.3\nStart:\n1 1 0\nGoal:\n9 9 "
+         "0\nSettings:\nresolution 0.5\norientations 18\nkinematics carlike\n";
+    const auto sc = scenario::parse(s.str(), "random.ws");
+    const auto cs = planning::build_cspace(sc, 0);
+    const geometry::exact_collision_checker exact(cs.workspace, cs.robot);
+    for (int t = 0; t < 40; ++t) {
+      const double R = 0.4 + 1.6 * u(rng), clearance = 0.005 + 0.1 * u(rng);
+      const planning::exact_certifier cert(exact, R, clearance);
+      const kinematics::pose a{{1 + 8 * u(rng), 1 + 8 * u(rng)}, 2 * pi * u(rng)};
+      const kinematics::pose b{{a.position.x() + 4 * u(rng) - 2, a.position.y() + 4 * u(rng) - 2},
+                               2 * pi * u(rng)};
+      const double k = 1 + geometry::reach(cs.robot) / R;
+      for (const auto& c : kinematics::candidates(a, b, R)) {
+        if (c.length() > 12) continue;
+        const double h = 0.005;
+        const int n = static_cast<int>(std::ceil(c.length() / h)) + 1;
+        double least = std::numeric_limits<double>::infinity();
+        for (int i = 0; i <= n; ++i)
+          least = std::min(least, distance_to_nearest(cs, c.at(c.length() * i / n)));
+        if (cert.certified(c)) {
+          ++certified;
+          EXPECT_GE(least, 0.5 * clearance - 1e-9) << c.word() << " R " << R;
+        } else {
+          ++refused;
+        }
+        // Between the fine points the robot moves at most k h / 2.
+        if (least - k * h / 2 >= 1.5 * clearance) {
+          ++roomy;
+          EXPECT_TRUE(cert.certified(c)) << c.word() << " R " << R << " least " << least;
+        }
+      }
+    }
+  }
+  EXPECT_GT(certified, 150);
+  EXPECT_GT(refused, 150);
+  EXPECT_GT(roomy, 100);
 }
 
 } // namespace

@@ -60,11 +60,17 @@ carlike_result plan_carlike(run_file_writer* writer, const scenario::scenario& s
   } catch (const input_error& e) {
     // The sampler refuses a step too fine for memory before allocating; the step comes
     // from the scenario's turning_radius and resolution, so the message names them.
-    char what[160];
-    std::snprintf(what, sizeof what,
-                  ": %s's car-like path at turning_radius %.4g, certified every %.4g of arc "
-                  "length: ",
-                  p.name.c_str(), opt.radius, opt.step);
+    char what[200];
+    if (opt.certify == planning::carlike_options::certification::exact)
+      std::snprintf(what, sizeof what,
+                    ": %s's car-like path at turning_radius %.4g, certified on the exact "
+                    "polygons and sampled every %.4g of arc length: ",
+                    p.name.c_str(), opt.radius, opt.step);
+    else
+      std::snprintf(what, sizeof what,
+                    ": %s's car-like path at turning_radius %.4g, certified every %.4g of arc "
+                    "length: ",
+                    p.name.c_str(), opt.radius, opt.step);
     throw input_error(sc.source + what + e.what() +
                       "; a larger turning_radius or resolution gives a coarser step");
   }

@@ -90,11 +90,23 @@ class exact_collision_checker : public collision_checker {
 public:
   exact_collision_checker(workspace ws, polygon robot_local);
   bool in_collision(double x, double y, double theta) const override;
+  /// How far the robot at (x, y, theta) is from every obstacle and the border, capped:
+  /// min(cap, the distance to the nearest obstacle, the smallest distance of a robot
+  /// vertex to a side of the workspace); 0 when it touches or overlaps an obstacle or
+  /// does not lie strictly inside the workspace. Computed over the convex pieces of the
+  /// robot and the obstacles (separating axes, then vertex-to-edge distances), up to
+  /// rounding; obstacle pieces whose bounding box is at least `cap` from the robot's are
+  /// not measured (they are no nearer). Moving every point of the robot by less than the
+  /// clearance cannot make it collide.
+  double clearance(double x, double y, double theta, double cap) const;
+  const polygon& robot() const { return robot_; }
 
 private:
-  workspace ws_;                                       ///< obstacles stored counter-clockwise
-  polygon robot_;                                      ///< counter-clockwise, every vertex kept
-  std::vector<std::array<double, 4>> obstacle_bounds_; ///< xmin, xmax, ymin, ymax
+  workspace ws_;                                        ///< obstacles stored counter-clockwise
+  polygon robot_;                                       ///< counter-clockwise, every vertex kept
+  std::vector<std::array<double, 4>> obstacle_bounds_;  ///< xmin, xmax, ymin, ymax
+  std::vector<polygon> robot_pieces_, obstacle_pieces_; ///< convex, counter-clockwise
+  std::vector<std::array<double, 4>> piece_bounds_;     ///< of obstacle_pieces_
 };
 
 } // namespace wenn::geometry

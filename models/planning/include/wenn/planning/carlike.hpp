@@ -25,8 +25,24 @@
 
 namespace wenn::planning {
 
+/// What the converter certifies car poses and Reeds-Shepp curves with: a curve it
+/// certifies is free all the way, between samples too.
+class certifier {
+public:
+  explicit certifier(double radius) : radius_(radius) {}
+  virtual ~certifier() = default;
+  double radius() const { return radius_; }
+  virtual bool certified(const kinematics::pose& q) const = 0;
+  virtual bool certified(const kinematics::curve& c) const = 0;
+  /// Why a pose is not certified, for messages ("a cell its box meets is blocked...").
+  virtual std::string refusal() const = 0;
+
+private:
+  double radius_;
+};
+
 /// The cells of a C-space as a checker of car poses and Reeds-Shepp curves.
-class cell_certifier {
+class cell_certifier : public certifier {
 public:
   /// Certifies on `occupancy` (cs.box_occupancy or cs.occupancy, C-order over cs.grid);
   /// `cs` must be 3-D (orientations > 1), and both must outlive the certifier; `step` is ds.
@@ -34,18 +50,46 @@ public:
                  double step);
 
   double step() const { return step_; }
-  double radius() const { return radius_; }
   /// True when every cell whose closed box meets q's certification box
   /// [x +- ds/2] x [y +- ds/2] x [theta +- ds/(2R)] is free (theta periodic). A box that
   /// reaches past the grid is not certified.
-  bool certified(const kinematics::pose& q) const;
+  bool certified(const kinematics::pose& q) const override;
   /// Every sample of `c` at step ds is certified: the whole curve is free.
-  bool certified(const kinematics::curve& c) const;
+  bool certified(const kinematics::curve& c) const override;
+  std::string refusal() const override;
 
 private:
   const cspace& cs_;
   std::span<const std::uint8_t> occ_;
-  double radius_, step_;
+  double step_;
+};
+
+/// The exact polygons as a checker of car poses and Reeds-Shepp curves
+/// (docs/PLANNING.md, "Exact certification"). A pose is certified when the robot there
+/// is at least `clearance` from every obstacle and the border
+/// (geometry::exact_collision_checker::clearance). A curve is certified from samples
+/// chosen by their clearance: along a segment, within arc length s of a sample every
+/// point of the robot moves at most k s (k = 1 on a line, 1 + reach / R on an arc), so a
+/// sample of clearance c >= `clearance` covers the arc length (c - clearance / 2) / k
+/// either side of it; the gaps left are sampled at their middles, breadth first, until
+/// every point of the curve is covered, or a sample's clearance is below `clearance`
+/// (refused). So along a certified curve the robot keeps at least clearance / 2 from
+/// every obstacle and the border, between samples too.
+class exact_certifier : public certifier {
+public:
+  /// `exact` must outlive the certifier; `clearance` > 0.
+  exact_certifier(const geometry::exact_collision_checker& exact, double radius, double clearance);
+
+  double clearance() const { return clearance_; }
+  bool certified(const kinematics::pose& q) const override;
+  bool certified(const kinematics::curve& c) const override;
+  std::string refusal() const override;
+  /// The robot's clearance at q, capped at `cap` (exact below it).
+  double clearance_at(const kinematics::pose& q, double cap) const;
+
+private:
+  const geometry::exact_collision_checker& exact_;
+  double clearance_, arc_factor_;
 };
 
 /// The default ds: an eighth of the smaller of a cell and the arc R * dtheta that turns
@@ -68,10 +112,16 @@ struct carlike_options {
   /// Rounds of the chain search over the car path itself after the shortcuts (stops
   /// along it every half turning radius, headings turned a little); 0: none.
   int refine_rounds = 4;
-  /// Certify on cs.occupancy (the protective layer counted as obstacle) rather than on
-  /// cs.box_occupancy. Off by default: the holonomic path runs along the edge of the
-  /// grown free space, and a curve through its configurations needs room beyond that
-  /// edge (docs/PLANNING.md, "Car-like paths"); both are sound.
+  /// What certifies poses and curves: the exact polygons (exact_certifier, at least
+  /// `clearance` at every sample, half of it between samples) or the C-space's cells
+  /// (cell_certifier, on the box-tested cells).
+  enum class certification { exact, cells };
+  certification certify = certification::exact;
+  double clearance = 0.01;
+  /// With cells: certify on cs.occupancy (the protective layer counted as obstacle)
+  /// rather than on cs.box_occupancy. Off by default: the holonomic path runs along the
+  /// edge of the grown free space, and a curve through its configurations needs room
+  /// beyond that edge (docs/PLANNING.md, "Car-like paths"); both are sound.
   bool certify_protective_layer = false;
 };
 
@@ -117,7 +167,8 @@ std::vector<double> sample_rows(const carlike_path& path, double step);
 /// The motion between successive rows of a car-like path, for the run file.
 inline constexpr std::string_view carlike_motion =
     "along the Reeds-Shepp curves of the words attribute, through successive rows: arcs of "
-    "the turning radius and straight lines, no sideways motion; free all the way: every "
-    "point lies in the box of a free cell";
+    "the turning radius and straight lines, no sideways motion; free all the way: the "
+    "robot polygon keeps at least half the converter's clearance from every obstacle "
+    "polygon and the border";
 
 } // namespace wenn::planning
