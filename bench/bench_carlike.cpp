@@ -1,7 +1,8 @@
 // The car-like converter (section 4.6.2) on case 4, from the holonomic path over the
 // field (computed once, outside the timing): the thesis's splitting and shortcuts
-// alone (steps 0), with the cheapest chain (1), and with the chain and the refinement
-// as `wenn plan` runs it (2); 0 or 200 shortcut attempts.
+// alone (steps 0), with the cheapest chain (1), with the chain, the refinement and the
+// polish as `wenn plan` runs it (2), and with the refinement and the polish but no chain
+// (3); 0 or 200 shortcut attempts.
 #include "wenn/planning/carlike.hpp"
 #include "wenn/sapf/setup.hpp"
 
@@ -36,10 +37,11 @@ void convert(benchmark::State& state) {
   planning::carlike_options opt;
   opt.radius = c.sc.settings.turning_radius;
   opt.shortcut_iterations = static_cast<int>(state.range(0));
-  // steps: 0 the thesis's, 1 with the chain, 2 with the chain and the refinement, 3
-  // with the refinement alone.
+  // steps: 0 the thesis's, 1 with the chain, 2 with the chain, the refinement and the
+  // polish, 3 with the refinement and the polish alone.
   opt.chain_search = state.range(1) == 1 || state.range(1) == 2;
   opt.refine_rounds = state.range(1) >= 2 ? opt.refine_rounds : 0;
+  opt.polish = state.range(1) >= 2;
   opt.seed = static_cast<std::uint64_t>(c.sc.settings.seed);
   double length = 0;
   for (auto _ : state) {

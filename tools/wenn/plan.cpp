@@ -90,7 +90,7 @@ bool print_carlike(const tools::carlike_result& c) {
                 "certified at every %.3g of arc length\n",
                 opt.radius, opt.step);
   std::printf("  car    %d pieces, %.4g world units before shortcutting; after %d of %d "
-              "shortcuts: %zu pieces, %.4g world units, %d reversals; %.3f s\n",
+              "shortcuts: %zu pieces, %.6g world units, %d reversals; %.3f s\n",
               car.pieces_before_shortcut, car.length_before_shortcut, car.shortcuts,
               opt.shortcut_iterations, car.pieces.size(), car.length(), car.reversals(), c.seconds);
   std::printf("  car    %.4g world units in reverse; the thesis's splitting alone: ",

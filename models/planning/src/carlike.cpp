@@ -278,6 +278,84 @@ void refine(const certifier& cert, carlike_path& path, const costs& k, int round
   }
 }
 
+// The joints between the pieces moved off the path, a pattern search over the poses
+// between the curves: each inner joint's pose in turn is moved by h along its heading,
+// across it, or both, turned by h / R or not (14 moves), the two pieces around it
+// replaced by the cheapest curves to and from the moved pose, and the move kept when the
+// path costs less and both curves are certified; two pieces are joined by one cheapest
+// curve where that is certified and cheaper. A pass over every joint that gains nothing
+// halves h, from R / 4 down to R / 1000; at most `passes` passes at one h.
+void polish(const certifier& cert, carlike_path& path, const costs& k, int passes = 6) {
+  const double R = cert.radius();
+  auto cheapest = [&](const kinematics::pose& from, const kinematics::pose& to) {
+    if (k.plain()) return kinematics::shortest(from, to, R);
+    auto all = by_cost(from, to, R, k);
+    return std::move(all.front().second);
+  };
+  carlike_path trial;
+  for (double h = 0.25 * R; h >= 1e-3 * R; h *= 0.5) {
+    for (int pass = 0; pass < passes; ++pass) {
+      bool gained = false;
+      for (std::size_t j = 1; j < path.pieces.size(); ++j) {
+        const double now = path.cost(k.reverse, k.reversal);
+        const double eps = 1e-9 * std::max(1.0, now);
+        const kinematics::pose a = path.pieces[j - 1].start(), b = path.pieces[j].goal();
+        // The two pieces as one.
+        {
+          trial.pieces = path.pieces;
+          trial.pieces[j - 1] = cheapest(a, b);
+          trial.pieces.erase(trial.pieces.begin() + static_cast<std::ptrdiff_t>(j));
+          if (trial.cost(k.reverse, k.reversal) < now - eps &&
+              cert.certified(trial.pieces[j - 1])) {
+            path.pieces = std::move(trial.pieces);
+            gained = true;
+            --j;
+            continue;
+          }
+        }
+        const kinematics::pose p = path.pieces[j].start();
+        const Eigen::Vector2d along(std::cos(p.theta), std::sin(p.theta));
+        const Eigen::Vector2d across(-along.y(), along.x());
+        const double t = h / R;
+        const std::array<kinematics::pose, 14> moves = {
+            kinematics::pose{p.position + h * across, p.theta + t},
+            kinematics::pose{p.position + h * across, p.theta - t},
+            kinematics::pose{p.position - h * across, p.theta + t},
+            kinematics::pose{p.position - h * across, p.theta - t},
+            kinematics::pose{p.position + h * along, p.theta + t},
+            kinematics::pose{p.position + h * along, p.theta - t},
+            kinematics::pose{p.position - h * along, p.theta + t},
+            kinematics::pose{p.position - h * along, p.theta - t},
+            kinematics::pose{p.position + h * along, p.theta},
+            kinematics::pose{p.position - h * along, p.theta},
+            kinematics::pose{p.position + h * across, p.theta},
+            kinematics::pose{p.position - h * across, p.theta},
+            kinematics::pose{p.position, p.theta + h / R},
+            kinematics::pose{p.position, p.theta - h / R}};
+        for (const auto& m : moves) {
+          const double before = path.cost(k.reverse, k.reversal);
+          const kinematics::curve c1 = cheapest(a, m), c2 = cheapest(m, b);
+          // Without a cost per reversal the path's cost is its pieces' costs: the quick
+          // refusal before the whole path is costed.
+          if (k.reversal == 0 &&
+              !(curve_cost(c1, k) + curve_cost(c2, k) <
+                curve_cost(path.pieces[j - 1], k) + curve_cost(path.pieces[j], k) - eps))
+            continue;
+          trial.pieces = path.pieces;
+          trial.pieces[j - 1] = c1;
+          trial.pieces[j] = c2;
+          const double c = trial.cost(k.reverse, k.reversal);
+          if (!(c < before - eps)) continue;
+          if (!cert.certified(trial.pieces[j - 1]) || !cert.certified(trial.pieces[j])) continue;
+          path.pieces = std::move(trial.pieces);
+          gained = true;
+        }
+      }
+      if (!gained) break;
+    }
+  }
+}
+
 } // namespace
 
 cell_certifier::cell_certifier(const cspace& cs, std::span<const std::uint8_t> occupancy,
@@ -434,6 +512,10 @@ bool exact_certifier::certified(const kinematics::curve& c) const {
   return true;
 }
 
+double default_clearance(const geometry::polygon& robot) {
+  return 1e-3 * geometry::reach(robot);
+}
+
 double default_step(const cspace& cs, double radius) {
   const double turn_arc = cs.three_d() ? radius * cs.grid.dtheta : cs.grid.cell;
   return std::min(cs.grid.cell, turn_arc) / 8.0;
@@ -486,7 +568,8 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
   std::optional<exact_certifier> by_polygons;
   if (options.certify == carlike_options::certification::exact) {
     exact.emplace(cs.workspace, cs.robot);
-    by_polygons.emplace(*exact, R, options.clearance);
+    by_polygons.emplace(*exact, R,
+                        options.clearance > 0 ? options.clearance : default_clearance(cs.robot));
   } else {
     cells.emplace(cs, options.certify_protective_layer ? cs.occupancy : cs.box_occupancy, R,
                   options.step > 0 ? options.step : default_step(cs, R));
@@ -647,6 +730,7 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
     ++out.shortcuts;
   }
   refine(cert, out, k, options.refine_rounds);
+  if (options.polish) polish(cert, out, k);
   return out;
 }
 

@@ -54,10 +54,14 @@ converted convert_robot(const scenario::scenario& sc, std::size_t r, int iterati
   c.holonomic = holonomic_rows(c.cs);
   c.opt.radius = sc.settings.turning_radius;
   c.opt.step = planning::default_step(c.cs, c.opt.radius);
+  c.opt.clearance = planning::default_clearance(c.cs.robot);
   c.opt.shortcut_iterations = iterations;
   c.opt.seed = seed;
   c.opt.chain_search = chain_search;
-  if (!chain_search) c.opt.refine_rounds = 0; // the thesis's converter alone
+  if (!chain_search) { // the thesis's converter alone
+    c.opt.refine_rounds = 0;
+    c.opt.polish = false;
+  }
   c.opt.reverse_cost = sc.settings.reverse_cost;
   c.opt.reversal_cost = sc.settings.reversal_cost;
   if (!c.holonomic.empty())
@@ -151,9 +155,10 @@ void check_car(const converted& c, const scenario::scenario& sc, std::size_t r =
       const auto q = piece.at(piece.length() * i / n);
       EXPECT_FALSE(exact.in_collision(q.position.x(), q.position.y(), q.theta))
           << piece.word() << " at " << piece.length() * i / n;
-      if (by_polygons && i % 10 == 0)
+      if (by_polygons && i % 10 == 0) {
         EXPECT_GE(distance_to_nearest(c.cs, q), 0.5 * c.opt.clearance - 1e-9)
             << piece.word() << " at " << piece.length() * i / n;
+      }
     }
   }
   // Pieces join up.
@@ -197,7 +202,7 @@ std::string random_scenario(std::mt19937_64& rng) {
 
 TEST(carlike, random_scenarios_give_drivable_free_paths) {
   std::mt19937_64 rng(20261216);
-  int found = 0, chained = 0, shortened = 0;
+  int found = 0, chained = 0, shortened = 0, polished = 0;
   for (int t = 0; t < 16; ++t) {
     const auto text = random_scenario(rng);
     SCOPED_TRACE(text);
@@ -207,6 +212,14 @@ TEST(carlike, random_scenarios_give_drivable_free_paths) {
     ++found;
     check_car(c, sc);
     shortened += c.car.length() < c.car.length_before_shortcut - 1e-9;
+    // The polish never makes the path longer than the same conversion without it.
+    auto rough = c.opt;
+    rough.polish = false;
+    const auto unpolished =
+        planning::to_carlike(c.cs, c.holonomic, pose_of(sc.starts[0]), pose_of(sc.goals[0]), rough);
+    ASSERT_TRUE(unpolished.found);
+    EXPECT_LE(c.car.length(), unpolished.length() + 1e-9);
+    polished += c.car.length() < unpolished.length() - 1e-9;
     // The same seed, the same path.
     const auto again = convert(sc, 100, 7);
     EXPECT_EQ(planning::sample_rows(again.car, c.opt.step),
@@ -230,10 +243,12 @@ TEST(carlike, random_scenarios_give_drivable_free_paths) {
     EXPECT_LE(none.car.length(), none.car.length_before_shortcut + 1e-9);
   }
   // Most of these open scenarios must convert, or the checks above tested nothing; the
-  // chain must beat the splitting somewhere, and the rest shorten the chain somewhere.
+  // chain must beat the splitting somewhere, the rest shorten the chain somewhere, and
+  // the polish shorten what comes before it somewhere.
   EXPECT_GE(found, 8);
   EXPECT_GE(chained, 1);
   EXPECT_GE(shortened, 1);
+  EXPECT_GE(polished, 1);
 }
 
 // One robot in an empty 10 x 10 room: the whole path is one curve.
@@ -441,6 +456,7 @@ TEST(carlike, an_exact_start_or_goal_within_the_clearance_is_refused) {
   // The robot's back edge is 0.3 behind its reference point: at x = 0.305 it is 0.005
   // from the border, at 0.315 0.015 (clearance 0.01).
   planning::carlike_options opt;
+  opt.clearance = 0.01;
   for (const double x : {0.305, 0.315}) {
     const auto sc = scenario::parse(room(x, 5, 0, 7, 7, 0), "room.ws");
     const auto cs = planning::build_cspace(sc, 0);

@@ -47,6 +47,7 @@ carlike_result plan_carlike(run_file_writer* writer, const scenario::scenario& s
   planning::carlike_options& opt = out.options;
   opt.radius = sc.settings.turning_radius;
   opt.step = planning::default_step(p.cs, opt.radius);
+  opt.clearance = planning::default_clearance(p.cs.robot);
   opt.shortcut_iterations = sc.settings.shortcut_iterations;
   opt.reverse_cost = sc.settings.reverse_cost;
   opt.reversal_cost = sc.settings.reversal_cost;

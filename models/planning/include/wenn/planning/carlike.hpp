@@ -1,20 +1,20 @@
 #pragma once
 // The non-holonomic converter of section 4.6.2: a holonomic path (section 4.6.1) made
 // drivable by a car of minimum turning radius R, from Reeds-Shepp curves (section
-// 4.4.2), with the WENN field's cells as the collision checker: the thesis's splitting
-// first, then the cheapest chain of certified curves through the path's configurations
-// (a shortest path over them, the headings at the inner ones free among a few), then
-// the thesis's optimisation: random pairs of path configurations joined by the
-// cheapest curve when it is free and cheaper (section 4.6.2, Figure 5.7). "Cheapest"
-// is the length unless reverse driving or changes of direction are given a cost.
+// 4.4.2): the thesis's splitting first, then the cheapest chain of certified curves
+// through the path's configurations (a shortest path over them, the headings at the
+// inner ones free among a few), then the thesis's optimisation: random pairs of path
+// configurations joined by the cheapest curve when it is free and cheaper (section
+// 4.6.2, Figure 5.7); then the chain search over the car path itself and a pattern
+// search over the poses of its joints. "Cheapest" is the length unless reverse driving
+// or changes of direction are given a cost.
 //
-// Soundness (docs/PLANNING.md, "Car-like paths"): a curve is accepted only when every
-// sample, taken at most ds apart in arc length, is certified: every cell whose closed box
-// meets [x +- ds/2] x [y +- ds/2] x [theta +- ds/(2R)] is free (box-tested cells, by
-// default before the protective layer, which is clearance on top of soundness). Every point of the
-// curve is within ds/2 of arc length of a sample, and along a Reeds-Shepp curve the position moves
-// at most the arc length and the heading at most arc length / R, so every point lies in a free
-// cell's box, which is free for the robot over whole.
+// Soundness (docs/PLANNING.md, "Car-like paths"): a curve is accepted only when its
+// certifier proves the robot free at every point of it, between samples too. By default
+// the exact polygons (exact_certifier): the clearance at a sample bounds how far along
+// the curve the robot stays free, since no point of the robot moves faster than
+// 1 + reach / R per unit of arc length. Or the C-space's cells (cell_certifier): every
+// sample's box of x, y and heading lies in free cells.
 #include "wenn/kinematics/reeds_shepp.hpp"
 #include "wenn/planning/holonomic.hpp"
 
@@ -92,6 +92,10 @@ private:
   double clearance_, arc_factor_;
 };
 
+/// The default clearance of exact certification: a thousandth of the robot's reach (the
+/// farthest vertex from its reference point), so it scales with the scenario.
+double default_clearance(const geometry::polygon& robot);
+
 /// The default ds: an eighth of the smaller of a cell and the arc R * dtheta that turns
 /// the car by one orientation step, so a certification box meets at most two cells on
 /// each axis and one curve's samples are far less than half a cell apart.
@@ -111,13 +115,16 @@ struct carlike_options {
   bool chain_search = true;
   /// Rounds of the chain search over the car path itself after the shortcuts (stops
   /// along it every half turning radius, headings turned a little); 0: none.
-  int refine_rounds = 4;
+  int refine_rounds = 2;
+  /// Last, move the joints between the pieces off the path (a pattern search over their
+  /// poses, docs/PLANNING.md "Polishing").
+  bool polish = true;
   /// What certifies poses and curves: the exact polygons (exact_certifier, at least
   /// `clearance` at every sample, half of it between samples) or the C-space's cells
   /// (cell_certifier, on the box-tested cells).
   enum class certification { exact, cells };
   certification certify = certification::exact;
-  double clearance = 0.01;
+  double clearance = 0; ///< exact: 0 = default_clearance
   /// With cells: certify on cs.occupancy (the protective layer counted as obstacle)
   /// rather than on cs.box_occupancy. Off by default: the holonomic path runs along the
   /// edge of the grown free space, and a curve through its configurations needs room
@@ -152,9 +159,11 @@ struct carlike_path {
 /// the configuration halving its length while a piece has none (the thesis); then, with
 /// chain_search, the cheapest chain of certified curves through the configurations
 /// (never dearer than the splitting's, which bounds the search); then
-/// `shortcut_iterations` random shortcuts. Deterministic for given options.
-/// Not found (with `why`) when start or goal is not certified, or a single holonomic step
-/// has no certified curve.
+/// `shortcut_iterations` random shortcuts, `refine_rounds` rounds of the chain search
+/// over the car path, and with `polish` the pattern search over its joints; none of
+/// these makes the path dearer. Deterministic for given options.
+/// Not found (with `why`) when start or goal is not certified, or no chain of certified
+/// curves through the configurations exists.
 carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
                         const kinematics::pose& start, const kinematics::pose& goal,
                         const carlike_options& options);
