@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -550,6 +551,62 @@ bool contains(const polygon& p, point q) {
   return bg::covered_by(q, counter_clockwise(p));
 }
 
+namespace {
+
+// Distance from q to the segment [a, b].
+double to_segment(const point& q, const point& a, const point& b) {
+  const point d = b - a;
+  const double l2 = d.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((q - a).dot(d) / l2, 0.0, 1.0) : 0.0;
+  return (q - (a + t * d)).norm();
+}
+
+// The distance between two convex counter-clockwise polygons a and b, capped at `cap`;
+// 0 when they touch or overlap. an and bn hold each edge's outward unit normal (edge i
+// from vertex i to i + 1; zero for an edge of no length). Two convex polygons are
+// disjoint exactly when an edge normal of one separates them (separating axes); then
+// their nearest points include a vertex of one on an edge of the other. The largest
+// separation along a normal is a lower bound on the distance, so one of at least `cap`
+// ends the test.
+double convex_distance(std::span<const point> a, std::span<const point> an,
+                       std::span<const point> b, std::span<const point> bn, double cap) {
+  bool separated = false;
+  for (int side = 0; side < 2; ++side) {
+    const auto p = side == 0 ? a : b, o = side == 0 ? b : a;
+    const auto pn = side == 0 ? an : bn;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (pn[i].x() == 0 && pn[i].y() == 0) continue;
+      double lowest = std::numeric_limits<double>::infinity();
+      for (const point& v : o) lowest = std::min(lowest, pn[i].dot(v - p[i]));
+      if (lowest >= cap) return cap;
+      if (lowest > 0) separated = true;
+    }
+  }
+  if (!separated) return 0;
+  double d = cap;
+  for (int side = 0; side < 2; ++side) {
+    const auto p = side == 0 ? a : b, o = side == 0 ? b : a;
+    for (const point& v : o)
+      for (std::size_t i = 0, n = p.size(); i < n; ++i)
+        d = std::min(d, to_segment(v, p[i], p[next_index(i, n)]));
+  }
+  return d;
+}
+
+// Outward unit normals of a counter-clockwise polygon's edges (zero for an edge of no
+// length).
+std::vector<point> edge_normals(const polygon& p) {
+  std::vector<point> n;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const point e = p[next_index(i, p.size())] - p[i];
+    const double len = e.norm();
+    n.push_back(len > 0 ? point(e.y() / len, -e.x() / len) : point(0, 0));
+  }
+  return n;
+}
+
+} // namespace
+
 // ---- The exact checker ----------------------------------------------------------------
 
 // Stored counter-clockwise so Boost sees them as rings without copies. The robot keeps
@@ -567,10 +624,16 @@ exact_collision_checker::exact_collision_checker(workspace ws, polygon robot_loc
     for (polygon& piece : convex_pieces(o)) {
       const bounds pb = bounds_of(piece);
       piece_bounds_.push_back({pb.xmin, pb.xmax, pb.ymin, pb.ymax});
+      obstacle_normals_.push_back(edge_normals(piece));
       obstacle_pieces_.push_back(std::move(piece));
     }
   }
-  robot_pieces_ = convex_pieces(robot_);
+  for (const polygon& piece : convex_pieces(robot_)) {
+    const auto normals = edge_normals(piece);
+    robot_vertices_.insert(robot_vertices_.end(), piece.begin(), piece.end());
+    robot_normals_.insert(robot_normals_.end(), normals.begin(), normals.end());
+    robot_ends_.push_back(robot_vertices_.size());
+  }
 }
 
 bool exact_collision_checker::in_collision(double x, double y, double theta) const {
@@ -589,73 +652,35 @@ bool exact_collision_checker::in_collision(double x, double y, double theta) con
   return false;
 }
 
-namespace {
-
-// Distance from q to the segment [a, b].
-double to_segment(const point& q, const point& a, const point& b) {
-  const point d = b - a;
-  const double l2 = d.squaredNorm();
-  const double t = l2 > 0 ? std::clamp((q - a).dot(d) / l2, 0.0, 1.0) : 0.0;
-  return (q - (a + t * d)).norm();
-}
-
-// The distance between two convex counter-clockwise polygons, capped at `cap`; 0 when
-// they touch or overlap. Two convex polygons are disjoint exactly when an edge normal of
-// one separates them (separating axes); then their nearest points include a vertex of
-// one on an edge of the other. The largest separation along a normal is a lower bound on
-// the distance, so one of at least `cap` ends the test.
-double convex_distance(const polygon& a, const polygon& b, double cap) {
-  bool separated = false;
-  for (int side = 0; side < 2; ++side) {
-    const polygon& p = side == 0 ? a : b;
-    const polygon& o = side == 0 ? b : a;
-    for (std::size_t i = 0, n = p.size(); i < n; ++i) {
-      const point e = p[next_index(i, n)] - p[i];
-      const double len = e.norm();
-      if (!(len > 0)) continue;
-      const point normal(e.y() / len, -e.x() / len); // outward for counter-clockwise
-      double lowest = std::numeric_limits<double>::infinity();
-      for (const point& v : o) lowest = std::min(lowest, normal.dot(v - p[i]));
-      if (lowest >= cap) return cap;
-      if (lowest > 0) separated = true;
-    }
-  }
-  if (!separated) return 0;
-  double d = cap;
-  for (int side = 0; side < 2; ++side) {
-    const polygon& p = side == 0 ? a : b;
-    const polygon& o = side == 0 ? b : a;
-    for (const point& v : o)
-      for (std::size_t i = 0, n = p.size(); i < n; ++i)
-        d = std::min(d, to_segment(v, p[i], p[next_index(i, n)]));
-  }
-  return d;
-}
-
-} // namespace
-
 double exact_collision_checker::clearance(double x, double y, double theta, double cap) const {
   const Eigen::Isometry2d m = placement(x, y, theta);
-  // The border: the rectangle is convex, so the vertices come closest to its sides.
-  bounds r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-           std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-  polygon placed;
-  std::vector<std::size_t> ends; // placed holds the pieces one after another
-  for (const polygon& piece : robot_pieces_) {
-    for (const point& v : piece) {
-      const point w = m * v;
-      placed.push_back(w);
-      r.xmin = std::min(r.xmin, w.x());
-      r.xmax = std::max(r.xmax, w.x());
-      r.ymin = std::min(r.ymin, w.y());
-      r.ymax = std::max(r.ymax, w.y());
-    }
-    ends.push_back(placed.size());
+  // The robot's pieces placed, their normals turned with them: on the stack when small.
+  const std::size_t n = robot_vertices_.size();
+  std::array<point, 64> small_v, small_n;
+  std::vector<point> big_v, big_n;
+  if (n > small_v.size()) {
+    big_v.resize(n);
+    big_n.resize(n);
   }
+  const std::span<point> v =
+      n > small_v.size() ? std::span<point>(big_v) : std::span<point>(small_v.data(), n);
+  const std::span<point> nv =
+      n > small_n.size() ? std::span<point>(big_n) : std::span<point>(small_n.data(), n);
+  const Eigen::Matrix2d turn = m.linear();
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  bounds r{inf, -inf, inf, -inf};
+  for (std::size_t i = 0; i < n; ++i) {
+    v[i] = m * robot_vertices_[i];
+    nv[i] = turn * robot_normals_[i];
+    r.xmin = std::min(r.xmin, v[i].x());
+    r.xmax = std::max(r.xmax, v[i].x());
+    r.ymin = std::min(r.ymin, v[i].y());
+    r.ymax = std::max(r.ymax, v[i].y());
+  }
+  // The border: the rectangle is convex, so the vertices come closest to its sides.
   double c =
       std::min({cap, r.xmin - ws_.xmin, ws_.xmax - r.xmax, r.ymin - ws_.ymin, ws_.ymax - r.ymax});
   if (!(c > 0)) return 0;
-  polygon one;
   for (std::size_t k = 0; k < obstacle_pieces_.size(); ++k) {
     const auto& o = piece_bounds_[k];
     // The boxes' distance is a lower bound on the polygons': skip a piece that cannot
@@ -663,10 +688,10 @@ double exact_collision_checker::clearance(double x, double y, double theta, doub
     const double dx = std::max({0.0, o[0] - r.xmax, r.xmin - o[1]});
     const double dy = std::max({0.0, o[2] - r.ymax, r.ymin - o[3]});
     if (dx * dx + dy * dy >= c * c) continue;
-    for (std::size_t p = 0, from = 0; p < ends.size(); from = ends[p], ++p) {
-      one.assign(placed.begin() + static_cast<std::ptrdiff_t>(from),
-                 placed.begin() + static_cast<std::ptrdiff_t>(ends[p]));
-      c = std::min(c, convex_distance(one, obstacle_pieces_[k], c));
+    for (std::size_t p = 0, from = 0; p < robot_ends_.size(); from = robot_ends_[p], ++p) {
+      const std::size_t len = robot_ends_[p] - from;
+      c = std::min(c, convex_distance(v.subspan(from, len), nv.subspan(from, len),
+                                      obstacle_pieces_[k], obstacle_normals_[k], c));
       if (!(c > 0)) return 0;
     }
   }

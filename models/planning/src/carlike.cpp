@@ -168,11 +168,18 @@ std::vector<kinematics::curve> cheapest_chain(const certifier& cert, const stops
       const double lowest = std::min(here[0].cost, here[1].cost);
       if (!(lowest + to_goal[i] < bound - eps)) continue;
       for (std::size_t j = i + 1; j < K && j - i <= reach; ++j) {
-        const double floor = lowest + k.floor((q[j].position - q[i].position).norm());
+        const double apart = (q[j].position - q[i].position).norm();
+        const double floor = lowest + k.floor(apart);
         if (!(floor + to_goal[j] < bound - eps)) continue;
         for (std::size_t g = 0; g < at[j].size(); ++g) {
           auto& there = best[j][g];
-          if (!(floor < std::max(there[0].cost, there[1].cost) - eps)) continue;
+          // No curve is shorter than the distance, nor than R times the turn (its arcs
+          // turn the car by at least that much).
+          const double turn =
+              cert.radius() * std::abs(std::remainder(at[j][g].theta - at[i][h].theta, two_pi));
+          const double least = lowest + k.floor(std::max(apart, turn));
+          if (!(least + to_goal[j] < bound - eps)) continue;
+          if (!(least < std::max(there[0].cost, there[1].cost) - eps)) continue;
           // The shortest curve first (kinematics::shortest prunes its words by the best
           // so far, where the candidates solve all 48): no candidate costs less than
           // min(1, reverse_cost) times its length, and with the plain length it is the
@@ -271,7 +278,7 @@ void refine(const certifier& cert, carlike_path& path, const costs& k, int round
       for (const double turn : {0.08, -0.08}) add_pose(cert, stop, {p.position, p.theta + turn});
     }
     const double before = path.cost(k.reverse, k.reversal);
-    auto chain = cheapest_chain(cert, at, k, before, 24, true);
+    auto chain = cheapest_chain(cert, at, k, before, 12, true);
     if (chain.empty()) return;
     path.pieces = std::move(chain);
     if (!(path.cost(k.reverse, k.reversal) < before - 1e-6 * std::max(1.0, before))) return;

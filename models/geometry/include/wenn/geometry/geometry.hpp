@@ -102,11 +102,15 @@ public:
   const polygon& robot() const { return robot_; }
 
 private:
-  workspace ws_;                                        ///< obstacles stored counter-clockwise
-  polygon robot_;                                       ///< counter-clockwise, every vertex kept
-  std::vector<std::array<double, 4>> obstacle_bounds_;  ///< xmin, xmax, ymin, ymax
-  std::vector<polygon> robot_pieces_, obstacle_pieces_; ///< convex, counter-clockwise
-  std::vector<std::array<double, 4>> piece_bounds_;     ///< of obstacle_pieces_
+  workspace ws_;                                       ///< obstacles stored counter-clockwise
+  polygon robot_;                                      ///< counter-clockwise, every vertex kept
+  std::vector<std::array<double, 4>> obstacle_bounds_; ///< xmin, xmax, ymin, ymax
+  // For clearance: the convex pieces (counter-clockwise) and their edges' outward unit
+  // normals; the robot's pieces one after another, piece p ending at robot_ends_[p].
+  std::vector<polygon> obstacle_pieces_, obstacle_normals_;
+  std::vector<std::array<double, 4>> piece_bounds_; ///< of obstacle_pieces_
+  polygon robot_vertices_, robot_normals_;
+  std::vector<std::size_t> robot_ends_;
 };
 
 } // namespace wenn::geometry
