@@ -116,14 +116,30 @@ CAR_LINE = re.compile(r"^\s*car\s+.*:\s*(\d+) pieces, ([0-9.eE+-]+) world units,
                       r"(?P<rest>.*?);\s*([0-9.eE+-]+) s\s*$")
 
 
-def run_wenn_one(exe, sc):
+def run_wenn_one(exe, sc, repeat=1):
+    """One scenario: `repeat` runs (the same path each time, checked), the median times."""
+    recs = [run_wenn_once(exe, sc) for _ in range(repeat)]
+    rec = dict(recs[0])
+    if any(r["length"] != rec["length"] or r.get("car_line", "").split(";")[0]
+           != rec.get("car_line", "").split(";")[0] for r in recs):
+        sys.exit(f"run.py: wenn plan {sc} gave different paths in {repeat} runs")
+    for key in ("process_s", "conversion_s", "load"):
+        if rec[key] is not None:
+            rec[key] = med([r[key] for r in recs])
+    rec["runs"] = repeat
+    return rec
+
+
+def run_wenn_once(exe, sc):
+    load = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.monotonic()
         out = subprocess.run([exe, "plan", sc, "--mode", "event", "--out",
                               os.path.join(tmp, "run.h5")], capture_output=True, text=True)
         wall = time.monotonic() - t0
     rec = {"scenario_name": name(sc), "exit": out.returncode, "process_s": wall,
-           "found": False, "length": None, "conversion_s": None, "holonomic": False}
+           "found": False, "length": None, "conversion_s": None, "holonomic": False,
+           "load": load}
     for line in out.stdout.splitlines():
         if re.match(r"^\s*path\s+\d+ configurations", line):
             rec["holonomic"] = True
@@ -237,14 +253,15 @@ def tables(cache, wenn, only=None):
             needed += 1
             covered += found
         cover = "-" if not ok5 else ("yes" if found else "**no**")
-        wl_text = fmt(wr["length"]) if found else ("none" if wr else "not run")
+        wl_text = fmt(wr["length"], 3) if found else ("none" if wr else "not run")
         lines.append(f"| {n} | {wl_text} | {fmt(wr['conversion_s'], 3) + ' s' if found else '-'} | "
-                     f"{fmt(best['length']) + ' (' + best['planner'] + ')' if best else '-'} | "
-                     f"{len(ok5)} of {len(five)} | {fmt(ratio, 3)} | {cover} |")
+                     f"{fmt(best['length'], 3) + ' (' + best['planner'] + ')' if best else '-'} | "
+                     f"{len(ok5)} of {len(five)} | {fmt(ratio, 4)} | {cover} |")
     lines.append("")
     lines.append(f"wenn certified a path in {covered} of the {needed} scenarios where a 5-s OMPL "
                  f"run solved; median wenn / best-5-s ratio over the random scenarios where both "
-                 f"have a path: {fmt(med(ratios), 3)} ({len(ratios)} scenarios).")
+                 f"have a path: {fmt(med(ratios), 5)} ({len(ratios)} scenarios; wenn at or below "
+                 f"the best in {sum(r <= 1 for r in ratios)} of them).")
     return "\n".join(lines)
 
 
@@ -264,7 +281,7 @@ def run_wenn(args):
     for sc in scenarios():
         if args.only and name(sc) not in args.only:
             continue
-        rec = run_wenn_one(exe, sc)
+        rec = run_wenn_one(exe, sc, args.repeat)
         wenn.append(rec)
         print(f"{rec['scenario_name']:10s} wenn: "
               + (f"{rec['length']:.3f} units, conversion {rec['conversion_s']:.3f} s"
@@ -272,7 +289,8 @@ def run_wenn(args):
               file=sys.stderr, flush=True)
     if args.save:
         write_json(args.save, {"date": datetime.datetime.now(datetime.timezone.utc)
-                               .isoformat(timespec="seconds"), "runs": wenn})
+                               .isoformat(timespec="seconds"), "machine": machine(),
+                               "repeat": args.repeat, "runs": wenn})
     print(tables(cache, wenn, args.only))
 
 
@@ -284,6 +302,8 @@ def main():
     ap.add_argument("--fresh", action="store_true", help="ompl: start the cache over")
     ap.add_argument("--rrtconnect-1s-only", action="store_true", help="ompl: RRTConnect at 1 s only")
     ap.add_argument("--save", metavar="JSON", help="wenn: also write wenn's results here")
+    ap.add_argument("--repeat", type=int, default=1, metavar="N",
+                    help="wenn: run each scenario N times, times the median (default 1)")
     args = ap.parse_args()
     if args.what in ("ompl", "all"):
         run_ompl(args)
