@@ -401,13 +401,14 @@ int curve::direction_at(double s) const {
   return segs_[segment_at(s0_, count_, s)].direction;
 }
 
-curve shortest(const pose& from, const pose& to, double radius) {
-  check_inputs(from, to, radius);
-  const frame f = normalise(from, to, radius);
+namespace {
+
+// The shortest word for f of normalised length at most about `limit` (none: n = 0).
+raw shortest_word(const frame& f, double limit) {
   std::array<frame, 8> frames;
   for (int v = 0; v < 8; ++v) frames[v] = transform(f, v);
   raw best, r;
-  double best_length = std::numeric_limits<double>::infinity();
+  double best_length = limit;
   int best_parts = 0;
   for (const formula& fm : formulas) {
     // Equal lengths within `tie` may still win on fewer segments.
@@ -418,7 +419,7 @@ curve shortest(const pose& from, const pose& to, double radius) {
     // with fewest segments left (a straight line from CSC, not from CCSC).
     const bool first = best.n == 0;
     const double tie = 1e-14 * (1 + best_length);
-    if (!first && l > best_length + tie) continue;
+    if (l > best_length + tie) continue;
     const int parts = significant(r, f);
     if (first || l < best_length - tie || parts < best_parts) {
       best_length = l;
@@ -427,9 +428,27 @@ curve shortest(const pose& from, const pose& to, double radius) {
       best = r;
     }
   }
+  return best;
+}
+
+} // namespace
+
+curve shortest(const pose& from, const pose& to, double radius) {
+  check_inputs(from, to, radius);
+  const frame f = normalise(from, to, radius);
+  const raw best = shortest_word(f, std::numeric_limits<double>::infinity());
   // The CSC words alone always have a solution (two circles always have an outer
   // tangent), so this is a bug of ours.
   if (best.n == 0) throw logic_error("no Reeds-Shepp word solved the query");
+  return make_curve(from, to, radius, best, f);
+}
+
+std::optional<curve> shortest_below(const pose& from, const pose& to, double radius, double limit) {
+  check_inputs(from, to, radius);
+  if (!(limit >= 0)) return std::nullopt;
+  const frame f = normalise(from, to, radius);
+  const raw best = shortest_word(f, limit / radius);
+  if (best.n == 0) return std::nullopt;
   return make_curve(from, to, radius, best, f);
 }
 

@@ -180,11 +180,20 @@ std::vector<kinematics::curve> cheapest_chain(const certifier& cert, const stops
           const double least = lowest + k.floor(std::max(apart, turn));
           if (!(least + to_goal[j] < bound - eps)) continue;
           if (!(least < std::max(there[0].cost, there[1].cost) - eps)) continue;
-          // The shortest curve first (kinematics::shortest prunes its words by the best
-          // so far, where the candidates solve all 48): no candidate costs less than
-          // min(1, reverse_cost) times its length, and with the plain length it is the
-          // cheapest, so when it is free no other is tried.
-          const kinematics::curve sh = kinematics::shortest(at[i][h], at[j][g], cert.radius());
+          // The shortest curve first (kinematics::shortest_below prunes its words by the
+          // best so far, where the candidates solve all 48): no candidate costs less
+          // than min(1, reverse_cost) times its length, and with the plain length it is
+          // the cheapest, so when it is free no other is tried. Only a curve that beats
+          // the bound (with the plain length, also what node j has) can be kept, so
+          // words that cannot are given up early; the limit is a little above, so that
+          // rounding leaves the decisions to the checks below.
+          double limit = (bound - eps - lowest - to_goal[j]) / std::min(1.0, k.reverse);
+          if (k.plain())
+            limit = std::min(limit, std::max(there[0].cost, there[1].cost) - eps - lowest);
+          const auto below = kinematics::shortest_below(at[i][h], at[j][g], cert.radius(),
+                                                        limit + 1e-9 * (1 + std::abs(limit)));
+          if (!below) continue;
+          const kinematics::curve& sh = *below;
           if (!(lowest + k.floor(sh.length()) + to_goal[j] < bound - eps)) continue;
           std::vector<std::pair<double, kinematics::curve>> cands;
           if (k.plain()) {
@@ -251,11 +260,14 @@ std::vector<kinematics::curve> cheapest_chain(const certifier& cert, const stops
   return chain;
 }
 
-// Rounds of the chain search over the car path itself: stops every `spacing` of arc
-// length along it, each at the path's heading there and turned a little either way, so
-// the chain can straighten what the shortcuts left; a round that gains nothing ends it.
-void refine(const certifier& cert, carlike_path& path, const costs& k, int rounds) {
-  const double spacing = 0.5 * cert.radius();
+// Rounds of the chain search over the car path itself: stops every `spacing_in_radii`
+// turning radii of arc length along it (curves joining stops up to 12 apart), each at
+// the path's heading there and turned a little either way, so the chain can straighten
+// what the shortcuts left; a round that gains nothing ends them.
+void refine(const certifier& cert, carlike_path& path, const costs& k, int rounds,
+            double spacing_in_radii) {
+  constexpr std::size_t reach = 12; // stops a curve may skip ahead
+  const double spacing = spacing_in_radii * cert.radius();
   for (int r = 0; r < rounds; ++r) {
     const double total = path.length();
     const int n = std::max(2, static_cast<int>(std::ceil(total / spacing)) + 1);
@@ -278,7 +290,7 @@ void refine(const certifier& cert, carlike_path& path, const costs& k, int round
       for (const double turn : {0.08, -0.08}) add_pose(cert, stop, {p.position, p.theta + turn});
     }
     const double before = path.cost(k.reverse, k.reversal);
-    auto chain = cheapest_chain(cert, at, k, before, 12, true);
+    auto chain = cheapest_chain(cert, at, k, before, reach, true);
     if (chain.empty()) return;
     path.pieces = std::move(chain);
     if (!(path.cost(k.reverse, k.reversal) < before - 1e-6 * std::max(1.0, before))) return;
@@ -736,7 +748,7 @@ carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
     out.pieces = std::move(next);
     ++out.shortcuts;
   }
-  refine(cert, out, k, options.refine_rounds);
+  refine(cert, out, k, options.refine_rounds, options.refine_spacing);
   if (options.polish) polish(cert, out, k);
   return out;
 }

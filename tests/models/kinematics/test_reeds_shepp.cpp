@@ -246,6 +246,42 @@ TEST(reeds_shepp, shortest_is_never_longer_than_any_candidate_and_every_candidat
   EXPECT_GT(total, 2000u * 5); // many words solve a generic query, not one or two
 }
 
+// shortest_below is shortest under a limit: the same curve (word and segments) when
+// the limit is at or above its length, nothing when below, on random queries with
+// limits on either side of the length and far from it.
+TEST(reeds_shepp, shortest_below_is_shortest_under_the_limit) {
+  int i = 0, given = 0, refused = 0, zero = 0;
+  for (const query& q : random_queries(1000, 14)) {
+    SCOPED_TRACE(i++);
+    const curve best = shortest(q.from, q.to, q.radius);
+    const double l = best.length();
+    if (l == 0) { // the same pose twice: the empty curve, at most any limit >= 0
+      EXPECT_TRUE(shortest_below(q.from, q.to, q.radius, 0).has_value());
+      ++zero;
+      continue;
+    }
+    for (const double f : {0.5, 0.999, 1.001, 2.0}) {
+      const auto c = shortest_below(q.from, q.to, q.radius, f * l);
+      if (f < 1) {
+        EXPECT_FALSE(c.has_value()) << best.word() << " limit " << f * l;
+        refused += !c;
+        continue;
+      }
+      ASSERT_TRUE(c.has_value()) << best.word() << " limit " << f * l;
+      ++given;
+      EXPECT_EQ(c->word(), best.word());
+      ASSERT_EQ(c->segments().size(), best.segments().size());
+      for (std::size_t k = 0; k < best.segments().size(); ++k)
+        EXPECT_EQ(c->segments()[k].length, best.segments()[k].length);
+    }
+    EXPECT_TRUE(shortest_below(q.from, q.to, q.radius, INFINITY).has_value());
+    EXPECT_FALSE(shortest_below(q.from, q.to, q.radius, -1).has_value());
+  }
+  EXPECT_EQ(given, 2 * (1000 - zero));
+  EXPECT_EQ(refused, 2 * (1000 - zero));
+  EXPECT_LT(zero, 200); // random_queries repeats a pose now and then
+}
+
 // The formulas between them produce exactly the 48 words of Reeds and Shepp.
 TEST(reeds_shepp, candidates_cover_the_48_words) {
   std::set<std::string> words;

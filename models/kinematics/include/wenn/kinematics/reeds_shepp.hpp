@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -83,6 +84,11 @@ private:
 /// Segments shorter than 1e-12 R (rounding residue of a word that degenerates to a
 /// shorter one) are dropped.
 curve shortest(const pose& from, const pose& to, double radius);
+
+/// shortest(from, to, radius) when its length is at most `limit`, else nothing: words
+/// that cannot come under the limit are given up early (for searches that only want a
+/// curve shorter than what they have).
+std::optional<curve> shortest_below(const pose& from, const pose& to, double radius, double limit);
 
 /// Every candidate the 48 words give for this pair (the words that have a solution
 /// here; one curve per formula that succeeds, so a word may appear twice and some

@@ -116,6 +116,9 @@ struct carlike_options {
   /// Rounds of the chain search over the car path itself after the shortcuts (stops
   /// along it every half turning radius, headings turned a little); 0: none.
   int refine_rounds = 2;
+  /// The refinement's stops this many turning radii apart along the path; finer is
+  /// shorter and slower (bench/carlike_vs_ompl/README.md).
+  double refine_spacing = 0.5;
   /// Last, move the joints between the pieces off the path (a pattern search over their
   /// poses, docs/PLANNING.md "Polishing").
   bool polish = true;
