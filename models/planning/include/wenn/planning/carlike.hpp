@@ -114,7 +114,7 @@ struct carlike_options {
   /// the splitting (off: the thesis's splitting alone, then the shortcuts).
   bool chain_search = true;
   /// Rounds of the chain search over the car path itself after the shortcuts (stops
-  /// along it every half turning radius, headings turned a little); 0: none.
+  /// along it every refine_spacing turning radii, headings turned a little); 0: none.
   int refine_rounds = 2;
   /// The refinement's stops this many turning radii apart along the path; finer is
   /// shorter and slower (bench/carlike_vs_ompl/README.md).
