@@ -90,11 +90,27 @@ class exact_collision_checker : public collision_checker {
 public:
   exact_collision_checker(workspace ws, polygon robot_local);
   bool in_collision(double x, double y, double theta) const override;
+  /// How far the robot at (x, y, theta) is from every obstacle and the border, capped:
+  /// min(cap, the distance to the nearest obstacle, the smallest distance of a robot
+  /// vertex to a side of the workspace); 0 when it touches or overlaps an obstacle or
+  /// does not lie strictly inside the workspace. Computed over the convex pieces of the
+  /// robot and the obstacles (separating axes, then vertex-to-edge distances), up to
+  /// rounding; obstacle pieces whose bounding box is at least `cap` from the robot's are
+  /// not measured (they are no nearer). Moving every point of the robot by less than the
+  /// clearance cannot make it collide.
+  double clearance(double x, double y, double theta, double cap) const;
+  const polygon& robot() const { return robot_; }
 
 private:
   workspace ws_;                                       ///< obstacles stored counter-clockwise
   polygon robot_;                                      ///< counter-clockwise, every vertex kept
   std::vector<std::array<double, 4>> obstacle_bounds_; ///< xmin, xmax, ymin, ymax
+  // For clearance: the convex pieces (counter-clockwise) and their edges' outward unit
+  // normals; the robot's pieces one after another, piece p ending at robot_ends_[p].
+  std::vector<polygon> obstacle_pieces_, obstacle_normals_;
+  std::vector<std::array<double, 4>> piece_bounds_; ///< of obstacle_pieces_
+  polygon robot_vertices_, robot_normals_;
+  std::vector<std::size_t> robot_ends_;
 };
 
 } // namespace wenn::geometry

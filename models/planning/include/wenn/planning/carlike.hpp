@@ -1,20 +1,20 @@
 #pragma once
 // The non-holonomic converter of section 4.6.2: a holonomic path (section 4.6.1) made
 // drivable by a car of minimum turning radius R, from Reeds-Shepp curves (section
-// 4.4.2), with the WENN field's cells as the collision checker: the thesis's splitting
-// first, then the cheapest chain of certified curves through the path's configurations
-// (a shortest path over them, the headings at the inner ones free among a few), then
-// the thesis's optimisation: random pairs of path configurations joined by the
-// cheapest curve when it is free and cheaper (section 4.6.2, Figure 5.7). "Cheapest"
-// is the length unless reverse driving or changes of direction are given a cost.
+// 4.4.2): the thesis's splitting first, then the cheapest chain of certified curves
+// through the path's configurations (a shortest path over them, the headings at the
+// inner ones free among a few), then the thesis's optimisation: random pairs of path
+// configurations joined by the cheapest curve when it is free and cheaper (section
+// 4.6.2, Figure 5.7); then the chain search over the car path itself and a pattern
+// search over the poses of its joints. "Cheapest" is the length unless reverse driving
+// or changes of direction are given a cost.
 //
-// Soundness (docs/PLANNING.md, "Car-like paths"): a curve is accepted only when every
-// sample, taken at most ds apart in arc length, is certified: every cell whose closed box
-// meets [x +- ds/2] x [y +- ds/2] x [theta +- ds/(2R)] is free (box-tested cells, by
-// default before the protective layer, which is clearance on top of soundness). Every point of the
-// curve is within ds/2 of arc length of a sample, and along a Reeds-Shepp curve the position moves
-// at most the arc length and the heading at most arc length / R, so every point lies in a free
-// cell's box, which is free for the robot over whole.
+// Soundness (docs/PLANNING.md, "Car-like paths"): a curve is accepted only when its
+// certifier proves the robot free at every point of it, between samples too. By default
+// the exact polygons (exact_certifier): the clearance at a sample bounds how far along
+// the curve the robot stays free, since no point of the robot moves faster than
+// 1 + reach / R per unit of arc length. Or the C-space's cells (cell_certifier): every
+// sample's box of x, y and heading lies in free cells.
 #include "wenn/kinematics/reeds_shepp.hpp"
 #include "wenn/planning/holonomic.hpp"
 
@@ -25,8 +25,24 @@
 
 namespace wenn::planning {
 
+/// What the converter certifies car poses and Reeds-Shepp curves with: a curve it
+/// certifies is free all the way, between samples too.
+class certifier {
+public:
+  explicit certifier(double radius) : radius_(radius) {}
+  virtual ~certifier() = default;
+  double radius() const { return radius_; }
+  virtual bool certified(const kinematics::pose& q) const = 0;
+  virtual bool certified(const kinematics::curve& c) const = 0;
+  /// Why a pose is not certified, for messages ("a cell its box meets is blocked...").
+  virtual std::string refusal() const = 0;
+
+private:
+  double radius_;
+};
+
 /// The cells of a C-space as a checker of car poses and Reeds-Shepp curves.
-class cell_certifier {
+class cell_certifier : public certifier {
 public:
   /// Certifies on `occupancy` (cs.box_occupancy or cs.occupancy, C-order over cs.grid);
   /// `cs` must be 3-D (orientations > 1), and both must outlive the certifier; `step` is ds.
@@ -34,19 +50,51 @@ public:
                  double step);
 
   double step() const { return step_; }
-  double radius() const { return radius_; }
   /// True when every cell whose closed box meets q's certification box
   /// [x +- ds/2] x [y +- ds/2] x [theta +- ds/(2R)] is free (theta periodic). A box that
   /// reaches past the grid is not certified.
-  bool certified(const kinematics::pose& q) const;
+  bool certified(const kinematics::pose& q) const override;
   /// Every sample of `c` at step ds is certified: the whole curve is free.
-  bool certified(const kinematics::curve& c) const;
+  bool certified(const kinematics::curve& c) const override;
+  std::string refusal() const override;
 
 private:
   const cspace& cs_;
   std::span<const std::uint8_t> occ_;
-  double radius_, step_;
+  double step_;
 };
+
+/// The exact polygons as a checker of car poses and Reeds-Shepp curves
+/// (docs/PLANNING.md, "Exact certification"). A pose is certified when the robot there
+/// is at least `clearance` from every obstacle and the border
+/// (geometry::exact_collision_checker::clearance). A curve is certified from samples
+/// chosen by their clearance: along a segment, within arc length s of a sample every
+/// point of the robot moves at most k s (k = 1 on a line, 1 + reach / R on an arc), so a
+/// sample of clearance c >= `clearance` covers the arc length (c - clearance / 2) / k
+/// either side of it; the gaps left are sampled at their middles, breadth first, until
+/// every point of the curve is covered, or a sample's clearance is below `clearance`
+/// (refused). So along a certified curve the robot keeps at least clearance / 2 from
+/// every obstacle and the border, between samples too.
+class exact_certifier : public certifier {
+public:
+  /// `exact` must outlive the certifier; `clearance` > 0.
+  exact_certifier(const geometry::exact_collision_checker& exact, double radius, double clearance);
+
+  double clearance() const { return clearance_; }
+  bool certified(const kinematics::pose& q) const override;
+  bool certified(const kinematics::curve& c) const override;
+  std::string refusal() const override;
+  /// The robot's clearance at q, capped at `cap` (exact below it).
+  double clearance_at(const kinematics::pose& q, double cap) const;
+
+private:
+  const geometry::exact_collision_checker& exact_;
+  double clearance_, arc_factor_;
+};
+
+/// The default clearance of exact certification: a thousandth of the robot's reach (the
+/// farthest vertex from its reference point), so it scales with the scenario.
+double default_clearance(const geometry::polygon& robot);
 
 /// The default ds: an eighth of the smaller of a cell and the arc R * dtheta that turns
 /// the car by one orientation step, so a certification box meets at most two cells on
@@ -66,12 +114,24 @@ struct carlike_options {
   /// the splitting (off: the thesis's splitting alone, then the shortcuts).
   bool chain_search = true;
   /// Rounds of the chain search over the car path itself after the shortcuts (stops
-  /// along it every half turning radius, headings turned a little); 0: none.
-  int refine_rounds = 4;
-  /// Certify on cs.occupancy (the protective layer counted as obstacle) rather than on
-  /// cs.box_occupancy. Off by default: the holonomic path runs along the edge of the
-  /// grown free space, and a curve through its configurations needs room beyond that
-  /// edge (docs/PLANNING.md, "Car-like paths"); both are sound.
+  /// along it every refine_spacing turning radii, headings turned a little); 0: none.
+  int refine_rounds = 2;
+  /// The refinement's stops this many turning radii apart along the path; finer is
+  /// shorter and slower (bench/carlike_vs_ompl/README.md).
+  double refine_spacing = 0.5;
+  /// Last, move the joints between the pieces off the path (a pattern search over their
+  /// poses, docs/PLANNING.md "Polishing").
+  bool polish = true;
+  /// What certifies poses and curves: the exact polygons (exact_certifier, at least
+  /// `clearance` at every sample, half of it between samples) or the C-space's cells
+  /// (cell_certifier, on the box-tested cells).
+  enum class certification { exact, cells };
+  certification certify = certification::exact;
+  double clearance = 0; ///< exact: 0 = default_clearance
+  /// With cells: certify on cs.occupancy (the protective layer counted as obstacle)
+  /// rather than on cs.box_occupancy. Off by default: the holonomic path runs along the
+  /// edge of the grown free space, and a curve through its configurations needs room
+  /// beyond that edge (docs/PLANNING.md, "Car-like paths"); both are sound.
   bool certify_protective_layer = false;
 };
 
@@ -102,9 +162,11 @@ struct carlike_path {
 /// the configuration halving its length while a piece has none (the thesis); then, with
 /// chain_search, the cheapest chain of certified curves through the configurations
 /// (never dearer than the splitting's, which bounds the search); then
-/// `shortcut_iterations` random shortcuts. Deterministic for given options.
-/// Not found (with `why`) when start or goal is not certified, or a single holonomic step
-/// has no certified curve.
+/// `shortcut_iterations` random shortcuts, `refine_rounds` rounds of the chain search
+/// over the car path, and with `polish` the pattern search over its joints; none of
+/// these makes the path dearer. Deterministic for given options.
+/// Not found (with `why`) when start or goal is not certified, or no chain of certified
+/// curves through the configurations exists.
 carlike_path to_carlike(const cspace& cs, std::span<const double> rows,
                         const kinematics::pose& start, const kinematics::pose& goal,
                         const carlike_options& options);
@@ -117,7 +179,8 @@ std::vector<double> sample_rows(const carlike_path& path, double step);
 /// The motion between successive rows of a car-like path, for the run file.
 inline constexpr std::string_view carlike_motion =
     "along the Reeds-Shepp curves of the words attribute, through successive rows: arcs of "
-    "the turning radius and straight lines, no sideways motion; free all the way: every "
-    "point lies in the box of a free cell";
+    "the turning radius and straight lines, no sideways motion; free all the way: the "
+    "robot polygon keeps at least half the converter's clearance from every obstacle "
+    "polygon and the border";
 
 } // namespace wenn::planning
