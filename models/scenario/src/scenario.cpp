@@ -570,6 +570,15 @@ private:
       }
       out = static_cast<int>(*v);
     };
+    // One of two words: `first` and `second` say what each means, in the message.
+    auto either = [&](std::string& out, std::string_view a, const char* first, std::string_view b,
+                      const char* second) {
+      if (!one_value || (value != a && value != b)) {
+        fail(l.number, cat("expected '", key, "' followed by '", a, "' (", first, ") or '", b,
+                           "' (", second, "), ", got(&l)));
+      }
+      out = std::string(value);
+    };
     if (key == "resolution") {
       positive(st.resolution, "world units per cell");
     } else if (key == "turning_radius") {
@@ -605,31 +614,19 @@ private:
     } else if (key == "coordination_spacing") {
       positive(st.coordination_spacing, "world units of travel between samples");
     } else if (key == "coordination_axes") {
-      if (!one_value || (value != "conflicts" && value != "fine")) {
-        fail(l.number, cat("expected 'coordination_axes' followed by 'conflicts' (fine cells "
-                           "only where robots can meet) or 'fine' (one cell a sample), ",
-                           got(&l)));
-      }
-      st.coordination_axes = std::string(value);
+      either(st.coordination_axes, "conflicts", "fine cells only where robots can meet", "fine",
+             "one cell a sample");
     } else if (key == "coordination_back_up") {
-      if (!one_value || (value != "on" && value != "off")) {
-        fail(l.number, cat("expected 'coordination_back_up' followed by 'on' (a robot may move "
-                           "back along its path out of another's way) or 'off', ",
-                           got(&l)));
-      }
-      st.coordination_back_up = std::string(value);
+      either(st.coordination_back_up, "on",
+             "a robot may move back along its path out of another's way", "off", "it may not");
     } else if (key == "coordination_cells") {
       positive(st.coordination_cells, "the most cells of one coordination space");
       if (st.coordination_cells < 1 || st.coordination_cells > 1e15)
         fail(l.number,
              cat("expected 'coordination_cells' followed by a number from 1 to 1e15, ", got(&l)));
     } else if (key == "coordination_moves") {
-      if (!one_value || (value != "together" && value != "single")) {
-        fail(l.number, cat("expected 'coordination_moves' followed by 'together' (any robots "
-                           "advance in one step) or 'single' (one robot a step), ",
-                           got(&l)));
-      }
-      st.coordination_moves = std::string(value);
+      either(st.coordination_moves, "together", "any robots advance in one step", "single",
+             "one robot a step");
     } else if (key == "coordination") {
       if (!one_value || (value != "circles" && value != "polygons" && value != "off")) {
         fail(l.number,
