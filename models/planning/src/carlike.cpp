@@ -270,7 +270,11 @@ void refine(const certifier& cert, carlike_path& path, const costs& k, int round
   const double spacing = spacing_in_radii * cert.radius();
   for (int r = 0; r < rounds; ++r) {
     const double total = path.length();
-    const int n = std::max(2, static_cast<int>(std::ceil(total / spacing)) + 1);
+    // In double first: a turning radius far too fine for its path (turning_radius_tiny.ws,
+    // refused later by the samples' memory guard) asks for more stops than an int holds.
+    const double wanted = std::ceil(total / spacing) + 1;
+    if (!(wanted <= 1e6)) return;
+    const int n = std::max(2, static_cast<int>(wanted));
     stops at(static_cast<std::size_t>(n));
     double base = 0;
     std::size_t piece = 0;
