@@ -160,12 +160,10 @@ void field_checks::check_neurons(std::span<const index_t> v, index_t size) const
 }
 
 int field_checks::connectivity_of(const field_meta& m) const {
-  std::vector<bool> wrap;
-  for (const auto p : m.periodic) wrap.push_back(p != 0);
-  if (wrap.size() != m.dims.size()) fail(": attribute 'periodic' does not match 'dims'");
+  if (m.periodic.size() != m.dims.size()) fail(": attribute 'periodic' does not match 'dims'");
   if (m.neighbourhood_order < 1) fail(": attribute 'neighbourhood_order' is out of range");
   try {
-    return neighbourhood(shape(m.dims, wrap), static_cast<int>(m.neighbourhood_order)).size();
+    return wenn::connectivity_of(m);
   } catch (const std::exception& e) {
     fail(std::string(": attributes 'dims' and 'neighbourhood_order': ") + e.what());
   }
@@ -180,27 +178,22 @@ void field_checks::to_connections(number_type stored, const void* in, std::size_
                         : "0 to " + std::to_string(connectivity)));
   };
   const auto n = static_cast<long long>(connectivity);
-  if (stored == number_type::int8) {
-    const auto* v = static_cast<const std::int8_t*>(in);
+  // Stored values v become v + shift, which must lie in [0, n].
+  auto convert = [&](const auto* v, long long shift) {
     for (std::size_t q = 0; q < count; ++q) {
-      if (v[q] < -1 || v[q] >= n) bad(v[q], q);
-      out[q] = static_cast<std::uint16_t>(v[q] + 1);
+      const long long k = static_cast<long long>(v[q]) + shift;
+      if (k < 0 || k > n) bad(v[q], q);
+      out[q] = static_cast<std::uint16_t>(k);
     }
-  } else if (stored == number_type::uint8) {
-    const auto* v = static_cast<const std::uint8_t*>(in);
-    for (std::size_t q = 0; q < count; ++q) {
-      if (v[q] > n) bad(v[q], q);
-      out[q] = v[q];
-    }
-  } else if (stored == number_type::uint16) {
-    const auto* v = static_cast<const std::uint16_t*>(in);
-    for (std::size_t q = 0; q < count; ++q) {
-      if (v[q] > n) bad(v[q], q);
-      out[q] = v[q];
-    }
-  } else {
+  };
+  if (stored == number_type::int8)
+    convert(static_cast<const std::int8_t*>(in), 1);
+  else if (stored == number_type::uint8)
+    convert(static_cast<const std::uint8_t*>(in), 0);
+  else if (stored == number_type::uint16)
+    convert(static_cast<const std::uint16_t*>(in), 0);
+  else
     fail(std::string("/weights: adapted slots stored as ") + to_string(stored));
-  }
 }
 
 } // namespace wenn::h5

@@ -25,6 +25,16 @@ field_meta make_field_meta(const shape& s, int k, const std::string& mode, int t
   return m;
 }
 
+shape grid_of(const field_meta& m) {
+  std::vector<bool> wrap;
+  for (const auto p : m.periodic) wrap.push_back(p != 0);
+  return shape(m.dims, wrap);
+}
+
+int connectivity_of(const field_meta& m) {
+  return neighbourhood(grid_of(m), static_cast<int>(m.neighbourhood_order)).size();
+}
+
 std::string axes_text(const std::vector<std::string>& names) {
   std::string s;
   for (const auto& n : names) {

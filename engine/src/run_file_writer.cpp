@@ -595,12 +595,8 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
                       " weights with connectivity " + std::to_string(e.connectivity) + " and " +
                       to_string(e.weight) + " values");
   if (e.weights == weight_encoding::adapted_slot && e.weight == number_type::uint8) {
-    std::vector<bool> wrap;
-    for (const auto p : meta.periodic) wrap.push_back(p != 0);
-    if (wrap.size() == meta.dims.size() && meta.neighbourhood_order >= 1 &&
-        connection_bytes(
-            neighbourhood(shape(meta.dims, wrap), static_cast<int>(meta.neighbourhood_order))
-                .size()) != 1)
+    if (meta.periodic.size() == meta.dims.size() && meta.neighbourhood_order >= 1 &&
+        connection_bytes(connectivity_of(meta)) != 1)
       throw logic_error("run file field '" + name +
                         "': uint8 connections for a neighbourhood that needs uint16");
   }

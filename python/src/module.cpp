@@ -403,11 +403,7 @@ std::shared_ptr<state> replay_state(const run_file& rf, std::optional<index_t> c
     s->meta = log.meta();
     // The file keeps each neuron's connection; SAPF's learning makes that one weight 1 and
     // the others 0 (eq. 3.10), which gives the full weight vectors back when asked.
-    std::vector<bool> wrap;
-    for (const auto p : s->meta.periodic) wrap.push_back(p != 0);
-    const wenn::shape grid(s->meta.dims, wrap);
-    s->connectivity =
-        wenn::neighbourhood(grid, static_cast<int>(s->meta.neighbourhood_order)).size();
+    s->connectivity = wenn::connectivity_of(s->meta);
   }
   s->field = name;
   s->meta.cycles = owner->replayed.cycle;

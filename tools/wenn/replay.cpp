@@ -8,7 +8,6 @@
 #include "commands.hpp"
 
 #include "wenn/engine/errors.hpp"
-#include "wenn/engine/neighbourhood.hpp"
 #include "wenn/engine/replay.hpp"
 #include "wenn/engine/run_file.hpp"
 #include "wenn/sapf/sapf.hpp"
@@ -128,10 +127,7 @@ void export_state(const field_log_reader& log, const replayed_state& s, const st
   run_file_writer w(out, command_line);
   // In this version's encoding (an older file's int8 slots become connections).
   field_meta meta = log.meta();
-  std::vector<bool> wrap;
-  for (const auto p : meta.periodic) wrap.push_back(p != 0);
-  meta.encoding = encoding_of<sapf::model>(
-      neighbourhood(shape(meta.dims, wrap), static_cast<int>(meta.neighbourhood_order)).size());
+  meta.encoding = encoding_of<sapf::model>(connectivity_of(meta));
   // The writer takes cycles from the wavefronts it receives: K.
   auto& fw = w.begin_field(log.field_name(), meta, occupancy);
   for (index_t k = 0; k < s.cycle; ++k) fw.on_wavefront(s.wavefront(k));

@@ -131,9 +131,7 @@ field_verdict verify_field(const std::string& file, const std::string& name, con
   std::optional<sapf::sapf_field> f;
   index_t goal = 0;
   try {
-    std::vector<bool> periodic;
-    for (const auto p : m.periodic) periodic.push_back(p != 0);
-    const shape grid(m.dims, periodic);
+    const shape grid = grid_of(m);
     if (!grid.contains(m.goal)) bad_field(file, name, "the goal is outside the field");
     goal = grid.linear(m.goal);
     f.emplace(grid, static_cast<int>(

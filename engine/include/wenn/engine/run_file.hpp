@@ -164,6 +164,12 @@ struct field_meta {
 field_meta make_field_meta(const shape& s, int k, const std::string& mode, int threads,
                            index_t goal, const std::string& axes);
 
+/// The grid a field's attributes describe: its dims, with the axes `periodic` marks
+/// wrapping (what shape's constructor refuses, it refuses).
+shape grid_of(const field_meta& m);
+/// n, the weights per neuron of that grid at the field's neighbourhood_order.
+int connectivity_of(const field_meta& m);
+
 /// The axes attribute from one name per axis: "x,y,theta". axis_names is its inverse.
 std::string axes_text(const std::vector<std::string>& names);
 
