@@ -113,12 +113,13 @@ struct carlike_options {
   /// Search the cheapest chain of certified curves through the configurations after
   /// the splitting (off: the thesis's splitting alone, then the shortcuts).
   bool chain_search = true;
-  /// Rounds of the chain search over the car path itself after the shortcuts (stops
-  /// along it every refine_spacing turning radii, headings turned a little); 0: none.
+  /// Rounds of the chain search over the car path itself after the shortcuts, at each
+  /// of refine_spacings (stops along the path that many turning radii apart, headings
+  /// turned a little); 0: none.
   int refine_rounds = 2;
-  /// The refinement's stops this many turning radii apart along the path; finer is
-  /// shorter and slower (bench/carlike_vs_ompl/README.md).
-  double refine_spacing = 0.5;
+  /// The refinement's spacings, in turn; more and finer is shorter and slower
+  /// (bench/carlike_vs_ompl/README.md).
+  std::vector<double> refine_spacings = {0.5, 0.37, 0.29};
   /// Last, move the joints between the pieces off the path (a pattern search over their
   /// poses, docs/PLANNING.md "Polishing").
   bool polish = true;
