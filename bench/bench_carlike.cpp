@@ -1,8 +1,9 @@
 // The car-like converter (section 4.6.2) on case 4, from the holonomic path over the
 // field (computed once, outside the timing): the thesis's splitting and shortcuts
 // alone (steps 0), with the cheapest chain (1), with the chain, the refinement and the
-// polish as `wenn plan` runs it (2), and with the refinement and the polish but no chain
-// (3); 0 or 200 shortcut attempts.
+// polish as `wenn plan` runs it (2), with the refinement and the polish but no chain
+// (3), and as 2 with the refinement at one spacing, half a radius (4); 0 or 200 shortcut
+// attempts.
 #include "wenn/planning/carlike.hpp"
 #include "wenn/sapf/setup.hpp"
 
@@ -38,9 +39,11 @@ void convert(benchmark::State& state) {
   opt.radius = c.sc.settings.turning_radius;
   opt.shortcut_iterations = static_cast<int>(state.range(0));
   // steps: 0 the thesis's, 1 with the chain, 2 with the chain, the refinement and the
-  // polish, 3 with the refinement and the polish alone.
-  opt.chain_search = state.range(1) == 1 || state.range(1) == 2;
-  opt.refine_rounds = state.range(1) >= 2 ? opt.refine_rounds : 0;
+  // polish, 3 with the refinement and the polish alone, 4 as 2 at one spacing.
+  const auto steps = state.range(1);
+  opt.chain_search = steps == 1 || steps == 2 || steps == 4;
+  opt.refine_rounds = steps >= 2 ? opt.refine_rounds : 0;
+  if (steps == 4) opt.refine_spacings = {0.5};
   opt.polish = state.range(1) >= 2;
   opt.seed = static_cast<std::uint64_t>(c.sc.settings.seed);
   double length = 0;
@@ -54,7 +57,7 @@ void convert(benchmark::State& state) {
   state.counters["length"] = length;
 }
 BENCHMARK(convert)
-    ->ArgsProduct({{0, 200}, {0, 1, 2, 3}})
+    ->ArgsProduct({{0, 200}, {0, 1, 2, 3, 4}})
     ->ArgNames({"shortcuts", "steps"})
     ->Unit(benchmark::kMillisecond);
 
