@@ -331,6 +331,42 @@ TEST(steppers, event_parallel_search_on_small_fields) {
                         1152);
 }
 
+// The event stepper with 64-bit indices in its lists, as run() takes it for fields of 2^32
+// neurons and more, against run()'s 32-bit lists and the BFS: the same run, bit for bit,
+// on one thread and on parallel blocks with seams (2-D, 3-D with a periodic theta).
+TEST(steppers, event_with_wide_list_indices_equals_narrow_and_bfs) {
+  std::mt19937_64 rng(2026);
+  const std::vector<parallel_case> cases = {{{800, 780}, {false, false}, 1},
+                                            {{460, 480}, {true, false}, 2},
+                                            {{60, 64, 18}, {false, false, true}, 2}};
+  for (const auto& sc : cases) {
+    index_t n = 1;
+    for (auto d : sc.dims) n *= d;
+    const random_case c =
+        walled_case(rng, sc.dims, sc.periodic, sc.k, 0.1, n / 2 + sc.dims.back() / 3);
+    SCOPED_TRACE(c.name);
+    const outcome ref = simulate(c, stepper_mode::event, 1);
+    expect_equals_bfs(c, ref);
+    for (const int threads : {1, 3}) {
+      sapf::sapf_field f(shape(c.dims, c.periodic), c.k);
+      sapf::map_cspace(f, c.occupancy, c.goal);
+      const execution_context ctx(threads);
+      wavefront_log log;
+      run_options opt;
+      opt.sink = &log;
+      detail::event_stepper<sapf::model, index_t> s(f, ctx);
+      outcome o;
+      o.result = detail::run_cycles(s, s.active_at_start(), opt);
+      s.finish();
+      o.x.assign(f.activation().begin(), f.activation().end());
+      o.w.assign(f.weight_bytes().begin(), f.weight_bytes().end());
+      o.neurons.assign(log.neurons().begin(), log.neurons().end());
+      o.offsets.assign(log.offsets().begin(), log.offsets().end());
+      ASSERT_NO_FATAL_FAILURE(assert_same_run(o, ref));
+    }
+  }
+}
+
 // Long rows: the run kernel's chunks (256 neurons) and tails, rows shorter than a chunk,
 // periodic last and outer axes, against the scalar update and the BFS.
 TEST(steppers, run_kernel_equals_scalar_update_on_long_rows) {

@@ -17,7 +17,9 @@
 #include "wenn/engine/field.hpp"
 #include "wenn/engine/recorder.hpp"
 
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -128,11 +130,17 @@ run_result run(field<M>& f, const execution_context& ctx, const run_options& opt
     return detail::run_cycles(s, active, opt);
   }
   if constexpr (wavefront_local_model<M>) {
-    // The stepper's own first pass over the field counts the active neurons.
-    detail::event_stepper<M> s(f, ctx);
-    const run_result r = detail::run_cycles(s, s.active_at_start(), opt);
-    s.finish();
-    return r;
+    // The stepper's own first pass over the field counts the active neurons. Its lists
+    // hold 32-bit indices where they fit.
+    auto event = [&]<class J>(J) {
+      detail::event_stepper<M, J> s(f, ctx);
+      const run_result r = detail::run_cycles(s, s.active_at_start(), opt);
+      s.finish();
+      return r;
+    };
+    if (f.size() <= static_cast<index_t>(std::numeric_limits<std::uint32_t>::max()))
+      return event(std::uint32_t{});
+    return event(index_t{});
   } else {
     throw input_error("the event stepper needs a wavefront-local neuron model");
   }

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -31,8 +32,14 @@ inline void prefetch(const void* p) {
 #endif
 }
 
-template <wavefront_local_model M>
+/// J: the type the search's lists hold a neuron's index in, std::uint32_t where the field
+/// has fewer than 2^32 neurons (run() chooses): the lists of a long wavefront are most of
+/// what the stepper holds beside the field at high rank (bench/README.md, "Bytes per
+/// neuron").
+template <wavefront_local_model M, class J = index_t>
 class event_stepper {
+  static_assert(std::is_integral_v<J> && sizeof(J) <= sizeof(index_t));
+
 public:
   using A = typename M::activation_type;
   using W = typename M::weight_type;
@@ -115,7 +122,7 @@ public:
     }
     auto& first = parts_[0].found[0];
     for (const auto& e : first_lists)
-      for (const index_t i : e) first.push_back({i, A{}});
+      for (const index_t i : e) first.push_back({static_cast<J>(i), A{}});
     parts_[0].count[0] = first.size();
     seeded_ = true;
     for (const index_t d : f.hood().deltas()) reach_ = std::max(reach_, d < 0 ? -d : d);
@@ -181,7 +188,7 @@ private:
 
   // A neuron the search found, and its new activation.
   struct entry {
-    index_t j;
+    J j;
     A x;
   };
 
@@ -192,7 +199,7 @@ private:
     std::array<std::size_t, max_neighbours> count{};
     std::vector<index_t> left;
     std::vector<entry> sorted, spare; ///< the slots' entries merged, ascending, and scratch
-    std::vector<index_t> merged;      ///< its neurons that turned active, ascending
+    std::vector<J> merged;            ///< its neurons that turned active, ascending
     void resize(int n) { found.resize(static_cast<std::size_t>(n)); }
   };
 
@@ -450,7 +457,7 @@ private:
       if (mj & (cell::frozen | cell::seen)) return;
       cl[j] = static_cast<std::uint8_t>(mj | cell::seen);
       if (out[us] == end[us]) grow(us);
-      *out[us]++ = {j, evaluate_one<NN>(j, x, cl, c)};
+      *out[us]++ = {static_cast<J>(j), evaluate_one<NN>(j, x, cl, c)};
     };
     for (std::size_t r = r0; r < r1; ++r) {
       if (pf && r + ahead < r1) {
@@ -512,7 +519,7 @@ private:
     merge_lists(lo, hi, n, pt.sorted, pt.spare, [](const entry& e) { return e.j; });
     // Kept in place, without a branch: "turned active" is unpredictable.
     pt.merged.resize(pt.sorted.size());
-    index_t* out = pt.merged.data();
+    J* out = pt.merged.data();
     std::size_t k = 0;
     for (const entry& e : pt.sorted) {
       const bool turned = apply_one(e.j, e.x);
