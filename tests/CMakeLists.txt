@@ -13,6 +13,7 @@ wenn_test(test_neighbourhood engine/test_neighbourhood.cpp wenn_engine)
 wenn_test(test_execution engine/test_execution.cpp wenn_engine)
 wenn_test(test_buffer engine/test_buffer.cpp wenn_engine)
 wenn_test(test_steppers engine/test_steppers.cpp wenn_engine wenn_sapf)
+wenn_test(test_block_partition engine/test_block_partition.cpp wenn_engine)
 # hdf5 directly: the test writes text as older wenn did, damages files, and looks at the
 # types the writer stored, as h5py and h5dump see them.
 wenn_test(test_run_file engine/test_run_file.cpp wenn_engine wenn_sapf hdf5::hdf5)

@@ -3,7 +3,9 @@
 // (the thesis's list emulation, Figure 3.3), O(N) over a run. Valid for
 // wavefront_local_model; it gives the same field as the sweep.
 #include "wenn/engine/buffer.hpp"
+#include "wenn/engine/detail/block_partition.hpp"
 #include "wenn/engine/detail/cell_codes.hpp"
+#include "wenn/engine/detail/connectivity.hpp"
 #include "wenn/engine/detail/field_walk.hpp"
 #include "wenn/engine/detail/sorted_merge.hpp"
 #include "wenn/engine/errors.hpp"
@@ -15,7 +17,6 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <span>
 #include <utility>
 #include <vector>
@@ -127,21 +128,9 @@ public:
 
   const std::vector<index_t>& cycle() {
     if (finished_) throw logic_error("event_stepper::cycle after finish");
-    // n known at compile time for the usual neighbourhoods: the model's loops unroll.
-    switch (f_.connectivity()) {
-    case 4:
-      return cycle_n<4>();
-    case 6:
-      return cycle_n<6>();
-    case 8:
-      return cycle_n<8>();
-    case 26: // 3-D, and 3 robots' coordination space
-      return cycle_n<26>();
-    case 80: // 4-D, and 4 robots'
-      return cycle_n<80>();
-    default:
-      return cycle_n<0>();
-    }
+    return with_connectivity(f_.connectivity(), [&](auto nn) -> const std::vector<index_t>& {
+      return cycle_n<decltype(nn)::value>();
+    });
   }
 
   index_t updates_per_cycle() const { return evaluated_; }
@@ -175,10 +164,6 @@ private:
   // matters a wavefront's neighbours are scattered over as many rows as the wavefront
   // is long, and each is a cache miss.
   static constexpr std::size_t ahead = 8;
-  // Wavefronts shorter than this are searched by one thread: a parallel region costs
-  // a few microseconds, about a thousand neurons' worth.
-  static constexpr std::size_t parallel_from = 768;
-
   // A neuron the search found, and its new activation.
   struct entry {
     index_t j;
@@ -241,7 +226,7 @@ private:
     index_t* o = wave_.data();
     auto q = seam_.begin();
     for (std::size_t b = 0; b < blocks; ++b) {
-      const index_t own_from = b == 0 ? std::numeric_limits<index_t>::min() : bounds_[b] + reach_;
+      const index_t own_from = blocks_.own_lo(b);
       for (; q != seam_.end() && *q < own_from; ++q) *o++ = *q;
       o = std::copy(parts_[b].merged.begin(), parts_[b].merged.end(), o);
     }
@@ -335,16 +320,9 @@ private:
       return;
     } else {
       auto* w = f_.weights().data();
-      switch (f_.connectivity()) {
-      case 4:
-        return cell::flush_weights<4>(cells_, w, f_.connectivity(), i0, i1);
-      case 6:
-        return cell::flush_weights<6>(cells_, w, f_.connectivity(), i0, i1);
-      case 8:
-        return cell::flush_weights<8>(cells_, w, f_.connectivity(), i0, i1);
-      default:
-        return cell::flush_weights<0>(cells_, w, f_.connectivity(), i0, i1);
-      }
+      with_connectivity(f_.connectivity(), [&](auto nn) {
+        cell::flush_weights<decltype(nn)::value>(cells_, w, f_.connectivity(), i0, i1);
+      });
     }
   }
 
@@ -362,36 +340,21 @@ private:
     }
   }
 
-  // The search, in blocks of the wavefront. Block b takes the neighbours in its own
-  // stretch of the field, [bounds_[b] + reach, bounds_[b + 1] - reach), where no other
-  // block can find them, so blocks share no neuron and need no locks; the few
-  // neighbours near the seams go to a serial pass. Returns the number of blocks.
+  // The search, in blocks of the wavefront (block_partition.hpp): block b takes the
+  // neighbours in its own stretch of the field, where no other block can find them, so
+  // blocks share no neuron and need no locks; the few neighbours near the seams go to a
+  // serial pass. Returns the number of blocks.
   template <int NN>
   std::size_t find() {
-    const std::size_t m = wave_.size();
-    std::size_t blocks = 1;
-    if (m >= parallel_from && parts_.size() > 1)
-      blocks = std::min(parts_.size(), m / (parallel_from / 2));
-    // A block's own stretch is its wavefront's span less reach at each end: where spans
-    // are short against reach (3-D, K >= 2), most neurons would go to the serial seams.
-    while (blocks > 1 && (wave_.back() - wave_.front()) / static_cast<index_t>(blocks) < 8 * reach_)
-      --blocks;
-    bounds_.resize(blocks + 1);
-    starts_.resize(blocks + 1);
-    const index_t lowest = std::numeric_limits<index_t>::min() / 2;
-    const index_t highest = std::numeric_limits<index_t>::max() / 2;
-    for (std::size_t b = 0; b <= blocks; ++b) {
-      starts_[b] = b * m / blocks;
-      bounds_[b] = b == 0 ? lowest : (b == blocks ? highest : wave_[starts_[b]]);
-    }
-    if (blocks == 1) {
-      find_block<NN>(0, 0, m, lowest, highest);
-    } else {
-      ctx_.for_each_block(blocks, [&](std::size_t b) {
-        find_block<NN>(b, starts_[b], starts_[b + 1], b == 0 ? lowest : bounds_[b] + reach_,
-                       b + 1 == blocks ? highest : bounds_[b + 1] - reach_);
-      });
-    }
+    blocks_.plan(wave_, parts_.size(), reach_);
+    const std::size_t blocks = blocks_.blocks();
+    const auto search = [&](std::size_t b) {
+      find_block<NN>(b, blocks_.first(b), blocks_.last(b), blocks_.own_lo(b), blocks_.own_hi(b));
+    };
+    if (blocks == 1)
+      search(0);
+    else
+      ctx_.for_each_block(blocks, search);
     // The seams, serially and in block order: claim and evaluate.
     deferred_.clear();
     std::array<index_t, max_rank> cbuf{};
@@ -532,9 +495,8 @@ private:
   bool finished_ = false;
   std::vector<part> parts_;
   std::vector<std::pair<index_t, A>> deferred_; ///< the seams' neurons, evaluated
-  std::vector<index_t> bounds_;     ///< per block: the index its wavefront stretch starts at
-  std::vector<std::size_t> starts_; ///< per block: its first wavefront position
-  std::vector<index_t> seam_;       ///< the seams' neurons that turned active
+  block_partition blocks_;                      ///< the last search's blocks
+  std::vector<index_t> seam_;                   ///< the seams' neurons that turned active
   std::vector<index_t> wave_;
   index_t evaluated_ = 0;
   index_t reach_ = 0; ///< the largest |delta|: how far a neighbour lies in index
