@@ -1,8 +1,7 @@
 #pragma once
 // The subcommands of `wenn`: each one's arguments and the function that runs it, which
 // returns the process exit code. Their options are declared in main.cpp, the one file
-// that includes CLI11: it is header-only here (Debian's 2.1) and costs about 9 s of
-// compiling to every file that includes it.
+// that includes CLI11: it is header-only and slow to compile, so one file pays for it.
 #include "wenn/engine/shape.hpp"
 
 #include <cstdint>

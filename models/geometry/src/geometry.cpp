@@ -282,7 +282,8 @@ triangulation ear_clip(const polygon& p) {
 // rings of corners (a vertex and the corners before and after it in its piece), so a
 // merge splices two rings in constant time, and a directed edge finds the corner it
 // starts from: a polygon of thousands of vertices merges into a large piece in linear
-// time. A merged piece starts at b, as it did when pieces were copied.
+// time. A merged piece starts at b, as in the tests' quadratic reference, whose pieces
+// these must equal vertex for vertex.
 std::vector<std::vector<std::size_t>> merge_pieces(const polygon& p, triangulation t) {
   struct corner {
     std::size_t vertex, next, prev, piece;

@@ -53,8 +53,8 @@ struct huge_allocator {
 /// A huge_allocator for arrays of trivial T that start as zeros: allocate() returns
 /// zero-filled memory (a fresh mapping is zero already, a small block is cleared), and
 /// value-initialising an element writes nothing, so vector(n) touches no page and each
-/// page is first touched where it is first filled: a fresh page written twice, once with
-/// the zeros it already holds, was a fifth of a whole `wenn simulate` (bench/README.md).
+/// page is first touched where it is first filled: writing a fresh page twice, once with
+/// the zeros it already holds, costs a fifth of a whole `wenn simulate` (bench/README.md).
 /// Only for arrays sized once from empty (vector(n), or resize of an empty one):
 /// growing one after shrinking it would keep the old values.
 template <class T>

@@ -388,8 +388,8 @@ private:
     part& pt = parts_[b];
     pt.left.clear();
     // Each slot's list grows as it fills, not to the wavefront's length up front: at
-    // high rank most slots find few neurons, and n lists as long as the wavefront were
-    // most of a 4-D run's memory (bench/README.md, "Bytes per neuron").
+    // high rank most slots find few neurons, and n lists as long as the wavefront would
+    // be most of a 4-D run's memory (bench/README.md, "Bytes per neuron").
     std::array<entry*, slots> out{}, end{};
     for (int s = 0; s < n; ++s) {
       const auto us = static_cast<std::size_t>(s);
