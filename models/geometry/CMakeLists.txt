@@ -3,6 +3,6 @@
 # predicates.
 find_package(Boost REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-add_library(wenn_geometry src/geometry.cpp src/cspace.cpp src/orientation.cpp)
+add_library(wenn_geometry src/geometry.cpp src/convex_pieces.cpp src/cspace.cpp src/orientation.cpp)
 wenn_install_library(wenn_geometry geometry)
 target_link_libraries(wenn_geometry PUBLIC $<BUILD_INTERFACE:wenn_warnings> Eigen3::Eigen PRIVATE Boost::headers)

@@ -1,6 +1,6 @@
 #pragma once
-// What geometry.cpp and cspace.cpp share and nobody else sees: our point (Eigen's
-// Vector2d) and polygon as Boost.Geometry types, and the small helpers both use.
+// What geometry.cpp, convex_pieces.cpp and cspace.cpp share and nobody else sees: our point
+// (Eigen's Vector2d) and polygon as Boost.Geometry types, and the small helpers both use.
 #include "wenn/geometry/geometry.hpp"
 
 // Boost 1.74's is_valid trips GCC 12's -Wmaybe-uninitialized inside its rescale policy
@@ -15,6 +15,7 @@
 #endif
 
 #include <algorithm>
+#include <cstddef>
 
 // Eigen::Vector2d as a Boost.Geometry point, and our polygon (std::vector of them) as an
 // open counter-clockwise ring, so a polygon that is already counter-clockwise is handed
@@ -60,6 +61,20 @@ namespace bg = boost::geometry;
 inline double cross(const point& a, const point& b) {
   return a.x() * b.y() - a.y() * b.x();
 }
+inline double dot(const point& a, const point& b) {
+  return a.dot(b);
+}
+/// Positive when a, b, c turn left (rounded: orientation() is the exact sign).
+inline double turn(point a, point b, point c) {
+  return cross(b - a, c - b);
+}
+
+inline std::size_t next_index(std::size_t i, std::size_t n) {
+  return i + 1 == n ? 0 : i + 1;
+}
+inline std::size_t prev_index(std::size_t i, std::size_t n) {
+  return i == 0 ? n - 1 : i - 1;
+}
 
 struct bounds {
   double xmin, xmax, ymin, ymax;
@@ -76,6 +91,11 @@ inline bounds bounds_of(const polygon& p) {
   return b;
 }
 
+/// Consecutive repeated vertices (and a closing repeat of the first) removed.
+polygon without_duplicates(const polygon& p);
+/// Vertices where the boundary goes exactly straight on (orientation() 0, no reversal)
+/// removed, repeatedly: what the convex decomposition works on.
+polygon without_exactly_straight_vertices(polygon p);
 /// Counter-clockwise copy (reversed when p winds clockwise).
 polygon counter_clockwise(polygon p);
 /// Throws std::invalid_argument "what: reason" when p is not a simple polygon.
