@@ -63,8 +63,11 @@ wenn_cli_test(test_run_file_safety tools/test_run_file_safety.cpp wenn_engine)
 
 wenn_test(test_holonomic models/planning/test_holonomic.cpp wenn_planning)
 wenn_test(test_scenario models/scenario/test_scenario.cpp wenn_scenario)
+# wenn_geometry's topics in one binary (polygons and C-obstacles, the convex
+# decomposition, the raster and the protective layer), sharing geometry_harness.hpp.
 wenn_test(test_geometry models/geometry/test_geometry.cpp wenn_geometry)
-wenn_test(test_cspace models/geometry/test_cspace.cpp wenn_geometry)
+target_sources(test_geometry PRIVATE models/geometry/test_convex_pieces.cpp
+  models/geometry/test_cspace.cpp)
 
 if(WENN_END_TO_END_TESTS)
   # The h5py example of docs/RUN_FILE.md, run as written on a fresh run file.
