@@ -27,8 +27,7 @@ inline std::string printable(std::string_view text, std::size_t limit) {
   return out;
 }
 
-/// printable(text) in single quotes. Built with += rather than "'" + ...: GCC 12 gives a
-/// false -Wrestrict warning on that at -O2 (GCC bug 105329).
+/// printable(text) in single quotes.
 inline std::string quoted(std::string_view text, std::size_t limit) {
   std::string out = "'";
   out += printable(text, limit);
