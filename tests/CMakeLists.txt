@@ -13,6 +13,7 @@ wenn_test(test_neighbourhood engine/test_neighbourhood.cpp wenn_engine)
 wenn_test(test_execution engine/test_execution.cpp wenn_engine)
 wenn_test(test_buffer engine/test_buffer.cpp wenn_engine)
 wenn_test(test_steppers engine/test_steppers.cpp wenn_engine wenn_sapf)
+wenn_test(test_block_partition engine/test_block_partition.cpp wenn_engine)
 # hdf5 directly: the test writes text as older wenn did, damages files, and looks at the
 # types the writer stored, as h5py and h5dump see them.
 wenn_test(test_run_file engine/test_run_file.cpp wenn_engine wenn_sapf hdf5::hdf5)
@@ -62,8 +63,11 @@ wenn_cli_test(test_run_file_safety tools/test_run_file_safety.cpp wenn_engine)
 
 wenn_test(test_holonomic models/planning/test_holonomic.cpp wenn_planning)
 wenn_test(test_scenario models/scenario/test_scenario.cpp wenn_scenario)
+# wenn_geometry's topics in one binary (polygons and C-obstacles, the convex
+# decomposition, the raster and the protective layer), sharing geometry_harness.hpp.
 wenn_test(test_geometry models/geometry/test_geometry.cpp wenn_geometry)
-wenn_test(test_cspace models/geometry/test_cspace.cpp wenn_geometry)
+target_sources(test_geometry PRIVATE models/geometry/test_convex_pieces.cpp
+  models/geometry/test_cspace.cpp)
 
 if(WENN_END_TO_END_TESTS)
   # The h5py example of docs/RUN_FILE.md, run as written on a fresh run file.
