@@ -233,6 +233,9 @@ function readRun(f, access) {
     const robots = text(attr(ds, "robots"));
     run.schedule = { steps: shape[0], robots: robots ? robots.split(",").map((s) => s.trim()) :
       Array.from({ length: shape[1] }, (_, i) => `robot_${i + 1}`), poses: Float64Array.from(ds.value) };
+    // The groups that can meet (robots separated by ",", groups by ";"), when named.
+    const groups = text(attr(ds, "groups"));
+    if (groups) run.schedule.groups = groups.split(";").map((g) => g.split(",").map((s) => s.trim()));
     if (root.includes("schedule_samples")) run.schedule.samples = Float64Array.from(f.get("schedule_samples").value);
   }
   return run;
