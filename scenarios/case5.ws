@@ -43,5 +43,6 @@ turning_radius 5
 shortcut_iterations 200
 seed 1
 coordination circles
-# The uniform diagram of section 4.6.3 (one cell a sample), as the thesis draws it.
+# The uniform diagram of section 4.6.3 (one cell a sample), as the thesis draws it:
+# 190 x 217 x 219 cells, the space test_coordinate_cli's memory-guard test refuses.
 coordination_axes fine

@@ -44,5 +44,3 @@ seed 1
 coordination circles
 reverse_cost 3
 reversal_cost 5
-# The uniform diagram of section 4.6.3 (one cell a sample), as the thesis draws it.
-coordination_axes fine

@@ -45,5 +45,3 @@ turning_radius 5
 shortcut_iterations 200
 seed 1
 coordination circles
-# The uniform diagram of section 4.6.3 (one cell a sample), as the thesis draws it.
-coordination_axes fine

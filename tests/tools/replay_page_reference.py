@@ -12,8 +12,10 @@ tests/tools/test_replay_page.mjs, which compares it with the page in a browser.
   replay_page_reference.py neuron EXPORT.h5 FIELD X,Y[,...]
       activation and adapted slot of one neuron in an exported state
   replay_page_reference.py schedule RUN.h5 T
-      every robot's pose at schedule step T, the step's samples, and the geometry of
-      each field (first_centre, cell_size, dims)
+      every robot's pose at schedule step T, the step's samples, the groups, the geometry
+      of each field (first_centre, cell_size, dims), and on each coordination field its
+      robots' samples, the cells holding them and their first and last samples
+      (/paths/<robot>/coordination_cells)
 Prints one JSON object. With `serve`, reads such commands as JSON lists from stdin, one
 a line, and answers each with one JSON line: one Python for a whole test run.
 """
@@ -94,8 +96,35 @@ def schedule(run, t):
         fields = {n: {"first_centre": g.attrs["first_centre"].tolist(),
                       "cell_size": g.attrs["cell_size"].tolist(),
                       "dims": g.attrs["dims"].tolist()} for n, g in f["fields"].items()}
+        robots = [r.strip() for r in robots]
+        groups = f["schedule"].attrs.get("groups")
+        groups = [] if groups is None else [
+            g.split(",") for g in (groups.decode() if isinstance(groups, bytes) else str(groups)).split(";")]
+        # Each coordination field at step t: its robots' samples and the cells holding them
+        # (the row of /paths/<robot>/coordination_cells whose first..last sample range
+        # contains the sample), and whether any of its cells spans several samples.
+        coordination = {}
+        for n, g in f["fields"].items():
+            if not n.startswith("coordination"):
+                continue
+            axes = g.attrs["axes"]
+            axes = (axes.decode() if isinstance(axes, bytes) else str(axes)).split(",")
+            on = {"robots": axes, "samples": [], "cells": [], "spans": [], "stretched": False}
+            for robot in axes:
+                s = samples[robots.index(robot)]
+                ds = f[f"paths/{robot}/coordination_cells"]
+                named = ds.attrs["field"]
+                assert (named.decode() if isinstance(named, bytes) else str(named)) == n, (robot, named)
+                cells = ds[...]
+                (hit,) = np.nonzero((cells[:, 0] <= s) & (s <= cells[:, 1]))
+                assert len(hit) == 1, (robot, s)
+                on["samples"].append(s)
+                on["cells"].append(int(hit[0]))
+                on["spans"].append([int(v) for v in cells[hit[0]]])
+                on["stretched"] |= bool((cells[:, 1] > cells[:, 0]).any())
+            coordination[n] = on
         return {"steps": int(f["schedule"].shape[0]), "poses": poses, "samples": samples,
-                "robots": [r.strip() for r in robots], "fields": fields}
+                "robots": robots, "fields": fields, "groups": groups, "coordination": coordination}
 
 
 def main(argv):

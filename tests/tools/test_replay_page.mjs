@@ -3,7 +3,8 @@
 // come from the real `wenn simulate` and `wenn plan`; what the canvas shows at a cycle
 // is compared pixel by pixel (one pixel a neuron) with `wenn replay --cycle K --export`
 // read by h5py (tests/tools/replay_page_reference.py), the counts with its --csv table,
-// and the schedule's poses with /schedule. Every wait is for a state the page sets
+// and the schedule's poses with /schedule (on a coordination field, in the cells of
+// /paths/<robot>/coordination_cells). Every wait is for a state the page sets
 // (data-cycle once a cycle is drawn, data-step once the plans are), never a sleep.
 // A screenshot of each case lands in OUTDIR.
 //
@@ -33,8 +34,7 @@ const WORK = path.join(OUT, "work");
 fs.mkdirSync(WORK);
 
 // Two robots crossing in a small room (tests/tools/fixtures/two_robots.ws, as
-// test_viewer.py plans it): a coordinated plan with /schedule in a fraction of a second,
-// where case 8 takes 30 s.
+// test_viewer.py plans it): a coordinated plan with /schedule in a fraction of a second.
 const TWO_ROBOTS = fs.readFileSync(path.join(SOURCE, "tests/tools/fixtures/two_robots.ws"), "utf8");
 
 const files = {};
@@ -76,6 +76,8 @@ before(async () => {
   fs.writeFileSync(path.join(WORK, "two.ws"), TWO_ROBOTS);
   files.two = path.join(WORK, "two.h5");
   wenn("plan", path.join(WORK, "two.ws"), "--mode", "event", "--out", files.two);
+  files.pairs = path.join(WORK, "two_pairs.h5");
+  wenn("plan", path.join(SOURCE, "tests/tools/fixtures/two_pairs.ws"), "--mode", "event", "--out", files.pairs);
   files.case8 = path.join(WORK, "case8.h5");
   wenn("plan", path.join(SOURCE, "scenarios/case8.ws"), "--mode", "event", "--out", files.case8);
   files.text = path.join(WORK, "notes.h5");
@@ -374,13 +376,10 @@ test("the file picker and drag and drop open files; the schedule's poses match /
   await checkCycle(page, "pane-a", files.two, C);
   const sched0 = await reference("schedule", files.two, 0);
   assert.equal(Number(await page.$eval("#step", (e) => e.max)), sched0.steps - 1);
-  for (const t of [0, Math.floor(sched0.steps / 2), sched0.steps - 1]) {
-    await slide(page, "#step", t);
-    await page.waitForFunction((t) => document.querySelector("#pane-a .overlay").dataset.step === String(t), { timeout: 20000 }, t);
-    const poses = JSON.parse(await page.$eval("#pane-a .overlay", (o) => o.dataset.poses));
-    const want = await reference("schedule", files.two, t);
-    assert.deepEqual(poses[0].samples, want.samples, `step ${t}: the schedule's samples`);
-  }
+  // The default axes: cells of several samples where the robots cannot meet.
+  assert.ok(sched0.coordination.coordination.stretched, "the fixture's coordination axes have stretches");
+  await checkScheduleCells(page, "pane-a", files.two, "coordination",
+    [0, Math.floor(sched0.steps / 3), Math.floor(sched0.steps / 2), sched0.steps - 1]);
   await page.screenshot({ path: path.join(OUT, "two-robots-coordination.png") });
 
   // The second file by drag and drop onto the page: the robots' poses on robot_1's field.
@@ -441,34 +440,79 @@ async function poseDrawn(page, pane, g, x, y) {
   }, pane, px, py);
 }
 
+test("two groups of robots: each group's field, its schedule in its cells, every robot's pose", async () => {
+  const page = await openPage("");
+  await (await page.$("#open-a")).uploadFile(files.pairs);
+  await waitDrawn(page, "pane-a", 0);
+  const first = await reference("schedule", files.pairs, 0);
+  assert.deepEqual(first.groups, [["robot_1", "robot_2"], ["robot_3", "robot_4"]]);
+  assert.deepEqual(Object.keys(first.coordination).sort(), ["coordination_1", "coordination_2"]);
+  const names = await page.$$eval("#pane-a .field option", (os) => os.map((o) => o.value));
+  assert.ok(names.includes("coordination_1") && names.includes("coordination_2"), names.join(", "));
+  for (const name of ["coordination_1", "coordination_2"]) {
+    assert.ok(first.coordination[name].stretched, `${name}'s axes have stretches`);
+    await page.select("#pane-a .field", name);
+    await page.waitForFunction((name) => document.querySelector("#pane-a .field-canvas").dataset.field === name &&
+      document.querySelector("#pane-a").dataset.status === "drawn", { timeout: 20000 }, name);
+    assert.equal(await page.$eval("#pane-a .field-canvas", (c) => c.dataset.flip), "1");
+    const K = Number(await page.$eval("#pane-a .field-canvas", (c) => c.dataset.cycle));
+    await checkCycle(page, "pane-a", files.pairs, K);
+    await checkScheduleCells(page, "pane-a", files.pairs, name, [0, Math.floor(first.steps / 2), first.steps - 1]);
+    const legend = await page.$eval("#pane-a .legend-plans", (e) => e.textContent);
+    const g = name === "coordination_1" ? 1 : 2;
+    assert.match(legend, new RegExp(`group ${g} of 2: ${first.coordination[name].robots.join(", ")}`), legend);
+    await page.screenshot({ path: path.join(OUT, `two-pairs-${name}.png`) });
+  }
+  await page.select("#pane-a .field", "robot_3");
+  await page.waitForFunction(() => document.querySelector("#pane-a .field-canvas").dataset.field === "robot_3" &&
+    document.querySelector("#pane-a").dataset.status === "drawn", { timeout: 20000 });
+  const t = Math.floor(first.steps / 2);
+  await slide(page, "#step", t);
+  await page.waitForFunction((t) => document.querySelector("#pane-a .overlay").dataset.step === String(t), { timeout: 20000 }, t);
+  const poses = JSON.parse(await page.$eval("#pane-a .overlay", (o) => o.dataset.poses));
+  const want = await reference("schedule", files.pairs, t);
+  assert.deepEqual(poses.map((p) => p.robot), want.robots);
+  for (let r = 0; r < want.robots.length; ++r) {
+    assert.deepEqual([poses[r].x, poses[r].y, poses[r].theta], want.poses[r], `step ${t}, ${want.robots[r]}`);
+    assert.equal(await poseDrawn(page, "pane-a", want.fields.robot_3, want.poses[r][0], want.poses[r][1]), 255,
+      `step ${t}: ${want.robots[r]} drawn at its pose`);
+  }
+  await page.screenshot({ path: path.join(OUT, "two-pairs-robot_3.png") });
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
 test("case 8: the 3-D coordination field by slices, three robots' poses against /schedule", async () => {
   const page = await openPage("");
   await (await page.$("#open-a")).uploadFile(files.case8);
   await waitDrawn(page, "pane-a", 0);
   assert.equal(await page.$eval("#pane-a .field-canvas", (c) => c.dataset.field), "coordination");
-  await slide(page, "#cycle", 100);
-  await waitDrawn(page, "pane-a", 100);
-  await checkCycle(page, "pane-a", files.case8, 100);
-  await slide(page, "#pane-a .slice-2", 60);
-  await page.waitForFunction(() => {
+  // Its default axes: 69 x 64 x 63 cells, 69 cycles (fine, one cell a sample, it was
+  // 190 x 217 x 219).
+  const C = Number(await page.$eval("#cycle", (e) => e.max));
+  const dims = JSON.parse(execFileSync(PYTHON, ["-c",
+    "import h5py,sys,json; print(json.dumps(h5py.File(sys.argv[1])['fields/coordination'].attrs['dims'].tolist()))", files.case8],
+  { encoding: "utf8" }));
+  const K = Math.floor(C / 2), layer = Math.floor(dims[2] / 2);
+  await slide(page, "#cycle", K);
+  await waitDrawn(page, "pane-a", K);
+  await checkCycle(page, "pane-a", files.case8, K);
+  await slide(page, "#pane-a .slice-2", layer);
+  await page.waitForFunction((K, layer) => {
     const c = document.querySelector("#pane-a .field-canvas");
-    return c.dataset.cycle === "100" && JSON.parse(c.dataset.slice)[2] === 60;
-  }, { timeout: 60000 });
-  await checkCycle(page, "pane-a", files.case8, 100);
+    return c.dataset.cycle === String(K) && JSON.parse(c.dataset.slice)[2] === layer;
+  }, { timeout: 60000 }, K, layer);
+  await checkCycle(page, "pane-a", files.case8, K);
   const first = await reference("schedule", files.case8, 0);
   assert.equal(first.robots.length, 3);
-  for (const t of [0, Math.floor(first.steps / 2), first.steps - 1]) {
-    await slide(page, "#step", t);
-    await page.waitForFunction((t) => document.querySelector("#pane-a .overlay").dataset.step === String(t), { timeout: 20000 }, t);
-    const poses = JSON.parse(await page.$eval("#pane-a .overlay", (o) => o.dataset.poses));
-    assert.deepEqual(poses[0].samples, (await reference("schedule", files.case8, t)).samples, `step ${t}: the schedule's samples`);
-  }
+  assert.ok(first.coordination.coordination.stretched, "case 8's coordination axes have stretches");
+  await checkScheduleCells(page, "pane-a", files.case8, "coordination", [0, Math.floor(first.steps / 2), first.steps - 1]);
   await page.screenshot({ path: path.join(OUT, "case8-coordination.png") });
   await page.select("#pane-a .field", "robot_2");
   await page.waitForFunction(() => document.querySelector("#pane-a .field-canvas").dataset.field === "robot_2" &&
     document.querySelector("#pane-a").dataset.status === "drawn", { timeout: 20000 });
-  const K = Number(await page.$eval("#pane-a .field-canvas", (c) => c.dataset.cycle));
-  await checkCycle(page, "pane-a", files.case8, K);
+  const K2 = Number(await page.$eval("#pane-a .field-canvas", (c) => c.dataset.cycle));
+  await checkCycle(page, "pane-a", files.case8, K2);
   for (const t of [0, 70, first.steps - 1]) {
     await slide(page, "#step", t);
     await page.waitForFunction((t) => document.querySelector("#pane-a .overlay").dataset.step === String(t), { timeout: 20000 }, t);
@@ -533,6 +577,35 @@ test("a file that is not a run file gets one clear line", async () => {
   assert.deepEqual(page.errors, []);
   await page.close();
 });
+
+// On a coordination field drawn with axes 0 and 1 across and up: at each schedule step,
+// the point the overlay draws against /schedule_samples and the cells
+// /paths/<robot>/coordination_cells puts those samples in (replay_page_reference.py),
+// the dot at that cell, and the hover over the cell naming its samples. Returns the
+// reference at the last step.
+async function checkScheduleCells(page, pane, file, name, steps) {
+  let want;
+  for (const t of steps) {
+    await slide(page, "#step", t);
+    await page.waitForFunction((pane, t) => document.querySelector(`#${pane} .overlay`).dataset.step === String(t),
+      { timeout: 20000 }, pane, t);
+    const poses = JSON.parse(await page.$eval(`#${pane} .overlay`, (o) => o.dataset.poses));
+    want = await reference("schedule", file, t);
+    const on = want.coordination[name];
+    assert.equal(poses.length, 1, `step ${t}: one point on ${name}`);
+    assert.deepEqual(poses[0].robots, on.robots, `step ${t}: ${name}'s robots`);
+    assert.deepEqual(poses[0].samples, on.samples, `step ${t}: the schedule's samples on ${name}`);
+    assert.deepEqual(poses[0].cells, on.cells, `step ${t}: the cells holding them`);
+    const g = want.fields[name];
+    assert.equal(await poseDrawn(page, pane, g, on.cells[0], on.cells[1]), 255, `step ${t}: the dot at its cell`);
+    const fixed = JSON.parse(await page.$eval(`#${pane} .field-canvas`, (c) => c.dataset.slice));
+    const neuron = on.cells.slice(0, 2).concat(fixed.slice(2)).join(",");
+    const hovered = await hoverNeuron(page, pane, on.cells[0], g.dims[1] - 1 - on.cells[1], g.dims[0], g.dims[1], neuron);
+    const spans = JSON.parse(hovered.samples);
+    assert.deepEqual(spans.slice(0, 2), on.spans.slice(0, 2), `step ${t}: the hovered cell's samples`);
+  }
+  return want;
+}
 
 // The pointer over pixel (x, y) of a pane's canvas of W x H pixels; the hover line once
 // it names the neuron (that pixel's unless given).

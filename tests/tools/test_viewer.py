@@ -278,8 +278,8 @@ def make_planning_file(path, three_d, mode):
 
 # Two robots crossing in a small room (tests/tools/fixtures/two_robots.ws, which the
 # replay page's tests plan too): `wenn plan` coordinates them in a 2-D coordination
-# space in well under a second (76 x 76 samples). Robot 2 is a triangle, so that the two
-# footprints differ.
+# space in well under a second (76 samples a robot, in 33 x 33 cells). Robot 2 is a
+# triangle, so that the two footprints differ.
 def scenario_two():
     with open(os.path.join(SOURCE, "tests", "tools", "fixtures", "two_robots.ws")) as f:
         return f.read()
@@ -727,9 +727,19 @@ class ViewerTest(unittest.TestCase):
     def test_figures_of_two_coordinated_robots(self):
         with h5py.File(self.coord2, "r") as f:
             steps = f["schedule"].shape[0]
+            # The default axes: one cell per row of each robot's coordination_cells,
+            # consecutive runs of its samples from the first to the last, some of them
+            # stretches of several samples (the fixture's robots meet only near the
+            # middle).
+            cells = [f[f"paths/robot_{r}/coordination_cells"][...] for r in (1, 2)]
             self.assertEqual(f["fields/coordination"].attrs["dims"].tolist(),
-                             [len(f["paths/robot_1/coordination"]),
-                              len(f["paths/robot_2/coordination"])])
+                             [len(c) for c in cells])
+            for r, c in enumerate(cells, 1):
+                n = len(f[f"paths/robot_{r}/coordination"])
+                self.assertEqual(c[0, 0], 0)
+                self.assertEqual(c[-1, 1], n - 1)
+                self.assertTrue(np.all(c[1:, 0] == c[:-1, 1] + 1))
+                self.assertLess(len(c), n)
         self.assertLessEqual(steps, 200)
         p = self.figures(self.coord2, "figcoord2", ["workspace.png", "path.png"] +
                          self.COORDINATION_PNGS + ["coordination_diagram.png"],
