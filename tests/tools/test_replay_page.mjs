@@ -272,6 +272,40 @@ test("a 2-D map: cycles forward, back and to the end match wenn replay", async (
   await page.close();
 });
 
+test("a served file is read as it downloads, and by range requests alone as well", async () => {
+  // The server makes the page cross-origin isolated, so the worker reads the download
+  // as it arrives (open.js, h5worker.js streamedFile); with ?download=0 nothing is
+  // downloaded and every read is a range request.
+  for (const query of ["", "&download=0"]) {
+    const page = await openPage(`?file=${served("case3.h5")}&cycle=0${query}`);
+    await waitDrawn(page, "pane-a", 0);
+    assert.equal(await page.evaluate(() => self.crossOriginIsolated), true);
+    const C = Number(await page.$eval("#cycle", (e) => e.max));
+    for (const K of [Math.floor(C / 2), C]) {
+      await slide(page, "#cycle", K);
+      await waitDrawn(page, "pane-a", K);
+      await checkCycle(page, "pane-a", files.case3, K);
+    }
+    const stats = await page.evaluate(() => window.wennReplay.stats());
+    if (query) {
+      assert.ok(stats.requests > 0, JSON.stringify(stats));
+      assert.ok(stats.bytes <= fs.statSync(files.case3).size + (4 << 20), JSON.stringify(stats));
+    }
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  }
+  // The server's ranges: one range's bytes (206), one past the end refused (416).
+  const file = `${base.split("/index.html")[0]}${served("case3.h5")}`;
+  const bytes = fs.readFileSync(files.case3);
+  const part = await fetch(file, { headers: { Range: "bytes=1000-1999" } });
+  assert.equal(part.status, 206);
+  assert.equal(part.headers.get("content-range"), `bytes 1000-1999/${bytes.length}`);
+  assert.deepEqual(Buffer.from(await part.arrayBuffer()), bytes.subarray(1000, 2000));
+  const past = await fetch(file, { headers: { Range: `bytes=${bytes.length}-` } });
+  assert.equal(past.status, 416);
+  await past.arrayBuffer();
+});
+
 test("play runs the wave to the equilibrium and stops", async () => {
   const page = await openPage(`?file=${served("map.h5")}&cycle=0`);
   await waitDrawn(page, "pane-a", 0);

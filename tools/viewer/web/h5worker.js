@@ -1,8 +1,11 @@
 // The page's HDF5 reader: h5wasm in a module worker, each run file a file of Emscripten's
 // MEMFS that libhdf5 reads only the hyperslabs of that the page asks for. A file the
-// server serves comes as one ArrayBuffer, which MEMFS keeps as it is (no copy): here one
-// whole fetch is the fastest way in, about 60-100 MB/s, where range requests managed
-// 20-25 MB/s. A picked or dropped File stays on disk: its 4 MiB chunks are read when
+// server serves is downloaded in one request (about 60-100 MB/s here, where range
+// requests managed 20-25 MB/s) into memory shared with this worker, which reads it as
+// it arrives and asks for what lies far ahead of the download by range requests
+// (streamedFile); a page that is not cross-origin isolated cannot share memory, and
+// hands over the whole file as one ArrayBuffer, which MEMFS keeps as it is (no copy).
+// A picked or dropped File stays on disk: its 4 MiB chunks are read when
 // libhdf5 first reads from them (FileReaderSync; a worker may), so opening reads the
 // metadata, and a hyperslab the chunks it lies in. A File over 4 GiB, too large for
 // one typed array, is mounted through WORKERFS instead (about 40 ms a read here).
@@ -244,6 +247,26 @@ function readRun(f, access) {
 const CHUNK = 4 << 20;
 const stats = { requests: 0, bytes: 0 };
 
+// A MEMFS file over the bytes `data`, of which ensure(a, b) makes a..b-1 present before
+// libhdf5 (or the page's LZ4 reader, through peek) reads them.
+function memfsFile(FS, path, data, ensure) {
+  const size = data.length;
+  FS.writeFile(path, new Uint8Array(0));
+  const node = FS.lookupPath(path).node;
+  node.contents = data;
+  node.usedBytes = size;
+  node.stream_ops = { ...node.stream_ops,
+    read(stream, buffer, offset, length, position) {
+      if (position >= size) return 0;
+      const n = Math.min(size - position, length);
+      ensure(position, position + n);
+      buffer.set(data.subarray(position, position + n), offset);
+      return n;
+    },
+  };
+  return { peek: (at, n) => { ensure(at, at + n); return data.subarray(at, at + n); } };
+}
+
 // A MEMFS file whose chunks are read on first use.
 function lazyFile(FS, path, size, read) {
   const data = new Uint8Array(size); // untouched pages cost nothing
@@ -261,20 +284,60 @@ function lazyFile(FS, path, size, read) {
       c = e + 1;
     }
   };
-  FS.writeFile(path, new Uint8Array(0));
-  const node = FS.lookupPath(path).node;
-  node.contents = data;
-  node.usedBytes = size;
-  node.stream_ops = { ...node.stream_ops,
-    read(stream, buffer, offset, length, position) {
-      if (position >= size) return 0;
-      const n = Math.min(size - position, length);
-      ensure(position, position + n);
-      buffer.set(data.subarray(position, position + n), offset);
-      return n;
-    },
+  return memfsFile(FS, path, data, ensure);
+}
+
+// How far past the download's front a read waits for it rather than asking for its
+// bytes by a range request: about 0.1-0.3 s of the download here.
+const AHEAD = 4 * CHUNK;
+
+// A MEMFS file over a served file being downloaded (open.js streams it into `data`, a
+// SharedArrayBuffer's bytes, and stores in progress[0] how many have arrived, in
+// progress[1] -1 if the download failed). A read the download is about to reach waits
+// for it (Atomics.wait: this worker may block); a read far past its front is served at
+// once by a synchronous range request, by 4 MiB chunks. Opening a run file reads its
+// metadata, the first draw its occupancy, activations and wavefront offsets: the offsets
+// lie at the file's end, the log and the weights, which the first draw does not need,
+// in between, so the first draw no longer waits for the whole file.
+function streamedFile(FS, path, { url, data, progress }) {
+  const size = data.length;
+  const have = new Uint8Array(Math.ceil(size / CHUNK));
+  const range = (from, to) => {
+    const xhr = new XMLHttpRequest();
+    xhr.open("GET", url, false);
+    xhr.responseType = "arraybuffer";
+    xhr.setRequestHeader("Range", `bytes=${from}-${to - 1}`);
+    xhr.send();
+    const bytes = xhr.response ? new Uint8Array(xhr.response) : new Uint8Array(0);
+    if (xhr.status !== 206 || bytes.length !== to - from) {
+      throw new RunFileError(`bytes ${from}-${to - 1} cannot be fetched (HTTP ${xhr.status}, ${bytes.length} bytes)`);
+    }
+    stats.requests += 1;
+    stats.bytes += to - from;
+    return bytes;
   };
-  return { peek: (at, n) => { ensure(at, at + n); return data.subarray(at, at + n); } };
+  const ensure = (a, b) => {
+    for (let c = Math.floor(a / CHUNK), last = Math.floor((b - 1) / CHUNK); c <= last; ++c) {
+      const from = c * CHUNK, to = Math.min(size, from + CHUNK);
+      for (;;) {
+        if (have[c]) break;
+        const got = Atomics.load(progress, 0);
+        if (got >= to) { have[c] = 1; break; }
+        if (from >= got + AHEAD || Atomics.load(progress, 1) < 0) {
+          // This chunk and the next ones asked for that the download will not reach soon.
+          let e = c;
+          while (e < last && !have[e + 1]) ++e;
+          const end = Math.min(size, (e + 1) * CHUNK);
+          data.set(range(from, end), from);
+          have.fill(1, c, e + 1);
+          c = e;
+          break;
+        }
+        Atomics.wait(progress, 0, got);
+      }
+    }
+  };
+  return memfsFile(FS, path, data, ensure);
 }
 
 // libhdf5 looks for its signature at 0, 512, 1024, 2048, ...; h5wasm would "open" any
@@ -292,7 +355,7 @@ async function handle(msg) {
   const Module = await ready;
   const { FS } = Module;
   if (msg.op === "open") {
-    const size = msg.buffer ? msg.buffer.byteLength : msg.blob.size;
+    const size = msg.buffer ? msg.buffer.byteLength : msg.stream ? msg.stream.data.length : msg.blob.size;
     const dir = `/f${msg.key}`;
     FS.mkdir(dir);
     let peek, mounted = false;
@@ -301,6 +364,8 @@ async function handle(msg) {
         const bytes = new Uint8Array(msg.buffer);
         FS.writeFile(`${dir}/run.h5`, bytes, { canOwn: true });
         peek = (at, n) => bytes.subarray(at, at + n);
+      } else if (msg.stream) {
+        peek = streamedFile(FS, `${dir}/run.h5`, msg.stream).peek;
       } else {
         const reader = new FileReaderSync();
         peek = lazyFile(FS, `${dir}/run.h5`, size,

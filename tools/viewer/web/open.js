@@ -75,14 +75,37 @@ export async function openSource(index, source, name, fetchMs = 0) {
   document.body.dataset.state = "ready";
 }
 
+// A served file: streamed into shared memory that the worker reads as it arrives, and
+// by range requests where it reads far ahead of the download (h5worker.js,
+// streamedFile), when the page is cross-origin isolated (`wenn_view.py serve` makes it
+// so) and the server takes ranges; else fetched whole first.
+// ?download=0 (for the tests): no download, every read a range request; ?download=whole
+// (for bench/replay_page): the whole file fetched before it is opened.
+const DOWNLOAD = new URLSearchParams(location.search).get("download");
+const RANGES_ONLY = DOWNLOAD === "0";
+
 export async function openUrl(index, url) {
   const name = decodeURIComponent(url.split("/").pop());
   const t0 = performance.now();
-  let buffer;
+  let source;
   try {
     const r = await fetch(url);
     if (!r.ok) throw new Error(`HTTP ${r.status}`);
-    buffer = await r.arrayBuffer();
+    const size = Number(r.headers.get("Content-Length"));
+    if (self.crossOriginIsolated && DOWNLOAD !== "whole" && r.body && r.headers.get("Accept-Ranges") === "bytes" &&
+        size > 0 && size < 2 ** 31) {
+      const data = new Uint8Array(new SharedArrayBuffer(size));
+      const progress = new Int32Array(new SharedArrayBuffer(8));
+      if (RANGES_ONLY) {
+        r.body.cancel();
+        Atomics.store(progress, 1, -1);
+      } else {
+        download(r.body, data, progress);
+      }
+      source = { stream: { url, data, progress } };
+    } else {
+      source = { buffer: await r.arrayBuffer() };
+    }
   } catch (e) {
     const pane = makePane(index);
     pane.el.dataset.status = "error";
@@ -90,5 +113,28 @@ export async function openUrl(index, url) {
     showMessage(`${name}: cannot be fetched (${e.message})`);
     return;
   }
-  await openSource(index, { buffer }, name, performance.now() - t0);
+  await openSource(index, source, name, performance.now() - t0);
+}
+
+// The body into data, progress[0] the bytes arrived so far, each piece announced to the
+// worker waiting for it; progress[1] = -1 if the download fails (the worker then asks
+// for what it still needs by range requests).
+async function download(body, data, progress) {
+  const reader = body.getReader();
+  let at = 0;
+  try {
+    for (;;) {
+      const { done, value } = await reader.read();
+      if (done) break;
+      if (at + value.length > data.length) throw new Error("longer than its Content-Length");
+      data.set(value, at);
+      at += value.length;
+      Atomics.store(progress, 0, at);
+      Atomics.notify(progress, 0);
+    }
+    if (at !== data.length) throw new Error(`ended after ${at} of ${data.length} bytes`);
+  } catch (e) {
+    Atomics.store(progress, 1, -1);
+    Atomics.notify(progress, 0);
+  }
 }

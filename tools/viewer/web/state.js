@@ -4,7 +4,8 @@
 // ---------------------------------------------------------------------------------
 // The worker that reads the files (h5worker.js).
 
-const worker = new Worker(new URL("./h5worker.js", import.meta.url), { type: "module" });
+// index.html starts it before the modules load; a page without it starts its own.
+const worker = self.wennWorker || new Worker(new URL("./h5worker.js", import.meta.url), { type: "module" });
 const waiting = new Map();
 let nextId = 1;
 worker.onmessage = (e) => {
@@ -14,6 +15,7 @@ worker.onmessage = (e) => {
   if (ok) w.resolve(result); else w.reject(new Error(error));
 };
 worker.onerror = (e) => showMessage(`the file reader failed to start: ${e.message || "see the console"}`);
+if (worker.failed) showMessage(`the file reader failed to start: ${worker.failed}`);
 
 export function ask(msg, transfer = []) {
   return new Promise((resolve, reject) => {

@@ -4,6 +4,7 @@ h5wasm; this server only hands out bytes: the page's folder (with its node_modul
 where npm put h5wasm) and the run files named on the command line, nothing else."""
 import http.server
 import os
+import re
 import socketserver
 import sys
 import urllib.parse
@@ -66,19 +67,46 @@ def make_handler(files):
                 return
             with f:
                 size = os.fstat(f.fileno()).st_size
-                self.send_response(200)
+                # One byte range (`Range: bytes=A-B`, the page's reads far ahead of its
+                # download of a run file), else the whole file.
+                first, last = 0, size - 1
+                asked = self.headers.get("Range")
+                if asked:
+                    m = re.fullmatch(r"bytes=(\d+)-(\d*)", asked.strip())
+                    bad = not m or int(m.group(1)) >= size or (
+                        m.group(2) != "" and int(m.group(2)) < int(m.group(1)))
+                    if bad:
+                        self.send_response(416)
+                        self.send_header("Content-Range", f"bytes */{size}")
+                        self.send_header("Content-Length", "0")
+                        self.end_headers()
+                        return
+                    first = int(m.group(1))
+                    last = min(size - 1, int(m.group(2))) if m.group(2) else size - 1
+                self.send_response(206 if asked else 200)
                 self.send_header("Content-Type", TYPES.get(os.path.splitext(full)[1].lower(),
                                                            "application/octet-stream"))
-                self.send_header("Content-Length", str(size))
+                self.send_header("Content-Length", str(last - first + 1))
+                if asked:
+                    self.send_header("Content-Range", f"bytes {first}-{last}/{size}")
+                self.send_header("Accept-Ranges", "bytes")
                 self.send_header("Cache-Control", "no-store")
+                # Cross-origin isolation, so that the page may share memory with its
+                # worker (a download the worker reads as it arrives); the page loads
+                # nothing from elsewhere.
+                self.send_header("Cross-Origin-Opener-Policy", "same-origin")
+                self.send_header("Cross-Origin-Embedder-Policy", "require-corp")
                 self.end_headers()
                 if body:
                     try:
-                        while True:
-                            chunk = f.read(1 << 20)
+                        f.seek(first)
+                        left = last - first + 1
+                        while left > 0:
+                            chunk = f.read(min(left, 1 << 20))
                             if not chunk:
                                 break
                             self.wfile.write(chunk)
+                            left -= len(chunk)
                     except (BrokenPipeError, ConnectionResetError):
                         pass
 
