@@ -13,9 +13,10 @@
 //   JS heaps of the page and of the worker (CDP Runtime.getHeapUsage, array buffers
 //   included) and the worker's WebAssembly heap.
 //
-// Usage: node bench/replay_page/measure.mjs RUN.h5 [ROUNDS] [--picker]
+// Usage: node bench/replay_page/measure.mjs RUN.h5 [ROUNDS] [--picker | --whole]
 //   --picker: the file opened through the page's file picker (read piece by piece from
-//   disk) instead of the URL `wenn_view.py serve` prints (fetched whole).
+//   disk) instead of the URL `wenn_view.py serve` prints (read as it downloads);
+//   --whole: that URL with ?download=whole, the file fetched whole before it is opened.
 import { createRequire } from "node:module";
 import { spawn } from "node:child_process";
 import path from "node:path";
@@ -25,9 +26,10 @@ import os from "node:os";
 const here = path.dirname(new URL(import.meta.url).pathname);
 const source = path.resolve(here, "../..");
 const picker = process.argv.includes("--picker");
-const [run, roundsArg] = process.argv.slice(2).filter((a) => a !== "--picker");
+const whole = process.argv.includes("--whole") ? "&download=whole" : "";
+const [run, roundsArg] = process.argv.slice(2).filter((a) => !a.startsWith("--"));
 if (!run) {
-  console.error("usage: node bench/replay_page/measure.mjs RUN.h5 [ROUNDS] [--picker]");
+  console.error("usage: node bench/replay_page/measure.mjs RUN.h5 [ROUNDS] [--picker | --whole]");
   process.exit(2);
 }
 const rounds = Number(roundsArg || 3);
@@ -95,7 +97,7 @@ async function openPage(query) {
     await page.goto(url.split("?")[0]);
     await (await page.$("#open-a")).uploadFile(path.resolve(run));
   } else {
-    await page.goto(`${url}${query}`);
+    await page.goto(`${url}${query}${whole}`);
   }
   await page.waitForFunction(() => document.querySelector("#pane-a .field-canvas")?.dataset.cycle === "0",
     { timeout: 300000, polling: 20 });
@@ -157,7 +159,7 @@ for (let r = 0; r < rounds; ++r) {
   }
   await quit();
 }
-console.log(`${path.basename(run)}${picker ? " through the picker" : ""}:`);
+console.log(`${path.basename(run)}${picker ? " through the picker" : whole ? " fetched whole" : ""}:`);
 console.log(`  open (navigation to the first cycle drawn and presented) ms: ${opens.join(", ")} (median ${median(opens)})`);
 console.log(`    of which (ms): ${phases.join(" ")}`);
 console.log(`  background read of the rest of the log, after opening, ms: ${background.join(", ")} (median ${median(background)})`);

@@ -39,6 +39,7 @@ const TWO_ROBOTS = fs.readFileSync(path.join(SOURCE, "tests/tools/fixtures/two_r
 
 const files = {};
 let browser, server, base;
+const servers = []; // more servers a test started, stopped at the end
 
 function wenn(...args) {
   return execFileSync(WENN, args, { encoding: "utf8" });
@@ -58,6 +59,22 @@ async function reference(...args) {
   const answer = JSON.parse(value);
   if (answer && answer.error) throw new Error(`replay_page_reference.py ${args[0]}: ${answer.error}`);
   return answer;
+}
+
+// The server of `wenn_view.py serve`, on a free port: it prints the URL when it listens.
+async function startServer(...runs) {
+  const proc = spawn(PYTHON, [path.join(SOURCE, "tools/viewer/wenn_view.py"), "serve", ...runs],
+    { stdio: ["ignore", "pipe", "inherit"] });
+  const url = await new Promise((resolve, reject) => {
+    let text = "";
+    proc.stdout.on("data", (d) => {
+      text += d;
+      const nl = text.indexOf("\n");
+      if (nl >= 0) resolve(text.slice(0, nl).trim());
+    });
+    proc.on("exit", (code) => reject(new Error(`wenn_view.py serve exited with ${code}`)));
+  });
+  return [proc, url];
 }
 
 before(async () => {
@@ -130,18 +147,7 @@ with h5py.File(sys.argv[1], "r+") as f:
   fs.copyFileSync(files.map, files.future);
   execFileSync(PYTHON, ["-c", "import h5py,sys; f=h5py.File(sys.argv[1],'r+'); f.attrs['format_version']=4; f.close()", files.future]);
 
-  // The server of `wenn_view.py serve`, on a free port: it prints the URL when it listens.
-  server = spawn(PYTHON, [path.join(SOURCE, "tools/viewer/wenn_view.py"), "serve", files.map, files.case3],
-    { stdio: ["ignore", "pipe", "inherit"] });
-  base = await new Promise((resolve, reject) => {
-    let text = "";
-    server.stdout.on("data", (d) => {
-      text += d;
-      const nl = text.indexOf("\n");
-      if (nl >= 0) resolve(text.slice(0, nl).trim());
-    });
-    server.on("exit", (code) => reject(new Error(`wenn_view.py serve exited with ${code}`)));
-  });
+  [server, base] = await startServer(files.map, files.case3);
   assert.match(base, /^http:\/\/127\.0\.0\.1:\d+\/index\.html\?file=\/files\/map\.h5&file=\/files\/case3\.h5$/);
   browser = await puppeteer.launch({
     executablePath: CHROMIUM, headless: true, userDataDir: path.join(OUT, "chromium-profile"),
@@ -153,6 +159,7 @@ with h5py.File(sys.argv[1], "r+") as f:
 after(async () => {
   if (browser) await browser.close();
   if (server) server.kill();
+  for (const s of servers) s.kill();
   if (referenceProcess) referenceProcess.stdin.end();
 });
 
@@ -275,21 +282,28 @@ test("a 2-D map: cycles forward, back and to the end match wenn replay", async (
 test("a served file is read as it downloads, and by range requests alone as well", async () => {
   // The server makes the page cross-origin isolated, so the worker reads the download
   // as it arrives (open.js, h5worker.js streamedFile); with ?download=0 nothing is
-  // downloaded and every read is a range request.
-  for (const query of ["", "&download=0"]) {
-    const page = await openPage(`?file=${served("case3.h5")}&cycle=0${query}`);
+  // downloaded and every read is a range request. Case 3, and as LZ4 (the page's own
+  // reader, h5chunks.js, reading through the same file).
+  const [lz4Server, lz4Url] = await startServer(files.lz4case3);
+  servers.push(lz4Server);
+  for (const [url, run, query] of [[base, files.case3, ""], [base, files.case3, "&download=0"],
+    [lz4Url, files.lz4case3, ""], [lz4Url, files.lz4case3, "&download=0"]]) {
+    const page = await browser.newPage();
+    page.errors = [];
+    page.on("pageerror", (e) => page.errors.push(e.message));
+    await page.goto(`${url.split("?")[0]}?file=${served(path.basename(run))}&cycle=0${query}`);
     await waitDrawn(page, "pane-a", 0);
     assert.equal(await page.evaluate(() => self.crossOriginIsolated), true);
     const C = Number(await page.$eval("#cycle", (e) => e.max));
     for (const K of [Math.floor(C / 2), C]) {
       await slide(page, "#cycle", K);
       await waitDrawn(page, "pane-a", K);
-      await checkCycle(page, "pane-a", files.case3, K);
+      await checkCycle(page, "pane-a", run, K);
     }
     const stats = await page.evaluate(() => window.wennReplay.stats());
     if (query) {
       assert.ok(stats.requests > 0, JSON.stringify(stats));
-      assert.ok(stats.bytes <= fs.statSync(files.case3).size + (4 << 20), JSON.stringify(stats));
+      assert.ok(stats.bytes <= fs.statSync(run).size + (4 << 20), JSON.stringify(stats));
     }
     assert.deepEqual(page.errors, []);
     await page.close();
