@@ -46,6 +46,8 @@ export async function openSource(index, source, name, fetchMs = 0) {
   let run;
   try {
     run = await ask({ op: "open", key, ...source }, source.buffer ? [source.buffer] : []);
+    // fetch: until the response's headers (read as it downloads) or its whole body;
+    // open: the worker's, with any wait for libhdf5's WebAssembly and the download.
     pane.phases = { fetch: fetchMs, open: performance.now() - t0 };
   } catch (e) {
     // One line, on the pane and at the top: the file's name and what is wrong with it.
