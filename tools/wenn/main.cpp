@@ -211,15 +211,21 @@ int main(int argc, char** argv) {
           return code;
         }
     return exit_internal;
-  } catch (const wenn::input_error& e) {
-    std::fprintf(stderr, "wenn: %s\n", e.what());
-    return exit_bad_input;
-  } catch (const wenn::run_file_error& e) {
-    std::fprintf(stderr, "wenn: %s\n", e.what());
-    return exit_bad_input;
-  } catch (const wenn::run_file_write_error& e) {
-    std::fprintf(stderr, "wenn: %s\n", e.what());
-    return exit_write_failed;
+  } catch (const wenn::error& e) {
+    // The one place wenn's error kinds become exit codes.
+    switch (e.kind()) {
+    case wenn::error_kind::input:
+    case wenn::error_kind::run_file:
+      std::fprintf(stderr, "wenn: %s\n", e.what());
+      return exit_bad_input;
+    case wenn::error_kind::write:
+      std::fprintf(stderr, "wenn: %s\n", e.what());
+      return exit_write_failed;
+    case wenn::error_kind::internal:
+      break;
+    }
+    std::fprintf(stderr, "wenn: internal error: %s\n", e.what());
+    return exit_internal;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wenn: internal error: %s\n", e.what());
     return exit_internal;

@@ -12,6 +12,7 @@
 // failure on that thread is thrown by the caller's next on_wavefront, finish, begin_field,
 // write_scenario, write_path or commit. A writer and its field writers are used from one
 // thread at a time.
+#include "wenn/engine/errors.hpp"
 #include "wenn/engine/field.hpp"
 #include "wenn/engine/recorder.hpp"
 
@@ -120,18 +121,18 @@ field_encoding encoding_of(const field<M>& f) {
 
 /// A problem with a run file being read: missing, not ours, of another version, or
 /// truncated. The message names the file.
-class run_file_error : public std::runtime_error {
+class run_file_error : public error {
 public:
-  using std::runtime_error::runtime_error;
+  explicit run_file_error(const std::string& what) : error(error_kind::run_file, what) {}
 };
 
 /// A run file that could not be written: the system refused a write (a full disk, a file
 /// size limit). The message is "cannot write PATH: REASON", REASON the system's own
 /// words ("No space left on device", "File too large"). Thrown by the writer's calls as
 /// any writer failure is; the temporary file is removed with the writer.
-class run_file_write_error : public std::runtime_error {
+class run_file_write_error : public error {
 public:
-  using std::runtime_error::runtime_error;
+  explicit run_file_write_error(const std::string& what) : error(error_kind::write, what) {}
 };
 
 /// The attributes of /fields/<name>.
