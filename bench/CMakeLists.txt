@@ -10,7 +10,7 @@ add_subdirectory(whole_process)
 
 # C-space build: the centre test against the sound box test (bench/README.md).
 add_executable(bench_cspace bench_cspace.cpp)
-target_link_libraries(bench_cspace PRIVATE wenn_planning wenn_warnings benchmark::benchmark)
+target_link_libraries(bench_cspace PRIVATE wenn_scenario wenn_warnings benchmark::benchmark)
 target_compile_definitions(bench_cspace PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Shortest Reeds-Shepp query, ours against OMPL's (libompl.so alone, as for
@@ -25,7 +25,7 @@ endif()
 
 # The car-like converter on case 4 (bench/README.md).
 add_executable(bench_carlike bench_carlike.cpp)
-target_link_libraries(bench_carlike PRIVATE wenn_planning wenn_warnings benchmark::benchmark)
+target_link_libraries(bench_carlike PRIVATE wenn_scenario wenn_warnings benchmark::benchmark)
 target_compile_definitions(bench_carlike PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The coordination space against the number of robots (bench/README.md).

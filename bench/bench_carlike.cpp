@@ -5,6 +5,7 @@
 // (3); 0 or 200 shortcut attempts.
 #include "wenn/planning/carlike.hpp"
 #include "wenn/sapf/setup.hpp"
+#include "wenn/scenario/scenario.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -16,7 +17,7 @@ using namespace wenn;
 
 struct case4 {
   scenario::scenario sc = scenario::read(std::string(WENN_SOURCE_DIR) + "/scenarios/case4.ws");
-  planning::cspace cs = planning::build_cspace(sc, 0);
+  planning::cspace cs = planning::build_cspace(scenario::load(sc), 0);
   std::vector<double> rows;
   case4() {
     sapf::sapf_field f(cs.field_shape, cs.neighbourhood);

@@ -72,7 +72,7 @@ void BM_convex_pieces_comb(benchmark::State& state) {
 void rasterise_only(benchmark::State& state, geometry::cell_test test) {
   const auto& sc = scenario_of(static_cast<int>(state.range(0)));
   // The grid, workspace and robot exactly as the planner builds them.
-  const planning::cspace cs = planning::build_cspace(sc, 0);
+  const planning::cspace cs = planning::build_cspace(scenario::load(sc), 0);
   for (auto _ : state) {
     auto occ = geometry::rasterise(cs.workspace, cs.robot, cs.grid, test);
     benchmark::DoNotOptimize(occ.data());
@@ -90,14 +90,14 @@ void BM_rasterise_box(benchmark::State& state) {
 void BM_build_cspace(benchmark::State& state) {
   const auto& sc = scenario_of(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    auto cs = planning::build_cspace(sc, 0);
+    auto cs = planning::build_cspace(scenario::load(sc), 0);
     benchmark::DoNotOptimize(cs.occupancy.data());
   }
 }
 
 void BM_protective_layer(benchmark::State& state) {
   const auto& sc = scenario_of(static_cast<int>(state.range(0)));
-  const planning::cspace cs = planning::build_cspace(sc, 0);
+  const planning::cspace cs = planning::build_cspace(scenario::load(sc), 0);
   const auto raw = geometry::rasterise(cs.workspace, cs.robot, cs.grid);
   for (auto _ : state) {
     auto occ = raw;

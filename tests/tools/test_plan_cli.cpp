@@ -6,6 +6,7 @@
 #include "wenn/engine/run_file.hpp"
 #include "wenn/kinematics/reeds_shepp.hpp"
 #include "wenn/planning/holonomic.hpp"
+#include "wenn/scenario/scenario.hpp"
 
 #include "../models/soundness.hpp"
 #include "cli_harness.hpp"
@@ -45,7 +46,7 @@ path_rows check_plan_file(const fs::path& run, const fs::path& scenario_path) {
   const auto sc = scenario::read(scenario_path);
   EXPECT_EQ(rd.scenario().value(), sc.text);
   const field_data d = rd.read_field("robot_1");
-  const auto cs = planning::build_cspace(sc, 0);
+  const auto cs = planning::build_cspace(scenario::load(sc), 0);
   EXPECT_EQ(d.occupancy, cs.occupancy);
   EXPECT_EQ(d.meta.goal, cs.goal.coords);
   EXPECT_EQ(d.meta.start.value(), cs.start.coords);
@@ -362,7 +363,7 @@ namespace {
 std::vector<double> check_car_file(const fs::path& run, const fs::path& scenario_path) {
   const run_file_reader rd(run);
   const auto sc = scenario::read(scenario_path);
-  const auto cs = planning::build_cspace(sc, 0);
+  const auto cs = planning::build_cspace(scenario::load(sc), 0);
   const double R = sc.settings.turning_radius, pi = std::numbers::pi;
   const auto rows = rd.read_path("robot_1", "carlike").value();
   EXPECT_EQ(rows.size() % 4, 0u);

@@ -337,6 +337,12 @@ double wrap_angle(double a) {
   return a;
 }
 
+double wrap_2pi(double a) {
+  a = std::fmod(a, two_pi);
+  if (a < 0) a += two_pi;
+  return a >= two_pi ? 0.0 : a;
+}
+
 pose advance(const pose& from, steer type, double signed_length, double radius) {
   pose p = from;
   const Eigen::Rotation2Dd heading(from.theta);

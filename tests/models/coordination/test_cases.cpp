@@ -39,12 +39,12 @@ planned plan_scenario(const scenario::scenario& sc, const std::string& file, dou
   planned p;
   std::vector<geometry::polygon> robots;
   for (std::size_t r = 0; r < sc.robots.size(); ++r) {
-    const auto cs = planning::build_cspace(sc, r);
+    const auto cs = planning::build_cspace(scenario::load(sc), r);
     robots.push_back(cs.robot);
   }
   if (spacing == 0) spacing = coordination::default_spacing(robots);
   for (std::size_t r = 0; r < sc.robots.size(); ++r) {
-    const auto cs = planning::build_cspace(sc, r);
+    const auto cs = planning::build_cspace(scenario::load(sc), r);
     sapf::sapf_field f(cs.field_shape, cs.neighbourhood);
     sapf::map_cspace(f, cs.occupancy, cs.goal.cell);
     run(f, ctx, opt);

@@ -7,6 +7,7 @@
 // R has a holonomic path and no car-like one.
 #include "wenn/planning/carlike.hpp"
 #include "wenn/sapf/setup.hpp"
+#include "wenn/scenario/scenario.hpp"
 
 #include "../soundness.hpp"
 
@@ -50,7 +51,7 @@ struct converted {
 // Robot r's holonomic path made car-like.
 converted convert_robot(const scenario::scenario& sc, std::size_t r, int iterations,
                         std::uint64_t seed, bool chain_search = true) {
-  converted c{planning::build_cspace(sc, r), {}, {}, {}};
+  converted c{planning::build_cspace(scenario::load(sc), r), {}, {}, {}};
   c.holonomic = holonomic_rows(c.cs);
   c.opt.radius = sc.settings.turning_radius;
   c.opt.step = planning::default_step(c.cs, c.opt.radius);
@@ -276,7 +277,7 @@ TEST(carlike, an_open_room_takes_the_shortest_curve_from_the_exact_start) {
 
 TEST(carlike, the_certifier_needs_every_cell_its_box_meets) {
   const auto sc = scenario::parse(room(5, 5, 0, 6, 6, 0), "room.ws");
-  auto cs = planning::build_cspace(sc, 0);
+  auto cs = planning::build_cspace(scenario::load(sc), 0);
   const auto& g = cs.grid;
   const double ds = 0.1;
   // Cell (10, 10, 0) is centred at (5.25, 5.25, 0); block it.
@@ -315,7 +316,7 @@ TEST(carlike, the_certifier_needs_every_cell_its_box_meets) {
 // (fixed seed) through a random field of blocked cells, blocked and free ones alike.
 TEST(carlike, a_curve_is_certified_exactly_when_every_sample_is) {
   const auto sc = scenario::parse(room(5, 5, 0, 6, 6, 0), "room.ws");
-  auto cs = planning::build_cspace(sc, 0);
+  auto cs = planning::build_cspace(scenario::load(sc), 0);
   std::mt19937_64 rng(4711);
   std::bernoulli_distribution blocked(0.002);
   for (auto& o : cs.occupancy) o = blocked(rng) ? 1 : 0;
@@ -430,7 +431,7 @@ TEST(carlike, an_exact_start_or_goal_the_cells_do_not_certify_is_refused) {
   // The start (2, 2) lies on the corner of four cells; block one of them at every
   // orientation: the start's own snapped cell may be free, its box is not.
   const auto sc = scenario::parse(room(2, 2, 0, 7, 7, 0), "room.ws");
-  auto cs = planning::build_cspace(sc, 0);
+  auto cs = planning::build_cspace(scenario::load(sc), 0);
   const auto& g = cs.grid;
   for (index_t k = 0; k < g.ntheta; ++k)
     cs.box_occupancy[static_cast<std::size_t>((4 * g.ny + 3) * g.ntheta + k)] = 1;
@@ -445,7 +446,7 @@ TEST(carlike, an_exact_start_or_goal_the_cells_do_not_certify_is_refused) {
   EXPECT_FALSE(back.found);
   EXPECT_NE(back.why.find("exact goal pose"), std::string::npos) << back.why;
   // Unblocked, the same query converts.
-  const auto cs_free = planning::build_cspace(sc, 0);
+  const auto cs_free = planning::build_cspace(scenario::load(sc), 0);
   EXPECT_TRUE(
       planning::to_carlike(cs_free, rows, pose_of(sc.starts[0]), pose_of(sc.goals[0]), opt).found);
 }
@@ -459,7 +460,7 @@ TEST(carlike, an_exact_start_or_goal_within_the_clearance_is_refused) {
   opt.clearance = 0.01;
   for (const double x : {0.305, 0.315}) {
     const auto sc = scenario::parse(room(x, 5, 0, 7, 7, 0), "room.ws");
-    const auto cs = planning::build_cspace(sc, 0);
+    const auto cs = planning::build_cspace(scenario::load(sc), 0);
     const std::vector<double> rows = {x, 5, 0, 7, 7, 0};
     const auto car =
         planning::to_carlike(cs, rows, pose_of(sc.starts[0]), pose_of(sc.goals[0]), opt);
@@ -506,7 +507,7 @@ TEST(carlike, an_exact_certified_curve_keeps_half_the_clearance_everywhere) {
     s << "Robot:\n1\nRectangle\n.6 -.3\n.6 .3\n-.3 .3\n-.3 -.3\nStart:\n1 1 0\nGoal:\n9 9 "
          "0\nSettings:\nresolution 0.5\norientations 18\nkinematics carlike\n";
     const auto sc = scenario::parse(s.str(), "random.ws");
-    const auto cs = planning::build_cspace(sc, 0);
+    const auto cs = planning::build_cspace(scenario::load(sc), 0);
     const geometry::exact_collision_checker exact(cs.workspace, cs.robot);
     for (int t = 0; t < 40; ++t) {
       const double R = 0.4 + 1.6 * u(rng), clearance = 0.005 + 0.1 * u(rng);

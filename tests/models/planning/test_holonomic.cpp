@@ -6,6 +6,7 @@
 // corridors stay passable.
 #include "wenn/planning/holonomic.hpp"
 #include "wenn/sapf/setup.hpp"
+#include "wenn/scenario/scenario.hpp"
 
 #include "../soundness.hpp"
 
@@ -138,7 +139,7 @@ TEST(holonomic, random_scenarios_give_free_descending_neighbour_paths) {
     const std::string text = random_scenario(rng, orientations);
     SCOPED_TRACE(text);
     const auto sc = scenario::parse(text, "random.ws");
-    const auto cs = planning::build_cspace(sc, 0);
+    const auto cs = planning::build_cspace(scenario::load(sc), 0);
     const planned sweep = plan(cs, stepper_mode::sweep, 2);
     const planned event = plan(cs, stepper_mode::event, 1);
     ASSERT_EQ(sweep.activation, event.activation);
@@ -172,7 +173,7 @@ TEST(holonomic, snapping_reports_the_move) {
       "-0.2 0.1\n-0.2 -0.1\nStart:\n1.1 1.3 47\nGoal:\n8.75 8.25 352\nSettings:\n"
       "resolution 0.5\norientations 18\n",
       "snap.ws");
-  const auto cs = planning::build_cspace(sc, 0);
+  const auto cs = planning::build_cspace(scenario::load(sc), 0);
   EXPECT_EQ(cs.start.coords, (std::vector<index_t>{2, 2, 2})); // 47 deg -> 40 deg
   EXPECT_NEAR(cs.start.x, 1.25, 1e-12);
   EXPECT_NEAR(cs.start.y, 1.25, 1e-12);
@@ -244,7 +245,7 @@ struct soundness_result {
 // Builds the C-space with the given cell test, runs the field, descends, and counts the
 // violations the independent checks find (without failing: the caller decides).
 soundness_result check_soundness(const scenario::scenario& sc, geometry::cell_test test) {
-  const auto cs = planning::build_cspace(sc, 0, test);
+  const auto cs = planning::build_cspace(scenario::load(sc), 0, test);
   soundness_result r;
   const int per_axis = cs.grid.ntheta >= 18 ? 3 : 5;
   r.cell_violations =
@@ -272,7 +273,7 @@ TEST(holonomic, box_cells_make_every_motion_free_on_hard_scenarios) {
     const std::string text = hard_scenario(rng, t / 4, orientations, hood, t % 2);
     SCOPED_TRACE(text);
     const auto sc = scenario::parse(text, "hard.ws");
-    const auto cs = planning::build_cspace(sc, 0);
+    const auto cs = planning::build_cspace(scenario::load(sc), 0);
     const int per_axis = orientations >= 18 ? 3 : 5;
     const auto v =
         wenn::testing::free_cells_collide(cs.workspace, cs.robot, cs.grid, cs.occupancy, per_axis);

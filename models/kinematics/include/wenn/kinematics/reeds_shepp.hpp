@@ -108,7 +108,10 @@ struct sample_point {
 /// the multiple of 2 pi that continues the samples before it.
 std::vector<sample_point> sample(const curve& c, double step);
 
-/// Wraps an angle into (-pi, pi].
+/// Wraps an angle into (-pi, pi]: a turn, the shorter way round.
 double wrap_angle(double a);
+
+/// Wraps an angle into [0, 2 pi): a heading as the run file stores it.
+double wrap_2pi(double a);
 
 } // namespace wenn::kinematics

@@ -1,11 +1,11 @@
 #pragma once
-// The holonomic planner of sections 4.6.1 and 5.1: a scenario's C-space, rasterised
+// The holonomic planner of sections 4.6.1 and 5.1: a planning problem's C-space, rasterised
 // at its resolution (one layer per orientation, theta periodic), mapped onto a SAPF
 // WENN (C-obstacles inhibited, the goal excited), and the path of steepest descent
 // over the equilibrium activations from the start's cell to the goal's.
 #include "wenn/engine/stepper.hpp"
 #include "wenn/geometry/cspace.hpp"
-#include "wenn/scenario/scenario.hpp"
+#include "wenn/planning/problem.hpp"
 
 #include <optional>
 #include <string>
@@ -44,12 +44,15 @@ struct cspace {
   bool three_d() const { return field_shape.rank() == 3; }
 };
 
+/// Robot `robot`'s C-space grid under the problem's settings: cells tiling the workspace,
+/// and one orientation (the start's) or `orientations` steps over 2 pi.
+geometry::cspace_grid grid_of(const problem& pr, std::size_t robot);
+
 /// Builds robot `robot`'s C-space: the workspace's obstacles and border, the robot's
-/// polygon, the grid of the scenario's settings, cells blocked by `test` (the sound box
-/// test unless a test asks for the thesis's centre test), the protective layer; snaps
-/// start and goal. Throws input_error (with the scenario's file and line) on impossible
-/// settings.
-cspace build_cspace(const scenario::scenario& sc, std::size_t robot,
+/// polygon, the grid of grid_of, cells blocked by `test` (the sound box test unless a
+/// test asks for the thesis's centre test), the protective layer; snaps start and goal.
+/// The problem is valid as scenario::load made it: nothing here is the user's mistake.
+cspace build_cspace(const problem& pr, std::size_t robot,
                     geometry::cell_test test = geometry::cell_test::box);
 
 /// The path of steepest descent (section 3.3, Figure 3.4) from `start` over an
