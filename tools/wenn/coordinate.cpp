@@ -11,15 +11,10 @@
 
 namespace wenn::cli {
 
-int coordinate(run_file_writer& writer, const scenario::scenario& sc,
-               std::vector<coordination::robot_path> paths, stepper_mode mode,
-               const execution_context& ctx, const std::string& max_memory) {
-  const int k = static_cast<int>(paths.size());
-  const tools::coordination_plan c = tools::coordinate(sc, std::move(paths), mode, ctx, &writer,
-                                                       run_with_progress, false, max_memory);
-  if (c.cancelled) return exit_interrupted;
-
-  std::printf("wenn plan: %s, coordination of %d robots (section 4.6.3)\n", sc.source.c_str(), k);
+int print_coordination(const tools::coordination_plan& c, const planning::problem& pr,
+                       stepper_mode mode) {
+  const int k = static_cast<int>(c.paths.size());
+  std::printf("wenn plan: %s, coordination of %d robots (section 4.6.3)\n", pr.source.c_str(), k);
   // Many robots: the range of the paths' samples, not every count.
   std::string samples = c.samples;
   if (k > 6) {
@@ -31,7 +26,7 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
     samples = std::to_string(lo) + " to " + std::to_string(hi) + " a path,";
   }
   std::printf("  samples  every %.3g world units of travel at most (%s); %s samples\n", c.spacing,
-              sc.settings.coordination_spacing > 0 ? "coordination_spacing"
+              pr.settings.coordination_spacing > 0 ? "coordination_spacing"
                                                    : "a tenth of the smallest robot's side",
               samples.c_str());
   int alone = 0;
@@ -51,13 +46,13 @@ int coordinate(run_file_writer& writer, const scenario::scenario& sc,
     }
     if (c.fine_axes)
       std::printf("  axes     %s cells, one a sample (%s)\n", g.dims.c_str(),
-                  sc.settings.coordination_moves == "single" ? "coordination_moves single"
+                  pr.settings.coordination_moves == "single" ? "coordination_moves single"
                                                              : "coordination_axes fine");
     else
       std::printf("  axes     %s cells: one for each stretch where a robot meets no one, at "
                   "most %s samples a cell where it can (%.4g cells at one a sample; at most "
                   "coordination_cells %.4g)\n",
-                  g.dims.c_str(), chunks.c_str(), g.fine_cells, sc.settings.coordination_cells);
+                  g.dims.c_str(), chunks.c_str(), g.fine_cells, pr.settings.coordination_cells);
     std::printf("  cells    free only if every pair is apart over the cell's whole box (%s); "
                 "%lld of %.0f free\n",
                 c.test == coordination::collision_test::polygons ? "exact polygons"

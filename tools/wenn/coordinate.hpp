@@ -11,12 +11,9 @@
 
 namespace wenn::cli {
 
-/// Coordinates `paths` (one per robot, robot order) into `writer` and prints the
-/// summary. Returns exit_ok, exit_no_path (no schedule: the robots named on stderr) or
-/// exit_interrupted (nothing said yet). Throws input_error (exit 2) before allocating a
-/// space that would not fit in memory (--max-memory, `max_memory`).
-int coordinate(run_file_writer& writer, const scenario::scenario& sc,
-               std::vector<coordination::robot_path> paths, stepper_mode mode,
-               const execution_context& ctx, const std::string& max_memory);
+/// Prints the summary of the coordination `c` of sc's robots. Returns exit_ok or
+/// exit_no_path (no schedule: the robots named on stderr).
+int print_coordination(const tools::coordination_plan& c, const planning::problem& pr,
+                       stepper_mode mode);
 
 } // namespace wenn::cli

@@ -9,8 +9,9 @@
 #include "progress.hpp"
 
 #include "wenn/engine/run_file.hpp"
+#include "wenn/scenario/scenario.hpp"
 #include "wenn/tools/outputs.hpp"
-#include "wenn/tools/plan.hpp"
+#include "wenn/tools/plan_scenario.hpp"
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -61,11 +62,11 @@ std::string viewer_script() {
   return {};
 }
 
-void print_pose(const char* what, const planning::snapped_pose& p, const scenario::pose& asked,
+void print_pose(const char* what, const planning::snapped_pose& p, const kinematics::pose& asked,
                 bool three_d) {
-  std::printf("  %-6s (%.4g, %.4g, %.4g deg) -> cell %s at (%.4g, %.4g, %.4g deg)", what, asked.x,
-              asked.y, asked.theta_degrees, tools::coords_text(p.coords).c_str(), p.x, p.y,
-              degrees(p.theta));
+  std::printf("  %-6s (%.4g, %.4g, %.4g deg) -> cell %s at (%.4g, %.4g, %.4g deg)", what,
+              asked.position.x(), asked.position.y(), degrees(asked.theta),
+              tools::coords_text(p.coords).c_str(), p.x, p.y, degrees(p.theta));
   if (p.moved > 1e-12) std::printf(", moved %.3g", p.moved);
   if (three_d && p.turned_degrees != 0) std::printf(", turned %.3g deg", p.turned_degrees);
   std::printf("\n");
@@ -114,85 +115,93 @@ int interrupted_exit() {
   return exit_interrupted;
 }
 
+// The command line's side of the planning loop: the progress line and Ctrl-C, and each
+// phase's summary on stdout as it is done.
+class plan_printer : public tools::plan_observer {
+public:
+  plan_printer(const plan_args& a, const planning::problem& pr, stepper_mode mode)
+      : a_(a), pr_(pr), mode_(mode) {}
+
+  tools::field_runner runner() override { return run_with_progress; }
+  bool interrupted() override { return cli::interrupted.load(); }
+  void robot_planned(const tools::robot_plan& p) override;
+  void no_coordination() override {
+    std::printf("wenn plan: %s, no coordination: not every robot has a path\n",
+                a_.scenario.c_str());
+  }
+  void coordinated(const tools::coordination_plan& c) override {
+    coordination_failed = print_coordination(c, pr_, mode_) != exit_ok;
+  }
+
+  bool coordination_failed = false; // said so on stderr already
+
+private:
+  const plan_args& a_;
+  const planning::problem& pr_;
+  stepper_mode mode_;
+  std::size_t r_ = 0; // the robot being printed
+};
+
+void plan_printer::robot_planned(const tools::robot_plan& p) {
+  const std::size_t r = r_++;
+  const planning::cspace& cs = p.cs;
+  const sapf::sapf_field& f = *p.field;
+  const run_result& res = p.result;
+  const index_t free = p.free_neurons;
+  const auto& g = cs.grid;
+  std::printf("wenn plan: %s, %s of %zu, holonomic\n", a_.scenario.c_str(), p.name.c_str(),
+              pr_.robots.size());
+  if (cs.three_d())
+    std::printf("  grid   %lld x %lld x %lld (cell %.4g, %.4g deg), %lld neurons, %lld free\n",
+                static_cast<long long>(g.nx), static_cast<long long>(g.ny),
+                static_cast<long long>(g.ntheta), g.cell, degrees(g.dtheta),
+                static_cast<long long>(f.size()), static_cast<long long>(free));
+  else
+    std::printf("  grid   %lld x %lld (cell %.4g, fixed theta %.4g deg), %lld neurons, %lld free\n",
+                static_cast<long long>(g.nx), static_cast<long long>(g.ny), g.cell,
+                degrees(g.theta0), static_cast<long long>(f.size()), static_cast<long long>(free));
+  std::printf("  cells  free only if the robot is free over the whole cell box; %lld cells blocked "
+              "that the centre test alone would have left free",
+              static_cast<long long>(cs.blocked_by_box_only));
+  if (cs.three_d())
+    std::printf(" (each %.4g deg step covered by %d sub-angles, margin %.3g)", degrees(g.dtheta),
+                cs.cover.sub_angles, cs.cover.margin);
+  std::printf("\n");
+  print_pose("start", cs.start, pr_.robots[r].start, cs.three_d());
+  print_pose("goal", cs.goal, pr_.robots[r].goal, cs.three_d());
+  std::printf("  field  %lld wavefronts, %s stepper, %d thread%s; C-space %.3f s, field %.3f s\n",
+              static_cast<long long>(res.wavefronts), std::string(to_string(mode_)).c_str(),
+              static_cast<int>(p.meta.threads), p.meta.threads == 1 ? "" : "s", p.cspace_seconds,
+              p.field_seconds);
+
+  if (!p.why.empty()) {
+    std::printf("  path   none: %s\n", p.why.c_str());
+    return;
+  }
+  std::printf("  path   %zu configurations, %zu steps, %.4g world units\n", p.cells.size(),
+              p.cells.size() - 1, planning::path_length(p.rows));
+  if (p.car) print_carlike(*p.car);
+}
+
 } // namespace
 
 int plan(const plan_args& a, const std::string& command_line) {
   tools::refuse_writing_over({"--out", a.out}, {{"scenario", a.scenario}});
   tools::refuse_figures_over({"--figures", a.figures},
                              {{"scenario", a.scenario}, {"--out", a.out}});
-  const scenario::scenario sc = scenario::read(a.scenario);
-  tools::check_plan_memory(sc, a.scenario, a.max_memory);
-  const execution_context ctx(a.threads);
-  const stepper_mode mode = parse_stepper_mode(a.mode).value(); // CLI11 checked it
-  run_file_options file_options;
-  file_options.compression = parse_wavefront_compression(a.compress).value(); // CLI11 checked it
-  run_file_writer writer(a.out, command_line, file_options);
-  writer.write_scenario(sc.text);
-
-  int failures = 0;
-  // Several robots are coordinated (section 4.6.3) along the paths planned here alone.
-  const bool coordinated = tools::coordinated(sc);
-  const double spacing = coordinated ? tools::coordination_spacing(sc) : 0;
-  std::vector<coordination::robot_path> paths;
-  bool coordination_failed = false; // said so on stderr already
+  const planning::problem pr = scenario::read_problem(a.scenario);
+  tools::plan_options opt;
+  opt.mode = parse_stepper_mode(a.mode).value(); // CLI11 checked it
+  opt.threads = a.threads;
+  opt.out = a.out;
+  opt.command_line = command_line;
+  opt.file_options.compression =
+      parse_wavefront_compression(a.compress).value(); // CLI11 checked it
+  opt.max_memory = {a.max_memory, "--max-memory"};
+  plan_printer printer(a, pr, opt.mode);
   const auto t_all = std::chrono::steady_clock::now();
-  for (std::size_t r = 0; r < sc.robots.size(); ++r) {
-    const tools::robot_plan p = tools::plan_robot(sc, r, ctx, mode, &writer, run_with_progress);
-    if (p.result.status == run_status::cancelled || interrupted.load()) return interrupted_exit();
-    const planning::cspace& cs = p.cs;
-    const sapf::sapf_field& f = *p.field;
-    const run_result& res = p.result;
-    const index_t free = p.free_neurons;
-    const auto& g = cs.grid;
-    std::printf("wenn plan: %s, %s of %zu, holonomic\n", a.scenario.c_str(), p.name.c_str(),
-                sc.robots.size());
-    if (cs.three_d())
-      std::printf("  grid   %lld x %lld x %lld (cell %.4g, %.4g deg), %lld neurons, %lld free\n",
-                  static_cast<long long>(g.nx), static_cast<long long>(g.ny),
-                  static_cast<long long>(g.ntheta), g.cell, degrees(g.dtheta),
-                  static_cast<long long>(f.size()), static_cast<long long>(free));
-    else
-      std::printf(
-          "  grid   %lld x %lld (cell %.4g, fixed theta %.4g deg), %lld neurons, %lld free\n",
-          static_cast<long long>(g.nx), static_cast<long long>(g.ny), g.cell, degrees(g.theta0),
-          static_cast<long long>(f.size()), static_cast<long long>(free));
-    std::printf(
-        "  cells  free only if the robot is free over the whole cell box; %lld cells blocked "
-        "that the centre test alone would have left free",
-        static_cast<long long>(cs.blocked_by_box_only));
-    if (cs.three_d())
-      std::printf(" (each %.4g deg step covered by %d sub-angles, margin %.3g)", degrees(g.dtheta),
-                  cs.cover.sub_angles, cs.cover.margin);
-    std::printf("\n");
-    print_pose("start", cs.start, sc.starts[r], cs.three_d());
-    print_pose("goal", cs.goal, sc.goals[r], cs.three_d());
-    std::printf("  field  %lld wavefronts, %s stepper, %d thread%s; C-space %.3f s, field %.3f s\n",
-                static_cast<long long>(res.wavefronts), std::string(to_string(mode)).c_str(),
-                ctx.threads(), ctx.threads() == 1 ? "" : "s", p.cspace_seconds, p.field_seconds);
-
-    if (!p.why.empty()) {
-      std::printf("  path   none: %s\n", p.why.c_str());
-      ++failures;
-      continue;
-    }
-    std::printf("  path   %zu configurations, %zu steps, %.4g world units\n", p.cells.size(),
-                p.cells.size() - 1, planning::path_length(p.rows));
-    if (p.car && !print_carlike(*p.car))
-      ++failures;
-    else if (coordinated)
-      paths.push_back(tools::coordination_path(sc, r, p, spacing, a.max_memory));
-  }
-  if (coordinated && failures == 0) {
-    const int st = coordinate(writer, sc, std::move(paths), mode, ctx, a.max_memory);
-    if (st == exit_interrupted) return interrupted_exit();
-    if (st != exit_ok) coordination_failed = true;
-  } else if (coordinated) {
-    std::printf("wenn plan: %s, no coordination: not every robot has a path\n", a.scenario.c_str());
-  }
-  // A Ctrl-C after the last field (in a descent, a conversion or the schedule) still
-  // leaves no file.
-  if (interrupted.load()) return interrupted_exit();
-  writer.commit();
+  const tools::scenario_plan result = tools::plan_scenario(pr, opt, printer);
+  if (result.cancelled) return interrupted_exit();
   std::printf("  run file %s (%.3f s in all)\n", a.out.c_str(),
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count());
 
@@ -213,13 +222,13 @@ int plan(const plan_args& a, const std::string& command_line) {
       return exit_internal;
     }
   }
-  if (failures > 0) {
+  if (const int failures = result.failures; failures > 0) {
     std::fprintf(stderr,
                  "wenn: no path for %d robot%s; the run file holds the field%s to look at why\n",
                  failures, failures == 1 ? "" : "s", failures == 1 ? "" : "s");
     return exit_no_path;
   }
-  return coordination_failed ? exit_no_path : exit_ok;
+  return printer.coordination_failed ? exit_no_path : exit_ok;
 }
 
 } // namespace wenn::cli

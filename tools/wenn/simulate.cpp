@@ -31,7 +31,7 @@ int simulate(const simulate_args& a, const std::string& command_line) {
   rq.file_options.compression = parse_wavefront_compression(a.compress).value(); // CLI11 checked it
   rq.command_line = command_line;
   rq.source = a.map;
-  rq.max_memory = a.max_memory;
+  rq.max_memory = {a.max_memory, "--max-memory"};
   rq.runner = run_with_progress;
   const auto sim = tools::simulate(rq);
   const run_result& r = sim->result;

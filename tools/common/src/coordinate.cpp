@@ -21,17 +21,6 @@ double seconds_since(clock::time_point t) {
   return std::chrono::duration<double>(clock::now() - t).count();
 }
 
-double wrapped(double theta) {
-  const double two_pi = 2 * std::numbers::pi;
-  double t = std::fmod(theta, two_pi);
-  if (t < 0) t += two_pi;
-  return t >= two_pi ? 0.0 : t;
-}
-
-kinematics::pose pose_of(const scenario::pose& p) {
-  return {Eigen::Vector2d(p.x, p.y), p.theta_degrees * std::numbers::pi / 180.0};
-}
-
 constexpr const char* coordination_motion =
     "each robot along its own path (the motion of its holonomic or carlike path), from its "
     "sample at one step to its sample at the next at a uniform rate; all robots at once; "
@@ -42,11 +31,11 @@ constexpr const char* coordination_motion =
 // of the field's neighbourhood, the diagram and the schedule's two bytes of
 // reachability a cell; the refusal names the setting that sizes it.
 void check_coordination_space(const std::string& what, double cells, int k,
-                              const std::string& max_memory, const char* option) {
+                              const memory_limit& max_memory) {
   try {
     check_memory(what, cells,
                  field_bytes_per_cell(neighbourhood_slots(k, coordination::field_order(k))) + 3,
-                 max_memory, option);
+                 max_memory);
   } catch (const input_error& e) {
     throw input_error(std::string(e.what()) +
                       "; a larger coordination_spacing gives fewer samples a path");
@@ -62,53 +51,49 @@ std::string cells_text(double cells) {
 
 } // namespace
 
-bool coordinated(const scenario::scenario& sc) {
-  return sc.robots.size() > 1 && sc.settings.coordination != "off";
+bool coordinated(const planning::problem& pr) {
+  return pr.robots.size() > 1 && pr.settings.coordination != "off";
 }
 
-double coordination_spacing(const scenario::scenario& sc) {
-  if (sc.settings.coordination_spacing > 0) return sc.settings.coordination_spacing;
+double coordination_spacing(const planning::problem& pr) {
+  if (pr.settings.coordination_spacing > 0) return pr.settings.coordination_spacing;
   std::vector<geometry::polygon> robots;
-  for (const auto& r : sc.robots) {
-    geometry::polygon p;
-    for (const auto& v : r.vertices) p.emplace_back(v.x, v.y);
-    robots.push_back(std::move(p));
-  }
+  for (const auto& r : pr.robots) robots.push_back(r.shape);
   return coordination::default_spacing(robots);
 }
 
-coordination::robot_path coordination_path(const scenario::scenario& sc, std::size_t r,
+coordination::robot_path coordination_path(const planning::problem& pr, std::size_t r,
                                            const robot_plan& p, double spacing,
-                                           const std::string& max_memory, const char* option) {
+                                           const memory_limit& max_memory) {
   const bool car = p.car && p.car->path.found;
   const double samples =
       car ? coordination::robot_path::count_curves(p.car->path.pieces, p.cs.robot, spacing)
           : coordination::robot_path::count_rows(p.rows, p.cs.robot, spacing);
-  const int k = static_cast<int>(sc.robots.size());
+  const int k = static_cast<int>(pr.robots.size());
   char what[200];
   std::snprintf(what, sizeof what,
                 ": the coordination space of %d robots (%s's path alone has %.4g samples at "
                 "coordination_spacing %.4g)",
                 k, p.name.c_str(), samples, spacing);
-  check_coordination_space(sc.source + what, samples, k, max_memory, option);
+  check_coordination_space(pr.source + what, samples, k, max_memory);
   if (car)
-    return coordination::robot_path::from_curves(p.car->path.pieces, pose_of(sc.goals[r]),
-                                                 p.cs.robot, spacing);
+    return coordination::robot_path::from_curves(p.car->path.pieces, pr.robots[r].goal, p.cs.robot,
+                                                 spacing);
   return coordination::robot_path::from_rows(p.rows, p.cs.robot, spacing);
 }
 
-coordination_plan coordinate(const scenario::scenario& sc,
+coordination_plan coordinate(const planning::problem& pr,
                              std::vector<coordination::robot_path> paths, stepper_mode mode,
                              const execution_context& ctx, run_file_writer* writer,
                              const field_runner& runner, bool keep_logs,
-                             const std::string& max_memory, const char* option) {
+                             const memory_limit& max_memory) {
   coordination_plan c;
   c.paths = std::move(paths);
   const int k = static_cast<int>(c.paths.size());
   auto u = [](auto i) { return static_cast<std::size_t>(i); };
-  c.test = sc.settings.coordination == "polygons" ? coordination::collision_test::polygons
+  c.test = pr.settings.coordination == "polygons" ? coordination::collision_test::polygons
                                                   : coordination::collision_test::circles;
-  c.spacing = coordination_spacing(sc);
+  c.spacing = coordination_spacing(pr);
   for (const auto& p : c.paths)
     c.samples += (c.samples.empty() ? "" : " x ") + std::to_string(p.size());
   for (int a = 0; a < k; ++a) {
@@ -116,10 +101,10 @@ coordination_plan coordinate(const scenario::scenario& sc,
     if (a) c.axes += ',';
     c.axes += coordination::robot_name(a);
   }
-  const bool single = sc.settings.coordination_moves == "single";
+  const bool single = pr.settings.coordination_moves == "single";
   // One robot at a time takes the fine axes: a robot there moves only in its own steps,
   // so it could not glide through a long cell while the others stand.
-  const auto kind = single || sc.settings.coordination_axes == "fine"
+  const auto kind = single || pr.settings.coordination_axes == "fine"
                         ? coordination::axes_kind::fine
                         : coordination::axes_kind::conflicts;
   c.fine_axes = kind == coordination::axes_kind::fine;
@@ -153,7 +138,7 @@ coordination_plan coordinate(const scenario::scenario& sc,
     G.field_name = fields == 1 ? "coordination" : "coordination_" + std::to_string(++field_number);
     std::vector<coordination::robot_path> gp;
     for (const int r : G.robots) gp.push_back(c.paths[u(r)]);
-    const std::string space = sc.source + ": the coordination space of " + std::to_string(gk) +
+    const std::string space = pr.source + ": the coordination space of " + std::to_string(gk) +
                               " robots (" + G.axes + ")";
     if (gk > 31)
       throw input_error(space + ": expected at most 31 robots that can meet one another, got " +
@@ -167,7 +152,7 @@ coordination_plan coordinate(const scenario::scenario& sc,
       for (std::size_t y = x + 1; y < gp.size(); ++y)
         pair_samples += static_cast<double>(gp[x].size()) * static_cast<double>(gp[y].size());
     try {
-      check_memory(space + " (its pair tables)", pair_samples, 2, max_memory, option);
+      check_memory(space + " (its pair tables)", pair_samples, 2, max_memory);
     } catch (const input_error& e) {
       throw input_error(std::string(e.what()) +
                         "; a larger coordination_spacing gives fewer samples a path");
@@ -175,13 +160,13 @@ coordination_plan coordinate(const scenario::scenario& sc,
     spdlog::info("plan: coordination: the axes of {}", G.axes);
     const auto t1 = clock::now();
     coordination::diagram_plan plan =
-        coordination::plan_diagram(gp, c.test, kind, sc.settings.coordination_cells);
+        coordination::plan_diagram(gp, c.test, kind, pr.settings.coordination_cells);
     G.cells = plan.cells;
     G.fine_cells = plan.fine_cells;
     G.chunk = plan.chunk;
-    if (kind == coordination::axes_kind::conflicts && plan.cells > sc.settings.coordination_cells)
+    if (kind == coordination::axes_kind::conflicts && plan.cells > pr.settings.coordination_cells)
       throw input_error(space + ": expected at most coordination_cells " +
-                        std::to_string(static_cast<long long>(sc.settings.coordination_cells)) +
+                        std::to_string(static_cast<long long>(pr.settings.coordination_cells)) +
                         " cells, got " + cells_text(plan.cells) +
                         " with one cell for each stretch where a robot can meet another; a "
                         "larger coordination_cells or coordination_spacing makes fewer");
@@ -193,7 +178,7 @@ coordination_plan coordinate(const scenario::scenario& sc,
     check_coordination_space(space + (kind == coordination::axes_kind::fine
                                           ? " (" + c.samples + ")"
                                           : " (" + G.dims + " cells)"),
-                             plan.cells, gk, max_memory, option);
+                             plan.cells, gk, max_memory);
 
     spdlog::info("plan: coordination: building the diagram of {} ({} cells)", G.axes, G.dims);
     coordination::diagram d = coordination::build_diagram(std::move(plan), single ? 1 : 0);
@@ -225,7 +210,7 @@ coordination_plan coordinate(const scenario::scenario& sc,
     }
     G.field_seconds = seconds_since(t2);
     G.schedule = coordination::to_samples(
-        d, coordination::schedule(d, f.activation(), sc.settings.coordination_back_up == "on"));
+        d, coordination::schedule(d, f.activation(), pr.settings.coordination_back_up == "on"));
     schedules.push_back(G.schedule);
     if (writer)
       for (std::size_t j = 0; j < G.robots.size(); ++j) {
@@ -247,7 +232,7 @@ coordination_plan coordinate(const scenario::scenario& sc,
     std::vector<double>& rows = c.path_rows.emplace_back();
     for (index_t i = 0; i < p.size(); ++i) {
       const auto& q = p.sample(i);
-      rows.insert(rows.end(), {q.position.x(), q.position.y(), wrapped(q.theta)});
+      rows.insert(rows.end(), {q.position.x(), q.position.y(), kinematics::wrap_2pi(q.theta)});
     }
     if (writer)
       writer->write_path(coordination::robot_name(a), "coordination", rows,
@@ -271,7 +256,8 @@ coordination_plan coordinate(const scenario::scenario& sc,
     for (int a = 0; a < k; ++a) {
       const index_t i = c.schedule.steps[u(t * k + a)];
       const auto& q = c.paths[u(a)].sample(i);
-      c.poses.insert(c.poses.end(), {q.position.x(), q.position.y(), wrapped(q.theta)});
+      c.poses.insert(c.poses.end(),
+                     {q.position.x(), q.position.y(), kinematics::wrap_2pi(q.theta)});
       c.samples_rows.push_back(static_cast<double>(i));
     }
   if (writer) {

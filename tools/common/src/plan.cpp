@@ -32,29 +32,25 @@ field_meta meta_of(const planning::cspace& cs, const sapf::sapf_field& f, steppe
   return m;
 }
 
-kinematics::pose pose_of(const scenario::pose& p) {
-  return {Eigen::Vector2d(p.x, p.y), p.theta_degrees * std::numbers::pi / 180.0};
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 // Section 4.6.2: the holonomic path made drivable by Reeds-Shepp curves, then shortened.
-carlike_result plan_carlike(run_file_writer* writer, const scenario::scenario& sc,
+carlike_result plan_carlike(run_file_writer* writer, const planning::problem& pr,
                             const robot_plan& p, std::size_t r) {
   carlike_result out;
   planning::carlike_options& opt = out.options;
-  opt.radius = sc.settings.turning_radius;
+  opt.radius = pr.settings.turning_radius;
   opt.step = planning::default_step(p.cs, opt.radius);
   opt.clearance = planning::default_clearance(p.cs.robot);
-  opt.shortcut_iterations = sc.settings.shortcut_iterations;
-  opt.reverse_cost = sc.settings.reverse_cost;
-  opt.reversal_cost = sc.settings.reversal_cost;
-  opt.seed = static_cast<std::uint64_t>(sc.settings.seed);
+  opt.shortcut_iterations = pr.settings.shortcut_iterations;
+  opt.reverse_cost = pr.settings.reverse_cost;
+  opt.reversal_cost = pr.settings.reversal_cost;
+  opt.seed = static_cast<std::uint64_t>(pr.settings.seed);
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    out.path = planning::to_carlike(p.cs, p.rows, pose_of(sc.starts[r]), pose_of(sc.goals[r]), opt);
+    out.path = planning::to_carlike(p.cs, p.rows, pr.robots[r].start, pr.robots[r].goal, opt);
     out.seconds = seconds_since(t0);
     if (!out.path.found) return out;
     out.samples = planning::sample_rows(out.path, opt.step);
@@ -72,7 +68,7 @@ carlike_result plan_carlike(run_file_writer* writer, const scenario::scenario& s
                     ": %s's car-like path at turning_radius %.4g, certified every %.4g of arc "
                     "length: ",
                     p.name.c_str(), opt.radius, opt.step);
-    throw input_error(sc.source + what + e.what() +
+    throw input_error(pr.source + what + e.what() +
                       "; a larger turning_radius or resolution gives a coarser step");
   }
   if (writer)
@@ -88,19 +84,19 @@ carlike_result plan_carlike(run_file_writer* writer, const scenario::scenario& s
 
 } // namespace
 
-void check_plan_memory(const scenario::scenario& sc, const std::string& what,
-                       const std::string& max_memory, const char* option) {
+void check_plan_memory(const planning::problem& pr, const memory_limit& max_memory) {
   // The C-space's cells, the field over them, and the rasteriser's two layers of
   // scratch (the centre test's, the protective layer's shifted copies).
-  const auto& st = sc.settings;
-  const double cells = std::round((sc.xmax - sc.xmin) / st.resolution) *
-                       std::round((sc.ymax - sc.ymin) / st.resolution) * st.orientations;
+  const auto& st = pr.settings;
+  const auto& ws = pr.workspace;
+  const double cells = std::round((ws.xmax - ws.xmin) / st.resolution) *
+                       std::round((ws.ymax - ws.ymin) / st.resolution) * st.orientations;
   const int rank = st.orientations > 1 ? 3 : 2;
-  check_memory(what, cells, field_bytes_per_cell(neighbourhood_slots(rank, st.neighbourhood)) + 4,
-               max_memory, option);
+  check_memory(pr.source, cells,
+               field_bytes_per_cell(neighbourhood_slots(rank, st.neighbourhood)) + 4, max_memory);
 }
 
-robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const execution_context& ctx,
+robot_plan plan_robot(const planning::problem& pr, std::size_t r, const execution_context& ctx,
                       stepper_mode mode, run_file_writer* writer, const field_runner& runner,
                       reserved_log* log) {
   robot_plan p;
@@ -108,7 +104,7 @@ robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const executi
   const auto t0 = std::chrono::steady_clock::now();
   spdlog::info("plan: {}: building the C-space", p.name);
   stop_point("plan_cspace");
-  p.cs = planning::build_cspace(sc, r);
+  p.cs = planning::build_cspace(pr, r);
   p.cspace_seconds = seconds_since(t0);
   spdlog::info("plan: {}: C-space {} cells in {:.3f} s; simulating the field", p.name,
                p.cs.occupancy.size(), p.cspace_seconds);
@@ -144,9 +140,9 @@ robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const executi
   if (writer)
     writer->write_path(p.name, "holonomic", p.rows,
                        {{"motion", std::string(planning::holonomic_motion)}});
-  if (sc.settings.kinematics == "carlike") {
+  if (pr.settings.kinematics == "carlike") {
     spdlog::info("plan: {}: converting to a car-like path", p.name);
-    p.car = plan_carlike(writer, sc, p, r);
+    p.car = plan_carlike(writer, pr, p, r);
   }
   return p;
 }

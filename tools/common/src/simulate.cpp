@@ -78,7 +78,7 @@ std::unique_ptr<simulation> simulate(const simulation_request& rq) {
   if (rq.start) start = free_cell(rq.grid, rq.occupancy, *rq.start, rq.source, "start");
   check_memory(rq.source, static_cast<double>(rq.grid.size()),
                field_bytes_per_cell(neighbourhood_slots(rq.grid.rank(), rq.neighbourhood)),
-               rq.max_memory, rq.max_memory_option);
+               rq.max_memory);
 
   auto sim = std::make_unique<simulation>(sapf::sapf_field(rq.grid, rq.neighbourhood));
   sapf::sapf_field& f = sim->field;

@@ -4,7 +4,7 @@
 // paths as a WENN field, its schedule, and all of it in the run file when there is one.
 // The callers print or return it.
 #include "wenn/coordination/coordination.hpp"
-#include "wenn/scenario/scenario.hpp"
+#include "wenn/planning/problem.hpp"
 #include "wenn/tools/plan.hpp"
 #include "wenn/tools/simulate.hpp"
 
@@ -17,21 +17,20 @@
 namespace wenn::tools {
 
 /// Whether the robots of sc are coordinated: two or more, and `coordination` not off.
-bool coordinated(const scenario::scenario& sc);
+bool coordinated(const planning::problem& pr);
 
 /// The sample spacing of the coordination space: the scenario's coordination_spacing,
 /// else a tenth of the smallest robot's smaller side (of its bounding box in its frame).
-double coordination_spacing(const scenario::scenario& sc);
+double coordination_spacing(const planning::problem& pr);
 
 /// Robot r's path as the coordination space samples it: its car-like path when it has
 /// one (a car-like robot), else its holonomic rows. p must have a path. Its samples are
 /// counted first: when they alone make a coordination space (the other robots at one
 /// sample each) that would not fit under max_memory or the available memory, input_error
 /// names coordination_spacing before they are allocated.
-coordination::robot_path coordination_path(const scenario::scenario& sc, std::size_t r,
+coordination::robot_path coordination_path(const planning::problem& pr, std::size_t r,
                                            const robot_plan& p, double spacing,
-                                           const std::string& max_memory,
-                                           const char* option = "--max-memory");
+                                           const memory_limit& max_memory);
 
 /// One group of robots that can meet (coordination::coupled_groups) and its own
 /// coordination field; a robot that meets no one is a group without a field.
@@ -79,16 +78,16 @@ struct coordination_plan {
 };
 
 /// The coordination of `paths` (one per robot of sc): the coupled groups, then for each
-/// group of two or more robots the memory guard (input_error naming sc.source, before
-/// its field is allocated; `max_memory`/`option` as for check_memory), its diagram, its
+/// group of two or more robots the memory guard (input_error naming pr.source, before
+/// its field is allocated; `max_memory` as for check_memory), its diagram, its
 /// field run by `runner` (into `writer`, and each group's log when `keep_logs`) and its
 /// schedule; the groups' schedules side by side, and the resampled paths, each robot's
 /// cells and /schedule written. When a run is cancelled, `cancelled` says so and nothing
 /// after that field was done (do not commit).
-coordination_plan coordinate(const scenario::scenario& sc,
+coordination_plan coordinate(const planning::problem& pr,
                              std::vector<coordination::robot_path> paths, stepper_mode mode,
                              const execution_context& ctx, run_file_writer* writer,
                              const field_runner& runner, bool keep_logs,
-                             const std::string& max_memory, const char* option = "--max-memory");
+                             const memory_limit& max_memory);
 
 } // namespace wenn::tools

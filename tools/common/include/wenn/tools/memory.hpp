@@ -15,9 +15,9 @@
 
 namespace wenn::tools {
 
-/// Bytes of SIZE as the option takes it; input_error naming `option` (the command
-/// line's --max-memory, the module's max_memory) when it is not one.
-inline double parse_size(const std::string& text, const char* option = "--max-memory") {
+/// Bytes of SIZE as a memory limit takes it; input_error naming it (`name`, as
+/// memory_limit) when it is not one.
+inline double parse_size(const std::string& text, const std::string& name) {
   std::size_t used = 0;
   double v = 0;
   try {
@@ -50,7 +50,7 @@ inline double parse_size(const std::string& text, const char* option = "--max-me
     if (used != 0) ++used;
   }
   if (used == 0 || used != text.size() || !std::isfinite(v) || !(v > 0))
-    throw input_error(option + (" " + text) +
+    throw input_error(name + " " + text +
                       ": expected a size in bytes, or with K, M, G or T (such as 8G)");
   return v * scale;
 }
@@ -67,17 +67,26 @@ inline std::optional<double> available_memory() {
   return std::nullopt;
 }
 
+/// The memory a run may take, as the user gave it: `text` ("8G", bytes, or empty for the
+/// available memory) and `name`, what the front end calls it in messages ("--max-memory"
+/// at the command line, "max_memory" in Python). tools/common knows no option names: the
+/// front end sets both. The text is read when a check needs it, so its own mistakes are
+/// reported where they always were.
+struct memory_limit {
+  std::string text;
+  std::string name;
+};
+
 /// Throws input_error naming `what` (file or map) when `cells` at `bytes_per_cell` would
-/// not fit under --max-memory (when given: its text; `option` names it) or the available
-/// memory.
+/// not fit under the limit (when given) or the available memory.
 inline void check_memory(const std::string& what, double cells, double bytes_per_cell,
-                         const std::string& max_memory, const char* option = "--max-memory") {
+                         const memory_limit& max_memory) {
   const double need = cells * bytes_per_cell;
   std::optional<double> limit = available_memory();
-  const char* source = "the available memory";
-  if (!max_memory.empty()) {
-    limit = parse_size(max_memory, option);
-    source = option;
+  std::string source = "the available memory";
+  if (!max_memory.text.empty()) {
+    limit = parse_size(max_memory.text, max_memory.name);
+    source = max_memory.name;
   }
   if (!limit || need <= *limit) return;
   auto size = [](double bytes) {

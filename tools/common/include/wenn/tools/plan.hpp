@@ -5,6 +5,7 @@
 // the paths go to the run file when there is one. The callers print or return it.
 #include "wenn/planning/carlike.hpp"
 #include "wenn/planning/holonomic.hpp"
+#include "wenn/tools/memory.hpp"
 #include "wenn/tools/simulate.hpp"
 
 #include <memory>
@@ -15,10 +16,8 @@
 namespace wenn::tools {
 
 /// The memory guard of planning: the largest C-space of the scenario's settings, before
-/// anything is built. input_error naming `what` (the scenario) when it does not fit;
-/// `max_memory` and `option` as for check_memory.
-void check_plan_memory(const scenario::scenario& sc, const std::string& what,
-                       const std::string& max_memory, const char* option = "--max-memory");
+/// anything is built. input_error naming the scenario's file when it does not fit.
+void check_plan_memory(const planning::problem& pr, const memory_limit& max_memory);
 
 struct carlike_result {
   planning::carlike_options options;
@@ -47,7 +46,7 @@ struct robot_plan {
 /// the writer reads them from it. When the runner's run is cancelled, result.status says so and
 /// nothing after the field was done (the field's entry in the writer stays unfinished: do not
 /// commit).
-robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const execution_context& ctx,
+robot_plan plan_robot(const planning::problem& pr, std::size_t r, const execution_context& ctx,
                       stepper_mode mode, run_file_writer* writer, const field_runner& runner,
                       reserved_log* log = nullptr);
 

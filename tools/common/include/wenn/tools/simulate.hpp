@@ -6,6 +6,7 @@
 #include "wenn/engine/run.hpp"
 #include "wenn/engine/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
+#include "wenn/tools/memory.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -106,9 +107,8 @@ struct simulation_request {
   run_file_options file_options; ///< how the run file is written (its wavefront log's compression)
   std::string command_line;      ///< the run file's command_line attribute
   std::string source;            ///< names the input in messages: the map file, "occupancy"
-  std::string max_memory;        ///< --max-memory text; empty: the available memory
-  const char* max_memory_option = "--max-memory"; ///< what messages call it
-  reserved_log* log = nullptr; ///< also receives every wavefront (reserved here); may be null
+  memory_limit max_memory;       ///< the user's limit, named as the front end calls it
+  reserved_log* log = nullptr;   ///< also receives every wavefront (reserved here); may be null
   field_runner runner = plain_run;
 };
 
