@@ -6,12 +6,13 @@ find_package(pybind11 2.10 CONFIG REQUIRED)
 
 # NO_EXTRAS: no link-time optimisation (serial and slow here, and the engine is in the
 # static libraries anyway); symbols stay hidden as pybind11 wants.
-pybind11_add_module(wenn_python MODULE NO_EXTRAS src/module.cpp)
+pybind11_add_module(wenn_python MODULE NO_EXTRAS src/module.cpp src/common.cpp src/state.cpp
+  src/run_file.cpp src/plan.cpp)
 set_target_properties(wenn_python PROPERTIES OUTPUT_NAME wenn
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_compile_definitions(wenn_python PRIVATE WENN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(wenn_python PRIVATE wenn_tools wenn_warnings)
+target_link_libraries(wenn_python PRIVATE wenn_tools wenn_scenario wenn_warnings)
 configure_file(wenn.pyi ${CMAKE_BINARY_DIR}/python/wenn.pyi COPYONLY)
 
 set(WENN_PYTHON_INSTALL_DIR "lib/python3.${Python3_VERSION_MINOR}/dist-packages" CACHE STRING
