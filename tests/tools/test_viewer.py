@@ -868,6 +868,34 @@ class ViewerTest(unittest.TestCase):
         with self.assertRaises(scenario.ScenarioError):
             scenario.parse("Obstacles:\n2\nTriangle\n0 0\n1 0\n0 1\n")
 
+    def test_problem_group_matches_the_scenario_text(self):
+        # `wenn plan` stores the problem as numbers (/problem); read back, it must say
+        # what the verbatim /scenario says, as the viewer's own parser reads that text.
+        sys.path.insert(0, os.path.join(SOURCE, "tools", "viewer"))
+        from wennview import runfile, scenario
+        for path in (self.coord2, self.swap):
+            run = runfile.read(path, False)
+            self.assertIsNotNone(run.problem, path)
+            numbers = scenario.from_problem(run.problem)
+            text = scenario.parse(run.scenario_text)
+            self.assertEqual(numbers.workspace, text.workspace)
+            self.assertEqual([o.vertices for o in numbers.obstacles],
+                             [o.vertices for o in text.obstacles])
+            self.assertEqual([o.kind.lower() for o in numbers.obstacles],
+                             [o.kind.lower() for o in text.obstacles])
+            self.assertEqual([r.vertices for r in numbers.robots],
+                             [r.vertices for r in text.robots])
+            for got, want in zip(numbers.starts + numbers.goals, text.starts + text.goals):
+                self.assertEqual(got[:2], want[:2])
+                self.assertAlmostEqual(got[2], want[2], places=9)
+            self.assertEqual(len(numbers.starts), len(text.starts))
+            for key, value in text.settings.items():
+                self.assertIn(key, numbers.settings)
+                try:
+                    self.assertEqual(float(numbers.settings[key]), float(value), key)
+                except ValueError:
+                    self.assertEqual(numbers.settings[key], value, key)
+
 
 def main():
     global WENN, SOURCE, VIEWER

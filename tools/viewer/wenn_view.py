@@ -59,12 +59,16 @@ def load(path, arrays=True):
 
 
 def parse_scenario(run):
-    if run.scenario_text is None:
-        return None
+    """The run's scenario: from /problem_* when the file has it, else (older files, or
+    files written by other tools) parsed from /scenario's text."""
     try:
+        if run.problem is not None:
+            return scenario_mod.from_problem(run.problem)
+        if run.scenario_text is None:
+            return None
         return scenario_mod.parse(run.scenario_text)
     except scenario_mod.ScenarioError as e:
-        raise Failure(run.path, f"/scenario: {e}")
+        raise Failure(run.path, f"/scenario: {e}" if run.problem is None else str(e))
 
 
 def select(run, name, robot=None):

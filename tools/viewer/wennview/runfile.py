@@ -137,6 +137,10 @@ class RunFile:
     attrs: dict
     fields: dict = field(default_factory=dict)      # name -> Field, file order
     scenario_text: str = None
+    # /problem_*: the scenario's planning problem as numbers (name without the prefix ->
+    # (array, attrs)), from files that have it; the viewer draws from it rather than
+    # parsing /scenario
+    problem: dict = None
     paths: dict = field(default_factory=dict)       # robot -> {kind: float64[K,3]}
     # robot -> {kind: float64[K]}: the direction of travel (+1/-1), for K x 4 paths
     directions: dict = field(default_factory=dict)
@@ -267,6 +271,12 @@ def read(path, arrays=True):
                 rf.fields[name] = _read_field(name, f["fields"][name], arrays)
             if "scenario" in f:
                 rf.scenario_text = _text(f["scenario"][()])
+            if "problem_workspace" in f:
+                rf.problem = {name[len("problem_"):]: (
+                    np.asarray(f[name][...], dtype=float),
+                    {k: _text(v) if isinstance(v, (bytes, str)) else float(v)
+                     for k, v in f[name].attrs.items()})
+                    for name in f if name.startswith("problem_")}
             if "paths" in f:
                 for robot in f["paths"]:
                     kinds, dirs, attrs = {}, {}, {}

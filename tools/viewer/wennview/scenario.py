@@ -1,4 +1,8 @@
-"""The scenario text stored in /scenario of a planning run (thesis section 5.1).
+"""The scenario of a planning run (thesis section 5.1): from /problem_*, the problem as
+numbers that `wenn plan` writes (docs/RUN_FILE.md), or for older files from the text
+stored in /scenario.
+
+from_problem() reads the numbers. parse() reads the text, with the grammar below:
 
 Sections (headers with or without a trailing ':', case-insensitive):
 
@@ -13,6 +17,7 @@ Sections (headers with or without a trailing ':', case-insensitive):
 '#' starts a comment, blank lines are ignored and a trailing annotation
 " - text" (whitespace, dash, whitespace, anything) is stripped from every line.
 """
+import math
 import re
 from dataclasses import dataclass, field
 
@@ -190,4 +195,46 @@ def parse(text):
     for number, line in sections.get("settings", []):
         parts = line.split(None, 1)
         sc.settings[parts[0].lower()] = parts[1].strip() if len(parts) > 1 else ""
+    return sc
+
+
+def _polygons(problem, name):
+    if name not in problem:
+        return []
+    xy, attrs = problem[name]
+    ends, _ = problem[name + "_ends"]
+    kinds = str(attrs.get("kinds", "")).split(",")
+    polys, first = [], 0
+    for i, end in enumerate(ends.astype(int)):
+        if not first < end <= len(xy):
+            raise ScenarioError(f"/problem_{name}_ends: expected ascending ends within "
+                                f"{len(xy)} vertices")
+        kind = kinds[i] if i < len(kinds) and kinds[i] else "Polygon"
+        polys.append(Polygon(kind, [(float(x), float(y)) for x, y in xy[first:end]]))
+        first = end
+    return polys
+
+
+def _poses(problem, name):
+    if name not in problem:
+        return []
+    rows, _ = problem[name]
+    return [(float(x), float(y), math.degrees(t)) for x, y, t in rows.reshape(-1, 3)]
+
+
+def from_problem(problem):
+    """A Scenario from /problem_* (RunFile.problem: name -> (array, attrs)); the settings
+    the file set, as text the way parse() gives them; raises ScenarioError."""
+    sc = Scenario()
+    if "workspace" in problem:
+        ws, attrs = problem["workspace"]
+        if ws.size != 4:
+            raise ScenarioError("/problem_workspace: expected xmin, xmax, ymin, ymax")
+        sc.workspace = tuple(float(v) for v in ws)
+        for key, value in attrs.items():
+            sc.settings[key] = f"{value:g}" if isinstance(value, float) else str(value)
+    sc.obstacles = _polygons(problem, "obstacles")
+    sc.robots = _polygons(problem, "robots")
+    sc.starts = _poses(problem, "starts")
+    sc.goals = _poses(problem, "goals")
     return sc
