@@ -39,23 +39,6 @@ struct plan_result {
   std::optional<coordination_result> coordination;
 };
 
-const char* outcome_text(coordination::outcome o) {
-  using coordination::outcome;
-  switch (o) {
-  case outcome::found:
-    return "found";
-  case outcome::start_collides:
-    return "start_collides";
-  case outcome::goal_collides:
-    return "goal_collides";
-  case outcome::blocked:
-    return "blocked";
-  case outcome::must_back_up:
-    return "must_back_up";
-  }
-  return "?";
-}
-
 // Python's side of the planning loop: fields run with the GIL released, Ctrl-C seen
 // between cycles (python_runner); nothing printed, the results returned.
 class plan_collector : public tools::plan_observer {
@@ -108,21 +91,21 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
     rb.field->field_seconds = p.field_seconds;
     rb.start = p.cs.start.coords;
     rb.goal = p.cs.goal.coords;
-    if (!p.why.empty()) {
-      rb.why = p.why;
+    if (!p.status) {
+      rb.why = p.status.why();
     } else {
       rb.path = rows_array(p.rows, 3);
-      if (p.car && p.car->path.found)
+      if (p.car && p.car->status)
         rb.carlike = rows_array(p.car->samples, 4);
       else if (p.car)
-        rb.carlike_why = p.car->path.why;
+        rb.carlike_why = p.car->status.why();
     }
     res.robots.push_back(std::move(rb));
   }
   if (const auto& co = planned.coordination) {
     const auto& c = *co;
     coordination_result cr;
-    cr.outcome = outcome_text(c.schedule.status);
+    cr.outcome = c.status.as_string();
     cr.cells.assign(c.paths.size(), py::none());
     for (auto& g : co->groups) {
       std::vector<std::string> names;
@@ -145,14 +128,14 @@ plan_result plan(py::object scenario_arg, std::optional<std::filesystem::path> o
     for (const auto& rows : c.path_rows) cr.paths.push_back(rows_array(rows, 3));
     cr.spacing = c.spacing;
     const auto k = static_cast<py::ssize_t>(c.paths.size());
-    if (c.schedule.status == coordination::outcome::found) {
+    if (c.status) {
       const py::ssize_t T = c.schedule.length();
       cr.schedule = py::array_t<double>(std::vector<py::ssize_t>{T, k, 3}, c.poses.data());
       cr.samples = py::array_t<index_t>(std::vector<py::ssize_t>{T, k}, c.schedule.steps.data());
       cr.makespan = T - 1;
     } else {
-      cr.why = c.schedule.why;
-      for (const int r : c.schedule.robots) cr.robots.push_back(coordination::robot_name(r));
+      cr.why = c.status.why();
+      for (const int r : c.status.robots()) cr.robots.push_back(coordination::robot_name(r));
     }
     res.coordination = std::move(cr);
   }

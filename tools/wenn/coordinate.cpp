@@ -67,9 +67,9 @@ int print_coordination(const tools::coordination_plan& c, const planning::proble
                 g.build_seconds, g.field_seconds);
   }
   const coordination::schedule_result& s = c.schedule;
-  if (s.status != coordination::outcome::found) {
-    std::printf("  schedule none: %s\n", s.why.c_str());
-    std::fprintf(stderr, "wenn: no coordinated schedule: %s\n", s.why.c_str());
+  if (!c.status) {
+    std::printf("  schedule none: %s\n", c.status.why().c_str());
+    std::fprintf(stderr, "wenn: no coordinated schedule: %s\n", c.status.why().c_str());
     return exit_no_path;
   }
 

@@ -77,8 +77,8 @@ void print_pose(const char* what, const planning::snapped_pose& p, const kinemat
 bool print_carlike(const tools::carlike_result& c) {
   const auto& opt = c.options;
   const auto& car = c.path;
-  if (!car.found) {
-    std::printf("  car    none (turning radius %.4g): %s\n", opt.radius, car.why.c_str());
+  if (!c.status) {
+    std::printf("  car    none (turning radius %.4g): %s\n", opt.radius, c.status.why().c_str());
     return false;
   }
   if (opt.certify == planning::carlike_options::certification::exact)
@@ -174,8 +174,8 @@ void plan_printer::robot_planned(const tools::robot_plan& p) {
               static_cast<int>(p.meta.threads), p.meta.threads == 1 ? "" : "s", p.cspace_seconds,
               p.field_seconds);
 
-  if (!p.why.empty()) {
-    std::printf("  path   none: %s\n", p.why.c_str());
+  if (!p.status) {
+    std::printf("  path   none: %s\n", p.status.why().c_str());
     return;
   }
   std::printf("  path   %zu configurations, %zu steps, %.4g world units\n", p.cells.size(),

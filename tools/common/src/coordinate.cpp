@@ -206,6 +206,7 @@ coordination_plan coordinate(const planning::problem& pr,
                    .result;
     if (G.result.status == run_status::cancelled) {
       c.cancelled = true;
+      c.status = {plan_status::cancelled, "the coordination field's run was cancelled"};
       return c;
     }
     G.field_seconds = seconds_since(t2);
@@ -245,11 +246,13 @@ coordination_plan coordinate(const planning::problem& pr,
   for (const auto& s : schedules)
     if (s.status != coordination::outcome::found) {
       c.schedule = s;
+      c.status = plan_status::of(s);
       return c;
     }
   std::vector<index_t> sizes;
   for (const auto& p : c.paths) sizes.push_back(p.size());
   c.schedule = coordination::side_by_side(groups, schedules, sizes);
+  c.status = plan_status::of(c.schedule);
 
   const index_t T = c.schedule.length();
   for (index_t t = 0; t < T; ++t)

@@ -52,7 +52,8 @@ carlike_result plan_carlike(run_file_writer* writer, const planning::problem& pr
   try {
     out.path = planning::to_carlike(p.cs, p.rows, pr.robots[r].start, pr.robots[r].goal, opt);
     out.seconds = seconds_since(t0);
-    if (!out.path.found) return out;
+    out.status = plan_status::of(out.path);
+    if (!out.status) return out;
     out.samples = planning::sample_rows(out.path, opt.step);
   } catch (const input_error& e) {
     // The sampler refuses a step too fine for memory before allocating; the step comes
@@ -121,17 +122,23 @@ robot_plan plan_robot(const planning::problem& pr, std::size_t r, const executio
   p.result =
       run_field(f, ctx, opt, runner, p.free_neurons, writer, p.name, p.meta, p.cs.occupancy, log)
           .result;
-  if (p.result.status == run_status::cancelled) return p;
+  if (p.result.status == run_status::cancelled) {
+    p.status = {plan_status::cancelled, "the field's run was cancelled"};
+    return p;
+  }
   p.field_seconds = seconds_since(t1);
 
   if (!p.cs.start_free)
-    p.why = "the start is in collision (inside a C-obstacle or its protective layer)";
+    p.status = {plan_status::start_in_collision,
+                "the start is in collision (inside a C-obstacle or its protective layer)"};
   else if (!p.cs.goal_free)
-    p.why = "the goal is in collision (inside a C-obstacle or its protective layer)";
+    p.status = {plan_status::goal_in_collision,
+                "the goal is in collision (inside a C-obstacle or its protective layer)"};
   else if (f.activation()[static_cast<std::size_t>(p.cs.start.cell)] <= 0)
-    p.why = "the wave from the goal never reached the start: they are not connected in the free "
-            "C-space";
-  if (!p.why.empty()) return p;
+    p.status = {plan_status::not_connected,
+                "the wave from the goal never reached the start: they are not connected in the "
+                "free C-space"};
+  if (!p.status) return p;
   spdlog::info("plan: {}: field done, {} wavefronts; descending", p.name, p.result.wavefronts);
   stop_point("plan_descent");
   p.cells =

@@ -73,6 +73,7 @@ struct coordination_plan {
   /// Every robot's schedule side by side (when every group has one), or the first
   /// group's failure, robots numbered as the scenario's.
   coordination::schedule_result schedule;
+  plan_status status;               ///< the schedule's: found, or why not and the robots
   std::vector<double> poses;        ///< T x k x 3, /schedule (when found)
   std::vector<double> samples_rows; ///< T x k sample indices, /schedule_samples (when found)
 };

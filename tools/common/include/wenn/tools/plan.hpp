@@ -7,6 +7,7 @@
 #include "wenn/planning/holonomic.hpp"
 #include "wenn/tools/memory.hpp"
 #include "wenn/tools/simulate.hpp"
+#include "wenn/tools/status.hpp"
 
 #include <memory>
 #include <optional>
@@ -24,6 +25,7 @@ struct carlike_result {
   planning::carlike_path path;
   std::vector<double> samples; ///< K x 4 (sample_rows), when found
   double seconds = 0;
+  plan_status status; ///< found, or no_carlike_path with the converter's why
 };
 
 struct robot_plan {
@@ -34,8 +36,9 @@ struct robot_plan {
   run_result result;
   index_t free_neurons = 0;
   double cspace_seconds = 0, field_seconds = 0;
-  /// Why there is no holonomic path; empty when there is one.
-  std::string why;
+  /// The holonomic path's: found, or why there is none (start_in_collision,
+  /// goal_in_collision, not_connected; cancelled when the field's run was).
+  plan_status status;
   std::vector<index_t> cells;        ///< the path's cells
   std::vector<double> rows;          ///< K x 3, world units and radians
   std::optional<carlike_result> car; ///< for `kinematics carlike` with a holonomic path

@@ -50,7 +50,7 @@ struct planned_robot {
   reserved_log log;
   /// The robot has every path its kinematics asks for (a holonomic one, and a car-like
   /// one for a car-like robot).
-  bool has_path() const { return plan.why.empty() && (!plan.car || plan.car->path.found); }
+  bool has_path() const { return plan.status && (!plan.car || plan.car->status); }
 };
 
 struct scenario_plan {
