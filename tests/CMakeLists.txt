@@ -53,7 +53,7 @@ wenn_cli_test(test_simulate_cli tools/test_simulate_cli.cpp wenn_engine wenn_sap
 # hdf5 directly: the test writes a foreign file and one of another format version.
 wenn_cli_test(test_replay_cli tools/test_replay_cli.cpp wenn_engine hdf5::hdf5)
 if(WENN_END_TO_END_TESTS)
-  wenn_cli_test(test_plan_cli tools/test_plan_cli.cpp wenn_planning)
+  wenn_cli_test(test_plan_cli tools/test_plan_cli.cpp wenn_scenario)
 endif()
 wenn_cli_test(test_bad_inputs tools/test_bad_inputs.cpp)
 if(WENN_END_TO_END_TESTS)
@@ -61,7 +61,7 @@ if(WENN_END_TO_END_TESTS)
 endif()
 wenn_cli_test(test_run_file_safety tools/test_run_file_safety.cpp wenn_engine)
 
-wenn_test(test_holonomic models/planning/test_holonomic.cpp wenn_planning)
+wenn_test(test_holonomic models/planning/test_holonomic.cpp wenn_scenario)
 wenn_test(test_scenario models/scenario/test_scenario.cpp wenn_scenario)
 # wenn_geometry's topics in one binary (polygons and C-obstacles, the convex
 # decomposition, the raster and the protective layer), sharing geometry_harness.hpp.
@@ -110,14 +110,14 @@ if(WENN_WITH_OMPL)
 endif()
 find_package(nlohmann_json REQUIRED)
 wenn_cli_test(test_rs_cli tools/test_rs_cli.cpp wenn_kinematics nlohmann_json::nlohmann_json)
-wenn_test(test_carlike models/planning/test_carlike.cpp wenn_planning)
+wenn_test(test_carlike models/planning/test_carlike.cpp wenn_scenario)
 target_compile_definitions(test_carlike PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_subdirectory(fuzz)
 wenn_test(test_coordination models/coordination/test_coordination.cpp wenn_coordination wenn_sapf)
 # Cases 5-8 end to end (about 10 s each).
 if(WENN_END_TO_END_TESTS)
-  wenn_test(test_coordination_cases models/coordination/test_cases.cpp wenn_coordination wenn_planning)
+  wenn_test(test_coordination_cases models/coordination/test_cases.cpp wenn_coordination wenn_scenario)
   target_compile_definitions(test_coordination_cases PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 

@@ -265,7 +265,7 @@ std::vector<double> sample_rows(const carlike_path& path, double step) {
   std::vector<double> rows;
   for (const auto& c : path.pieces)
     for (const auto& p : kinematics::sample(c, step)) {
-      const double x = p.q.position.x(), y = p.q.position.y(), t = wrap_2pi(p.q.theta);
+      const double x = p.q.position.x(), y = p.q.position.y(), t = kinematics::wrap_2pi(p.q.theta);
       const std::size_t n = rows.size();
       // A joint, or a piece of no length, repeats the last row: keep one row, with the
       // direction of travel onwards.

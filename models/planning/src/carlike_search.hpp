@@ -17,13 +17,6 @@ namespace wenn::planning::detail {
 
 inline constexpr double two_pi = 2.0 * std::numbers::pi;
 
-// An angle into [0, 2 pi), as the C-space's theta axis and the rows hold it.
-inline double wrap_2pi(double a) {
-  a = std::fmod(a, two_pi);
-  if (a < 0) a += two_pi;
-  return a >= two_pi ? 0.0 : a;
-}
-
 // What a path costs (carlike_options): forward arc length, reverse arc length at
 // `reverse` each, and `reversal` a change of direction.
 struct costs {

@@ -13,7 +13,7 @@
 
 namespace wenn::planning {
 using detail::two_pi;
-using detail::wrap_2pi;
+using kinematics::wrap_2pi;
 
 namespace {
 

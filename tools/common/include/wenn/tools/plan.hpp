@@ -5,7 +5,9 @@
 // the paths go to the run file when there is one. The callers print or return it.
 #include "wenn/planning/carlike.hpp"
 #include "wenn/planning/holonomic.hpp"
+#include "wenn/tools/memory.hpp"
 #include "wenn/tools/simulate.hpp"
+#include "wenn/tools/status.hpp"
 
 #include <memory>
 #include <optional>
@@ -15,16 +17,15 @@
 namespace wenn::tools {
 
 /// The memory guard of planning: the largest C-space of the scenario's settings, before
-/// anything is built. input_error naming `what` (the scenario) when it does not fit;
-/// `max_memory` and `option` as for check_memory.
-void check_plan_memory(const scenario::scenario& sc, const std::string& what,
-                       const std::string& max_memory, const char* option = "--max-memory");
+/// anything is built. input_error naming the scenario's file when it does not fit.
+void check_plan_memory(const planning::problem& pr, const memory_limit& max_memory);
 
 struct carlike_result {
   planning::carlike_options options;
   planning::carlike_path path;
   std::vector<double> samples; ///< K x 4 (sample_rows), when found
   double seconds = 0;
+  plan_status status; ///< found, or no_carlike_path with the converter's why
 };
 
 struct robot_plan {
@@ -35,8 +36,9 @@ struct robot_plan {
   run_result result;
   index_t free_neurons = 0;
   double cspace_seconds = 0, field_seconds = 0;
-  /// Why there is no holonomic path; empty when there is one.
-  std::string why;
+  /// The holonomic path's: found, or why there is none (start_in_collision,
+  /// goal_in_collision, not_connected; cancelled when the field's run was).
+  plan_status status;
   std::vector<index_t> cells;        ///< the path's cells
   std::vector<double> rows;          ///< K x 3, world units and radians
   std::optional<carlike_result> car; ///< for `kinematics carlike` with a holonomic path
@@ -47,7 +49,7 @@ struct robot_plan {
 /// the writer reads them from it. When the runner's run is cancelled, result.status says so and
 /// nothing after the field was done (the field's entry in the writer stays unfinished: do not
 /// commit).
-robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const execution_context& ctx,
+robot_plan plan_robot(const planning::problem& pr, std::size_t r, const execution_context& ctx,
                       stepper_mode mode, run_file_writer* writer, const field_runner& runner,
                       reserved_log* log = nullptr);
 
