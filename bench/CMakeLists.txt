@@ -35,7 +35,7 @@ target_link_libraries(bench_coordination PRIVATE wenn_coordination wenn_sapf wen
 # The event stepper at rank 3 and 4 against a k-D BFS floor, and the sweep's update
 # rate at rank 2 and 3 (bench/README.md, "The engine at high rank").
 add_executable(bench_high_rank high_rank.cpp)
-target_link_libraries(bench_high_rank PRIVATE wenn_engine wenn_sapf wenn_warnings)
+target_link_libraries(bench_high_rank PRIVATE wenn_runfile wenn_sapf wenn_warnings)
 
 # Peak memory per neuron of a whole simulation as the tools run it, by rank, stepper
 # and output (bench/README.md, "Bytes per neuron").

@@ -12,7 +12,7 @@
 // the named field's occupancy and goal from a run file (case 8's coordination field:
 // `wenn plan scenarios/case8.ws --mode event --out case8.h5`, field coordination).
 #include "wenn/engine/run.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include <algorithm>

@@ -13,32 +13,33 @@ wenn_test(test_neighbourhood engine/test_neighbourhood.cpp wenn_engine)
 wenn_test(test_execution engine/test_execution.cpp wenn_engine)
 wenn_test(test_buffer engine/test_buffer.cpp wenn_engine)
 wenn_test(test_steppers engine/test_steppers.cpp wenn_engine wenn_sapf)
-# hdf5 directly: the test writes text as older wenn did, damages files, and looks at the
-# types the writer stored, as h5py and h5dump see them.
-wenn_test(test_run_file engine/test_run_file.cpp wenn_engine wenn_sapf hdf5::hdf5)
+# The run file (runfile/, wenn_runfile). hdf5 directly: the test writes text as older
+# wenn did, damages files, and looks at the types the writer stored, as h5py and h5dump
+# see them.
+wenn_test(test_run_file runfile/test_run_file.cpp wenn_runfile wenn_sapf hdf5::hdf5)
 target_compile_definitions(test_run_file PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The metadata check before libhdf5 (run_file_check.hpp). hdf5 directly: the test finds
 # where each dataset's data lies, to damage the metadata around it.
-wenn_test(test_run_file_check engine/test_run_file_check.cpp wenn_engine wenn_sapf hdf5::hdf5)
+wenn_test(test_run_file_check runfile/test_run_file_check.cpp wenn_runfile wenn_sapf hdf5::hdf5)
 target_compile_definitions(test_run_file_check PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-wenn_test(test_replay engine/test_replay.cpp wenn_engine wenn_sapf)
+wenn_test(test_replay runfile/test_replay.cpp wenn_runfile wenn_sapf)
 # The LZ4 block check against liblz4 itself, where its headers are installed (setup.sh
 # installs liblz4-dev): liblz4 is the test's reference, never linked into wenn.
 find_path(WENN_LZ4_INCLUDE lz4.h)
 find_library(WENN_LZ4_LIBRARY lz4)
 if(WENN_LZ4_INCLUDE AND WENN_LZ4_LIBRARY)
-  wenn_test(test_lz4_block_check engine/test_lz4_block_check.cpp wenn_engine ${WENN_LZ4_LIBRARY})
+  wenn_test(test_lz4_block_check runfile/test_lz4_block_check.cpp wenn_runfile ${WENN_LZ4_LIBRARY})
   target_include_directories(test_lz4_block_check PRIVATE
-    ${PROJECT_SOURCE_DIR}/engine/src ${WENN_LZ4_INCLUDE})
+    ${PROJECT_SOURCE_DIR}/runfile/src ${WENN_LZ4_INCLUDE})
 endif()
 # Run files of older formats (version 1, and 2 with a deflated occupancy), kept to prove
 # the readers still read them.
 foreach(t test_run_file test_replay)
-  target_compile_definitions(${t} PRIVATE WENN_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/engine/fixtures")
+  target_compile_definitions(${t} PRIVATE WENN_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/runfile/fixtures")
 endforeach()
-# The writer thread is private to the engine: the test reaches into engine/src for it.
-wenn_test(test_writer_thread engine/test_writer_thread.cpp wenn_engine)
-target_include_directories(test_writer_thread PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+# The writer thread is private to the run file: the test reaches into runfile/src for it.
+wenn_test(test_writer_thread runfile/test_writer_thread.cpp wenn_runfile)
+target_include_directories(test_writer_thread PRIVATE ${PROJECT_SOURCE_DIR}/runfile/src)
 wenn_test(test_sapf models/sapf/test_sapf.cpp wenn_sapf)
 wenn_test(test_map_io models/maps/test_map_io.cpp wenn_maps)
 # Tests that run the `wenn` binary (tools/cli_harness.hpp).
@@ -48,17 +49,17 @@ function(wenn_cli_test name src)
     WENN_BINARY="$<TARGET_FILE:wenn>" WENN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} wenn)
 endfunction()
-wenn_cli_test(test_simulate_cli tools/test_simulate_cli.cpp wenn_engine wenn_sapf wenn_maps)
+wenn_cli_test(test_simulate_cli tools/test_simulate_cli.cpp wenn_runfile wenn_sapf wenn_maps)
 # hdf5 directly: the test writes a foreign file and one of another format version.
-wenn_cli_test(test_replay_cli tools/test_replay_cli.cpp wenn_engine hdf5::hdf5)
+wenn_cli_test(test_replay_cli tools/test_replay_cli.cpp wenn_runfile hdf5::hdf5)
 if(WENN_END_TO_END_TESTS)
-  wenn_cli_test(test_plan_cli tools/test_plan_cli.cpp wenn_planning)
+  wenn_cli_test(test_plan_cli tools/test_plan_cli.cpp wenn_planning wenn_runfile)
 endif()
 wenn_cli_test(test_bad_inputs tools/test_bad_inputs.cpp)
 if(WENN_END_TO_END_TESTS)
-  wenn_cli_test(test_coordinate_cli tools/test_coordinate_cli.cpp wenn_engine wenn_geometry)
+  wenn_cli_test(test_coordinate_cli tools/test_coordinate_cli.cpp wenn_runfile wenn_geometry)
 endif()
-wenn_cli_test(test_run_file_safety tools/test_run_file_safety.cpp wenn_engine)
+wenn_cli_test(test_run_file_safety tools/test_run_file_safety.cpp wenn_runfile)
 
 wenn_test(test_holonomic models/planning/test_holonomic.cpp wenn_planning)
 wenn_test(test_scenario models/scenario/test_scenario.cpp wenn_scenario)

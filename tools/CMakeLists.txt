@@ -11,7 +11,7 @@ file(RELATIVE_PATH wenn_viewer_from_bin /prefix/${CMAKE_INSTALL_BINDIR} /prefix/
 file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/viewer ${CMAKE_BINARY_DIR}/viewer SYMBOLIC)
 target_compile_definitions(wenn PRIVATE WENN_VERSION="${PROJECT_VERSION}"
   WENN_VIEWER_FROM_BIN="${wenn_viewer_from_bin}")
-target_link_libraries(wenn PRIVATE wenn_tools wenn_engine wenn_sapf wenn_maps wenn_planning wenn_coordination wenn_kinematics wenn_warnings CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(wenn PRIVATE wenn_tools wenn_engine wenn_runfile wenn_sapf wenn_maps wenn_planning wenn_coordination wenn_kinematics wenn_warnings CLI11::CLI11 spdlog::spdlog)
 set_target_properties(wenn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 install(TARGETS wenn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

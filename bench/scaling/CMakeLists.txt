@@ -2,4 +2,4 @@
 # runs it; grid.hpp (the shared benchmark grid and plain BFS) lives one folder up.
 add_executable(bench_scaling scaling.cpp)
 target_include_directories(bench_scaling PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(bench_scaling PRIVATE wenn_engine wenn_sapf wenn_warnings)
+target_link_libraries(bench_scaling PRIVATE wenn_runfile wenn_sapf wenn_warnings)

@@ -27,7 +27,7 @@
 
 #include "wenn/engine/execution.hpp"
 #include "wenn/engine/run.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include <algorithm>

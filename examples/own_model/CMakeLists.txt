@@ -14,6 +14,6 @@ find_package(wenn 0.1 REQUIRED)
 
 add_executable(own_model main.cpp)
 target_compile_options(own_model PRIVATE -Wall -Wextra)
-# The engine only: the steppers, the field and the run file. A model that wants SAPF's
-# set-up or the planners adds wenn::sapf, wenn::planning, ...
-target_link_libraries(own_model PRIVATE wenn::engine)
+# The engine (the steppers and the field) and the run file beside it. A model that wants
+# SAPF's set-up or the planners adds wenn::sapf, wenn::planning, ...
+target_link_libraries(own_model PRIVATE wenn::engine wenn::runfile)

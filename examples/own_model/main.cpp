@@ -12,7 +12,7 @@
 #include "wenn/engine/field.hpp"
 #include "wenn/engine/recorder.hpp"
 #include "wenn/engine/run.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include <algorithm>
 #include <cstdint>

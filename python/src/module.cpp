@@ -4,8 +4,8 @@
 // engine, hands Ctrl-C and on_cycle through between cycles, and shows the engine's
 // arrays to numpy without copying them.
 #include "wenn/engine/errors.hpp"
-#include "wenn/engine/replay.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/replay.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/engine/stop_point.hpp"
 #include "wenn/scenario/scenario.hpp"
 #include "wenn/tools/coordinate.hpp"

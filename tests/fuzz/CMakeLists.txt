@@ -4,7 +4,7 @@
 # libFuzzer binary, fuzz_<name>, for tools/ci/sanitize.sh.
 set(fuzz_libs_scenario wenn_scenario wenn_engine)
 set(fuzz_libs_map wenn_maps wenn_engine)
-set(fuzz_libs_run_file wenn_engine)
+set(fuzz_libs_run_file wenn_runfile)
 foreach(name scenario map run_file)
   add_executable(replay_fuzz_${name} fuzz_${name}.cpp replay_inputs.cpp)
   target_link_libraries(replay_fuzz_${name} PRIVATE ${fuzz_libs_${name}} wenn_warnings)

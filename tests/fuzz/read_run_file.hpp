@@ -4,7 +4,7 @@
 // as a text attribute) does not hide the others. The fuzz target and the damage tests of
 // test_run_file_check share it: what they read must be the same.
 #include "wenn/engine/errors.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include <filesystem>
 #include <optional>

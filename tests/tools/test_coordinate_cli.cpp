@@ -2,7 +2,7 @@
 // the resampled paths and /schedule in the run file, checked with exact polygon tests at
 // and between steps; the documented failures (exit 3, the robots named); the memory
 // guard for a coordination space too large (exit 2, no file); verify and replay.
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/geometry/geometry.hpp"
 
 #include "cli_harness.hpp"

@@ -3,7 +3,7 @@
 // neighbour to neighbour down the activations to the goal's cell, and tells the case's
 // story; sweep and event agree; `wenn verify` passes; no path exits 3 with the field
 // written; bad scenarios exit 2 with one line and no file.
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/kinematics/reeds_shepp.hpp"
 #include "wenn/planning/holonomic.hpp"
 

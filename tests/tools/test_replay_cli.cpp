@@ -3,7 +3,7 @@
 // one wavefront entry moved; replay's table, --cycle, --csv and --export agree with the
 // run file read whole; damaged and foreign files get one line and exit 2.
 #include "wenn/engine/run.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include "../engine/spreading_model.hpp"
 #include "cli_harness.hpp"

@@ -489,7 +489,7 @@ test("case 8: the 3-D coordination field by slices, three robots' poses against 
 test("files of older versions open: version 1, and 2 with a deflated occupancy", async () => {
   const page = await openPage("");
   for (const name of ["format_v1_simulate.h5", "format_v1_plan_3d.h5", "format_v2_deflated_occupancy.h5"]) {
-    const file = path.join(SOURCE, "tests/engine/fixtures", name);
+    const file = path.join(SOURCE, "tests/runfile/fixtures", name);
     await (await page.$("#open-a")).uploadFile(file);
     await page.waitForFunction((name) => document.querySelector("#pane-a .title")?.textContent === name &&
       document.querySelector("#pane-a").dataset.status === "drawn", { timeout: 20000 }, name);

@@ -5,7 +5,7 @@
 // leave one complete file; Ctrl-C stops `plan` with exit 130 and no file. Each run is
 // caught at a named moment where it stops itself (WENN_STOP_AT, wenn/engine/stop_point.hpp)
 // and the test acts then: no outcome depends on how fast the machine is.
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include "cli_harness.hpp"
 

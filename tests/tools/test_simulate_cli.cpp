@@ -1,7 +1,7 @@
 // `wenn simulate` end to end: the run file it writes reads back to the distances of an
 // independent breadth-first search; bad input gets one line, exit code 2 and no file.
 #include "wenn/engine/neighbourhood.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/maps/map_io.hpp"
 
 #include "cli_harness.hpp"

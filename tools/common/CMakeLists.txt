@@ -5,5 +5,5 @@
 add_library(wenn_tools src/simulate.cpp src/verify.cpp src/replay.cpp src/plan.cpp
   src/coordinate.cpp src/logging.cpp src/outputs.cpp)
 target_include_directories(wenn_tools PUBLIC include)
-target_link_libraries(wenn_tools PUBLIC wenn_engine wenn_sapf wenn_planning wenn_coordination wenn_warnings
+target_link_libraries(wenn_tools PUBLIC wenn_engine wenn_runfile wenn_sapf wenn_planning wenn_coordination wenn_warnings
   spdlog::spdlog)

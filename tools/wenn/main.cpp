@@ -5,7 +5,7 @@
 #include "progress.hpp"
 
 #include "wenn/engine/errors.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/tools/logging.hpp"
 
 #include <CLI/CLI.hpp>

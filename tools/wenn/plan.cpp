@@ -8,7 +8,7 @@
 #include "coordinate.hpp"
 #include "progress.hpp"
 
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/tools/outputs.hpp"
 #include "wenn/tools/plan.hpp"
 

@@ -2,7 +2,7 @@
 // A progress line on stderr for runs longer than a second, only on a terminal; and the
 // interrupt flag that Ctrl-C sets, so a run stops between cycles and leaves no file.
 #include "wenn/engine/run.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 #include "wenn/tools/simulate.hpp"
 

@@ -8,8 +8,8 @@
 #include "commands.hpp"
 
 #include "wenn/engine/errors.hpp"
-#include "wenn/engine/replay.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/replay.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/sapf/sapf.hpp"
 #include "wenn/tools/outputs.hpp"
 #include "wenn/tools/replay.hpp"

@@ -1,7 +1,7 @@
 #include "wenn/tools/replay.hpp"
 
 #include "wenn/engine/errors.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include <algorithm>
 #include <vector>

@@ -2,7 +2,7 @@
 #include "wenn/tools/verify.hpp"
 
 #include "wenn/engine/errors.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -4,7 +4,7 @@
 // mapped and run, and the run file written when asked, committed only when the run was
 // not cancelled, so an interrupted run leaves no file.
 #include "wenn/engine/run.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include <cstdint>

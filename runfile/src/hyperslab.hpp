@@ -1,5 +1,5 @@
 #pragma once
-// Private to engine/src: blocks of a C-order array that are both one hyperslab and one
+// Private to runfile/src: blocks of a C-order array that are both one hyperslab and one
 // run of elements, so the writer can hand an array to HDF5 a buffer at a time.
 #include "hdf5_detail.hpp"
 

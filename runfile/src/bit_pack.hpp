@@ -1,5 +1,5 @@
 #pragma once
-// Private to engine/src: occupancy at one bit a neuron. It comes one byte a neuron,
+// Private to runfile/src: occupancy at one bit a neuron. It comes one byte a neuron,
 // almost always 0 or 1; packed to a bit each (least significant first), the writer's
 // copy of it touches an eighth of the fresh memory, which is most of what the copy costs.
 #include "wenn/engine/buffer.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// Private to engine/src: the one thread that makes every HDF5 call of a run-file writer
+// Private to runfile/src: the one thread that makes every HDF5 call of a run-file writer
 // while it runs. The caller's side copies what it is given into a buffer and queues it,
 // so a run is held up neither by compression nor by the disk, and HDF5 is never entered
 // from two threads at once. The queue is bounded (the producer waits past a limit, so a

@@ -3,7 +3,7 @@
 // never handed to libhdf5 or the LZ4 plugin to overflow on.
 #include "wenn/engine/errors.hpp"
 #include "wenn/engine/run.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include "../fuzz/read_run_file.hpp"
@@ -47,9 +47,9 @@ std::vector<fs::path> files_wenn_writes(const fs::path& dir) {
   std::vector<fs::path> v;
   for (const char* f :
        {"tests/fuzz/corpus/run_file/tiny.h5", "tests/fuzz/corpus/run_file/tiny_vlen.h5",
-        "tests/fuzz/corpus/run_file/plan_case1.h5", "tests/engine/fixtures/format_v1_simulate.h5",
-        "tests/engine/fixtures/format_v1_plan_3d.h5",
-        "tests/engine/fixtures/format_v2_deflated_occupancy.h5"})
+        "tests/fuzz/corpus/run_file/plan_case1.h5", "tests/runfile/fixtures/format_v1_simulate.h5",
+        "tests/runfile/fixtures/format_v1_plan_3d.h5",
+        "tests/runfile/fixtures/format_v2_deflated_occupancy.h5"})
     v.push_back(src / f);
   write_small_run(dir / "none.h5", wavefront_compression::none);
   v.push_back(dir / "none.h5");

@@ -1,5 +1,5 @@
 #pragma once
-// Private to engine/src: the HDF5 metadata of a run file checked from its bytes, by a
+// Private to runfile/src: the HDF5 metadata of a run file checked from its bytes, by a
 // parser of our own, before libhdf5 opens it. libhdf5 1.10's decoders trust the sizes a
 // damaged file states (an attribute message's name, datatype and dataspace sizes, for
 // one: a heap overflow under H5Aexists, docs/RELIABILITY.md), and its API offers no way

@@ -3,7 +3,7 @@
 // per test (test_temp_dir.hpp), the metadata of a small field, and an SAPF event run
 // written to a file.
 #include "wenn/engine/run.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/engine/shape.hpp"
 #include "wenn/sapf/setup.hpp"
 

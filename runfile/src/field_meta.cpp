@@ -1,5 +1,5 @@
 #include "wenn/engine/neighbourhood.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include <sstream>
 

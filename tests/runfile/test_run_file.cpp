@@ -2,11 +2,11 @@
 // that is abandoned leaves no file, and foreign or damaged files are refused clearly.
 #include "wenn/engine/errors.hpp"
 #include "wenn/engine/run.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include "run_file_test_support.hpp"
-#include "spreading_model.hpp"
+#include "../engine/spreading_model.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -794,7 +794,7 @@ void check_v1_field(const run_file_reader& r, const std::string& name) {
 
 } // namespace
 
-// The fixtures of format version 1 (tests/engine/fixtures, written before version 2)
+// The fixtures of format version 1 (tests/runfile/fixtures, written before version 2)
 // still read, and hold the runs they record.
 TEST(run_file, reads_format_version_1) {
   const fs::path dir = WENN_FIXTURES;
@@ -898,7 +898,7 @@ TEST(run_file, lz4_log_reads_back_as_the_raw_one) {
   }
 }
 
-// A file of format 2 written before the occupancy went raw (tests/engine/fixtures) holds
+// A file of format 2 written before the occupancy went raw (tests/runfile/fixtures) holds
 // it deflated, and reads: the occupancy is the one its run saw (no active neuron on an
 // obstacle here; replay's format test runs SAPF on it again and meets the stored log).
 TEST(run_file, reads_a_deflated_occupancy) {

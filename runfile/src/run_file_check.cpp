@@ -5,7 +5,7 @@
 
 #include "lz4_block_check.hpp"
 
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>

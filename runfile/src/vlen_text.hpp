@@ -1,5 +1,5 @@
 #pragma once
-// Private to engine/src: variable-length strings, as wenn wrote its text before it wrote
+// Private to runfile/src: variable-length strings, as wenn wrote its text before it wrote
 // fixed-length strings, read from the file's bytes by a small parser of our own instead
 // of by libhdf5. libhdf5 1.10 trusts the global heap a variable-length string points
 // into (H5HG_read copies the heap object's stored size into a buffer of the string's

@@ -1,6 +1,6 @@
 // The run-file writer (run_file.hpp): the caller's side copies into buffers for the
 // writer thread (writer_thread.hpp), which makes every HDF5 call.
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include "wenn/engine/buffer.hpp"
 #include "wenn/engine/errors.hpp"

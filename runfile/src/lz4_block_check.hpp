@@ -1,5 +1,5 @@
 #pragma once
-// Private to engine/src: one LZ4 block checked before Debian's HDF5 LZ4 plugin hands it
+// Private to runfile/src: one LZ4 block checked before Debian's HDF5 LZ4 plugin hands it
 // to LZ4_decompress_fast, which trusts the compressed stream: it reads as many bytes as
 // the stream's lengths say, so damage inside a chunk reads and writes past its buffers.
 // This only decides whether the block is sound; it decodes nothing.

@@ -1,6 +1,6 @@
 // The run-file reader (run_file.hpp): whole arrays, checked as field_checks.hpp checks
 // every reader's field.
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include "field_checks.hpp"
 #include "hdf5_detail.hpp"

@@ -1,7 +1,7 @@
 #pragma once
-// Private to engine/src: the HDF5 pieces the run-file writer, its reader and replay
-// share. Nothing here is installed or seen outside the engine's sources.
-#include "wenn/engine/run_file.hpp"
+// Private to runfile/src: the HDF5 pieces the run-file writer, its reader and replay
+// share. Nothing here is installed or seen outside the run file's sources.
+#include "wenn/runfile/run_file.hpp"
 
 #include "vlen_text.hpp"
 

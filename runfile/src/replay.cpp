@@ -1,4 +1,4 @@
-#include "wenn/engine/replay.hpp"
+#include "wenn/runfile/replay.hpp"
 
 #include "wenn/engine/errors.hpp"
 

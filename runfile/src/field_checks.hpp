@@ -1,11 +1,11 @@
 #pragma once
-// Private to engine/src: the checks every reader of a /fields/<name> group makes before
+// Private to runfile/src: the checks every reader of a /fields/<name> group makes before
 // it trusts the group (run_file_reader, which reads whole arrays, and field_log_reader,
 // which reads the wavefront log in slices), so both refuse a damaged file with the same
 // one-line run_file_error naming the file and the field.
 #include "hdf5_detail.hpp"
 
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/engine/shape.hpp"
 
 #include <hdf5.h>

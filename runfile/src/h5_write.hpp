@@ -1,5 +1,5 @@
 #pragma once
-// Private to engine/src: the HDF5 calls the run-file writer makes, each checked: a
+// Private to runfile/src: the HDF5 calls the run-file writer makes, each checked: a
 // failure throws std::runtime_error("HDF5: <what>"), or system_failure when a system call
 // failed under it, which the writer thread keeps for the caller's next call.
 #include "hdf5_detail.hpp"
