@@ -9,9 +9,14 @@ add_library(wenn_runfile
   src/writer_thread.cpp
   src/field_checks.cpp
   src/run_file_writer.cpp
+  src/field_writer.cpp
   src/run_file_reader.cpp
   src/vlen_text.cpp
   src/run_file_check.cpp
+  src/run_file_check_groups.cpp
+  src/run_file_check_headers.cpp
+  src/run_file_check_messages.cpp
+  src/run_file_check_chunks.cpp
   src/lz4_block_check.cpp
   src/replay.cpp
 )
