@@ -53,11 +53,11 @@ wenn_cli_test(test_simulate_cli tools/test_simulate_cli.cpp wenn_runfile wenn_sa
 # hdf5 directly: the test writes a foreign file and one of another format version.
 wenn_cli_test(test_replay_cli tools/test_replay_cli.cpp wenn_runfile hdf5::hdf5)
 if(WENN_END_TO_END_TESTS)
-  wenn_cli_test(test_plan_cli tools/test_plan_cli.cpp wenn_planning wenn_runfile)
+  wenn_cli_test(test_plan_cli tools/test_plan_cli.cpp wenn_planning wenn_tools)
 endif()
 wenn_cli_test(test_bad_inputs tools/test_bad_inputs.cpp)
 if(WENN_END_TO_END_TESTS)
-  wenn_cli_test(test_coordinate_cli tools/test_coordinate_cli.cpp wenn_runfile wenn_geometry)
+  wenn_cli_test(test_coordinate_cli tools/test_coordinate_cli.cpp wenn_tools wenn_geometry)
 endif()
 wenn_cli_test(test_run_file_safety tools/test_run_file_safety.cpp wenn_runfile)
 

@@ -4,13 +4,14 @@
 // engine, hands Ctrl-C and on_cycle through between cycles, and shows the engine's
 // arrays to numpy without copying them.
 #include "wenn/engine/errors.hpp"
+#include "wenn/engine/stop_point.hpp"
 #include "wenn/runfile/replay.hpp"
 #include "wenn/runfile/run_file.hpp"
-#include "wenn/engine/stop_point.hpp"
 #include "wenn/scenario/scenario.hpp"
 #include "wenn/tools/coordinate.hpp"
 #include "wenn/tools/logging.hpp"
 #include "wenn/tools/outputs.hpp"
+#include "wenn/tools/paths.hpp"
 #include "wenn/tools/plan.hpp"
 #include "wenn/tools/replay.hpp"
 #include "wenn/tools/simulate.hpp"
@@ -820,7 +821,7 @@ KeyboardInterrupt on Ctrl-C (between cycles; no run file is written).)");
       .def(
           "path_rows",
           [](const run_file& rf, const std::string& robot, const std::string& kind) -> py::object {
-            const auto rows = wenn::run_file_reader(rf.path).read_path(robot, kind);
+            const auto rows = wenn::tools::read_path(wenn::run_file_reader(rf.path), robot, kind);
             if (!rows) return py::none();
             return rows_array(*rows, kind == "carlike" ? 4 : 3);
           },

@@ -186,13 +186,6 @@ void run_file_reader::read_into(const std::string& name, const field_encoding& w
   check.check_neurons(neurons, n);
 }
 
-std::optional<std::vector<double>> run_file_reader::read_path(const std::string& robot,
-                                                              const std::string& kind) const {
-  const std::string p = "paths/" + robot + "/" + kind;
-  if (!impl_->exists(impl_->file.get(), p)) return std::nullopt;
-  return impl_->read_dataset<double>(impl_->file.get(), p);
-}
-
 std::optional<std::pair<std::vector<double>, std::vector<std::uint64_t>>>
 run_file_reader::read_array(const std::string& path) const {
   if (!impl_->exists(impl_->file.get(), path)) return std::nullopt;

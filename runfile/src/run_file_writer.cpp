@@ -176,23 +176,6 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
   return *impl_->fields.back();
 }
 
-void run_file_writer::write_path(const std::string& robot, const std::string& kind,
-                                 std::span<const double> xyz_rows,
-                                 std::vector<std::pair<std::string, std::string>> text_attributes,
-                                 std::size_t columns) {
-  impl_->rethrow_if_failed();
-  if (columns == 0 || xyz_rows.size() % columns != 0)
-    throw logic_error("path rows do not fill whole rows of the columns given");
-  impl* w = impl_.get();
-  w->worker.submit([w, robot, kind, rows = std::vector<double>(xyz_rows.begin(), xyz_rows.end()),
-                    attrs = std::move(text_attributes), columns](std::byte*) {
-    handle g = open_or_create_group(w->file.get(), "paths/" + robot);
-    const hsize_t dims[2] = {rows.size() / columns, columns};
-    handle d = dataset<double>(g.get(), kind.c_str(), dims, rows.data());
-    for (const auto& [name, value] : attrs) attr_string(d.get(), name.c_str(), value);
-  });
-}
-
 void run_file_writer::write_array(const std::string& path, std::span<const double> values,
                                   std::vector<std::uint64_t> dims,
                                   std::vector<std::pair<std::string, std::string>> text_attributes,
@@ -207,7 +190,12 @@ void run_file_writer::write_array(const std::string& path, std::span<const doubl
                     hd = std::vector<hsize_t>(dims.begin(), dims.end()),
                     texts = std::move(text_attributes),
                     numbers = std::move(number_attributes)](std::byte*) {
-    handle d = dataset<double>(w->file.get(), path.c_str(), hd, v.data());
+    // "a/b/c": the groups a/b as needed, then the dataset c in them.
+    const auto slash = path.rfind('/');
+    handle g;
+    if (slash != std::string::npos) g = open_or_create_group(w->file.get(), path.substr(0, slash));
+    const std::string leaf = slash == std::string::npos ? path : path.substr(slash + 1);
+    handle d = dataset<double>(g ? g.get() : w->file.get(), leaf.c_str(), hd, v.data());
     for (const auto& [name, value] : texts) attr_string(d.get(), name.c_str(), value);
     for (const auto& [name, value] : numbers) attr_scalar(d.get(), name.c_str(), value);
   });

@@ -34,7 +34,7 @@ inline int read_run_file(const std::filesystem::path& file) {
   attempt([&] {
     for (const auto& name : rd->field_names()) {
       attempt([&] { (void)rd->read_field(name); });
-      attempt([&] { (void)rd->read_path(name, "holonomic"); });
+      attempt([&] { (void)rd->read_array("paths/" + name + "/holonomic"); });
     }
   });
   return refused;

@@ -5,8 +5,8 @@
 #include "wenn/runfile/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 
-#include "run_file_test_support.hpp"
 #include "../engine/spreading_model.hpp"
+#include "run_file_test_support.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -98,12 +98,13 @@ TEST(run_file, field_reads_back_identically) {
     opt.sink = &t;
     run(f, ctx, opt);
     fw.finish(f.activation(), adapted_connections(f));
+    // Arrays in groups made as needed (a plan's paths), beside one at the root.
     const std::vector<double> path = {1, 2, 0.5, 3, 4, 0.25};
-    w.write_path("robot_1", "holonomic", path);
-    // A car-like path has a fourth column, the direction of travel.
-    w.write_path("robot_1", "carlike", std::vector<double>{1, 2, 0.5, 1, 3, 4, 0.25, -1},
-                 {{"words", "L+ | S-"}}, 4);
-    EXPECT_THROW(w.write_path("robot_1", "odd", path, {}, 4), wenn::logic_error);
+    w.write_array("paths/robot_1/holonomic", path, {2, 3});
+    w.write_array("paths/robot_1/carlike", std::vector<double>{1, 2, 0.5, 1, 3, 4, 0.25, -1},
+                  {2, 4}, {{"words", "L+ | S-"}});
+    w.write_array("schedule", path, {3, 2});
+    EXPECT_THROW(w.write_array("paths/robot_1/odd", path, {4, 2}), wenn::logic_error);
     w.commit();
   }
   ASSERT_TRUE(fs::exists(dir / "run.h5"));
@@ -130,11 +131,14 @@ TEST(run_file, field_reads_back_identically) {
   EXPECT_EQ(d.meta.cycles, log.size());
   EXPECT_EQ(d.wavefront_neurons, std::vector<index_t>(log.neurons().begin(), log.neurons().end()));
   EXPECT_EQ(d.wavefront_offsets, std::vector<index_t>(log.offsets().begin(), log.offsets().end()));
-  EXPECT_EQ(r.read_path("robot_1", "holonomic").value(),
-            (std::vector<double>{1, 2, 0.5, 3, 4, 0.25}));
-  EXPECT_EQ(r.read_path("robot_1", "carlike").value(),
-            (std::vector<double>{1, 2, 0.5, 1, 3, 4, 0.25, -1}));
-  EXPECT_FALSE(r.read_path("robot_1", "other").has_value());
+  using extents = std::vector<std::uint64_t>;
+  EXPECT_EQ(r.read_array("paths/robot_1/holonomic").value(),
+            std::make_pair(std::vector<double>{1, 2, 0.5, 3, 4, 0.25}, extents{2, 3}));
+  EXPECT_EQ(r.read_array("paths/robot_1/carlike").value(),
+            std::make_pair(std::vector<double>{1, 2, 0.5, 1, 3, 4, 0.25, -1}, extents{2, 4}));
+  EXPECT_EQ(r.read_array("schedule").value().second, (extents{3, 2}));
+  EXPECT_FALSE(r.read_array("paths/robot_1/other").has_value());
+  EXPECT_FALSE(r.read_array("paths/robot_2/holonomic").has_value());
 }
 
 TEST(run_file, abandoned_writer_leaves_no_file) {
@@ -817,8 +821,8 @@ TEST(run_file, reads_format_version_1) {
     check_v1_field(r, "robot_1");
     EXPECT_EQ(r.read_field("robot_1").meta.periodic, (std::vector<std::uint8_t>{0, 0, 1}));
     EXPECT_NE(r.scenario().value().find("orientations 4"), std::string::npos);
-    const auto path = r.read_path("robot_1", "holonomic").value();
-    EXPECT_EQ(path.size(), 35u * 3);
+    const auto path = r.read_array("paths/robot_1/holonomic").value();
+    EXPECT_EQ(path.second, (std::vector<std::uint64_t>{35, 3}));
   }
 }
 

@@ -2,8 +2,9 @@
 // the resampled paths and /schedule in the run file, checked with exact polygon tests at
 // and between steps; the documented failures (exit 3, the robots named); the memory
 // guard for a coordination space too large (exit 2, no file); verify and replay.
-#include "wenn/runfile/run_file.hpp"
 #include "wenn/geometry/geometry.hpp"
+#include "wenn/runfile/run_file.hpp"
+#include "wenn/tools/paths.hpp"
 
 #include "cli_harness.hpp"
 
@@ -83,12 +84,13 @@ TEST_F(coordinate_cli, two_robots_crossing_are_scheduled_apart_at_and_between_st
   ASSERT_GE(s.T, 2u);
   std::vector<std::vector<double>> paths;
   for (const char* robot : {"robot_1", "robot_2"})
-    paths.push_back(rd.read_path(robot, "coordination").value());
+    paths.push_back(wenn::tools::read_path(rd, robot, "coordination").value());
   // The field's axes are the robots' cells: runs of consecutive samples from the first
   // to the last, fewer than the samples (one cell for each stretch where the two robots
   // cannot meet).
   for (std::size_t a = 0; a < 2; ++a) {
-    const auto cells = rd.read_path(a ? "robot_2" : "robot_1", "coordination_cells").value();
+    const auto cells =
+        wenn::tools::read_path(rd, a ? "robot_2" : "robot_1", "coordination_cells").value();
     ASSERT_EQ(cells.size() % 2, 0u);
     EXPECT_EQ(field.meta.dims[a], static_cast<std::int64_t>(cells.size() / 2));
     EXPECT_LT(cells.size() / 2, paths[a].size() / 3);
@@ -195,7 +197,8 @@ TEST_F(coordinate_cli, the_scale_scenarios_are_coordinated_in_groups_and_kept_ap
     // Every robot from its first sample to its last, a sample a step at most.
     const run_file_reader rd(run);
     for (std::size_t a = 0; a < s.R; ++a) {
-      const auto path = rd.read_path("robot_" + std::to_string(a + 1), "coordination").value();
+      const auto path =
+          wenn::tools::read_path(rd, "robot_" + std::to_string(a + 1), "coordination").value();
       ASSERT_EQ(s.samples[a], 0);
       ASSERT_EQ(s.samples[(s.T - 1) * s.R + a], path.size() / 3 - 1.0);
       for (std::size_t t = 1; t < s.T; ++t) {
@@ -211,7 +214,8 @@ TEST_F(coordinate_cli, the_scale_scenarios_are_coordinated_in_groups_and_kept_ap
       std::vector<std::vector<double>> paths;
       std::size_t longest = 0;
       for (std::size_t a = 0; a < s.R; ++a) {
-        paths.push_back(rd.read_path("robot_" + std::to_string(a + 1), "coordination").value());
+        paths.push_back(
+            wenn::tools::read_path(rd, "robot_" + std::to_string(a + 1), "coordination").value());
         longest = std::max(longest, paths.back().size() / 3);
       }
       lockstep.T = longest;
@@ -231,7 +235,10 @@ TEST_F(coordinate_cli, the_scale_scenarios_are_coordinated_in_groups_and_kept_ap
     const run_file_reader rd(dir / "ring10.ws.h5");
     double samples = 0;
     for (std::size_t a = 0; a < s.R; ++a)
-      samples += rd.read_path("robot_" + std::to_string(a + 1), "coordination").value().size() / 3;
+      samples += wenn::tools::read_path(rd, "robot_" + std::to_string(a + 1), "coordination")
+                     .value()
+                     .size() /
+                 3;
     EXPECT_LT(static_cast<double>(s.T - 1), samples / 4);
   }
   // The ring's 10-D field verifies against its re-simulation, and so do the warehouse's

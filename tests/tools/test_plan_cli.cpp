@@ -3,9 +3,10 @@
 // neighbour to neighbour down the activations to the goal's cell, and tells the case's
 // story; sweep and event agree; `wenn verify` passes; no path exits 3 with the field
 // written; bad scenarios exit 2 with one line and no file.
-#include "wenn/runfile/run_file.hpp"
 #include "wenn/kinematics/reeds_shepp.hpp"
 #include "wenn/planning/holonomic.hpp"
+#include "wenn/runfile/run_file.hpp"
+#include "wenn/tools/paths.hpp"
 
 #include "../models/soundness.hpp"
 #include "cli_harness.hpp"
@@ -49,7 +50,7 @@ path_rows check_plan_file(const fs::path& run, const fs::path& scenario_path) {
   EXPECT_EQ(d.occupancy, cs.occupancy);
   EXPECT_EQ(d.meta.goal, cs.goal.coords);
   EXPECT_EQ(d.meta.start.value(), cs.start.coords);
-  path_rows p{rd.read_path("robot_1", "holonomic").value()};
+  path_rows p{wenn::tools::read_path(rd, "robot_1", "holonomic").value()};
   EXPECT_GE(p.size(), 2u);
   const geometry::exact_collision_checker exact(cs.workspace, cs.robot);
   const auto& g = cs.grid;
@@ -184,7 +185,7 @@ TEST_F(plan_cli, no_path_exits_3_and_keeps_the_field) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   const run_file_reader rd(dir / "cut.h5");
   EXPECT_EQ(rd.field_names(), std::vector<std::string>{"robot_1"});
-  EXPECT_FALSE(rd.read_path("robot_1", "holonomic").has_value());
+  EXPECT_FALSE(wenn::tools::read_path(rd, "robot_1", "holonomic").has_value());
   // The start inside an obstacle: said as such.
   write("in_hit.ws", "Workspace:\n0 10\n0 10\nObstacles:\n1\nRectangle\n4 0\n6 0\n6 10\n4 "
                      "10\nRobot:\n1\nRectangle\n"
@@ -364,7 +365,7 @@ std::vector<double> check_car_file(const fs::path& run, const fs::path& scenario
   const auto sc = scenario::read(scenario_path);
   const auto cs = planning::build_cspace(sc, 0);
   const double R = sc.settings.turning_radius, pi = std::numbers::pi;
-  const auto rows = rd.read_path("robot_1", "carlike").value();
+  const auto rows = wenn::tools::read_path(rd, "robot_1", "carlike").value();
   EXPECT_EQ(rows.size() % 4, 0u);
   const std::size_t K = rows.size() / 4;
   EXPECT_GE(K, 2u);
@@ -447,7 +448,7 @@ TEST_F(plan_cli, case4_drives_the_car_from_start_to_goal) {
   const fs::path again = dir / "case4_again.h5";
   ASSERT_EQ(wenn("plan " + case_file(4).string() + " --mode event --out " + again.string()).code,
             0);
-  EXPECT_EQ(run_file_reader(again).read_path("robot_1", "carlike").value(), rows);
+  EXPECT_EQ(wenn::tools::read_path(run_file_reader(again), "robot_1", "carlike").value(), rows);
   const auto v = wenn("verify " + run.string());
   EXPECT_EQ(v.code, 0) << v.out << v.err;
 }
@@ -471,8 +472,8 @@ TEST_F(plan_cli, a_car_that_cannot_turn_in_the_pocket_exits_3) {
       << r.out;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   const run_file_reader rd(dir / "pocket.h5");
-  EXPECT_TRUE(rd.read_path("robot_1", "holonomic").has_value());
-  EXPECT_FALSE(rd.read_path("robot_1", "carlike").has_value());
+  EXPECT_TRUE(wenn::tools::read_path(rd, "robot_1", "holonomic").has_value());
+  EXPECT_FALSE(wenn::tools::read_path(rd, "robot_1", "carlike").has_value());
   // The same pocket with a car that turns tightly enough.
   std::string tight = pocket;
   tight.replace(tight.find("turning_radius 20"), 17, "turning_radius 0.3");

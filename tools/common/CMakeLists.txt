@@ -3,7 +3,7 @@
 # set up logging.
 # Each caller only parses its arguments and prints or returns the result.
 add_library(wenn_tools src/simulate.cpp src/verify.cpp src/replay.cpp src/plan.cpp
-  src/coordinate.cpp src/logging.cpp src/outputs.cpp)
+  src/coordinate.cpp src/logging.cpp src/outputs.cpp src/paths.cpp)
 target_include_directories(wenn_tools PUBLIC include)
 target_link_libraries(wenn_tools PUBLIC wenn_engine wenn_runfile wenn_sapf wenn_planning wenn_coordination wenn_warnings
   spdlog::spdlog)

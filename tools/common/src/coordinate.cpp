@@ -1,4 +1,5 @@
 #include "wenn/tools/coordinate.hpp"
+#include "wenn/tools/paths.hpp"
 
 #include "wenn/engine/stop_point.hpp"
 #include "wenn/tools/memory.hpp"
@@ -234,11 +235,11 @@ coordination_plan coordinate(const scenario::scenario& sc,
         for (index_t cell = 0; cell < ax.cells(); ++cell)
           rows.insert(rows.end(), {static_cast<double>(ax.first[u(cell)]),
                                    static_cast<double>(ax.last_sample(cell))});
-        writer->write_path(coordination::robot_name(G.robots[j]), "coordination_cells", rows,
-                           {{"field", G.field_name},
-                            {"columns", "first and last sample of each cell of the field's axis "
-                                        "for this robot"}},
-                           2);
+        write_path(*writer, coordination::robot_name(G.robots[j]), "coordination_cells", rows,
+                   {{"field", G.field_name},
+                    {"columns", "first and last sample of each cell of the field's axis "
+                                "for this robot"}},
+                   2);
       }
   }
 
@@ -250,11 +251,11 @@ coordination_plan coordinate(const scenario::scenario& sc,
       rows.insert(rows.end(), {q.position.x(), q.position.y(), wrapped(q.theta)});
     }
     if (writer)
-      writer->write_path(coordination::robot_name(a), "coordination", rows,
-                         {{"motion", "along the robot's path, the samples its schedule "
-                                     "steps through"},
-                          {"reference_step", std::to_string(p.reference_step())},
-                          {"point_step", std::to_string(p.point_step())}});
+      write_path(*writer, coordination::robot_name(a), "coordination", rows,
+                 {{"motion", "along the robot's path, the samples its schedule "
+                             "steps through"},
+                  {"reference_step", std::to_string(p.reference_step())},
+                  {"point_step", std::to_string(p.point_step())}});
   }
   // The first group that failed speaks for the scenario.
   for (const auto& s : schedules)

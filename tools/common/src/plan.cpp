@@ -1,4 +1,5 @@
 #include "wenn/tools/plan.hpp"
+#include "wenn/tools/paths.hpp"
 
 #include "wenn/engine/stop_point.hpp"
 #include "wenn/tools/memory.hpp"
@@ -76,13 +77,13 @@ carlike_result plan_carlike(run_file_writer* writer, const scenario::scenario& s
                       "; a larger turning_radius or resolution gives a coarser step");
   }
   if (writer)
-    writer->write_path(p.name, "carlike", out.samples,
-                       {{"motion", std::string(planning::carlike_motion)},
-                        {"words", out.path.words()},
-                        {"pieces", std::to_string(out.path.pieces.size())},
-                        {"turning_radius", std::to_string(opt.radius)},
-                        {"step", std::to_string(opt.step)}},
-                       4);
+    write_path(*writer, p.name, "carlike", out.samples,
+               {{"motion", std::string(planning::carlike_motion)},
+                {"words", out.path.words()},
+                {"pieces", std::to_string(out.path.pieces.size())},
+                {"turning_radius", std::to_string(opt.radius)},
+                {"step", std::to_string(opt.step)}},
+               4);
   return out;
 }
 
@@ -142,8 +143,8 @@ robot_plan plan_robot(const scenario::scenario& sc, std::size_t r, const executi
       planning::descend(p.cs.field_shape, f.activation(), p.cs.start.cell, p.cs.neighbourhood);
   p.rows = planning::to_world(p.cs, p.cells);
   if (writer)
-    writer->write_path(p.name, "holonomic", p.rows,
-                       {{"motion", std::string(planning::holonomic_motion)}});
+    write_path(*writer, p.name, "holonomic", p.rows,
+               {{"motion", std::string(planning::holonomic_motion)}});
   if (sc.settings.kinematics == "carlike") {
     spdlog::info("plan: {}: converting to a car-like path", p.name);
     p.car = plan_carlike(writer, sc, p, r);

@@ -10,7 +10,7 @@
 // given and queue it, so nothing handed over needs to outlive the call (but for
 // on_wavefront_in_place, which says what it needs); an HDF5 or disk
 // failure on that thread is thrown by the caller's next on_wavefront, finish, begin_field,
-// write_scenario, write_path or commit. A writer and its field writers are used from one
+// write_scenario, write_array or commit. A writer and its field writers are used from one
 // thread at a time.
 #include "wenn/engine/field.hpp"
 #include "wenn/engine/recorder.hpp"
@@ -265,16 +265,10 @@ public:
   field_writer& begin_field(const std::string& name, const field_meta& meta,
                             std::span<const std::uint8_t> occupancy);
 
-  /// /paths/<robot>/<kind>: K x `columns` rows (x, y, theta, then any more columns, such
-  /// as a car's direction of travel), with text attributes (name, value) on the dataset,
-  /// such as the motion model a planner guarantees between rows.
-  void write_path(const std::string& robot, const std::string& kind,
-                  std::span<const double> xyz_rows,
-                  std::vector<std::pair<std::string, std::string>> text_attributes = {},
-                  std::size_t columns = 3);
-
-  /// A float64 array at `path` (e.g. "schedule": a dataset at the root) of extents
-  /// `dims` (C-order, their product = values.size()), with text and number attributes.
+  /// A float64 array at `path` of extents `dims` (C-order, their product =
+  /// values.size()), with text and number attributes: "name" a dataset at the root,
+  /// "a/b/name" one in group a/b, made as needed. The library's own layout is /fields and
+  /// /scenario; what else a file holds where (a plan's /paths, a /schedule) is its caller's.
   void write_array(const std::string& path, std::span<const double> values,
                    std::vector<std::uint64_t> dims,
                    std::vector<std::pair<std::string, std::string>> text_attributes = {},
@@ -380,9 +374,6 @@ public:
     read_into(name, encoding_of<M>(0), d, sink_into(d.activation), sink_into(d.weights));
     return d;
   }
-  /// The rows of /paths/<robot>/<kind> (K x 3, or K x 4 for `carlike`), if present.
-  std::optional<std::vector<double>> read_path(const std::string& robot,
-                                               const std::string& kind) const;
   /// The float64 array at `path` and its extents, if present (see write_array).
   std::optional<std::pair<std::vector<double>, std::vector<std::uint64_t>>>
   read_array(const std::string& path) const;
