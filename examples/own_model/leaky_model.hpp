@@ -36,7 +36,8 @@ struct leaky_model {
   // A neuron changes only when a neighbour has just turned active (or it is a source),
   // and active or inhibited neurons never change: what the event stepper needs.
   static constexpr bool wavefront_local = true;
-  // Graded weights: the run file stores each neuron's whole weight vector, as float32.
+  // Graded weights: the field holds each neuron's whole weight vector (and so does a run
+  // file, as float32).
   static constexpr wenn::weight_encoding weight_layout = wenn::weight_encoding::dense;
 
   static constexpr bool is_active(float x) { return x > 0.0f; }
@@ -61,7 +62,6 @@ struct leaky_model {
   }
 };
 
-static_assert(wenn::neuron_model<leaky_model> && wenn::recordable_model<leaky_model> &&
-              wenn::wavefront_local_model<leaky_model>);
+static_assert(wenn::neuron_model<leaky_model> && wenn::wavefront_local_model<leaky_model>);
 
 } // namespace own

@@ -23,6 +23,10 @@
 #include <string>
 #include <vector>
 
+// A run file holds its fields as the field holds them (wenn/runfile/storage.hpp): float
+// activations and dense float weights are numbers it stores as they are.
+static_assert(wenn::recordable_model<own::leaky_model>);
+
 namespace {
 
 using own::leaky_model;

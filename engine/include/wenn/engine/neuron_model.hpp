@@ -4,12 +4,10 @@
 #include <concepts>
 #include <cstdint>
 #include <span>
-#include <type_traits>
 
 namespace wenn {
 
-/// How a field holds a model's weights, and so the run file (docs/RUN_FILE.md), as the
-/// model declares in weight_layout.
+/// How a field holds a model's weights in memory, as the model declares in weight_layout.
 enum class weight_encoding {
   /// One-hot weight vectors: every w_i is all 0 but for at most one connection, of
   /// weight 1 (SAPF's learning, eq. 3.10, adapts exactly one). The field holds each w_i as
@@ -32,7 +30,7 @@ enum class weight_encoding {
 ///                    one cycle: updates the weights w (n of them, in place) and returns
 ///                    the next activation, given the neighbours' activations X (absent
 ///                    neighbours read as a resting activation, X[s] = activation_type{}).
-///   weight_layout    how the field and the run file hold the weights (weight_encoding):
+///   weight_layout    how the field holds the weights (weight_encoding):
 ///                    adapted_slot only if every w_i stays one-hot, before and after
 ///                    every update
 /// It must be a pure function of its arguments, so that any evaluation order and any
@@ -55,20 +53,6 @@ concept neuron_model = M::turns_active_at_once &&
   { M::update(x, w, nx, in, in) } -> std::same_as<typename M::activation_type>;
   { M::weight_layout } -> std::convertible_to<weight_encoding>;
 };
-
-/// A number the run file stores as it is: a fixed-width integer or an IEEE float.
-template <class T>
-concept run_file_number = std::is_same_v<T, std::int8_t> || std::is_same_v<T, std::uint8_t> ||
-    std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t> ||
-    std::is_same_v<T, std::int32_t> || std::is_same_v<T, std::uint32_t> ||
-    std::is_same_v<T, std::int64_t> || std::is_same_v<T, std::uint64_t> ||
-    std::is_same_v<T, float> || std::is_same_v<T, double>;
-
-/// A model whose fields a run file can hold: activations in the model's own
-/// activation_type, and weights as it declares (dense ones in its weight_type).
-template <class M>
-concept recordable_model = neuron_model<M> && run_file_number<typename M::activation_type> &&
-    (M::weight_layout == weight_encoding::adapted_slot || run_file_number<typename M::weight_type>);
 
 /// A model whose neurons change only where a wave reaches them: a neuron can change in
 /// a cycle only if it is inactive and either has a non-zero excitatory input or a

@@ -14,6 +14,7 @@
 // thread at a time.
 #include "wenn/engine/field.hpp"
 #include "wenn/engine/recorder.hpp"
+#include "wenn/runfile/storage.hpp"
 
 #include <cstdint>
 #include <cstring>
@@ -102,11 +103,12 @@ std::string to_string(const field_encoding& e);
 /// is SAPF's: int32 activations, adapted slots.
 template <recordable_model M>
 field_encoding encoding_of(int n) {
+  using S = run_file_storage<M>;
   field_encoding e;
-  e.weights = M::weight_layout;
-  e.activation = number_type_of<typename M::activation_type>();
-  if constexpr (M::weight_layout == weight_encoding::dense) {
-    e.weight = number_type_of<typename M::weight_type>();
+  e.weights = S::weights;
+  e.activation = number_type_of<typename S::activation_type>();
+  if constexpr (S::weights == weight_encoding::dense) {
+    e.weight = number_type_of<typename S::weight_type>();
     e.connectivity = n;
   } else {
     e.weight = connection_bytes(n) == 1 ? number_type::uint8 : number_type::uint16;
@@ -297,7 +299,7 @@ void finish_field(run_file_writer::field_writer& fw, const field<M>& f) {
   const auto activation = [x](index_t first, index_t n, void* out) {
     std::memcpy(out, x + first, static_cast<std::size_t>(n) * sizeof *x);
   };
-  if constexpr (M::weight_layout == weight_encoding::adapted_slot) {
+  if constexpr (run_file_storage<M>::weights == weight_encoding::adapted_slot) {
     const auto* k = f.weight_bytes().data();
     const auto width = static_cast<std::size_t>(f.connection_width());
     fw.finish(activation, [k, width](index_t first, index_t n, void* out) {
@@ -332,10 +334,12 @@ using field_data = basic_field_data<std::int32_t, std::uint16_t>;
 /// What a reader gives per weight for model M: a connection (uint16, of any stored
 /// width or version), or its weight_type.
 template <recordable_model M>
-using stored_weight_t = std::conditional_t<M::weight_layout == weight_encoding::adapted_slot,
-                                           std::uint16_t, typename M::weight_type>;
+using stored_weight_t =
+    std::conditional_t<run_file_storage<M>::weights == weight_encoding::adapted_slot, std::uint16_t,
+                       typename run_file_storage<M>::weight_type>;
 template <recordable_model M>
-using model_field_data = basic_field_data<typename M::activation_type, stored_weight_t<M>>;
+using model_field_data =
+    basic_field_data<typename run_file_storage<M>::activation_type, stored_weight_t<M>>;
 
 /// Where a reader puts an array of a caller's type: resizes it to n values and returns
 /// their storage.
