@@ -1,4 +1,4 @@
-// lz4_block_fault (engine/src/lz4_block_check.hpp) against liblz4 itself: blocks that
+// lz4_block_fault (runfile/src/lz4_block_check.hpp) against liblz4 itself: blocks that
 // LZ4_compress_default makes are accepted, and of seeded random corruptions of them
 // every one accepted decodes with LZ4_decompress_safe to exactly the original size.
 // liblz4 is used here only, as the reference; the engine never links it.

@@ -1,4 +1,4 @@
-// The run-file writer's background thread on its own (engine/src/writer_thread.hpp):
+// The run-file writer's background thread on its own (runfile/src/writer_thread.hpp):
 // tasks run in order on one other thread, a task's exception reaches the caller, the
 // queue is bounded and full-size buffers come back through the pool.
 #include "writer_thread.hpp"

@@ -28,7 +28,7 @@ import numpy as np
 
 BUILD = SOURCE = CMAKE = None
 # The public headers are the include/ folders of the installed libraries.
-LIBRARY_DIRS = ["engine"] + [
+LIBRARY_DIRS = ["engine", "runfile"] + [
     "models/" + m
     for m in ["sapf", "maps", "geometry", "scenario", "planning", "kinematics", "coordination"]
 ]
@@ -64,7 +64,9 @@ class Installed(unittest.TestCase):
         for rel in ["bin/wenn", "bin/wenn-view", "share/wenn/viewer/wenn_view.py",
                     "lib/cmake/wenn/wennConfig.cmake", "lib/cmake/wenn/wennConfigVersion.cmake",
                     "lib/cmake/wenn/wennTargets.cmake", "lib/libwenn_engine.a",
-                    "include/wenn/engine/neuron_model.hpp", "include/wenn/sapf/sapf.hpp"]:
+                    "lib/libwenn_runfile.a",
+                    "include/wenn/engine/neuron_model.hpp", "include/wenn/runfile/run_file.hpp",
+                    "include/wenn/sapf/sapf.hpp"]:
             self.assertTrue(os.path.exists(os.path.join(self.prefix, rel)), rel)
         # The replay page with the one npm package it loads, none of the tests' ones.
         for rel in ["share/wenn/viewer/web/index.html", "share/wenn/viewer/web/replay.js",
@@ -103,8 +105,9 @@ class Installed(unittest.TestCase):
             installed |= {os.path.relpath(os.path.join(root, f), inc) for f in files}
         self.assertEqual(installed, expected)
         # One translation unit including every installed header from the prefix alone: a
-        # header that includes one not installed (engine/src, tools/) fails here. (A unit
-        # per header would also catch a header's missing includes, at 30 s instead of 3.)
+        # header that includes one not installed (engine/src, runfile/src, tools/) fails
+        # here. (A unit per header would also catch a header's missing includes, at 30 s
+        # instead of 3.)
         unit = os.path.join(self.tmp, "all_headers.cpp")
         with open(unit, "w") as f:
             f.writelines(f'#include "{h}"\n' for h in sorted(installed))

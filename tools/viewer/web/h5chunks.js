@@ -3,8 +3,8 @@
 // 32004, a plugin), so for a dataset whose pipeline holds it the page finds the chunks in
 // the file's bytes itself and undoes the filters here: the LZ4 blocks decoded with every
 // length and offset compared with the ends of its input and output before it is used,
-// then HDF5's byte shuffle. It reads the structures wenn writes (and the engine's checker
-// accepts, engine/src/run_file_check.cpp): superblock version 0 or 1 with 8-byte offsets
+// then HDF5's byte shuffle. It reads the structures wenn writes (and the run file's checker
+// accepts, runfile/src/run_file_check*.cpp): superblock version 0 or 1 with 8-byte offsets
 // and lengths, symbol-table groups, version 1 object headers, version 3 chunked layouts
 // indexed by a version 1 B-tree. Anything else in such a file is refused, naming it.
 //
