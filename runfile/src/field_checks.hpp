@@ -5,8 +5,8 @@
 // one-line run_file_error naming the file and the field.
 #include "hdf5_detail.hpp"
 
-#include "wenn/runfile/run_file.hpp"
 #include "wenn/engine/shape.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include <hdf5.h>
 

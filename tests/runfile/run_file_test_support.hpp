@@ -3,8 +3,8 @@
 // per test (test_temp_dir.hpp), the metadata of a small field, and an SAPF event run
 // written to a file.
 #include "wenn/engine/run.hpp"
-#include "wenn/runfile/run_file.hpp"
 #include "wenn/engine/shape.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 
 #include "../test_temp_dir.hpp"

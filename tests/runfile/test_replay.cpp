@@ -2,13 +2,13 @@
 // equilibrium and at every cycle K in between (a run with a budget of K cycles), for
 // both steppers; the slice reads return what the whole arrays hold; and replay at K
 // does not touch the log past K.
-#include "wenn/runfile/replay.hpp"
 #include "wenn/engine/run.hpp"
+#include "wenn/runfile/replay.hpp"
 #include "wenn/runfile/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 
-#include "../test_temp_dir.hpp"
 #include "../engine/spreading_model.hpp"
+#include "../test_temp_dir.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // `wenn simulate` end to end: the run file it writes reads back to the distances of an
 // independent breadth-first search; bad input gets one line, exit code 2 and no file.
 #include "wenn/engine/neighbourhood.hpp"
-#include "wenn/runfile/run_file.hpp"
 #include "wenn/maps/map_io.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include "cli_harness.hpp"
 

@@ -2,8 +2,8 @@
 // `wenn plan`'s last phase for several robots (section 4.6.3): tools::coordinate (the
 // coordination field, its schedule, both in the run file) and its summary.
 #include "wenn/engine/execution.hpp"
-#include "wenn/runfile/run_file.hpp"
 #include "wenn/engine/stepper.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/tools/coordinate.hpp"
 
 #include <string>

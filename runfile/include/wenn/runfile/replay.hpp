@@ -19,8 +19,8 @@
 // and the equilibrium arrays only at those neurons, so it is O(size of the first K
 // wavefronts), not of the file. No HDF5 type appears here.
 #include "wenn/engine/errors.hpp"
-#include "wenn/runfile/run_file.hpp"
 #include "wenn/engine/shape.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include <algorithm>
 #include <cstddef>
