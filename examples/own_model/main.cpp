@@ -12,7 +12,7 @@
 #include "wenn/engine/field.hpp"
 #include "wenn/engine/recorder.hpp"
 #include "wenn/engine/run.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -22,6 +22,10 @@
 #include <random>
 #include <string>
 #include <vector>
+
+// A run file holds its fields as the field holds them (wenn/runfile/storage.hpp): float
+// activations and dense float weights are numbers it stores as they are.
+static_assert(wenn::recordable_model<own::leaky_model>);
 
 namespace {
 

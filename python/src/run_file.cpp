@@ -1,7 +1,8 @@
 // wenn.open: RunFile (attributes, paths, replay at any cycle, verify) and VerifyError.
 #include "common.hpp"
 
-#include "wenn/engine/replay.hpp"
+#include "wenn/runfile/replay.hpp"
+#include "wenn/tools/paths.hpp"
 #include "wenn/tools/replay.hpp"
 #include "wenn/tools/verify.hpp"
 
@@ -114,7 +115,7 @@ void register_run_file(py::module_& m) {
       .def(
           "path_rows",
           [](const run_file& rf, const std::string& robot, const std::string& kind) -> py::object {
-            const auto rows = run_file_reader(rf.path).read_path(robot, kind);
+            const auto rows = tools::read_path(run_file_reader(rf.path), robot, kind);
             if (!rows) return py::none();
             return rows_array(*rows, kind == "carlike" ? 4 : 3);
           },

@@ -4,7 +4,7 @@
 // as a text attribute) does not hide the others. The fuzz target and the damage tests of
 // test_run_file_check share it: what they read must be the same.
 #include "wenn/engine/errors.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include <filesystem>
 #include <optional>
@@ -34,7 +34,7 @@ inline int read_run_file(const std::filesystem::path& file) {
   attempt([&] {
     for (const auto& name : rd->field_names()) {
       attempt([&] { (void)rd->read_field(name); });
-      attempt([&] { (void)rd->read_path(name, "holonomic"); });
+      attempt([&] { (void)rd->read_array("paths/" + name + "/holonomic"); });
     }
   });
   return refused;

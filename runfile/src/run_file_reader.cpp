@@ -1,6 +1,6 @@
 // The run-file reader (run_file.hpp): whole arrays, checked as field_checks.hpp checks
 // every reader's field.
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 
 #include "field_checks.hpp"
 #include "hdf5_detail.hpp"
@@ -184,13 +184,6 @@ void run_file_reader::read_into(const std::string& name, const field_encoding& w
   check.check_offset_ends(offsets.front(), offsets.back(), logged);
   check.check_offsets(offsets, 0, logged);
   check.check_neurons(neurons, n);
-}
-
-std::optional<std::vector<double>> run_file_reader::read_path(const std::string& robot,
-                                                              const std::string& kind) const {
-  const std::string p = "paths/" + robot + "/" + kind;
-  if (!impl_->exists(impl_->file.get(), p)) return std::nullopt;
-  return impl_->read_dataset<double>(impl_->file.get(), p);
 }
 
 std::optional<std::pair<std::vector<double>, std::vector<std::uint64_t>>>

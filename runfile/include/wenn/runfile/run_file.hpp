@@ -10,11 +10,12 @@
 // given and queue it, so nothing handed over needs to outlive the call (but for
 // on_wavefront_in_place, which says what it needs); an HDF5 or disk
 // failure on that thread is thrown by the caller's next on_wavefront, finish, begin_field,
-// write_scenario, write_path or commit. A writer and its field writers are used from one
+// write_scenario, write_array or commit. A writer and its field writers are used from one
 // thread at a time.
 #include "wenn/engine/errors.hpp"
 #include "wenn/engine/field.hpp"
 #include "wenn/engine/recorder.hpp"
+#include "wenn/runfile/storage.hpp"
 
 #include <cstdint>
 #include <cstring>
@@ -103,11 +104,12 @@ std::string to_string(const field_encoding& e);
 /// is SAPF's: int32 activations, adapted slots.
 template <recordable_model M>
 field_encoding encoding_of(int n) {
+  using S = run_file_storage<M>;
   field_encoding e;
-  e.weights = M::weight_layout;
-  e.activation = number_type_of<typename M::activation_type>();
-  if constexpr (M::weight_layout == weight_encoding::dense) {
-    e.weight = number_type_of<typename M::weight_type>();
+  e.weights = S::weights;
+  e.activation = number_type_of<typename S::activation_type>();
+  if constexpr (S::weights == weight_encoding::dense) {
+    e.weight = number_type_of<typename S::weight_type>();
     e.connectivity = n;
   } else {
     e.weight = connection_bytes(n) == 1 ? number_type::uint8 : number_type::uint16;
@@ -266,16 +268,10 @@ public:
   field_writer& begin_field(const std::string& name, const field_meta& meta,
                             std::span<const std::uint8_t> occupancy);
 
-  /// /paths/<robot>/<kind>: K x `columns` rows (x, y, theta, then any more columns, such
-  /// as a car's direction of travel), with text attributes (name, value) on the dataset,
-  /// such as the motion model a planner guarantees between rows.
-  void write_path(const std::string& robot, const std::string& kind,
-                  std::span<const double> xyz_rows,
-                  std::vector<std::pair<std::string, std::string>> text_attributes = {},
-                  std::size_t columns = 3);
-
-  /// A float64 array at `path` (e.g. "schedule": a dataset at the root) of extents
-  /// `dims` (C-order, their product = values.size()), with text and number attributes.
+  /// A float64 array at `path` of extents `dims` (C-order, their product =
+  /// values.size()), with text and number attributes: "name" a dataset at the root,
+  /// "a/b/name" one in group a/b, made as needed. The library's own layout is /fields and
+  /// /scenario; what else a file holds where (a plan's /paths, a /schedule) is its caller's.
   void write_array(const std::string& path, std::span<const double> values,
                    std::vector<std::uint64_t> dims,
                    std::vector<std::pair<std::string, std::string>> text_attributes = {},
@@ -304,7 +300,7 @@ void finish_field(run_file_writer::field_writer& fw, const field<M>& f) {
   const auto activation = [x](index_t first, index_t n, void* out) {
     std::memcpy(out, x + first, static_cast<std::size_t>(n) * sizeof *x);
   };
-  if constexpr (M::weight_layout == weight_encoding::adapted_slot) {
+  if constexpr (run_file_storage<M>::weights == weight_encoding::adapted_slot) {
     const auto* k = f.weight_bytes().data();
     const auto width = static_cast<std::size_t>(f.connection_width());
     fw.finish(activation, [k, width](index_t first, index_t n, void* out) {
@@ -339,10 +335,12 @@ using field_data = basic_field_data<std::int32_t, std::uint16_t>;
 /// What a reader gives per weight for model M: a connection (uint16, of any stored
 /// width or version), or its weight_type.
 template <recordable_model M>
-using stored_weight_t = std::conditional_t<M::weight_layout == weight_encoding::adapted_slot,
-                                           std::uint16_t, typename M::weight_type>;
+using stored_weight_t =
+    std::conditional_t<run_file_storage<M>::weights == weight_encoding::adapted_slot, std::uint16_t,
+                       typename run_file_storage<M>::weight_type>;
 template <recordable_model M>
-using model_field_data = basic_field_data<typename M::activation_type, stored_weight_t<M>>;
+using model_field_data =
+    basic_field_data<typename run_file_storage<M>::activation_type, stored_weight_t<M>>;
 
 /// Where a reader puts an array of a caller's type: resizes it to n values and returns
 /// their storage.
@@ -381,9 +379,6 @@ public:
     read_into(name, encoding_of<M>(0), d, sink_into(d.activation), sink_into(d.weights));
     return d;
   }
-  /// The rows of /paths/<robot>/<kind> (K x 3, or K x 4 for `carlike`), if present.
-  std::optional<std::vector<double>> read_path(const std::string& robot,
-                                               const std::string& kind) const;
   /// The float64 array at `path` and its extents, if present (see write_array).
   std::optional<std::pair<std::vector<double>, std::vector<std::uint64_t>>>
   read_array(const std::string& path) const;

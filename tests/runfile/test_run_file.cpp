@@ -2,11 +2,11 @@
 // that is abandoned leaves no file, and foreign or damaged files are refused clearly.
 #include "wenn/engine/errors.hpp"
 #include "wenn/engine/run.hpp"
-#include "wenn/engine/run_file.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 
+#include "../engine/spreading_model.hpp"
 #include "run_file_test_support.hpp"
-#include "spreading_model.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -98,12 +98,13 @@ TEST(run_file, field_reads_back_identically) {
     opt.sink = &t;
     run(f, ctx, opt);
     fw.finish(f.activation(), adapted_connections(f));
+    // Arrays in groups made as needed (a plan's paths), beside one at the root.
     const std::vector<double> path = {1, 2, 0.5, 3, 4, 0.25};
-    w.write_path("robot_1", "holonomic", path);
-    // A car-like path has a fourth column, the direction of travel.
-    w.write_path("robot_1", "carlike", std::vector<double>{1, 2, 0.5, 1, 3, 4, 0.25, -1},
-                 {{"words", "L+ | S-"}}, 4);
-    EXPECT_THROW(w.write_path("robot_1", "odd", path, {}, 4), wenn::logic_error);
+    w.write_array("paths/robot_1/holonomic", path, {2, 3});
+    w.write_array("paths/robot_1/carlike", std::vector<double>{1, 2, 0.5, 1, 3, 4, 0.25, -1},
+                  {2, 4}, {{"words", "L+ | S-"}});
+    w.write_array("schedule", path, {3, 2});
+    EXPECT_THROW(w.write_array("paths/robot_1/odd", path, {4, 2}), wenn::logic_error);
     w.commit();
   }
   ASSERT_TRUE(fs::exists(dir / "run.h5"));
@@ -130,11 +131,14 @@ TEST(run_file, field_reads_back_identically) {
   EXPECT_EQ(d.meta.cycles, log.size());
   EXPECT_EQ(d.wavefront_neurons, std::vector<index_t>(log.neurons().begin(), log.neurons().end()));
   EXPECT_EQ(d.wavefront_offsets, std::vector<index_t>(log.offsets().begin(), log.offsets().end()));
-  EXPECT_EQ(r.read_path("robot_1", "holonomic").value(),
-            (std::vector<double>{1, 2, 0.5, 3, 4, 0.25}));
-  EXPECT_EQ(r.read_path("robot_1", "carlike").value(),
-            (std::vector<double>{1, 2, 0.5, 1, 3, 4, 0.25, -1}));
-  EXPECT_FALSE(r.read_path("robot_1", "other").has_value());
+  using extents = std::vector<std::uint64_t>;
+  EXPECT_EQ(r.read_array("paths/robot_1/holonomic").value(),
+            std::make_pair(std::vector<double>{1, 2, 0.5, 3, 4, 0.25}, extents{2, 3}));
+  EXPECT_EQ(r.read_array("paths/robot_1/carlike").value(),
+            std::make_pair(std::vector<double>{1, 2, 0.5, 1, 3, 4, 0.25, -1}, extents{2, 4}));
+  EXPECT_EQ(r.read_array("schedule").value().second, (extents{3, 2}));
+  EXPECT_FALSE(r.read_array("paths/robot_1/other").has_value());
+  EXPECT_FALSE(r.read_array("paths/robot_2/holonomic").has_value());
 }
 
 TEST(run_file, abandoned_writer_leaves_no_file) {
@@ -794,7 +798,7 @@ void check_v1_field(const run_file_reader& r, const std::string& name) {
 
 } // namespace
 
-// The fixtures of format version 1 (tests/engine/fixtures, written before version 2)
+// The fixtures of format version 1 (tests/runfile/fixtures, written before version 2)
 // still read, and hold the runs they record.
 TEST(run_file, reads_format_version_1) {
   const fs::path dir = WENN_FIXTURES;
@@ -817,8 +821,8 @@ TEST(run_file, reads_format_version_1) {
     check_v1_field(r, "robot_1");
     EXPECT_EQ(r.read_field("robot_1").meta.periodic, (std::vector<std::uint8_t>{0, 0, 1}));
     EXPECT_NE(r.scenario().value().find("orientations 4"), std::string::npos);
-    const auto path = r.read_path("robot_1", "holonomic").value();
-    EXPECT_EQ(path.size(), 35u * 3);
+    const auto path = r.read_array("paths/robot_1/holonomic").value();
+    EXPECT_EQ(path.second, (std::vector<std::uint64_t>{35, 3}));
   }
 }
 
@@ -898,7 +902,7 @@ TEST(run_file, lz4_log_reads_back_as_the_raw_one) {
   }
 }
 
-// A file of format 2 written before the occupancy went raw (tests/engine/fixtures) holds
+// A file of format 2 written before the occupancy went raw (tests/runfile/fixtures) holds
 // it deflated, and reads: the occupancy is the one its run saw (no active neuron on an
 // obstacle here; replay's format test runs SAPF on it again and meets the stored log).
 TEST(run_file, reads_a_deflated_occupancy) {
