@@ -54,7 +54,6 @@ std::string python_command_line(const char* function) {
   std::string s = "wenn.";
   s += function;
   s += " from Python:";
-  // += rather than " " + ...: GCC 12's false -Wrestrict (bug 105329).
   for (const auto& a : py::module_::import("sys").attr("argv")) {
     s += ' ';
     s += py::str(a).cast<std::string>();

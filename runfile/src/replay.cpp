@@ -223,7 +223,6 @@ std::vector<index_t> replayed_state::turned_active(index_t n) const {
 
 replayed_state replay(const field_log_reader& log, index_t cycle) {
   if (cycle < 0 || cycle > log.cycles()) {
-    // Built with += : GCC 12 warns falsely (-Wrestrict) on "x" + std::string.
     std::string msg = "cycle ";
     msg += std::to_string(cycle);
     msg += " is outside the run of field '";

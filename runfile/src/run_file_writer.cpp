@@ -44,7 +44,6 @@ run_file_writer::run_file_writer(const std::filesystem::path& path, const std::s
   impl_->options = options;
   impl_->final_path = path;
   const auto folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  // Built with += : GCC 12 warns falsely (-Wrestrict) on "." + std::string.
   std::string tmp_name = ".";
   tmp_name += path.filename().string();
   tmp_name += '.';
@@ -154,7 +153,7 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
   if (cap == buffer_entries) {
     // The buffers in circulation hold at most about a quarter of a byte a neuron (two at
     // least, so that the run fills one while the writer thread writes the other): a
-    // field's own state is 7 to 8 bytes a neuron, and eight 4 MiB buffers were 3 more
+    // field's own state is 7 to 8 bytes a neuron, and eight 4 MiB buffers would be 3 more
     // at 1e7 neurons (bench/README.md, "Bytes per neuron").
     const std::size_t k = std::clamp<std::size_t>(st->n / (4 * buffer_bytes), 2, pool_target);
     w->worker.set_pool_target(k);

@@ -254,6 +254,32 @@ print(json.dumps(out))`, path.join(SOURCE, "tools/viewer"), ...names.map((n) => 
   }
 });
 
+// A planned run's workspace, obstacles and robot come from /problem_* (the problem as
+// numbers), not its text: the same polygons as its scenario file's text, read by the
+// page's own parser, to rounding.
+test("a planned run's problem is read from its numbers and equals its scenario text", async () => {
+  const { parseScenario } = await import(path.join(WEB, "scenario.js"));
+  const page = await openPage(`?file=${served("case3.h5")}&cycle=0`);
+  await waitDrawn(page, "pane-a", 0);
+  const got = await page.evaluate(() => {
+    const p = window.wennReplay.panes[0];
+    return { fromNumbers: p.run.problem !== undefined && p.scenario === p.run.problem, scenario: p.scenario };
+  });
+  assert.ok(got.fromNumbers, "the pane draws /problem_*, not the parsed text");
+  const want = parseScenario(fs.readFileSync(path.join(SOURCE, "scenarios/case3.ws"), "utf8"));
+  const close = (a, b, what) => {
+    assert.equal(a.length, b.length, `${what}: length`);
+    a.forEach((x, i) => (Array.isArray(x) ? close(x, b[i], `${what}[${i}]`)
+      : assert.ok(Math.abs(x - b[i]) <= 1e-12 * Math.max(1, Math.abs(b[i])), `${what}[${i}]: ${x} against ${b[i]}`)));
+  };
+  close(got.scenario.workspace, want.workspace, "workspace");
+  assert.ok(want.obstacles.length > 0);
+  close(got.scenario.obstacles, want.obstacles, "obstacles");
+  close(got.scenario.robots, want.robots, "robots");
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
 test("a 2-D map: cycles forward, back and to the end match wenn replay", async () => {
   const page = await openPage(`?file=${served("map.h5")}&cycle=0`);
   await waitDrawn(page, "pane-a", 0);

@@ -41,7 +41,7 @@ int print_coordination(const tools::coordination_plan& c, const planning::proble
     std::printf("  group    %s: field %s\n", g.axes.c_str(), g.field_name.c_str());
     std::string chunks;
     for (const auto n : g.chunk) {
-      if (!chunks.empty()) chunks += ','; // two appends: GCC 12's false -Wrestrict
+      if (!chunks.empty()) chunks += ',';
       chunks += std::to_string(n);
     }
     if (c.fine_axes)

@@ -98,7 +98,6 @@ coordination_plan coordinate(const planning::problem& pr,
   for (const auto& p : c.paths)
     c.samples += (c.samples.empty() ? "" : " x ") + std::to_string(p.size());
   for (int a = 0; a < k; ++a) {
-    // Two appends, not "," + name: GCC 12's false -Wrestrict (bug 105329).
     if (a) c.axes += ',';
     c.axes += coordination::robot_name(a);
   }

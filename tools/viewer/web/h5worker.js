@@ -200,6 +200,32 @@ function readField(f, access, name) {
   };
 }
 
+// The problem as numbers (/problem_*, docs/RUN_FILE.md): what the page draws of the
+// scenario, without parsing its text. Polygons are rows [V, 2] split at their ends.
+function readProblem(f, root) {
+  const polygons = (name) => {
+    if (!root.includes(name)) return [];
+    const ds = f.get(name);
+    const shape = (ds.shape || []).map(Number);
+    if (shape.length !== 2 || shape[1] !== 2) throw new RunFileError(`/${name}: expected V x 2 vertices, found [${shape}]`);
+    if (!root.includes(`${name}_ends`)) throw new RunFileError(`/${name}_ends missing beside /${name}`);
+    const v = Float64Array.from(ds.value), ends = Array.from(f.get(`${name}_ends`).value, Number);
+    const out = [];
+    let from = 0;
+    for (const end of ends) {
+      if (!Number.isInteger(end) || end <= from || end > shape[0]) throw new RunFileError(`/${name}_ends: ${end} is not an end of /${name}'s ${shape[0]} rows after ${from}`);
+      const poly = [];
+      for (let i = from; i < end; ++i) poly.push([v[2 * i], v[2 * i + 1]]);
+      out.push(poly);
+      from = end;
+    }
+    return out;
+  };
+  const ws = Array.from(f.get("problem_workspace").value, Number);
+  if (ws.length !== 4) throw new RunFileError(`/problem_workspace: expected 4 numbers, found ${ws.length}`);
+  return { workspace: ws, obstacles: polygons("problem_obstacles"), robots: polygons("problem_robots") };
+}
+
 function readRun(f, access) {
   const fmt = text(attr(f, "format"));
   if (fmt !== "wenn run file") {
@@ -216,6 +242,7 @@ function readRun(f, access) {
     schedule: null };
   for (const name of f.get("fields").keys()) run.fields.push(readField(f, access, name));
   if (root.includes("scenario")) run.scenario = text(f.get("scenario").value);
+  if (root.includes("problem_workspace")) run.problem = readProblem(f, root);
   if (root.includes("paths")) {
     for (const robot of f.get("paths").keys()) {
       run.paths[robot] = {};

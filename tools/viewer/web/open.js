@@ -66,7 +66,10 @@ export async function openSource(index, source, name, fetchMs = 0) {
   pane.name = name;
   pane.scenario = null;
   pane.scenarioError = null;
-  if (run.scenario) {
+  // The problem as numbers where the file has it; files written before it, their text.
+  if (run.problem) {
+    pane.scenario = run.problem;
+  } else if (run.scenario) {
     try { pane.scenario = parseScenario(run.scenario); } catch (e) { pane.scenarioError = e.message; }
   }
   pane.el.querySelector(".view-controls").hidden = false;
