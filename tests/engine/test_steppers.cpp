@@ -144,6 +144,17 @@ struct parallel_case {
   int k;
 };
 
+// What a run left: the field's final state and its wavefronts.
+outcome outcome_of(const sapf::sapf_field& f, const wavefront_log& log, run_result result) {
+  outcome o;
+  o.result = result;
+  o.x.assign(f.activation().begin(), f.activation().end());
+  o.w.assign(f.weight_bytes().begin(), f.weight_bytes().end());
+  o.neurons.assign(log.neurons().begin(), log.neurons().end());
+  o.offsets.assign(log.offsets().begin(), log.offsets().end());
+  return o;
+}
+
 outcome simulate(const random_case& c, stepper_mode mode, int threads, index_t max_cycles = -1,
                  kernel_choice kernel = kernel_choice::automatic,
                  const std::function<void(sapf::sapf_field&)>& prepare = {}) {
@@ -157,13 +168,7 @@ outcome simulate(const random_case& c, stepper_mode mode, int threads, index_t m
   opt.sink = &log;
   opt.max_cycles = max_cycles;
   opt.kernel = kernel;
-  outcome o;
-  o.result = run(f, ctx, opt);
-  o.x.assign(f.activation().begin(), f.activation().end());
-  o.w.assign(f.weight_bytes().begin(), f.weight_bytes().end());
-  o.neurons.assign(log.neurons().begin(), log.neurons().end());
-  o.offsets.assign(log.offsets().begin(), log.offsets().end());
-  return o;
+  return outcome_of(f, log, run(f, ctx, opt));
 }
 
 // The same run, bit for bit: activations, weights, and every wavefront in order.
@@ -355,14 +360,9 @@ TEST(steppers, event_with_wide_list_indices_equals_narrow_and_bfs) {
       run_options opt;
       opt.sink = &log;
       detail::event_stepper<sapf::model, index_t> s(f, ctx);
-      outcome o;
-      o.result = detail::run_cycles(s, s.active_at_start(), opt);
+      const run_result r = detail::run_cycles(s, s.active_at_start(), opt);
       s.finish();
-      o.x.assign(f.activation().begin(), f.activation().end());
-      o.w.assign(f.weight_bytes().begin(), f.weight_bytes().end());
-      o.neurons.assign(log.neurons().begin(), log.neurons().end());
-      o.offsets.assign(log.offsets().begin(), log.offsets().end());
-      ASSERT_NO_FATAL_FAILURE(assert_same_run(o, ref));
+      ASSERT_NO_FATAL_FAILURE(assert_same_run(outcome_of(f, log, r), ref));
     }
   }
 }
