@@ -6,8 +6,8 @@
 // (open, RunFile, VerifyError), register_plan (plan, Plan, Robot, Coordination).
 #include "wenn/engine/errors.hpp"
 #include "wenn/engine/run.hpp"
-#include "wenn/runfile/run_file.hpp"
 #include "wenn/engine/stop_point.hpp"
+#include "wenn/runfile/run_file.hpp"
 #include "wenn/sapf/setup.hpp"
 #include "wenn/tools/memory.hpp"
 #include "wenn/tools/simulate.hpp"

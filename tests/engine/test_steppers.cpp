@@ -144,6 +144,13 @@ struct parallel_case {
   int k;
 };
 
+// The case's field before its run: obstacles inhibited, the goal excited (map_cspace).
+sapf::sapf_field field_of(const random_case& c) {
+  sapf::sapf_field f(shape(c.dims, c.periodic), c.k);
+  sapf::map_cspace(f, c.occupancy, c.goal);
+  return f;
+}
+
 // What a run left: the field's final state and its wavefronts.
 outcome outcome_of(const sapf::sapf_field& f, const wavefront_log& log, run_result result) {
   outcome o;
@@ -158,8 +165,7 @@ outcome outcome_of(const sapf::sapf_field& f, const wavefront_log& log, run_resu
 outcome simulate(const random_case& c, stepper_mode mode, int threads, index_t max_cycles = -1,
                  kernel_choice kernel = kernel_choice::automatic,
                  const std::function<void(sapf::sapf_field&)>& prepare = {}) {
-  sapf::sapf_field f(shape(c.dims, c.periodic), c.k);
-  sapf::map_cspace(f, c.occupancy, c.goal);
+  sapf::sapf_field f = field_of(c);
   if (prepare) prepare(f);
   const execution_context ctx(threads);
   wavefront_log log;
@@ -353,8 +359,7 @@ TEST(steppers, event_with_wide_list_indices_equals_narrow_and_bfs) {
     const outcome ref = simulate(c, stepper_mode::event, 1);
     expect_equals_bfs(c, ref);
     for (const int threads : {1, 3}) {
-      sapf::sapf_field f(shape(c.dims, c.periodic), c.k);
-      sapf::map_cspace(f, c.occupancy, c.goal);
+      sapf::sapf_field f = field_of(c);
       const execution_context ctx(threads);
       wavefront_log log;
       run_options opt;
@@ -434,8 +439,7 @@ TEST(steppers, goal_walled_in_gives_one_wavefront) {
 TEST(steppers, cancelled_run_reports_cancelled) {
   std::mt19937_64 rng(3);
   const random_case c = make_case(rng, 2, false, 1);
-  sapf::sapf_field f(shape(c.dims, c.periodic), c.k);
-  sapf::map_cspace(f, c.occupancy, c.goal);
+  sapf::sapf_field f = field_of(c);
   const execution_context ctx(1);
   run_options opt;
   opt.on_cycle = [](const cycle_report& r) { return r.wavefronts < 2; };
@@ -588,8 +592,7 @@ TEST(steppers, resumed_run_equals_one_run) {
         for (const int threads : {1, 2}) {
           SCOPED_TRACE(std::string(to_string(mode)) + " threads=" + std::to_string(threads) +
                        " budget=" + std::to_string(budget));
-          sapf::sapf_field f(shape(c.dims, c.periodic), c.k);
-          sapf::map_cspace(f, c.occupancy, c.goal);
+          sapf::sapf_field f = field_of(c);
           const execution_context ctx(threads);
           wavefront_log first, second;
           run_options opt;
@@ -708,8 +711,7 @@ TEST(steppers, event_field_is_complete_when_a_sink_throws) {
   const outcome want = simulate(c, stepper_mode::sweep, 1, 4); // the cycles that ran
   ASSERT_GT(std::count(want.w.begin(), want.w.end(), 1), 0) << "no weight to lose";
   for (const int threads : {1, 2}) {
-    sapf::sapf_field f(shape(c.dims, c.periodic), c.k);
-    sapf::map_cspace(f, c.occupancy, c.goal);
+    sapf::sapf_field f = field_of(c);
     const execution_context ctx(threads);
     throwing_sink sink;
     run_options opt;

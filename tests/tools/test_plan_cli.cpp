@@ -6,8 +6,8 @@
 #include "wenn/kinematics/reeds_shepp.hpp"
 #include "wenn/planning/holonomic.hpp"
 #include "wenn/runfile/run_file.hpp"
-#include "wenn/tools/paths.hpp"
 #include "wenn/scenario/scenario.hpp"
+#include "wenn/tools/paths.hpp"
 
 #include "../models/soundness.hpp"
 #include "cli_harness.hpp"

@@ -1,7 +1,7 @@
-// The converter's search (carlike_search.cpp), shared with to_carlike (carlike.cpp) and
-// the certifiers (certifiers.cpp):
-// what a path costs, the cheapest certified curve, the chain search over stops, and the
-// refinement and polish that shorten a certified path.
+// The converter's search (carlike_search.cpp), shared with to_carlike (carlike.cpp): what
+// a path costs, the cheapest certified curve, the chain search over stops, and the
+// refinement and polish that shorten a certified path; and two_pi, which the certifiers
+// (certifiers.cpp) use too.
 #pragma once
 
 #include "wenn/planning/carlike.hpp"

@@ -97,6 +97,18 @@ std::string append(const std::string& with) {
   return case2 + with;
 }
 
+// A settings line appended to the example (line 40) is refused with an input_error
+// whose message holds every one of `parts`.
+void expect_setting_refused(const std::string& text, const std::vector<std::string>& parts) {
+  try {
+    parse(append(text + "\n"), "x.scn");
+    ADD_FAILURE() << "accepted";
+  } catch (const wenn::input_error& e) {
+    const std::string m = e.what();
+    for (const auto& part : parts) EXPECT_NE(m.find(part), std::string::npos) << m;
+  }
+}
+
 // The input_error message of parsing text, or "" when it parses.
 std::string error_of(const std::string& text, const std::string& source = "case.scn") {
   try {
@@ -317,14 +329,7 @@ TEST(scenario, coordination_axes_and_cells_are_read_and_checked) {
            {"coordination_back_up yes", "expected 'coordination_back_up' followed by 'on'"},
        }) {
     SCOPED_TRACE(text);
-    try {
-      parse(append(text + "\n"), "x.scn");
-      ADD_FAILURE() << "accepted";
-    } catch (const wenn::input_error& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find("x.scn:40: "), std::string::npos) << m;
-      EXPECT_NE(m.find(expect), std::string::npos) << m;
-    }
+    expect_setting_refused(text, {"x.scn:40: ", expect});
   }
 }
 
@@ -338,16 +343,8 @@ TEST(scenario, unknown_settings_are_errors_naming_the_nearest_key) {
   };
   for (const auto& [text, expect] : cases) {
     SCOPED_TRACE(text);
-    try {
-      parse(append(text + "\n"), "x.scn");
-      ADD_FAILURE() << "accepted";
-    } catch (const wenn::input_error& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find("x.scn:40: expected a known setting (resolution, orientations"),
-                std::string::npos)
-          << m;
-      EXPECT_NE(m.find(expect), std::string::npos) << m;
-    }
+    expect_setting_refused(
+        text, {"x.scn:40: expected a known setting (resolution, orientations", expect});
   }
   try {
     parse(append("warp_drive on\n"), "x.scn");
