@@ -50,7 +50,20 @@ if(WENN_PARALLEL_BACKEND STREQUAL "tbb")
 else()
   find_package(Threads REQUIRED)
 endif()
+# The MPI build (`./setup.sh --mpi`, into build-mpi): a field split over MPI ranks
+# (mpi/, wenn_mpi) and written by all of them into one file through parallel HDF5. Off by
+# default: one machine, one process, no MPI at run time.
+option(WENN_MPI "Build for MPI ranks: Open MPI and parallel HDF5 (libhdf5-openmpi-dev)" OFF)
+if(WENN_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+  # With both flavours installed FindHDF5 takes the serial one unless told
+  # (DEPENDENCIES.md); pkg-config's hdf5.pc is not used.
+  set(HDF5_PREFER_PARALLEL TRUE)
+endif()
 find_package(HDF5 REQUIRED COMPONENTS C)
+if(WENN_MPI AND NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "WENN_MPI needs a parallel HDF5 (Debian: libhdf5-openmpi-dev); found a serial one")
+endif()
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 # Debian's Python (with numpy, h5py, matplotlib), not the first python3 on PATH.
@@ -61,7 +74,8 @@ endif()
 # load the sanitizer runtime first, and the code it shares with the command line is
 # sanitized through the command line's tests.
 option(WENN_BUILD_PYTHON "Build the Python module (pybind11-dev, python3-dev)" ON)
-if(WENN_SANITIZE)
+# (The MPI build leaves it out too: the module runs in one process.)
+if(WENN_SANITIZE OR WENN_MPI)
   set(WENN_BUILD_PYTHON OFF)
 endif()
 if(WENN_BUILD_PYTHON)
@@ -89,6 +103,9 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 include(cmake/wenn_library.cmake)
 add_subdirectory(engine)
 add_subdirectory(runfile)
+if(WENN_MPI)
+  add_subdirectory(mpi)
+endif()
 add_subdirectory(models)
 add_subdirectory(tools)
 if(WENN_BUILD_PYTHON)

@@ -4,6 +4,7 @@ add_library(wenn_engine
   src/execution.cpp
   src/buffer.cpp
   src/stop_point.cpp
+  src/slab.cpp
 )
 wenn_install_library(wenn_engine engine)
 # The engine is the field and its steppers only: the run file, and with it HDF5 and the

@@ -31,3 +31,8 @@ target_compile_definitions(wenn_runfile PRIVATE WENN_VERSION="${PROJECT_VERSION}
 if(WENN_FUZZ)
   target_compile_options(wenn_runfile PRIVATE -fsanitize=fuzzer-no-link)
 endif()
+# The MPI build: the run file written by every rank at once (parallel_writer.hpp).
+if(WENN_MPI)
+  target_sources(wenn_runfile PRIVATE src/parallel_writer.cpp)
+  target_link_libraries(wenn_runfile PUBLIC wenn_mpi)
+endif()

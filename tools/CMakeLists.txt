@@ -13,6 +13,11 @@ target_compile_definitions(wenn PRIVATE WENN_VERSION="${PROJECT_VERSION}"
   WENN_VIEWER_FROM_BIN="${wenn_viewer_from_bin}")
 target_link_libraries(wenn PRIVATE wenn_tools wenn_engine wenn_runfile wenn_sapf wenn_maps wenn_scenario wenn_planning wenn_coordination wenn_kinematics wenn_warnings CLI11::CLI11 spdlog::spdlog)
 set_target_properties(wenn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# The MPI build: `mpirun -np K wenn simulate ...` splits the field over the ranks.
+if(WENN_MPI)
+  target_compile_definitions(wenn PRIVATE WENN_MPI=1)
+  target_link_libraries(wenn PRIVATE wenn_mpi)
+endif()
 
 install(TARGETS wenn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 install(DIRECTORY viewer/ DESTINATION ${wenn_viewer_dir} COMPONENT runtime USE_SOURCE_PERMISSIONS

@@ -10,10 +10,7 @@
 
 namespace wenn {
 
-void run_file_writer::impl::create_field(field_state& st) {
-  st.grp = group(file.get(), "fields/" + st.name);
-  const hid_t g = st.grp.get();
-  const field_meta& meta = st.meta;
+void writer_detail::field_attributes(hid_t g, const field_meta& meta) {
   attr_array<std::int64_t>(g, "dims", meta.dims);
   attr_array<std::uint8_t>(g, "periodic", meta.periodic);
   attr_string(g, "neighbourhood", meta.neighbourhood);
@@ -27,6 +24,13 @@ void run_file_writer::impl::create_field(field_state& st) {
   attr_array<double>(g, "first_centre", meta.first_centre);
   if (meta.fixed_theta) attr_scalar<double>(g, "fixed_theta", *meta.fixed_theta);
   attr_string(g, "weight_encoding", to_string(meta.encoding.weights));
+}
+
+void run_file_writer::impl::create_field(field_state& st) {
+  st.grp = group(file.get(), "fields/" + st.name);
+  const hid_t g = st.grp.get();
+  const field_meta& meta = st.meta;
+  field_attributes(g, meta);
 
   // Written raw, contiguous: deflating these two costs more than a whole event run on a
   // large field (bench/README.md). Every element is written (by finish()).

@@ -24,6 +24,13 @@ namespace {
 
 } // namespace
 
+void writer_detail::root_attributes(hid_t f, const std::string& command_line) {
+  attr_scalar<std::int64_t>(f, "format_version", run_file_format_version);
+  attr_string(f, "wenn_version", WENN_VERSION);
+  attr_string(f, "command_line", command_line);
+  attr_string(f, "format", "wenn run file");
+}
+
 bool compression_available(wavefront_compression c) {
   if (c == wavefront_compression::none) return true;
   h5::quiet();
@@ -55,10 +62,7 @@ run_file_writer::run_file_writer(const std::filesystem::path& path, const std::s
     throw input_error(path.string() + ": cannot create the run file in " + folder.string());
   impl_->file = handle(f, H5Fclose);
   try {
-    attr_scalar<std::int64_t>(f, "format_version", run_file_format_version);
-    attr_string(f, "wenn_version", WENN_VERSION);
-    attr_string(f, "command_line", command_line);
-    attr_string(f, "format", "wenn run file");
+    root_attributes(f, command_line);
     // From here on only the writer thread calls HDF5.
     impl_->worker.start();
   } catch (const system_failure& e) {

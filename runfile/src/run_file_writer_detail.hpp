@@ -99,6 +99,12 @@ private:
   bool chunked_ = false;
 };
 
+// A field group's attributes from its meta (cycles aside, written when the run ends),
+// and the file's root attributes: the one writer of both, for the writer thread and the
+// parallel writer.
+void field_attributes(hid_t g, const field_meta& meta);
+void root_attributes(hid_t f, const std::string& command_line);
+
 // Wavefront indices as uint32 when every index fits: half the bytes of the log, which
 // is most of a large file (docs/RUN_FILE.md); int64 otherwise.
 inline bool narrow_indices(hsize_t neurons) {

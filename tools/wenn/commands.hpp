@@ -5,6 +5,7 @@
 #include "wenn/engine/shape.hpp"
 
 #include <cstdint>
+#include <exception>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,15 @@ inline constexpr int exit_no_path = 3;
 inline constexpr int exit_mismatch = 4;     ///< `wenn verify`: the file differs from a re-run
 inline constexpr int exit_write_failed = 5; ///< the run file could not be written (disk full)
 inline constexpr int exit_interrupted = 130;
+
+/// The exit code of an error: wenn's error kinds (errors.hpp) in one place; any other
+/// exception is internal.
+int exit_code_of(const std::exception& e);
+
+/// This process's place among the MPI ranks that run a command together: rank 0 of 1
+/// unless the MPI build was started by mpirun (main.cpp).
+int world_rank();
+int world_size();
 
 /// What every command that runs a field into a run file takes, with the same defaults:
 /// --mode, --threads, --max-memory and --compress (main.cpp's add_*_option helpers).

@@ -8,6 +8,10 @@
 #include "wenn/runfile/run_file.hpp"
 #include "wenn/tools/logging.hpp"
 
+#ifdef WENN_MPI
+#include "wenn/mpi/communicator.hpp"
+#endif
+
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -17,6 +21,7 @@
 #include <cstdlib>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -133,11 +138,51 @@ command add_rs(CLI::App& app, const std::string&) {
   };
 }
 
+#ifdef WENN_MPI
+std::optional<wenn::mpi::session> mpi_session;
+#endif
+
 } // namespace
+
+int exit_code_of(const std::exception& e) {
+  if (const auto* w = dynamic_cast<const wenn::error*>(&e)) {
+    switch (w->kind()) {
+    case wenn::error_kind::input:
+    case wenn::error_kind::run_file:
+      return exit_bad_input;
+    case wenn::error_kind::write:
+      return exit_write_failed;
+    case wenn::error_kind::internal:
+      return exit_internal;
+    }
+  }
+  return exit_internal;
+}
+
+#ifdef WENN_MPI
+int world_rank() {
+  return mpi_session ? wenn::mpi::communicator().rank() : 0;
+}
+int world_size() {
+  return mpi_session ? wenn::mpi::communicator().size() : 1;
+}
+#else
+int world_rank() {
+  return 0;
+}
+int world_size() {
+  return 1;
+}
+#endif
+
 } // namespace wenn::cli
 
 int main(int argc, char** argv) {
   using namespace wenn::cli;
+#ifdef WENN_MPI
+  // MPI only when a launcher started us: one process on its own never needs it.
+  if (wenn::mpi::launched_by_mpirun()) mpi_session.emplace(argc, argv);
+#endif
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
 
@@ -203,6 +248,11 @@ int main(int argc, char** argv) {
     for (CLI::App* sub : app.get_subcommands())
       for (const auto& [name, run] : commands)
         if (sub->get_name() == name) {
+          if (world_size() > 1 && name != "simulate")
+            throw wenn::input_error("wenn " + name +
+                                    " runs as one process; over MPI ranks only "
+                                    "`wenn simulate` runs (docs/ARCHITECTURE.md, \"Over several "
+                                    "processes\")");
           const auto t0 = std::chrono::steady_clock::now();
           const int code = run();
           spdlog::info("{} done in {:.3f} s, exit code {}", name,
@@ -211,23 +261,13 @@ int main(int argc, char** argv) {
           return code;
         }
     return exit_internal;
-  } catch (const wenn::error& e) {
-    // The one place wenn's error kinds become exit codes.
-    switch (e.kind()) {
-    case wenn::error_kind::input:
-    case wenn::error_kind::run_file:
-      std::fprintf(stderr, "wenn: %s\n", e.what());
-      return exit_bad_input;
-    case wenn::error_kind::write:
-      std::fprintf(stderr, "wenn: %s\n", e.what());
-      return exit_write_failed;
-    case wenn::error_kind::internal:
-      break;
-    }
-    std::fprintf(stderr, "wenn: internal error: %s\n", e.what());
-    return exit_internal;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "wenn: internal error: %s\n", e.what());
-    return exit_internal;
+    // Over MPI ranks every rank meets the same error in the same request; rank 0 says
+    // it. (A rank that fails alone says so itself: simulate_mpi.hpp.)
+    const int code = exit_code_of(e);
+    if (world_rank() == 0)
+      std::fprintf(stderr, "wenn: %s%s\n", code == exit_internal ? "internal error: " : "",
+                   e.what());
+    return code;
   }
 }

@@ -12,8 +12,71 @@
 #include <optional>
 #include <vector>
 
+#ifdef WENN_MPI
+#include "wenn/tools/simulate_mpi.hpp"
+#endif
+
 namespace wenn::cli {
-namespace {} // namespace
+namespace {
+
+#ifdef WENN_MPI
+// The field over every rank (tools/simulate_mpi.hpp); rank 0 prints the summary, which
+// says what one process's would, and the ranks' slabs.
+int simulate_over_ranks(const simulate_args& a, const tools::simulation_request& rq,
+                        const maps::occupancy_grid& grid) {
+  const mpi::communicator comm;
+  const bool printing = comm.rank() == 0;
+  progress_line progress(tools::free_cells(rq.occupancy));
+  const auto sim = tools::simulate_slabs(
+      rq, comm,
+      // Every rank: each checks its own interruption and its own stop points (tests).
+      [&](const cycle_report& r) { return progress.update(r.wavefronts, r.active); },
+      [](const std::exception& e) { return exit_code_of(e); });
+  const run_result& r = sim->result;
+  if (r.status == run_status::cancelled) {
+    if (printing)
+      std::fprintf(stderr, "\nwenn: interrupted after %lld wavefronts; no run file written\n",
+                   static_cast<long long>(r.wavefronts));
+    return exit_interrupted;
+  }
+  if (!printing) return exit_ok;
+  const field_meta& meta = sim->meta;
+  std::printf(
+      "wenn simulate: %s, %lld x %lld, neighbourhood %s, %s stepper, %d ranks of %d thread%s\n",
+      a.map.c_str(), static_cast<long long>(grid.width), static_cast<long long>(grid.height),
+      meta.neighbourhood.c_str(), meta.mode.c_str(), comm.size(), sim->threads,
+      sim->threads == 1 ? "" : "s");
+  std::printf("  neurons      %lld (%lld free)\n", static_cast<long long>(rq.grid.size()),
+              static_cast<long long>(sim->free_neurons));
+  std::string slabs;
+  for (std::size_t p = 0; p + 1 < sim->bounds.size(); ++p)
+    slabs += (p ? ", " : "") + std::to_string(sim->bounds[p]) + "-" +
+             std::to_string(sim->bounds[p + 1] - 1);
+  std::printf("  slabs        columns %s\n", slabs.c_str());
+  std::printf("  cycles       %lld wavefronts; equilibrium in cycle %lld; %lld neurons active\n",
+              static_cast<long long>(r.wavefronts), static_cast<long long>(r.cycles_run),
+              static_cast<long long>(r.active));
+  if (sim->start) {
+    if (sim->start_activation > 0)
+      std::printf("  start        (%lld, %lld) reached, activation %lld\n",
+                  static_cast<long long>(a.start[0]), static_cast<long long>(a.start[1]),
+                  static_cast<long long>(sim->start_activation));
+    else
+      std::printf("  start        (%lld, %lld) not reached: no path from the goal\n",
+                  static_cast<long long>(a.start[0]), static_cast<long long>(a.start[1]));
+  }
+  std::printf("  wall time    %.3f s field, %.3f s with the run file\n", sim->field_seconds,
+              sim->total_seconds);
+  std::printf("  updates      %lld neuron updates, %.3g per second\n",
+              static_cast<long long>(r.neuron_updates),
+              sim->field_seconds > 0 ? static_cast<double>(r.neuron_updates) / sim->field_seconds
+                                     : 0.0);
+  std::printf("  run file     %s\n", a.out.c_str());
+  return exit_ok;
+}
+#endif
+
+} // namespace
 
 int simulate(const simulate_args& a, const std::string& command_line) {
   tools::refuse_writing_over({"--out", a.out}, {{"--map", a.map}});
@@ -33,6 +96,9 @@ int simulate(const simulate_args& a, const std::string& command_line) {
   rq.source = a.map;
   rq.max_memory = {a.max_memory, "--max-memory"};
   rq.runner = run_with_progress;
+#ifdef WENN_MPI
+  if (world_size() > 1) return simulate_over_ranks(a, rq, grid);
+#endif
   const auto sim = tools::simulate(rq);
   const run_result& r = sim->result;
   const auto& f = sim->field;

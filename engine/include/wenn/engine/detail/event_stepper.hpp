@@ -12,6 +12,7 @@
 #include "wenn/engine/execution.hpp"
 #include "wenn/engine/field.hpp"
 #include "wenn/engine/neuron_model.hpp"
+#include "wenn/engine/slab.hpp"
 
 #include <algorithm>
 #include <array>
@@ -46,9 +47,12 @@ public:
   using W = typename M::weight_type;
   using I = typename M::input_type;
 
-  event_stepper(field<M>& f, const execution_context& ctx)
+  /// own: the neurons to evaluate (all, unless the field is one slab of a larger one:
+  /// slab.hpp); the others, held frozen, change only through inject().
+  event_stepper(field<M>& f, const execution_context& ctx, owned_range own = {})
       : f_(f), ctx_(ctx), alpha_(f.inhibitory().data()), beta_(f.excitatory().data()) {
     const index_t N = f.size();
+    const index_t lo = own.lo, hi = own.hi < 0 ? N : own.hi;
     const A* x = f.activation().data();
     const I* alpha = alpha_;
     const I* beta = beta_;
@@ -84,10 +88,12 @@ public:
         std::uint8_t* __restrict cr = cl;
         index_t act = 0;
         for (index_t i = i0; i < i1; ++i) {
-          act += M::is_active(xr[i]) ? 1 : 0;
-          cr[i] = static_cast<std::uint8_t>((M::frozen(xr[i], ar[i]) ? cell::frozen : 0) |
-                                            (ar[i] != I{} ? cell::alpha : 0) |
-                                            (br[i] != I{} ? cell::beta : 0));
+          act += (M::is_active(xr[i]) & (i >= lo) & (i < hi)) ? 1 : 0;
+          // Neurons outside the owned range are never evaluated: frozen, as far as the
+          // search is concerned.
+          cr[i] = static_cast<std::uint8_t>(
+              ((M::frozen(xr[i], ar[i]) | (i < lo) | (i >= hi)) ? cell::frozen : 0) |
+              (ar[i] != I{} ? cell::alpha : 0) | (br[i] != I{} ? cell::beta : 0));
         }
         actives[b] = act;
         // All weights 0 in the chunk, as in a fresh field, is one more such loop.
@@ -141,6 +147,25 @@ public:
   }
 
   index_t updates_per_cycle() const { return evaluated_; }
+
+  /// Sets the activations of neurons outside the owned range (a slab's halo, from the
+  /// process that owns them) after a cycle; those that are active join the last
+  /// wavefront, so that the next cycle evaluates their owned neighbours. A
+  /// turns_active_at_once model changes a neuron only as it turns active, so these are
+  /// the halo's whole change.
+  void inject(std::span<const index_t> local, std::span<const A> xs) {
+    A* x = f_.activation().data();
+    injected_.clear();
+    for (std::size_t q = 0; q < local.size(); ++q) {
+      x[local[q]] = xs[q];
+      if (M::is_active(xs[q])) injected_.push_back(local[q]);
+    }
+    if (injected_.empty()) return;
+    std::sort(injected_.begin(), injected_.end());
+    spare_wave_.resize(wave_.size() + injected_.size());
+    std::merge(wave_.begin(), wave_.end(), injected_.begin(), injected_.end(), spare_wave_.begin());
+    wave_.swap(spare_wave_);
+  }
 
   /// Active neurons when the stepper was made. Where there are some (a run that stopped
   /// on its cycle budget, say), the first cycle also evaluates the inactive neighbours
@@ -505,6 +530,7 @@ private:
   block_partition blocks_;                      ///< the last search's blocks
   std::vector<index_t> seam_;                   ///< the seams' neurons that turned active
   std::vector<index_t> wave_;
+  std::vector<index_t> injected_, spare_wave_; ///< inject()'s halo neurons, and scratch
   index_t evaluated_ = 0;
   index_t reach_ = 0; ///< the largest |delta|: how far a neighbour lies in index
   bool seeded_ = false;

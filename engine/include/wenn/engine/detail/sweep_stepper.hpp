@@ -7,6 +7,7 @@
 #include "wenn/engine/field.hpp"
 #include "wenn/engine/neighbourhood.hpp"
 #include "wenn/engine/neuron_model.hpp"
+#include "wenn/engine/slab.hpp"
 
 #include <algorithm>
 #include <array>
@@ -64,18 +65,39 @@ public:
   using A = typename M::activation_type;
 
   /// allow_kernel: use the model's run kernel where it has one that fits (else the
-  /// scalar update everywhere).
-  sweep_stepper(field<M>& f, const execution_context& ctx, bool allow_kernel) : f_(f), ctx_(ctx) {
+  /// scalar update everywhere). own: the neurons to evaluate (all, unless the field is
+  /// one slab of a larger one: slab.hpp); the others change only through inject().
+  sweep_stepper(field<M>& f, const execution_context& ctx, bool allow_kernel, owned_range own = {})
+      : f_(f), ctx_(ctx), lo_(own.lo), hi_(own.hi < 0 ? f.size() : own.hi) {
     next_.resize(static_cast<std::size_t>(f.size()));
+    // Neurons outside the range are never evaluated: both buffers hold their activations.
+    const auto x = f.activation();
+    std::copy(x.begin(), x.begin() + lo_, next_.begin());
+    std::copy(x.begin() + hi_, x.end(), next_.begin() + hi_);
+    const index_t len = hi_ - lo_;
     // A few blocks per thread balance the borders' slower path; the split does not
     // change the result, only who computes it.
-    const index_t target = std::max<index_t>(4096, f.size() / (ctx.threads() * 8));
-    blocks_ = static_cast<std::size_t>(std::max<index_t>(1, (f.size() + target - 1) / target));
-    block_len_ = (f.size() + static_cast<index_t>(blocks_) - 1) / static_cast<index_t>(blocks_);
+    const index_t target = std::max<index_t>(4096, len / (ctx.threads() * 8));
+    blocks_ = static_cast<std::size_t>(std::max<index_t>(1, (len + target - 1) / target));
+    block_len_ = (len + static_cast<index_t>(blocks_) - 1) / static_cast<index_t>(blocks_);
     found_.resize(blocks_);
     updates_.resize(blocks_);
+    // The kernel's narrower arithmetic is exact up to a bound on the activations, which
+    // are those of the whole field.
+    const index_t neurons = own.whole_neurons < 0 ? f.size() : own.whole_neurons;
     if constexpr (run_kernel_model<M>)
-      use_kernel_ = allow_kernel && M::run_kernel_fits(f.connectivity(), f.size());
+      use_kernel_ = allow_kernel && M::run_kernel_fits(f.connectivity(), neurons);
+  }
+
+  /// Sets the activations of neurons outside the owned range (a slab's halo, from the
+  /// process that owns them), in both buffers.
+  void inject(std::span<const index_t> local, std::span<const A> xs) {
+    auto x = f_.activation();
+    for (std::size_t q = 0; q < local.size(); ++q) {
+      const auto u = static_cast<std::size_t>(local[q]);
+      x[u] = xs[q];
+      next_[u] = xs[q];
+    }
   }
 
   /// One cycle; returns the neurons that turned active, ascending.
@@ -87,8 +109,8 @@ public:
     const index_t len = sh.dim(last);
 
     ctx_.for_each_block(blocks_, [&](std::size_t b) {
-      const index_t i0 = static_cast<index_t>(b) * block_len_;
-      const index_t i1 = std::min(f_.size(), i0 + block_len_);
+      const index_t i0 = lo_ + static_cast<index_t>(b) * block_len_;
+      const index_t i1 = std::min(hi_, i0 + block_len_);
       auto& found = found_[b];
       found.clear();
       updates_[b] = 0;
@@ -155,6 +177,7 @@ public:
 private:
   field<M>& f_;
   const execution_context& ctx_;
+  index_t lo_ = 0, hi_ = 0; ///< the owned range
   field_array<A> next_;
   std::size_t blocks_ = 1;
   index_t block_len_ = 0;

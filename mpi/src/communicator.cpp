@@ -1,0 +1,134 @@
+#include "wenn/mpi/communicator.hpp"
+
+#include "wenn/engine/errors.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <string>
+
+namespace wenn::mpi {
+namespace {
+
+void check(int rc, const char* what) {
+  if (rc == MPI_SUCCESS) return;
+  char text[MPI_MAX_ERROR_STRING];
+  int len = 0;
+  MPI_Error_string(rc, text, &len);
+  throw std::runtime_error(std::string("MPI: ") + what + ": " +
+                           std::string(text, static_cast<std::size_t>(len)));
+}
+
+// The tags of the two halo messages: which halo of the receiver the rows go to.
+constexpr int to_high_halo = 1, to_low_halo = 2;
+
+using clock = std::chrono::steady_clock;
+double since(clock::time_point t0) {
+  return std::chrono::duration<double>(clock::now() - t0).count();
+}
+
+} // namespace
+
+bool launched_by_mpirun() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+session::session(int& argc, char**& argv) {
+  int provided = 0;
+  check(MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided), "init");
+  // Errors come back as codes (check() throws): a rank reports its own failure once,
+  // then ends the world (communicator::abort) instead of MPI's own abort banner alone.
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+}
+
+session::~session() {
+  MPI_Finalize();
+}
+
+communicator::communicator() : comm_(MPI_COMM_WORLD) {}
+
+int communicator::rank() const {
+  int r = 0;
+  check(MPI_Comm_rank(comm_, &r), "rank");
+  return r;
+}
+
+int communicator::size() const {
+  int s = 0;
+  check(MPI_Comm_size(comm_, &s), "size");
+  return s;
+}
+
+void communicator::exchange(int below, int above, std::span<const std::byte> to_below,
+                            std::span<const std::byte> to_above, std::vector<std::byte>& from_below,
+                            std::vector<std::byte>& from_above, exchange_stats& stats) const {
+  const auto t0 = clock::now();
+  MPI_Request sends[2];
+  int n = 0;
+  // The first row goes to the rank below as its high halo; the last row to the rank
+  // above as its low halo. Messages between two ranks with one tag arrive in order, one a
+  // cycle, so cycles never mix.
+  if (below >= 0)
+    check(MPI_Isend(to_below.data(), static_cast<int>(to_below.size()), MPI_BYTE, below,
+                    to_high_halo, comm_, &sends[n++]),
+          "send");
+  if (above >= 0)
+    check(MPI_Isend(to_above.data(), static_cast<int>(to_above.size()), MPI_BYTE, above,
+                    to_low_halo, comm_, &sends[n++]),
+          "send");
+  const auto receive = [&](int from, int tag, std::vector<std::byte>& out) {
+    MPI_Status st;
+    check(MPI_Probe(from, tag, comm_, &st), "probe");
+    int count = 0;
+    check(MPI_Get_count(&st, MPI_BYTE, &count), "count");
+    out.resize(static_cast<std::size_t>(count));
+    check(MPI_Recv(out.data(), count, MPI_BYTE, from, tag, comm_, MPI_STATUS_IGNORE), "receive");
+  };
+  from_below.clear();
+  from_above.clear();
+  // The rank below sends its last row to this rank's low halo, the rank above its first.
+  if (below >= 0) receive(below, to_low_halo, from_below);
+  if (above >= 0) receive(above, to_high_halo, from_above);
+  check(MPI_Waitall(n, sends, MPI_STATUSES_IGNORE), "wait");
+  stats.messages += n;
+  stats.bytes += static_cast<std::int64_t>((below >= 0 ? to_below.size() : 0) +
+                                           (above >= 0 ? to_above.size() : 0));
+  stats.halo_seconds += since(t0);
+}
+
+std::vector<std::int64_t> communicator::allgather(std::span<const std::int64_t> values) const {
+  std::vector<std::int64_t> all(values.size() * static_cast<std::size_t>(size()));
+  check(MPI_Allgather(values.data(), static_cast<int>(values.size()), MPI_INT64_T, all.data(),
+                      static_cast<int>(values.size()), MPI_INT64_T, comm_),
+        "allgather");
+  return all;
+}
+
+std::int64_t communicator::sum(std::int64_t v) const {
+  std::int64_t out = 0;
+  check(MPI_Allreduce(&v, &out, 1, MPI_INT64_T, MPI_SUM, comm_), "allreduce");
+  return out;
+}
+
+std::int64_t communicator::max(std::int64_t v) const {
+  std::int64_t out = 0;
+  check(MPI_Allreduce(&v, &out, 1, MPI_INT64_T, MPI_MAX, comm_), "allreduce");
+  return out;
+}
+
+std::int64_t communicator::broadcast(std::int64_t v) const {
+  check(MPI_Bcast(&v, 1, MPI_INT64_T, 0, comm_), "broadcast");
+  return v;
+}
+
+void communicator::barrier() const {
+  check(MPI_Barrier(comm_), "barrier");
+}
+
+void communicator::abort(int code) const {
+  MPI_Abort(comm_, code);
+  std::_Exit(code); // MPI_Abort does not return; should it, end this rank anyway
+}
+
+} // namespace wenn::mpi

@@ -1,0 +1,35 @@
+# The MPI build's tests (WENN_MPI; `./setup.sh --mpi`, docs/ARCHITECTURE.md, "Over several
+# processes"): fields run over 2 and 3 ranks (more than the cores: oversubscribed) give
+# the run file one process gives, every dataset and attribute; the files verify and
+# replay in one process; a rank that fails or dies ends every rank and leaves no file.
+add_executable(field_case field_case.cpp)
+target_link_libraries(field_case PRIVATE wenn_tools wenn_mpi wenn_runfile wenn_warnings)
+
+set(same ${CMAKE_CURRENT_SOURCE_DIR}/same_file.sh $<TARGET_FILE:field_case> $<TARGET_FILE:wenn>
+  ${MPIEXEC_EXECUTABLE})
+# name | field_case arguments. Every case runs with each stepper and each neighbourhood.
+set(cases
+  "2d|--dims 61,47 --density 0.25 --seed 11"
+  "2d_periodic_axis0|--dims 40,31 --periodic 1,0 --density 0.2 --seed 12"
+  "3d_periodic_theta|--dims 17,13,11 --periodic 0,0,1 --density 0.25 --seed 13"
+  "3d_periodic_axis0|--dims 12,10,9 --periodic 1,0,1 --density 0.2 --seed 14"
+  "4d|--dims 9,8,7,6 --density 0.2 --seed 15"
+  "4d_periodic|--dims 7,6,5,5 --periodic 1,0,0,1 --density 0.15 --seed 16"
+  "thin_slabs|--dims 3,50 --density 0.1 --seed 17"
+  "thin_slabs_periodic|--dims 3,40 --periodic 1,0 --density 0.1 --seed 18"
+  "empty_slab|--dims 2,45 --density 0.1 --seed 19"
+  "threads|--dims 300,200 --density 0.3 --seed 20 --threads 2")
+foreach(c IN LISTS cases)
+  string(REPLACE "|" ";" parts "${c}")
+  list(GET parts 0 name)
+  list(GET parts 1 args)
+  separate_arguments(args UNIX_COMMAND "${args}")
+  foreach(mode sweep event)
+    foreach(k 1 2)
+      add_test(NAME mpi_same_file_${name}_${mode}_k${k}
+        COMMAND ${same} "2 3" ${args} --mode ${mode} --k ${k})
+      set_tests_properties(mpi_same_file_${name}_${mode}_k${k} PROPERTIES LABELS mpi
+        PROCESSORS 2)
+    endforeach()
+  endforeach()
+endforeach()

@@ -1,0 +1,41 @@
+#pragma once
+// `wenn simulate` over MPI ranks (the MPI build only): the request of simulate.hpp, the
+// field split into slabs along axis 0 (slab.hpp), one a rank, run by mpi::run_slab and
+// written by every rank into one run file (parallel_writer.hpp). The file equals the
+// one a single process writes for the request (tests/mpi).
+#include "wenn/mpi/communicator.hpp"
+#include "wenn/tools/simulate.hpp"
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace wenn::tools {
+
+struct slab_simulation {
+  field_meta meta;
+  run_result result; ///< the whole field's
+  index_t goal = 0;
+  std::optional<index_t> start;
+  std::int64_t start_activation = 0; ///< the start's activation, on every rank
+  index_t free_neurons = 0;
+  int threads = 1;             ///< a rank's
+  std::vector<index_t> bounds; ///< the slabs' row bounds (partition_rows)
+  index_t owned = 0, held = 0; ///< this rank's neurons, and with its halos
+  mpi::exchange_stats stats;   ///< this rank's halo exchange
+  double field_seconds = 0, total_seconds = 0;
+};
+
+/// Runs the request over the ranks of comm, every rank with the same request. Errors the
+/// request itself causes (a goal off the map, too little memory) come from every rank
+/// alike; a rank that fails in the run or the write says so on stderr, naming itself,
+/// removes the temporary file and ends every rank (mpi::communicator::abort) with the
+/// exit code wenn gives that error. `on_cycle` as run_options' (the whole field's
+/// counts); a rank's false cancels the run everywhere, and no file is written.
+std::unique_ptr<slab_simulation>
+simulate_slabs(const simulation_request& rq, const mpi::communicator& comm,
+               std::function<bool(const cycle_report&)> on_cycle,
+               const std::function<int(const std::exception&)>& exit_code_of);
+
+} // namespace wenn::tools

@@ -1,0 +1,188 @@
+#include "wenn/tools/simulate_mpi.hpp"
+
+#include "wenn/engine/slab.hpp"
+#include "wenn/mpi/run.hpp"
+#include "wenn/runfile/parallel_writer.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <unistd.h>
+
+namespace wenn::tools {
+namespace {
+
+// This rank's part of every wavefront, kept for the file: the entries as the file stores
+// them (uint32 in a field of at most 2^32 neurons), where each part lies in the whole
+// log, and the whole log's offsets.
+class slab_log : public mpi::slab_sink {
+public:
+  explicit slab_log(bool narrow) : narrow_(narrow) {}
+  void on_wavefront(std::span<const index_t> own, index_t before, index_t total) override {
+    placed.push_back(offsets.back() + before);
+    lengths.push_back(static_cast<index_t>(own.size()));
+    offsets.push_back(offsets.back() + total);
+    const std::size_t at = bytes.size();
+    const std::size_t esz = narrow_ ? 4 : 8;
+    bytes.resize(at + own.size() * esz);
+    if (narrow_) {
+      auto* o = reinterpret_cast<std::uint32_t*>(bytes.data() + at);
+      for (std::size_t q = 0; q < own.size(); ++q) o[q] = static_cast<std::uint32_t>(own[q]);
+    } else {
+      std::memcpy(bytes.data() + at, own.data(), own.size() * esz);
+    }
+  }
+  std::vector<std::byte> bytes;
+  std::vector<index_t> placed, lengths, offsets{0};
+
+private:
+  bool narrow_;
+};
+
+// The temporary file's name for the signal handler: mpirun ends the other ranks with
+// SIGTERM when one dies, and a rank waiting on the dead one never reaches a check of a
+// flag; the handler removes the file itself (unlink is async-signal-safe) and ends.
+char pending_file[4096];
+
+extern "C" void remove_and_end(int sig) {
+  if (pending_file[0]) ::unlink(pending_file);
+  ::_exit(128 + sig);
+}
+
+void watch(const std::filesystem::path& p) {
+  std::snprintf(pending_file, sizeof pending_file, "%s", p.c_str());
+  std::signal(SIGTERM, remove_and_end);
+  std::signal(SIGINT, remove_and_end);
+}
+
+void unwatch() {
+  pending_file[0] = '\0';
+}
+
+} // namespace
+
+std::unique_ptr<slab_simulation>
+simulate_slabs(const simulation_request& rq, const mpi::communicator& comm,
+               std::function<bool(const cycle_report&)> on_cycle,
+               const std::function<int(const std::exception&)>& exit_code_of) {
+  if (static_cast<index_t>(rq.occupancy.size()) != rq.grid.size())
+    throw logic_error("simulate: occupancy does not fit the grid");
+  auto sim = std::make_unique<slab_simulation>();
+  sim->goal = free_cell(rq.grid, rq.occupancy, rq.goal, rq.source, "goal");
+  if (rq.start) sim->start = free_cell(rq.grid, rq.occupancy, *rq.start, rq.source, "start");
+  if (rq.file_options.compression != wavefront_compression::none)
+    throw input_error(rq.source + ": --compress " + to_string(rq.file_options.compression) +
+                      " is not written over MPI ranks (parallel HDF5 writes raw datasets here); "
+                      "expected --compress none");
+  const shape& grid = rq.grid;
+  const index_t rows = grid.dim(0), row = grid.size() / rows;
+  // The event stepper's work follows the free neurons, the sweep's every neuron.
+  std::vector<index_t> weights(static_cast<std::size_t>(rows), row);
+  if (rq.mode == stepper_mode::event)
+    for (index_t r = 0; r < rows; ++r)
+      weights[static_cast<std::size_t>(r)] = free_cells(
+          rq.occupancy.subspan(static_cast<std::size_t>(r * row), static_cast<std::size_t>(row)));
+  sim->bounds = partition_rows(weights, comm.size());
+  const slab s(grid, sim->bounds, comm.rank());
+  // The guard counts the largest slab with its halos: the same answer on every rank.
+  index_t largest = 0;
+  for (int p = 0; p < comm.size(); ++p) {
+    const slab o(grid, sim->bounds, p);
+    if (!o.empty()) largest = std::max(largest, o.local_shape().size());
+  }
+  check_memory(rq.source, static_cast<double>(largest),
+               field_bytes_per_cell(neighbourhood_slots(grid.rank(), rq.neighbourhood)),
+               rq.max_memory);
+  sim->free_neurons = free_cells(rq.occupancy);
+  const execution_context ctx(rq.threads);
+  sim->threads = ctx.threads();
+  sim->meta = make_field_meta(grid, rq.neighbourhood, std::string(to_string(rq.mode)),
+                              ctx.threads(), sim->goal, grid_axes(grid.rank()));
+  if (rq.start) sim->meta.start = *rq.start;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::optional<parallel_run_file_writer> writer;
+  if (!rq.out.empty()) {
+    writer.emplace(rq.out, rq.command_line, comm);
+    watch(writer->temporary_path());
+  }
+  try {
+    // The slab's own field: its rows of the occupancy, halos included, and the goal
+    // wherever the slab holds it.
+    std::optional<sapf::sapf_field> f;
+    if (!s.empty()) {
+      f.emplace(s.local_shape(), rq.neighbourhood);
+      auto alpha = f->inhibitory();
+      for (index_t r = 0; r < s.local_shape().dim(0); ++r) {
+        const auto from = static_cast<std::size_t>(s.global_row(r) * row);
+        for (index_t i = 0; i < row; ++i)
+          alpha[static_cast<std::size_t>(r * row + i)] =
+              rq.occupancy[from + static_cast<std::size_t>(i)] ? 1 : 0;
+      }
+      for (const index_t j : s.locals_of(sim->goal))
+        f->excitatory()[static_cast<std::size_t>(j)] = 1;
+    }
+    sim->owned = s.empty() ? 0 : s.owned_hi() - s.owned_lo();
+    sim->held = f ? f->size() : 0;
+    slab_log log(narrow_wavefront_indices(grid.size()));
+    mpi::slab_run_options opt;
+    opt.mode = rq.mode;
+    opt.max_cycles = rq.max_cycles;
+    opt.sink = &log;
+    opt.on_cycle = std::move(on_cycle);
+    const auto t1 = std::chrono::steady_clock::now();
+    sim->result = mpi::run_slab(f ? &*f : nullptr, s, sim->bounds, grid.periodic(0), ctx, opt, comm,
+                                sim->stats);
+    sim->field_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    spdlog::debug("rank {}: rows [{}, {}), {} cycles, {} halo messages, {} halo bytes, {:.3f} s "
+                  "halo, {:.3f} s agreeing",
+                  comm.rank(), s.first_row(), s.end_row(), sim->stats.cycles, sim->stats.messages,
+                  sim->stats.bytes, sim->stats.halo_seconds, sim->stats.agree_seconds);
+    sim->meta.cycles = sim->result.wavefronts;
+    std::int64_t at_start = 0;
+    if (sim->start && f) {
+      const index_t g = *sim->start;
+      if (g >= s.first_row() * row && g < s.end_row() * row)
+        at_start = f->activation()[static_cast<std::size_t>(s.to_local(g))];
+    }
+    sim->start_activation = comm.max(at_start);
+    if (sim->result.status == run_status::cancelled) {
+      unwatch();
+      return sim; // the writer removes its file
+    }
+    if (writer) {
+      field_part part;
+      part.first = s.first_row() * row;
+      part.count = sim->owned;
+      part.occupancy = rq.occupancy.subspan(static_cast<std::size_t>(part.first),
+                                            static_cast<std::size_t>(part.count));
+      if (f) {
+        const auto lo = static_cast<std::size_t>(s.owned_lo());
+        const auto n = static_cast<std::size_t>(part.count);
+        part.activation = std::as_bytes(f->activation().subspan(lo, n));
+        const auto wb = f->weight_bytes().size() / static_cast<std::size_t>(f->size());
+        part.weights = std::as_bytes(f->weight_bytes().subspan(lo * wb, n * wb));
+      }
+      part.neurons = log.bytes;
+      part.placed = log.placed;
+      part.lengths = log.lengths;
+      part.offsets = log.offsets;
+      writer->write_field("map", sim->meta, part);
+      writer->commit();
+    }
+  } catch (const std::exception& e) {
+    // This rank alone may be here: say so, take the file away and end every rank.
+    std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), e.what());
+    if (writer) ::unlink(writer->temporary_path().c_str());
+    comm.abort(exit_code_of(e));
+  }
+  unwatch();
+  sim->total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sim;
+}
+
+} // namespace wenn::tools
