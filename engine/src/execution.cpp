@@ -20,6 +20,10 @@
 
 #include <thread>
 
+#ifdef __linux__
+#include <sched.h>
+#endif
+
 namespace wenn {
 
 #if WENN_PARALLEL_STD
@@ -137,6 +141,17 @@ struct execution_context::impl {
 #endif
 
 int execution_context::hardware_threads() {
+#ifdef __linux__
+  // The cores this process may run on: fewer than the machine's when a launcher bound
+  // it (mpirun binds each rank to a core), where asking TBB for more only draws its
+  // warning and oversubscribes the core.
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) {
+    const int n = CPU_COUNT(&set);
+    if (n > 0) return n;
+  }
+#endif
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);
 }

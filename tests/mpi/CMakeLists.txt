@@ -33,3 +33,24 @@ foreach(c IN LISTS cases)
     endforeach()
   endforeach()
 endforeach()
+
+# `wenn simulate` itself under mpirun.
+foreach(check same_file bad_input rank_refuses rank_dies)
+  add_test(NAME mpi_cli_${check}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:wenn> ${MPIEXEC_EXECUTABLE} ${check})
+  set_tests_properties(mpi_cli_${check} PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 300)
+endforeach()
+
+# Case 8's coordination field (3-D, 26 neighbours), as `wenn plan` computes it in one
+# process, run over the ranks.
+add_test(NAME mpi_case8_plan
+  COMMAND $<TARGET_FILE:wenn> plan ${PROJECT_SOURCE_DIR}/scenarios/case8.ws --mode event
+    --out ${CMAKE_CURRENT_BINARY_DIR}/case8.h5)
+set_tests_properties(mpi_case8_plan PROPERTIES FIXTURES_SETUP mpi_case8 LABELS mpi)
+foreach(mode sweep event)
+  add_test(NAME mpi_same_file_case8_coordination_${mode}
+    COMMAND ${same} "2 3" --from ${CMAKE_CURRENT_BINARY_DIR}/case8.h5 --field coordination
+      --mode ${mode})
+  set_tests_properties(mpi_same_file_case8_coordination_${mode} PROPERTIES
+    FIXTURES_REQUIRED mpi_case8 LABELS mpi PROCESSORS 2)
+endforeach()

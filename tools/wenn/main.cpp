@@ -10,6 +10,7 @@
 
 #ifdef WENN_MPI
 #include "wenn/mpi/communicator.hpp"
+#include "wenn/tools/simulate_mpi.hpp"
 #endif
 
 #include <CLI/CLI.hpp>
@@ -144,6 +145,15 @@ std::optional<wenn::mpi::session> mpi_session;
 
 } // namespace
 
+bool is_reported(const std::exception& e) {
+#ifdef WENN_MPI
+  return dynamic_cast<const wenn::tools::reported_error*>(&e) != nullptr;
+#else
+  (void)e;
+  return false;
+#endif
+}
+
 int exit_code_of(const std::exception& e) {
   if (const auto* w = dynamic_cast<const wenn::error*>(&e)) {
     switch (w->kind()) {
@@ -265,7 +275,7 @@ int main(int argc, char** argv) {
     // Over MPI ranks every rank meets the same error in the same request; rank 0 says
     // it. (A rank that fails alone says so itself: simulate_mpi.hpp.)
     const int code = exit_code_of(e);
-    if (world_rank() == 0)
+    if (world_rank() == 0 && !is_reported(e))
       std::fprintf(stderr, "wenn: %s%s\n", code == exit_internal ? "internal error: " : "",
                    e.what());
     return code;

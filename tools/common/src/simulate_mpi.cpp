@@ -87,15 +87,22 @@ simulate_slabs(const simulation_request& rq, const mpi::communicator& comm,
           rq.occupancy.subspan(static_cast<std::size_t>(r * row), static_cast<std::size_t>(row)));
   sim->bounds = partition_rows(weights, comm.size());
   const slab s(grid, sim->bounds, comm.rank());
-  // The guard counts the largest slab with its halos: the same answer on every rank.
-  index_t largest = 0;
-  for (int p = 0; p < comm.size(); ++p) {
-    const slab o(grid, sim->bounds, p);
-    if (!o.empty()) largest = std::max(largest, o.local_shape().size());
+  // Each rank guards its own memory (its slab with its halos, against its own machine's
+  // available memory or --max-memory); a rank that refuses says so, and every rank
+  // stops with it.
+  std::string refusal;
+  try {
+    check_memory(rq.source, s.empty() ? 0.0 : static_cast<double>(s.local_shape().size()),
+                 field_bytes_per_cell(neighbourhood_slots(grid.rank(), rq.neighbourhood)),
+                 rq.max_memory);
+  } catch (const input_error& e) {
+    refusal = e.what();
   }
-  check_memory(rq.source, static_cast<double>(largest),
-               field_bytes_per_cell(neighbourhood_slots(grid.rank(), rq.neighbourhood)),
-               rq.max_memory);
+  if (comm.sum(refusal.empty() ? 0 : 1) > 0) {
+    if (!refusal.empty())
+      std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), refusal.c_str());
+    throw reported_error(error_kind::input, "a rank refused the run");
+  }
   sim->free_neurons = free_cells(rq.occupancy);
   const execution_context ctx(rq.threads);
   sim->threads = ctx.threads();

@@ -21,7 +21,7 @@ public:
   /// Runs body(b) for every b in [0, blocks), in parallel, each block exactly once.
   void for_each_block(std::size_t blocks, const std::function<void(std::size_t)>& body) const;
 
-  /// Cores on this machine.
+  /// Cores this process may run on (its CPU affinity; the machine's cores without one).
   static int hardware_threads();
 
 private:

@@ -27,12 +27,20 @@ struct slab_simulation {
   double field_seconds = 0, total_seconds = 0;
 };
 
+/// An error some ranks have reported themselves (naming the rank) and every rank stops
+/// with: the front end prints nothing more, and exits with its kind's code.
+class reported_error : public error {
+public:
+  using error::error;
+};
+
 /// Runs the request over the ranks of comm, every rank with the same request. Errors the
-/// request itself causes (a goal off the map, too little memory) come from every rank
-/// alike; a rank that fails in the run or the write says so on stderr, naming itself,
-/// removes the temporary file and ends every rank (mpi::communicator::abort) with the
-/// exit code wenn gives that error. `on_cycle` as run_options' (the whole field's
-/// counts); a rank's false cancels the run everywhere, and no file is written.
+/// request itself causes (a goal off the map) come from every rank alike; a rank whose
+/// slab does not fit its memory says so and every rank throws reported_error; a rank that fails in
+/// the run or the write says so on stderr, naming itself, removes the temporary file and ends every
+/// rank (mpi::communicator::abort) with the exit code wenn gives that error. `on_cycle` as
+/// run_options' (the whole field's counts); a rank's false cancels the run everywhere, and no file
+/// is written.
 std::unique_ptr<slab_simulation>
 simulate_slabs(const simulation_request& rq, const mpi::communicator& comm,
                std::function<bool(const cycle_report&)> on_cycle,

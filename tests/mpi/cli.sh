@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# `wenn simulate` under mpirun (tests/mpi/CMakeLists.txt), one check a call:
+#   cli.sh WENN MPIEXEC same_file    the run file and the summary equal one process's
+#   cli.sh WENN MPIEXEC bad_input    a bad goal, --compress lz4 and `wenn verify` over
+#                                    ranks: exit 2, one line, no file
+#   cli.sh WENN MPIEXEC rank_refuses one rank's memory guard refuses: that rank says so,
+#                                    every rank ends with exit 2, no file
+#   cli.sh WENN MPIEXEC rank_dies    a rank killed mid-run (stopped at a wavefront by
+#                                    WENN_STOP_AT, then SIGKILL): the run ends, no file
+set -euo pipefail
+wenn=$1 mpiexec=$2 check=$3
+# -q: Open MPI's own banners left out, so that stderr holds what wenn says.
+mpi=("$mpiexec" -q --allow-run-as-root --oversubscribe)
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+cd "$dir"
+# A 300 x 200 map, a quarter of it walls, fixed seed; the start and goal kept free.
+/usr/bin/python3 - <<'PY'
+import random
+random.seed(30)
+w, h = 300, 200
+px = bytearray(255 if random.random() > 0.25 else 0 for _ in range(w * h))
+for x, y in ((10, 10), (250, 150)):
+    px[y * w + x] = 255
+wall = next(i for i, v in enumerate(px) if v == 0)
+open("wall.txt", "w").write("%d %d\n" % (wall % w, wall // w))
+open("map.pgm", "wb").write(b"P5\n%d %d\n255\n" % (w, h) + bytes(px))
+PY
+mkdir one ranks
+# Run from one/ and ranks/ with the same arguments, so that the files' command_line
+# attributes are the same.
+args=(simulate --map ../map.pgm --goal 10 10 --start 250 150 --neighbourhood 2 --threads 1)
+fail() { echo "cli.sh $check: $*"; exit 1; }
+no_files() {
+  local left
+  left=$(find . -name '*.h5' -o -name '*.tmp')
+  [ -z "$left" ] || fail "files left: $left"
+}
+
+case $check in
+same_file)
+  for mode in event sweep; do
+    (cd one && "$wenn" "${args[@]}" --mode "$mode" --out run.h5 >../one.txt)
+    h5dump one/run.h5 | tail -n +2 >one.dump
+    for np in 2 3; do
+      (cd ranks && "${mpi[@]}" -np "$np" "$wenn" "${args[@]}" --mode "$mode" --out run.h5 >../ranks.txt)
+      h5diff one/run.h5 ranks/run.h5 || fail "$mode, $np ranks: h5diff differs"
+      h5dump ranks/run.h5 | tail -n +2 >ranks.dump
+      cmp -s one.dump ranks.dump || fail "$mode, $np ranks: h5dump differs"
+      # The summary says what one process's says: neurons, cycles, the start.
+      for key in neurons cycles start; do
+        [ "$(grep "^  $key " one.txt)" = "$(grep "^  $key " ranks.txt)" ] ||
+          fail "$mode, $np ranks: summary line '$key' differs"
+      done
+      grep -q "$np ranks" ranks.txt || fail "the summary does not name $np ranks"
+      "$wenn" verify ranks/run.h5 >/dev/null || fail "verify of the $np-rank file failed"
+      "$wenn" replay ranks/run.h5 --cycle 40 >/dev/null || fail "replay of the $np-rank file failed"
+      rm ranks/run.h5
+    done
+    rm one/run.h5
+  done
+  ;;
+bad_input)
+  expect_refusal() { # the command's arguments; expects exit 2, one line naming $1
+    local want=$1
+    shift
+    set +e
+    "${mpi[@]}" -np 2 "$wenn" "$@" >out.txt 2>err.txt
+    local rc=$?
+    set -e
+    [ "$rc" -eq 2 ] || fail "exit $rc, expected 2: $(cat err.txt)"
+    [ "$(wc -l <err.txt)" -eq 1 ] || fail "expected one line on stderr, got: $(cat err.txt)"
+    grep -q -- "$want" err.txt || fail "expected '$want' in: $(cat err.txt)"
+    no_files
+  }
+  cd ranks
+  read -r wx wy <../wall.txt
+  expect_refusal "is on an obstacle" simulate --map ../map.pgm --goal "$wx" "$wy" --out x.h5
+  expect_refusal "is off the map" simulate --map ../map.pgm --goal 400 10 --out x.h5
+  expect_refusal "expected --compress none" "${args[@]}" --compress lz4 --out x.h5
+  "$wenn" "${args[@]}" --out ../one.h5 >/dev/null
+  expect_refusal "runs as one process" verify ../one.h5
+  rm ../one.h5
+  ;;
+rank_refuses)
+  cd ranks
+  # MPMD: rank 1 alone gets a limit its slab exceeds.
+  set +e
+  "${mpi[@]}" -np 1 "$wenn" "${args[@]}" --out x.h5 : -np 1 "$wenn" "${args[@]}" --max-memory 1K \
+    --out x.h5 >out.txt 2>err.txt
+  rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || fail "exit $rc, expected 2: $(cat err.txt)"
+  [ "$(wc -l <err.txt)" -eq 1 ] || fail "expected one line on stderr, got: $(cat err.txt)"
+  grep -q "^wenn: rank 1 of 2: ../map.pgm: expected a field that fits in memory" err.txt ||
+    fail "unexpected message: $(cat err.txt)"
+  no_files
+  ;;
+rank_dies)
+  cd ranks
+  # Rank 1 stops itself at wavefront 20 (stop_point, SIGSTOP) after writing its process
+  # id; the test waits for that state, kills it, and waits for mpirun.
+  "${mpi[@]}" -np 2 bash -c '
+    if [ "$OMPI_COMM_WORLD_RANK" = 1 ]; then echo $$ >rank1.pid; export WENN_STOP_AT=wavefront=20; fi
+    exec "$0" "$@"' "$wenn" "${args[@]}" --mode event --out x.h5 >out.txt 2>err.txt &
+  launcher=$!
+  # Observable states only: the pid file, then the process's state T (stopped).
+  while [ ! -s rank1.pid ]; do
+    kill -0 "$launcher" 2>/dev/null || fail "mpirun ended before rank 1 started: $(cat err.txt)"
+    sleep 0.05
+  done
+  pid=$(cat rank1.pid)
+  while [ "$(awk '{print $3}' "/proc/$pid/stat" 2>/dev/null)" != T ]; do
+    kill -0 "$pid" 2>/dev/null || fail "rank 1 ended before its stop point: $(cat err.txt)"
+    sleep 0.05
+  done
+  # The temporary file exists now (created before the first cycle).
+  [ -n "$(find . -name '.x.h5.*.tmp')" ] || fail "no temporary file while the run was under way"
+  kill -KILL "$pid"
+  set +e
+  wait "$launcher"
+  rc=$?
+  set -e
+  [ "$rc" -ne 0 ] || fail "mpirun exited 0 after a rank was killed"
+  no_files
+  ;;
+*)
+  fail "unknown check"
+  ;;
+esac
+echo "cli.sh $check: passed"
