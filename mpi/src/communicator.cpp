@@ -2,6 +2,7 @@
 
 #include "wenn/engine/errors.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <string>
@@ -103,6 +104,42 @@ std::vector<std::int64_t> communicator::allgather(std::span<const std::int64_t> 
                       static_cast<int>(values.size()), MPI_INT64_T, comm_),
         "allgather");
   return all;
+}
+
+void communicator::allgather_bytes(std::span<const std::byte> mine, std::span<std::byte> all,
+                                   std::span<const std::int64_t> counts) const {
+  // MPI counts in int: a rank's part past 2 GiB goes in pieces, every rank taking part
+  // in each piece.
+  const int n = size();
+  const std::int64_t piece = std::max<std::int64_t>(1, (std::int64_t{1} << 30) / n);
+  std::int64_t largest = 0;
+  for (const auto c : counts) largest = std::max(largest, c);
+  std::vector<int> cnt(static_cast<std::size_t>(n)), at(static_cast<std::size_t>(n));
+  std::vector<std::int64_t> start(static_cast<std::size_t>(n), 0);
+  for (int p = 1; p < n; ++p)
+    start[static_cast<std::size_t>(p)] =
+        start[static_cast<std::size_t>(p) - 1] + counts[static_cast<std::size_t>(p) - 1];
+  // One Allgatherv a piece, each with its own buffer: displacements are ints as well.
+  std::vector<std::byte> buf;
+  for (std::int64_t off = 0; off < std::max<std::int64_t>(largest, 1); off += piece) {
+    int total = 0;
+    for (int p = 0; p < n; ++p) {
+      const auto up = static_cast<std::size_t>(p);
+      cnt[up] = static_cast<int>(std::clamp<std::int64_t>(counts[up] - off, 0, piece));
+      at[up] = total;
+      total += cnt[up];
+    }
+    buf.resize(static_cast<std::size_t>(total));
+    const int mine_n = cnt[static_cast<std::size_t>(rank())];
+    check(MPI_Allgatherv(mine.data() +
+                             std::min<std::int64_t>(off, static_cast<std::int64_t>(mine.size())),
+                         mine_n, MPI_BYTE, buf.data(), cnt.data(), at.data(), MPI_BYTE, comm_),
+          "allgatherv");
+    for (int p = 0; p < n; ++p) {
+      const auto up = static_cast<std::size_t>(p);
+      std::copy_n(buf.begin() + at[up], cnt[up], all.begin() + start[up] + off);
+    }
+  }
 }
 
 std::int64_t communicator::sum(std::int64_t v) const {

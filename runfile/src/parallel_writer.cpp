@@ -144,12 +144,7 @@ parallel_run_file_writer::parallel_run_file_writer(const std::filesystem::path& 
   const auto folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   // Rank 0's process id names the temporary file, as one process's would.
   const std::int64_t pid = comm.broadcast(static_cast<std::int64_t>(::getpid()));
-  std::string tmp_name = ".";
-  tmp_name += path.filename().string();
-  tmp_name += '.';
-  tmp_name += std::to_string(pid);
-  tmp_name += ".tmp";
-  impl_->tmp_path = folder / tmp_name;
+  impl_->tmp_path = temporary_path_for(path, pid);
   handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "fapl"), H5Pclose);
   check(H5Pset_fapl_mpio(fapl.get(), comm.native(), MPI_INFO_NULL), "MPI-IO");
   const hid_t f = H5Fcreate(impl_->tmp_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());

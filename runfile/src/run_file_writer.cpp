@@ -31,6 +31,16 @@ void writer_detail::root_attributes(hid_t f, const std::string& command_line) {
   attr_string(f, "format", "wenn run file");
 }
 
+std::filesystem::path temporary_path_for(const std::filesystem::path& path, std::int64_t pid) {
+  const auto folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  std::string tmp_name = ".";
+  tmp_name += path.filename().string();
+  tmp_name += '.';
+  tmp_name += std::to_string(pid);
+  tmp_name += ".tmp";
+  return folder / tmp_name;
+}
+
 bool compression_available(wavefront_compression c) {
   if (c == wavefront_compression::none) return true;
   h5::quiet();
@@ -51,12 +61,7 @@ run_file_writer::run_file_writer(const std::filesystem::path& path, const std::s
   impl_->options = options;
   impl_->final_path = path;
   const auto folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  std::string tmp_name = ".";
-  tmp_name += path.filename().string();
-  tmp_name += '.';
-  tmp_name += std::to_string(::getpid());
-  tmp_name += ".tmp";
-  impl_->tmp_path = folder / tmp_name;
+  impl_->tmp_path = temporary_path_for(path, ::getpid());
   const hid_t f = H5Fcreate(impl_->tmp_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (f < 0)
     throw input_error(path.string() + ": cannot create the run file in " + folder.string());

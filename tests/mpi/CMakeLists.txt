@@ -54,3 +54,9 @@ foreach(mode sweep event)
   set_tests_properties(mpi_same_file_case8_coordination_${mode} PROPERTIES
     FIXTURES_REQUIRED mpi_case8 LABELS mpi PROCESSORS 2)
 endforeach()
+
+# `wenn plan` over ranks: case 8's fields, its coordination field above all.
+add_test(NAME mpi_cli_plan
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:wenn> ${MPIEXEC_EXECUTABLE} plan
+    ${PROJECT_SOURCE_DIR}/scenarios/case8.ws)
+set_tests_properties(mpi_cli_plan PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)

@@ -7,8 +7,11 @@
 #                                    every rank ends with exit 2, no file
 #   cli.sh WENN MPIEXEC rank_dies    a rank killed mid-run (stopped at a wavefront by
 #                                    WENN_STOP_AT, then SIGKILL): the run ends, no file
+#   cli.sh WENN MPIEXEC plan SCENARIO   `wenn plan` over 2 and 3 ranks writes the file one
+#                                    process writes; its summary says the same but times
 set -euo pipefail
 wenn=$1 mpiexec=$2 check=$3
+scenario=${4:-}
 # -q: Open MPI's own banners left out, so that stderr holds what wenn says.
 mpi=("$mpiexec" -q --allow-run-as-root --oversubscribe)
 dir=$(mktemp -d)
@@ -123,6 +126,26 @@ rank_dies)
   set -e
   [ "$rc" -ne 0 ] || fail "mpirun exited 0 after a rank was killed"
   no_files
+  ;;
+plan)
+  for mode in event sweep; do
+    (cd one && "$wenn" plan "$scenario" --mode "$mode" --threads 1 --out run.h5 >../one.txt)
+    h5dump one/run.h5 | tail -n +2 >one.dump
+    for np in 2 3; do
+      (cd ranks && "${mpi[@]}" -np "$np" "$wenn" plan "$scenario" --mode "$mode" --threads 1 \
+        --out run.h5 >../ranks.txt)
+      h5dump ranks/run.h5 | tail -n +2 >ranks.dump
+      cmp -s one.dump ranks.dump || fail "plan, $mode, $np ranks: h5dump differs"
+      # Seconds aside, the same summary.
+      strip() { sed -E 's/[0-9.]+ s\b/T s/g' "$1"; }
+      [ "$(strip one.txt)" = "$(strip ranks.txt)" ] || {
+        diff <(strip one.txt) <(strip ranks.txt) | head
+        fail "plan, $mode, $np ranks: the summary differs"
+      }
+      rm ranks/run.h5
+    done
+    rm one/run.h5
+  done
   ;;
 *)
   fail "unknown check"

@@ -258,10 +258,10 @@ int main(int argc, char** argv) {
     for (CLI::App* sub : app.get_subcommands())
       for (const auto& [name, run] : commands)
         if (sub->get_name() == name) {
-          if (world_size() > 1 && name != "simulate")
+          if (world_size() > 1 && name != "simulate" && name != "plan")
             throw wenn::input_error("wenn " + name +
-                                    " runs as one process; over MPI ranks only "
-                                    "`wenn simulate` runs (docs/ARCHITECTURE.md, \"Over several "
+                                    " runs as one process; over MPI ranks only `wenn simulate` "
+                                    "and `wenn plan` run (docs/ARCHITECTURE.md, \"Over several "
                                     "processes\")");
           const auto t0 = std::chrono::steady_clock::now();
           const int code = run();

@@ -26,6 +26,12 @@
 
 extern char** environ;
 
+#ifdef WENN_MPI
+#include "wenn/tools/simulate_mpi.hpp"
+#endif
+
+#include <unistd.h>
+
 namespace wenn::cli {
 namespace {
 
@@ -122,8 +128,23 @@ public:
   plan_printer(const plan_args& a, const planning::problem& pr, stepper_mode mode)
       : a_(a), pr_(pr), mode_(mode) {}
 
-  tools::field_runner runner() override { return run_with_progress; }
-  bool interrupted() override { return cli::interrupted.load(); }
+  tools::field_runner runner() override {
+#ifdef WENN_MPI
+    // Over ranks: each field's cycles shared among them (tools/simulate_mpi.hpp).
+    if (world_size() > 1)
+      return tools::slab_runner(
+          comm_,
+          [](index_t free) -> std::function<bool(const cycle_report&)> {
+            auto line = std::make_shared<progress_line>(free);
+            return [line](const cycle_report& r) { return line->update(r.wavefronts, r.active); };
+          },
+          [](const std::exception& e) { return exit_code_of(e); });
+#endif
+    return run_with_progress;
+  }
+  bool interrupted() override {
+    return cli::interrupted.load();
+  }
   void robot_planned(const tools::robot_plan& p) override;
   void no_coordination() override {
     std::printf("wenn plan: %s, no coordination: not every robot has a path\n",
@@ -140,6 +161,9 @@ private:
   const planning::problem& pr_;
   stepper_mode mode_;
   std::size_t r_ = 0; // the robot being printed
+#ifdef WENN_MPI
+  mpi::communicator comm_;
+#endif
 };
 
 void plan_printer::robot_planned(const tools::robot_plan& p) {
@@ -198,6 +222,19 @@ int plan(const plan_args& a, const std::string& command_line) {
   opt.file_options.compression =
       parse_wavefront_compression(a.compress).value(); // CLI11 checked it
   opt.max_memory = {a.max_memory, "--max-memory"};
+  if (world_size() > 1) {
+    // Over ranks every rank plans alike; rank 0 alone writes the file, prints and draws,
+    // and removes its temporary file should mpirun end it (a rank died).
+    if (world_rank() != 0) {
+      opt.out.clear();
+      if (!std::freopen("/dev/null", "w", stdout)) return exit_internal;
+    }
+#ifdef WENN_MPI
+    else {
+      tools::remove_on_termination(temporary_path_for(a.out, ::getpid()));
+    }
+#endif
+  }
   plan_printer printer(a, pr, opt.mode);
   const auto t_all = std::chrono::steady_clock::now();
   const tools::scenario_plan result = tools::plan_scenario(pr, opt, printer);
@@ -205,7 +242,7 @@ int plan(const plan_args& a, const std::string& command_line) {
   std::printf("  run file %s (%.3f s in all)\n", a.out.c_str(),
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count());
 
-  if (!a.figures.empty()) {
+  if (!a.figures.empty() && world_rank() == 0) {
     std::fflush(stdout); // our summary first, then the viewer's lines
     // An argument vector, no shell: a folder named "a'b $(touch x)" is just a name.
     const std::string viewer = viewer_script();

@@ -53,16 +53,108 @@ extern "C" void remove_and_end(int sig) {
 }
 
 void watch(const std::filesystem::path& p) {
-  std::snprintf(pending_file, sizeof pending_file, "%s", p.c_str());
+  remove_on_termination(p);
+}
+
+void unwatch() {
+  remove_on_termination({});
+}
+
+// The whole wavefront from every rank's part, for a sink that takes whole wavefronts.
+class whole_wavefronts : public mpi::slab_sink {
+public:
+  whole_wavefronts(const mpi::communicator& comm, wavefront_sink* to) : comm_(comm), to_(to) {}
+  void on_wavefront(std::span<const index_t> own, index_t, index_t total) override {
+    // Collective: every rank gathers, whether or not it has a sink.
+    const std::int64_t n = static_cast<std::int64_t>(own.size() * sizeof(index_t));
+    const auto counts = comm_.allgather(std::span<const std::int64_t>(&n, 1));
+    wave_.resize(static_cast<std::size_t>(total));
+    comm_.allgather_bytes(std::as_bytes(own), std::as_writable_bytes(std::span<index_t>(wave_)),
+                          counts);
+    if (to_) to_->on_wavefront(wave_);
+  }
+
+private:
+  const mpi::communicator& comm_;
+  wavefront_sink* to_;
+  std::vector<index_t> wave_;
+};
+
+} // namespace
+
+void remove_on_termination(const std::filesystem::path& path) {
+  if (path.empty()) {
+    pending_file[0] = '\0';
+    return;
+  }
+  std::snprintf(pending_file, sizeof pending_file, "%s", path.c_str());
   std::signal(SIGTERM, remove_and_end);
   std::signal(SIGINT, remove_and_end);
 }
 
-void unwatch() {
-  pending_file[0] = '\0';
+field_runner slab_runner(const mpi::communicator& comm,
+                         std::function<std::function<bool(const cycle_report&)>(index_t)> progress,
+                         std::function<int(const std::exception&)> exit_code_of) {
+  return [&comm, progress, exit_code_of](sapf::sapf_field& f, const execution_context& ctx,
+                                         run_options opt, index_t free_neurons) -> run_result {
+    try {
+      const shape& sh = f.grid_shape();
+      const index_t rows = sh.dim(0), row = sh.size() / rows;
+      std::vector<index_t> weights(static_cast<std::size_t>(rows), row);
+      if (opt.mode == stepper_mode::event) {
+        const auto alpha = f.inhibitory();
+        for (index_t r = 0; r < rows; ++r) {
+          index_t n = 0;
+          for (index_t i = r * row; i < (r + 1) * row; ++i)
+            n += alpha[static_cast<std::size_t>(i)] == 0;
+          weights[static_cast<std::size_t>(r)] = n;
+        }
+      }
+      const auto bounds = partition_rows(weights, comm.size());
+      const slab s(sh, bounds, comm.rank());
+      std::optional<sapf::sapf_field> part;
+      if (!s.empty()) {
+        part.emplace(s.local_shape(), f.hood().order());
+        copy_slab(f, s, *part);
+      }
+      whole_wavefronts sink(comm, opt.sink);
+      mpi::slab_run_options so;
+      so.mode = opt.mode;
+      so.max_cycles = opt.max_cycles;
+      so.sink = &sink;
+      so.kernel = opt.kernel;
+      so.on_cycle = progress ? progress(free_neurons) : opt.on_cycle;
+      mpi::exchange_stats stats;
+      const run_result r =
+          mpi::run_slab(part ? &*part : nullptr, s, bounds, sh.periodic(0), ctx, so, comm, stats);
+      // The whole field's state again on every rank: each rank's owned rows of x and w.
+      const auto gather = [&](std::span<std::byte> whole, std::size_t per_neuron,
+                              std::span<const std::byte> local) {
+        std::vector<std::int64_t> counts;
+        for (std::size_t p = 0; p + 1 < bounds.size(); ++p)
+          counts.push_back((bounds[p + 1] - bounds[p]) * row *
+                           static_cast<std::int64_t>(per_neuron));
+        std::span<const std::byte> mine;
+        if (part)
+          mine = local.subspan(static_cast<std::size_t>(s.owned_lo()) * per_neuron,
+                               static_cast<std::size_t>(s.owned_hi() - s.owned_lo()) * per_neuron);
+        comm.allgather_bytes(mine, whole, counts);
+      };
+      const std::size_t wb = f.weight_bytes().size() / static_cast<std::size_t>(f.size());
+      gather(std::as_writable_bytes(f.activation()), sizeof(sapf::activation),
+             part ? std::as_bytes(part->activation()) : std::span<const std::byte>());
+      gather(std::as_writable_bytes(f.weight_bytes()), wb,
+             part ? std::as_bytes(part->weight_bytes()) : std::span<const std::byte>());
+      spdlog::debug("rank {}: a field of {} neurons, rows [{}, {}), {} cycles, {} halo bytes",
+                    comm.rank(), f.size(), s.first_row(), s.end_row(), stats.cycles, stats.bytes);
+      return r;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), e.what());
+      if (pending_file[0]) ::unlink(pending_file);
+      comm.abort(exit_code_of(e));
+    }
+  };
 }
-
-} // namespace
 
 std::unique_ptr<slab_simulation>
 simulate_slabs(const simulation_request& rq, const mpi::communicator& comm,

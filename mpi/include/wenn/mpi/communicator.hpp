@@ -55,6 +55,10 @@ public:
 
   /// Every rank's `values` (the same count on each), rank after rank.
   std::vector<std::int64_t> allgather(std::span<const std::int64_t> values) const;
+  /// Every rank's `mine` (counts[p] bytes from rank p, the same counts on every rank),
+  /// rank after rank, into `all`.
+  void allgather_bytes(std::span<const std::byte> mine, std::span<std::byte> all,
+                       std::span<const std::int64_t> counts) const;
   std::int64_t sum(std::int64_t v) const;
   std::int64_t max(std::int64_t v) const;
   /// Rank 0's value on every rank.

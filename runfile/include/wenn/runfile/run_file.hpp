@@ -209,6 +209,10 @@ struct run_file_options {
   wavefront_compression compression = wavefront_compression::none;
 };
 
+/// The name a run file `path` is written under until it is complete, by process `pid`:
+/// `.NAME.PID.tmp` in the same folder.
+std::filesystem::path temporary_path_for(const std::filesystem::path& path, std::int64_t pid);
+
 class run_file_writer {
 public:
   /// Opens <folder of path>/.<name>.<pid>.tmp for writing and records the root

@@ -46,4 +46,20 @@ simulate_slabs(const simulation_request& rq, const mpi::communicator& comm,
                std::function<bool(const cycle_report&)> on_cycle,
                const std::function<int(const std::exception&)>& exit_code_of);
 
+/// A field_runner that runs each field over the ranks of comm: every rank holds the
+/// whole field (the planner builds it alike on every rank), runs its slab, and ends with
+/// the whole field's state again, every wavefront handed whole to the run's sink. So
+/// `wenn plan` shares each field's cycles among the ranks and continues on every rank as
+/// one process would; rank 0 writes the file. Each rank still holds the whole field: the
+/// memory is not shared out. `progress(free)` gives a field's on_cycle (may be null). A
+/// rank that fails here says so and ends every rank, as simulate_slabs does.
+field_runner slab_runner(const mpi::communicator& comm,
+                         std::function<std::function<bool(const cycle_report&)>(index_t)> progress,
+                         std::function<int(const std::exception&)> exit_code_of);
+
+/// Removes `path` and ends the process on SIGTERM or SIGINT (mpirun's way of ending the
+/// other ranks when one dies, which leaves them blocked where no flag is checked); an
+/// empty path: no more.
+void remove_on_termination(const std::filesystem::path& path);
+
 } // namespace wenn::tools
