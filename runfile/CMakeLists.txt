@@ -31,8 +31,13 @@ target_compile_definitions(wenn_runfile PRIVATE WENN_VERSION="${PROJECT_VERSION}
 if(WENN_FUZZ)
   target_compile_options(wenn_runfile PRIVATE -fsanitize=fuzzer-no-link)
 endif()
-# The MPI build: the run file written by every rank at once (parallel_writer.hpp).
+# The MPI build: the run file written by every rank at once (parallel_writer.hpp, in a
+# folder of its own so that the default build neither sees nor installs it).
 if(WENN_MPI)
   target_sources(wenn_runfile PRIVATE src/parallel_writer.cpp)
   target_link_libraries(wenn_runfile PUBLIC wenn_mpi)
+  target_include_directories(wenn_runfile PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include_mpi>)
+  install(DIRECTORY include_mpi/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT development
+    FILES_MATCHING PATTERN "*.hpp")
 endif()
