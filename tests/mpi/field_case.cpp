@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
     rq.command_line = "field_case"; // the same in every run compared
     rq.source = "field_case";
     if (session && mpi::communicator().size() > 1) {
-      const auto sim = tools::simulate_slabs(rq, mpi::communicator(), nullptr,
+      const auto sim = tools::simulate_slabs(rq, nullptr, mpi::communicator(), nullptr,
                                              [](const std::exception&) { return 1; });
       if (mpi::communicator().rank() == 0)
         std::printf("%lld wavefronts over %d ranks; rank 0: %lld halo messages, %lld bytes\n",

@@ -9,6 +9,7 @@
 #include "wenn/tools/simulate.hpp"
 
 #include <cstdio>
+#include <numeric>
 #include <optional>
 #include <vector>
 
@@ -22,13 +23,31 @@ namespace {
 #ifdef WENN_MPI
 // The field over every rank (tools/simulate_mpi.hpp); rank 0 prints the summary, which
 // says what one process's would, and the ranks' slabs.
-int simulate_over_ranks(const simulate_args& a, const tools::simulation_request& rq,
-                        const maps::occupancy_grid& grid) {
+int simulate_over_ranks(const simulate_args& a, tools::simulation_request& rq) {
   const mpi::communicator comm;
   const bool printing = comm.rank() == 0;
-  progress_line progress(tools::free_cells(rq.occupancy));
+  // Each rank reads the columns its slab holds, with their halos (maps::read_map_strip):
+  // its memory is its share of the map, not the map.
+  std::vector<std::pair<std::int64_t, std::int64_t>> named{{a.goal[0], a.goal[1]}};
+  if (!a.start.empty()) named.emplace_back(a.start[0], a.start[1]);
+  tools::slab_occupancy occ;
+  maps::map_strip strip =
+      maps::read_map_strip(a.map, named, [&](const std::vector<std::int64_t>& free) {
+        occ.free_per_row = free;
+        // The columns alone decide the slabs: a shape of the column count does.
+        const shape columns({static_cast<index_t>(free.size()), 1});
+        const auto bounds = tools::slab_bounds(columns, rq.mode, free, comm.size());
+        const auto [lo, hi] = tools::held_rows(columns, bounds, comm.rank());
+        return std::pair<std::int64_t, std::int64_t>{lo, hi};
+      });
+  rq.grid = shape({strip.width, strip.height});
+  occ.first_row = strip.first_column;
+  occ.rows = std::move(strip.cells);
+  for (const auto b : strip.probes) occ.named.push_back(b == 1 ? 1 : 0);
+  progress_line progress(
+      std::accumulate(occ.free_per_row.begin(), occ.free_per_row.end(), index_t{0}));
   const auto sim = tools::simulate_slabs(
-      rq, comm,
+      rq, &occ, comm,
       // Every rank: each checks its own interruption and its own stop points (tests).
       [&](const cycle_report& r) { return progress.update(r.wavefronts, r.active); },
       [](const std::exception& e) { return exit_code_of(e); });
@@ -43,7 +62,7 @@ int simulate_over_ranks(const simulate_args& a, const tools::simulation_request&
   const field_meta& meta = sim->meta;
   std::printf(
       "wenn simulate: %s, %lld x %lld, neighbourhood %s, %s stepper, %d ranks of %d thread%s\n",
-      a.map.c_str(), static_cast<long long>(grid.width), static_cast<long long>(grid.height),
+      a.map.c_str(), static_cast<long long>(strip.width), static_cast<long long>(strip.height),
       meta.neighbourhood.c_str(), meta.mode.c_str(), comm.size(), sim->threads,
       sim->threads == 1 ? "" : "s");
   std::printf("  neurons      %lld (%lld free)\n", static_cast<long long>(rq.grid.size()),
@@ -80,6 +99,22 @@ int simulate_over_ranks(const simulate_args& a, const tools::simulation_request&
 
 int simulate(const simulate_args& a, const std::string& command_line) {
   tools::refuse_writing_over({"--out", a.out}, {{"--map", a.map}});
+#ifdef WENN_MPI
+  if (world_size() > 1) {
+    tools::simulation_request rq;
+    rq.goal = a.goal;
+    if (!a.start.empty()) rq.start = a.start;
+    rq.neighbourhood = a.neighbourhood;
+    rq.mode = parse_stepper_mode(a.mode).value(); // CLI11 checked it
+    rq.threads = a.threads;
+    rq.out = a.out;
+    rq.file_options.compression = parse_wavefront_compression(a.compress).value();
+    rq.command_line = command_line;
+    rq.source = a.map;
+    rq.max_memory = {a.max_memory, "--max-memory"};
+    return simulate_over_ranks(a, rq);
+  }
+#endif
   const maps::occupancy_grid grid = maps::read_map(a.map);
   tools::simulation_request rq;
   // Pixel (x, y) is neuron x * height + y: the map's columns are the first axis.
@@ -96,9 +131,6 @@ int simulate(const simulate_args& a, const std::string& command_line) {
   rq.source = a.map;
   rq.max_memory = {a.max_memory, "--max-memory"};
   rq.runner = run_with_progress;
-#ifdef WENN_MPI
-  if (world_size() > 1) return simulate_over_ranks(a, rq, grid);
-#endif
   const auto sim = tools::simulate(rq);
   const run_result& r = sim->result;
   const auto& f = sim->field;

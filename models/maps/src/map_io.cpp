@@ -184,9 +184,16 @@ bool is_pgm(std::string_view data) {
   return data.size() == 2 || is_space(data[2]) || data[2] == '#';
 }
 
-occupancy_grid read_pgm(std::string_view data, const reporter& report) {
-  pgm_cursor in{data};
-  const bool binary = in.token(true) == "P5"; // the magic, already checked by is_pgm
+// A PGM's header: magic, width, height and maxval, checked; for P5 the cursor is left at
+// the first pixel byte.
+struct pgm_header {
+  bool binary = false;
+  std::uint64_t width = 0, height = 0, maxval = 0;
+};
+
+pgm_header read_pgm_header(pgm_cursor& in, const reporter& report) {
+  pgm_header h;
+  h.binary = in.token(true) == "P5"; // the magic, already checked by is_pgm
 
   struct header_number {
     std::uint64_t value;
@@ -204,21 +211,46 @@ occupancy_grid read_pgm(std::string_view data, const reporter& report) {
   const header_number width = number("width W >= 1", 1, max_cells + 1);
   const header_number height = number("height H >= 1", 1, max_cells + 1);
   check_size(report, in.token_line, width.text, height.text, width.value, height.value);
-  const std::uint64_t maxval = number("maxval 1..65535", 1, 65535).value;
+  h.width = width.value;
+  h.height = height.value;
+  h.maxval = number("maxval 1..65535", 1, 65535).value;
+  if (h.binary) {
+    // Exactly one whitespace byte ends the header. A comment right after maxval ends with
+    // its newline, which then serves as that byte (netpbm reads it the same way).
+    if (!in.at_end() && in.data[in.pos] == '#') {
+      while (!in.at_end() && in.data[in.pos] != '\n') ++in.pos;
+    }
+    if (!in.at_end()) ++in.pos;
+  }
+  return h;
+}
 
-  const std::uint64_t count = width.value * height.value;
+// Darker than half is blocked; exactly half counts as free.
+constexpr std::uint8_t pgm_blocked(std::uint64_t value, std::uint64_t maxval) {
+  return value * 2 < maxval;
+}
+
+[[noreturn]] void pgm_bad_pixel(const reporter& report, const pgm_header& h, std::uint64_t i,
+                                std::uint64_t value) {
+  report.fail("P5 pixel data: expected values 0.." + std::to_string(h.maxval) + ", got " +
+              std::to_string(value) + " at x " + std::to_string(i % h.width) + ", y " +
+              std::to_string(i / h.width));
+}
+
+occupancy_grid read_pgm(std::string_view data, const reporter& report) {
+  pgm_cursor in{data};
+  const pgm_header h = read_pgm_header(in, report);
+  const bool binary = h.binary;
+  const std::uint64_t maxval = h.maxval;
+
+  const std::uint64_t count = h.width * h.height;
   const std::string range = "0.." + std::to_string(maxval);
-  // Darker than half is blocked; exactly half counts as free.
-  auto blocked = [maxval](std::uint64_t value) -> std::uint8_t { return value * 2 < maxval; };
+  auto blocked = [maxval](std::uint64_t value) -> std::uint8_t {
+    return pgm_blocked(value, maxval);
+  };
   std::vector<std::uint8_t> rows;
 
   if (binary) {
-    // Exactly one whitespace byte ends the header. A comment right after maxval ends with
-    // its newline, which then serves as that byte (netpbm reads it the same way).
-    if (!in.at_end() && data[in.pos] == '#') {
-      while (!in.at_end() && data[in.pos] != '\n') ++in.pos;
-    }
-    if (!in.at_end()) ++in.pos;
 
     const std::uint64_t bytes_per_pixel = maxval < 256 ? 1 : 2;
     const std::string_view raster = data.substr(std::min(in.pos, data.size()));
@@ -227,9 +259,7 @@ occupancy_grid read_pgm(std::string_view data, const reporter& report) {
                   " bytes, got " + std::to_string(raster.size()));
     }
     auto fail_at = [&](std::uint64_t i, std::uint64_t value) {
-      report.fail("P5 pixel data: expected values " + range + ", got " + std::to_string(value) +
-                  " at x " + std::to_string(i % width.value) + ", y " +
-                  std::to_string(i / width.value));
+      pgm_bad_pixel(report, h, i, value);
     };
     if (bytes_per_pixel == 1) {
       // 8-bit pixels straight from the file's bytes into the grid: no row-major copy of
@@ -238,7 +268,7 @@ occupancy_grid read_pgm(std::string_view data, const reporter& report) {
       if (maxval < 255)
         for (std::uint64_t i = 0; i < count; ++i)
           if (px[i] > maxval) fail_at(i, px[i]);
-      return from_rows(width.value, height.value, px, [&](unsigned char v) { return blocked(v); });
+      return from_rows(h.width, h.height, px, [&](unsigned char v) { return blocked(v); });
     }
     // 16-bit pixels, big-endian.
     rows.resize(count);
@@ -268,7 +298,7 @@ occupancy_grid read_pgm(std::string_view data, const reporter& report) {
                                      " pixel values, got " + quoted(extra));
     }
   }
-  return from_rows(width.value, height.value, rows);
+  return from_rows(h.width, h.height, rows);
 }
 
 // ---- Moving AI ----------------------------------------------------------------------
@@ -394,6 +424,120 @@ occupancy_grid read_map(const std::filesystem::path& path) {
       "expected a PGM ('P2' or 'P5') or a Moving AI map (first line 'type ...')";
   if (data.empty()) report.fail(expected + ", got an empty file");
   report.fail(1, expected + ", got " + quoted(data.substr(0, data.find('\n'))));
+}
+
+namespace {
+
+// The strip of a map already read whole.
+map_strip strip_of(const occupancy_grid& g,
+                   const std::vector<std::pair<std::int64_t, std::int64_t>>& probes,
+                   const column_choice& choose) {
+  map_strip m;
+  m.width = g.width;
+  m.height = g.height;
+  m.free_per_column.assign(static_cast<std::size_t>(g.width), 0);
+  for (std::int64_t x = 0; x < g.width; ++x)
+    for (std::int64_t y = 0; y < g.height; ++y)
+      m.free_per_column[static_cast<std::size_t>(x)] += g.blocked(x, y) ? 0 : 1;
+  for (const auto& [x, y] : probes)
+    m.probes.push_back(x < 0 || y < 0 || x >= g.width || y >= g.height ? 2 : g.blocked(x, y));
+  const auto [x0, x1] = choose(m.free_per_column);
+  m.first_column = x0;
+  m.columns = x1 - x0;
+  m.cells.assign(g.cells.begin() + x0 * g.height, g.cells.begin() + x1 * g.height);
+  return m;
+}
+
+} // namespace
+
+map_strip read_map_strip(const std::filesystem::path& path,
+                         const std::vector<std::pair<std::int64_t, std::int64_t>>& probes,
+                         const column_choice& choose) {
+  const reporter report(path);
+  std::error_code ec;
+  const bool regular = std::filesystem::is_regular_file(path, ec);
+  std::ifstream in(path, std::ios::binary);
+  // The header from the file's first bytes: an 8-bit P5 map is then streamed; anything
+  // else (text, 16-bit pixels, a header longer than this) is read whole.
+  constexpr std::size_t head_bytes = 1 << 16;
+  std::string head(head_bytes, '\0');
+  if (regular && in) {
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+  } else {
+    head.clear();
+  }
+  const auto file_size = regular ? std::filesystem::file_size(path, ec) : 0;
+  pgm_cursor cur{head};
+  bool streamed = regular && is_pgm(head) && head.starts_with("P5");
+  pgm_header h;
+  if (streamed) {
+    h = read_pgm_header(cur, report);
+    streamed = h.maxval < 256 && cur.pos < head.size();
+  }
+  if (!streamed) return strip_of(read_map(path), probes, choose);
+
+  const std::uint64_t count = h.width * h.height;
+  const std::uint64_t raster = file_size - cur.pos;
+  if (raster != count)
+    report.fail("P5 pixel data: expected " + std::to_string(count) + " bytes, got " +
+                std::to_string(raster));
+  map_strip m;
+  m.width = static_cast<std::int64_t>(h.width);
+  m.height = static_cast<std::int64_t>(h.height);
+  m.free_per_column.assign(h.width, 0);
+  m.probes.assign(probes.size(), 2);
+  std::vector<char> buf(std::size_t{1} << 22);
+  // Each pass reads the raster a buffer at a time; f(i, value) for every pixel i in file
+  // order (row-major).
+  const auto pass = [&](const auto& f) {
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(cur.pos));
+    for (std::uint64_t i = 0; i < count;) {
+      const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(buf.size(), count - i));
+      in.read(buf.data(), static_cast<std::streamsize>(n));
+      if (static_cast<std::size_t>(in.gcount()) != n) report.fail("cannot read");
+      f(i, reinterpret_cast<const unsigned char*>(buf.data()), n);
+      i += n;
+    }
+  };
+  // First: every pixel checked, as read_pgm checks it, and the free cells counted.
+  pass([&](std::uint64_t i0, const unsigned char* px, std::size_t n) {
+    std::uint64_t x = i0 % h.width;
+    for (std::size_t q = 0; q < n; ++q) {
+      if (px[q] > h.maxval) pgm_bad_pixel(report, h, i0 + q, px[q]);
+      m.free_per_column[x] += pgm_blocked(px[q], h.maxval) ? 0 : 1;
+      if (++x == h.width) x = 0;
+    }
+  });
+  for (std::size_t p = 0; p < probes.size(); ++p) {
+    const auto [x, y] = probes[p];
+    if (x >= 0 && y >= 0 && x < m.width && y < m.height) {
+      in.clear();
+      in.seekg(static_cast<std::streamoff>(cur.pos + static_cast<std::uint64_t>(y) * h.width +
+                                           static_cast<std::uint64_t>(x)));
+      const int v = in.get();
+      if (v < 0) report.fail("cannot read");
+      m.probes[p] = pgm_blocked(static_cast<std::uint64_t>(v), h.maxval);
+    }
+  }
+  const auto [x0, x1] = choose(m.free_per_column);
+  m.first_column = x0;
+  m.columns = x1 - x0;
+  m.cells.resize(static_cast<std::size_t>(m.columns * m.height));
+  // Then the strip's columns, into [x][y] order.
+  pass([&](std::uint64_t i0, const unsigned char* px, std::size_t n) {
+    auto x = static_cast<std::int64_t>(i0 % h.width), y = static_cast<std::int64_t>(i0 / h.width);
+    for (std::size_t q = 0; q < n; ++q) {
+      if (x >= x0 && x < x1)
+        m.cells[static_cast<std::size_t>((x - x0) * m.height + y)] = pgm_blocked(px[q], h.maxval);
+      if (++x == m.width) {
+        x = 0;
+        ++y;
+      }
+    }
+  });
+  return m;
 }
 
 } // namespace wenn::maps

@@ -302,3 +302,104 @@ TEST(map_io, random_grids_round_trip_through_p5_and_moving_ai) {
 }
 
 } // namespace
+
+namespace {
+
+// A random map of each format, fixed seed: P5 8-bit (streamed), P5 16-bit, P2, Moving AI.
+std::string random_map(std::mt19937_64& rng, int format, int w, int h) {
+  std::bernoulli_distribution wall(0.3);
+  std::string out;
+  if (format == 3) {
+    out = "type octile\nheight " + std::to_string(h) + "\nwidth " + std::to_string(w) + "\nmap\n";
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) out += wall(rng) ? '@' : '.';
+      out += '\n';
+    }
+    return out;
+  }
+  const int maxval = format == 1 ? 1000 : (rng() % 2 ? 255 : 200);
+  out = (format == 2 ? "P2\n"s : "P5\n"s) + "# a comment\n" + std::to_string(w) + " " +
+        std::to_string(h) + "\n" + std::to_string(maxval) + "\n";
+  for (int i = 0; i < w * h; ++i) {
+    const unsigned v = wall(rng) ? static_cast<unsigned>(rng() % (maxval / 2))
+                                 : static_cast<unsigned>(maxval / 2 + rng() % (maxval / 2 + 1));
+    if (format == 2)
+      out += std::to_string(v) + (i % 17 == 16 ? "\n" : " ");
+    else if (format == 1)
+      out += big_endian16(v);
+    else
+      out += static_cast<char>(v);
+  }
+  return out;
+}
+
+} // namespace
+
+TEST(map_io, a_strip_of_columns_equals_those_of_the_whole_map) {
+  // read_map_strip against read_map: the same free cells per column, the same probes and
+  // the columns chosen, for every format (the streamed 8-bit P5 and the others).
+  temp_dir dir;
+  std::mt19937_64 rng(2212);
+  for (int t = 0; t < 40; ++t) {
+    const int format = t % 4, w = 1 + static_cast<int>(rng() % 70),
+              h = 1 + static_cast<int>(rng() % 50);
+    const auto file = dir.write("m" + std::to_string(t), random_map(rng, format, w, h));
+    const occupancy_grid whole = read_map(file);
+    std::vector<std::pair<std::int64_t, std::int64_t>> probes;
+    for (int p = 0; p < 5; ++p)
+      probes.emplace_back(static_cast<std::int64_t>(rng() % (w + 2)) - 1,
+                          static_cast<std::int64_t>(rng() % (h + 2)) - 1);
+    const std::int64_t x0 = static_cast<std::int64_t>(rng() % static_cast<unsigned>(w));
+    const std::int64_t x1 =
+        x0 + static_cast<std::int64_t>(rng() % static_cast<unsigned>(w - x0 + 1));
+    std::vector<std::int64_t> seen;
+    const auto strip =
+        wenn::maps::read_map_strip(file, probes, [&](const std::vector<std::int64_t>& f) {
+          seen = f;
+          return std::pair{x0, x1};
+        });
+    SCOPED_TRACE("format " + std::to_string(format) + ", " + std::to_string(w) + " x " +
+                 std::to_string(h));
+    ASSERT_EQ(strip.width, whole.width);
+    ASSERT_EQ(strip.height, whole.height);
+    std::vector<std::int64_t> free(static_cast<std::size_t>(w), 0);
+    for (int x = 0; x < w; ++x)
+      for (int y = 0; y < h; ++y) free[static_cast<std::size_t>(x)] += whole.blocked(x, y) ? 0 : 1;
+    EXPECT_EQ(strip.free_per_column, free);
+    EXPECT_EQ(seen, free);
+    for (std::size_t p = 0; p < probes.size(); ++p) {
+      const auto [x, y] = probes[p];
+      const int want = x < 0 || y < 0 || x >= w || y >= h ? 2 : whole.blocked(x, y);
+      EXPECT_EQ(strip.probes[p], want);
+    }
+    EXPECT_EQ(strip.first_column, x0);
+    EXPECT_EQ(strip.columns, x1 - x0);
+    const std::vector<std::uint8_t> cut(whole.cells.begin() + x0 * h, whole.cells.begin() + x1 * h);
+    EXPECT_EQ(strip.cells, cut);
+  }
+}
+
+TEST(map_io, a_strip_of_a_bad_map_is_refused_as_the_whole_map_is) {
+  temp_dir dir;
+  const auto none = [](const std::vector<std::int64_t>&) {
+    return std::pair<std::int64_t, std::int64_t>{0, 0};
+  };
+  for (const std::string& bytes :
+       {"P5\n3 2\n200\n\x01\x02\xff\x03\x04\x05"s, "P5\n3 2\n255\n\x01\x02"s,
+        "P5\n3 2\n255\n\x01\x02\x03\x04\x05\x06\x07"s, "P2\n2 1\n9\n1 99\n"s}) {
+    const auto file = dir.write("bad", bytes);
+    std::string whole, strip;
+    try {
+      read_map(file);
+    } catch (const wenn::input_error& e) {
+      whole = e.what();
+    }
+    try {
+      wenn::maps::read_map_strip(file, {}, none);
+    } catch (const wenn::input_error& e) {
+      strip = e.what();
+    }
+    EXPECT_FALSE(whole.empty());
+    EXPECT_EQ(strip, whole);
+  }
+}

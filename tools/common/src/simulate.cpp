@@ -37,6 +37,14 @@ index_t free_cells(std::span<const std::uint8_t> occupancy) {
 index_t free_cell(const shape& grid, std::span<const std::uint8_t> occupancy,
                   std::span<const std::int64_t> coords, const std::string& source,
                   const char* what) {
+  return free_cell(
+      grid, [&](index_t i) { return occupancy[static_cast<std::size_t>(i)] != 0; }, coords, source,
+      what);
+}
+
+index_t free_cell(const shape& grid, const std::function<bool(index_t)>& blocked,
+                  std::span<const std::int64_t> coords, const std::string& source,
+                  const char* what) {
   const int rank = grid.rank();
   std::string msg = source;
   msg += ": ";
@@ -63,7 +71,7 @@ index_t free_cell(const shape& grid, std::span<const std::uint8_t> occupancy,
     throw input_error(msg);
   }
   const index_t i = grid.linear(coords);
-  if (occupancy[static_cast<std::size_t>(i)]) {
+  if (blocked(i)) {
     msg += " is on an obstacle, expected a free cell";
     throw input_error(msg);
   }

@@ -156,29 +156,69 @@ field_runner slab_runner(const mpi::communicator& comm,
   };
 }
 
+std::vector<index_t> slab_bounds(const shape& grid, stepper_mode mode,
+                                 std::span<const index_t> free_per_row, int ranks) {
+  const index_t row = grid.size() / grid.dim(0);
+  // The event stepper's work follows the free neurons, the sweep's every neuron.
+  std::vector<index_t> weights(static_cast<std::size_t>(grid.dim(0)), row);
+  if (mode == stepper_mode::event) weights.assign(free_per_row.begin(), free_per_row.end());
+  return partition_rows(weights, ranks);
+}
+
+std::pair<index_t, index_t> held_rows(const shape& grid, std::span<const index_t> bounds,
+                                      int rank) {
+  const slab s(grid, bounds, rank);
+  if (s.empty()) return {0, 0};
+  return {s.first_row() - (s.low_halo() ? 1 : 0), s.end_row() + (s.high_halo() ? 1 : 0)};
+}
+
 std::unique_ptr<slab_simulation>
-simulate_slabs(const simulation_request& rq, const mpi::communicator& comm,
-               std::function<bool(const cycle_report&)> on_cycle,
+simulate_slabs(const simulation_request& rq, const slab_occupancy* given,
+               const mpi::communicator& comm, std::function<bool(const cycle_report&)> on_cycle,
                const std::function<int(const std::exception&)>& exit_code_of) {
-  if (static_cast<index_t>(rq.occupancy.size()) != rq.grid.size())
-    throw logic_error("simulate: occupancy does not fit the grid");
+  const shape& grid = rq.grid;
+  const index_t rows = grid.dim(0), row = grid.size() / rows;
+  // The whole occupancy on every rank: each takes its part of it.
+  slab_occupancy whole;
+  if (!given) {
+    if (static_cast<index_t>(rq.occupancy.size()) != grid.size())
+      throw logic_error("simulate: occupancy does not fit the grid");
+    whole.free_per_row.resize(static_cast<std::size_t>(rows));
+    for (index_t r = 0; r < rows; ++r)
+      whole.free_per_row[static_cast<std::size_t>(r)] = free_cells(
+          rq.occupancy.subspan(static_cast<std::size_t>(r * row), static_cast<std::size_t>(row)));
+    const auto [lo, hi] =
+        held_rows(grid, slab_bounds(grid, rq.mode, whole.free_per_row, comm.size()), comm.rank());
+    whole.first_row = lo;
+    for (index_t r = lo; r < hi; ++r) {
+      const auto from =
+          rq.occupancy.begin() + static_cast<std::ptrdiff_t>(((r % rows + rows) % rows) * row);
+      whole.rows.insert(whole.rows.end(), from, from + static_cast<std::ptrdiff_t>(row));
+    }
+    for (const auto* c : {&rq.goal, rq.start ? &*rq.start : nullptr})
+      if (c)
+        whole.named.push_back(
+            grid.contains(*c) && rq.occupancy[static_cast<std::size_t>(grid.linear(*c))] ? 1 : 0);
+  }
+  const slab_occupancy& occ = given ? *given : whole;
   auto sim = std::make_unique<slab_simulation>();
-  sim->goal = free_cell(rq.grid, rq.occupancy, rq.goal, rq.source, "goal");
-  if (rq.start) sim->start = free_cell(rq.grid, rq.occupancy, *rq.start, rq.source, "start");
+  std::size_t named = 0;
+  const auto check = [&](const std::vector<std::int64_t>& c, const char* what) {
+    const bool b = named < occ.named.size() && occ.named[named] != 0;
+    ++named;
+    return free_cell(
+        grid, [b](index_t) { return b; }, c, rq.source, what);
+  };
+  sim->goal = check(rq.goal, "goal");
+  if (rq.start) sim->start = check(*rq.start, "start");
   if (rq.file_options.compression != wavefront_compression::none)
     throw input_error(rq.source + ": --compress " + to_string(rq.file_options.compression) +
                       " is not written over MPI ranks (parallel HDF5 writes raw datasets here); "
                       "expected --compress none");
-  const shape& grid = rq.grid;
-  const index_t rows = grid.dim(0), row = grid.size() / rows;
-  // The event stepper's work follows the free neurons, the sweep's every neuron.
-  std::vector<index_t> weights(static_cast<std::size_t>(rows), row);
-  if (rq.mode == stepper_mode::event)
-    for (index_t r = 0; r < rows; ++r)
-      weights[static_cast<std::size_t>(r)] = free_cells(
-          rq.occupancy.subspan(static_cast<std::size_t>(r * row), static_cast<std::size_t>(row)));
-  sim->bounds = partition_rows(weights, comm.size());
+  sim->bounds = slab_bounds(grid, rq.mode, occ.free_per_row, comm.size());
   const slab s(grid, sim->bounds, comm.rank());
+  if (!s.empty() && static_cast<index_t>(occ.rows.size()) != s.local_shape().size())
+    throw logic_error("simulate_slabs: the rows given are not the slab's");
   // Each rank guards its own memory (its slab with its halos, against its own machine's
   // available memory or --max-memory); a rank that refuses says so, and every rank
   // stops with it.
@@ -195,7 +235,7 @@ simulate_slabs(const simulation_request& rq, const mpi::communicator& comm,
       std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), refusal.c_str());
     throw reported_error(error_kind::input, "a rank refused the run");
   }
-  sim->free_neurons = free_cells(rq.occupancy);
+  for (const index_t n : occ.free_per_row) sim->free_neurons += n;
   const execution_context ctx(rq.threads);
   sim->threads = ctx.threads();
   sim->meta = make_field_meta(grid, rq.neighbourhood, std::string(to_string(rq.mode)),
@@ -215,12 +255,7 @@ simulate_slabs(const simulation_request& rq, const mpi::communicator& comm,
     if (!s.empty()) {
       f.emplace(s.local_shape(), rq.neighbourhood);
       auto alpha = f->inhibitory();
-      for (index_t r = 0; r < s.local_shape().dim(0); ++r) {
-        const auto from = static_cast<std::size_t>(s.global_row(r) * row);
-        for (index_t i = 0; i < row; ++i)
-          alpha[static_cast<std::size_t>(r * row + i)] =
-              rq.occupancy[from + static_cast<std::size_t>(i)] ? 1 : 0;
-      }
+      for (std::size_t i = 0; i < occ.rows.size(); ++i) alpha[i] = occ.rows[i] ? 1 : 0;
       for (const index_t j : s.locals_of(sim->goal))
         f->excitatory()[static_cast<std::size_t>(j)] = 1;
     }
@@ -257,8 +292,9 @@ simulate_slabs(const simulation_request& rq, const mpi::communicator& comm,
       field_part part;
       part.first = s.first_row() * row;
       part.count = sim->owned;
-      part.occupancy = rq.occupancy.subspan(static_cast<std::size_t>(part.first),
-                                            static_cast<std::size_t>(part.count));
+      // The owned rows: the held ones past the low halo.
+      part.occupancy = std::span<const std::uint8_t>(occ.rows).subspan(
+          static_cast<std::size_t>(s.owned_lo()), static_cast<std::size_t>(part.count));
       if (f) {
         const auto lo = static_cast<std::size_t>(s.owned_lo());
         const auto n = static_cast<std::size_t>(part.count);

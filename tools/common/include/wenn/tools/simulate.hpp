@@ -93,6 +93,11 @@ std::string coords_text(std::span<const std::int64_t> coords);
 index_t free_cell(const shape& grid, std::span<const std::uint8_t> occupancy,
                   std::span<const std::int64_t> coords, const std::string& source,
                   const char* what);
+/// The same, where blocked(i) says whether cell i is an obstacle (a process that holds
+/// some of the grid asks what it read of the rest).
+index_t free_cell(const shape& grid, const std::function<bool(index_t)>& blocked,
+                  std::span<const std::int64_t> coords, const std::string& source,
+                  const char* what);
 
 struct simulation_request {
   shape grid = shape({1});

@@ -27,6 +27,25 @@ struct slab_simulation {
   double field_seconds = 0, total_seconds = 0;
 };
 
+/// What a rank knows of the occupancy (non-zero = blocked): every row's free cells, its
+/// own rows with their halos, and whether each cell the request names (the goal, then the
+/// start) is blocked. A rank reading a map keeps only its rows (maps::read_map_strip).
+struct slab_occupancy {
+  std::vector<index_t> free_per_row;
+  index_t first_row = 0;           ///< the first row `rows` holds
+  std::vector<std::uint8_t> rows;  ///< C order from first_row: the slab's rows and halos
+  std::vector<std::uint8_t> named; ///< per cell the request names: 1 blocked, 0 free
+};
+
+/// The slabs' row bounds every rank computes alike: rows weighed by their free cells for
+/// the event stepper, by their cells for the sweep.
+std::vector<index_t> slab_bounds(const shape& grid, stepper_mode mode,
+                                 std::span<const index_t> free_per_row, int ranks);
+
+/// The rows [lo, hi) of axis 0 slab `rank` holds with its halos, wrapping where axis 0
+/// is periodic (lo may be -1 and hi past the extent: row r is r modulo it).
+std::pair<index_t, index_t> held_rows(const shape& grid, std::span<const index_t> bounds, int rank);
+
 /// An error some ranks have reported themselves (naming the rank) and every rank stops
 /// with: the front end prints nothing more, and exits with its kind's code.
 class reported_error : public error {
@@ -41,9 +60,10 @@ public:
 /// rank (mpi::communicator::abort) with the exit code wenn gives that error. `on_cycle` as
 /// run_options' (the whole field's counts); a rank's false cancels the run everywhere, and no file
 /// is written.
+/// With rq.occupancy, whole on every rank; or with `occ`, each rank's part of it.
 std::unique_ptr<slab_simulation>
-simulate_slabs(const simulation_request& rq, const mpi::communicator& comm,
-               std::function<bool(const cycle_report&)> on_cycle,
+simulate_slabs(const simulation_request& rq, const slab_occupancy* occ,
+               const mpi::communicator& comm, std::function<bool(const cycle_report&)> on_cycle,
                const std::function<int(const std::exception&)>& exit_code_of);
 
 /// A field_runner that runs each field over the ranks of comm: every rank holds the
