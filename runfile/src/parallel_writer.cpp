@@ -72,9 +72,9 @@ void write_rows(hid_t ds, hid_t type, std::span<const hsize_t> dims, hsize_t r0,
 }
 
 // This rank's parts of the wavefront log: piece k is lengths[k] entries at placed[k] of
-// the file, one after the other in `data`. In calls of at most call_bytes a rank, each a
+// the file, one after the other in p.neurons. In calls of at most call_bytes a rank, each a
 // union of whole pieces (a piece longer than that alone).
-void write_pieces(hid_t ds, hid_t type, const field_part& p, const mpi::communicator& comm) {
+void write_pieces(hid_t ds, hid_t type, const wavefront_pieces& p, const mpi::communicator& comm) {
   const std::size_t esz = H5Tget_size(type);
   const std::size_t pieces = p.placed.size();
   // Where each call's pieces start (indices into placed), then the number of calls.
@@ -132,6 +132,14 @@ struct parallel_run_file_writer::impl {
   std::filesystem::path final_path, tmp_path;
   handle file;
   bool committed = false;
+  // The field being written.
+  field_meta meta;
+  std::vector<hsize_t> dims, weight_dims;
+  hsize_t r0 = 0, r1 = 0; // this rank's rows
+  handle grp, wavefronts, neurons;
+  hid_t index_type = H5T_NATIVE_INT64;
+  hsize_t logged = 0; // entries in the log so far
+  hsize_t batch = 1;  // one process's writer's batch, in entries
 };
 
 parallel_run_file_writer::parallel_run_file_writer(const std::filesystem::path& path,
@@ -171,52 +179,116 @@ const std::filesystem::path& parallel_run_file_writer::temporary_path() const {
   return impl_->tmp_path;
 }
 
-void parallel_run_file_writer::write_field(const std::string& name, const field_meta& meta,
-                                           const field_part& part) {
-  const mpi::communicator& comm = *impl_->comm;
-  handle grp = group(impl_->file.get(), "fields/" + name);
-  const hid_t g = grp.get();
+void parallel_run_file_writer::begin_field(const std::string& name, const field_meta& meta,
+                                           field_rows rows,
+                                           std::span<const std::uint8_t> occupancy) {
+  impl& w = *impl_;
+  if (w.grp) throw logic_error("parallel run file: a field begun before the last one finished");
+  w.meta = meta;
+  w.grp = group(w.file.get(), "fields/" + name);
+  const hid_t g = w.grp.get();
   field_attributes(g, meta);
-  attr_scalar<std::int64_t>(g, "cycles", meta.cycles);
-
-  const std::vector<hsize_t> dims(meta.dims.begin(), meta.dims.end());
-  std::vector<hsize_t> weight_dims = dims;
+  w.dims.assign(meta.dims.begin(), meta.dims.end());
+  w.weight_dims = w.dims;
   if (meta.encoding.weights == weight_encoding::dense)
-    weight_dims.push_back(static_cast<hsize_t>(meta.encoding.connectivity));
-  const hsize_t row = product(std::span<const hsize_t>(dims).subspan(1));
-  if (part.first % static_cast<index_t>(row) != 0 || part.count % static_cast<index_t>(row) != 0)
+    w.weight_dims.push_back(static_cast<hsize_t>(meta.encoding.connectivity));
+  const hsize_t row = product(std::span<const hsize_t>(w.dims).subspan(1));
+  if (rows.first % static_cast<index_t>(row) != 0 || rows.count % static_cast<index_t>(row) != 0 ||
+      occupancy.size() != static_cast<std::size_t>(rows.count))
     throw logic_error("parallel run file: a part that is not whole rows");
-  const auto r0 = static_cast<hsize_t>(part.first) / row;
-  const auto r1 = r0 + static_cast<hsize_t>(part.count) / row;
+  w.r0 = static_cast<hsize_t>(rows.first) / row;
+  w.r1 = w.r0 + static_cast<hsize_t>(rows.count) / row;
 
-  handle occ = raw_dataset(g, "occupancy", H5T_NATIVE_UINT8, dims);
-  write_rows(occ.get(), H5T_NATIVE_UINT8, dims, r0, r1, part.occupancy.data(), comm, "occupancy");
+  handle occ = raw_dataset(g, "occupancy", H5T_NATIVE_UINT8, w.dims);
+  write_rows(occ.get(), H5T_NATIVE_UINT8, w.dims, w.r0, w.r1, occupancy.data(), *w.comm,
+             "occupancy");
   close_checked(occ, "occupancy");
-  handle act = raw_dataset(g, "activation", native(meta.encoding.activation), dims);
-  write_rows(act.get(), native(meta.encoding.activation), dims, r0, r1, part.activation.data(),
-             comm, "activation");
-  close_checked(act, "activation");
-  handle w = raw_dataset(g, "weights", native(meta.encoding.weight), weight_dims);
-  write_rows(w.get(), native(meta.encoding.weight), weight_dims, r0, r1, part.weights.data(), comm,
-             "weights");
-  close_checked(w, "weights");
 
-  handle wf = group(g, "wavefronts");
-  const hsize_t m = part.offsets.empty() ? 0 : static_cast<hsize_t>(part.offsets.back());
-  const hid_t index_type = narrow_wavefront_indices(static_cast<index_t>(product(dims)))
-                               ? H5T_NATIVE_UINT32
-                               : H5T_NATIVE_INT64;
-  handle neurons = raw_dataset(wf.get(), "neurons", index_type, std::span<const hsize_t>(&m, 1));
-  write_pieces(neurons.get(), index_type, part, comm);
-  close_checked(neurons, "neurons");
+  w.wavefronts = group(g, "wavefronts");
+  w.index_type = narrow_wavefront_indices(static_cast<index_t>(product(w.dims))) ? H5T_NATIVE_UINT32
+                                                                                 : H5T_NATIVE_INT64;
+  // One process's writer hands the log over in batches of this many entries (a field's
+  // neurons + 1 at most), and stores a log of fewer entries exact and contiguous, a longer
+  // one extendible in chunks of one batch: the same here, so that the files are alike
+  // down to their dataspaces.
+  w.batch = std::min<hsize_t>(buffer_entries, std::max<hsize_t>(product(w.dims) + 1, 16));
+  w.neurons.reset();
+  w.logged = 0;
+}
+
+namespace {
+
+// A log dataset as one process's writer makes it for `n` entries at least (see
+// begin_field): exact for fewer than a batch, else extendible in chunks of one.
+handle log_dataset(hid_t parent, const char* name, hid_t type, hsize_t n, hsize_t batch) {
+  handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "dcpl"), H5Pclose);
+  H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER);
+  handle sp;
+  if (n < batch) {
+    sp = handle(check(H5Screate_simple(1, &n, nullptr), "space"), H5Sclose);
+  } else {
+    const hsize_t zero = 0, unlimited = H5S_UNLIMITED;
+    check(H5Pset_chunk(dcpl.get(), 1, &batch), "chunk");
+    sp = handle(check(H5Screate_simple(1, &zero, &unlimited), "space"), H5Sclose);
+  }
+  return handle(
+      check(H5Dcreate2(parent, name, type, sp.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), name),
+      H5Dclose);
+}
+
+// Grows an extendible dataset to n (an exact one already is).
+void grow(hid_t ds, hsize_t n) {
+  handle sp(check(H5Dget_space(ds), "space"), H5Sclose);
+  hsize_t now = 0, most = 0;
+  H5Sget_simple_extent_dims(sp.get(), &now, &most);
+  if (now != n) check(H5Dset_extent(ds, &n), "extend");
+}
+
+} // namespace
+
+void parallel_run_file_writer::append_wavefronts(const wavefront_pieces& pieces, index_t total) {
+  impl& w = *impl_;
+  const auto m = static_cast<hsize_t>(total);
+  if (m < w.logged) throw logic_error("parallel run file: a log that shrinks");
+  if (!w.neurons) w.neurons = log_dataset(w.wavefronts.get(), "neurons", w.index_type, m, w.batch);
+  if (m == w.logged) return;
+  grow(w.neurons.get(), m);
+  write_pieces(w.neurons.get(), w.index_type, pieces, *w.comm);
+  w.logged = m;
+}
+
+void parallel_run_file_writer::finish_field(index_t cycles, std::span<const index_t> offsets,
+                                            std::span<const std::byte> activation,
+                                            std::span<const std::byte> weights) {
+  impl& w = *impl_;
+  const mpi::communicator& comm = *w.comm;
+  if (offsets.empty() || static_cast<hsize_t>(offsets.back()) != w.logged)
+    throw logic_error("parallel run file: offsets that do not end where the log does");
+  if (!w.neurons)
+    w.neurons = log_dataset(w.wavefronts.get(), "neurons", w.index_type, w.logged, w.batch);
+  close_checked(w.neurons, "neurons");
   // The offsets, the same on every rank, from rank 0.
-  const hsize_t c1 = part.offsets.size();
-  handle offsets =
-      raw_dataset(wf.get(), "offsets", H5T_NATIVE_INT64, std::span<const hsize_t>(&c1, 1));
+  const hsize_t c1 = offsets.size();
+  handle off = log_dataset(w.wavefronts.get(), "offsets", H5T_NATIVE_INT64, c1, w.batch);
+  grow(off.get(), c1);
   const std::array<hsize_t, 1> odims{c1};
-  write_rows(offsets.get(), H5T_NATIVE_INT64, odims, 0, comm.rank() == 0 ? c1 : 0,
-             part.offsets.data(), comm, "offsets");
-  close_checked(offsets, "offsets");
+  write_rows(off.get(), H5T_NATIVE_INT64, odims, 0, comm.rank() == 0 ? c1 : 0, offsets.data(), comm,
+             "offsets");
+  close_checked(off, "offsets");
+  w.wavefronts.reset();
+
+  const hid_t g = w.grp.get();
+  const field_encoding& e = w.meta.encoding;
+  handle act = raw_dataset(g, "activation", native(e.activation), w.dims);
+  write_rows(act.get(), native(e.activation), w.dims, w.r0, w.r1, activation.data(), comm,
+             "activation");
+  close_checked(act, "activation");
+  handle wt = raw_dataset(g, "weights", native(e.weight), w.weight_dims);
+  write_rows(wt.get(), native(e.weight), w.weight_dims, w.r0, w.r1, weights.data(), comm,
+             "weights");
+  close_checked(wt, "weights");
+  attr_scalar<std::int64_t>(g, "cycles", cycles);
+  w.grp.reset();
 }
 
 void parallel_run_file_writer::commit() {

@@ -15,31 +15,51 @@
 namespace wenn::tools {
 namespace {
 
-// This rank's part of every wavefront, kept for the file: the entries as the file stores
-// them (uint32 in a field of at most 2^32 neurons), where each part lies in the whole
-// log, and the whole log's offsets.
+// This rank's part of every wavefront, on its way to the file: its entries as the file
+// stores them (uint32 in a field of at most 2^32 neurons) and where each part lies in the
+// whole log, handed to the writer whenever the whole log has grown by a batch since the
+// last time. Every rank sees the same totals, so all hand over in the same cycles (the
+// write is collective); a rank holds about its share of a batch, never its whole log.
 class slab_log : public mpi::slab_sink {
 public:
-  explicit slab_log(bool narrow) : narrow_(narrow) {}
+  slab_log(parallel_run_file_writer* writer, bool narrow) : writer_(writer), narrow_(narrow) {}
   void on_wavefront(std::span<const index_t> own, index_t before, index_t total) override {
-    placed.push_back(offsets.back() + before);
-    lengths.push_back(static_cast<index_t>(own.size()));
-    offsets.push_back(offsets.back() + total);
-    const std::size_t at = bytes.size();
+    const index_t at_total = offsets.back();
+    offsets.push_back(at_total + total);
+    if (!writer_) return;
+    placed_.push_back(at_total + before);
+    lengths_.push_back(static_cast<index_t>(own.size()));
+    const std::size_t at = bytes_.size();
     const std::size_t esz = narrow_ ? 4 : 8;
-    bytes.resize(at + own.size() * esz);
+    bytes_.resize(at + own.size() * esz);
     if (narrow_) {
-      auto* o = reinterpret_cast<std::uint32_t*>(bytes.data() + at);
+      auto* o = reinterpret_cast<std::uint32_t*>(bytes_.data() + at);
       for (std::size_t q = 0; q < own.size(); ++q) o[q] = static_cast<std::uint32_t>(own[q]);
     } else {
-      std::memcpy(bytes.data() + at, own.data(), own.size() * esz);
+      std::memcpy(bytes_.data() + at, own.data(), own.size() * esz);
     }
+    pending_ += total;
+    if (pending_ >= batch) flush();
   }
-  std::vector<std::byte> bytes;
-  std::vector<index_t> placed, lengths, offsets{0};
+  /// What is left to the writer (collective).
+  void flush() {
+    if (!writer_) return;
+    writer_->append_wavefronts({bytes_, placed_, lengths_}, offsets.back());
+    bytes_.clear();
+    placed_.clear();
+    lengths_.clear();
+    pending_ = 0;
+  }
+  std::vector<index_t> offsets{0}; ///< the whole log's
 
 private:
+  // Whole-log entries a batch: 2^22, 16 MiB of uint32 over all ranks.
+  static constexpr index_t batch = index_t{1} << 22;
+  parallel_run_file_writer* writer_;
   bool narrow_;
+  std::vector<std::byte> bytes_;
+  std::vector<index_t> placed_, lengths_;
+  index_t pending_ = 0;
 };
 
 // The temporary file's name for the signal handler: mpirun ends the other ranks with
@@ -261,7 +281,13 @@ simulate_slabs(const simulation_request& rq, const slab_occupancy* given,
     }
     sim->owned = s.empty() ? 0 : s.owned_hi() - s.owned_lo();
     sim->held = f ? f->size() : 0;
-    slab_log log(narrow_wavefront_indices(grid.size()));
+    // The occupancy goes to the file before the run, its log during it.
+    if (writer)
+      writer->begin_field("map", sim->meta, {s.first_row() * row, sim->owned},
+                          std::span<const std::uint8_t>(occ.rows).subspan(
+                              static_cast<std::size_t>(s.empty() ? 0 : s.owned_lo()),
+                              static_cast<std::size_t>(sim->owned)));
+    slab_log log(writer ? &*writer : nullptr, narrow_wavefront_indices(grid.size()));
     mpi::slab_run_options opt;
     opt.mode = rq.mode;
     opt.max_cycles = rq.max_cycles;
@@ -289,24 +315,16 @@ simulate_slabs(const simulation_request& rq, const slab_occupancy* given,
       return sim; // the writer removes its file
     }
     if (writer) {
-      field_part part;
-      part.first = s.first_row() * row;
-      part.count = sim->owned;
-      // The owned rows: the held ones past the low halo.
-      part.occupancy = std::span<const std::uint8_t>(occ.rows).subspan(
-          static_cast<std::size_t>(s.owned_lo()), static_cast<std::size_t>(part.count));
+      log.flush();
+      std::span<const std::byte> activation, weights;
       if (f) {
         const auto lo = static_cast<std::size_t>(s.owned_lo());
-        const auto n = static_cast<std::size_t>(part.count);
-        part.activation = std::as_bytes(f->activation().subspan(lo, n));
+        const auto n = static_cast<std::size_t>(sim->owned);
+        activation = std::as_bytes(f->activation().subspan(lo, n));
         const auto wb = f->weight_bytes().size() / static_cast<std::size_t>(f->size());
-        part.weights = std::as_bytes(f->weight_bytes().subspan(lo * wb, n * wb));
+        weights = std::as_bytes(f->weight_bytes().subspan(lo * wb, n * wb));
       }
-      part.neurons = log.bytes;
-      part.placed = log.placed;
-      part.lengths = log.lengths;
-      part.offsets = log.offsets;
-      writer->write_field("map", sim->meta, part);
+      writer->finish_field(sim->result.wavefronts, log.offsets, activation, weights);
       writer->commit();
     }
   } catch (const std::exception& e) {

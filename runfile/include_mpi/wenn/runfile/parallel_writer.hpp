@@ -17,21 +17,19 @@
 
 namespace wenn {
 
-/// One rank's part of a field: the rows it owns, which are the neurons [first, first +
-/// count) of the whole, and its part of every wavefront.
-struct field_part {
+/// One rank's rows of a field: the neurons [first, first + count) of the whole.
+struct field_rows {
   index_t first = 0;
   index_t count = 0;
-  std::span<const std::uint8_t> occupancy; ///< count values
-  std::span<const std::byte> activation;   ///< count values of the encoding's activation type
-  std::span<const std::byte> weights;      ///< count neurons' weights in the encoding's type
-  /// Its parts of the wavefronts one after the other, whole-field indices: uint32 when
-  /// the field has at most 2^32 neurons (what the file stores), else int64.
+};
+
+/// A rank's parts of some wavefronts, handed over together: the entries one after the
+/// other, whole-field indices, uint32 when the field has at most 2^32 neurons (what the
+/// file stores; narrow_wavefront_indices) else int64; and for each part, where it lies
+/// in the whole log and how long it is.
+struct wavefront_pieces {
   std::span<const std::byte> neurons;
-  /// For each wavefront k, where its part lies in the whole log, and how long it is.
   std::span<const index_t> placed, lengths;
-  /// The whole log's offsets (C + 1 of them), the same on every rank.
-  std::span<const index_t> offsets;
 };
 
 class parallel_run_file_writer {
@@ -46,9 +44,18 @@ public:
   parallel_run_file_writer(const parallel_run_file_writer&) = delete;
   parallel_run_file_writer& operator=(const parallel_run_file_writer&) = delete;
 
-  /// Field `name`: its group, attributes (meta, cycles included) and datasets, every
-  /// rank's part written where it belongs.
-  void write_field(const std::string& name, const field_meta& meta, const field_part& part);
+  /// Field `name` begun (one field at a time): its group, its attributes but `cycles`, and
+  /// every rank's rows of its occupancy (`occupancy`, rows.count values).
+  void begin_field(const std::string& name, const field_meta& meta, field_rows rows,
+                   std::span<const std::uint8_t> occupancy);
+  /// The field's wavefront log grows to `total` entries (the same on every rank), each
+  /// rank's pieces written where they lie: the log goes to the file as the run goes, so
+  /// that no rank holds it.
+  void append_wavefronts(const wavefront_pieces& pieces, index_t total);
+  /// The field's end: `cycles`, the log's offsets (cycles + 1, the same on every rank)
+  /// and every rank's rows of `activation` and `weights` (in the encoding's types).
+  void finish_field(index_t cycles, std::span<const index_t> offsets,
+                    std::span<const std::byte> activation, std::span<const std::byte> weights);
 
   /// Closes the file and renames it to the path asked for.
   void commit();
