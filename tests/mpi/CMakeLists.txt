@@ -18,13 +18,19 @@ set(cases
   "thin_slabs|--dims 3,50 --density 0.1 --seed 17"
   "thin_slabs_periodic|--dims 3,40 --periodic 1,0 --density 0.1 --seed 18"
   "empty_slab|--dims 2,45 --density 0.1 --seed 19"
-  "threads|--dims 300,200 --density 0.3 --seed 20 --threads 2")
+  "threads|--dims 300,200 --density 0.3 --seed 20 --threads 2"
+  # More than 2^20 log entries: the ranks hand their logs to the file in batches.
+  "log_in_batches|--dims 1200,1000 --density 0.05 --seed 21")
 foreach(c IN LISTS cases)
   string(REPLACE "|" ";" parts "${c}")
   list(GET parts 0 name)
   list(GET parts 1 args)
   separate_arguments(args UNIX_COMMAND "${args}")
-  foreach(mode sweep event)
+  set(modes sweep event)
+  if(name STREQUAL "log_in_batches")
+    set(modes event) # the sweep takes a minute on a field this size
+  endif()
+  foreach(mode IN LISTS modes)
     foreach(k 1 2)
       add_test(NAME mpi_same_file_${name}_${mode}_k${k}
         COMMAND ${same} "2 3" ${args} --mode ${mode} --k ${k})

@@ -53,8 +53,9 @@ public:
   std::vector<index_t> offsets{0}; ///< the whole log's
 
 private:
-  // Whole-log entries a batch: 2^22, 16 MiB of uint32 over all ranks.
-  static constexpr index_t batch = index_t{1} << 22;
+  // Whole-log entries a batch: 2^20, 4 MiB of uint32 over all ranks (tests/mpi's
+  // log_in_batches case has more).
+  static constexpr index_t batch = index_t{1} << 20;
   parallel_run_file_writer* writer_;
   bool narrow_;
   std::vector<std::byte> bytes_;
