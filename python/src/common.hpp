@@ -127,7 +127,10 @@ struct state {
   const void* conn = nullptr;
   int conn_width = 1;
   const std::uint8_t* occupancy = nullptr;
-  const index_t* neurons = nullptr;
+  // The wavefront log's neurons as the run file stores them: uint32 (neurons_width 4) in
+  // a field of at most 2^32 neurons, int64 (8) beyond.
+  const void* neurons = nullptr;
+  int neurons_width = 8;
   const index_t* offsets = nullptr; // cycles + 1 values
   // Made from the connections on first use only (a whole weight vector a neuron is n
   // times the field's own weights): the dense w_i, and the slots.
@@ -184,7 +187,12 @@ std::shared_ptr<run_state> run_state_of(std::shared_ptr<Owner> owner, sapf::sapf
   s->conn = f.weight_bytes().data();
   s->conn_width = f.connection_width();
   s->occupancy = f.inhibitory().data(); // map_cspace: unit inhibition exactly on obstacles
-  s->neurons = log.neurons.data();
+  if (log.narrow()) {
+    s->neurons = log.narrow_entries().data();
+    s->neurons_width = 4;
+  } else {
+    s->neurons = log.wide_entries().data();
+  }
   s->offsets = log.offsets.data();
   s->result = result;
   s->owner = std::move(owner);

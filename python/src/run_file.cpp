@@ -30,6 +30,7 @@ std::shared_ptr<state> replay_state(const run_file& rf, std::optional<index_t> c
     std::vector<std::uint8_t> occupancy;
     std::vector<std::uint16_t> connections;
     replayed_state replayed;
+    std::vector<std::uint32_t> narrow_neurons;
   };
   auto owner = std::make_shared<owner_t>();
   auto s = std::make_shared<state>();
@@ -54,7 +55,15 @@ std::shared_ptr<state> replay_state(const run_file& rf, std::optional<index_t> c
   s->conn = owner->connections.data();
   s->conn_width = 2;
   s->occupancy = owner->occupancy.data();
-  s->neurons = owner->replayed.neurons.data();
+  // As the file stores them: uint32 in a field of at most 2^32 neurons.
+  if (s->size() <= (index_t{1} << 32)) {
+    owner->narrow_neurons.assign(owner->replayed.neurons.begin(), owner->replayed.neurons.end());
+    owner->replayed.neurons = {};
+    s->neurons = owner->narrow_neurons.data();
+    s->neurons_width = 4;
+  } else {
+    s->neurons = owner->replayed.neurons.data();
+  }
   s->offsets = owner->replayed.offsets.data();
   s->owner = owner;
   return s;

@@ -32,6 +32,14 @@ auto array_property(const T* state::*data, Shape shape) {
   };
 }
 
+// Entries [first, first + n) of a State's wavefront log, in the type it holds them.
+py::array neurons_view(py::handle self, index_t first, py::ssize_t n) {
+  const state& s = self_state(self);
+  if (s.neurons_width == 4)
+    return view(self, static_cast<const std::uint32_t*>(s.neurons) + first, n);
+  return view(self, static_cast<const index_t*>(s.neurons) + first, n);
+}
+
 // ---------------------------------------------------------------------------------------
 // wenn.simulate
 
@@ -156,8 +164,9 @@ wavefront(k) hold C-order linear indices (numpy.unravel_index gives coordinates)
           "offsets", array_property(&state::offsets, offsets_size),
           "int64, cycles + 1 values: wavefront k is neurons[offsets[k]:offsets[k + 1]].")
       .def_property_readonly(
-          "neurons", array_property(&state::neurons, neurons_size),
-          "int64: every wavefront's neurons, one after the other, each wavefront ascending.")
+          "neurons", [](py::object self) { return neurons_view(self, 0, neurons_size(self_state(self))); },
+          "uint32 (int64 in a field of more than 2^32 neurons), as the run file stores them: "
+          "every wavefront's neurons, one after the other, each wavefront ascending.")
       .def(
           "wavefront",
           [](py::object self, index_t k) {
@@ -165,8 +174,8 @@ wavefront(k) hold C-order linear indices (numpy.unravel_index gives coordinates)
             if (k < 0 || k >= s.cycles())
               throw py::index_error("wavefront " + std::to_string(k) + ": expected 0 <= k < " +
                                     std::to_string(s.cycles()));
-            return view(self, s.neurons + s.offsets[k],
-                        static_cast<py::ssize_t>(s.offsets[k + 1] - s.offsets[k]));
+            return neurons_view(self, s.offsets[k],
+                                static_cast<py::ssize_t>(s.offsets[k + 1] - s.offsets[k]));
           },
           py::arg("k"),
           "The neurons (linear indices, ascending) that turned active in cycle k + 1.")

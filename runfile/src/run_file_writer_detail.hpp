@@ -267,15 +267,27 @@ struct run_file_writer::field_writer::impl {
   // In-place wavefronts (on_wavefront_in_place) not yet handed over: one stretch of the
   // caller's memory.
   const std::int64_t* kept = nullptr;
+  const std::uint32_t* kept32 = nullptr; // or these, from a log that keeps uint32
   std::size_t kept_size = 0;
 
   // The first n kept entries to the writer thread, which narrows them itself when the
   // file stores uint32: the caller's thread only notes where they are.
   void hand_over_kept(std::size_t n, bool last) {
+    field_state* f = st;
+    if (kept32) {
+      // Stored as the file stores them: written where they are.
+      const std::uint32_t* p = kept32;
+      kept32 += n;
+      kept_size -= n;
+      worker->submit([f, p, n, last](std::byte*) {
+        f->neurons.append(f->wavefronts.get(), "neurons", p, n, f->stream_chunk, last,
+                          f->compression);
+      });
+      return;
+    }
     const std::int64_t* p = kept;
     kept += n;
     kept_size -= n;
-    field_state* f = st;
     worker->submit([f, p, n, last](std::byte*) {
       const void* v = p;
       if (f->narrow) {

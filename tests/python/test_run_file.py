@@ -32,6 +32,19 @@ def test_replay_at_every_cycle_equals_a_run_stopped_there(tmp_path, rng):
         assert np.shares_memory(state.activation, state.activation)
 
 
+def test_the_wavefront_log_is_uint32_as_the_file_stores_it(tmp_path, rng):
+    # simulate's log, the file's dataset and a replayed state: one dtype, one content.
+    occ, goal = random_field(rng, (31, 29), 0.25)
+    run = wenn.simulate(occ, goal, neighbourhood=2, out=tmp_path / "r.h5")
+    state = wenn.open(tmp_path / "r.h5").replay()
+    with h5py.File(tmp_path / "r.h5", "r") as f:
+        stored = f["fields/map/wavefronts/neurons"][...]
+    assert run.neurons.dtype == state.neurons.dtype == stored.dtype == np.uint32
+    assert run.wavefront(2).dtype == np.uint32
+    np.testing.assert_array_equal(run.neurons, stored)
+    np.testing.assert_array_equal(state.neurons, stored)
+
+
 def test_attributes(tmp_path, rng):
     occ, goal = random_field(rng, (12, 5, 6), 0.2)
     wenn.simulate(occ, goal, mode="sweep", threads=1, periodic=[False, False, True],

@@ -16,12 +16,29 @@ std::string coords_text(std::span<const std::int64_t> c) {
   return s;
 }
 
+void reserved_log::reserve(index_t n, index_t field_neurons) {
+  narrow_ = field_neurons <= (index_t{1} << 32);
+  if (narrow_)
+    narrow_entries_.reserve(static_cast<std::size_t>(n));
+  else
+    wide_entries_.reserve(static_cast<std::size_t>(n));
+}
+
 void reserved_log::on_wavefront(std::span<const index_t> wave) {
-  if (neurons.size() + wave.size() > neurons.capacity())
-    throw logic_error("wavefront log: more wavefront entries than the neurons it was reserved "
-                      "for");
-  neurons.insert(neurons.end(), wave.begin(), wave.end());
-  offsets.push_back(static_cast<index_t>(neurons.size()));
+  const auto append = [&](auto& v) {
+    if (v.size() + wave.size() > v.capacity())
+      throw logic_error("wavefront log: more wavefront entries than the neurons it was reserved "
+                        "for");
+    const std::size_t at = v.size();
+    v.resize(at + wave.size());
+    for (std::size_t q = 0; q < wave.size(); ++q)
+      v[at + q] = static_cast<typename std::decay_t<decltype(v)>::value_type>(wave[q]);
+    offsets.push_back(static_cast<index_t>(v.size()));
+  };
+  if (narrow_)
+    append(narrow_entries_);
+  else
+    append(wide_entries_);
 }
 
 run_result plain_run(sapf::sapf_field& f, const execution_context& ctx, run_options opt, index_t) {
@@ -126,7 +143,7 @@ field_run run_field(sapf::sapf_field& f, const execution_context& ctx, run_optio
                     std::span<const std::uint8_t> occupancy, reserved_log* log) {
   run_file_writer::field_writer* fw =
       writer ? &writer->begin_field(name, meta, occupancy) : nullptr;
-  if (log) log->reserve(free_neurons);
+  if (log) log->reserve(free_neurons, f.size());
   run_sink sink(fw, log);
   opt.sink = &sink;
   field_run out;

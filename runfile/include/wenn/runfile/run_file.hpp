@@ -243,6 +243,10 @@ public:
     /// Wavefronts adjacent in memory are written in batches of the same size as copied
     /// ones, so the file is the same.
     void on_wavefront_in_place(std::span<const index_t> neurons);
+    /// The same for a log that keeps them as uint32, as the file stores them in a field of
+    /// at most 2^32 neurons (logic_error for a larger field): written as they are. One
+    /// field's wavefronts come one way or the other, not both.
+    void on_wavefront_in_place(std::span<const std::uint32_t> neurons);
     /// The equilibrium arrays and the cycles attribute; meta.cycles is taken from the
     /// number of wavefronts received. Each array is made block by block into the writer's
     /// buffers: fill(first, n, out) writes the values of neurons [first, first + n) to

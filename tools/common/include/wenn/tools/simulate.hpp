@@ -29,23 +29,32 @@ using field_runner = std::function<run_result(sapf::sapf_field&, const execution
 run_result plain_run(sapf::sapf_field& f, const execution_context& ctx, run_options opt,
                      index_t free_neurons);
 
-/// A run's wavefront log in memory, in the run file's layout (neurons, offsets),
-/// reserved before the run for every free neuron (each turns active at most once), so
-/// that it never moves: the run file's writer reads the wavefronts where the log keeps
-/// them (on_wavefront_in_place) instead of copying each a second time.
+/// A run's wavefront log in memory, in the run file's layout (neurons, offsets), the
+/// neurons as the file stores them: uint32 in a field of at most 2^32 neurons, int64
+/// beyond (bench/README.md, "Bytes per neuron": 4 bytes an entry where 8 were). Reserved
+/// before the run for every free neuron (each turns active at most once), so that it
+/// never moves: the run file's writer reads the wavefronts where the log keeps them
+/// (on_wavefront_in_place) instead of copying each a second time.
 class reserved_log : public wavefront_sink {
 public:
-  void reserve(index_t n) { neurons.reserve(static_cast<std::size_t>(n)); }
+  /// Room for n entries of a field of `field_neurons` neurons.
+  void reserve(index_t n, index_t field_neurons);
   /// logic_error if the wavefronts outgrow what was reserved (the writer may be reading
   /// them).
   void on_wavefront(std::span<const index_t> wave) override;
-  /// Where the last wavefront is kept.
-  std::span<const index_t> last() const {
-    const auto b = static_cast<std::size_t>(offsets[offsets.size() - 2]);
-    return std::span<const index_t>(neurons).subspan(b);
-  }
-  field_array<index_t> neurons;
+  bool narrow() const { return narrow_; }
+  /// Every entry so far (of the type narrow() says), and the last wavefront's.
+  std::span<const std::uint32_t> narrow_entries() const { return narrow_entries_; }
+  std::span<const index_t> wide_entries() const { return wide_entries_; }
+  std::span<const std::uint32_t> last_narrow() const { return narrow_entries().subspan(last_at()); }
+  std::span<const index_t> last_wide() const { return wide_entries().subspan(last_at()); }
   std::vector<index_t> offsets{0};
+
+private:
+  std::size_t last_at() const { return static_cast<std::size_t>(offsets[offsets.size() - 2]); }
+  bool narrow_ = false;
+  field_array<std::uint32_t> narrow_entries_;
+  field_array<index_t> wide_entries_;
 };
 
 /// Where a run's wavefronts go: a run file's field, a caller's log, both or neither;
@@ -59,7 +68,11 @@ public:
       return;
     }
     log_->on_wavefront(neurons);
-    if (file_) file_->on_wavefront_in_place(log_->last());
+    if (!file_) return;
+    if (log_->narrow())
+      file_->on_wavefront_in_place(log_->last_narrow());
+    else
+      file_->on_wavefront_in_place(log_->last_wide());
   }
 
 private:
