@@ -2,15 +2,17 @@
 """wenn simulate over MPI ranks against one process (issue 30; bench/README.md, "Over MPI ranks").
 
     /usr/bin/python3 bench/mpi/run.py WENN FIELD_CASE --json OUT.json [--reps 3]
-        [--tmp DIR] [--only GROUP,...]
+        [--tmp DIR] [--only GROUP,...] [--wait 150] [--reanalyse EARLIER.json]
 
 WENN and FIELD_CASE are the MPI build's binaries (build-mpi/wenn,
 build-mpi/tests/mpi/field_case). Every run is a whole process started by
 `mpirun --allow-run-as-root --oversubscribe --bind-to none --tag-output -np K
-/usr/bin/time -f 'maxrss_kb %M' ...` (`-np 1` is the ordinary one-process path, world size
-1), timed by the wall clock from the start of mpirun to its exit, in rounds whose order
-rotates. `--bind-to none` because Open MPI binds one or two ranks to a core each by
-default, which would put a 2-thread rank's threads on one core. Groups:
+/usr/bin/time -f 'maxrss_kb %M user_s %U sys_s %S' ...` (`-np 1` is the ordinary
+one-process path, world size 1), timed by the wall clock from the start of mpirun to its
+exit, in rounds whose order rotates; before each round it waits (--wait seconds at most)
+for a second in which the CPUs are 90 % idle, and for each run it records the CPU time
+other processes took meanwhile. `--bind-to none` because Open MPI binds one or two ranks
+to a core each by default, which would put a 2-thread rank's threads on one core. Groups:
 
   event4096  4096 x 4096 PGM, 20 % obstacles (bench/whole_process/run.py's map), event:
              1 process x 1 and 2 threads, 2 and 3 ranks x 1 thread, and 1 thread
@@ -153,7 +155,8 @@ def run_one(cmd, out):
         if t:
             r.update(maxrss_kb=int(t.group(1)), user_s=float(t.group(2)),
                      sys_s=float(t.group(3)))
-    res = {"wall_s": wall, "others_cpu_s": round(others, 3), "ranks": [ranks[k] for k in sorted(ranks)]}
+    res = {"wall_s": wall, "others_cpu_s": round(others, 3),
+           "ranks": [ranks[k] for k in sorted(ranks)]}
     for line in stdout:
         if "wall time" in line:  # "  wall time    X s field, Y s with the run file"
             res["field_s"] = float(line.split()[2])
@@ -270,7 +273,7 @@ def main():
     ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--tmp", default="/tmp/wenn_bench_mpi")
     ap.add_argument("--only", default="")
-    ap.add_argument("--wait", type=float, default=120,
+    ap.add_argument("--wait", type=float, default=150,
                     help="before each round, wait up to this many seconds for idle CPUs")
     ap.add_argument("--reanalyse", default="",
                     help="an earlier OUT.json: its raw runs again, nothing run (the run files"
@@ -323,8 +326,6 @@ def main():
     if a.only:
         keep = a.only.split(",")
         cmds = {k: v for k, v in cmds.items() if v[0] in keep or k in keep}
-        if "weak" in keep and "event4096/r2t1" not in cmds:
-            pass  # weak scaling reads event4096/r2t1 when both are run
 
     names = list(cmds)
     runs = {k: [] for k in names}
@@ -338,9 +339,10 @@ def main():
         a.reps = old["reps"]
         load0, load1 = old["load"], old["load"]
         load0, load1 = [load0[0]], [load1[1]]
+        quiet_before = old.get("idle_before_rounds", [])
         started = datetime.datetime.fromisoformat(old["started"])
         ended = datetime.datetime.fromisoformat(old["ended"])
-    quiet = []
+    quiet = quiet_before if a.reanalyse else []
     for r in range(0 if a.reanalyse else a.reps):
         quiet.append(round(wait_for_quiet(a.wait), 3))
         order = names[r % len(names):] + names[:r % len(names)]
@@ -371,6 +373,14 @@ def main():
                 s[key] = med(vals) if key not in ("slabs",) else vals[0]
         if "field_s" in s:
             s["field_all_s"] = [x["field_s"] for x in rs if "field_s" in x]
+        # The runs during which other processes took at most a tenth of a CPU for the
+        # run's wall time: the machine's two cores are shared with others' builds.
+        q = [x for x in rs if x.get("others_cpu_s", 0) <= 0.1 * x["wall_s"]]
+        s["quiet_runs"] = len(q)
+        if q:
+            s["wall_quiet_s"] = med([x["wall_s"] for x in q])
+            if all("field_s" in x for x in q):
+                s["field_quiet_s"] = med([x["field_s"] for x in q])
         nr = len(rs[0]["ranks"])
         per_rank = []
         for i in range(nr):
@@ -388,6 +398,7 @@ def main():
         summary[k] = s
 
     derived = {}
+
     def get(k):
         return summary.get(k)
 
@@ -549,7 +560,8 @@ def main():
     result = {"started": started.isoformat(timespec="seconds"),
               "ended": ended.isoformat(timespec="seconds"),
               "load": [load0[0], load1[0]], "nproc": os.cpu_count(),
-              "reps": a.reps, "idle_before_rounds": quiet, "runs": summary, "derived": derived, "raw": runs}
+              "reps": a.reps, "idle_before_rounds": quiet, "runs": summary,
+              "derived": derived, "raw": runs}
     try:
         result["commit"] = subprocess.run(["git", "-C", HERE, "rev-parse", "--short", "HEAD"],
                                           capture_output=True, text=True).stdout.strip()
@@ -564,6 +576,10 @@ def main():
     for k in names:
         s = summary[k]
         extra = f", field {s['field_s']:.3f} s" if "field_s" in s else ""
+        if s["quiet_runs"]:
+            extra += f"; {s['quiet_runs']} quiet runs: wall {s['wall_quiet_s']:.3f} s"
+            if "field_quiet_s" in s:
+                extra += f", field {s['field_quiet_s']:.3f} s"
         rss = "/".join(f"{pr['maxrss_kb'] / 1024:.0f}" for pr in s["ranks"] if "maxrss_kb" in pr)
         print(f"  {k:22s} wall {s['wall_s']:.3f} s{extra}, max RSS {rss} MiB")
     for k, v in sp.items():
