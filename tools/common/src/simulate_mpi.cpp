@@ -22,30 +22,36 @@ namespace {
 // write is collective); a rank holds about its share of a batch, never its whole log.
 class slab_log : public mpi::slab_sink {
 public:
-  slab_log(parallel_run_file_writer* writer, bool narrow) : writer_(writer), narrow_(narrow) {}
+  slab_log(parallel_run_file_writer* writer, bool narrow) : writer_(writer), narrow_(narrow) {
+    // A batch's room up front: growing with the log would copy it and fault in fresh
+    // pages mid-run (bench/README.md, "Over MPI ranks").
+    if (!writer_) return;
+    if (narrow_)
+      narrow_entries_.reserve(static_cast<std::size_t>(batch));
+    else
+      wide_entries_.reserve(static_cast<std::size_t>(batch));
+  }
   void on_wavefront(std::span<const index_t> own, index_t before, index_t total) override {
     const index_t at_total = offsets.back();
     offsets.push_back(at_total + total);
     if (!writer_) return;
     placed_.push_back(at_total + before);
     lengths_.push_back(static_cast<index_t>(own.size()));
-    const std::size_t at = bytes_.size();
-    const std::size_t esz = narrow_ ? 4 : 8;
-    bytes_.resize(at + own.size() * esz);
-    if (narrow_) {
-      auto* o = reinterpret_cast<std::uint32_t*>(bytes_.data() + at);
-      for (std::size_t q = 0; q < own.size(); ++q) o[q] = static_cast<std::uint32_t>(own[q]);
-    } else {
-      std::memcpy(bytes_.data() + at, own.data(), own.size() * esz);
-    }
+    if (narrow_)
+      for (const index_t j : own) narrow_entries_.push_back(static_cast<std::uint32_t>(j));
+    else
+      wide_entries_.insert(wide_entries_.end(), own.begin(), own.end());
     pending_ += total;
     if (pending_ >= batch) flush();
   }
   /// What is left to the writer (collective).
   void flush() {
     if (!writer_) return;
-    writer_->append_wavefronts({bytes_, placed_, lengths_}, offsets.back());
-    bytes_.clear();
+    const auto bytes = narrow_ ? std::as_bytes(std::span<const std::uint32_t>(narrow_entries_))
+                               : std::as_bytes(std::span<const index_t>(wide_entries_));
+    writer_->append_wavefronts({bytes, placed_, lengths_}, offsets.back());
+    narrow_entries_.clear();
+    wide_entries_.clear();
     placed_.clear();
     lengths_.clear();
     pending_ = 0;
@@ -58,7 +64,8 @@ private:
   static constexpr index_t batch = index_t{1} << 20;
   parallel_run_file_writer* writer_;
   bool narrow_;
-  std::vector<std::byte> bytes_;
+  std::vector<std::uint32_t> narrow_entries_;
+  std::vector<index_t> wide_entries_;
   std::vector<index_t> placed_, lengths_;
   index_t pending_ = 0;
 };
