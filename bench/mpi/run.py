@@ -439,10 +439,9 @@ def main():
     for k in names:
         if k.startswith("field3d/"):
             mem[k] = {"maxrss_kb": [pr.get("maxrss_kb") for pr in summary[k]["ranks"]]}
-    # Each rank's peak against the neurons it owns, over the 2- and 3-rank runs of one map
-    # (whose whole occupancy every rank holds alike): the slope is what a rank's memory
-    # grows by per owned neuron, the rest what it holds whatever its slab (MPI, the whole
-    # map of 1 byte a neuron, the program).
+    # Each rank's peak against the neurons it owns, over the 2- and 3-rank runs of one map:
+    # the slope is what a rank's memory grows by per owned neuron, the rest what it holds
+    # whatever its slab (MPI, the program).
     for tag, row in (("event4096", 4096), ("sweep1024", 1024)):
         pts = [(((pr["rows"][1] - pr["rows"][0]) * row), pr["maxrss_kb"] * 1024)
                for k in (f"{tag}/r2t1", f"{tag}/r3t1") if k in summary
@@ -551,7 +550,9 @@ def main():
                 row[f"total_s_{tag}"] = total
                 row[f"speedup_vs_one_thread_{tag}"] = one / total
             if memfit:
-                row["rss_per_rank_GB"] = (memfit["fixed_bytes"] + n * 1.0 +
+                # A rank of `wenn simulate` reads only its strip of the map
+                # (maps::read_map_strip): what it holds grows with its owned neurons.
+                row["rss_per_rank_GB"] = (memfit["fixed_bytes"] +
                                           memfit["bytes_per_owned"] * n / P) / 1e9
             rows["per_rank"][P] = row
         model["cases"][label] = rows
