@@ -88,42 +88,12 @@ void run_file_writer::field_writer::on_wavefront(std::span<const index_t> neuron
 }
 
 void run_file_writer::field_writer::on_wavefront_in_place(std::span<const index_t> neurons) {
-  auto& m = *impl_;
-  m.owner->rethrow_if_failed();
-  if (m.finished) throw logic_error("wavefront for a finished run file field");
-  if (m.kept32) throw logic_error("uint32 and int64 wavefronts in place for one field");
-  if (!neurons.empty()) {
-    if (m.neurons.size > 0) m.hand_over(m.neurons, true, false); // in order
-    if (m.kept_size > 0 && m.kept + m.kept_size != neurons.data())
-      m.hand_over_kept(m.kept_size, false);
-    if (m.kept_size == 0) m.kept = neurons.data();
-    m.kept_size += neurons.size();
-    // Batches of cap entries, as the copying path hands them over.
-    while (m.kept_size >= m.cap) m.hand_over_kept(m.cap, false);
-  }
-  m.written += static_cast<std::int64_t>(neurons.size());
-  m.push(m.offsets, false, &m.written, 1);
-  ++m.cycles;
+  impl_->keep_in_place(neurons);
 }
 
 void run_file_writer::field_writer::on_wavefront_in_place(std::span<const std::uint32_t> neurons) {
-  auto& m = *impl_;
-  m.owner->rethrow_if_failed();
-  if (m.finished) throw logic_error("wavefront for a finished run file field");
-  if (!m.narrow) throw logic_error("uint32 wavefronts for a field of more than 2^32 neurons");
-  if (m.kept) throw logic_error("uint32 and int64 wavefronts in place for one field");
-  if (!neurons.empty()) {
-    if (m.neurons.size > 0) m.hand_over(m.neurons, true, false); // in order
-    if (m.kept_size > 0 && m.kept32 + m.kept_size != neurons.data())
-      m.hand_over_kept(m.kept_size, false);
-    if (m.kept_size == 0) m.kept32 = neurons.data();
-    m.kept_size += neurons.size();
-    // Batches of cap entries, as the copying path hands them over.
-    while (m.kept_size >= m.cap) m.hand_over_kept(m.cap, false);
-  }
-  m.written += static_cast<std::int64_t>(neurons.size());
-  m.push(m.offsets, false, &m.written, 1);
-  ++m.cycles;
+  if (!impl_->narrow) throw logic_error("uint32 wavefronts for a field of more than 2^32 neurons");
+  impl_->keep_in_place(neurons);
 }
 
 const field_encoding& run_file_writer::field_writer::encoding() const {

@@ -24,6 +24,7 @@
 #include <cstring>
 #include <memory>
 #include <system_error>
+#include <type_traits>
 #include <utility>
 
 namespace wenn {
@@ -298,6 +299,34 @@ struct run_file_writer::field_writer::impl {
       f->neurons.append(f->wavefronts.get(), "neurons", v, n, f->stream_chunk, last,
                         f->compression);
     });
+  }
+
+  // on_wavefront_in_place with entries of type T (int64, or uint32 as the file stores
+  // them): noted where they are, handed over in batches of cap entries as the copying
+  // path hands them over, so the file is the same.
+  template <class T>
+  void keep_in_place(std::span<const T> neurons) {
+    owner->rethrow_if_failed();
+    if (finished) throw logic_error("wavefront for a finished run file field");
+    const T*& mine = [this]() -> const T*& {
+      if constexpr (std::is_same_v<T, std::uint32_t>)
+        return kept32;
+      else
+        return kept;
+    }();
+    if ((std::is_same_v<T, std::uint32_t> ? static_cast<const void*>(kept)
+                                          : static_cast<const void*>(kept32)) != nullptr)
+      throw logic_error("uint32 and int64 wavefronts in place for one field");
+    if (!neurons.empty()) {
+      if (this->neurons.size > 0) hand_over(this->neurons, true, false); // in order
+      if (kept_size > 0 && mine + kept_size != neurons.data()) hand_over_kept(kept_size, false);
+      if (kept_size == 0) mine = neurons.data();
+      kept_size += neurons.size();
+      while (kept_size >= cap) hand_over_kept(cap, false);
+    }
+    written += static_cast<std::int64_t>(neurons.size());
+    push(offsets, false, &written, 1);
+    ++cycles;
   }
 
   void hand_over(stream_buffer& s, bool is_neurons, bool last) {

@@ -99,27 +99,8 @@ int simulate_over_ranks(const simulate_args& a, tools::simulation_request& rq) {
 
 int simulate(const simulate_args& a, const std::string& command_line) {
   tools::refuse_writing_over({"--out", a.out}, {{"--map", a.map}});
-#ifdef WENN_MPI
-  if (world_size() > 1) {
-    tools::simulation_request rq;
-    rq.goal = a.goal;
-    if (!a.start.empty()) rq.start = a.start;
-    rq.neighbourhood = a.neighbourhood;
-    rq.mode = parse_stepper_mode(a.mode).value(); // CLI11 checked it
-    rq.threads = a.threads;
-    rq.out = a.out;
-    rq.file_options.compression = parse_wavefront_compression(a.compress).value();
-    rq.command_line = command_line;
-    rq.source = a.map;
-    rq.max_memory = {a.max_memory, "--max-memory"};
-    return simulate_over_ranks(a, rq);
-  }
-#endif
-  const maps::occupancy_grid grid = maps::read_map(a.map);
+  // The request but for the map, which one process reads whole and a rank in part.
   tools::simulation_request rq;
-  // Pixel (x, y) is neuron x * height + y: the map's columns are the first axis.
-  rq.grid = shape({grid.width, grid.height});
-  rq.occupancy = grid.cells;
   rq.goal = a.goal;
   if (!a.start.empty()) rq.start = a.start;
   rq.neighbourhood = a.neighbourhood;
@@ -130,6 +111,13 @@ int simulate(const simulate_args& a, const std::string& command_line) {
   rq.command_line = command_line;
   rq.source = a.map;
   rq.max_memory = {a.max_memory, "--max-memory"};
+#ifdef WENN_MPI
+  if (world_size() > 1) return simulate_over_ranks(a, rq);
+#endif
+  const maps::occupancy_grid grid = maps::read_map(a.map);
+  // Pixel (x, y) is neuron x * height + y: the map's columns are the first axis.
+  rq.grid = shape({grid.width, grid.height});
+  rq.occupancy = grid.cells;
   rq.runner = run_with_progress;
   const auto sim = tools::simulate(rq);
   const run_result& r = sim->result;

@@ -147,11 +147,10 @@ field_runner slab_runner(const mpi::communicator& comm,
       }
       whole_wavefronts sink(comm, opt.sink);
       mpi::slab_run_options so;
-      so.mode = opt.mode;
-      so.max_cycles = opt.max_cycles;
+      so.run = opt;
+      so.run.sink = nullptr; // every wavefront goes whole to opt.sink through `sink`
       so.sink = &sink;
-      so.kernel = opt.kernel;
-      so.on_cycle = progress ? progress(free_neurons) : opt.on_cycle;
+      if (progress) so.run.on_cycle = progress(free_neurons);
       mpi::exchange_stats stats;
       const run_result r =
           mpi::run_slab(part ? &*part : nullptr, s, bounds, sh.periodic(0), ctx, so, comm, stats);
@@ -297,10 +296,10 @@ simulate_slabs(const simulation_request& rq, const slab_occupancy* given,
                               static_cast<std::size_t>(sim->owned)));
     slab_log log(writer ? &*writer : nullptr, narrow_wavefront_indices(grid.size()));
     mpi::slab_run_options opt;
-    opt.mode = rq.mode;
-    opt.max_cycles = rq.max_cycles;
+    opt.run.mode = rq.mode;
+    opt.run.max_cycles = rq.max_cycles;
+    opt.run.on_cycle = std::move(on_cycle);
     opt.sink = &log;
-    opt.on_cycle = std::move(on_cycle);
     const auto t1 = std::chrono::steady_clock::now();
     sim->result = mpi::run_slab(f ? &*f : nullptr, s, sim->bounds, grid.periodic(0), ctx, opt, comm,
                                 sim->stats);

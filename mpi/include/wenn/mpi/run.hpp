@@ -27,14 +27,12 @@ public:
   virtual void on_wavefront(std::span<const index_t> own, index_t before, index_t total) = 0;
 };
 
+/// run_options (mode, cycle budget, kernel, on_cycle: the whole field's counts; false on
+/// any rank cancels the run on every rank, one cycle later), its wavefront_sink unused:
+/// a slab's wavefronts go to a slab_sink.
 struct slab_run_options {
-  stepper_mode mode = stepper_mode::event;
-  index_t max_cycles = -1;
+  run_options run;
   slab_sink* sink = nullptr;
-  kernel_choice kernel = kernel_choice::automatic;
-  /// After each cycle that produced a wavefront, with the whole field's counts; false on
-  /// any rank cancels the run on every rank, one cycle later.
-  std::function<bool(const cycle_report&)> on_cycle;
 };
 
 /// run_result for the whole field, the same on every rank; `stats` the exchange's costs
@@ -49,8 +47,8 @@ run_result run_slab(field<M>* f, const slab& s, std::span<const index_t> bounds,
   const index_t whole_neurons = s.row_size() * bounds.back();
   std::optional<part_stepper<M>> stepper;
   if (f)
-    stepper.emplace(*f, ctx, opt.mode, owned_range{s.owned_lo(), s.owned_hi(), whole_neurons},
-                    opt.kernel);
+    stepper.emplace(*f, ctx, opt.run.mode, owned_range{s.owned_lo(), s.owned_hi(), whole_neurons},
+                    opt.run.kernel);
   const halo_peers peers = peers_of(bounds, comm.rank(), periodic0);
   run_result r;
   r.active = comm.sum(stepper ? stepper->active_at_start() : 0);
@@ -69,7 +67,7 @@ run_result run_slab(field<M>* f, const slab& s, std::span<const index_t> bounds,
                                   v.size() / sizeof(entry));
   };
   while (true) {
-    if (opt.max_cycles >= 0 && r.cycles_run >= opt.max_cycles) {
+    if (opt.run.max_cycles >= 0 && r.cycles_run >= opt.run.max_cycles) {
       r.status = run_status::cycle_budget;
       break;
     }
@@ -113,7 +111,7 @@ run_result run_slab(field<M>* f, const slab& s, std::span<const index_t> bounds,
     ++r.wavefronts;
     r.active += total;
     if (opt.sink) opt.sink->on_wavefront(own, before, total);
-    if (opt.on_cycle && !opt.on_cycle({r.wavefronts, total, r.active})) cancel = true;
+    if (opt.run.on_cycle && !opt.run.on_cycle({r.wavefronts, total, r.active})) cancel = true;
   }
   if (stepper) stepper->finish();
   r.neuron_updates = comm.sum(updates);
