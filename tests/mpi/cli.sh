@@ -12,6 +12,9 @@
 set -euo pipefail
 wenn=$1 mpiexec=$2 check=$3
 scenario=${4:-}
+# Containers often forbid the cross-process memory reads of Open MPI's shared-memory
+# transport (CMA); copying through its buffers works everywhere.
+export OMPI_MCA_btl_vader_single_copy_mechanism=none
 # -q: Open MPI's own banners left out, so that stderr holds what wenn says.
 mpi=("$mpiexec" -q --allow-run-as-root --oversubscribe)
 dir=$(mktemp -d)

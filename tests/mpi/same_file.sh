@@ -6,6 +6,9 @@
 #   same_file.sh FIELD_CASE WENN MPIEXEC "2 3" FIELD_CASE_ARGS...
 set -euo pipefail
 case_bin=$1 wenn=$2 mpiexec=$3 ranks=$4
+# Containers often forbid the cross-process memory reads of Open MPI's shared-memory
+# transport (CMA); copying through its buffers works everywhere.
+export OMPI_MCA_btl_vader_single_copy_mechanism=none
 shift 4
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
