@@ -521,7 +521,10 @@ map_strip read_map_strip(const std::filesystem::path& path,
       m.probes[p] = pgm_blocked(static_cast<std::uint64_t>(v), h.maxval);
     }
   }
-  const auto [x0, x1] = choose(m.free_per_column);
+  // (Not a structured binding: the pass below captures the bounds, which clang 14 refuses
+  // for bindings.)
+  const auto chosen = choose(m.free_per_column);
+  const std::int64_t x0 = chosen.first, x1 = chosen.second;
   m.first_column = x0;
   m.columns = x1 - x0;
   m.cells.resize(static_cast<std::size_t>(m.columns * m.height));
