@@ -41,7 +41,7 @@ foreach(c IN LISTS cases)
 endforeach()
 
 # `wenn simulate` itself under mpirun.
-foreach(check same_file bad_input rank_refuses rank_dies)
+foreach(check same_file bad_input rank_refuses rank_lacks_map rank_dies)
   add_test(NAME mpi_cli_${check}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:wenn> ${MPIEXEC_EXECUTABLE} ${check})
   set_tests_properties(mpi_cli_${check} PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 300)

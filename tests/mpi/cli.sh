@@ -5,6 +5,8 @@
 #                                    ranks: exit 2, one line, no file
 #   cli.sh WENN MPIEXEC rank_refuses one rank's memory guard refuses: that rank says so,
 #                                    every rank ends with exit 2, no file
+#   cli.sh WENN MPIEXEC rank_lacks_map  one rank cannot read the map: it says so, every
+#                                    rank ends with exit 2, no file
 #   cli.sh WENN MPIEXEC rank_dies    a rank killed mid-run (stopped at a wavefront by
 #                                    WENN_STOP_AT, then SIGKILL): the run ends, no file
 #   cli.sh WENN MPIEXEC plan SCENARIO   `wenn plan` over 2 and 3 ranks writes the file one
@@ -99,6 +101,20 @@ rank_refuses)
   [ "$rc" -eq 2 ] || fail "exit $rc, expected 2: $(cat err.txt)"
   [ "$(wc -l <err.txt)" -eq 1 ] || fail "expected one line on stderr, got: $(cat err.txt)"
   grep -q "^wenn: rank 1 of 2: ../map.pgm: expected a field that fits in memory" err.txt ||
+    fail "unexpected message: $(cat err.txt)"
+  no_files
+  ;;
+rank_lacks_map)
+  cd ranks
+  # MPMD: rank 1 alone is given a map that is not there (a machine without the file).
+  set +e
+  "${mpi[@]}" -np 1 "$wenn" "${args[@]}" --out x.h5 : -np 1 "$wenn" simulate --map ../none.pgm \
+    --goal 10 10 --out x.h5 >out.txt 2>err.txt
+  rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || fail "exit $rc, expected 2: $(cat err.txt)"
+  [ "$(wc -l <err.txt)" -eq 1 ] || fail "expected one line on stderr, got: $(cat err.txt)"
+  grep -q "^wenn: rank 1 of 2: ../none.pgm: cannot open" err.txt ||
     fail "unexpected message: $(cat err.txt)"
   no_files
   ;;

@@ -145,15 +145,6 @@ std::optional<wenn::mpi::session> mpi_session;
 
 } // namespace
 
-bool is_reported(const std::exception& e) {
-#ifdef WENN_MPI
-  return dynamic_cast<const wenn::tools::reported_error*>(&e) != nullptr;
-#else
-  (void)e;
-  return false;
-#endif
-}
-
 int exit_code_of(const std::exception& e) {
   if (const auto* w = dynamic_cast<const wenn::error*>(&e)) {
     switch (w->kind()) {
@@ -274,8 +265,11 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     // Over MPI ranks every rank meets the same error in the same request; rank 0 says
     // it. (A rank that fails alone says so itself: simulate_mpi.hpp.)
+#ifdef WENN_MPI
+    if (const auto* r = dynamic_cast<const wenn::tools::reported_error*>(&e)) return r->exit_code();
+#endif
     const int code = exit_code_of(e);
-    if (world_rank() == 0 && !is_reported(e))
+    if (world_rank() == 0)
       std::fprintf(stderr, "wenn: %s%s\n", code == exit_internal ? "internal error: " : "",
                    e.what());
     return code;

@@ -213,7 +213,16 @@ int plan(const plan_args& a, const std::string& command_line) {
   tools::refuse_writing_over({"--out", a.out}, {{"scenario", a.scenario}});
   tools::refuse_figures_over({"--figures", a.figures},
                              {{"scenario", a.scenario}, {"--out", a.out}});
-  const planning::problem pr = scenario::read_problem(a.scenario);
+  planning::problem pr;
+#ifdef WENN_MPI
+  // Over ranks every rank reads the scenario: one that cannot says so itself.
+  if (world_size() > 1)
+    tools::agree(
+        mpi::communicator(), [](const std::exception& e) { return exit_code_of(e); },
+        [&] { pr = scenario::read_problem(a.scenario); });
+  else
+#endif
+    pr = scenario::read_problem(a.scenario);
   tools::plan_options opt;
   opt.mode = parse_stepper_mode(a.mode).value(); // CLI11 checked it
   opt.threads = a.threads;

@@ -31,14 +31,19 @@ int simulate_over_ranks(const simulate_args& a, tools::simulation_request& rq) {
   std::vector<std::pair<std::int64_t, std::int64_t>> named{{a.goal[0], a.goal[1]}};
   if (!a.start.empty()) named.emplace_back(a.start[0], a.start[1]);
   tools::slab_occupancy occ;
-  maps::map_strip strip =
-      maps::read_map_strip(a.map, named, [&](const std::vector<std::int64_t>& free) {
-        occ.free_per_row = free;
-        // The columns alone decide the slabs: a shape of the column count does.
-        const shape columns({static_cast<index_t>(free.size()), 1});
-        const auto bounds = tools::slab_bounds(columns, rq.mode, free, comm.size());
-        const auto [lo, hi] = tools::held_rows(columns, bounds, comm.rank());
-        return std::pair<std::int64_t, std::int64_t>{lo, hi};
+  maps::map_strip strip;
+  // Every rank reads the file: one that cannot (a machine without it) says so itself.
+  tools::agree(
+      comm, [](const std::exception& e) { return exit_code_of(e); },
+      [&] {
+        strip = maps::read_map_strip(a.map, named, [&](const std::vector<std::int64_t>& free) {
+          occ.free_per_row = free;
+          // The columns alone decide the slabs: a shape of the column count does.
+          const shape columns({static_cast<index_t>(free.size()), 1});
+          const auto bounds = tools::slab_bounds(columns, rq.mode, free, comm.size());
+          const auto [lo, hi] = tools::held_rows(columns, bounds, comm.rank());
+          return std::pair<std::int64_t, std::int64_t>{lo, hi};
+        });
       });
   rq.grid = shape({strip.width, strip.height});
   occ.first_row = strip.first_column;

@@ -110,6 +110,28 @@ private:
 
 } // namespace
 
+void agree(const mpi::communicator& comm,
+           const std::function<int(const std::exception&)>& exit_code_of,
+           const std::function<void()>& f) {
+  std::exception_ptr failure;
+  std::string what;
+  int code = 0;
+  try {
+    f();
+  } catch (const std::exception& e) {
+    failure = std::current_exception();
+    what = e.what();
+    code = exit_code_of(e);
+  }
+  const std::int64_t failed = comm.sum(failure ? 1 : 0);
+  if (failed == 0) return;
+  const auto worst = static_cast<int>(comm.max(code));
+  if (failed == comm.size()) std::rethrow_exception(failure);
+  if (failure)
+    std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), what.c_str());
+  throw reported_error(error_kind::input, "ranks failed", worst);
+}
+
 void remove_on_termination(const std::filesystem::path& path) {
   if (path.empty()) {
     pending_file[0] = '\0';
@@ -249,19 +271,11 @@ simulate_slabs(const simulation_request& rq, const slab_occupancy* given,
   // Each rank guards its own memory (its slab with its halos, against its own machine's
   // available memory or --max-memory); a rank that refuses says so, and every rank
   // stops with it.
-  std::string refusal;
-  try {
+  agree(comm, exit_code_of, [&] {
     check_memory(rq.source, s.empty() ? 0.0 : static_cast<double>(s.local_shape().size()),
                  field_bytes_per_cell(neighbourhood_slots(grid.rank(), rq.neighbourhood)),
                  rq.max_memory);
-  } catch (const input_error& e) {
-    refusal = e.what();
-  }
-  if (comm.sum(refusal.empty() ? 0 : 1) > 0) {
-    if (!refusal.empty())
-      std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), refusal.c_str());
-    throw reported_error(error_kind::input, "a rank refused the run");
-  }
+  });
   for (const index_t n : occ.free_per_row) sim->free_neurons += n;
   const execution_context ctx(rq.threads);
   sim->threads = ctx.threads();

@@ -47,11 +47,25 @@ std::vector<index_t> slab_bounds(const shape& grid, stepper_mode mode,
 std::pair<index_t, index_t> held_rows(const shape& grid, std::span<const index_t> bounds, int rank);
 
 /// An error some ranks have reported themselves (naming the rank) and every rank stops
-/// with: the front end prints nothing more, and exits with its kind's code.
+/// with: the front end prints nothing more, and exits with exit_code().
 class reported_error : public error {
 public:
-  using error::error;
+  reported_error(error_kind kind, const std::string& what, int exit_code)
+      : error(kind, what), exit_code_(exit_code) {}
+  int exit_code() const { return exit_code_; }
+
+private:
+  int exit_code_;
 };
+
+/// Runs f on every rank of comm and agrees on how it went (collective). Where f threw on
+/// every rank (the same request, the same error) the error is rethrown on every rank, for
+/// rank 0 to report as one process would; where it threw on some ranks only (a machine
+/// that lacks the file, or the memory), each of those says so on stderr, naming itself,
+/// and every rank throws reported_error with the largest exit code among them.
+void agree(const mpi::communicator& comm,
+           const std::function<int(const std::exception&)>& exit_code_of,
+           const std::function<void()>& f);
 
 /// Runs the request over the ranks of comm, every rank with the same request. Errors the
 /// request itself causes (a goal off the map) come from every rank alike; a rank whose
