@@ -45,6 +45,27 @@ no_files() {
   [ -z "$left" ] || fail "files left: $left"
 }
 
+# mpirun with the given arguments must end with exit 2, one line on stderr matching $1,
+# and no file.
+expect_refusal() {
+  local want=$1
+  shift
+  set +e
+  "${mpi[@]}" "$@" >out.txt 2>err.txt
+  local rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || fail "exit $rc, expected 2: $(cat err.txt)"
+  [ "$(wc -l <err.txt)" -eq 1 ] || fail "expected one line on stderr, got: $(cat err.txt)"
+  grep -q -- "$want" err.txt || fail "expected '$want' in: $(cat err.txt)"
+  no_files
+}
+# Rank 0 runs the plain command, rank 1 (MPMD) the one given.
+rank1_fails() {
+  local want=$1
+  shift
+  expect_refusal "$want" -np 1 "$wenn" "${args[@]}" --out x.h5 : -np 1 "$wenn" "$@"
+}
+
 case $check in
 same_file)
   for mode in event sweep; do
@@ -69,54 +90,26 @@ same_file)
   done
   ;;
 bad_input)
-  expect_refusal() { # the command's arguments; expects exit 2, one line naming $1
-    local want=$1
-    shift
-    set +e
-    "${mpi[@]}" -np 2 "$wenn" "$@" >out.txt 2>err.txt
-    local rc=$?
-    set -e
-    [ "$rc" -eq 2 ] || fail "exit $rc, expected 2: $(cat err.txt)"
-    [ "$(wc -l <err.txt)" -eq 1 ] || fail "expected one line on stderr, got: $(cat err.txt)"
-    grep -q -- "$want" err.txt || fail "expected '$want' in: $(cat err.txt)"
-    no_files
-  }
   cd ranks
   read -r wx wy <../wall.txt
-  expect_refusal "is on an obstacle" simulate --map ../map.pgm --goal "$wx" "$wy" --out x.h5
-  expect_refusal "is off the map" simulate --map ../map.pgm --goal 400 10 --out x.h5
-  expect_refusal "expected --compress none" "${args[@]}" --compress lz4 --out x.h5
+  expect_refusal "is on an obstacle" -np 2 "$wenn" simulate --map ../map.pgm --goal "$wx" "$wy" --out x.h5
+  expect_refusal "is off the map" -np 2 "$wenn" simulate --map ../map.pgm --goal 400 10 --out x.h5
+  expect_refusal "expected --compress none" -np 2 "$wenn" "${args[@]}" --compress lz4 --out x.h5
   "$wenn" "${args[@]}" --out ../one.h5 >/dev/null
-  expect_refusal "runs as one process" verify ../one.h5
+  expect_refusal "runs as one process" -np 2 "$wenn" verify ../one.h5
   rm ../one.h5
   ;;
 rank_refuses)
   cd ranks
   # MPMD: rank 1 alone gets a limit its slab exceeds.
-  set +e
-  "${mpi[@]}" -np 1 "$wenn" "${args[@]}" --out x.h5 : -np 1 "$wenn" "${args[@]}" --max-memory 1K \
-    --out x.h5 >out.txt 2>err.txt
-  rc=$?
-  set -e
-  [ "$rc" -eq 2 ] || fail "exit $rc, expected 2: $(cat err.txt)"
-  [ "$(wc -l <err.txt)" -eq 1 ] || fail "expected one line on stderr, got: $(cat err.txt)"
-  grep -q "^wenn: rank 1 of 2: ../map.pgm: expected a field that fits in memory" err.txt ||
-    fail "unexpected message: $(cat err.txt)"
-  no_files
+  rank1_fails "^wenn: rank 1 of 2: ../map.pgm: expected a field that fits in memory" \
+    "${args[@]}" --max-memory 1K --out x.h5
   ;;
 rank_lacks_map)
   cd ranks
   # MPMD: rank 1 alone is given a map that is not there (a machine without the file).
-  set +e
-  "${mpi[@]}" -np 1 "$wenn" "${args[@]}" --out x.h5 : -np 1 "$wenn" simulate --map ../none.pgm \
-    --goal 10 10 --out x.h5 >out.txt 2>err.txt
-  rc=$?
-  set -e
-  [ "$rc" -eq 2 ] || fail "exit $rc, expected 2: $(cat err.txt)"
-  [ "$(wc -l <err.txt)" -eq 1 ] || fail "expected one line on stderr, got: $(cat err.txt)"
-  grep -q "^wenn: rank 1 of 2: ../none.pgm: cannot open" err.txt ||
-    fail "unexpected message: $(cat err.txt)"
-  no_files
+  rank1_fails "^wenn: rank 1 of 2: ../none.pgm: cannot open" \
+    simulate --map ../none.pgm --goal 10 10 --out x.h5
   ;;
 rank_dies)
   cd ranks
