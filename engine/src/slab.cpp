@@ -67,10 +67,6 @@ index_t slab::global_row(index_t r) const {
   return ((first_ - (low_ ? 1 : 0) + r) % rows_ + rows_) % rows_;
 }
 
-bool slab::holds(index_t global) const {
-  return !locals_of(global).empty();
-}
-
 std::vector<index_t> slab::locals_of(index_t global) const {
   std::vector<index_t> out;
   if (empty()) return out;

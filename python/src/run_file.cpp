@@ -56,7 +56,7 @@ std::shared_ptr<state> replay_state(const run_file& rf, std::optional<index_t> c
   s->conn_width = 2;
   s->occupancy = owner->occupancy.data();
   // As the file stores them: uint32 in a field of at most 2^32 neurons.
-  if (s->size() <= (index_t{1} << 32)) {
+  if (narrow_wavefront_indices(s->size())) {
     owner->narrow_neurons.assign(owner->replayed.neurons.begin(), owner->replayed.neurons.end());
     owner->replayed.neurons = {};
     s->neurons = owner->narrow_neurons.data();

@@ -164,7 +164,8 @@ wavefront(k) hold C-order linear indices (numpy.unravel_index gives coordinates)
           "offsets", array_property(&state::offsets, offsets_size),
           "int64, cycles + 1 values: wavefront k is neurons[offsets[k]:offsets[k + 1]].")
       .def_property_readonly(
-          "neurons", [](py::object self) { return neurons_view(self, 0, neurons_size(self_state(self))); },
+          "neurons",
+          [](py::object self) { return neurons_view(self, 0, neurons_size(self_state(self))); },
           "uint32 (int64 in a field of more than 2^32 neurons), as the run file stores them: "
           "every wavefront's neurons, one after the other, each wavefront ascending.")
       .def(

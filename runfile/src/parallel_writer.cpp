@@ -123,10 +123,6 @@ void write_pieces(hid_t ds, hid_t type, const wavefront_pieces& p, const mpi::co
 
 } // namespace
 
-bool narrow_wavefront_indices(index_t neurons) {
-  return narrow_indices(static_cast<hsize_t>(neurons));
-}
-
 struct parallel_run_file_writer::impl {
   const mpi::communicator* comm = nullptr;
   std::filesystem::path final_path, tmp_path;

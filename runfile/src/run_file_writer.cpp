@@ -139,7 +139,7 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
     st->weight_dims.push_back(st->per_neuron);
   }
   st->n = product(st->dims);
-  st->narrow = narrow_indices(st->n);
+  st->narrow = narrow_wavefront_indices(static_cast<std::int64_t>(st->n));
   st->compression = impl_->options.compression;
   if (st->narrow) st->neurons = stream_dataset(number_type::uint32);
   if (occupancy.size() != st->n)

@@ -106,12 +106,6 @@ private:
 void field_attributes(hid_t g, const field_meta& meta);
 void root_attributes(hid_t f, const std::string& command_line);
 
-// Wavefront indices as uint32 when every index fits: half the bytes of the log, which
-// is most of a large file (docs/RUN_FILE.md); int64 otherwise.
-inline bool narrow_indices(hsize_t neurons) {
-  return neurons <= hsize_t{1} << 32;
-}
-
 struct field_state {
   std::string name;
   field_meta meta;

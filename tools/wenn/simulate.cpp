@@ -20,6 +20,63 @@
 namespace wenn::cli {
 namespace {
 
+// What the summary says of a run, made by one process or by every rank together.
+struct run_summary {
+  std::int64_t width = 0, height = 0, neurons = 0, free = 0;
+  const field_meta* meta = nullptr;
+  int threads = 1;
+  int ranks = 1;
+  const std::vector<index_t>* bounds = nullptr; ///< the ranks' slabs (ranks > 1)
+  run_result result;
+  std::int64_t start_activation = 0; ///< when the run had a start
+  double field_s = 0, total_s = 0;
+};
+
+// The summary on stdout (on `printing` only, rank 0 over ranks), and the exit code.
+int report(const simulate_args& a, const run_summary& s, bool printing) {
+  const run_result& r = s.result;
+  if (r.status == run_status::cancelled) {
+    if (printing)
+      std::fprintf(stderr, "\nwenn: interrupted after %lld wavefronts; no run file written\n",
+                   static_cast<long long>(r.wavefronts));
+    return exit_interrupted;
+  }
+  if (!printing) return exit_ok;
+  std::string ranks;
+  if (s.ranks > 1) ranks = std::to_string(s.ranks) + " ranks of ";
+  std::printf("wenn simulate: %s, %lld x %lld, neighbourhood %s, %s stepper, %s%d thread%s\n",
+              a.map.c_str(), static_cast<long long>(s.width), static_cast<long long>(s.height),
+              s.meta->neighbourhood.c_str(), s.meta->mode.c_str(), ranks.c_str(), s.threads,
+              s.threads == 1 ? "" : "s");
+  std::printf("  neurons      %lld (%lld free)\n", static_cast<long long>(s.neurons),
+              static_cast<long long>(s.free));
+  if (s.bounds) {
+    std::string slabs;
+    for (std::size_t p = 0; p + 1 < s.bounds->size(); ++p)
+      slabs += (p ? ", " : "") + std::to_string((*s.bounds)[p]) + "-" +
+               std::to_string((*s.bounds)[p + 1] - 1);
+    std::printf("  slabs        columns %s\n", slabs.c_str());
+  }
+  std::printf("  cycles       %lld wavefronts; equilibrium in cycle %lld; %lld neurons active\n",
+              static_cast<long long>(r.wavefronts), static_cast<long long>(r.cycles_run),
+              static_cast<long long>(r.active));
+  if (!a.start.empty()) {
+    if (s.start_activation > 0)
+      std::printf("  start        (%lld, %lld) reached, activation %lld\n",
+                  static_cast<long long>(a.start[0]), static_cast<long long>(a.start[1]),
+                  static_cast<long long>(s.start_activation));
+    else
+      std::printf("  start        (%lld, %lld) not reached: no path from the goal\n",
+                  static_cast<long long>(a.start[0]), static_cast<long long>(a.start[1]));
+  }
+  std::printf("  wall time    %.3f s field, %.3f s with the run file\n", s.field_s, s.total_s);
+  std::printf("  updates      %lld neuron updates, %.3g per second\n",
+              static_cast<long long>(r.neuron_updates),
+              s.field_s > 0 ? static_cast<double>(r.neuron_updates) / s.field_s : 0.0);
+  std::printf("  run file     %s\n", a.out.c_str());
+  return exit_ok;
+}
+
 #ifdef WENN_MPI
 // The field over every rank (tools/simulate_mpi.hpp); rank 0 prints the summary, which
 // says what one process's would, and the ranks' slabs.
@@ -56,47 +113,20 @@ int simulate_over_ranks(const simulate_args& a, tools::simulation_request& rq) {
       // Every rank: each checks its own interruption and its own stop points (tests).
       [&](const cycle_report& r) { return progress.update(r.wavefronts, r.active); },
       [](const std::exception& e) { return exit_code_of(e); });
-  const run_result& r = sim->result;
-  if (r.status == run_status::cancelled) {
-    if (printing)
-      std::fprintf(stderr, "\nwenn: interrupted after %lld wavefronts; no run file written\n",
-                   static_cast<long long>(r.wavefronts));
-    return exit_interrupted;
-  }
-  if (!printing) return exit_ok;
-  const field_meta& meta = sim->meta;
-  std::printf(
-      "wenn simulate: %s, %lld x %lld, neighbourhood %s, %s stepper, %d ranks of %d thread%s\n",
-      a.map.c_str(), static_cast<long long>(strip.width), static_cast<long long>(strip.height),
-      meta.neighbourhood.c_str(), meta.mode.c_str(), comm.size(), sim->threads,
-      sim->threads == 1 ? "" : "s");
-  std::printf("  neurons      %lld (%lld free)\n", static_cast<long long>(rq.grid.size()),
-              static_cast<long long>(sim->free_neurons));
-  std::string slabs;
-  for (std::size_t p = 0; p + 1 < sim->bounds.size(); ++p)
-    slabs += (p ? ", " : "") + std::to_string(sim->bounds[p]) + "-" +
-             std::to_string(sim->bounds[p + 1] - 1);
-  std::printf("  slabs        columns %s\n", slabs.c_str());
-  std::printf("  cycles       %lld wavefronts; equilibrium in cycle %lld; %lld neurons active\n",
-              static_cast<long long>(r.wavefronts), static_cast<long long>(r.cycles_run),
-              static_cast<long long>(r.active));
-  if (sim->start) {
-    if (sim->start_activation > 0)
-      std::printf("  start        (%lld, %lld) reached, activation %lld\n",
-                  static_cast<long long>(a.start[0]), static_cast<long long>(a.start[1]),
-                  static_cast<long long>(sim->start_activation));
-    else
-      std::printf("  start        (%lld, %lld) not reached: no path from the goal\n",
-                  static_cast<long long>(a.start[0]), static_cast<long long>(a.start[1]));
-  }
-  std::printf("  wall time    %.3f s field, %.3f s with the run file\n", sim->field_seconds,
-              sim->total_seconds);
-  std::printf("  updates      %lld neuron updates, %.3g per second\n",
-              static_cast<long long>(r.neuron_updates),
-              sim->field_seconds > 0 ? static_cast<double>(r.neuron_updates) / sim->field_seconds
-                                     : 0.0);
-  std::printf("  run file     %s\n", a.out.c_str());
-  return exit_ok;
+  run_summary sum;
+  sum.width = strip.width;
+  sum.height = strip.height;
+  sum.neurons = rq.grid.size();
+  sum.free = sim->free_neurons;
+  sum.meta = &sim->meta;
+  sum.threads = sim->threads;
+  sum.ranks = comm.size();
+  sum.bounds = &sim->bounds;
+  sum.result = sim->result;
+  sum.start_activation = sim->start_activation;
+  sum.field_s = sim->field_seconds;
+  sum.total_s = sim->total_seconds;
+  return report(a, sum, printing);
 }
 #endif
 
@@ -125,44 +155,19 @@ int simulate(const simulate_args& a, const std::string& command_line) {
   rq.occupancy = grid.cells;
   rq.runner = run_with_progress;
   const auto sim = tools::simulate(rq);
-  const run_result& r = sim->result;
-  const auto& f = sim->field;
-  const field_meta& meta = sim->meta;
-  if (r.status == run_status::cancelled) {
-    std::fprintf(stderr, "\nwenn: interrupted after %lld wavefronts; no run file written\n",
-                 static_cast<long long>(r.wavefronts));
-    return exit_interrupted;
-  }
-  const index_t free_neurons = sim->free_neurons;
-  const int threads = sim->threads;
-  const auto start = sim->start;
-
-  const double field_s = sim->field_seconds;
-  const double total_s = sim->total_seconds;
-  std::printf("wenn simulate: %s, %lld x %lld, neighbourhood %s, %s stepper, %d thread%s\n",
-              a.map.c_str(), static_cast<long long>(grid.width),
-              static_cast<long long>(grid.height), meta.neighbourhood.c_str(), meta.mode.c_str(),
-              threads, threads == 1 ? "" : "s");
-  std::printf("  neurons      %lld (%lld free)\n", static_cast<long long>(f.size()),
-              static_cast<long long>(free_neurons));
-  std::printf("  cycles       %lld wavefronts; equilibrium in cycle %lld; %lld neurons active\n",
-              static_cast<long long>(r.wavefronts), static_cast<long long>(r.cycles_run),
-              static_cast<long long>(r.active));
-  if (start) {
-    const auto xs = f.activation()[static_cast<std::size_t>(*start)];
-    if (xs > 0)
-      std::printf("  start        (%lld, %lld) reached, activation %d\n",
-                  static_cast<long long>(a.start[0]), static_cast<long long>(a.start[1]), xs);
-    else
-      std::printf("  start        (%lld, %lld) not reached: no path from the goal\n",
-                  static_cast<long long>(a.start[0]), static_cast<long long>(a.start[1]));
-  }
-  std::printf("  wall time    %.3f s field, %.3f s with the run file\n", field_s, total_s);
-  std::printf("  updates      %lld neuron updates, %.3g per second\n",
-              static_cast<long long>(r.neuron_updates),
-              field_s > 0 ? static_cast<double>(r.neuron_updates) / field_s : 0.0);
-  std::printf("  run file     %s\n", a.out.c_str());
-  return exit_ok;
+  run_summary sum;
+  sum.width = grid.width;
+  sum.height = grid.height;
+  sum.neurons = sim->field.size();
+  sum.free = sim->free_neurons;
+  sum.meta = &sim->meta;
+  sum.threads = sim->threads;
+  sum.result = sim->result;
+  if (sim->start)
+    sum.start_activation = sim->field.activation()[static_cast<std::size_t>(*sim->start)];
+  sum.field_s = sim->field_seconds;
+  sum.total_s = sim->total_seconds;
+  return report(a, sum, true);
 }
 
 } // namespace wenn::cli

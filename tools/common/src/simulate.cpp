@@ -17,7 +17,7 @@ std::string coords_text(std::span<const std::int64_t> c) {
 }
 
 void reserved_log::reserve(index_t n, index_t field_neurons) {
-  narrow_ = field_neurons <= (index_t{1} << 32);
+  narrow_ = narrow_wavefront_indices(field_neurons);
   if (narrow_)
     narrow_entries_.reserve(static_cast<std::size_t>(n));
   else

@@ -150,17 +150,16 @@ field_runner slab_runner(const mpi::communicator& comm,
     try {
       const shape& sh = f.grid_shape();
       const index_t rows = sh.dim(0), row = sh.size() / rows;
-      std::vector<index_t> weights(static_cast<std::size_t>(rows), row);
+      // The rows' free neurons (no alpha: a mapped field's obstacles have it), which the
+      // event stepper's slabs are weighed by; the sweep's weigh every neuron.
+      std::vector<index_t> free(static_cast<std::size_t>(rows), 0);
       if (opt.mode == stepper_mode::event) {
         const auto alpha = f.inhibitory();
-        for (index_t r = 0; r < rows; ++r) {
-          index_t n = 0;
+        for (index_t r = 0; r < rows; ++r)
           for (index_t i = r * row; i < (r + 1) * row; ++i)
-            n += alpha[static_cast<std::size_t>(i)] == 0;
-          weights[static_cast<std::size_t>(r)] = n;
-        }
+            free[static_cast<std::size_t>(r)] += alpha[static_cast<std::size_t>(i)] == 0 ? 1 : 0;
       }
-      const auto bounds = partition_rows(weights, comm.size());
+      const auto bounds = slab_bounds(sh, opt.mode, free, comm.size());
       const slab s(sh, bounds, comm.rank());
       std::optional<sapf::sapf_field> part;
       if (!s.empty()) {
@@ -301,7 +300,6 @@ simulate_slabs(const simulation_request& rq, const slab_occupancy* given,
         f->excitatory()[static_cast<std::size_t>(j)] = 1;
     }
     sim->owned = s.empty() ? 0 : s.owned_hi() - s.owned_lo();
-    sim->held = f ? f->size() : 0;
     // The occupancy goes to the file before the run, its log during it.
     if (writer)
       writer->begin_field("map", sim->meta, {s.first_row() * row, sim->owned},

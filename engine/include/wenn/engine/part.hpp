@@ -30,10 +30,7 @@ public:
       throw input_error("fields of more than 16 dimensions are not supported");
     if (mode == stepper_mode::sweep) {
       sweep_.emplace(f, ctx, kernel == kernel_choice::automatic, own);
-      const auto x = f.activation();
-      const index_t hi = own.hi < 0 ? f.size() : own.hi;
-      for (index_t i = own.lo; i < hi; ++i)
-        active_ += M::is_active(x[static_cast<std::size_t>(i)]) ? 1 : 0;
+      active_ = detail::active_in(f, ctx, own.lo, own.hi < 0 ? f.size() : own.hi);
       return;
     }
     if constexpr (wavefront_local_model<M>) {

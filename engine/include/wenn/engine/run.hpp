@@ -81,6 +81,22 @@ run_result run(field<M>& f, const execution_context& ctx, const run_options& opt
 
 namespace detail {
 
+/// Active neurons of f in [lo, hi), counted in parallel blocks: a pass over x.
+template <neuron_model M>
+index_t active_in(const field<M>& f, const execution_context& ctx, index_t lo, index_t hi) {
+  std::vector<index_t> counts(chunks_of(hi - lo), 0);
+  const auto x = f.activation();
+  for_each_chunk(ctx, hi - lo, [&](std::size_t b, index_t i0, index_t i1) {
+    index_t c = 0;
+    for (index_t i = lo + i0; i < lo + i1; ++i)
+      c += M::is_active(x[static_cast<std::size_t>(i)]) ? 1 : 0;
+    counts[b] = c;
+  });
+  index_t active = 0;
+  for (const index_t c : counts) active += c;
+  return active;
+}
+
 /// The cycles of one run on a stepper S (sweep or event): until equilibrium, the cycle
 /// budget or cancellation, each wavefront to the sink and on_cycle.
 template <class S>
@@ -116,16 +132,7 @@ run_result run(field<M>& f, const execution_context& ctx, const run_options& opt
   if (f.grid_shape().rank() > detail::max_rank)
     throw input_error("fields of more than 16 dimensions are not supported");
   if (opt.mode == stepper_mode::sweep) {
-    // Active neurons before the run, counted in parallel blocks: a pass over all of x.
-    std::vector<index_t> counts(detail::chunks_of(f.size()), 0);
-    const auto x = f.activation();
-    detail::for_each_chunk(ctx, f.size(), [&](std::size_t b, index_t i0, index_t i1) {
-      index_t c = 0;
-      for (index_t i = i0; i < i1; ++i) c += M::is_active(x[static_cast<std::size_t>(i)]) ? 1 : 0;
-      counts[b] = c;
-    });
-    index_t active = 0;
-    for (const index_t c : counts) active += c;
+    const index_t active = detail::active_in(f, ctx, 0, f.size());
     detail::sweep_stepper<M> s(f, ctx, opt.kernel == kernel_choice::automatic);
     return detail::run_cycles(s, active, opt);
   }

@@ -62,8 +62,6 @@ public:
   /// An owned neuron's index in the whole field, and back.
   index_t to_global(index_t local) const { return local - owned_lo() + first_ * row_size_; }
   index_t to_local(index_t global) const { return global - first_ * row_size_ + owned_lo(); }
-  /// Whether neuron `global` of the whole field lies in the slab (owned or halo).
-  bool holds(index_t global) const;
   /// Every local index holding neuron `global` (a halo row and an owned one never hold
   /// the same row; two halo rows may, on a periodic axis 0 of few rows).
   std::vector<index_t> locals_of(index_t global) const;

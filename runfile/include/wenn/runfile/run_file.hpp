@@ -36,6 +36,13 @@ namespace wenn {
 /// encoding, stored activations in the model's type and wavefront indices as uint32
 /// when they fit.
 inline constexpr std::int64_t run_file_format_version = 3;
+
+/// Whether a field of `neurons` neurons stores its wavefront indices as uint32 (every
+/// index fits: half the bytes of the log, which is most of a large file; docs/RUN_FILE.md)
+/// rather than int64. The writers and the in-memory log (tools::reserved_log) all follow it.
+constexpr bool narrow_wavefront_indices(std::int64_t neurons) {
+  return neurons <= std::int64_t{1} << 32;
+}
 /// The oldest version the readers still read (1: SAPF's encoding, int64 indices).
 inline constexpr std::int64_t run_file_oldest_version = 1;
 

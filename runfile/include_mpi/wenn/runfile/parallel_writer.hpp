@@ -67,7 +67,4 @@ private:
   std::unique_ptr<impl> impl_;
 };
 
-/// Whether a field of `neurons` neurons stores its wavefront indices as uint32.
-bool narrow_wavefront_indices(index_t neurons);
-
 } // namespace wenn
