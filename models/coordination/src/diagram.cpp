@@ -298,7 +298,7 @@ diagram_plan plan_diagram(std::span<const robot_path> paths, collision_test test
   return plan;
 }
 
-diagram build_diagram(diagram_plan plan, int order) {
+diagram diagram_frame(diagram_plan plan, int order) {
   const int k = static_cast<int>(plan.axes.size());
   if (k < 2) throw logic_error("coordination: needs at least two robots");
   std::vector<index_t> dims;
@@ -309,6 +309,15 @@ diagram build_diagram(diagram_plan plan, int order) {
   d.pairs = std::move(plan.pairs);
   d.pair_robots = std::move(plan.pair_robots);
   d.axes = std::move(plan.axes);
+  return d;
+}
+
+std::vector<std::uint8_t> diagram_rows(const diagram& d, index_t first_row, index_t end_row) {
+  const int k = d.grid.rank();
+  auto u = [](auto i) { return static_cast<std::size_t>(i); };
+  if (first_row < 0 || end_row > d.grid.dim(0) || first_row > end_row)
+    throw logic_error("coordination: rows outside the diagram");
+  const index_t row = d.grid.size() / d.grid.dim(0);
   // Only the pairs that block anything are looked at for every cell.
   std::vector<std::size_t> blocking;
   for (std::size_t p = 0; p < d.pairs.size(); ++p)
@@ -316,23 +325,28 @@ diagram build_diagram(diagram_plan plan, int order) {
       blocking.push_back(p);
   // A cell is an obstacle where any pair collides: walk every cell with its
   // coordinates (an odometer over the axes, the last fastest, as C-order).
-  d.occupancy.assign(static_cast<std::size_t>(d.grid.size()), 0);
-  std::vector<index_t> c(static_cast<std::size_t>(k), 0);
-  for (index_t i = 0; i < d.grid.size(); ++i) {
+  std::vector<std::uint8_t> occupancy(u((end_row - first_row) * row), 0);
+  std::vector<index_t> c(u(k), 0);
+  c[0] = first_row;
+  for (std::size_t i = 0; i < occupancy.size(); ++i) {
     std::uint8_t blocked = 0;
     for (std::size_t q = 0; q < blocking.size() && !blocked; ++q) {
       const std::size_t p = blocking[q];
       const auto [a, b] = d.pair_robots[p];
-      blocked = d.pairs[p][static_cast<std::size_t>(c[static_cast<std::size_t>(a)] *
-                                                        dims[static_cast<std::size_t>(b)] +
-                                                    c[static_cast<std::size_t>(b)])];
+      blocked = d.pairs[p][u(c[u(a)] * d.grid.dim(b) + c[u(b)])];
     }
-    d.occupancy[static_cast<std::size_t>(i)] = blocked;
+    occupancy[i] = blocked;
     for (int a = k - 1; a >= 0; --a) {
-      if (++c[static_cast<std::size_t>(a)] < dims[static_cast<std::size_t>(a)]) break;
-      c[static_cast<std::size_t>(a)] = 0;
+      if (++c[u(a)] < d.grid.dim(a)) break;
+      c[u(a)] = 0;
     }
   }
+  return occupancy;
+}
+
+diagram build_diagram(diagram_plan plan, int order) {
+  diagram d = diagram_frame(std::move(plan), order);
+  d.occupancy = diagram_rows(d, 0, d.grid.dim(0));
   return d;
 }
 

@@ -19,6 +19,7 @@
 #include "wenn/kinematics/reeds_shepp.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -173,6 +174,12 @@ diagram_plan plan_diagram(std::span<const robot_path> paths, collision_test test
 /// `order`: how many robots may advance in one step, 1 to field_order(k) (0: that, the
 /// default; 1: one robot at a time, the thesis's sequences of section 5.3).
 diagram build_diagram(diagram_plan plan, int order = 0);
+/// The diagram of a plan without its occupancy (grid, order, pairs, axes): for slabs
+/// that make their own rows of it (diagram_rows).
+diagram diagram_frame(diagram_plan plan, int order = 0);
+/// Rows [first_row, end_row) of axis 0 of the diagram's occupancy (C order, each row the
+/// other axes' cells), as build_diagram makes them.
+std::vector<std::uint8_t> diagram_rows(const diagram& frame, index_t first_row, index_t end_row);
 /// The fine diagram (one cell a sample) of the paths.
 diagram build_diagram(std::span<const robot_path> paths, collision_test test, int order = 0);
 
@@ -217,6 +224,59 @@ struct schedule_result {
 /// way the robot goes through it); `backs` counts those steps.
 schedule_result schedule(const diagram& d, std::span<const std::int32_t> activation,
                          bool back_up = false);
+
+/// The schedule of schedule() in steps over rows of the diagram (axis 0), for a diagram
+/// whose cells are held in slabs, one a process (tools' MPI path): schedule() is these
+/// steps over one slab of every row. A slab's cells are one contiguous range of the C
+/// order, whole rows of axis 0, with the row on either side of them that a step reaches
+/// (a halo row) where there is one; every step here looks at most one row along axis 0.
+/// `d` is the diagram without its occupancy where the slabs hold it (grid, order,
+/// pairs, pair_robots, axes, names).
+struct schedule_rows {
+  index_t first = 0; ///< the first cell held (of the low halo row where there is one)
+  index_t lo = 0;    ///< the first cell owned (whole rows: a multiple of the row size)
+  index_t hi = 0;    ///< one past the last owned
+  std::span<const std::uint8_t> occupancy;  ///< the cells held: [first, first + size)
+  std::span<const std::int32_t> activation; ///< the same cells' equilibrium activations
+};
+
+/// schedule()'s failures at the ends: start_collides when the first cell is blocked,
+/// goal_collides when the last is, blocked when the start's activation is not positive
+/// (no route at all); nothing when none of them holds.
+std::optional<schedule_result> failure_at_ends(const diagram& d, bool start_blocked,
+                                               bool goal_blocked, std::int32_t start_activation);
+/// must_back_up's failure, naming the pairs behind it.
+schedule_result must_back_up(const diagram& d);
+
+/// The cells reachable from the start by monotone moves, over a slab's owned cells, in
+/// ascending order: `from` spans the cells held, its low halo row set already (the slab
+/// below's last owned row), and its owned cells are set here.
+void reach_from(const diagram& d, const schedule_rows& s, std::span<std::uint8_t> from);
+/// The cells that are reachable so and reach the goal so (schedule()'s live cells), over
+/// the owned cells in descending order: `to` spans the cells held, its high halo row set
+/// already (the slab above's first owned row).
+void reach_to(const diagram& d, const schedule_rows& s, std::span<const std::uint8_t> from,
+              std::span<std::uint8_t> to);
+
+/// The descent's state between slabs: where it is, and the schedule so far.
+struct descent {
+  index_t cell = 0;            ///< the cell it stands on
+  std::vector<index_t> coords; ///< its coordinates
+  std::vector<index_t> pos;    ///< every robot's sample as to_samples moves it
+  std::uint32_t last = 0;      ///< the robots of the last step
+  schedule_result result;      ///< the steps so far, every robot at 0 first
+};
+/// The descent at the start cell.
+descent start_descent(const diagram& d);
+/// Descends (monotone, schedule()'s ties) while the cell is owned and not the goal; `to`
+/// as reach_to left it, its high halo row included. Ends on the goal or on the first cell
+/// past the owned ones.
+void descend(const diagram& d, const schedule_rows& s, std::span<const std::uint8_t> to,
+             descent& st);
+/// The field's gradient, some robots moving back (schedule() with back_up where to[start]
+/// is 0), while the cell is owned and not the goal. Ends on the goal or on the first cell
+/// outside the owned ones, below or above.
+void descend_backing_up(const diagram& d, const schedule_rows& s, descent& st);
 
 /// A schedule over a diagram's cells as one over the paths' samples (the same when every
 /// cell is one sample). Each step of `over_cells` from cell c to c' becomes: the robots
