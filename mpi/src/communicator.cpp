@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 namespace wenn::mpi {
@@ -78,17 +79,9 @@ void communicator::exchange(int below, int above, std::span<const std::byte> to_
     check(MPI_Isend(to_above.data(), static_cast<int>(to_above.size()), MPI_BYTE, above,
                     to_low_halo, comm_, &sends[n++]),
           "send");
-  const auto receive = [&](int from, int tag, std::vector<std::byte>& out) {
-    MPI_Status st;
-    check(MPI_Probe(from, tag, comm_, &st), "probe");
-    int count = 0;
-    check(MPI_Get_count(&st, MPI_BYTE, &count), "count");
-    out.resize(static_cast<std::size_t>(count));
-    check(MPI_Recv(out.data(), count, MPI_BYTE, from, tag, comm_, MPI_STATUS_IGNORE), "receive");
-  };
+  // The rank below sends its last row to this rank's low halo, the rank above its first.
   from_below.clear();
   from_above.clear();
-  // The rank below sends its last row to this rank's low halo, the rank above its first.
   if (below >= 0) receive(below, to_low_halo, from_below);
   if (above >= 0) receive(above, to_high_halo, from_above);
   check(MPI_Waitall(n, sends, MPI_STATUSES_IGNORE), "wait");
@@ -140,6 +133,52 @@ void communicator::allgather_bytes(std::span<const std::byte> mine, std::span<st
       std::copy_n(buf.begin() + at[up], cnt[up], all.begin() + start[up] + off);
     }
   }
+}
+
+namespace {
+
+int int_count(std::size_t n) {
+  if (n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw logic_error("mpi: a message of more than 2^31 bytes");
+  return static_cast<int>(n);
+}
+
+} // namespace
+
+void communicator::gather_bytes(std::span<const std::byte> mine, std::span<std::byte> all,
+                                std::span<const std::int64_t> counts, int root) const {
+  std::vector<int> cnt, at;
+  std::size_t total = 0;
+  for (const auto c : counts) {
+    at.push_back(int_count(total));
+    cnt.push_back(int_count(static_cast<std::size_t>(c)));
+    total += static_cast<std::size_t>(c);
+  }
+  int_count(total);
+  if (rank() == root && all.size() < total) throw logic_error("mpi: gather into too small a span");
+  check(MPI_Gatherv(mine.data(), int_count(mine.size()), MPI_BYTE, all.data(), cnt.data(),
+                    at.data(), MPI_BYTE, root, comm_),
+        "gatherv");
+}
+
+void communicator::broadcast_bytes(std::vector<std::byte>& bytes, int root) const {
+  std::int64_t n = static_cast<std::int64_t>(bytes.size());
+  check(MPI_Bcast(&n, 1, MPI_INT64_T, root, comm_), "broadcast");
+  bytes.resize(static_cast<std::size_t>(n));
+  check(MPI_Bcast(bytes.data(), int_count(bytes.size()), MPI_BYTE, root, comm_), "broadcast");
+}
+
+void communicator::send(int to, int tag, std::span<const std::byte> bytes) const {
+  check(MPI_Send(bytes.data(), int_count(bytes.size()), MPI_BYTE, to, tag, comm_), "send");
+}
+
+void communicator::receive(int from, int tag, std::vector<std::byte>& out) const {
+  MPI_Status st;
+  check(MPI_Probe(from, tag, comm_, &st), "probe");
+  int count = 0;
+  check(MPI_Get_count(&st, MPI_BYTE, &count), "count");
+  out.resize(static_cast<std::size_t>(count)); // keeps its room from one message to the next
+  check(MPI_Recv(out.data(), count, MPI_BYTE, from, tag, comm_, MPI_STATUS_IGNORE), "receive");
 }
 
 std::int64_t communicator::sum(std::int64_t v) const {

@@ -27,10 +27,15 @@ constexpr const char* coordination_motion =
     "sample at one step to its sample at the next at a uniform rate; all robots at once; "
     "robots of different groups never meet";
 
-// The memory guard of a coordination space of k robots and `cells` cells (the whole
-// space, or what one path's samples alone make of it): its neurons with every neighbour
-// of the field's neighbourhood, the diagram and the schedule's two bytes of
-// reachability a cell; the refusal names the setting that sizes it.
+// A count of cells as a whole number while a double holds it exactly.
+std::string cells_text(double cells) {
+  char b[32];
+  std::snprintf(b, sizeof b, cells < 1e15 ? "%.0f" : "%.4g", cells);
+  return b;
+}
+
+} // namespace
+
 void check_coordination_space(const std::string& what, double cells, int k,
                               const memory_limit& max_memory) {
   try {
@@ -42,15 +47,6 @@ void check_coordination_space(const std::string& what, double cells, int k,
                       "; a larger coordination_spacing gives fewer samples a path");
   }
 }
-
-// A count of cells as a whole number while a double holds it exactly.
-std::string cells_text(double cells) {
-  char b[32];
-  std::snprintf(b, sizeof b, cells < 1e15 ? "%.0f" : "%.4g", cells);
-  return b;
-}
-
-} // namespace
 
 bool coordinated(const planning::problem& pr) {
   return pr.robots.size() > 1 && pr.settings.coordination != "off";
@@ -83,11 +79,34 @@ coordination::robot_path coordination_path(const planning::problem& pr, std::siz
   return coordination::robot_path::from_rows(p.rows, p.cs.robot, spacing);
 }
 
+coordination::schedule_result solve_group(coordination_group& G, coordination::diagram& d,
+                                          const group_field_options& o) {
+  const auto t0 = clock::now();
+  d.occupancy = coordination::diagram_rows(d, 0, d.grid.dim(0));
+  G.build_seconds += seconds_since(t0);
+  spdlog::info("plan: coordination: simulating the field of {}", G.axes);
+  stop_point("coordination_field");
+  const auto t1 = clock::now();
+  const index_t goal = d.grid.size() - 1;
+  G.field = std::make_unique<sapf::sapf_field>(d.grid, d.order); // d.order robots at once
+  sapf::sapf_field& f = *G.field;
+  sapf::map_cspace(f, d.occupancy, goal);
+  G.free_neurons = free_cells(d.occupancy);
+  run_options opt;
+  opt.mode = o.mode;
+  G.result = run_field(f, *o.ctx, opt, *o.runner, G.free_neurons, o.writer, G.field_name, G.meta,
+                       d.occupancy, o.keep_logs ? &G.log : nullptr)
+                 .result;
+  if (G.result.status == run_status::cancelled) return {};
+  G.field_seconds = seconds_since(t1);
+  return coordination::schedule(d, f.activation(), o.back_up);
+}
+
 coordination_plan coordinate(const planning::problem& pr,
                              std::vector<coordination::robot_path> paths, stepper_mode mode,
                              const execution_context& ctx, run_file_writer* writer,
                              const field_runner& runner, bool keep_logs,
-                             const memory_limit& max_memory) {
+                             const memory_limit& max_memory, const group_solver& solver) {
   coordination_plan c;
   c.paths = std::move(paths);
   const int k = static_cast<int>(c.paths.size());
@@ -172,18 +191,16 @@ coordination_plan coordinate(const planning::problem& pr,
                         "larger coordination_cells or coordination_spacing makes fewer");
     for (const auto& ax : plan.axes)
       G.dims += (G.dims.empty() ? "" : " x ") + std::to_string(ax.cells());
-    // The dense field of the group, refused before anything is allocated when it would
-    // not fit: its neurons with every neighbour of the full neighbourhood, the diagram and
-    // the schedule's two bytes of reachability a cell.
-    check_coordination_space(space + (kind == coordination::axes_kind::fine
-                                          ? " (" + c.samples + ")"
-                                          : " (" + G.dims + " cells)"),
-                             plan.cells, gk, max_memory);
+    // The dense field of the group (what this process holds of it), refused before
+    // anything is allocated when it would not fit.
+    const std::string guarded =
+        space + (kind == coordination::axes_kind::fine ? " (" + c.samples + ")"
+                                                       : " (" + G.dims + " cells)");
+    check_coordination_space(guarded, solver.cells_here(plan.cells), gk, max_memory);
 
-    spdlog::info("plan: coordination: building the diagram of {} ({} cells)", G.axes, G.dims);
-    coordination::diagram d = coordination::build_diagram(std::move(plan), single ? 1 : 0);
+    spdlog::info("plan: coordination: the diagram of {} ({} cells)", G.axes, G.dims);
+    coordination::diagram d = coordination::diagram_frame(std::move(plan), single ? 1 : 0);
     d.names = G.robots;
-    G.build_seconds = seconds_since(t1);
     G.order = d.order;
     G.axis_cells = d.axes;
     const index_t goal = d.grid.size() - 1;
@@ -191,27 +208,23 @@ coordination_plan coordinate(const planning::problem& pr,
         make_field_meta(d.grid, d.order, std::string(to_string(mode)), ctx.threads(), goal, G.axes);
     G.meta.start = std::vector<std::int64_t>(u(gk), 0);
     G.meta.first_centre.assign(u(gk), 0.0); // an axis counts cells
-
-    spdlog::info("plan: coordination: simulating the field of {}", G.axes);
-    stop_point("coordination_field");
-    const auto t2 = clock::now();
-    G.field = std::make_unique<sapf::sapf_field>(d.grid, d.order); // d.order robots at once
-    sapf::sapf_field& f = *G.field;
-    sapf::map_cspace(f, d.occupancy, goal);
-    G.free_neurons = free_cells(d.occupancy);
-    run_options opt;
-    opt.mode = mode;
-    G.result = run_field(f, ctx, opt, runner, G.free_neurons, writer, G.field_name, G.meta,
-                         d.occupancy, keep_logs ? &G.log : nullptr)
-                   .result;
+    group_field_options o;
+    o.mode = mode;
+    o.ctx = &ctx;
+    o.writer = writer;
+    o.runner = &runner;
+    o.keep_logs = keep_logs;
+    o.back_up = pr.settings.coordination_back_up == "on";
+    o.max_memory = max_memory;
+    o.space = guarded;
+    G.build_seconds = seconds_since(t1);
+    const coordination::schedule_result over_cells = solver.solve(G, d, o);
     if (G.result.status == run_status::cancelled) {
       c.cancelled = true;
       c.status = {plan_status::cancelled, "the coordination field's run was cancelled"};
       return c;
     }
-    G.field_seconds = seconds_since(t2);
-    G.schedule = coordination::to_samples(
-        d, coordination::schedule(d, f.activation(), pr.settings.coordination_back_up == "on"));
+    G.schedule = coordination::to_samples(d, over_cells);
     schedules.push_back(G.schedule);
     if (writer)
       for (std::size_t j = 0; j < G.robots.size(); ++j) {

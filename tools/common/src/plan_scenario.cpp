@@ -121,8 +121,9 @@ scenario_plan plan_scenario(const planning::problem& pr, const plan_options& opt
       paths.push_back(coordination_path(pr, r, robot->plan, spacing, options.max_memory));
   }
   if (several && out.failures == 0) {
-    out.coordination = std::make_shared<coordination_plan>(coordinate(
-        pr, std::move(paths), options.mode, ctx, w, runner, options.keep_logs, options.max_memory));
+    out.coordination = std::make_shared<coordination_plan>(
+        coordinate(pr, std::move(paths), options.mode, ctx, w, runner, options.keep_logs,
+                   options.max_memory, observer.coordination_solver()));
     if (out.coordination->cancelled) {
       out.cancelled = true;
       return out;

@@ -59,6 +59,17 @@ public:
   /// rank after rank, into `all`.
   void allgather_bytes(std::span<const std::byte> mine, std::span<std::byte> all,
                        std::span<const std::int64_t> counts) const;
+  /// Rank `root`'s `mine` (counts[p] bytes from rank p, the same counts on every rank),
+  /// rank after rank, into `all` on root alone (elsewhere `all` is not touched).
+  void gather_bytes(std::span<const std::byte> mine, std::span<std::byte> all,
+                    std::span<const std::int64_t> counts, int root) const;
+  /// Rank `root`'s `bytes` on every rank (resized to them).
+  void broadcast_bytes(std::vector<std::byte>& bytes, int root) const;
+  /// Point to point, blocking: `bytes` to rank `to` with `tag`, and what rank `from` sent
+  /// this rank with `tag`, into `out` (messages between two ranks with one tag arrive in
+  /// order). Tags 1 and 2 are the halo exchange's.
+  void send(int to, int tag, std::span<const std::byte> bytes) const;
+  void receive(int from, int tag, std::vector<std::byte>& out) const;
   std::int64_t sum(std::int64_t v) const;
   std::int64_t max(std::int64_t v) const;
   /// Rank 0's value on every rank.

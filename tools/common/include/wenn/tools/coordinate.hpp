@@ -5,6 +5,7 @@
 // The callers print or return it.
 #include "wenn/coordination/coordination.hpp"
 #include "wenn/planning/problem.hpp"
+#include "wenn/tools/memory.hpp"
 #include "wenn/tools/plan.hpp"
 #include "wenn/tools/simulate.hpp"
 
@@ -78,17 +79,59 @@ struct coordination_plan {
   std::vector<double> samples_rows; ///< T x k sample indices, /schedule_samples (when found)
 };
 
+/// What a group's field is run with: coordinate()'s arguments.
+struct group_field_options {
+  stepper_mode mode = stepper_mode::event;
+  const execution_context* ctx = nullptr;
+  run_file_writer* writer = nullptr;
+  const field_runner* runner = nullptr;
+  bool keep_logs = false;
+  bool back_up = false; ///< coordination_back_up on
+  memory_limit max_memory;
+  /// The memory guard's subject: "SCENARIO: the coordination space of 3 robots (...)".
+  std::string space;
+};
+
+/// How a group's field is made, run and descended: in this process (solve_group), or
+/// over MPI ranks, each its slab of rows (coordinate_mpi.hpp).
+struct group_solver {
+  /// Makes the field over the diagram `d` (given without its occupancy, which the solver
+  /// makes: the whole of it, or a rank its rows), runs it into o.writer and descends it:
+  /// G's free_neurons, result, field_seconds (and field and log where this process holds
+  /// them) set, and the schedule over d's cells returned; after a cancelled run (G.result
+  /// says so) nothing else.
+  std::function<coordination::schedule_result(coordination_group& G, coordination::diagram& d,
+                                              const group_field_options& o)>
+      solve;
+  /// The cells of a space of `cells` that this process holds at most, for the memory
+  /// guard before the diagram is made: all of them here, about a rank's share over ranks
+  /// (whose solver then guards its exact slab).
+  std::function<double(double cells)> cells_here = [](double cells) { return cells; };
+};
+
+/// A group solved in this process: the whole diagram, its field and schedule().
+coordination::schedule_result solve_group(coordination_group& G, coordination::diagram& d,
+                                          const group_field_options& o);
+
+/// The memory guard of a coordination space of k robots and `cells` cells (the whole
+/// space, what one path's samples alone make of it, or a rank's share): its neurons with
+/// every neighbour of the field's neighbourhood, the diagram and the schedule's two bytes
+/// of reachability a cell; the refusal names the setting that sizes it.
+void check_coordination_space(const std::string& what, double cells, int k,
+                              const memory_limit& max_memory);
+
 /// The coordination of `paths` (one per robot of sc): the coupled groups, then for each
 /// group of two or more robots the memory guard (input_error naming pr.source, before
 /// its field is allocated; `max_memory` as for check_memory), its diagram, its
 /// field run by `runner` (into `writer`, and each group's log when `keep_logs`) and its
-/// schedule; the groups' schedules side by side, and the resampled paths, each robot's
-/// cells and /schedule written. When a run is cancelled, `cancelled` says so and nothing
-/// after that field was done (do not commit).
+/// schedule (each group by `solver`); the groups' schedules side by side, and the resampled paths,
+/// each robot's cells and /schedule written. When a run is cancelled, `cancelled` says so and
+/// nothing after that field was done (do not commit).
 coordination_plan coordinate(const planning::problem& pr,
                              std::vector<coordination::robot_path> paths, stepper_mode mode,
                              const execution_context& ctx, run_file_writer* writer,
                              const field_runner& runner, bool keep_logs,
-                             const memory_limit& max_memory);
+                             const memory_limit& max_memory,
+                             const group_solver& solver = {solve_group});
 
 } // namespace wenn::tools

@@ -22,7 +22,7 @@ struct slab_simulation {
   index_t free_neurons = 0;
   int threads = 1;             ///< a rank's
   std::vector<index_t> bounds; ///< the slabs' row bounds (partition_rows)
-  index_t owned = 0; ///< this rank's neurons
+  index_t owned = 0;           ///< this rank's neurons
   mpi::exchange_stats stats;   ///< this rank's halo exchange
   double field_seconds = 0, total_seconds = 0;
 };
