@@ -6,10 +6,8 @@
 
 namespace wenn::detail {
 
-bool pack_bits(std::span<const std::uint8_t> v, byte_buffer& out) {
+bool pack_bits(std::span<const std::uint8_t> v, std::uint8_t* o) {
   const std::size_t n = v.size(), words = n / 8;
-  byte_buffer b((n + 7) / 8);
-  auto* o = reinterpret_cast<std::uint8_t*>(b.data());
   std::uint64_t seen = 0;
   for (std::size_t i = 0; i < words; ++i) {
     std::uint64_t x;
@@ -26,7 +24,12 @@ bool pack_bits(std::span<const std::uint8_t> v, byte_buffer& out) {
     }
     o[words] = last;
   }
-  if (seen & 0xFEFEFEFEFEFEFEFEULL) return false;
+  return (seen & 0xFEFEFEFEFEFEFEFEULL) == 0;
+}
+
+bool pack_bits(std::span<const std::uint8_t> v, byte_buffer& out) {
+  byte_buffer b((v.size() + 7) / 8);
+  if (!pack_bits(v, reinterpret_cast<std::uint8_t*>(b.data()))) return false;
   out = std::move(b);
   return true;
 }

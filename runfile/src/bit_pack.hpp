@@ -13,6 +13,10 @@ namespace wenn::detail {
 /// alone, if a byte is not 0 or 1.
 bool pack_bits(std::span<const std::uint8_t> v, byte_buffer& out);
 
+/// The same into (v.size() + 7) / 8 bytes at `out` (every one of them written, whatever
+/// it returns).
+bool pack_bits(std::span<const std::uint8_t> v, std::uint8_t* out);
+
 /// Bytes [first, first + n) of what pack_bits packed into bits, into out.
 void unpack_bits(const std::uint8_t* bits, std::uint64_t first, std::uint64_t n, std::uint8_t* out);
 

@@ -111,6 +111,19 @@ void run_file_writer::write_scenario(const std::string& text) {
 run_file_writer::field_writer&
 run_file_writer::begin_field(const std::string& name, const field_meta& meta,
                              std::span<const std::uint8_t> occupancy) {
+  return begin(name, meta, occupancy, nullptr);
+}
+
+run_file_writer::field_writer&
+run_file_writer::begin_field(const std::string& name, const field_meta& meta,
+                             const field_writer::array_fill& occupancy) {
+  return begin(name, meta, {}, &occupancy);
+}
+
+run_file_writer::field_writer& run_file_writer::begin(const std::string& name,
+                                                      const field_meta& meta,
+                                                      std::span<const std::uint8_t> occupancy,
+                                                      const field_writer::array_fill* fill) {
   impl_->rethrow_if_failed();
   if (meta.dims.empty()) throw logic_error("run file field '" + name + "' without axes");
   for (const auto& s : impl_->states)
@@ -142,7 +155,7 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
   st->narrow = narrow_wavefront_indices(static_cast<std::int64_t>(st->n));
   st->compression = impl_->options.compression;
   if (st->narrow) st->neurons = stream_dataset(number_type::uint32);
-  if (occupancy.size() != st->n)
+  if (!fill && occupancy.size() != st->n)
     throw logic_error("run file field '" + name + "': occupancy of " +
                       std::to_string(occupancy.size()) + " values for " + std::to_string(st->n) +
                       " neurons");
@@ -151,8 +164,22 @@ run_file_writer::begin_field(const std::string& name, const field_meta& meta,
   const std::size_t cap =
       static_cast<std::size_t>(std::min<hsize_t>(buffer_entries, std::max<hsize_t>(st->n + 1, 16)));
   st->stream_chunk = cap;
-  st->occupancy_packed = pack_bits(occupancy, st->occupancy);
-  if (!st->occupancy_packed) {
+  if (fill) {
+    // Blocks of a multiple of 8 neurons, each packed where its bits go.
+    constexpr hsize_t block = hsize_t{1} << 22;
+    st->occupancy = byte_buffer(static_cast<std::size_t>((st->n + 7) / 8));
+    st->occupancy_packed = true;
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(std::min(block, st->n)));
+    auto* bits = reinterpret_cast<std::uint8_t*>(st->occupancy.data());
+    for (hsize_t first = 0; first < st->n; first += block) {
+      const hsize_t n = std::min(block, st->n - first);
+      (*fill)(static_cast<index_t>(first), static_cast<index_t>(n), bytes.data());
+      if (!pack_bits(std::span(bytes.data(), static_cast<std::size_t>(n)), bits + first / 8))
+        throw logic_error("run file field '" + name +
+                          "': an occupancy fill of values other "
+                          "than 0 and 1");
+    }
+  } else if (!(st->occupancy_packed = pack_bits(occupancy, st->occupancy))) {
     st->occupancy = byte_buffer(occupancy.size());
     if (!occupancy.empty()) std::memcpy(st->occupancy.data(), occupancy.data(), occupancy.size());
   }

@@ -342,6 +342,46 @@ TEST(run_file, long_rows_and_any_occupancy_bytes_read_back) {
   }
 }
 
+// An occupancy made block by block (wenn plan over MPI ranks, where no rank holds the
+// whole) reads back as the one given whole: odd sizes, several blocks, one block, and a
+// byte other than 0 or 1 refused. The fill is asked for every neuron once, in order.
+TEST(run_file, an_occupancy_filled_in_blocks_reads_back_as_the_one_given_whole) {
+  const fs::path dir = temp_dir();
+  std::mt19937 rng(27);
+  for (const shape& s : {shape({3, 1500001}), shape({7, 13}), shape({1})}) {
+    const auto n = static_cast<std::size_t>(s.size());
+    std::vector<std::uint8_t> occ(n);
+    for (auto& v : occ) v = std::bernoulli_distribution(0.3)(rng);
+    const std::vector<std::int32_t> act(n, 4);
+    const std::vector<std::uint16_t> wts(n, 1);
+    index_t asked = 0;
+    {
+      run_file_writer w(dir / "run.h5", "wenn test");
+      auto& whole = w.begin_field("whole", meta_for(s, "sweep", 0), occ);
+      whole.finish(act, wts);
+      auto& filled = w.begin_field(
+          "filled", meta_for(s, "sweep", 0), [&](index_t first, index_t count, void* out) {
+            EXPECT_EQ(first, asked);
+            asked += count;
+            std::memcpy(out, occ.data() + first, static_cast<std::size_t>(count));
+          });
+      filled.finish(act, wts);
+      w.commit();
+    }
+    EXPECT_EQ(asked, s.size());
+    const run_file_reader r(dir / "run.h5");
+    EXPECT_TRUE(r.read_field("filled").occupancy == occ) << s.size() << " neurons";
+    EXPECT_TRUE(r.read_field("whole").occupancy == occ);
+    fs::remove(dir / "run.h5");
+  }
+  run_file_writer w(dir / "bad.h5", "wenn test");
+  EXPECT_THROW(w.begin_field("map", meta_for(shape({4, 4}), "sweep", 0),
+                             [](index_t, index_t count, void* out) {
+                               std::memset(out, 2, static_cast<std::size_t>(count));
+                             }),
+               logic_error);
+}
+
 // A run that fits in the writer's first buffer gets exact-size wavefront datasets:
 // no chunk of 2^16 entries or more (once at least 1 MiB a file) is left mostly empty.
 TEST(run_file, small_run_makes_a_small_file) {

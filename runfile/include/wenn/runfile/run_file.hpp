@@ -282,6 +282,11 @@ public:
   /// one value per neuron; copied, and compressed by the writer thread during the run).
   field_writer& begin_field(const std::string& name, const field_meta& meta,
                             std::span<const std::uint8_t> occupancy);
+  /// The same with the occupancy made block by block, here on the caller's thread, by
+  /// fill(first, n, out) (n bytes, each 0 or 1: a logic_error otherwise), for a caller
+  /// that holds no whole occupancy: the writer keeps it at a bit a neuron.
+  field_writer& begin_field(const std::string& name, const field_meta& meta,
+                            const field_writer::array_fill& occupancy);
 
   /// A float64 array at `path` of extents `dims` (C-order, their product =
   /// values.size()), with text and number attributes: "name" a dataset at the root,
@@ -301,6 +306,9 @@ public:
 private:
   struct impl;
   std::unique_ptr<impl> impl_;
+  field_writer& begin(const std::string& name, const field_meta& meta,
+                      std::span<const std::uint8_t> occupancy,
+                      const field_writer::array_fill* fill);
 };
 
 /// Finishes a field's run-file entry from the field itself, in its model's encoding
