@@ -61,8 +61,15 @@ foreach(mode sweep event)
     FIXTURES_REQUIRED mpi_case8 LABELS mpi PROCESSORS 2)
 endforeach()
 
-# `wenn plan` over ranks: case 8's fields, its coordination field above all.
-add_test(NAME mpi_cli_plan
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:wenn> ${MPIEXEC_EXECUTABLE} plan
-    ${PROJECT_SOURCE_DIR}/scenarios/case8.ws)
-set_tests_properties(mpi_cli_plan PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)
+# `wenn plan` over ranks, each rank holding its slab of the coordination space: case 8
+# (three cars, fine axes), two robots where one must wait (crossing), four robots over
+# cells of conflict stretches (scale4), two groups (two_pairs) and a swap that has no
+# schedule (corridor_swap, exit 3).
+foreach(sc IN ITEMS scenarios/case8.ws scenarios/crossing.ws scenarios/scale4.ws
+                    tests/tools/fixtures/two_pairs.ws scenarios/corridor_swap.ws)
+  get_filename_component(name ${sc} NAME_WE)
+  add_test(NAME mpi_cli_plan_${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:wenn> ${MPIEXEC_EXECUTABLE} plan
+      ${PROJECT_SOURCE_DIR}/${sc})
+  set_tests_properties(mpi_cli_plan_${name} PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)
+endforeach()

@@ -140,12 +140,26 @@ rank_dies)
   no_files
   ;;
 plan)
+  # The scenario's own exit code (0, or 3 when no schedule exists) and stderr over ranks
+  # as in one process.
+  run_plan() { # DIR OUT ERR [MPI PREFIX...] : wenn plan in DIR, its exit code in DIR/rc
+    local in=$1 out=$2 err=$3
+    shift 3
+    set +e
+    (cd "$in" && "$@" "$wenn" plan "$scenario" --mode "$mode" --threads 1 --out run.h5 \
+      >"../$out" 2>"../$err")
+    echo $? >"$in/rc"
+    set -e
+  }
   for mode in event sweep; do
-    (cd one && "$wenn" plan "$scenario" --mode "$mode" --threads 1 --out run.h5 >../one.txt)
+    run_plan one one.txt one.err
+    [ "$(cat one/rc)" = 0 ] || [ "$(cat one/rc)" = 3 ] || fail "plan, $mode: exit $(cat one/rc)"
     h5dump one/run.h5 | tail -n +2 >one.dump
     for np in 2 3; do
-      (cd ranks && "${mpi[@]}" -np "$np" "$wenn" plan "$scenario" --mode "$mode" --threads 1 \
-        --out run.h5 >../ranks.txt)
+      run_plan ranks ranks.txt ranks.err "${mpi[@]}" -np "$np"
+      [ "$(cat one/rc)" = "$(cat ranks/rc)" ] ||
+        fail "plan, $mode, $np ranks: exit $(cat ranks/rc), one process $(cat one/rc)"
+      cmp -s one.err ranks.err || fail "plan, $mode, $np ranks: stderr differs: $(cat ranks.err)"
       h5dump ranks/run.h5 | tail -n +2 >ranks.dump
       cmp -s one.dump ranks.dump || fail "plan, $mode, $np ranks: h5dump differs"
       # Seconds aside, the same summary.

@@ -8,7 +8,7 @@ add_library(wenn_tools src/simulate.cpp src/verify.cpp src/replay.cpp src/plan.c
 target_include_directories(wenn_tools PUBLIC include)
 target_link_libraries(wenn_tools PUBLIC wenn_engine wenn_runfile wenn_sapf wenn_planning wenn_coordination wenn_warnings
   spdlog::spdlog)
-# The MPI build: `wenn simulate` over MPI ranks.
+# The MPI build: `wenn simulate` and `wenn plan` over MPI ranks.
 if(WENN_MPI)
-  target_sources(wenn_tools PRIVATE src/simulate_mpi.cpp)
+  target_sources(wenn_tools PRIVATE src/simulate_mpi.cpp src/coordinate_mpi.cpp)
 endif()

@@ -124,6 +124,14 @@ int interrupted_exit() {
 // The command line's side of the planning loop: the progress line and Ctrl-C, and each
 // phase's summary on stdout as it is done.
 class plan_printer : public tools::plan_observer {
+#ifdef WENN_MPI
+  // A field's progress line over ranks (rank 0 prints it).
+  static std::function<bool(const cycle_report&)> progress_of(index_t free) {
+    auto line = std::make_shared<progress_line>(free);
+    return [line](const cycle_report& r) { return line->update(r.wavefronts, r.active); };
+  }
+#endif
+
 public:
   plan_printer(const plan_args& a, const planning::problem& pr, stepper_mode mode)
       : a_(a), pr_(pr), mode_(mode) {}
@@ -132,19 +140,24 @@ public:
 #ifdef WENN_MPI
     // Over ranks: each field's cycles shared among them (tools/simulate_mpi.hpp).
     if (world_size() > 1)
-      return tools::slab_runner(
-          comm_,
-          [](index_t free) -> std::function<bool(const cycle_report&)> {
-            auto line = std::make_shared<progress_line>(free);
-            return [line](const cycle_report& r) { return line->update(r.wavefronts, r.active); };
-          },
-          [](const std::exception& e) { return exit_code_of(e); });
+      return tools::slab_runner(comm_, progress_of,
+                                [](const std::exception& e) { return exit_code_of(e); });
 #endif
     return run_with_progress;
   }
   bool interrupted() override {
     return cli::interrupted.load();
   }
+#ifdef WENN_MPI
+  tools::group_solver coordination_solver() override {
+    // Over ranks: each rank holds its slab of the coordination space.
+    if (world_size() > 1)
+      return tools::slab_solver(comm_, progress_of,
+                                [](const std::exception& e) { return exit_code_of(e); });
+    return {tools::solve_group};
+  }
+#endif
+
   void robot_planned(const tools::robot_plan& p) override;
   void no_coordination() override {
     std::printf("wenn plan: %s, no coordination: not every robot has a path\n",

@@ -1,5 +1,7 @@
 #include "wenn/tools/simulate_mpi.hpp"
 
+#include "wavefronts_at_root.hpp"
+
 #include "wenn/engine/slab.hpp"
 #include "wenn/mpi/run.hpp"
 #include "wenn/runfile/parallel_writer.hpp"
@@ -88,26 +90,6 @@ void unwatch() {
   remove_on_termination({});
 }
 
-// The whole wavefront from every rank's part, for a sink that takes whole wavefronts.
-class whole_wavefronts : public mpi::slab_sink {
-public:
-  whole_wavefronts(const mpi::communicator& comm, wavefront_sink* to) : comm_(comm), to_(to) {}
-  void on_wavefront(std::span<const index_t> own, index_t, index_t total) override {
-    // Collective: every rank gathers, whether or not it has a sink.
-    const std::int64_t n = static_cast<std::int64_t>(own.size() * sizeof(index_t));
-    const auto counts = comm_.allgather(std::span<const std::int64_t>(&n, 1));
-    wave_.resize(static_cast<std::size_t>(total));
-    comm_.allgather_bytes(std::as_bytes(own), std::as_writable_bytes(std::span<index_t>(wave_)),
-                          counts);
-    if (to_) to_->on_wavefront(wave_);
-  }
-
-private:
-  const mpi::communicator& comm_;
-  wavefront_sink* to_;
-  std::vector<index_t> wave_;
-};
-
 } // namespace
 
 void agree(const mpi::communicator& comm,
@@ -142,6 +124,11 @@ void remove_on_termination(const std::filesystem::path& path) {
   std::signal(SIGINT, remove_and_end);
 }
 
+void end_every_rank(const mpi::communicator& comm, int code) {
+  if (pending_file[0]) ::unlink(pending_file);
+  comm.abort(code);
+}
+
 field_runner slab_runner(const mpi::communicator& comm,
                          std::function<std::function<bool(const cycle_report&)>(index_t)> progress,
                          std::function<int(const std::exception&)> exit_code_of) {
@@ -166,7 +153,7 @@ field_runner slab_runner(const mpi::communicator& comm,
         part.emplace(s.local_shape(), f.hood().order());
         copy_slab(f, s, *part);
       }
-      whole_wavefronts sink(comm, opt.sink);
+      wavefronts_at_root sink(comm, opt.sink); // rank 0 writes the file
       mpi::slab_run_options so;
       so.run = opt;
       so.run.sink = nullptr; // every wavefront goes whole to opt.sink through `sink`
@@ -198,8 +185,7 @@ field_runner slab_runner(const mpi::communicator& comm,
       return r;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), e.what());
-      if (pending_file[0]) ::unlink(pending_file);
-      comm.abort(exit_code_of(e));
+      end_every_rank(comm, exit_code_of(e));
     }
   };
 }

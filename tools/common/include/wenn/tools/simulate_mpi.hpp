@@ -4,6 +4,7 @@
 // written by every rank into one run file (parallel_writer.hpp). The file equals the
 // one a single process writes for the request (tests/mpi).
 #include "wenn/mpi/communicator.hpp"
+#include "wenn/tools/coordinate.hpp"
 #include "wenn/tools/simulate.hpp"
 
 #include <functional>
@@ -82,14 +83,31 @@ simulate_slabs(const simulation_request& rq, const slab_occupancy* occ,
 
 /// A field_runner that runs each field over the ranks of comm: every rank holds the
 /// whole field (the planner builds it alike on every rank), runs its slab, and ends with
-/// the whole field's state again, every wavefront handed whole to the run's sink. So
-/// `wenn plan` shares each field's cycles among the ranks and continues on every rank as
-/// one process would; rank 0 writes the file. Each rank still holds the whole field: the
-/// memory is not shared out. `progress(free)` gives a field's on_cycle (may be null). A
-/// rank that fails here says so and ends every rank, as simulate_slabs does.
+/// the whole field's state again, every wavefront handed whole to rank 0's sink. So
+/// `wenn plan` shares each robot's field's cycles among the ranks and continues on every
+/// rank as one process would; rank 0 writes the file. Each rank still holds the whole
+/// field: the memory is not shared out (a robot's C-space; the coordination space, the
+/// largest field, is split by slab_solver). `progress(free)` gives a field's on_cycle (may
+/// be null). A rank that fails here says so and ends every rank, as simulate_slabs does.
 field_runner slab_runner(const mpi::communicator& comm,
                          std::function<std::function<bool(const cycle_report&)>(index_t)> progress,
                          std::function<int(const std::exception&)> exit_code_of);
+
+/// `wenn plan`'s coordination groups over the ranks of comm, each rank holding only its
+/// slab of rows of the coordination space (axis 0, weighed as slab_bounds weighs them):
+/// it makes its rows of the diagram (coordination::diagram_rows), its part of the field,
+/// runs it (mpi::run_slab), and the schedule's passes go from slab to slab
+/// (coordination::reach_from, reach_to, descend): every rank ends with the same schedule
+/// as one process. Rank 0, which alone has a writer, takes every wavefront and the final
+/// arrays block by block as its writer asks for them, and the whole occupancy (one byte a
+/// cell) for the writer to copy. Each rank guards its own slab's memory (tools::agree).
+group_solver slab_solver(const mpi::communicator& comm,
+                         std::function<std::function<bool(const cycle_report&)>(index_t)> progress,
+                         std::function<int(const std::exception&)> exit_code_of);
+
+/// Removes the file remove_on_termination watches and ends every rank with `code`
+/// (mpi::communicator::abort): the way out for a rank that failed alone.
+[[noreturn]] void end_every_rank(const mpi::communicator& comm, int code);
 
 /// Removes `path` and ends the process on SIGTERM or SIGINT (mpirun's way of ending the
 /// other ranks when one dies, which leaves them blocked where no flag is checked); an
