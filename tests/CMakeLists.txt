@@ -123,6 +123,7 @@ target_compile_definitions(test_carlike PRIVATE WENN_SOURCE_DIR="${PROJECT_SOURC
 
 add_subdirectory(fuzz)
 wenn_test(test_coordination models/coordination/test_coordination.cpp wenn_coordination wenn_sapf)
+wenn_test(test_schedule_slabs models/coordination/test_schedule_slabs.cpp wenn_coordination wenn_sapf)
 # Cases 5-8 end to end (about 10 s each).
 if(WENN_END_TO_END_TESTS)
   wenn_test(test_coordination_cases models/coordination/test_cases.cpp wenn_coordination wenn_scenario)
