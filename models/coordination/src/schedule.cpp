@@ -205,7 +205,8 @@ descent start_descent(const diagram& d) {
 // with one cell a sample every robot is always there), then the one advancing more
 // robots, then the robots that advanced last (a robot under way keeps going rather than the
 // schedule switching between equal ways), then the lower offset. `pos` follows each
-// robot's sample as to_samples moves it.
+// robot's sample as to_samples moves it. Besides `to` and the activations, it reads only
+// what `st` carries (coords, pos, last), so the next slab goes on as one loop would.
 void descend(const diagram& d, const schedule_rows& s, std::span<const std::uint8_t> to,
              descent& st) {
   check(d, s, to.size());
@@ -322,7 +323,8 @@ void descend_backing_up(const diagram& d, const schedule_rows& s, descent& st) {
   }
 }
 
-// One slab of every row: the slab-wise steps above are the only implementation.
+// Section 4.6.3's schedule as the slab-wise steps above over one slab of every row: one
+// implementation for one process and for MPI ranks.
 schedule_result schedule(const diagram& d, std::span<const std::int32_t> activation, bool back_up) {
   const index_t N = d.grid.size();
   if (static_cast<index_t>(activation.size()) != N || static_cast<index_t>(d.occupancy.size()) != N)
