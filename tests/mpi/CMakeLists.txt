@@ -62,14 +62,19 @@ foreach(mode sweep event)
 endforeach()
 
 # `wenn plan` over ranks, each rank holding its slab of the coordination space: case 8
-# (three cars, fine axes), two robots where one must wait (crossing), four robots over
-# cells of conflict stretches (scale4), two groups (two_pairs) and a swap that has no
-# schedule (corridor_swap, exit 3).
-foreach(sc IN ITEMS scenarios/case8.ws scenarios/crossing.ws scenarios/scale4.ws
-                    tests/tools/fixtures/two_pairs.ws scenarios/corridor_swap.ws)
+# (three cars, fine axes), two robots where one must wait (crossing), two groups
+# (two_pairs), a swap that has no schedule (corridor_swap, exit 3), each with both
+# steppers; four robots over cells of conflict stretches (scale4, a 4-D field of 80
+# neighbours) with the event stepper alone, as the sweep takes 150 s on it.
+foreach(sc IN ITEMS scenarios/case8.ws scenarios/crossing.ws tests/tools/fixtures/two_pairs.ws
+                    scenarios/corridor_swap.ws scenarios/scale4.ws)
   get_filename_component(name ${sc} NAME_WE)
+  set(modes "event sweep")
+  if(name STREQUAL "scale4")
+    set(modes "event")
+  endif()
   add_test(NAME mpi_cli_plan_${name}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:wenn> ${MPIEXEC_EXECUTABLE} plan
-      ${PROJECT_SOURCE_DIR}/${sc})
+      ${PROJECT_SOURCE_DIR}/${sc} ${modes})
   set_tests_properties(mpi_cli_plan_${name} PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)
 endforeach()

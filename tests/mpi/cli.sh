@@ -9,11 +9,13 @@
 #                                    rank ends with exit 2, no file
 #   cli.sh WENN MPIEXEC rank_dies    a rank killed mid-run (stopped at a wavefront by
 #                                    WENN_STOP_AT, then SIGKILL): the run ends, no file
-#   cli.sh WENN MPIEXEC plan SCENARIO   `wenn plan` over 2 and 3 ranks writes the file one
-#                                    process writes; its summary says the same but times
+#   cli.sh WENN MPIEXEC plan SCENARIO [MODES]  `wenn plan` over 2 and 3 ranks writes the
+#                                    file one process writes, with its exit code and
+#                                    stderr; its summary says the same but times
 set -euo pipefail
 wenn=$1 mpiexec=$2 check=$3
 scenario=${4:-}
+modes=${5:-event sweep} # plan: the steppers to run it with
 # Containers often forbid the cross-process memory reads of Open MPI's shared-memory
 # transport (CMA); copying through its buffers works everywhere.
 export OMPI_MCA_btl_vader_single_copy_mechanism=none
@@ -151,7 +153,7 @@ plan)
     echo $? >"$in/rc"
     set -e
   }
-  for mode in event sweep; do
+  for mode in $modes; do
     run_plan one one.txt one.err
     [ "$(cat one/rc)" = 0 ] || [ "$(cat one/rc)" = 3 ] || fail "plan, $mode: exit $(cat one/rc)"
     h5dump one/run.h5 | tail -n +2 >one.dump

@@ -69,7 +69,9 @@ int print_coordination(const tools::coordination_plan& c, const planning::proble
   const coordination::schedule_result& s = c.schedule;
   if (!c.status) {
     std::printf("  schedule none: %s\n", c.status.why().c_str());
-    std::fprintf(stderr, "wenn: no coordinated schedule: %s\n", c.status.why().c_str());
+    // Over MPI ranks every rank finds the same; rank 0 says it.
+    if (world_rank() == 0)
+      std::fprintf(stderr, "wenn: no coordinated schedule: %s\n", c.status.why().c_str());
     return exit_no_path;
   }
 
