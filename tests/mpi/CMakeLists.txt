@@ -78,3 +78,9 @@ foreach(sc IN ITEMS scenarios/case8.ws scenarios/crossing.ws tests/tools/fixture
       ${PROJECT_SOURCE_DIR}/${sc} ${modes})
   set_tests_properties(mpi_cli_plan_${name} PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)
 endforeach()
+# Case 8 at one cell a sample: the whole space is estimated at 188 MiB, a rank's share of
+# two at 94 MiB.
+add_test(NAME mpi_cli_plan_share
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:wenn> ${MPIEXEC_EXECUTABLE} plan_share
+    ${PROJECT_SOURCE_DIR}/scenarios/case8.ws 120M 40M)
+set_tests_properties(mpi_cli_plan_share PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)

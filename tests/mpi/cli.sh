@@ -12,10 +12,15 @@
 #   cli.sh WENN MPIEXEC plan SCENARIO [MODES]  `wenn plan` over 2 and 3 ranks writes the
 #                                    file one process writes, with its exit code and
 #                                    stderr; its summary says the same but times
+#   cli.sh WENN MPIEXEC plan_share SCENARIO OVER UNDER  the coordination space's memory
+#                                    guard weighs a rank's share (OVER: a --max-memory that
+#                                    one process refuses and 2 ranks pass, UNDER: one that
+#                                    refuses a rank)
 set -euo pipefail
 wenn=$1 mpiexec=$2 check=$3
 scenario=${4:-}
 modes=${5:-event sweep} # plan: the steppers to run it with
+share=${5:-} less=${6:-} # plan_share: a --max-memory over one rank's share, one under it
 # Containers often forbid the cross-process memory reads of Open MPI's shared-memory
 # transport (CMA); copying through its buffers works everywhere.
 export OMPI_MCA_btl_vader_single_copy_mechanism=none
@@ -174,6 +179,32 @@ plan)
     done
     rm one/run.h5
   done
+  ;;
+plan_share)
+  # The coordination space's memory guard over ranks weighs a rank's share: SCENARIO at
+  # one cell a sample, under a --max-memory that one process refuses (the whole space),
+  # runs over 2 ranks to the same field and schedule as one process without the limit;
+  # given to rank 1 alone (MPMD), a limit under its share makes it say so, and every
+  # rank ends with exit 2, no file.
+  { cat "$scenario"; echo "coordination_axes fine"; } >fine.ws
+  plan_args=(plan ../fine.ws --mode event --threads 1 --out x.h5)
+  cd one
+  "$wenn" "${plan_args[@]}" >/dev/null
+  cd ../ranks
+  set +e
+  "$wenn" "${plan_args[@]}" --max-memory "$share" >out.txt 2>err.txt
+  rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || fail "one process under --max-memory $share: exit $rc"
+  grep -q "the coordination space of" err.txt || fail "one process refused otherwise: $(cat err.txt)"
+  no_files
+  "${mpi[@]}" -np 2 "$wenn" "${plan_args[@]}" --max-memory "$share" >out.txt
+  for object in /fields/coordination /schedule /schedule_samples; do
+    h5diff ../one/x.h5 x.h5 "$object" || fail "$object differs from one process's"
+  done
+  rm x.h5
+  expect_refusal "^wenn: rank 1 of 2: ../fine.ws: the coordination space of" \
+    -np 1 "$wenn" "${plan_args[@]}" : -np 1 "$wenn" "${plan_args[@]}" --max-memory "$less"
   ;;
 *)
   fail "unknown check"

@@ -257,6 +257,13 @@ int plan(const plan_args& a, const std::string& command_line) {
     }
 #endif
   }
+#ifdef WENN_MPI
+  // The robots' memory guard on every rank, agreeing: a rank whose machine refuses says so.
+  if (world_size() > 1)
+    tools::agree(
+        mpi::communicator(), [](const std::exception& e) { return exit_code_of(e); },
+        [&] { tools::check_plan_memory(pr, opt.max_memory); });
+#endif
   plan_printer printer(a, pr, opt.mode);
   const auto t_all = std::chrono::steady_clock::now();
   const tools::scenario_plan result = tools::plan_scenario(pr, opt, printer);

@@ -196,7 +196,7 @@ coordination_plan coordinate(const planning::problem& pr,
     const std::string guarded =
         space + (kind == coordination::axes_kind::fine ? " (" + c.samples + ")"
                                                        : " (" + G.dims + " cells)");
-    check_coordination_space(guarded, solver.cells_here(plan.cells), gk, max_memory);
+    solver.guard(guarded, plan.cells, gk, max_memory);
 
     spdlog::info("plan: coordination: the diagram of {} ({} cells)", G.axes, G.dims);
     coordination::diagram d = coordination::diagram_frame(std::move(plan), single ? 1 : 0);

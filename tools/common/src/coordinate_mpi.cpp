@@ -301,12 +301,17 @@ group_solver slab_solver(const mpi::communicator& comm,
                          std::function<int(const std::exception&)> exit_code_of) {
   group_solver g;
   const int ranks = comm.size();
-  g.solve = [env = slab_solver_state{comm, std::move(progress), std::move(exit_code_of)}](
+  g.solve = [env = slab_solver_state{comm, std::move(progress), exit_code_of}](
                 coordination_group& G, coordination::diagram& d, const group_field_options& o) {
     return solve(env, G, d, o);
   };
-  // About a rank's share; its exact slab is guarded once the slabs are known.
-  g.cells_here = [ranks](double cells) { return cells / ranks; };
+  // About a rank's share, every rank agreeing; its exact slab is guarded once the slabs
+  // are known.
+  g.guard = [&comm, ranks, exit_code_of](const std::string& what, double cells, int k,
+                                         const memory_limit& max_memory) {
+    agree(comm, exit_code_of,
+          [&] { check_coordination_space(what, cells / ranks, k, max_memory); });
+  };
   return g;
 }
 

@@ -92,6 +92,13 @@ struct group_field_options {
   std::string space;
 };
 
+/// The memory guard of a coordination space of k robots and `cells` cells (the whole
+/// space, what one path's samples alone make of it, or a rank's share): its neurons with
+/// every neighbour of the field's neighbourhood, the diagram and the schedule's two bytes
+/// of reachability a cell; the refusal names the setting that sizes it.
+void check_coordination_space(const std::string& what, double cells, int k,
+                              const memory_limit& max_memory);
+
 /// How a group's field is made, run and descended: in this process (solve_group), or
 /// over MPI ranks, each its slab of rows (coordinate_mpi.hpp).
 struct group_solver {
@@ -103,22 +110,17 @@ struct group_solver {
   std::function<coordination::schedule_result(coordination_group& G, coordination::diagram& d,
                                               const group_field_options& o)>
       solve;
-  /// The cells of a space of `cells` that this process holds at most, for the memory
-  /// guard before the diagram is made: all of them here, about a rank's share over ranks
-  /// (whose solver then guards its exact slab).
-  std::function<double(double cells)> cells_here = [](double cells) { return cells; };
+  /// The memory guard before the diagram is made, for a space of `cells` cells of k
+  /// robots: check_coordination_space for all of them here; over ranks, for about a
+  /// rank's share, every rank agreeing (tools::agree), whose solver then guards its exact
+  /// slab.
+  std::function<void(const std::string& what, double cells, int k, const memory_limit&)> guard =
+      check_coordination_space;
 };
 
 /// A group solved in this process: the whole diagram, its field and schedule().
 coordination::schedule_result solve_group(coordination_group& G, coordination::diagram& d,
                                           const group_field_options& o);
-
-/// The memory guard of a coordination space of k robots and `cells` cells (the whole
-/// space, what one path's samples alone make of it, or a rank's share): its neurons with
-/// every neighbour of the field's neighbourhood, the diagram and the schedule's two bytes
-/// of reachability a cell; the refusal names the setting that sizes it.
-void check_coordination_space(const std::string& what, double cells, int k,
-                              const memory_limit& max_memory);
 
 /// The coordination of `paths` (one per robot of sc): the coupled groups, then for each
 /// group of two or more robots the memory guard (input_error naming pr.source, before
