@@ -84,3 +84,8 @@ add_test(NAME mpi_cli_plan_share
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:wenn> ${MPIEXEC_EXECUTABLE} plan_share
     ${PROJECT_SOURCE_DIR}/scenarios/case8.ws 120M 40M)
 set_tests_properties(mpi_cli_plan_share PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)
+# A 13 x 13 coordination space over 13 ranks (a row each) and 16 (three without one).
+add_test(NAME mpi_cli_plan_thin_slabs
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:wenn> ${MPIEXEC_EXECUTABLE} plan
+    ${CMAKE_CURRENT_SOURCE_DIR}/crossing_thin.ws "event sweep" "13 16")
+set_tests_properties(mpi_cli_plan_thin_slabs PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)

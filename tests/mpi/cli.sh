@@ -9,7 +9,7 @@
 #                                    rank ends with exit 2, no file
 #   cli.sh WENN MPIEXEC rank_dies    a rank killed mid-run (stopped at a wavefront by
 #                                    WENN_STOP_AT, then SIGKILL): the run ends, no file
-#   cli.sh WENN MPIEXEC plan SCENARIO [MODES]  `wenn plan` over 2 and 3 ranks writes the
+#   cli.sh WENN MPIEXEC plan SCENARIO [MODES [RANKS]]  `wenn plan` over 2 and 3 ranks (or RANKS) writes the
 #                                    file one process writes, with its exit code and
 #                                    stderr; its summary says the same but times
 #   cli.sh WENN MPIEXEC plan_share SCENARIO OVER UNDER  the coordination space's memory
@@ -20,6 +20,7 @@ set -euo pipefail
 wenn=$1 mpiexec=$2 check=$3
 scenario=${4:-}
 modes=${5:-event sweep} # plan: the steppers to run it with
+ranks=${6:-2 3}         # plan: the numbers of ranks
 share=${5:-} less=${6:-} # plan_share: a --max-memory over one rank's share, one under it
 # Containers often forbid the cross-process memory reads of Open MPI's shared-memory
 # transport (CMA); copying through its buffers works everywhere.
@@ -162,7 +163,7 @@ plan)
     run_plan one one.txt one.err
     [ "$(cat one/rc)" = 0 ] || [ "$(cat one/rc)" = 3 ] || fail "plan, $mode: exit $(cat one/rc)"
     h5dump one/run.h5 | tail -n +2 >one.dump
-    for np in 2 3; do
+    for np in $ranks; do
       run_plan ranks ranks.txt ranks.err "${mpi[@]}" -np "$np"
       [ "$(cat one/rc)" = "$(cat ranks/rc)" ] ||
         fail "plan, $mode, $np ranks: exit $(cat ranks/rc), one process $(cat one/rc)"
