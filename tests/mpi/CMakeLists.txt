@@ -89,3 +89,15 @@ add_test(NAME mpi_cli_plan_thin_slabs
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:wenn> ${MPIEXEC_EXECUTABLE} plan
     ${CMAKE_CURRENT_SOURCE_DIR}/crossing_thin.ws "event sweep" "13 16")
 set_tests_properties(mpi_cli_plan_thin_slabs PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)
+
+# wenn plan's coordination solver over ranks against schedule() over the whole diagram:
+# random diagrams of 2-4 robots (every outcome, backing up), both steppers, 2 and 3 ranks.
+add_executable(schedule_case schedule_case.cpp)
+target_link_libraries(schedule_case PRIVATE wenn_tools wenn_mpi wenn_warnings)
+foreach(np 2 3)
+  add_test(NAME mpi_schedule_random_${np}
+    COMMAND ${MPIEXEC_EXECUTABLE} -q --allow-run-as-root --oversubscribe -np ${np}
+      $<TARGET_FILE:schedule_case> 1 300)
+  set_tests_properties(mpi_schedule_random_${np} PROPERTIES LABELS mpi PROCESSORS 2
+    ENVIRONMENT OMPI_MCA_btl_vader_single_copy_mechanism=none)
+endforeach()
