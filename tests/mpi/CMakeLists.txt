@@ -101,3 +101,9 @@ foreach(np 2 3)
   set_tests_properties(mpi_schedule_random_${np} PROPERTIES LABELS mpi PROCESSORS 2
     ENVIRONMENT OMPI_MCA_btl_vader_single_copy_mechanism=none)
 endforeach()
+
+# The MPI build installed: a project of its own builds against wenn::mpi and runs.
+add_test(NAME mpi_install
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install.sh ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND}
+    ${MPIEXEC_EXECUTABLE})
+set_tests_properties(mpi_install PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 300)
