@@ -10,5 +10,5 @@ target_link_libraries(wenn_tools PUBLIC wenn_engine wenn_runfile wenn_sapf wenn_
   spdlog::spdlog)
 # The MPI build: `wenn simulate` and `wenn plan` over MPI ranks.
 if(WENN_MPI)
-  target_sources(wenn_tools PRIVATE src/simulate_mpi.cpp src/coordinate_mpi.cpp)
+  target_sources(wenn_tools PRIVATE src/simulate_mpi.cpp src/plan_mpi.cpp)
 endif()

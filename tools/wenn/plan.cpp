@@ -137,18 +137,19 @@ public:
       : a_(a), pr_(pr), mode_(mode) {}
 
   tools::field_runner runner() override {
-#ifdef WENN_MPI
-    // Over ranks: each field's cycles shared among them (tools/simulate_mpi.hpp).
-    if (world_size() > 1)
-      return tools::slab_runner(comm_, progress_of,
-                                [](const std::exception& e) { return exit_code_of(e); });
-#endif
     return run_with_progress;
   }
   bool interrupted() override {
     return cli::interrupted.load();
   }
 #ifdef WENN_MPI
+  tools::robot_solver robot_field_solver() override {
+    // Over ranks: each rank holds its slab of each robot's field.
+    if (world_size() > 1)
+      return tools::robot_slab_solver(comm_, progress_of,
+                                      [](const std::exception& e) { return exit_code_of(e); });
+    return tools::solve_robot_here();
+  }
   tools::group_solver coordination_solver() override {
     // Over ranks: each rank holds its slab of the coordination space.
     if (world_size() > 1)
@@ -182,7 +183,6 @@ private:
 void plan_printer::robot_planned(const tools::robot_plan& p) {
   const std::size_t r = r_++;
   const planning::cspace& cs = p.cs;
-  const sapf::sapf_field& f = *p.field;
   const run_result& res = p.result;
   const index_t free = p.free_neurons;
   const auto& g = cs.grid;
@@ -192,11 +192,12 @@ void plan_printer::robot_planned(const tools::robot_plan& p) {
     std::printf("  grid   %lld x %lld x %lld (cell %.4g, %.4g deg), %lld neurons, %lld free\n",
                 static_cast<long long>(g.nx), static_cast<long long>(g.ny),
                 static_cast<long long>(g.ntheta), g.cell, degrees(g.dtheta),
-                static_cast<long long>(f.size()), static_cast<long long>(free));
+                static_cast<long long>(cs.field_shape.size()), static_cast<long long>(free));
   else
     std::printf("  grid   %lld x %lld (cell %.4g, fixed theta %.4g deg), %lld neurons, %lld free\n",
                 static_cast<long long>(g.nx), static_cast<long long>(g.ny), g.cell,
-                degrees(g.theta0), static_cast<long long>(f.size()), static_cast<long long>(free));
+                degrees(g.theta0), static_cast<long long>(cs.field_shape.size()),
+                static_cast<long long>(free));
   std::printf("  cells  free only if the robot is free over the whole cell box; %lld cells blocked "
               "that the centre test alone would have left free",
               static_cast<long long>(cs.blocked_by_box_only));

@@ -102,24 +102,26 @@ cspace build_cspace(const problem& pr, std::size_t robot, geometry::cell_test te
   return cs;
 }
 
-std::vector<index_t> descend(const shape& s, std::span<const std::int32_t> activation,
-                             index_t start, int k) {
-  std::vector<index_t> path;
-  if (activation[static_cast<std::size_t>(start)] <= 0) return path;
+void descend_rows(const shape& s, index_t first, std::span<const std::int32_t> activation,
+                  index_t lo, index_t hi, int k, std::vector<index_t>& path) {
+  const auto x = [&](index_t i) {
+    if (i < first || i - first >= static_cast<index_t>(activation.size()))
+      throw logic_error("steepest descent: a cell outside the slab held");
+    return activation[static_cast<std::size_t>(i - first)];
+  };
   const neighbourhood hood(s, std::min(std::max(k, 2), s.rank()));
   std::vector<index_t> c(static_cast<std::size_t>(s.rank()));
-  index_t at = start;
-  path.push_back(at);
+  index_t at = path.back();
   // The SAPF has no local minima (section 3.3): each step lowers the activation by at
   // least one, so this ends at the goal after at most activation[start] - 1 steps.
-  while (activation[static_cast<std::size_t>(at)] > 1) {
+  while (at >= lo && at < hi && x(at) > 1) {
     s.coords(at, c);
     index_t best = -1;
-    std::int32_t best_x = activation[static_cast<std::size_t>(at)];
+    std::int32_t best_x = x(at);
     for (int slot = 0; slot < hood.size(); ++slot) {
       const index_t j = hood.neighbour(s, c, slot);
       if (j < 0) continue;
-      const std::int32_t xj = activation[static_cast<std::size_t>(j)];
+      const std::int32_t xj = x(j);
       if (xj > 0 && xj < best_x) {
         best = j;
         best_x = xj;
@@ -129,6 +131,14 @@ std::vector<index_t> descend(const shape& s, std::span<const std::int32_t> activ
     at = best;
     path.push_back(at);
   }
+}
+
+std::vector<index_t> descend(const shape& s, std::span<const std::int32_t> activation,
+                             index_t start, int k) {
+  std::vector<index_t> path;
+  if (activation[static_cast<std::size_t>(start)] <= 0) return path;
+  path.push_back(start);
+  descend_rows(s, 0, activation, 0, s.size(), k, path);
   return path;
 }
 

@@ -14,25 +14,6 @@
 namespace wenn::tools {
 namespace {
 
-// The attributes every field has, from make_field_meta; then the C-space's world units.
-field_meta meta_of(const planning::cspace& cs, const sapf::sapf_field& f, stepper_mode mode,
-                   int threads) {
-  const shape& s = f.grid_shape();
-  field_meta m = make_field_meta(s, f.hood().order(), std::string(to_string(mode)), threads,
-                                 cs.goal.cell, grid_axes(s.rank(), cs.three_d()));
-  m.start = cs.start.coords;
-  const auto& g = cs.grid;
-  if (cs.three_d()) {
-    m.cell_size = {g.cell, g.cell, g.dtheta};
-    m.first_centre = {g.x0, g.y0, g.theta0};
-  } else {
-    m.cell_size = {g.cell, g.cell};
-    m.first_centre = {g.x0, g.y0};
-    m.fixed_theta = g.theta0;
-  }
-  return m;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -86,6 +67,48 @@ carlike_result plan_carlike(run_file_writer* writer, const planning::problem& pr
 
 } // namespace
 
+field_meta robot_field_meta(const planning::cspace& cs, stepper_mode mode, int threads) {
+  const shape& s = cs.field_shape;
+  field_meta m = make_field_meta(s, cs.neighbourhood, std::string(to_string(mode)), threads,
+                                 cs.goal.cell, grid_axes(s.rank(), cs.three_d()));
+  m.start = cs.start.coords;
+  const auto& g = cs.grid;
+  if (cs.three_d()) {
+    m.cell_size = {g.cell, g.cell, g.dtheta};
+    m.first_centre = {g.x0, g.y0, g.theta0};
+  } else {
+    m.cell_size = {g.cell, g.cell};
+    m.first_centre = {g.x0, g.y0};
+    m.fixed_theta = g.theta0;
+  }
+  return m;
+}
+
+robot_solver solve_robot_here() {
+  robot_solver s;
+  s.run = [](robot_plan& p, const execution_context& ctx, stepper_mode mode,
+             run_file_writer* writer, const field_runner& runner, reserved_log* log) {
+    const auto t1 = std::chrono::steady_clock::now();
+    p.field = std::make_unique<sapf::sapf_field>(p.cs.field_shape, p.cs.neighbourhood);
+    sapf::sapf_field& f = *p.field;
+    sapf::map_cspace(f, p.cs.occupancy, p.cs.goal.cell);
+    p.meta = robot_field_meta(p.cs, mode, ctx.threads());
+    p.free_neurons = free_cells(p.cs.occupancy);
+    run_options opt;
+    opt.mode = mode;
+    p.result =
+        run_field(f, ctx, opt, runner, p.free_neurons, writer, p.name, p.meta, p.cs.occupancy, log)
+            .result;
+    p.field_seconds = seconds_since(t1);
+    return f.activation()[static_cast<std::size_t>(p.cs.start.cell)];
+  };
+  s.descend = [](robot_plan& p) {
+    return planning::descend(p.cs.field_shape, p.field->activation(), p.cs.start.cell,
+                             p.cs.neighbourhood);
+  };
+  return s;
+}
+
 void check_plan_memory(const planning::problem& pr, const memory_limit& max_memory) {
   // The C-space's cells, the field over them, and the rasteriser's two layers of
   // scratch (the centre test's, the protective layer's shifted copies).
@@ -100,7 +123,7 @@ void check_plan_memory(const planning::problem& pr, const memory_limit& max_memo
 
 robot_plan plan_robot(const planning::problem& pr, std::size_t r, const execution_context& ctx,
                       stepper_mode mode, run_file_writer* writer, const field_runner& runner,
-                      reserved_log* log) {
+                      reserved_log* log, const robot_solver& solver) {
   robot_plan p;
   p.name = "robot_" + std::to_string(r + 1);
   const auto t0 = std::chrono::steady_clock::now();
@@ -112,22 +135,11 @@ robot_plan plan_robot(const planning::problem& pr, std::size_t r, const executio
                p.cs.occupancy.size(), p.cspace_seconds);
   stop_point("plan_field");
 
-  const auto t1 = std::chrono::steady_clock::now();
-  p.field = std::make_unique<sapf::sapf_field>(p.cs.field_shape, p.cs.neighbourhood);
-  sapf::sapf_field& f = *p.field;
-  sapf::map_cspace(f, p.cs.occupancy, p.cs.goal.cell);
-  p.meta = meta_of(p.cs, f, mode, ctx.threads());
-  p.free_neurons = free_cells(p.cs.occupancy);
-  run_options opt;
-  opt.mode = mode;
-  p.result =
-      run_field(f, ctx, opt, runner, p.free_neurons, writer, p.name, p.meta, p.cs.occupancy, log)
-          .result;
+  const std::int32_t at_start = solver.run(p, ctx, mode, writer, runner, log);
   if (p.result.status == run_status::cancelled) {
     p.status = {plan_status::cancelled, "the field's run was cancelled"};
     return p;
   }
-  p.field_seconds = seconds_since(t1);
 
   if (!p.cs.start_free)
     p.status = {plan_status::start_in_collision,
@@ -135,15 +147,14 @@ robot_plan plan_robot(const planning::problem& pr, std::size_t r, const executio
   else if (!p.cs.goal_free)
     p.status = {plan_status::goal_in_collision,
                 "the goal is in collision (inside a C-obstacle or its protective layer)"};
-  else if (f.activation()[static_cast<std::size_t>(p.cs.start.cell)] <= 0)
+  else if (at_start <= 0)
     p.status = {plan_status::not_connected,
                 "the wave from the goal never reached the start: they are not connected in the "
                 "free C-space"};
   if (!p.status) return p;
   spdlog::info("plan: {}: field done, {} wavefronts; descending", p.name, p.result.wavefronts);
   stop_point("plan_descent");
-  p.cells =
-      planning::descend(p.cs.field_shape, f.activation(), p.cs.start.cell, p.cs.neighbourhood);
+  p.cells = solver.descend(p);
   p.rows = planning::to_world(p.cs, p.cells);
   if (writer)
     write_path(*writer, p.name, "holonomic", p.rows,

@@ -99,6 +99,7 @@ scenario_plan plan_scenario(const planning::problem& pr, const plan_options& opt
   }
   run_file_writer* w = writer ? &*writer : nullptr;
   const field_runner runner = observer.runner();
+  const robot_solver solver = observer.robot_field_solver();
 
   // Several robots are coordinated (section 4.6.3) along the paths planned here alone;
   // each path's samples pass the coordination's memory guard as soon as it is planned.
@@ -108,8 +109,8 @@ scenario_plan plan_scenario(const planning::problem& pr, const plan_options& opt
   for (std::size_t r = 0; r < pr.robots.size(); ++r) {
     auto robot = std::make_shared<planned_robot>();
     out.robots.push_back(robot);
-    robot->plan =
-        plan_robot(pr, r, ctx, options.mode, w, runner, options.keep_logs ? &robot->log : nullptr);
+    robot->plan = plan_robot(pr, r, ctx, options.mode, w, runner,
+                             options.keep_logs ? &robot->log : nullptr, solver);
     if (robot->plan.result.status == run_status::cancelled || observer.interrupted()) {
       out.cancelled = true;
       return out;

@@ -1,7 +1,5 @@
 #include "wenn/tools/simulate_mpi.hpp"
 
-#include "wavefronts_at_root.hpp"
-
 #include "wenn/engine/slab.hpp"
 #include "wenn/mpi/run.hpp"
 #include "wenn/runfile/parallel_writer.hpp"
@@ -127,67 +125,6 @@ void remove_on_termination(const std::filesystem::path& path) {
 void end_every_rank(const mpi::communicator& comm, int code) {
   if (pending_file[0]) ::unlink(pending_file);
   comm.abort(code);
-}
-
-field_runner slab_runner(const mpi::communicator& comm,
-                         std::function<std::function<bool(const cycle_report&)>(index_t)> progress,
-                         std::function<int(const std::exception&)> exit_code_of) {
-  return [&comm, progress, exit_code_of](sapf::sapf_field& f, const execution_context& ctx,
-                                         run_options opt, index_t free_neurons) -> run_result {
-    try {
-      const shape& sh = f.grid_shape();
-      const index_t rows = sh.dim(0), row = sh.size() / rows;
-      // The rows' free neurons (no alpha: a mapped field's obstacles have it), which the
-      // event stepper's slabs are weighed by; the sweep's weigh every neuron.
-      std::vector<index_t> free(static_cast<std::size_t>(rows), 0);
-      if (opt.mode == stepper_mode::event) {
-        const auto alpha = f.inhibitory();
-        for (index_t r = 0; r < rows; ++r)
-          for (index_t i = r * row; i < (r + 1) * row; ++i)
-            free[static_cast<std::size_t>(r)] += alpha[static_cast<std::size_t>(i)] == 0 ? 1 : 0;
-      }
-      const auto bounds = slab_bounds(sh, opt.mode, free, comm.size());
-      const slab s(sh, bounds, comm.rank());
-      std::optional<sapf::sapf_field> part;
-      if (!s.empty()) {
-        part.emplace(s.local_shape(), f.hood().order());
-        copy_slab(f, s, *part);
-      }
-      wavefronts_at_root sink(comm, opt.sink); // rank 0 writes the file
-      mpi::slab_run_options so;
-      so.run = opt;
-      so.run.sink = nullptr; // every wavefront goes whole to opt.sink through `sink`
-      so.sink = &sink;
-      if (progress) so.run.on_cycle = progress(free_neurons);
-      mpi::exchange_stats stats;
-      const run_result r =
-          mpi::run_slab(part ? &*part : nullptr, s, bounds, sh.periodic(0), ctx, so, comm, stats);
-      // The whole field's state again on every rank: each rank's owned rows of x and w.
-      const auto gather = [&](std::span<std::byte> whole, std::size_t per_neuron,
-                              std::span<const std::byte> local) {
-        std::vector<std::int64_t> counts;
-        for (std::size_t p = 0; p + 1 < bounds.size(); ++p)
-          counts.push_back((bounds[p + 1] - bounds[p]) * row *
-                           static_cast<std::int64_t>(per_neuron));
-        std::span<const std::byte> mine;
-        if (part)
-          mine = local.subspan(static_cast<std::size_t>(s.owned_lo()) * per_neuron,
-                               static_cast<std::size_t>(s.owned_hi() - s.owned_lo()) * per_neuron);
-        comm.allgather_bytes(mine, whole, counts);
-      };
-      const std::size_t wb = f.weight_bytes().size() / static_cast<std::size_t>(f.size());
-      gather(std::as_writable_bytes(f.activation()), sizeof(sapf::activation),
-             part ? std::as_bytes(part->activation()) : std::span<const std::byte>());
-      gather(std::as_writable_bytes(f.weight_bytes()), wb,
-             part ? std::as_bytes(part->weight_bytes()) : std::span<const std::byte>());
-      spdlog::debug("rank {}: a field of {} neurons, rows [{}, {}), {} cycles, {} halo bytes",
-                    comm.rank(), f.size(), s.first_row(), s.end_row(), stats.cycles, stats.bytes);
-      return r;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), e.what());
-      end_every_rank(comm, exit_code_of(e));
-    }
-  };
 }
 
 std::vector<index_t> slab_bounds(const shape& grid, stepper_mode mode,

@@ -64,6 +64,15 @@ cspace build_cspace(const problem& pr, std::size_t robot,
 std::vector<index_t> descend(const shape& s, std::span<const std::int32_t> activation,
                              index_t start, int k);
 
+/// descend()'s steps over a slab of rows of the field (axis 0), for a field held in slabs
+/// by several processes: from path.back() while it lies in the owned cells [lo, hi) and
+/// its activation is above 1 (the goal's), each step appended to `path`. `activation`
+/// holds the cells [first, first + size): the owned ones and the rows either side that a
+/// step reaches. Ends on the goal or on the first cell past the owned ones; descend() is
+/// this over one slab of every cell.
+void descend_rows(const shape& s, index_t first, std::span<const std::int32_t> activation,
+                  index_t lo, index_t hi, int k, std::vector<index_t>& path);
+
 /// The motion between successive rows of a holonomic path that the box-tested cells
 /// guarantee free; written to the run file beside the path.
 inline constexpr std::string_view holonomic_motion =

@@ -9,6 +9,7 @@
 #include "wenn/tools/simulate.hpp"
 #include "wenn/tools/status.hpp"
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,6 +45,27 @@ struct robot_plan {
   std::optional<carlike_result> car; ///< for `kinematics carlike` with a holonomic path
 };
 
+/// How a robot's field is made, run and descended: in this process (robot_plan::field
+/// holds it whole), or over MPI ranks, each rank its slab of rows (simulate_mpi.hpp,
+/// robot_slab_solver).
+struct robot_solver {
+  /// Makes the field over p.cs, runs it (into `writer`, and `log` when given): p.meta,
+  /// free_neurons, result (after a cancelled run nothing else) and field_seconds set; the
+  /// start cell's activation returned, the same on every rank.
+  std::function<std::int32_t(robot_plan& p, const execution_context& ctx, stepper_mode mode,
+                             run_file_writer* writer, const field_runner& runner,
+                             reserved_log* log)>
+      run;
+  /// The steepest descent from the start over the field `run` made (planning::descend).
+  std::function<std::vector<index_t>(robot_plan& p)> descend;
+};
+
+/// A robot's field in this process.
+robot_solver solve_robot_here();
+
+/// The attributes of robot p's field (make_field_meta), then its C-space's world units.
+field_meta robot_field_meta(const planning::cspace& cs, stepper_mode mode, int threads);
+
 /// Plans robot r of sc on `ctx` with stepper `mode`. With `writer`, its field (and the
 /// paths found) are written to it; `log` (if set) also receives every wavefront, and
 /// the writer reads them from it. When the runner's run is cancelled, result.status says so and
@@ -51,6 +73,6 @@ struct robot_plan {
 /// commit).
 robot_plan plan_robot(const planning::problem& pr, std::size_t r, const execution_context& ctx,
                       stepper_mode mode, run_file_writer* writer, const field_runner& runner,
-                      reserved_log* log = nullptr);
+                      reserved_log* log = nullptr, const robot_solver& solver = solve_robot_here());
 
 } // namespace wenn::tools

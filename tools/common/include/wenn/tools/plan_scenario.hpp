@@ -33,6 +33,9 @@ public:
   virtual ~plan_observer() = default;
   /// How each field is run (a progress line; Python's GIL and Ctrl-C checks).
   virtual field_runner runner() = 0;
+  /// How each robot's field is made, run and descended (over MPI ranks: each rank its
+  /// slab).
+  virtual robot_solver robot_field_solver() { return solve_robot_here(); }
   /// How each coordination group's field is made, run and descended (over MPI ranks:
   /// each rank its slab).
   virtual group_solver coordination_solver() { return {solve_group}; }

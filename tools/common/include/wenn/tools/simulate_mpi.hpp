@@ -5,6 +5,7 @@
 // one a single process writes for the request (tests/mpi).
 #include "wenn/mpi/communicator.hpp"
 #include "wenn/tools/coordinate.hpp"
+#include "wenn/tools/plan.hpp"
 #include "wenn/tools/simulate.hpp"
 
 #include <functional>
@@ -81,17 +82,16 @@ simulate_slabs(const simulation_request& rq, const slab_occupancy* occ,
                const mpi::communicator& comm, std::function<bool(const cycle_report&)> on_cycle,
                const std::function<int(const std::exception&)>& exit_code_of);
 
-/// A field_runner that runs each field over the ranks of comm: every rank holds the
-/// whole field (the planner builds it alike on every rank), runs its slab, and ends with
-/// the whole field's state again, every wavefront handed whole to rank 0's sink. So
-/// `wenn plan` shares each robot's field's cycles among the ranks and continues on every
-/// rank as one process would; rank 0 writes the file. Each rank still holds the whole
-/// field: the memory is not shared out (a robot's C-space; the coordination space, the
-/// largest field, is split by slab_solver). `progress(free)` gives a field's on_cycle (may
-/// be null). A rank that fails here says so and ends every rank, as simulate_slabs does.
-field_runner slab_runner(const mpi::communicator& comm,
-                         std::function<std::function<bool(const cycle_report&)>(index_t)> progress,
-                         std::function<int(const std::exception&)> exit_code_of);
+/// `wenn plan`'s robots' fields over the ranks of comm: every rank builds the robot's
+/// whole C-space alike (the planner is deterministic), makes and runs only its slab of
+/// the field (mpi::run_slab), and the steepest descent goes from slab to slab; rank 0's
+/// writer copies the occupancy it holds and takes the final arrays block by block.
+/// `progress(free)` gives a field's on_cycle (may be null). A rank that fails here says so
+/// and ends every rank, as simulate_slabs does.
+robot_solver
+robot_slab_solver(const mpi::communicator& comm,
+                  std::function<std::function<bool(const cycle_report&)>(index_t)> progress,
+                  std::function<int(const std::exception&)> exit_code_of);
 
 /// `wenn plan`'s coordination groups over the ranks of comm, each rank holding only its
 /// slab of rows of the coordination space (axis 0, weighed as slab_bounds weighs them):

@@ -95,6 +95,103 @@ struct slab_solver_state {
   std::function<int(const std::exception&)> exit_code_of;
 };
 
+// A slab's arrays for rank 0's writer, which asks for them block by block (the
+// occupancy, and after the run the activations and weights): rank 0 says which block of
+// which array, every rank gives its owned neurons of it (MPI_Gatherv), and no rank holds
+// a whole array.
+class arrays_to_root {
+public:
+  arrays_to_root(const mpi::communicator& comm, std::span<const index_t> bounds, index_t row,
+                 const slab& s, const sapf::sapf_field* f, std::span<const std::uint8_t> occ,
+                 bool writer_here)
+      : comm_(comm), bounds_(bounds), row_(row), s_(s), f_(f), occ_(occ),
+        width_(comm.max(f ? f->connection_width() : 0)),
+        writing_(comm.broadcast(writer_here ? 1 : 0) != 0) {}
+
+  /// Rank 0's fill of one array for its writer.
+  run_file_writer::field_writer::array_fill ask(std::int64_t which) const {
+    return [this, which](index_t first, index_t n, void* out) {
+      std::vector<std::byte> b = bytes_of(std::array<std::int64_t, 3>{which, first, n});
+      comm_.broadcast_bytes(b, 0);
+      give(which, first, n, out);
+    };
+  }
+  /// Rank 0 writes (`write`, asking through ask()); the others give until it is done.
+  void collectively(const std::function<void()>& write) const {
+    if (!writing_) return;
+    if (comm_.rank() == 0) {
+      write();
+      std::vector<std::byte> done = bytes_of(std::array<std::int64_t, 3>{-1, 0, 0});
+      comm_.broadcast_bytes(done, 0);
+      return;
+    }
+    for (;;) {
+      std::vector<std::byte> b;
+      comm_.broadcast_bytes(b, 0);
+      const auto v = values_of(b);
+      if (v[0] < 0) return;
+      give(v[0], v[1], v[2], nullptr);
+    }
+  }
+
+private:
+  void give(std::int64_t which, index_t first, index_t n, void* out) const {
+    const std::int64_t per = which == give_activation
+                                 ? static_cast<std::int64_t>(sizeof(sapf::activation))
+                             : which == give_weights ? width_
+                                                     : 1;
+    std::vector<std::int64_t> counts;
+    for (std::size_t p = 0; p + 1 < bounds_.size(); ++p) {
+      const index_t a = std::max(first, bounds_[p] * row_);
+      const index_t b = std::min(first + n, bounds_[p + 1] * row_);
+      counts.push_back(std::max<index_t>(0, b - a) * per);
+    }
+    std::span<const std::byte> mine;
+    if (f_ && counts[u(comm_.rank())] > 0) {
+      const index_t a = std::max(first, s_.first_row() * row_);
+      const auto all = which == give_activation ? std::as_bytes(f_->activation())
+                       : which == give_weights  ? std::as_bytes(f_->weight_bytes())
+                                                : std::as_bytes(occ_);
+      mine = all.subspan(u(s_.to_local(a) * per), u(counts[u(comm_.rank())]));
+    }
+    comm_.gather_bytes(mine, std::span(static_cast<std::byte*>(out), out ? u(n * per) : 0), counts,
+                       0);
+  }
+
+  const mpi::communicator& comm_;
+  std::span<const index_t> bounds_;
+  index_t row_;
+  const slab& s_;
+  const sapf::sapf_field* f_;
+  std::span<const std::uint8_t> occ_;
+  std::int64_t width_;
+  bool writing_;
+};
+
+// A slab's field over its held rows of an occupancy (`held`, non-zero = blocked), the
+// goal wherever the slab holds it: its inhibitory inputs are the occupancy, which the
+// planner reads back as such.
+std::optional<sapf::sapf_field> slab_field(const slab& s, int order, index_t goal,
+                                           const std::function<std::vector<std::uint8_t>()>& held) {
+  std::optional<sapf::sapf_field> f;
+  if (s.empty()) return f;
+  f.emplace(s.local_shape(), order);
+  {
+    const auto rows = held();
+    auto alpha = f->inhibitory();
+    for (std::size_t i = 0; i < rows.size(); ++i) alpha[i] = rows[i] ? 1 : 0;
+  }
+  for (const index_t j : s.locals_of(goal)) f->excitatory()[u(j)] = 1;
+  return f;
+}
+
+std::span<const std::uint8_t> occupancy_of(const std::optional<sapf::sapf_field>& f) {
+  if (!f) return {};
+  const auto alpha = f->inhibitory();
+  static_assert(sizeof(alpha[0]) == 1);
+  return {reinterpret_cast<const std::uint8_t*>(alpha.data()), alpha.size()};
+}
+
 // Every row's free cells: each rank makes the rows of an even split and counts them.
 std::vector<index_t> free_per_row(const mpi::communicator& comm, const coordination::diagram& d) {
   const index_t rows = d.grid.dim(0), row = d.grid.size() / rows;
@@ -143,75 +240,14 @@ coordination::schedule_result solve(const slab_solver_state& env, coordination_g
                  comm.size());
     stop_point("coordination_field");
     const auto t1 = clock::now();
-    std::optional<sapf::sapf_field> f;
-    // The slab's rows of the diagram, held once: as the field's inhibitory inputs (1 on an
-    // obstacle, 0 elsewhere), which the schedule reads as the occupancy.
-    std::span<const std::uint8_t> occ;
-    if (!s.empty()) {
-      f.emplace(s.local_shape(), d.order);
-      {
-        const auto rows_made = coordination::diagram_rows(d, lo, hi);
-        auto alpha = f->inhibitory();
-        for (std::size_t i = 0; i < rows_made.size(); ++i) alpha[i] = rows_made[i] ? 1 : 0;
-      }
-      for (const index_t j : s.locals_of(goal)) f->excitatory()[u(j)] = 1;
-      const auto alpha = f->inhibitory();
-      static_assert(sizeof(alpha[0]) == 1);
-      occ = {reinterpret_cast<const std::uint8_t*>(alpha.data()), alpha.size()};
-    }
-    // Rank 0's writer asks for the arrays block by block (the occupancy now, the final
-    // arrays after the run): rank 0 says which block of which array, every rank gives its
-    // owned neurons of it, and no rank holds a whole array.
-    const std::int64_t width = comm.max(f ? f->connection_width() : 0);
-    const auto give = [&](std::int64_t which, index_t first, index_t n, void* out) {
-      const std::int64_t per = which == give_activation
-                                   ? static_cast<std::int64_t>(sizeof(sapf::activation))
-                               : which == give_weights ? width
-                                                       : 1;
-      std::vector<std::int64_t> counts;
-      for (std::size_t p = 0; p + 1 < bounds.size(); ++p) {
-        const index_t a = std::max(first, bounds[p] * row);
-        const index_t b = std::min(first + n, bounds[p + 1] * row);
-        counts.push_back(std::max<index_t>(0, b - a) * per);
-      }
-      std::span<const std::byte> mine;
-      if (f && counts[u(me)] > 0) {
-        const index_t a = std::max(first, s.first_row() * row);
-        const auto all = which == give_activation ? std::as_bytes(f->activation())
-                         : which == give_weights  ? std::as_bytes(f->weight_bytes())
-                                                  : std::as_bytes(occ);
-        mine = all.subspan(u(s.to_local(a) * per), u(counts[u(me)]));
-      }
-      comm.gather_bytes(mine, std::span(static_cast<std::byte*>(out), out ? u(n * per) : 0), counts,
-                        0);
-    };
-    const bool writing = comm.broadcast(o.writer ? 1 : 0) != 0;
-    const auto ask = [&](std::int64_t which) {
-      return [&give, &comm, which](index_t first, index_t n, void* out) {
-        std::vector<std::byte> b = bytes_of(std::array<std::int64_t, 3>{which, first, n});
-        comm.broadcast_bytes(b, 0);
-        give(which, first, n, out);
-      };
-    };
-    // Rank 0 writes (`write`, asking through `ask`); the others give until it is done.
-    const auto collectively = [&](const std::function<void()>& write) {
-      if (!writing) return;
-      if (me == 0) {
-        write();
-        std::vector<std::byte> done = bytes_of(std::array<std::int64_t, 3>{-1, 0, 0});
-        comm.broadcast_bytes(done, 0);
-        return;
-      }
-      for (;;) {
-        std::vector<std::byte> b;
-        comm.broadcast_bytes(b, 0);
-        const auto v = values_of(b);
-        if (v[0] < 0) return;
-        give(v[0], v[1], v[2], nullptr);
-      }
-    };
+    // The slab's rows of the diagram, held once: as its field's inhibitory inputs.
+    std::optional<sapf::sapf_field> f =
+        slab_field(s, d.order, goal, [&] { return coordination::diagram_rows(d, lo, hi); });
+    const std::span<const std::uint8_t> occ = occupancy_of(f);
+    const arrays_to_root out(comm, bounds, row, s, f ? &*f : nullptr, occ, o.writer != nullptr);
     run_file_writer::field_writer* fw = nullptr;
-    collectively([&] { fw = &o.writer->begin_field(G.field_name, G.meta, ask(give_occupancy)); });
+    out.collectively(
+        [&] { fw = &o.writer->begin_field(G.field_name, G.meta, out.ask(give_occupancy)); });
     wavefronts_at_root sink(comm, fw);
     mpi::slab_run_options so;
     so.run.mode = o.mode;
@@ -224,7 +260,7 @@ coordination::schedule_result solve(const slab_solver_state& env, coordination_g
     spdlog::debug("rank {}: coordination rows [{}, {}), {} cycles, {} halo bytes", me,
                   s.first_row(), s.end_row(), stats.cycles, stats.bytes);
 
-    collectively([&] { fw->finish(ask(give_activation), ask(give_weights)); });
+    out.collectively([&] { fw->finish(out.ask(give_activation), out.ask(give_weights)); });
     G.field_seconds = seconds_since(t1);
 
     // The schedule (section 4.6.3) pass by pass: the cells reachable from the start, from
@@ -294,6 +330,14 @@ coordination::schedule_result solve(const slab_solver_state& env, coordination_g
   }
 }
 
+// A robot's field over the ranks (robot_slab_solver): what `run` leaves for `descend`.
+struct robot_slab {
+  std::vector<index_t> bounds;
+  std::optional<slab> s;
+  std::optional<sapf::sapf_field> f;
+  index_t held_first = 0;
+};
+
 } // namespace
 
 group_solver slab_solver(const mpi::communicator& comm,
@@ -313,6 +357,97 @@ group_solver slab_solver(const mpi::communicator& comm,
           [&] { check_coordination_space(what, cells / ranks, k, max_memory); });
   };
   return g;
+}
+
+robot_solver
+robot_slab_solver(const mpi::communicator& comm,
+                  std::function<std::function<bool(const cycle_report&)>(index_t)> progress,
+                  std::function<int(const std::exception&)> exit_code_of) {
+  auto held = std::make_shared<robot_slab>();
+  robot_solver r;
+  r.run = [&comm, held, progress, exit_code_of](
+              robot_plan& p, const execution_context& ctx, stepper_mode mode,
+              run_file_writer* writer, const field_runner&, reserved_log* log) -> std::int32_t {
+    try {
+      if (log) throw logic_error("a robot's field over ranks keeps no log");
+      const auto t0 = clock::now();
+      const planning::cspace& cs = p.cs;
+      const shape& grid = cs.field_shape;
+      if (grid.periodic(0)) throw logic_error("a C-space periodic along x");
+      const int me = comm.rank();
+      const index_t rows = grid.dim(0), row = grid.size() / rows;
+      // Every rank has the whole C-space (the planner builds it alike): the field alone
+      // is shared out.
+      std::vector<index_t> free(u(rows));
+      for (index_t x = 0; x < rows; ++x)
+        free[u(x)] = free_cells(std::span(cs.occupancy).subspan(u(x * row), u(row)));
+      held->bounds = slab_bounds(grid, mode, free, comm.size());
+      held->s.emplace(grid, held->bounds, me);
+      const slab& s = *held->s;
+      const auto [lo, hi] = held_rows(grid, held->bounds, me);
+      held->held_first = lo * row;
+      held->f = slab_field(s, cs.neighbourhood, cs.goal.cell, [&] {
+        return std::vector<std::uint8_t>(cs.occupancy.begin() + lo * row,
+                                         cs.occupancy.begin() + hi * row);
+      });
+      p.meta = robot_field_meta(cs, mode, ctx.threads());
+      p.free_neurons = free_cells(cs.occupancy);
+      sapf::sapf_field* f = held->f ? &*held->f : nullptr;
+      const arrays_to_root out(comm, held->bounds, row, s, f, occupancy_of(held->f),
+                               writer != nullptr);
+      // Rank 0 has the whole occupancy, as every rank: its writer copies it.
+      run_file_writer::field_writer* fw =
+          writer ? &writer->begin_field(p.name, p.meta, cs.occupancy) : nullptr;
+      wavefronts_at_root sink(comm, fw);
+      mpi::slab_run_options so;
+      so.run.mode = mode;
+      if (progress) so.run.on_cycle = progress(p.free_neurons);
+      so.sink = &sink;
+      mpi::exchange_stats stats;
+      p.result = mpi::run_slab(f, s, held->bounds, false, ctx, so, comm, stats);
+      p.meta.cycles = p.result.wavefronts;
+      if (p.result.status == run_status::cancelled) return 0;
+      out.collectively([&] { fw->finish(out.ask(give_activation), out.ask(give_weights)); });
+      p.field_seconds = seconds_since(t0);
+      spdlog::debug("rank {}: {} rows [{}, {}), {} cycles, {} halo bytes", me, p.name,
+                    s.first_row(), s.end_row(), stats.cycles, stats.bytes);
+      const int owner = owner_of(held->bounds, row, cs.start.cell);
+      return static_cast<std::int32_t>(from_rank(
+          comm, owner, owner == me ? f->activation()[u(cs.start.cell - held->held_first)] : 0));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), e.what());
+      end_every_rank(comm, exit_code_of(e));
+    }
+  };
+  // Steepest descent (section 3.3) from slab to slab: the slab that holds the path's last
+  // cell goes on, then every rank has the path so far.
+  r.descend = [&comm, held](robot_plan& p) {
+    const shape& grid = p.cs.field_shape;
+    const index_t row = grid.size() / grid.dim(0);
+    std::vector<index_t> path{p.cs.start.cell};
+    for (bool done = false; !done;) {
+      const int owner = owner_of(held->bounds, row, path.back());
+      std::vector<std::byte> b;
+      if (owner == comm.rank()) {
+        const slab& s = *held->s;
+        planning::descend_rows(grid, held->held_first, held->f->activation(), s.first_row() * row,
+                               s.end_row() * row, p.cs.neighbourhood, path);
+        const index_t last = path.back();
+        const bool owned = last >= s.first_row() * row && last < s.end_row() * row;
+        std::vector<std::int64_t> v(path.begin(), path.end());
+        v.push_back(owned ? 1 : 0); // ended on the goal, in this slab
+        b = bytes_of(v);
+      }
+      comm.broadcast_bytes(b, owner);
+      auto v = values_of(b);
+      done = v.back() != 0;
+      v.pop_back();
+      path.assign(v.begin(), v.end());
+    }
+    *held = robot_slab(); // the next robot's
+    return path;
+  };
+  return r;
 }
 
 } // namespace wenn::tools
