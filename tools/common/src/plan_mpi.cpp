@@ -1,6 +1,7 @@
-// `wenn plan`'s coordination space over MPI ranks (simulate_mpi.hpp, slab_solver): each
-// rank makes, runs and descends only its slab of rows of the space (section 4.6.3), so
-// the largest field of a plan is shared out in memory as well as in cycles.
+// `wenn plan`'s fields over MPI ranks (simulate_mpi.hpp): each rank makes, runs and
+// descends only its slab of rows of each robot's field (robot_slab_solver, section 4.6.1)
+// and of the coordination space (slab_solver, section 4.6.3), so a plan's fields are
+// shared out in memory as well as in cycles.
 #include "wenn/tools/simulate_mpi.hpp"
 
 #include "wavefronts_at_root.hpp"

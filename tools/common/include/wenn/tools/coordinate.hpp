@@ -100,7 +100,7 @@ void check_coordination_space(const std::string& what, double cells, int k,
                               const memory_limit& max_memory);
 
 /// How a group's field is made, run and descended: in this process (solve_group), or
-/// over MPI ranks, each its slab of rows (coordinate_mpi.hpp).
+/// over MPI ranks, each its slab of rows (simulate_mpi.hpp, slab_solver).
 struct group_solver {
   /// Makes the field over the diagram `d` (given without its occupancy, which the solver
   /// makes: the whole of it, or a rank its rows), runs it into o.writer and descends it:
