@@ -144,6 +144,7 @@ void run_file_writer::field_writer::finish(const array_fill& activation,
   field_state* f = m.st;
   // Ahead of the data in the queue: no zeros may land after it.
   m.worker->submit([f](std::byte*) { f->prefilling = false; });
+  if (m.warm > 0) m.worker->submit([w = m.worker, k = m.warm](std::byte*) { w->warm(k); });
   // At most one of the two holds entries; the other's empty batch appends nothing.
   if (m.kept_size > 0) m.hand_over_kept(m.kept_size, true);
   m.hand_over(m.neurons, true, true);

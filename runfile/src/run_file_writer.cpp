@@ -186,14 +186,16 @@ run_file_writer::field_writer& run_file_writer::begin(const std::string& name,
 
   impl* w = impl_.get();
   field_state* f = st.get();
+  std::size_t warm = 0;
   if (cap == buffer_entries) {
     // The buffers in circulation hold at most about a quarter of a byte a neuron (two at
     // least, so that the run fills one while the writer thread writes the other): a
     // field's own state is 7 to 8 bytes a neuron, and eight 4 MiB buffers would be 3 more
-    // at 1e7 neurons (bench/README.md, "Bytes per neuron").
-    const std::size_t k = std::clamp<std::size_t>(st->n / (4 * buffer_bytes), 2, pool_target);
-    w->worker.set_pool_target(k);
-    w->worker.submit([w, k](std::byte*) { w->worker.warm(k); });
+    // at 1e7 neurons (bench/README.md, "Bytes per neuron"). They are faulted in at
+    // finish(), not here: a run of uint32 wavefronts fills none of them, and held
+    // through the run they would add to its peak.
+    warm = std::clamp<std::size_t>(st->n / (4 * buffer_bytes), 2, pool_target);
+    w->worker.set_pool_target(warm);
   }
   impl_->states.push_back(std::move(st));
   w->worker.submit([w, f](std::byte*) { w->create_field(*f); });
@@ -204,6 +206,7 @@ run_file_writer::field_writer& run_file_writer::begin(const std::string& name,
   p->st = f;
   p->cap = cap;
   p->narrow = f->narrow;
+  p->warm = warm;
   const std::int64_t zero = 0;
   p->push(p->offsets, false, &zero, 1);
   impl_->fields.push_back(std::unique_ptr<field_writer>(new field_writer(std::move(p))));

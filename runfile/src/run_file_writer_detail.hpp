@@ -255,7 +255,8 @@ struct run_file_writer::field_writer::impl {
   field_state* st = nullptr;
   std::size_t cap = 1; // entries per stream buffer
   stream_buffer neurons, offsets;
-  bool narrow = false; // neurons as uint32
+  bool narrow = false;  // neurons as uint32
+  std::size_t warm = 0; // full-size buffers the writer thread faults in at finish()
   std::int64_t written = 0;
   std::int64_t cycles = 0;
   bool finished = false;
@@ -338,9 +339,20 @@ struct run_file_writer::field_writer::impl {
 
   void push(stream_buffer& s, bool is_neurons, const std::int64_t* v, std::size_t n) {
     const bool to32 = is_neurons && narrow;
+    const std::size_t esz = to32 ? 4 : 8;
     while (n > 0) {
-      if (!s.buf) s.buf = worker->acquire(cap * (to32 ? 4 : 8));
-      const std::size_t k = std::min(n, cap - s.size);
+      // The offsets, one a wavefront, fill a batch of cap entries only on the longest
+      // runs: their buffer grows as they come (a full one from the start would be 4 MiB
+      // of the run's peak). The batches, hence the file, stay the same.
+      if (!s.buf)
+        s.buf = is_neurons ? worker->acquire(cap * esz)
+                           : byte_buffer(std::min<std::size_t>(cap, 1024) * esz);
+      if (s.size == s.buf.size() / esz) {
+        byte_buffer wider(std::min(cap, 2 * s.size) * esz);
+        std::memcpy(wider.data(), s.buf.data(), s.size * esz);
+        s.buf = std::move(wider);
+      }
+      const std::size_t k = std::min(n, s.buf.size() / esz - s.size);
       if (to32) {
         std::uint32_t* out = s.data<std::uint32_t>() + s.size;
         for (std::size_t q = 0; q < k; ++q) out[q] = static_cast<std::uint32_t>(v[q]);

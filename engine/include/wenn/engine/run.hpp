@@ -133,8 +133,14 @@ run_result run(field<M>& f, const execution_context& ctx, const run_options& opt
     throw input_error("fields of more than 16 dimensions are not supported");
   if (opt.mode == stepper_mode::sweep) {
     const index_t active = detail::active_in(f, ctx, 0, f.size());
-    detail::sweep_stepper<M> s(f, ctx, opt.kernel == kernel_choice::automatic);
-    return detail::run_cycles(s, active, opt);
+    // Its lists hold 32-bit indices where they fit.
+    auto sweep = [&]<class J>(J) {
+      detail::sweep_stepper<M, J> s(f, ctx, opt.kernel == kernel_choice::automatic);
+      return detail::run_cycles(s, active, opt);
+    };
+    if (f.size() <= static_cast<index_t>(std::numeric_limits<std::uint32_t>::max()))
+      return sweep(std::uint32_t{});
+    return sweep(index_t{});
   }
   if constexpr (wavefront_local_model<M>) {
     // The stepper's own first pass over the field counts the active neurons. Its lists

@@ -13,6 +13,7 @@
 #include <array>
 #include <cstddef>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 namespace wenn::detail {
@@ -59,8 +60,14 @@ inline void run_kernel(field<M>& f, const typename M::activation_type* x,
   }
 }
 
-template <neuron_model M>
+/// J: the type a block's list of the neurons that turned active holds them in,
+/// std::uint32_t where the field has fewer than 2^32 neurons (run() chooses): at high rank
+/// the longest wavefront is a few per cent of the field, and its lists are most of what
+/// the sweep holds beside its two activation arrays (bench/README.md, "Bytes per neuron").
+template <neuron_model M, class J = index_t>
 class sweep_stepper {
+  static_assert(std::is_integral_v<J> && sizeof(J) <= sizeof(index_t));
+
 public:
   using A = typename M::activation_type;
 
@@ -132,12 +139,12 @@ public:
           // "turned active" unpredictable, and locals keep the loop free of reloads.
           const std::size_t at = found.size();
           found.resize(at + static_cast<std::size_t>(run_len));
-          index_t* out = found.data() + at;
+          J* out = found.data() + at;
           const A* xo = x.data();
           const A* xn = next_.data();
           std::size_t k = 0;
           for (index_t q = i; q < i + run_len; ++q) {
-            out[k] = q;
+            out[k] = static_cast<J>(q);
             k += static_cast<std::size_t>(int{!M::is_active(xo[q])} & int{M::is_active(xn[q])});
           }
           found.resize(at + k);
@@ -150,7 +157,7 @@ public:
         const A xo = x[static_cast<std::size_t>(i)];
         const A xn = update_one<M>(f_, x, i, nx.data());
         next_[static_cast<std::size_t>(i)] = xn;
-        if (!M::is_active(xo) && M::is_active(xn)) found.push_back(i);
+        if (!M::is_active(xo) && M::is_active(xn)) found.push_back(static_cast<J>(i));
         ++updated;
         ++i;
         // Step the coordinates to i (C order).
@@ -162,8 +169,16 @@ public:
       updates_[b] = updated;
     });
     f_.swap_activation(next_);
-    wave_.clear();
-    for (const auto& fb : found_) wave_.insert(wave_.end(), fb.begin(), fb.end());
+    std::size_t total = 0;
+    for (const auto& fb : found_) total += fb.size();
+    if (total > wave_.capacity()) {
+      // Exactly as long as the longest wavefront so far, the old one freed first.
+      std::vector<index_t>().swap(wave_);
+      wave_.reserve(total);
+    }
+    wave_.resize(total);
+    index_t* o = wave_.data();
+    for (const auto& fb : found_) o = std::copy(fb.begin(), fb.end(), o);
     return wave_;
   }
 
@@ -181,7 +196,7 @@ private:
   field_array<A> next_;
   std::size_t blocks_ = 1;
   index_t block_len_ = 0;
-  std::vector<std::vector<index_t>> found_;
+  std::vector<std::vector<J>> found_;
   std::vector<index_t> updates_; ///< per block: the updates of the last cycle
   std::vector<index_t> wave_;
   bool use_kernel_ = false;
