@@ -247,7 +247,7 @@ void run_file_writer::commit() {
   impl* w = impl_.get();
   w->worker.finish_and_join([w] {
     w->states.clear();
-    w->zeros.reset();
+    w->zeros = {};
     check(H5Fclose(w->file.release()), "close");
   });
   impl_->rethrow_if_failed();

@@ -169,19 +169,24 @@ struct occupancy_steps {
   }
 };
 
-// Writes zeros over activation and then weights, a buffer at a time, so that the file's
+// The zeros prefill_steps writes from, at a time. Small: a page that is only read still
+// counts in the peak RSS here (a fresh mapping's reads fault in pages of its own, huge
+// ones on huge-page memory: bench/README.md, "Bytes per neuron").
+constexpr std::size_t prefill_bytes = std::size_t{256} << 10;
+
+// Writes zeros over activation and then weights, a block at a time, so that the file's
 // pages exist in the page cache before finish() overwrites them: allocating them is most
 // of the cost of a first write, and this way it falls on the writer thread during the run.
 struct prefill_steps {
   field_state* st;
-  const std::byte* zeros; // buffer_bytes of them
+  const std::byte* zeros; // prefill_bytes of them
   bool weights = false;
   hsize_t pos = 0;
 
   bool operator()() {
     if (!st->prefilling) return false;
     const number_type t = weights ? st->meta.encoding.weight : st->meta.encoding.activation;
-    const block b = block_at(weights ? st->weight_dims : st->dims, buffer_bytes / size_of(t), pos);
+    const block b = block_at(weights ? st->weight_dims : st->dims, prefill_bytes / size_of(t), pos);
     write_block(weights ? st->weights.get() : st->activation.get(), native(t), b, zeros, "prefill");
     pos += b.n;
     if (pos < st->n * (weights ? st->per_neuron : 1)) return true;
@@ -213,7 +218,7 @@ struct run_file_writer::impl {
   std::filesystem::path final_path, tmp_path;
   handle file; // the writer thread's while it runs, as is all below but `fields`
   std::vector<std::unique_ptr<field_state>> states;
-  byte_buffer zeros;
+  std::vector<std::byte> zeros;
   std::vector<std::unique_ptr<field_writer>> fields;
   run_file_options options;
   bool committed = false;
@@ -221,10 +226,7 @@ struct run_file_writer::impl {
   writer_thread worker;
 
   const std::byte* zero_buffer() {
-    static_assert(buffer_bytes >= mapped_from, "mapped, hence zero from the start");
-    // Only ever read: its pages stay the kernel's zero page, not 4 MiB of the run's
-    // memory.
-    if (!zeros) zeros = byte_buffer(buffer_bytes);
+    if (zeros.empty()) zeros.assign(prefill_bytes, std::byte{0});
     return zeros.data();
   }
   void create_field(field_state& st);
