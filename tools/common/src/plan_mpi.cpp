@@ -36,6 +36,13 @@ auto u(index_t i) {
   return static_cast<std::size_t>(i);
 }
 
+// A rank that failed where the others may not have: it says so, naming itself, and ends
+// every rank.
+[[noreturn]] void fail_alone(const mpi::communicator& comm, const std::exception& e, int code) {
+  std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), e.what());
+  end_every_rank(comm, code);
+}
+
 // The slab that owns a cell: the one whose rows hold it.
 int owner_of(std::span<const index_t> bounds, index_t row_size, index_t cell) {
   const index_t r = cell / row_size;
@@ -222,7 +229,15 @@ coordination::schedule_result solve(const slab_solver_state& env, coordination_g
   const index_t rows = grid.dim(0), row = grid.size() / rows, goal = grid.size() - 1;
   const int k = grid.rank();
   const auto t0 = clock::now();
-  const std::vector<index_t> free = free_per_row(comm, d);
+  // A rank that fails alone here (its memory) says so and ends every rank.
+  const auto or_end = [&](auto f) {
+    try {
+      return f();
+    } catch (const std::exception& e) {
+      fail_alone(comm, e, env.exit_code_of(e));
+    }
+  };
+  const std::vector<index_t> free = or_end([&] { return free_per_row(comm, d); });
   G.free_neurons = 0;
   for (const index_t n : free) G.free_neurons += n;
   const std::vector<index_t> bounds = slab_bounds(grid, o.mode, free, comm.size());
@@ -325,9 +340,7 @@ coordination::schedule_result solve(const slab_solver_state& env, coordination_g
     }
     return st.result;
   } catch (const std::exception& e) {
-    // This rank alone may be here: say so and end every rank.
-    std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), e.what());
-    end_every_rank(comm, env.exit_code_of(e));
+    fail_alone(comm, e, env.exit_code_of(e)); // this rank alone may be here
   }
 }
 
@@ -416,8 +429,7 @@ robot_slab_solver(const mpi::communicator& comm,
       return static_cast<std::int32_t>(from_rank(
           comm, owner, owner == me ? f->activation()[u(cs.start.cell - held->held_first)] : 0));
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), e.what());
-      end_every_rank(comm, exit_code_of(e));
+      fail_alone(comm, e, exit_code_of(e));
     }
   };
   // Steepest descent (section 3.3) from slab to slab: the slab that holds the path's last
