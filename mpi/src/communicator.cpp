@@ -193,8 +193,8 @@ std::int64_t communicator::max(std::int64_t v) const {
   return out;
 }
 
-std::int64_t communicator::broadcast(std::int64_t v) const {
-  check(MPI_Bcast(&v, 1, MPI_INT64_T, 0, comm_), "broadcast");
+std::int64_t communicator::broadcast(std::int64_t v, int root) const {
+  check(MPI_Bcast(&v, 1, MPI_INT64_T, root, comm_), "broadcast");
   return v;
 }
 

@@ -4,7 +4,7 @@
 // shared out in memory as well as in cycles.
 #include "wenn/tools/simulate_mpi.hpp"
 
-#include "wavefronts_at_root.hpp"
+#include "slab_parts.hpp"
 #include "wenn/engine/slab.hpp"
 #include "wenn/engine/stop_point.hpp"
 #include "wenn/mpi/run.hpp"
@@ -62,13 +62,6 @@ std::vector<std::int64_t> values_of(std::span<const std::byte> b) {
   std::vector<std::int64_t> v(b.size() / sizeof(std::int64_t));
   std::memcpy(v.data(), b.data(), v.size() * sizeof(std::int64_t));
   return v;
-}
-
-// Rank `root`'s v on every rank.
-std::int64_t from_rank(const mpi::communicator& comm, int root, std::int64_t v) {
-  std::vector<std::byte> b = bytes_of(std::span<const std::int64_t>(&v, 1));
-  comm.broadcast_bytes(b, root);
-  return values_of(b).front();
 }
 
 // The descent's state as values, for the rank that continues it.
@@ -176,23 +169,8 @@ private:
   bool writing_;
 };
 
-// A slab's field over its held rows of an occupancy (`held`, non-zero = blocked), the
-// goal wherever the slab holds it: its inhibitory inputs are the occupancy, which the
-// planner reads back as such.
-std::optional<sapf::sapf_field> slab_field(const slab& s, int order, index_t goal,
-                                           const std::function<std::vector<std::uint8_t>()>& held) {
-  std::optional<sapf::sapf_field> f;
-  if (s.empty()) return f;
-  f.emplace(s.local_shape(), order);
-  {
-    const auto rows = held();
-    auto alpha = f->inhibitory();
-    for (std::size_t i = 0; i < rows.size(); ++i) alpha[i] = rows[i] ? 1 : 0;
-  }
-  for (const index_t j : s.locals_of(goal)) f->excitatory()[u(j)] = 1;
-  return f;
-}
-
+// The occupancy a slab's field holds as its inhibitory inputs (slab_field), which the
+// planner reads back as such rather than keeping a second copy.
 std::span<const std::uint8_t> occupancy_of(const std::optional<sapf::sapf_field>& f) {
   if (!f) return {};
   const auto alpha = f->inhibitory();
@@ -258,7 +236,8 @@ coordination::schedule_result solve(const slab_solver_state& env, coordination_g
     const auto t1 = clock::now();
     // The slab's rows of the diagram, held once: as its field's inhibitory inputs.
     std::optional<sapf::sapf_field> f =
-        slab_field(s, d.order, goal, [&] { return coordination::diagram_rows(d, lo, hi); });
+        slab_field(s, d.order, goal,
+                   s.empty() ? std::vector<std::uint8_t>() : coordination::diagram_rows(d, lo, hi));
     const std::span<const std::uint8_t> occ = occupancy_of(f);
     const arrays_to_root out(comm, bounds, row, s, f ? &*f : nullptr, occ, o.writer != nullptr);
     run_file_writer::field_writer* fw = nullptr;
@@ -312,8 +291,8 @@ coordination::schedule_result solve(const slab_solver_state& env, coordination_g
     // What the ends' owners know, on every rank.
     const auto at = [&](index_t cell, auto value) -> std::int64_t {
       const int owner = owner_of(bounds, row, cell);
-      return from_rank(comm, owner,
-                       owner == me ? static_cast<std::int64_t>(value(cell - held_first)) : 0);
+      return comm.broadcast(owner == me ? static_cast<std::int64_t>(value(cell - held_first)) : 0,
+                            owner);
     };
     const bool start_blocked = at(0, [&](index_t i) { return occ[u(i)]; }) != 0;
     const bool goal_blocked = at(goal, [&](index_t i) { return occ[u(i)]; }) != 0;
@@ -389,23 +368,20 @@ robot_slab_solver(const mpi::communicator& comm,
       const shape& grid = cs.field_shape;
       if (grid.periodic(0)) throw logic_error("a C-space periodic along x");
       const int me = comm.rank();
-      const index_t rows = grid.dim(0), row = grid.size() / rows;
+      const index_t row = grid.size() / grid.dim(0);
       // Every rank has the whole C-space (the planner builds it alike): the field alone
       // is shared out.
-      std::vector<index_t> free(u(rows));
-      for (index_t x = 0; x < rows; ++x)
-        free[u(x)] = free_cells(std::span(cs.occupancy).subspan(u(x * row), u(row)));
+      const std::vector<index_t> free = free_cells_per_row(grid, cs.occupancy);
       held->bounds = slab_bounds(grid, mode, free, comm.size());
       held->s.emplace(grid, held->bounds, me);
       const slab& s = *held->s;
       const auto [lo, hi] = held_rows(grid, held->bounds, me);
       held->held_first = lo * row;
-      held->f = slab_field(s, cs.neighbourhood, cs.goal.cell, [&] {
-        return std::vector<std::uint8_t>(cs.occupancy.begin() + lo * row,
-                                         cs.occupancy.begin() + hi * row);
-      });
+      held->f = slab_field(s, cs.neighbourhood, cs.goal.cell,
+                           std::span(cs.occupancy).subspan(u(lo * row), u((hi - lo) * row)));
       p.meta = robot_field_meta(cs, mode, ctx.threads());
-      p.free_neurons = free_cells(cs.occupancy);
+      p.free_neurons = 0;
+      for (const index_t n : free) p.free_neurons += n;
       sapf::sapf_field* f = held->f ? &*held->f : nullptr;
       const arrays_to_root out(comm, held->bounds, row, s, f, occupancy_of(held->f),
                                writer != nullptr);
@@ -426,8 +402,8 @@ robot_slab_solver(const mpi::communicator& comm,
       spdlog::debug("rank {}: {} rows [{}, {}), {} cycles, {} halo bytes", me, p.name,
                     s.first_row(), s.end_row(), stats.cycles, stats.bytes);
       const int owner = owner_of(held->bounds, row, cs.start.cell);
-      return static_cast<std::int32_t>(from_rank(
-          comm, owner, owner == me ? f->activation()[u(cs.start.cell - held->held_first)] : 0));
+      return static_cast<std::int32_t>(comm.broadcast(
+          owner == me ? f->activation()[u(cs.start.cell - held->held_first)] : 0, owner));
     } catch (const std::exception& e) {
       fail_alone(comm, e, exit_code_of(e));
     }

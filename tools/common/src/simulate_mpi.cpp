@@ -1,5 +1,7 @@
 #include "wenn/tools/simulate_mpi.hpp"
 
+#include "slab_parts.hpp"
+
 #include "wenn/engine/slab.hpp"
 #include "wenn/mpi/run.hpp"
 #include "wenn/runfile/parallel_writer.hpp"
@@ -154,10 +156,7 @@ simulate_slabs(const simulation_request& rq, const slab_occupancy* given,
   if (!given) {
     if (static_cast<index_t>(rq.occupancy.size()) != grid.size())
       throw logic_error("simulate: occupancy does not fit the grid");
-    whole.free_per_row.resize(static_cast<std::size_t>(rows));
-    for (index_t r = 0; r < rows; ++r)
-      whole.free_per_row[static_cast<std::size_t>(r)] = free_cells(
-          rq.occupancy.subspan(static_cast<std::size_t>(r * row), static_cast<std::size_t>(row)));
+    whole.free_per_row = free_cells_per_row(grid, rq.occupancy);
     const auto [lo, hi] =
         held_rows(grid, slab_bounds(grid, rq.mode, whole.free_per_row, comm.size()), comm.rank());
     whole.first_row = lo;
@@ -214,14 +213,7 @@ simulate_slabs(const simulation_request& rq, const slab_occupancy* given,
   try {
     // The slab's own field: its rows of the occupancy, halos included, and the goal
     // wherever the slab holds it.
-    std::optional<sapf::sapf_field> f;
-    if (!s.empty()) {
-      f.emplace(s.local_shape(), rq.neighbourhood);
-      auto alpha = f->inhibitory();
-      for (std::size_t i = 0; i < occ.rows.size(); ++i) alpha[i] = occ.rows[i] ? 1 : 0;
-      for (const index_t j : s.locals_of(sim->goal))
-        f->excitatory()[static_cast<std::size_t>(j)] = 1;
-    }
+    std::optional<sapf::sapf_field> f = slab_field(s, rq.neighbourhood, sim->goal, occ.rows);
     sim->owned = s.empty() ? 0 : s.owned_hi() - s.owned_lo();
     // The occupancy goes to the file before the run, its log during it.
     if (writer)

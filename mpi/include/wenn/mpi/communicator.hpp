@@ -72,8 +72,8 @@ public:
   void receive(int from, int tag, std::vector<std::byte>& out) const;
   std::int64_t sum(std::int64_t v) const;
   std::int64_t max(std::int64_t v) const;
-  /// Rank 0's value on every rank.
-  std::int64_t broadcast(std::int64_t v) const;
+  /// Rank `root`'s value on every rank.
+  std::int64_t broadcast(std::int64_t v, int root = 0) const;
   void barrier() const;
   /// Ends every rank of the world with `code` (MPI_Abort): the way out for a rank that
   /// failed where the others wait for it.
