@@ -48,7 +48,7 @@ int owner_of(std::span<const index_t> bounds, index_t row_size, index_t cell) {
   const index_t r = cell / row_size;
   for (std::size_t p = 0; p + 1 < bounds.size(); ++p)
     if (r >= bounds[p] && r < bounds[p + 1]) return static_cast<int>(p);
-  throw logic_error("coordination over ranks: a cell no slab owns");
+  throw logic_error("over ranks: a cell no slab owns");
 }
 
 // Values in a byte message, and back.
