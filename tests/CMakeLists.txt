@@ -20,6 +20,7 @@ wenn_test(test_execution engine/test_execution.cpp wenn_engine)
 wenn_test(test_buffer engine/test_buffer.cpp wenn_engine)
 wenn_test(test_steppers engine/test_steppers.cpp wenn_engine wenn_sapf)
 wenn_test(test_block_partition engine/test_block_partition.cpp wenn_engine)
+wenn_test(test_scan_weights engine/test_scan_weights.cpp wenn_engine)
 wenn_test(test_parts engine/test_parts.cpp wenn_engine wenn_sapf)
 # The run file (runfile/, wenn_runfile). hdf5 directly: the test writes text as older
 # wenn did, damages files, and looks at the types the writer stored, as h5py and h5dump

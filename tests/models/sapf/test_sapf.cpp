@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <random>
+#include <vector>
 
 using namespace wenn::sapf;
 
@@ -92,4 +94,40 @@ TEST(sapf, random_neighbourhoods_match_definitions) {
     const activation x = activate(0, w.data(), X, 0, 0);
     EXPECT_EQ(x, first < 0 ? 0 : X[static_cast<std::size_t>(first)] + 1);
   }
+}
+
+// learn() takes a shortcut where no neighbour is negative (every SAPF field) and the
+// prefix sums otherwise: both must give eq. 3.10 as written, w_k + U(I(x + alpha) + V_k),
+// for any state: inhibited or not, weights already set, neighbourhoods up to 5 robots'.
+TEST(sapf, learning_equals_eq_3_10_for_any_state) {
+  std::mt19937 rng(7);
+  int shortcut = 0, literal = 0;
+  for (int t = 0; t < 20000; ++t) {
+    const int n = std::uniform_int_distribution<int>(1, 242)(rng);
+    const bool negatives = t % 3 == 0;
+    const double p_active = std::uniform_real_distribution<double>(0.0, 0.5)(rng);
+    std::vector<activation> X(static_cast<std::size_t>(n));
+    for (auto& v : X) {
+      v = std::bernoulli_distribution(p_active)(rng)
+              ? std::uniform_int_distribution<activation>(1, t % 5 == 0 ? 2147483647 : 1000)(rng)
+              : 0;
+      if (negatives && std::bernoulli_distribution(0.1)(rng))
+        v = -std::uniform_int_distribution<activation>(1, 2000)(rng);
+    }
+    const activation x = t % 4 == 0 ? std::uniform_int_distribution<activation>(-5, 5)(rng) : 0;
+    const input alpha = t % 6 == 0 ? static_cast<input>(rng() % 3) : input{0};
+    std::vector<weight> w(static_cast<std::size_t>(n));
+    for (auto& v : w) v = std::bernoulli_distribution(0.05)(rng) ? static_cast<weight>(rng()) : 0;
+    const std::vector<weight> before = w;
+    learn(x, w.data(), X, alpha);
+    (*std::min_element(X.begin(), X.end()) < 0 ? literal : shortcut)++;
+    for (int k = 1; k <= n; ++k) {
+      const auto u = static_cast<std::size_t>(k - 1);
+      const auto expected =
+          static_cast<weight>(before[u] + step(inhibit(wide{x} + alpha) + investigate(X, k)));
+      ASSERT_EQ(w[u], expected) << "t " << t << " n " << n << " slot " << k;
+    }
+  }
+  EXPECT_GT(shortcut, 10000);
+  EXPECT_GT(literal, 3000);
 }

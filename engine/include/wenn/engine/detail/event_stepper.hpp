@@ -16,8 +16,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <type_traits>
 #include <utility>
@@ -32,6 +34,37 @@ inline void prefetch(const void* p) {
 #else
   (void)p;
 #endif
+}
+
+/// Which of the n weights w the update left non-zero: how many (nonzero), the last one's
+/// slot + 1 (next, 0 for none), and whether all of them are 1 (one). One-byte weights are
+/// read eight at a time, most words being all zero: at rank 4 a scan slot by slot was a
+/// quarter of an evaluation (bench/README.md, "The engine at high rank").
+template <class W>
+inline void scan_weights(const W* w, int n, unsigned& next, unsigned& nonzero, bool& one) {
+  int s = 0;
+  if constexpr (sizeof(W) == 1 && std::is_unsigned_v<W> &&
+                std::endian::native == std::endian::little) {
+    constexpr std::uint64_t low7 = 0x7f7f7f7f7f7f7f7fULL, high = 0x8080808080808080ULL;
+    constexpr std::uint64_t above1 = 0xfefefefefefefefeULL;
+    for (; s + 8 <= n; s += 8) {
+      std::uint64_t v;
+      std::memcpy(&v, w + s, sizeof v);
+      if (v == 0) continue;
+      // The top bit of each byte that is non-zero.
+      const std::uint64_t set = (((v & low7) + low7) | v) & high;
+      nonzero += static_cast<unsigned>(std::popcount(set));
+      one = one && (v & above1) == 0;
+      next = static_cast<unsigned>(s + (63 - std::countl_zero(set)) / 8 + 1);
+    }
+  }
+  for (; s < n; ++s) {
+    const W v = w[s];
+    if (v == W{}) continue;
+    ++nonzero;
+    one = one && v == W{1};
+    next = static_cast<unsigned>(s) + 1;
+  }
 }
 
 /// J: the type the search's lists hold a neuron's index in, std::uint32_t where the field
@@ -268,9 +301,6 @@ private:
     return wave_;
   }
 
-  // i + delta clamped into the field: a prefetch address that is always valid.
-  index_t clamp(index_t j) const { return std::min(std::max(j, index_t{0}), f_.size() - 1); }
-
   // Neuron j's inputs: read from the field only where its cell says they are non-zero.
   I alpha_of(index_t j, unsigned m) const { return (m & cell::alpha) ? alpha_[j] : I{}; }
   I beta_of(index_t j, unsigned m) const { return (m & cell::beta) ? beta_[j] : I{}; }
@@ -316,13 +346,7 @@ private:
                   alpha_of(i, m), beta_of(i, m));
     unsigned next = 0, nonzero = 0;
     bool one = true;
-    for (int s = 0; s < n; ++s) {
-      const W v = w[static_cast<std::size_t>(s)];
-      if (v == W{}) continue;
-      ++nonzero;
-      one = one && v == W{1};
-      next = static_cast<unsigned>(s) + 1;
-    }
+    scan_weights(w.data(), n, next, nonzero, one);
     if constexpr (field<M>::one_hot) {
       if (nonzero > 1 || !one)
         throw logic_error("a one-hot model's update left more than one weight, or one other "
@@ -451,10 +475,15 @@ private:
       if (pf && r + ahead < r1) {
         // What the neighbours of a wavefront neuron read: their cells, and the
         // activations up to two steps away.
+        // Addresses formed as integers, unclamped: a prefetch never faults, and clamping
+        // 2n addresses was a fifth of the search's instructions at rank 4.
         const index_t ia = wave[r + ahead];
+        const auto cb = reinterpret_cast<std::uintptr_t>(cl);
+        const auto xb = reinterpret_cast<std::uintptr_t>(x);
         for (int s = 0; s < n; ++s) {
-          prefetch(cl + clamp(ia + d[s]));
-          prefetch(x + clamp(ia + 2 * d[s]));
+          prefetch(reinterpret_cast<const void*>(cb + static_cast<std::uintptr_t>(ia + d[s])));
+          prefetch(reinterpret_cast<const void*>(xb + static_cast<std::uintptr_t>(ia + 2 * d[s]) *
+                                                          sizeof(A)));
         }
       }
       const index_t i = wave[r];

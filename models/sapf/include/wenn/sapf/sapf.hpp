@@ -59,6 +59,22 @@ inline wide investigate(std::span<const activation> X, int k) {
 /// w_{ji} <- w_{ji} + U(I(x_i + alpha_i) + V_k(X)), j = i_k.
 inline void learn(activation x, weight* w, std::span<const activation> X, input alpha) {
   const wide self = inhibit(wide{x} + alpha);
+  // Where no neighbour's activation is negative (always, in a SAPF field: x only grows
+  // from 0), the prefix sum before slot k is positive exactly when an earlier neighbour
+  // is active, so self + V_k > 0 for the first active neighbour alone, and for none when
+  // self = gamma (gamma + any int32 < 0). The same weights as the loop below, which takes
+  // the other inputs, without its chain of 64-bit sums and branches over all n slots.
+  activation lowest = 0;
+  for (const activation v : X) lowest = std::min(lowest, v);
+  if (lowest >= 0) {
+    if (self != 0) return;
+    const auto first = std::find_if(X.begin(), X.end(), [](activation v) { return v > 0; });
+    if (first != X.end()) {
+      weight& wk = w[first - X.begin()];
+      wk = static_cast<weight>(wk + 1);
+    }
+    return;
+  }
   // V_k is evaluated with a running prefix sum: the same values as investigate(X, k).
   wide earlier = 0;
   for (std::size_t s = 0; s < X.size(); ++s) {
