@@ -51,7 +51,7 @@ add_dependencies(benchmarks bench_field bench_memory bench_cspace bench_reeds_sh
 # converter (carlike_vs_ompl/README.md); libompl.so alone, as above.
 if(WENN_WITH_OMPL)
   add_executable(bench_carlike_ompl carlike_vs_ompl/ompl_carlike.cpp)
-  target_link_libraries(bench_carlike_ompl PRIVATE wenn_scenario wenn_geometry wenn_warnings
+  target_link_libraries(bench_carlike_ompl PRIVATE wenn_scenario wenn_planning wenn_geometry wenn_warnings
     ${WENN_OMPL_LIBRARY})
   target_include_directories(bench_carlike_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
   add_dependencies(benchmarks bench_carlike_ompl)

@@ -3,11 +3,15 @@
 // Reeds-Shepp space (the scenario's turning radius, the workspace as bounds), with the
 // project's exact polygon test (wenn::geometry::exact_collision_checker, the one wenn
 // certifies with) at every 0.02 world units of Reeds-Shepp arc length. One JSON line per
-// run on stdout.
+// run on stdout. With --clearance C a state is valid only where the robot is at least C
+// from every obstacle and the border: `--clearance wenn` asks for what a wenn car path
+// keeps along its whole motion (half the converter's default clearance), so both sides
+// are asked for the same margin.
 //
 //   bench_carlike_ompl SCENARIO --planner rrtconnect|rrtstar|bitstar --budget SECONDS
-//                      --seed N [--seed N ...] [--step 0.02]
+//                      --seed N [--seed N ...] [--step 0.02] [--clearance C|wenn]
 #include "wenn/geometry/geometry.hpp"
+#include "wenn/planning/carlike.hpp"
 #include "wenn/scenario/scenario.hpp"
 
 #include <ompl/base/ProblemDefinition.h>
@@ -81,6 +85,7 @@ struct setup {
   wenn::scenario::scenario sc;
   std::unique_ptr<geometry::exact_collision_checker> checker;
   double step = 0.02;
+  double clearance = 0; ///< the margin a valid state keeps; 0 = touching is refused only
 };
 
 void set_pose(ob::State* s, const wenn::scenario::pose& p) {
@@ -91,16 +96,27 @@ void set_pose(ob::State* s, const wenn::scenario::pose& p) {
 
 bool in_collision(const setup& su, const ob::State* s) {
   const auto* st = s->as<ob::SE2StateSpace::StateType>();
-  return su.checker->in_collision(st->getX(), st->getY(), st->getYaw());
+  if (su.checker->in_collision(st->getX(), st->getY(), st->getYaw())) return true;
+  return su.clearance > 0 &&
+         su.checker->clearance(st->getX(), st->getY(), st->getYaw(), su.clearance) < su.clearance;
+}
+
+// How near the robot comes to an obstacle at a state, capped where it no longer matters
+// to the comparison (a hundredth of a world unit).
+double clearance_at(const setup& su, const ob::State* s) {
+  const auto* st = s->as<ob::SE2StateSpace::StateType>();
+  return su.checker->clearance(st->getX(), st->getY(), st->getYaw(), 0.01);
 }
 
 // Our own check of a returned path, independent of OMPL's motion validator: every
 // Reeds-Shepp curve between consecutive states sampled at `step` of arc length (both ends
-// included) against the exact polygon test. The number of samples that collide.
+// included) against the exact polygon test (and the clearance asked for, if any). The
+// number of samples that collide; `nearest` is the smallest clearance among the samples.
 long colliding_samples(const setup& su, const stepped_reeds_shepp& space,
-                       const og::PathGeometric& path, long& samples) {
+                       const og::PathGeometric& path, long& samples, double& nearest) {
   long bad = 0;
   samples = 0;
+  nearest = 0.01;
   ob::State* s = space.allocState();
   for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i) {
     const ob::State* a = path.getState(i);
@@ -113,6 +129,7 @@ long colliding_samples(const setup& su, const stepped_reeds_shepp& space,
       space.interpolate(a, b, static_cast<double>(j) / static_cast<double>(n), first_time, rs, s);
       ++samples;
       if (in_collision(su, s)) ++bad;
+      nearest = std::min(nearest, clearance_at(su, s));
     }
   }
   space.freeState(s);
@@ -180,6 +197,7 @@ void run(const setup& su, const std::string& planner_name, double budget, unsign
 
   double length = -1, interpolated_length = -1;
   long bad = 0, samples = 0;
+  double nearest = -1;
   bool ends = false;
   std::size_t states = 0;
   if (exact) {
@@ -202,7 +220,7 @@ void run(const setup& su, const std::string& planner_name, double budget, unsign
     // some short straight hops (0.02 along heading 0.807 comes back as a 0.048 curve),
     // which adds up to 5 units over a path of 31 (README.md).
     length = path.length();
-    bad = colliding_samples(su, *space, path, samples);
+    bad = colliding_samples(su, *space, path, samples, nearest);
     ends = same_pose(path.getState(0), sc.starts[0]) &&
            same_pose(path.getState(path.getStateCount() - 1), sc.goals[0]);
     path.interpolate(); // every 0.02 of arc length (validSegmentCount above)
@@ -214,10 +232,10 @@ void run(const setup& su, const std::string& planner_name, double budget, unsign
               "\"solved\": %s, \"length\": %.6f, \"length_interpolated\": %.6f, "
               "\"first_solution_s\": %.6f, \"solve_s\": %.6f, \"total_s\": %.6f, "
               "\"checked_samples\": %ld, \"colliding_samples\": %ld, \"exact_ends\": %s, "
-              "\"interpolated_states\": %zu}\n",
+              "\"interpolated_states\": %zu, \"clearance\": %g, \"nearest_sample\": %g}\n",
               sc.source.c_str(), planner_name.c_str(), budget, seed, exact ? "true" : "false",
               length, interpolated_length, first, solve_seconds, total, samples, bad,
-              ends ? "true" : "false", states);
+              ends ? "true" : "false", states, su.clearance, nearest);
   std::fflush(stdout);
   if (bad > 0)
     std::fprintf(stderr,
@@ -228,7 +246,7 @@ void run(const setup& su, const std::string& planner_name, double budget, unsign
 } // namespace
 
 int main(int argc, char** argv) {
-  std::string file, planner;
+  std::string file, planner, clearance;
   double budget = 0;
   setup su;
   std::vector<unsigned> seeds;
@@ -246,7 +264,11 @@ int main(int argc, char** argv) {
       budget = number(value(), "--budget SECONDS > 0");
     else if (a == "--step")
       su.step = number(value(), "--step > 0");
-    else if (a == "--seed") {
+    else if (a == "--clearance") {
+      clearance = value();
+      if (clearance != "wenn")
+        su.clearance = number(clearance.c_str(), "--clearance C > 0 or wenn");
+    } else if (a == "--seed") {
       const char* v = value();
       char* end = nullptr;
       const unsigned long s = std::strtoul(v, &end, 10);
@@ -255,7 +277,7 @@ int main(int argc, char** argv) {
         usage(std::string("--seed a whole number 1..4294967295, got '") + v + "'");
       seeds.push_back(static_cast<unsigned>(s));
     } else if (!a.empty() && a[0] == '-')
-      usage("an option --planner, --budget, --seed or --step, got '" + a + "'");
+      usage("an option --planner, --budget, --seed, --step or --clearance, got '" + a + "'");
     else if (file.empty())
       file = a;
     else
@@ -277,6 +299,9 @@ int main(int argc, char** argv) {
   geometry::workspace ws{su.sc.xmin, su.sc.xmax, su.sc.ymin, su.sc.ymax, {}};
   for (const auto& o : su.sc.obstacles) ws.obstacles.push_back(polygon_of(o));
   su.checker = std::make_unique<geometry::exact_collision_checker>(ws, polygon_of(su.sc.robots[0]));
+  // What a certified wenn curve keeps everywhere (carlike.hpp, exact_certifier).
+  if (clearance == "wenn")
+    su.clearance = wenn::planning::default_clearance(su.checker->robot()) / 2;
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   for (unsigned seed : seeds) run(su, planner, budget, seed);
   return 0;

@@ -8,6 +8,10 @@
                   tables against the cached OMPL runs (seconds; for the converter's author)
     run.py all    both
 
+    --clearance wenn  OMPL's states must keep the margin a wenn car path keeps along its
+                  whole motion (bench_carlike_ompl --clearance wenn); its runs are cached in
+                  ompl_clearance.json, and `run.py wenn --clearance wenn` compares with them
+
 Scenarios: scenarios/case4.ws and the 20 of bench/carlike_vs_ompl/scenarios/ (generate.py).
 """
 
@@ -27,6 +31,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 RESULTS = os.path.join(ROOT, "bench", "results", "carlike_vs_ompl")
 CACHE = os.path.join(RESULTS, "ompl.json")
+CLEARANCE_CACHE = os.path.join(RESULTS, "ompl_clearance.json")
+
+
+def cache_of(args):
+    return CLEARANCE_CACHE if args.clearance else CACHE
 
 PLANNERS = [("rrtconnect", "RRTConnect + PathSimplifier"), ("rrtstar", "RRT*"),
             ("bitstar", "BIT*")]
@@ -70,12 +79,14 @@ def run_ompl(args):
         sys.exit(f"run.py: expected {exe} (cmake --build {args.build} --target bench_carlike_ompl)")
     os.makedirs(RESULTS, exist_ok=True)
     cache = {"runs": []}
-    if os.path.exists(CACHE) and not args.fresh:
-        with open(CACHE) as f:
+    path = cache_of(args)
+    if os.path.exists(path) and not args.fresh:
+        with open(path) as f:
             cache = json.load(f)
     cache.setdefault("machine", machine())
     cache.setdefault("started", datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"))
     cache["step"] = 0.02
+    cache["clearance"] = args.clearance or 0
     done = {(r["scenario_name"], r["planner"], r["budget"], r["seed"]) for r in cache["runs"]}
     budgets = {p: BUDGETS for p, _ in PLANNERS}
     if args.rrtconnect_1s_only:
@@ -90,9 +101,11 @@ def run_ompl(args):
                     if key in done:
                         continue
                     # One process per run: OMPL's seed is set before anything random exists.
-                    out = subprocess.run([exe, os.path.relpath(sc, ROOT), "--planner", planner,
-                                          "--budget", f"{budget:g}", "--seed", str(seed)],
-                                         cwd=ROOT, capture_output=True, text=True)
+                    cmd = [exe, os.path.relpath(sc, ROOT), "--planner", planner,
+                           "--budget", f"{budget:g}", "--seed", str(seed)]
+                    if args.clearance:
+                        cmd += ["--clearance", args.clearance]
+                    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
                     if out.returncode != 0:
                         sys.exit(f"run.py: {exe} on {sc} exited with {out.returncode}: "
                                  f"{out.stderr.strip()}")
@@ -105,9 +118,9 @@ def run_ompl(args):
                           f"{'solved' if rec['solved'] else 'unsolved'} "
                           f"{rec['length']:.3f} first {rec['first_solution_s']:.3f} s"
                           f"{'  COLLIDES' if rec['colliding_samples'] else ''}", flush=True)
-                    write_json(CACHE, cache)
+                    write_json(path, cache)
     cache["finished"] = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
-    write_json(CACHE, cache)
+    write_json(path, cache)
 
 
 # "  car    12 pieces, 40.1 world units before shortcutting; after 57 of 200 shortcuts:
@@ -182,6 +195,12 @@ def tables(cache, wenn, only=None):
     names = [name(s) for s in scenarios() if not only or name(s) in only]
     rand = [n for n in names if n != "case4"]
     lines = []
+    margin = max((r.get("clearance", 0) for r in cache["runs"]), default=0)
+    if margin:
+        lines.append(f"OMPL's states keep at least {margin:.6g} from every obstacle and the "
+                     "border (`bench_carlike_ompl --clearance wenn`: what a wenn car path keeps "
+                     "along its whole motion).")
+        lines.append("")
     bad = [r for r in cache["runs"] if r["solved"] and (r["colliding_samples"] or not r["exact_ends"])]
     if bad:
         lines.append(f"**{len(bad)} OMPL paths fail our own check** (collision between samples "
@@ -253,10 +272,10 @@ def tables(cache, wenn, only=None):
             needed += 1
             covered += found
         cover = "-" if not ok5 else ("yes" if found else "**no**")
-        wl_text = fmt(wr["length"], 3) if found else ("none" if wr else "not run")
+        wl_text = fmt(wr["length"], 4) if found else ("none" if wr else "not run")
         lines.append(f"| {n} | {wl_text} | {fmt(wr['conversion_s'], 3) + ' s' if found else '-'} | "
-                     f"{fmt(best['length'], 3) + ' (' + best['planner'] + ')' if best else '-'} | "
-                     f"{len(ok5)} of {len(five)} | {fmt(ratio, 4)} | {cover} |")
+                     f"{fmt(best['length'], 4) + ' (' + best['planner'] + ')' if best else '-'} | "
+                     f"{len(ok5)} of {len(five)} | {fmt(ratio, 5)} | {cover} |")
     lines.append("")
     lines.append(f"wenn certified a path in {covered} of the {needed} scenarios where a 5-s OMPL "
                  f"run solved; median wenn / best-5-s ratio over the random scenarios where both "
@@ -269,13 +288,16 @@ def run_wenn(args):
     exe = os.path.join(args.build, "wenn")
     if not os.access(exe, os.X_OK):
         sys.exit(f"run.py: expected the wenn program in {args.build} (cmake --build {args.build} --target wenn)")
-    if args.save and os.path.realpath(args.save) == os.path.realpath(CACHE):
-        sys.stderr.write(f"run.py: expected --save to name a file other than the OMPL cache it "
+    path = cache_of(args)
+    if args.save and os.path.realpath(args.save) in (os.path.realpath(CACHE),
+                                                     os.path.realpath(CLEARANCE_CACHE)):
+        sys.stderr.write(f"run.py: expected --save to name a file other than the OMPL caches it "
                          f"reads, got {args.save}\n")
         sys.exit(2)
-    if not os.path.exists(CACHE):
-        sys.exit(f"run.py: expected the OMPL cache {CACHE} (run.py ompl)")
-    with open(CACHE) as f:
+    if not os.path.exists(path):
+        sys.exit(f"run.py: expected the OMPL cache {path} (run.py ompl"
+                 f"{' --clearance ' + args.clearance if args.clearance else ''})")
+    with open(path) as f:
         cache = json.load(f)
     wenn = []
     for sc in scenarios():
@@ -301,6 +323,8 @@ def main():
     ap.add_argument("--only", nargs="+", metavar="NAME", help="only these scenarios (e.g. case4 random03)")
     ap.add_argument("--fresh", action="store_true", help="ompl: start the cache over")
     ap.add_argument("--rrtconnect-1s-only", action="store_true", help="ompl: RRTConnect at 1 s only")
+    ap.add_argument("--clearance", choices=["wenn"],
+                    help="OMPL's states keep the margin wenn's car paths keep (separate cache)")
     ap.add_argument("--save", metavar="JSON", help="wenn: also write wenn's results here")
     ap.add_argument("--repeat", type=int, default=1, metavar="N",
                     help="wenn: run each scenario N times, times the median (default 1)")
