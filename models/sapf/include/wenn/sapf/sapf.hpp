@@ -155,7 +155,14 @@ private:
   // Chunks of neurons are computed into local buffers first: stores to locals cannot
   // alias the field's arrays, which is what lets the compiler vectorise the loop. N is
   // the neighbourhood size, or 0 for one known only at run time (nn).
+  //
+  // Aligned to a cache line: the rate of its inner loop moved by 15 % with where an
+  // unrelated change left it (3-D sweep, bench_high_rank: 30.5 M updates/s at an
+  // address that was a multiple of 64, 25.5 M at one 32 past), so it is not left to chance.
   template <int N, class K>
+#if defined(__GNUC__)
+  __attribute__((aligned(64)))
+#endif
   static bool run_n(const activation* x, activation* y, K* k, const std::int64_t* deltas,
                     const input* alpha, const input* beta, std::int64_t first, std::int64_t len,
                     int nn = N) {
