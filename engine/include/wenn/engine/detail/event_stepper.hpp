@@ -166,6 +166,13 @@ public:
     parts_[0].count[0] = first.size();
     seeded_ = true;
     for (const index_t d : f.hood().deltas()) reach_ = std::max(reach_, d < 0 ? -d : d);
+    // The neuron itself and its neighbours with no step along the last axis: between
+    // them, the cache lines of every neighbour but near a line's ends.
+    const int last = f.grid_shape().rank() - 1;
+    line_deltas_.push_back(0);
+    for (int s = 0; s < n; ++s)
+      if (f.hood().offset(s)[static_cast<std::size_t>(last)] == 0)
+        line_deltas_.push_back(f.hood().deltas()[static_cast<std::size_t>(s)]);
     // Prefetching pays only once the state no longer fits the caches; below that it is
     // pure overhead (where the threshold comes from: bench/README.md).
     prefetch_ = N >= (index_t{1} << 18);
@@ -477,12 +484,14 @@ private:
         // activations up to two steps away.
         // Addresses formed as integers, unclamped: a prefetch never faults, and clamping
         // 2n addresses was a fifth of the search's instructions at rank 4.
+        // One address a cache line: the neighbours one step along the last axis share
+        // the line of the one in the middle (line_deltas_, a third of the slots).
         const index_t ia = wave[r + ahead];
         const auto cb = reinterpret_cast<std::uintptr_t>(cl);
         const auto xb = reinterpret_cast<std::uintptr_t>(x);
-        for (int s = 0; s < n; ++s) {
-          prefetch(reinterpret_cast<const void*>(cb + static_cast<std::uintptr_t>(ia + d[s])));
-          prefetch(reinterpret_cast<const void*>(xb + static_cast<std::uintptr_t>(ia + 2 * d[s]) *
+        for (const index_t dl : line_deltas_) {
+          prefetch(reinterpret_cast<const void*>(cb + static_cast<std::uintptr_t>(ia + dl)));
+          prefetch(reinterpret_cast<const void*>(xb + static_cast<std::uintptr_t>(ia + 2 * dl) *
                                                           sizeof(A)));
         }
       }
@@ -561,7 +570,8 @@ private:
   std::vector<index_t> wave_;
   std::vector<index_t> injected_, spare_wave_; ///< inject()'s halo neurons, and scratch
   index_t evaluated_ = 0;
-  index_t reach_ = 0; ///< the largest |delta|: how far a neighbour lies in index
+  index_t reach_ = 0;                ///< the largest |delta|: how far a neighbour lies in index
+  std::vector<index_t> line_deltas_; ///< what the search prefetches (find_block)
   bool seeded_ = false;
   bool prefetch_ = false;
   bool wraps_ = false; ///< a periodic axis: slot lists may be out of order

@@ -160,12 +160,9 @@ private:
   // unrelated change left it (3-D sweep, bench_high_rank: 30.5 M updates/s at an
   // address that was a multiple of 64, 25.5 M at one 32 past), so it is not left to chance.
   template <int N, class K>
-#if defined(__GNUC__)
-  __attribute__((aligned(64)))
-#endif
-  static bool run_n(const activation* x, activation* y, K* k, const std::int64_t* deltas,
-                    const input* alpha, const input* beta, std::int64_t first, std::int64_t len,
-                    int nn = N) {
+  [[gnu::aligned(64)]] static bool
+  run_n(const activation* x, activation* y, K* k, const std::int64_t* deltas, const input* alpha,
+        const input* beta, std::int64_t first, std::int64_t len, int nn = N) {
     constexpr int chunk = 256;
     const int n = N > 0 ? N : nn;
     alignas(64) std::int32_t ybuf[chunk];
