@@ -23,6 +23,7 @@ everything around run() if wenn is to stay within a ratio of the floor.
 """
 import argparse
 import os
+import random
 import shlex
 import statistics
 import subprocess
@@ -102,11 +103,15 @@ def main():
     c0, c0_text = ceiling(floor)
     load0 = os.getloadavg()
     for r in range(a.reps):
-        order = names[r % len(names):] + names[:r % len(names)]
+        # A fresh order every round (seeded, so reruns repeat it): with a rotation each
+        # command always ran right after the same one, and wenn-t1, after floor-noout,
+        # timed 0.2 s slower than the same binary as base-t1.
+        order = random.Random(r).sample(names, len(names))
         for k in order:
             cmd, out = commands[k]
             if out and os.path.exists(out):
                 os.remove(out)
+            os.sync()  # the last command's output written back, outside the timing
             t0 = time.perf_counter()
             done = subprocess.run(cmd, check=True, stdout=subprocess.PIPE, text=True)
             times[k].append(time.perf_counter() - t0)
