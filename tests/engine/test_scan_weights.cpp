@@ -1,8 +1,8 @@
-// Tests for detail::scan_weights, the event stepper's look at the weights an update left:
+// Tests for detail::scan_weights, the steppers' look at the weights an update left:
 // against the slot-by-slot definition, on random weight vectors of every neighbourhood
 // size up to 5 robots' (fixed seed): all zero, one-hot, several non-zero, values above 1,
 // one-byte weights (read eight at a time) and two-byte ones (slot by slot).
-#include "wenn/engine/detail/event_stepper.hpp"
+#include "wenn/engine/field.hpp"
 
 #include <gtest/gtest.h>
 

@@ -176,6 +176,49 @@ int field<M>::connection(index_t i) const {
   }
 }
 
+namespace detail {
+
+/// Which of the n weights w the update left non-zero: how many (nonzero), the last one's
+/// slot + 1 (next, 0 for none), and whether all of them are 1 (one). One-byte weights are
+/// read eight at a time, most words being all zero: at rank 4 a scan slot by slot was a
+/// quarter of an evaluation (bench/README.md, "The engine at high rank"). Both
+/// steppers' updates use it: update_neuron and the event stepper's own.
+template <class W>
+inline void scan_weights(const W* w, int n, unsigned& next, unsigned& nonzero, bool& one) {
+  int s = 0;
+  if constexpr (sizeof(W) == 1 && std::is_unsigned_v<W> &&
+                std::endian::native == std::endian::little) {
+    constexpr std::uint64_t low7 = 0x7f7f7f7f7f7f7f7fULL, high = 0x8080808080808080ULL;
+    constexpr std::uint64_t above1 = 0xfefefefefefefefeULL;
+    for (; s + 8 <= n; s += 8) {
+      std::uint64_t v;
+      std::memcpy(&v, w + s, sizeof v);
+      if (v == 0) continue;
+      // The top bit of each byte that is non-zero.
+      const std::uint64_t set = (((v & low7) + low7) | v) & high;
+      nonzero += static_cast<unsigned>(std::popcount(set));
+      one = one && (v & above1) == 0;
+      next = static_cast<unsigned>(s + (63 - std::countl_zero(set)) / 8 + 1);
+    }
+  }
+  for (; s < n; ++s) {
+    const W v = w[s];
+    if (v == W{}) continue;
+    ++nonzero;
+    one = one && v == W{1};
+    next = static_cast<unsigned>(s) + 1;
+  }
+}
+
+/// What update_neuron and the event stepper throw when a model that declared its weights
+/// one-hot (weight_encoding::adapted_slot) left a w_i that is not.
+[[noreturn]] inline void throw_not_one_hot() {
+  throw logic_error("a one-hot model's update left more than one weight, or one other than 1, "
+                    "non-zero");
+}
+
+} // namespace detail
+
 /// One update of neuron i (M::update) with w_i as the model sees it, n weights; returns
 /// the next activation. A one-hot field decodes the connection into n weights and
 /// stores the result back as its connection (eq. 3.10's one adapted weight), so the
@@ -195,18 +238,11 @@ typename M::activation_type update_neuron(field<M>& f, index_t i, typename M::ac
     const int k = f.connection(i);
     if (k > 0) w[static_cast<std::size_t>(k - 1)] = W{1};
     const auto xn = M::update(x, w.data(), X, alpha, beta);
-    int next = 0, nonzero = 0;
-    bool ones = true;
-    for (int s = 0; s < n; ++s) {
-      const W v = w[static_cast<std::size_t>(s)];
-      nonzero += v != W{} ? 1 : 0;
-      ones = ones && (v == W{} || v == W{1});
-      next = v != W{} ? s + 1 : next;
-    }
-    if (nonzero > 1 || !ones)
-      throw logic_error("a one-hot model's update left more than one weight, or one other "
-                        "than 1, non-zero");
-    if (next != k) f.set_connection(i, next);
+    unsigned next = 0, nonzero = 0;
+    bool one = true;
+    detail::scan_weights(w.data(), n, next, nonzero, one);
+    if (nonzero > 1 || !one) detail::throw_not_one_hot();
+    if (static_cast<int>(next) != k) f.set_connection(i, static_cast<int>(next));
     return xn;
   } else {
     return M::update(x, f.weights_of(i), X, alpha, beta);

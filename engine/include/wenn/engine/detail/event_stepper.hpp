@@ -16,10 +16,8 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <span>
 #include <type_traits>
 #include <utility>
@@ -34,37 +32,6 @@ inline void prefetch(const void* p) {
 #else
   (void)p;
 #endif
-}
-
-/// Which of the n weights w the update left non-zero: how many (nonzero), the last one's
-/// slot + 1 (next, 0 for none), and whether all of them are 1 (one). One-byte weights are
-/// read eight at a time, most words being all zero: at rank 4 a scan slot by slot was a
-/// quarter of an evaluation (bench/README.md, "The engine at high rank").
-template <class W>
-inline void scan_weights(const W* w, int n, unsigned& next, unsigned& nonzero, bool& one) {
-  int s = 0;
-  if constexpr (sizeof(W) == 1 && std::is_unsigned_v<W> &&
-                std::endian::native == std::endian::little) {
-    constexpr std::uint64_t low7 = 0x7f7f7f7f7f7f7f7fULL, high = 0x8080808080808080ULL;
-    constexpr std::uint64_t above1 = 0xfefefefefefefefeULL;
-    for (; s + 8 <= n; s += 8) {
-      std::uint64_t v;
-      std::memcpy(&v, w + s, sizeof v);
-      if (v == 0) continue;
-      // The top bit of each byte that is non-zero.
-      const std::uint64_t set = (((v & low7) + low7) | v) & high;
-      nonzero += static_cast<unsigned>(std::popcount(set));
-      one = one && (v & above1) == 0;
-      next = static_cast<unsigned>(s + (63 - std::countl_zero(set)) / 8 + 1);
-    }
-  }
-  for (; s < n; ++s) {
-    const W v = w[s];
-    if (v == W{}) continue;
-    ++nonzero;
-    one = one && v == W{1};
-    next = static_cast<unsigned>(s) + 1;
-  }
 }
 
 /// J: the type the search's lists hold a neuron's index in, std::uint32_t where the field
@@ -355,9 +322,7 @@ private:
     bool one = true;
     scan_weights(w.data(), n, next, nonzero, one);
     if constexpr (field<M>::one_hot) {
-      if (nonzero > 1 || !one)
-        throw logic_error("a one-hot model's update left more than one weight, or one other "
-                          "than 1, non-zero");
+      if (nonzero > 1 || !one) throw_not_one_hot();
       // A connection past the code's reach lives in the field from now on.
       if (code == cell::in_field || next >= cell::in_field) {
         f_.set_connection(i, static_cast<int>(next));
