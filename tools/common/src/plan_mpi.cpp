@@ -13,7 +13,6 @@
 
 #include <array>
 #include <chrono>
-#include <cstdio>
 #include <cstring>
 #include <optional>
 
@@ -34,13 +33,6 @@ constexpr std::int64_t give_occupancy = 0, give_activation = 1, give_weights = 2
 
 auto u(index_t i) {
   return static_cast<std::size_t>(i);
-}
-
-// A rank that failed where the others may not have: it says so, naming itself, and ends
-// every rank.
-[[noreturn]] void fail_alone(const mpi::communicator& comm, const std::exception& e, int code) {
-  std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), e.what());
-  end_every_rank(comm, code);
 }
 
 // The slab that owns a cell: the one whose rows hold it.

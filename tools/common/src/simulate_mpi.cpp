@@ -90,6 +90,11 @@ void unwatch() {
   remove_on_termination({});
 }
 
+// "wenn: rank R of P: what", the line a failing rank says itself with.
+void say_failed(const mpi::communicator& comm, const char* what) {
+  std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), what);
+}
+
 } // namespace
 
 void agree(const mpi::communicator& comm,
@@ -109,8 +114,7 @@ void agree(const mpi::communicator& comm,
   if (failed == 0) return;
   const auto worst = static_cast<int>(comm.max(code));
   if (failed == comm.size()) std::rethrow_exception(failure);
-  if (failure)
-    std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), what.c_str());
+  if (failure) say_failed(comm, what.c_str());
   throw reported_error(error_kind::input, "ranks failed", worst);
 }
 
@@ -124,7 +128,8 @@ void remove_on_termination(const std::filesystem::path& path) {
   std::signal(SIGINT, remove_and_end);
 }
 
-void end_every_rank(const mpi::communicator& comm, int code) {
+void fail_alone(const mpi::communicator& comm, const std::exception& e, int code) {
+  say_failed(comm, e.what());
   if (pending_file[0]) ::unlink(pending_file);
   comm.abort(code);
 }
@@ -262,10 +267,8 @@ simulate_slabs(const simulation_request& rq, const slab_occupancy* given,
       writer->commit();
     }
   } catch (const std::exception& e) {
-    // This rank alone may be here: say so, take the file away and end every rank.
-    std::fprintf(stderr, "wenn: rank %d of %d: %s\n", comm.rank(), comm.size(), e.what());
-    if (writer) ::unlink(writer->temporary_path().c_str());
-    comm.abort(exit_code_of(e));
+    // This rank alone may be here; its file is the one watched (watch above).
+    fail_alone(comm, e, exit_code_of(e));
   }
   unwatch();
   sim->total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -105,9 +105,10 @@ group_solver slab_solver(const mpi::communicator& comm,
                          std::function<std::function<bool(const cycle_report&)>(index_t)> progress,
                          std::function<int(const std::exception&)> exit_code_of);
 
-/// Removes the file remove_on_termination watches and ends every rank with `code`
-/// (mpi::communicator::abort): the way out for a rank that failed alone.
-[[noreturn]] void end_every_rank(const mpi::communicator& comm, int code);
+/// The way out for a rank that failed where the others may not have: says so on stderr,
+/// naming itself ("wenn: rank R of P: what"), removes the file remove_on_termination
+/// watches and ends every rank with `code` (mpi::communicator::abort).
+[[noreturn]] void fail_alone(const mpi::communicator& comm, const std::exception& e, int code);
 
 /// Removes `path` and ends the process on SIGTERM or SIGINT (mpirun's way of ending the
 /// other ranks when one dies, which leaves them blocked where no flag is checked); an
